@@ -1,0 +1,65 @@
+cmake_minimum_required(VERSION 3.25)
+project(granshear VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(GRANSHEAR_WERROR "Treat warnings as errors" OFF)
+option(GRANSHEAR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(GRANSHEAR_BENCHMARKS "Build the benchmark executables" ON)
+
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(GTest REQUIRED)
+find_package(rapidcheck REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# Warnings and sanitizers for every granshear target.
+add_library(granshear_flags INTERFACE)
+target_compile_options(granshear_flags INTERFACE -Wall -Wextra -Wshadow -Wpedantic
+  $<$<BOOL:${GRANSHEAR_WERROR}>:-Werror>)
+if(GRANSHEAR_SANITIZE)
+  target_compile_options(granshear_flags INTERFACE -fsanitize=address,undefined
+    -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_link_options(granshear_flags INTERFACE -fsanitize=address,undefined)
+endif()
+target_include_directories(granshear_flags INTERFACE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR})
+
+# Shared core: types, random numbers, the engine interface and its checks.
+add_library(granshear_core STATIC
+  src/core/State.cpp
+  src/core/Random.cpp
+  src/engine/Validate.cpp)
+target_link_libraries(granshear_core PUBLIC granshear_flags)
+
+# The two engines behind the one interface.
+add_library(granshear_reference STATIC reference/ReferenceEngine.cpp)
+target_link_libraries(granshear_reference PUBLIC granshear_core)
+
+add_library(granshear_cells STATIC
+  src/cells/NeighborList.cpp
+  src/cells/CellEngine.cpp)
+target_link_libraries(granshear_cells PUBLIC granshear_core)
+
+# Everything that drives an engine: registry, integrator, quench, observables.
+add_library(granshear_dynamics STATIC
+  src/engine/EngineRegistry.cpp
+  src/integrate/VelocityVerlet.cpp
+  src/quench/Placement.cpp
+  src/quench/Minimizer.cpp
+  src/observe/PackingDiagnostics.cpp)
+target_link_libraries(granshear_dynamics PUBLIC granshear_reference granshear_cells)
+
+add_executable(granshear src/app/main.cpp src/app/Demo.cpp)
+target_link_libraries(granshear PRIVATE granshear_dynamics CLI11::CLI11)
+
+if(GRANSHEAR_BENCHMARKS)
+  add_executable(granshear_bench validation/benchmark/bench_engines.cpp)
+  target_link_libraries(granshear_bench PRIVATE granshear_dynamics)
+endif()
+
+enable_testing()
+add_subdirectory(tests)

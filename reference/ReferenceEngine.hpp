@@ -1,0 +1,20 @@
+#pragma once
+/// \file ReferenceEngine.hpp
+/// The reference engine: every pair, minimum image, the pair law written out in the paper's
+/// notation. Deliberately simple and independent of src/cells (see reference/README.md).
+
+#include "engine/Engine.hpp"
+
+namespace granshear {
+
+class ReferenceEngine final : public Engine {
+public:
+    std::string name() const override { return "reference"; }
+    void prepare(const State& state, const Interaction& interaction) override;
+    void evaluate(const State& state, const Request& request, Result& result) override;
+
+private:
+    Interaction interaction_;
+};
+
+} // namespace granshear

@@ -1,0 +1,188 @@
+#include "cells/CellEngine.hpp"
+
+#include "core/MinimumImage.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace granshear::cells {
+
+void CellEngine::prepare(const State& state, const Interaction& interaction) {
+    if (!(std::isfinite(options_.skin) && options_.skin > 0.0))
+        throw std::invalid_argument("engine 'cells': skin = " + std::to_string(options_.skin) +
+                                    " must be finite and > 0");
+    validateForEngine(state, interaction, 2.0 * (largestContactDistance(state) + options_.skin),
+                      name());
+    law_ = SpringDashpot{interaction.epsilon, interaction.damping};
+    damped_ = interaction.damping > 0.0;
+    walled_ = !state.box.periodicY;
+    box_ = state.box;
+    list_ = NeighborList{};
+    rebuild(state);
+    list_.resetBuildCount();
+}
+
+void CellEngine::rebuild(const State& state) {
+    list_.build(state, options_.skin);
+    const std::size_t n = state.size();
+    const auto& perm = list_.perm();
+    radius_.resize(n);
+    role_.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+        radius_[k] = 0.5 * state.diameter[perm[k]];
+        role_[k] = state.role[perm[k]];
+    }
+}
+
+void CellEngine::evaluate(const State& s, const Request& request, Result& out) {
+    if (list_.stale(s)) rebuild(s);
+    const std::size_t n = s.size();
+    const auto& perm = list_.perm();
+
+    // Gather into internal order; an undamped scene never touches velocities.
+    px_.resize(n);
+    py_.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+        px_[k] = s.x[perm[k]];
+        py_[k] = s.y[perm[k]];
+    }
+    if (damped_) {
+        pvx_.resize(n);
+        pvy_.resize(n);
+        for (std::size_t k = 0; k < n; ++k) {
+            pvx_[k] = s.vx[perm[k]];
+            pvy_[k] = s.vy[perm[k]];
+        }
+    }
+    fx_.assign(n, 0.0);
+    fy_.assign(n, 0.0);
+
+    const bool tally = request.any();
+    if (tally) {
+        out.potentialEnergy = out.dampingPower = 0.0;
+        out.virialAll = out.virialBulk = Tensor2{};
+        out.topForceX = out.topForceY = out.bottomForceX = out.bottomForceY = 0.0;
+        out.contactPairs = 0;
+        out.maxPairForce = 0.0;
+        contacts_.assign(n, 0);
+    }
+    // Chosen per scene (damped, walled) and per step (tally).
+    if (damped_) {
+        if (walled_)
+            tally ? kernel<true, true, true>(out) : kernel<true, true, false>(out);
+        else
+            tally ? kernel<true, false, true>(out) : kernel<true, false, false>(out);
+    } else {
+        if (walled_)
+            tally ? kernel<false, true, true>(out) : kernel<false, true, false>(out);
+        else
+            tally ? kernel<false, false, true>(out) : kernel<false, false, false>(out);
+    }
+
+    // Scatter back to the caller's order.
+    out.fx.resize(n);
+    out.fy.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+        out.fx[perm[k]] = fx_[k];
+        out.fy[perm[k]] = fy_[k];
+    }
+    if (request.contacts) {
+        out.contacts.resize(n);
+        for (std::size_t k = 0; k < n; ++k) out.contacts[perm[k]] = contacts_[k];
+    }
+}
+
+template <bool Damped, bool Walled, bool Tally>
+void CellEngine::kernel(Result& out) {
+    const std::size_t n = px_.size();
+    const auto& first = list_.first();
+    const std::uint32_t* __restrict partners = list_.partners().data();
+    const double Lx = box_.Lx, Ly = box_.Ly, invLx = 1.0 / Lx, invLy = 1.0 / Ly;
+    const double* __restrict x = px_.data();
+    const double* __restrict y = py_.data();
+    const double* __restrict vx = Damped ? pvx_.data() : nullptr;
+    const double* __restrict vy = Damped ? pvy_.data() : nullptr;
+    const double* __restrict rad = radius_.data();
+    double* __restrict fx = fx_.data();
+    double* __restrict fy = fy_.data();
+
+    double energy = 0.0, power = 0.0;
+    Tensor2 wAll, wBulk;
+    double topX = 0.0, topY = 0.0, botX = 0.0, botY = 0.0;
+    long pairs = 0;
+    double maxF = 0.0;
+
+    for (std::size_t i = 0; i < n; ++i) {
+        const double xi = x[i], yi = y[i], ri = rad[i];
+        double fxi = 0.0, fyi = 0.0;
+        for (std::uint32_t e = first[i]; e < first[i + 1]; ++e) {
+            const std::uint32_t j = partners[e];
+            const double dx = nearestImage(xi - x[j], Lx, invLx);
+            const double dy = Walled ? yi - y[j] : nearestImage(yi - y[j], Ly, invLy);
+            const double sigma = ri + rad[j];
+            const double r2 = dx * dx + dy * dy;
+            if (r2 >= sigma * sigma) continue;
+
+            const double r = std::sqrt(r2);
+            const double invR = r > 0.0 ? 1.0 / r : 0.0; // r = 0: no direction, no force
+            const double nx = dx * invR, ny = dy * invR;
+            const double invSigma = 1.0 / sigma;
+            double f = law_.spring(r, invSigma);
+            double damp = 0.0, vn = 0.0;
+            if constexpr (Damped) {
+                vn = (vx[i] - vx[j]) * nx + (vy[i] - vy[j]) * ny;
+                damp = law_.dashpot(vn);
+                f += damp;
+            }
+            const double Fx = f * nx, Fy = f * ny;
+            fxi += Fx;
+            fyi += Fy;
+            fx[j] -= Fx;
+            fy[j] -= Fy;
+
+            if constexpr (Tally) {
+                energy += law_.energy(r, invSigma);
+                power += damp * vn;
+                ++contacts_[i];
+                ++contacts_[j];
+                ++pairs;
+                maxF = std::max(maxF, std::abs(f));
+                wAll.xx += dx * Fx;
+                wAll.xy += dx * Fy;
+                wAll.yx += dy * Fx;
+                wAll.yy += dy * Fy;
+                double w = 1.0;
+                if constexpr (Walled) {
+                    const Role a = role_[i], b = role_[j];
+                    w = (a == Role::Bulk && b == Role::Bulk) ? 1.0 : 0.5;
+                    // Each boundary disk's partner here is bulk: boundary pairs are never listed.
+                    if (a == Role::Top) topX += Fx, topY += Fy;
+                    if (b == Role::Top) topX -= Fx, topY -= Fy;
+                    if (a == Role::Bottom) botX += Fx, botY += Fy;
+                    if (b == Role::Bottom) botX -= Fx, botY -= Fy;
+                }
+                wBulk.xx += w * dx * Fx;
+                wBulk.xy += w * dx * Fy;
+                wBulk.yx += w * dy * Fx;
+                wBulk.yy += w * dy * Fy;
+            }
+        }
+        fx[i] += fxi;
+        fy[i] += fyi;
+    }
+    if constexpr (Tally) {
+        out.potentialEnergy = energy;
+        out.dampingPower = power;
+        out.virialAll = wAll;
+        out.virialBulk = wBulk;
+        out.topForceX = topX;
+        out.topForceY = topY;
+        out.bottomForceX = botX;
+        out.bottomForceY = botY;
+        out.contactPairs = pairs;
+        out.maxPairForce = maxF;
+    }
+}
+
+} // namespace granshear::cells

@@ -1,0 +1,38 @@
+#pragma once
+/// \file CellEngine.hpp
+/// The fast engine: Verlet list over a cell grid, one templated pair loop specialised on what
+/// the scene contains (damped or not, walled or periodic in y) and on whether this step tallies
+/// anything (energy, virial, wall forces, dissipation, contacts).
+
+#include "cells/NeighborList.hpp"
+#include "cells/PairLaw.hpp"
+#include "engine/Engine.hpp"
+
+namespace granshear::cells {
+
+class CellEngine final : public Engine {
+public:
+    explicit CellEngine(const EngineOptions& options) : options_(options) {}
+    std::string name() const override { return "cells"; }
+    void prepare(const State& state, const Interaction& interaction) override;
+    void evaluate(const State& state, const Request& request, Result& result) override;
+    long rebuildCount() const override { return list_.builds(); }
+
+private:
+    template <bool Damped, bool Walled, bool Tally>
+    void kernel(Result& out);
+    void rebuild(const State& state);
+
+    EngineOptions options_;
+    SpringDashpot law_{1.0, 0.0};
+    bool damped_ = false; ///< chosen once in prepare(): b > 0
+    bool walled_ = false; ///< chosen once in prepare(): y open (walls), so no y image
+    Box box_;
+    NeighborList list_;
+    // Per-disk data in internal (cell) order.
+    std::vector<double> px_, py_, pvx_, pvy_, radius_, fx_, fy_;
+    std::vector<Role> role_;
+    std::vector<int> contacts_;
+};
+
+} // namespace granshear::cells

@@ -1,0 +1,70 @@
+#pragma once
+/// \file State.hpp
+/// The simulated system: a 2D box and the disks in it, stored as structure-of-arrays.
+///
+/// Units (SPEC §1): small diameter σ = 1, energy ε = 1, mass m = 1, time σ√(m/ε).
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace granshear {
+
+/// What a disk does in a scene. Bulk disks obey Newton's equations; boundary disks form the
+/// rough walls of a sheared scene and never interact with each other (SPEC §2).
+enum class Role : std::uint8_t { Bulk = 0, Bottom = 1, Top = 2 };
+
+/// Rectangular box [0, Lx) × [0, Ly). x is always periodic; y is periodic or open
+/// ("walled": the walls are made of boundary disks, there is no y image).
+struct Box {
+    double Lx = 0.0;
+    double Ly = 0.0;
+    bool periodicY = true;
+};
+
+/// Interaction parameters of the pair law (SPEC §1):
+/// F_ij = [(ε/σ_ij)(1 − r/σ_ij) − b (v_i − v_j)·r̂_ij] r̂_ij for r < σ_ij.
+struct Interaction {
+    double epsilon = 1.0; ///< energy scale ε
+    double damping = 0.0375; ///< normal damping coefficient b (force per unit normal velocity)
+};
+
+/// Positions are kept inside the box along periodic axes (as LAMMPS does), with integer image
+/// counts recording how often each disk crossed: the unwrapped position is
+/// x + imageX·Lx (likewise y). Engines apply the minimum image themselves and accept any
+/// positions, but separations of in-box positions are free of folding round-off.
+struct State {
+    Box box;
+    std::vector<double> x, y;   ///< position, in [0, Lx) × [0, Ly) along periodic axes
+    std::vector<int> imageX, imageY; ///< periodic images crossed
+    std::vector<double> vx, vy; ///< velocity
+    std::vector<double> diameter;
+    std::vector<double> mass;
+    std::vector<Role> role;
+
+    std::size_t size() const { return x.size(); }
+    double unwrappedX(std::size_t i) const { return x[i] + imageX[i] * box.Lx; }
+    double unwrappedY(std::size_t i) const { return y[i] + imageY[i] * box.Ly; }
+
+    /// Appends one disk at rest, at the given position (call wrapIntoBox to fold it).
+    void addDisk(double px, double py, double d, double m = 1.0, Role r = Role::Bulk) {
+        x.push_back(px);
+        y.push_back(py);
+        imageX.push_back(0);
+        imageY.push_back(0);
+        vx.push_back(0.0);
+        vy.push_back(0.0);
+        diameter.push_back(d);
+        mass.push_back(m);
+        role.push_back(r);
+    }
+};
+
+/// Folds every position into the box along periodic axes, counting the crossings in the image
+/// counts. A disk already inside is untouched, so calling it every step costs no precision.
+void wrapIntoBox(State& s);
+
+/// Largest contact distance σ_ij = (σ_i + σ_j)/2 over all pairs: the largest diameter.
+double largestContactDistance(const State& s);
+
+} // namespace granshear

@@ -1,0 +1,89 @@
+#pragma once
+/// \file Engine.hpp
+/// The one interface both force engines implement (reference/ plainly, src/cells fast).
+///
+/// Sign conventions used everywhere:
+///  - r_ij = r_i − r_j (minimum image), F_ij is the force on i from j (on j: −F_ij).
+///  - Virial tensor W_ab = Σ_pairs (r_ij)_a (F_ij)_b, so that the static pressure tensor is
+///    W/V and the paper's shear stress is −(W_xy)/V (SPEC §4, LAMMPS's S_ab = −m v_a v_b − W_ab).
+
+#include "core/State.hpp"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace granshear {
+
+/// What an evaluation must compute besides forces. Steps that sample nothing ask for
+/// nothing, and the fast engine then runs a kernel that skips every tally.
+struct Request {
+    bool energy = false;      ///< potential energy
+    bool virial = false;      ///< virial tensors and the wall forces
+    bool dissipation = false; ///< damping power
+    bool contacts = false;    ///< per-disk contact counts
+
+    bool any() const { return energy || virial || dissipation || contacts; }
+    static Request all() { return {true, true, true, true}; }
+};
+
+/// 2×2 tensor, components W_ab.
+struct Tensor2 {
+    double xx = 0.0, xy = 0.0, yx = 0.0, yy = 0.0;
+};
+
+/// Output of one evaluation. fx, fy are resized and overwritten on every call; every other
+/// field is overwritten by a call that requests it and is meaningless after one that does not.
+struct Result {
+    std::vector<double> fx, fy; ///< total pair force on each disk (conservative + damping)
+    double potentialEnergy = 0.0; ///< Σ_pairs (ε/2)(1 − r/σ_ij)²
+    Tensor2 virialAll;            ///< every interacting pair counted once
+    /// SPEC §4's bulk virial: bulk–bulk pairs once, bulk–boundary pairs half; equal to
+    /// virialAll in a scene without boundary disks.
+    Tensor2 virialBulk;
+    double topForceX = 0.0, topForceY = 0.0;       ///< force on the top boundary from the bulk
+    double bottomForceX = 0.0, bottomForceY = 0.0; ///< force on the bottom boundary from the bulk
+    /// Damping power Σ_pairs F^damp_ij·(v_i − v_j) = −b Σ_pairs (v_ij·r̂_ij)² ≤ 0.
+    double dampingPower = 0.0;
+    double maxPairForce = 0.0;   ///< largest |F_ij| over interacting pairs (a force scale)
+    std::vector<int> contacts; ///< number of overlapping partners of each disk
+    long contactPairs = 0;     ///< number of overlapping pairs
+};
+
+/// Settings shared by the engines.
+struct EngineOptions {
+    /// Verlet skin (length): the cell-list engine lists pairs closer than σ_ij,max + skin and
+    /// rebuilds when a disk has moved more than skin/2. Boxes must be at least
+    /// 2 × (σ_ij,max + skin) long in each periodic direction for its minimum image to be unique.
+    double skin = 0.3;
+};
+
+/// A force engine. prepare() takes everything that stays fixed between steps (box, diameters,
+/// roles, interaction) and must be called again whenever any of those change; evaluate() may
+/// then be called with any positions and velocities of the same disks.
+///
+/// Pair rules (SPEC §1–2): a pair interacts only when r_ij < σ_ij; pairs of two boundary disks
+/// never interact. At r_ij = 0 the direction r̂_ij is undefined: both engines then give the
+/// pair zero force (the only choice invariant under rotation, reflection and exchange of the
+/// two disks) while still counting its energy ε/2 and its contact.
+class Engine {
+public:
+    virtual ~Engine() = default;
+    virtual std::string name() const = 0;
+    /// Throws std::invalid_argument naming the offending field and the allowed range.
+    virtual void prepare(const State& state, const Interaction& interaction) = 0;
+    virtual void evaluate(const State& state, const Request& request, Result& result) = 0;
+    /// Number of neighbour-list builds since prepare() (0 for engines without a list).
+    virtual long rebuildCount() const { return 0; }
+};
+
+/// The engines known by name: "reference" (all pairs, O(N²)) and "cells" (cell + Verlet list).
+std::unique_ptr<Engine> makeEngine(const std::string& name, const EngineOptions& options = {});
+std::vector<std::string> engineNames();
+
+/// Shared validation of what prepare() receives: array sizes, positive diameters and masses,
+/// finite positive box lengths, ε > 0, b ≥ 0, and periodic lengths ≥ minPeriod.
+void validateForEngine(const State& state, const Interaction& interaction, double minPeriod,
+                       const std::string& engineName);
+
+} // namespace granshear

@@ -1,0 +1,58 @@
+#include "engine/Engine.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace granshear {
+
+namespace {
+[[noreturn]] void fail(const std::string& engine, const std::string& what) {
+    throw std::invalid_argument("engine '" + engine + "': " + what);
+}
+std::string num(double v) {
+    std::ostringstream o;
+    o.precision(10);
+    o << v;
+    return o.str();
+}
+} // namespace
+
+void validateForEngine(const State& s, const Interaction& in, double minPeriod,
+                       const std::string& engine) {
+    const std::size_t n = s.size();
+    if (s.y.size() != n || s.vx.size() != n || s.vy.size() != n || s.diameter.size() != n ||
+        s.mass.size() != n || s.role.size() != n || s.imageX.size() != n ||
+        s.imageY.size() != n)
+        fail(engine, "state arrays x, y, imageX, imageY, vx, vy, diameter, mass, role must all have length N");
+    if (!(std::isfinite(in.epsilon) && in.epsilon > 0.0))
+        fail(engine, "interaction.epsilon = " + num(in.epsilon) + " must be finite and > 0");
+    if (!(std::isfinite(in.damping) && in.damping >= 0.0))
+        fail(engine, "interaction.damping = " + num(in.damping) + " must be finite and >= 0");
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!(std::isfinite(s.diameter[i]) && s.diameter[i] > 0.0))
+            fail(engine, "diameter of disk " + std::to_string(i) + " = " + num(s.diameter[i]) +
+                             " must be finite and > 0");
+        if (!(std::isfinite(s.mass[i]) && s.mass[i] > 0.0))
+            fail(engine, "mass of disk " + std::to_string(i) + " = " + num(s.mass[i]) +
+                             " must be finite and > 0");
+    }
+    if (s.box.periodicY)
+        for (std::size_t i = 0; i < n; ++i)
+            if (s.role[i] != Role::Bulk)
+                fail(engine, "disk " + std::to_string(i) +
+                                 " is a boundary disk, but boundary disks need a walled box "
+                                 "(box.periodicY = false)");
+    const auto checkLength = [&](const char* field, double L, bool periodic) {
+        if (!(std::isfinite(L) && L > 0.0))
+            fail(engine, std::string("box.") + field + " = " + num(L) + " must be finite and > 0");
+        if (periodic && L < minPeriod)
+            fail(engine, std::string("box.") + field + " = " + num(L) +
+                             " is too small: periodic lengths must be >= " + num(minPeriod) +
+                             " (2 x (largest sigma_ij + skin)) for a unique minimum image");
+    };
+    checkLength("Lx", s.box.Lx, true);
+    checkLength("Ly", s.box.Ly, s.box.periodicY);
+}
+
+} // namespace granshear

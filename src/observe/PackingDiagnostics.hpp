@@ -1,0 +1,28 @@
+#pragma once
+/// \file PackingDiagnostics.hpp
+/// What the quench reports about a packing (SPEC §2): energy, max force, pressure, mean
+/// contact number without rattlers, rattler count, and whether it is jammed at all.
+
+#include "engine/Engine.hpp"
+
+namespace granshear {
+
+struct PackingDiagnostics {
+    double energy = 0.0;    ///< potential energy U
+    double maxForce = 0.0;  ///< max over bulk disks of |F_i|
+    /// Static pressure P = (W_xx + W_yy)/(2 Lx Ly) from the bulk virial (SPEC §4 counting).
+    double pressure = 0.0;
+    /// Rattlers: bulk disks with fewer than 3 contacts (SPEC §2; not removed iteratively).
+    long rattlers = 0;
+    /// Mean number of contacts per non-rattler bulk disk (contacts with any partner).
+    double contactNumber = 0.0;
+    /// Set when the packing carries no load: P ≤ 1e-12 ε/σ² (frequent at small N0) or every
+    /// disk is a rattler.
+    bool unjammed = false;
+};
+
+/// Evaluates the state once (engine already prepared) and summarises it. Velocities are
+/// ignored: the damping term is left out by evaluating with zero velocities.
+PackingDiagnostics diagnosePacking(Engine& engine, const State& state);
+
+} // namespace granshear

@@ -1,0 +1,36 @@
+#pragma once
+/// \file Minimizer.hpp
+/// Energy minimisation of the bulk disks (boundary disks stay put): conjugate gradient
+/// (Polak–Ribière with a line search, as the paper) and FIRE. Both zero all velocities first,
+/// so that the damping force plays no part, and leave them zero.
+/// The engine must already be prepared for the state.
+
+#include "engine/Engine.hpp"
+
+#include <string>
+#include <vector>
+
+namespace granshear {
+
+struct MinimizeOptions {
+    /// Converged when max_i |F_i| over bulk disks is below this (force units ε/σ).
+    double forceTolerance = 1e-12;
+    long maxIterations = 1000000;
+};
+
+struct MinimizeReport {
+    std::string method;
+    bool converged = false;
+    long iterations = 0;       ///< CG: line searches; FIRE: MD steps
+    long forceEvaluations = 0;
+    double energy = 0.0;   ///< final potential energy
+    double maxForce = 0.0; ///< final max_i |F_i| over bulk disks
+    /// CG only: the energy after each accepted step (energies[0] is the start).
+    std::vector<double> energies;
+};
+
+MinimizeReport minimizeConjugateGradient(Engine& engine, State& state,
+                                         const MinimizeOptions& options = {});
+MinimizeReport minimizeFire(Engine& engine, State& state, const MinimizeOptions& options = {});
+
+} // namespace granshear

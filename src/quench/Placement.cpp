@@ -1,0 +1,44 @@
+#include "quench/Placement.hpp"
+
+#include "core/Random.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+namespace granshear {
+
+double meanDiskArea(double sizeRatio) {
+    return 0.25 * std::numbers::pi * 0.5 * (1.0 + sizeRatio * sizeRatio);
+}
+
+double squareSideFor(std::size_t n, double phi, double sizeRatio) {
+    if (!(std::isfinite(phi) && phi > 0.0))
+        throw std::invalid_argument("phi = " + std::to_string(phi) + " must be finite and > 0");
+    return std::sqrt(static_cast<double>(n) * meanDiskArea(sizeRatio) / phi);
+}
+
+State randomPlacement(std::size_t n, const Box& box, std::uint64_t seed, double sizeRatio) {
+    if (n < 2) throw std::invalid_argument("N = " + std::to_string(n) + " must be >= 2");
+    if (!(std::isfinite(sizeRatio) && sizeRatio >= 1.0))
+        throw std::invalid_argument("size_ratio = " + std::to_string(sizeRatio) +
+                                    " must be finite and >= 1");
+    Random rng(seed);
+    State s;
+    s.box = box;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double x = rng.uniform(0.0, box.Lx);
+        const double y = rng.uniform(0.0, box.Ly);
+        s.addDisk(x, y, i < n / 2 ? 1.0 : sizeRatio);
+    }
+    return s;
+}
+
+double packingFraction(const State& s) {
+    double area = 0.0;
+    for (double d : s.diameter) area += 0.25 * std::numbers::pi * d * d;
+    return area / (s.box.Lx * s.box.Ly);
+}
+
+} // namespace granshear

@@ -1,0 +1,24 @@
+#pragma once
+/// \file Placement.hpp
+/// Random placement of a 50:50 bidisperse packing (SPEC §1–2), before the quench.
+
+#include "core/State.hpp"
+
+#include <cstdint>
+
+namespace granshear {
+
+/// Mean disk area ā = (π/4)(1 + r²)/2 of the 50:50 mixture with diameters 1 and r.
+double meanDiskArea(double sizeRatio);
+
+/// Side L of the square box holding n disks at packing fraction phi: L = √(n ā/φ).
+double squareSideFor(std::size_t n, double phi, double sizeRatio);
+
+/// n disks at rest with uniform random positions in `box`; disks 0 … n/2−1 are small (σ = 1),
+/// the rest large (σ = sizeRatio); all of mass 1 and role Bulk. The seed fixes every bit.
+State randomPlacement(std::size_t n, const Box& box, std::uint64_t seed, double sizeRatio = 1.4);
+
+/// Packing fraction Σ π σ_i²/4 / (Lx Ly).
+double packingFraction(const State& state);
+
+} // namespace granshear
