@@ -1,1 +1,15 @@
+include(GoogleTest)
 
+add_library(granshear_test_support STATIC Support.cpp)
+target_link_libraries(granshear_test_support PUBLIC granshear_dynamics GTest::gtest rapidcheck rapidcheck_gtest)
+
+# Fast tests: unit and property tests, also run under ASan+UBSan. Physics tests run long
+# trajectories and run in the Release build only.
+function(granshear_test name label)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE granshear_test_support GTest::gtest_main)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+granshear_test(test_pair_law fast)
+granshear_test(test_engine_properties fast)

@@ -1,0 +1,54 @@
+#pragma once
+/// Shared test support: the engine list every engine test is instantiated over, a rapidcheck
+/// generator of states, and small helpers.
+
+#include "engine/Engine.hpp"
+
+#include <gtest/gtest.h>
+#include <rapidcheck.h>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+namespace granshear::test {
+
+/// Engine kinds for typed tests: each engine test body is written once and runs on both.
+struct ReferenceKind {
+    static std::unique_ptr<Engine> make() { return makeEngine("reference"); }
+};
+struct CellsKind {
+    static std::unique_ptr<Engine> make() { return makeEngine("cells"); }
+};
+using EngineKinds = ::testing::Types<ReferenceKind, CellsKind>;
+
+struct EngineKindNames {
+    template <typename T>
+    static std::string GetName(int) {
+        return std::is_same_v<T, ReferenceKind> ? "reference" : "cells";
+    }
+};
+
+/// Smallest periodic length any engine accepts for disks up to diameter dMax.
+inline double minimumPeriod(double dMax) { return 2.0 * (dMax + EngineOptions{}.skin); }
+
+/// A state of n disks (half σ = 1, half σ = 1.4) at packing fraction about phi, positions and
+/// velocities uniform from the seed. Walled states have open y and put the lowest and highest
+/// disks (y within 1.2 of either edge) in the bottom and top boundary, with the top moving at
+/// topVelocity. Box lengths never fall below minimumPeriod.
+State randomState(std::size_t n, double phi, bool walled, double aspect, std::uint64_t seed,
+                  double velocityScale = 0.1, double topVelocity = 0.05);
+
+/// rapidcheck generator over the ranges of the issue: N 2…300, φ 0.05…1.3, both box kinds.
+rc::Gen<State> genState();
+
+/// A periodic packing of n disks quenched by CG to the default tolerance with engine e.
+State quenchedPacking(std::size_t n, double phi, std::uint64_t seed, Engine& e);
+
+/// Evaluate everything for a state on a freshly prepared engine.
+Result evaluateAll(Engine& e, const State& s, const Interaction& in = {});
+
+/// max over disks of the largest component difference of the forces.
+double maxForceDifference(const Result& a, const Result& b);
+
+} // namespace granshear::test

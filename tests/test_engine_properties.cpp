@@ -1,0 +1,304 @@
+// Invariants of the force field on rapidcheck-generated states (N 2…300, φ 0.05…1.3, periodic
+// and walled boxes, random velocities), each checked on every engine; and the cell-list engine
+// checked against the reference on the same states.
+
+#include "Support.hpp"
+
+#include "core/Random.hpp"
+#include "core/State.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace granshear::test {
+namespace {
+
+/// 1e-12 of the largest pair force, the tolerance of the issue.
+double forceTol(const Result& r) { return 1e-12 * std::max(r.maxPairForce, 1e-300); }
+
+/// Scale of a sum over pairs of r·F (energy, virial): largest pair force × σ_max × pairs.
+double pairSumScale(const Result& r) {
+    return std::max(r.maxPairForce, 1e-300) * 1.4 * static_cast<double>(std::max(1L, r.contactPairs));
+}
+/// Round-off tolerance for such sums.
+double pairSumTol(const Result& r) { return 1e-12 * pairSumScale(r); }
+/// Finite differences with h = 1e-7 are good to about 1e-7 of that scale (round-off of U / h,
+/// and pairs crossing contact within ±h); a wrong virial is off by order one.
+double finiteDifferenceTol(const Result& r) { return 1e-6 * (pairSumScale(r) + 1e-3); }
+
+/// Moving coordinates of size L by a rigid motion changes them by up to an ulp of L, and the
+/// forces by that times the stiffness ε/σ_min² = 1.
+double rigidMotionTol(const Result& r, const State& s) {
+    const double L = std::max(s.box.Lx, s.box.Ly);
+    return forceTol(r) + 8.0 * (std::nextafter(L, 2 * L) - L);
+}
+
+template <typename Kind>
+class EngineProperties : public ::testing::Test {
+protected:
+    std::unique_ptr<Engine> engine = Kind::make();
+};
+TYPED_TEST_SUITE(EngineProperties, EngineKinds, EngineKindNames);
+
+TYPED_TEST(EngineProperties, NetForceVanishesInPeriodicBoxes) {
+    EXPECT_TRUE(rc::check([&] {
+        State s = *genState();
+        s.box.periodicY = true;
+        std::fill(s.role.begin(), s.role.end(), Role::Bulk);
+        const Result r = evaluateAll(*this->engine, s);
+        const double sx = std::accumulate(r.fx.begin(), r.fx.end(), 0.0);
+        const double sy = std::accumulate(r.fy.begin(), r.fy.end(), 0.0);
+        const double tol = 1e-14 * static_cast<double>(s.size()) * r.maxPairForce;
+        RC_ASSERT(std::abs(sx) <= tol);
+        RC_ASSERT(std::abs(sy) <= tol);
+    }));
+}
+
+TYPED_TEST(EngineProperties, PermutingDisksPermutesForces) {
+    EXPECT_TRUE(rc::check([&] {
+        const State s = *genState();
+        std::vector<std::size_t> p(s.size());
+        std::iota(p.begin(), p.end(), 0);
+        Random rng(*rc::gen::arbitrary<std::uint64_t>());
+        for (std::size_t k = p.size(); k > 1; --k) // Fisher–Yates
+            std::swap(p[k - 1], p[static_cast<std::size_t>(rng.uniform() * static_cast<double>(k))]);
+        State t = s;
+        for (std::size_t k = 0; k < s.size(); ++k) {
+            t.x[k] = s.x[p[k]];
+            t.y[k] = s.y[p[k]];
+            t.vx[k] = s.vx[p[k]];
+            t.vy[k] = s.vy[p[k]];
+            t.diameter[k] = s.diameter[p[k]];
+            t.role[k] = s.role[p[k]];
+        }
+        const Result a = evaluateAll(*this->engine, s);
+        const Result b = evaluateAll(*this->engine, t);
+        for (std::size_t k = 0; k < s.size(); ++k) {
+            RC_ASSERT(std::abs(b.fx[k] - a.fx[p[k]]) <= forceTol(a));
+            RC_ASSERT(std::abs(b.fy[k] - a.fy[p[k]]) <= forceTol(a));
+        }
+        RC_ASSERT(std::abs(a.potentialEnergy - b.potentialEnergy) <= pairSumTol(a));
+        RC_ASSERT(a.contactPairs == b.contactPairs);
+    }));
+}
+
+TYPED_TEST(EngineProperties, PeriodicTranslationChangesNothing) {
+    EXPECT_TRUE(rc::check([&] {
+        const State s = *genState();
+        const double ax = *rc::gen::inRange(-1000, 1000) * s.box.Lx / 997.0;
+        const double ay = s.box.periodicY ? *rc::gen::inRange(-1000, 1000) * s.box.Ly / 991.0 : 0.0;
+        State t = s;
+        for (std::size_t i = 0; i < s.size(); ++i) {
+            t.x[i] += ax;
+            t.y[i] += ay;
+        }
+        wrapIntoBox(t);
+        const Result a = evaluateAll(*this->engine, s);
+        const Result b = evaluateAll(*this->engine, t);
+        RC_ASSERT(maxForceDifference(a, b) <= rigidMotionTol(a, s));
+        RC_ASSERT(a.contactPairs == b.contactPairs);
+    }));
+}
+
+TYPED_TEST(EngineProperties, ReflectionFlipsXForcesAndShearStress) {
+    EXPECT_TRUE(rc::check([&] {
+        const State s = *genState();
+        State t = s;
+        for (std::size_t i = 0; i < s.size(); ++i) {
+            t.x[i] = s.box.Lx - s.x[i];
+            t.vx[i] = -s.vx[i];
+        }
+        wrapIntoBox(t);
+        const Result a = evaluateAll(*this->engine, s);
+        const Result b = evaluateAll(*this->engine, t);
+        const double tol = rigidMotionTol(a, s);
+        for (std::size_t i = 0; i < s.size(); ++i) {
+            RC_ASSERT(std::abs(b.fx[i] + a.fx[i]) <= tol);
+            RC_ASSERT(std::abs(b.fy[i] - a.fy[i]) <= tol);
+        }
+        const double wTol = tol * 1.4 * static_cast<double>(std::max(1L, a.contactPairs));
+        RC_ASSERT(std::abs(b.virialAll.xy + a.virialAll.xy) <= wTol);
+        RC_ASSERT(std::abs(b.virialAll.yx + a.virialAll.yx) <= wTol);
+        RC_ASSERT(std::abs(b.virialAll.xx - a.virialAll.xx) <= wTol);
+        RC_ASSERT(std::abs(b.topForceX + a.topForceX) <= wTol);
+    }));
+}
+
+TYPED_TEST(EngineProperties, QuarterTurnOfASquarePeriodicBoxRotatesForcesAndVirial) {
+    EXPECT_TRUE(rc::check([&] {
+        const int n = *rc::gen::inRange(2, 301);
+        const double phi = *rc::gen::inRange(50, 1301) / 1000.0;
+        const State s = randomState(static_cast<std::size_t>(n), phi, false, 1.0,
+                                    *rc::gen::arbitrary<std::uint64_t>());
+        RC_PRE(s.box.Lx == s.box.Ly);
+        // R(90°): (x, y) → (−y, x), folded back into [0, L).
+        State t = s;
+        for (std::size_t i = 0; i < s.size(); ++i) {
+            t.x[i] = s.box.Lx - s.y[i];
+            t.y[i] = s.x[i];
+            t.vx[i] = -s.vy[i];
+            t.vy[i] = s.vx[i];
+        }
+        wrapIntoBox(t);
+        const Result a = evaluateAll(*this->engine, s);
+        const Result b = evaluateAll(*this->engine, t);
+        const double tol = rigidMotionTol(a, s);
+        for (std::size_t i = 0; i < s.size(); ++i) {
+            RC_ASSERT(std::abs(b.fx[i] + a.fy[i]) <= tol);
+            RC_ASSERT(std::abs(b.fy[i] - a.fx[i]) <= tol);
+        }
+        const double wTol = tol * 1.4 * static_cast<double>(std::max(1L, a.contactPairs));
+        RC_ASSERT(std::abs(b.virialAll.xx - a.virialAll.yy) <= wTol);
+        RC_ASSERT(std::abs(b.virialAll.yy - a.virialAll.xx) <= wTol);
+        RC_ASSERT(std::abs(b.virialAll.xy + a.virialAll.yx) <= wTol);
+    }));
+}
+
+TYPED_TEST(EngineProperties, UniformVelocityChangesNoForce) {
+    EXPECT_TRUE(rc::check([&] {
+        const State s = *genState();
+        State t = s;
+        for (std::size_t i = 0; i < s.size(); ++i) {
+            t.vx[i] += 0.25;
+            t.vy[i] -= 0.125;
+        }
+        const Result a = evaluateAll(*this->engine, s);
+        const Result b = evaluateAll(*this->engine, t);
+        RC_ASSERT(maxForceDifference(a, b) <= forceTol(a) + 1e-15);
+    }));
+}
+
+TYPED_TEST(EngineProperties, DampingOnlyDissipatesAndStressIsSymmetric) {
+    EXPECT_TRUE(rc::check([&] {
+        const State s = *genState();
+        const Result r = evaluateAll(*this->engine, s);
+        RC_ASSERT(r.dampingPower <= 0.0);
+        RC_ASSERT(std::abs(r.virialAll.xy - r.virialAll.yx) <= pairSumTol(r));
+        RC_ASSERT(std::abs(r.virialBulk.xy - r.virialBulk.yx) <= pairSumTol(r));
+    }));
+}
+
+TYPED_TEST(EngineProperties, WallForcesAreTheForcesOnTheBoundaryDisks) {
+    EXPECT_TRUE(rc::check([&] {
+        const State s = randomState(*rc::gen::inRange(2, 301), *rc::gen::inRange(300, 1301) / 1e3,
+                                    true, 1.0, *rc::gen::arbitrary<std::uint64_t>());
+        const Result r = evaluateAll(*this->engine, s);
+        double top = 0.0, bottom = 0.0;
+        for (std::size_t i = 0; i < s.size(); ++i) {
+            if (s.role[i] == Role::Top) top += r.fx[i];
+            if (s.role[i] == Role::Bottom) bottom += r.fx[i];
+        }
+        const double tol = 1e-14 * static_cast<double>(s.size()) * r.maxPairForce;
+        RC_ASSERT(std::abs(r.topForceX - top) <= tol);
+        RC_ASSERT(std::abs(r.bottomForceX - bottom) <= tol);
+    }));
+}
+
+/// The same state at rest: its forces and virial are the static (conservative) ones.
+State atRest(State s) {
+    std::fill(s.vx.begin(), s.vx.end(), 0.0);
+    std::fill(s.vy.begin(), s.vy.end(), 0.0);
+    return s;
+}
+double energyOf(Engine& e, const State& s) { return evaluateAll(e, atRest(s)).potentialEnergy; }
+
+TYPED_TEST(EngineProperties, ShearVirialIsTheStrainDerivativeOfTheEnergy) {
+    // Affine shear x → x + γ y of a walled box (x stays periodic): dU/dγ = −W_yx, i.e. the
+    // static shear stress −W_xy/V = (1/V) dU/dγ.
+    EXPECT_TRUE(rc::check([&] {
+        const State s = randomState(*rc::gen::inRange(2, 301), *rc::gen::inRange(50, 1301) / 1e3,
+                                    true, *rc::gen::inRange(50, 201) / 100.0,
+                                    *rc::gen::arbitrary<std::uint64_t>());
+        const double h = 1e-7;
+        auto sheared = [&](double g) {
+            State t = s;
+            for (std::size_t i = 0; i < s.size(); ++i) t.x[i] += g * s.y[i];
+            wrapIntoBox(t);
+            return energyOf(*this->engine, t);
+        };
+        const double dUdg = (sheared(h) - sheared(-h)) / (2.0 * h);
+        const Result r = evaluateAll(*this->engine, atRest(s));
+        RC_ASSERT(std::abs(dUdg + r.virialAll.yx) <= finiteDifferenceTol(r));
+    }));
+}
+
+TYPED_TEST(EngineProperties, PressureIsMinusTheVolumeDerivativeOfTheEnergy) {
+    // Isotropic dilation by λ: V = λ² V0 and P = (W_xx + W_yy)/(2V) = −dU/dV at λ = 1.
+    EXPECT_TRUE(rc::check([&] {
+        const State s = *genState();
+        const double h = 1e-7;
+        auto dilated = [&](double lambda) {
+            State t = s;
+            t.box.Lx *= lambda;
+            t.box.Ly *= lambda;
+            for (std::size_t i = 0; i < s.size(); ++i) {
+                t.x[i] *= lambda;
+                t.y[i] *= lambda;
+            }
+            wrapIntoBox(t);
+            return energyOf(*this->engine, t);
+        };
+        const double V = s.box.Lx * s.box.Ly;
+        const double dUdV = (dilated(1.0 + h) - dilated(1.0 - h)) / (4.0 * h * V);
+        const Result r = evaluateAll(*this->engine, atRest(s));
+        const double P = (r.virialAll.xx + r.virialAll.yy) / (2.0 * V);
+        RC_ASSERT(std::abs(P + dUdV) <= finiteDifferenceTol(r) / V);
+    }));
+}
+
+TEST(CellsAgainstReference, EveryTallyAgreesOnGeneratedStates) {
+    auto reference = makeEngine("reference");
+    auto cells = makeEngine("cells");
+    EXPECT_TRUE(rc::check([&] {
+        const State s = *genState();
+        const Interaction in{*rc::gen::inRange(1, 100) / 10.0, *rc::gen::inRange(0, 200) / 100.0};
+        const Result a = evaluateAll(*reference, s, in);
+        const Result b = evaluateAll(*cells, s, in);
+        const double tol = forceTol(a);
+        const double sumTol = pairSumTol(a);
+        RC_ASSERT(maxForceDifference(a, b) <= tol);
+        RC_ASSERT(a.contactPairs == b.contactPairs);
+        RC_ASSERT(a.contacts == b.contacts);
+        RC_ASSERT(std::abs(a.potentialEnergy - b.potentialEnergy) <= sumTol);
+        RC_ASSERT(std::abs(a.dampingPower - b.dampingPower) <= sumTol);
+        RC_ASSERT(std::abs(a.maxPairForce - b.maxPairForce) <= tol);
+        for (auto [wa, wb] : {std::pair{a.virialAll, b.virialAll}, {a.virialBulk, b.virialBulk}}) {
+            RC_ASSERT(std::abs(wa.xx - wb.xx) <= sumTol);
+            RC_ASSERT(std::abs(wa.xy - wb.xy) <= sumTol);
+            RC_ASSERT(std::abs(wa.yx - wb.yx) <= sumTol);
+            RC_ASSERT(std::abs(wa.yy - wb.yy) <= sumTol);
+        }
+        RC_ASSERT(std::abs(a.topForceX - b.topForceX) <= sumTol);
+        RC_ASSERT(std::abs(a.topForceY - b.topForceY) <= sumTol);
+        RC_ASSERT(std::abs(a.bottomForceX - b.bottomForceX) <= sumTol);
+        RC_ASSERT(std::abs(a.bottomForceY - b.bottomForceY) <= sumTol);
+    }));
+}
+
+TEST(CellsAgainstReference, AgreesAfterDisksMoveAndCrossTheEdges) {
+    // The list is reused while disks drift (less than skin/2) and cross the periodic edges,
+    // then rebuilt once they have moved further; forces must match the reference throughout.
+    auto reference = makeEngine("reference");
+    auto cells = makeEngine("cells");
+    State s = randomState(200, 0.9, false, 1.3, 7);
+    cells->prepare(s, {});
+    reference->prepare(s, {});
+    Result a, b;
+    for (int k = 0; k < 40; ++k) {
+        for (std::size_t i = 0; i < s.size(); ++i) {
+            s.x[i] += 0.02 * s.vx[i] / 0.1;
+            s.y[i] -= 0.03 * s.vy[i] / 0.1;
+        }
+        wrapIntoBox(s);
+        reference->evaluate(s, Request::all(), a);
+        cells->evaluate(s, Request::all(), b);
+        ASSERT_LE(maxForceDifference(a, b), forceTol(a)) << "move " << k;
+        ASSERT_EQ(a.contactPairs, b.contactPairs);
+    }
+    EXPECT_GT(cells->rebuildCount(), 3);
+    EXPECT_LT(cells->rebuildCount(), 40);
+}
+
+} // namespace
+} // namespace granshear::test
