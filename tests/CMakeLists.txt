@@ -13,3 +13,4 @@ endfunction()
 
 granshear_test(test_pair_law fast)
 granshear_test(test_engine_properties fast)
+granshear_test(test_collision fast)
