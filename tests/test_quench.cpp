@@ -1,0 +1,151 @@
+// Preparation of packings (SPEC §2): seeded random placement and the two minimisers, on every
+// engine. A jammed packing is a local energy minimum; CG and FIRE must both find it again after
+// a small kick, and the same seed must give the same packing bit for bit.
+
+#include "Support.hpp"
+
+#include "core/MinimumImage.hpp"
+#include "core/Random.hpp"
+#include "observe/PackingDiagnostics.hpp"
+#include "quench/Minimizer.hpp"
+#include "quench/Placement.hpp"
+
+#include <cmath>
+
+namespace granshear::test {
+namespace {
+
+TEST(Random, UniformConversionIsOursAndReproducible) {
+    // The first outputs of seed 1 are fixed forever: packings must not depend on the library.
+    Random a(1), b(1);
+    for (int k = 0; k < 1000; ++k) {
+        const double u = a.uniform();
+        ASSERT_EQ(u, b.uniform());
+        ASSERT_GE(u, 0.0);
+        ASSERT_LT(u, 1.0);
+    }
+    Random c(1);
+    EXPECT_EQ(c.nextU64(), 0xb3f2af6d0fc710c5ULL);
+    EXPECT_EQ(Random(1).uniform(), static_cast<double>(0xb3f2af6d0fc710c5ULL >> 11) * 0x1.0p-53);
+    EXPECT_NE(Random(2).uniform(), Random(1).uniform());
+}
+
+TEST(Placement, HalfSmallHalfLargeInsideTheBox) {
+    const double L = squareSideFor(1000, 0.85, 1.4);
+    const State s = randomPlacement(1000, Box{L, L, true}, 3);
+    EXPECT_NEAR(packingFraction(s), 0.85, 1e-12);
+    int small = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        small += s.diameter[i] == 1.0;
+        EXPECT_TRUE(s.x[i] >= 0.0 && s.x[i] < L && s.y[i] >= 0.0 && s.y[i] < L);
+    }
+    EXPECT_EQ(small, 500);
+    EXPECT_THROW(randomPlacement(1, Box{L, L, true}, 3), std::invalid_argument);
+    EXPECT_THROW(squareSideFor(10, -0.1, 1.4), std::invalid_argument);
+}
+
+template <typename Kind>
+class Quench : public ::testing::Test {
+protected:
+    std::unique_ptr<Engine> engine = Kind::make();
+
+    State placed(std::size_t n, double phi, std::uint64_t seed) {
+        const double L = squareSideFor(n, phi, 1.4);
+        State s = randomPlacement(n, Box{L, L, true}, seed);
+        engine->prepare(s, Interaction{});
+        return s;
+    }
+};
+TYPED_TEST_SUITE(Quench, EngineKinds, EngineKindNames);
+
+TYPED_TEST(Quench, ConjugateGradientNeverRaisesTheEnergyAndReachesTheTolerance) {
+    State s = this->placed(128, 0.9, 11);
+    const MinimizeReport rep = minimizeConjugateGradient(*this->engine, s);
+    ASSERT_TRUE(rep.converged);
+    EXPECT_LT(rep.maxForce, 1e-12);
+    EXPECT_GT(rep.iterations, 10);
+    for (std::size_t k = 1; k < rep.energies.size(); ++k)
+        ASSERT_LE(rep.energies[k], rep.energies[k - 1] * (1.0 + 1e-14)) << "step " << k;
+    // An independent look at the result: max force and energy from a fresh evaluation.
+    const PackingDiagnostics d = diagnosePacking(*this->engine, s);
+    EXPECT_LT(d.maxForce, 1e-12);
+    EXPECT_NEAR(d.energy, rep.energy, 1e-13 * rep.energy); // folding into the box rounds
+    EXPECT_FALSE(d.unjammed);
+    EXPECT_GT(d.pressure, 0.0);
+    EXPECT_GT(d.contactNumber, 3.0);
+}
+
+TYPED_TEST(Quench, TheSameSeedGivesTheSamePackingBitForBit) {
+    State a = this->placed(200, 0.85, 5);
+    State b = this->placed(200, 0.85, 5);
+    minimizeConjugateGradient(*this->engine, a);
+    minimizeConjugateGradient(*this->engine, b);
+    EXPECT_EQ(a.x, b.x);
+    EXPECT_EQ(a.y, b.y);
+    State c = this->placed(200, 0.85, 6);
+    EXPECT_NE(a.x, c.x);
+}
+
+TYPED_TEST(Quench, FireReachesTheTolerance) {
+    State s = this->placed(64, 0.9, 2);
+    const MinimizeReport rep = minimizeFire(*this->engine, s);
+    EXPECT_TRUE(rep.converged);
+    EXPECT_LT(rep.maxForce, 1e-12);
+}
+
+TYPED_TEST(Quench, BothMinimisersReturnToAJammedMinimumAfterASmallKick) {
+    State minimum = this->placed(64, 0.95, 4);
+    ASSERT_TRUE(minimizeConjugateGradient(*this->engine, minimum).converged);
+    const PackingDiagnostics d = diagnosePacking(*this->engine, minimum);
+    ASSERT_FALSE(d.unjammed);
+    Result contacts;
+    this->engine->evaluate(minimum, Request{.contacts = true}, contacts);
+
+    for (auto minimise : {minimizeConjugateGradient, minimizeFire}) {
+        State s = minimum;
+        Random rng(99);
+        for (std::size_t i = 0; i < s.size(); ++i) {
+            s.x[i] += 1e-3 * (2.0 * rng.uniform() - 1.0);
+            s.y[i] += 1e-3 * (2.0 * rng.uniform() - 1.0);
+        }
+        wrapIntoBox(s);
+        const MinimizeReport rep = minimise(*this->engine, s, MinimizeOptions{});
+        ASSERT_TRUE(rep.converged) << rep.method;
+        // Compare non-rattlers after removing the mean translation (a zero mode of the box).
+        const double L = s.box.Lx;
+        double mx = 0.0, my = 0.0;
+        int backbone = 0;
+        std::vector<double> dx(s.size()), dy(s.size());
+        for (std::size_t i = 0; i < s.size(); ++i) {
+            dx[i] = nearestImage(s.x[i] - minimum.x[i], L, 1.0 / L);
+            dy[i] = nearestImage(s.y[i] - minimum.y[i], L, 1.0 / L);
+            if (contacts.contacts[i] < 3) continue;
+            mx += dx[i];
+            my += dy[i];
+            ++backbone;
+        }
+        mx /= backbone;
+        my /= backbone;
+        double worst = 0.0;
+        for (std::size_t i = 0; i < s.size(); ++i)
+            if (contacts.contacts[i] >= 3)
+                worst = std::max({worst, std::abs(dx[i] - mx), std::abs(dy[i] - my)});
+        EXPECT_LT(worst, 1e-8) << rep.method << ": " << backbone << " non-rattlers";
+        EXPECT_NEAR(rep.energy, d.energy, 1e-12 * d.energy) << rep.method;
+    }
+}
+
+TYPED_TEST(Quench, BoundaryDisksStayPut) {
+    State s = randomState(120, 0.9, true, 1.0, 8, 0.0);
+    this->engine->prepare(s, Interaction{});
+    const State before = s;
+    ASSERT_TRUE(minimizeConjugateGradient(*this->engine, s).converged);
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        if (s.role[i] == Role::Bulk) continue;
+        EXPECT_EQ(s.x[i], before.x[i]);
+        EXPECT_EQ(s.y[i], before.y[i]);
+    }
+}
+
+} // namespace
+} // namespace granshear::test
