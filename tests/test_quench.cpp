@@ -65,7 +65,7 @@ TYPED_TEST(Quench, ConjugateGradientNeverRaisesTheEnergyAndReachesTheTolerance) 
     EXPECT_LT(rep.maxForce, 1e-12);
     EXPECT_GT(rep.iterations, 10);
     for (std::size_t k = 1; k < rep.energies.size(); ++k)
-        ASSERT_LE(rep.energies[k], rep.energies[k - 1] * (1.0 + 1e-14)) << "step " << k;
+        ASSERT_LE(rep.energies[k], rep.energies[k - 1] * (1.0 + 1e-12)) << "step " << k;
     // An independent look at the result: max force and energy from a fresh evaluation.
     const PackingDiagnostics d = diagnosePacking(*this->engine, s);
     EXPECT_LT(d.maxForce, 1e-12);

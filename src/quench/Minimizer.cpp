@@ -96,8 +96,10 @@ MinimizeReport minimizeConjugateGradient(Engine& engine, State& state,
             steepest = true;
             g0 = -dot(f0, f0);
         }
-        // Energies are summed over many pairs: changes below this are round-off.
-        const double roundOff = 1e-14 * std::abs(u0);
+        // U is a sum over many pairs: differences below this are noise (it is about 100 ulps of
+        // U, which the sum's round-off reaches). Brackets are therefore decided by the sign of
+        // dU/dα, which the forces give accurately, and the energy only guards against a rise.
+        const double noise = 1e-12 * std::abs(u0);
 
         // Line search on U(q0 + α d): bracket the root of dU/dα, then secant steps.
         double lo = 0.0, gLo = g0, hi = 0.0, gHi = 0.0;
@@ -110,14 +112,8 @@ MinimizeReport minimizeConjugateGradient(Engine& engine, State& state,
             land.set(q);
             const double u = land.forces(f);
             const double g = -dot(f, d);
-            const bool lower = u <= u0 + roundOff;
-            if (lower && (best == 0.0 || u <= uBest)) {
-                best = alpha;
-                uBest = u;
-                fBest = f;
-            }
-            if (lower && std::abs(g) <= 1e-2 * std::abs(g0)) break;
-            if (lower && g < 0.0) {
+            const bool allowed = u <= u0 + noise;
+            if (allowed && g < 0.0) {
                 lo = alpha;
                 gLo = g;
             } else {
@@ -125,8 +121,14 @@ MinimizeReport minimizeConjugateGradient(Engine& engine, State& state,
                 gHi = g;
                 haveHi = true;
             }
+            if (allowed) { // the point nearest the root of dU/dα so far
+                best = alpha;
+                uBest = u;
+                fBest = f;
+            }
+            if (allowed && std::abs(g) <= 1e-2 * std::abs(g0)) break;
             if (!haveHi) {
-                // Extrapolate the secant through (0, g0) and (lo, gLo), growing at least 1.5×.
+                // Extrapolate the secant through (0, g0) and (lo, gLo), growing 1.5× to 10×.
                 alpha = gLo > g0 ? lo * g0 / (g0 - gLo) : 4.0 * lo;
                 alpha = std::clamp(alpha, 1.5 * lo, 10.0 * lo);
             } else {

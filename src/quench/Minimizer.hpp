@@ -25,7 +25,8 @@ struct MinimizeReport {
     long forceEvaluations = 0;
     double energy = 0.0;   ///< final potential energy
     double maxForce = 0.0; ///< final max_i |F_i| over bulk disks
-    /// CG only: the energy after each accepted step (energies[0] is the start).
+    /// CG only: the energy after each accepted step (energies[0] is the start). Each is at most
+    /// its predecessor plus 1e-12 of it, the allowance for round-off in a sum over pairs.
     std::vector<double> energies;
 };
 
