@@ -30,7 +30,9 @@ struct EngineKindNames {
 };
 
 /// Smallest periodic length any engine accepts for disks up to diameter dMax.
-inline double minimumPeriod(double dMax) { return 2.0 * (dMax + EngineOptions{}.skin); }
+inline double minimumPeriod(double dMax) {
+    return 2.0 * (dMax + EngineOptions{}.skin);
+}
 
 /// A state of n disks (half σ = 1, half σ = 1.4) at packing fraction about phi, positions and
 /// velocities uniform from the seed. Walled states have open y and put the lowest and highest

@@ -15,17 +15,24 @@ namespace granshear::test {
 namespace {
 
 /// 1e-12 of the largest pair force, the tolerance of the issue.
-double forceTol(const Result& r) { return 1e-12 * std::max(r.maxPairForce, 1e-300); }
+double forceTol(const Result& r) {
+    return 1e-12 * std::max(r.maxPairForce, 1e-300);
+}
 
 /// Scale of a sum over pairs of r·F (energy, virial): largest pair force × σ_max × pairs.
 double pairSumScale(const Result& r) {
-    return std::max(r.maxPairForce, 1e-300) * 1.4 * static_cast<double>(std::max(1L, r.contactPairs));
+    return std::max(r.maxPairForce, 1e-300) * 1.4 *
+           static_cast<double>(std::max(1L, r.contactPairs));
 }
 /// Round-off tolerance for such sums.
-double pairSumTol(const Result& r) { return 1e-12 * pairSumScale(r); }
+double pairSumTol(const Result& r) {
+    return 1e-12 * pairSumScale(r);
+}
 /// Finite differences with h = 1e-7 are good to about 1e-7 of that scale (round-off of U / h,
 /// and pairs crossing contact within ±h); a wrong virial is off by order one.
-double finiteDifferenceTol(const Result& r) { return 1e-6 * (pairSumScale(r) + 1e-3); }
+double finiteDifferenceTol(const Result& r) {
+    return 1e-6 * (pairSumScale(r) + 1e-3);
+}
 
 /// Moving coordinates of size L by a rigid motion changes them by up to an ulp of L, and the
 /// forces by that times the stiffness ε/σ_min² = 1.
@@ -62,7 +69,8 @@ TYPED_TEST(EngineProperties, PermutingDisksPermutesForces) {
         std::iota(p.begin(), p.end(), 0);
         Random rng(*rc::gen::arbitrary<std::uint64_t>());
         for (std::size_t k = p.size(); k > 1; --k) // Fisher–Yates
-            std::swap(p[k - 1], p[static_cast<std::size_t>(rng.uniform() * static_cast<double>(k))]);
+            std::swap(p[k - 1],
+                      p[static_cast<std::size_t>(rng.uniform() * static_cast<double>(k))]);
         State t = s;
         for (std::size_t k = 0; k < s.size(); ++k) {
             t.x[k] = s.x[p[k]];
@@ -201,15 +209,17 @@ State atRest(State s) {
     std::fill(s.vy.begin(), s.vy.end(), 0.0);
     return s;
 }
-double energyOf(Engine& e, const State& s) { return evaluateAll(e, atRest(s)).potentialEnergy; }
+double energyOf(Engine& e, const State& s) {
+    return evaluateAll(e, atRest(s)).potentialEnergy;
+}
 
 TYPED_TEST(EngineProperties, ShearVirialIsTheStrainDerivativeOfTheEnergy) {
     // Affine shear x → x + γ y of a walled box (x stays periodic): dU/dγ = −W_yx, i.e. the
     // static shear stress −W_xy/V = (1/V) dU/dγ.
     EXPECT_TRUE(rc::check([&] {
-        const State s = randomState(*rc::gen::inRange(2, 301), *rc::gen::inRange(50, 1301) / 1e3,
-                                    true, *rc::gen::inRange(50, 201) / 100.0,
-                                    *rc::gen::arbitrary<std::uint64_t>());
+        const State s =
+            randomState(*rc::gen::inRange(2, 301), *rc::gen::inRange(50, 1301) / 1e3, true,
+                        *rc::gen::inRange(50, 201) / 100.0, *rc::gen::arbitrary<std::uint64_t>());
         const double h = 1e-7;
         auto sheared = [&](double g) {
             State t = s;

@@ -43,7 +43,8 @@ EnergyRun energyError(Engine& e, State s, double dt, double T) {
     EnergyRun run{0.0, true};
     for (long k = 0; k < std::lround(T / dt); ++k) {
         vv.step(s, req);
-        run.maxError = std::max(run.maxError, std::abs(kinetic(s) + vv.result().potentialEnergy - e0));
+        run.maxError =
+            std::max(run.maxError, std::abs(kinetic(s) + vv.result().potentialEnergy - e0));
         run.contactsFixed = run.contactsFixed && vv.result().contactPairs == pairs0;
     }
     return run;

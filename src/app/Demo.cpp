@@ -57,7 +57,8 @@ int runDemo(const DemoOptions& o) {
     for (std::size_t i = 0; i < state.size(); ++i) {
         diff = std::max({diff, std::abs(rc.fx[i] - rr.fx[i]), std::abs(rc.fy[i] - rr.fy[i])});
     }
-    std::printf("forces: max |F_cells - F_reference| = %.3e (%.3e of the largest pair force), energy %.3e apart\n",
+    std::printf("forces: max |F_cells - F_reference| = %.3e (%.3e of the largest pair force), "
+                "energy %.3e apart\n",
                 diff, scale > 0 ? diff / scale : 0.0,
                 std::abs(rc.potentialEnergy - rr.potentialEnergy));
 

@@ -3,8 +3,8 @@
 /// The main job on the embedded default scene (until scene files exist): prepare a periodic
 /// packing, then run it on both engines and print how well they agree and how fast they are.
 
-#include <cstdint>
 #include <cstddef>
+#include <cstdint>
 
 namespace granshear {
 

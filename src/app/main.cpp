@@ -18,7 +18,8 @@ int main(int argc, char** argv) {
     demoCmd->add_option("--n", demo.n, "number of disks")->check(CLI::Range(2, 100000000));
     demoCmd->add_option("--phi", demo.phi, "packing fraction")->check(CLI::Range(0.01, 2.0));
     demoCmd->add_option("--seed", demo.seed, "random seed");
-    demoCmd->add_option("--steps", demo.steps, "steps per engine")->check(CLI::Range(1L, 1000000000L));
+    demoCmd->add_option("--steps", demo.steps, "steps per engine")
+        ->check(CLI::Range(1L, 1000000000L));
     demoCmd->add_option("--dt", demo.dt, "time step")->check(CLI::PositiveNumber);
 
     try {

@@ -17,7 +17,9 @@ int cellIndex(double coord, double width, int count) {
     const int c = static_cast<int>(std::floor(coord / width));
     return std::clamp(c, 0, count - 1);
 }
-double fold(double v, double L) { return v - L * std::floor(v / L); }
+double fold(double v, double L) {
+    return v - L * std::floor(v / L);
+}
 } // namespace
 
 void NeighborList::build(const State& s, double skin) {
@@ -72,7 +74,8 @@ void NeighborList::build(const State& s, double skin) {
     perm_.resize(n);
     {
         std::vector<std::uint32_t> fill(cellStart_.begin(), cellStart_.end() - 1);
-        for (std::size_t i = 0; i < n; ++i) perm_[fill[cellOf_[i]]++] = static_cast<std::uint32_t>(i);
+        for (std::size_t i = 0; i < n; ++i)
+            perm_[fill[cellOf_[i]]++] = static_cast<std::uint32_t>(i);
     }
 
     // Half list from the 3×3 stencil; duplicate cells (grids 1 or 2 cells wide) are visited once.
@@ -92,7 +95,8 @@ void NeighborList::build(const State& s, double skin) {
                 for (int ddx = -1; ddx <= 1; ++ddx) {
                     const int ncx = (cx + ddx + nx) % nx;
                     const auto cell = static_cast<std::uint32_t>(ncy * nx + ncx);
-                    if (std::find(stencil.begin(), stencil.begin() + ns, cell) == stencil.begin() + ns)
+                    if (std::find(stencil.begin(), stencil.begin() + ns, cell) ==
+                        stencil.begin() + ns)
                         stencil[ns++] = cell;
                 }
             }
@@ -100,11 +104,14 @@ void NeighborList::build(const State& s, double skin) {
             for (std::uint32_t k = cellStart_[c]; k < cellStart_[c + 1]; ++k) {
                 const std::uint32_t i = perm_[k];
                 for (int t = 0; t < ns; ++t) {
-                    for (std::uint32_t m = cellStart_[stencil[t]]; m < cellStart_[stencil[t] + 1]; ++m) {
+                    for (std::uint32_t m = cellStart_[stencil[t]]; m < cellStart_[stencil[t] + 1];
+                         ++m) {
                         const std::uint32_t j = perm_[m];
-                        if (m <= k || (s.role[i] != Role::Bulk && s.role[j] != Role::Bulk)) continue;
+                        if (m <= k || (s.role[i] != Role::Bulk && s.role[j] != Role::Bulk))
+                            continue;
                         const double dx = nearestImage(s.x[i] - s.x[j], Lx, invLx);
-                        const double dy = pY ? nearestImage(s.y[i] - s.y[j], Ly, invLy) : s.y[i] - s.y[j];
+                        const double dy =
+                            pY ? nearestImage(s.y[i] - s.y[j], Ly, invLy) : s.y[i] - s.y[j];
                         const double cut = 0.5 * (s.diameter[i] + s.diameter[j]) + skin;
                         if (dx * dx + dy * dy < cut * cut) partners_.push_back(m);
                     }

@@ -12,7 +12,9 @@ std::uint64_t splitmix64(std::uint64_t& z) {
     r = (r ^ (r >> 27)) * 0x94d049bb133111ebULL;
     return r ^ (r >> 31);
 }
-std::uint64_t rotl(std::uint64_t v, int k) { return (v << k) | (v >> (64 - k)); }
+std::uint64_t rotl(std::uint64_t v, int k) {
+    return (v << k) | (v >> (64 - k));
+}
 } // namespace
 
 Random::Random(std::uint64_t seed) {

@@ -25,7 +25,7 @@ struct Box {
 /// Interaction parameters of the pair law (SPEC §1):
 /// F_ij = [(ε/σ_ij)(1 − r/σ_ij) − b (v_i − v_j)·r̂_ij] r̂_ij for r < σ_ij.
 struct Interaction {
-    double epsilon = 1.0; ///< energy scale ε
+    double epsilon = 1.0;    ///< energy scale ε
     double damping = 0.0375; ///< normal damping coefficient b (force per unit normal velocity)
 };
 
@@ -35,9 +35,9 @@ struct Interaction {
 /// positions, but separations of in-box positions are free of folding round-off.
 struct State {
     Box box;
-    std::vector<double> x, y;   ///< position, in [0, Lx) × [0, Ly) along periodic axes
+    std::vector<double> x, y;        ///< position, in [0, Lx) × [0, Ly) along periodic axes
     std::vector<int> imageX, imageY; ///< periodic images crossed
-    std::vector<double> vx, vy; ///< velocity
+    std::vector<double> vx, vy;      ///< velocity
     std::vector<double> diameter;
     std::vector<double> mass;
     std::vector<Role> role;

@@ -35,7 +35,7 @@ struct Tensor2 {
 /// Output of one evaluation. fx, fy are resized and overwritten on every call; every other
 /// field is overwritten by a call that requests it and is meaningless after one that does not.
 struct Result {
-    std::vector<double> fx, fy; ///< total pair force on each disk (conservative + damping)
+    std::vector<double> fx, fy;   ///< total pair force on each disk (conservative + damping)
     double potentialEnergy = 0.0; ///< Σ_pairs (ε/2)(1 − r/σ_ij)²
     Tensor2 virialAll;            ///< every interacting pair counted once
     /// SPEC §4's bulk virial: bulk–bulk pairs once, bulk–boundary pairs half; equal to
@@ -45,7 +45,7 @@ struct Result {
     double bottomForceX = 0.0, bottomForceY = 0.0; ///< force on the bottom boundary from the bulk
     /// Damping power Σ_pairs F^damp_ij·(v_i − v_j) = −b Σ_pairs (v_ij·r̂_ij)² ≤ 0.
     double dampingPower = 0.0;
-    double maxPairForce = 0.0;   ///< largest |F_ij| over interacting pairs (a force scale)
+    double maxPairForce = 0.0; ///< largest |F_ij| over interacting pairs (a force scale)
     std::vector<int> contacts; ///< number of overlapping partners of each disk
     long contactPairs = 0;     ///< number of overlapping pairs
 };

@@ -6,7 +6,9 @@
 
 namespace granshear {
 
-std::vector<std::string> engineNames() { return {"reference", "cells"}; }
+std::vector<std::string> engineNames() {
+    return {"reference", "cells"};
+}
 
 std::unique_ptr<Engine> makeEngine(const std::string& name, const EngineOptions& options) {
     if (name == "reference") return std::make_unique<ReferenceEngine>();

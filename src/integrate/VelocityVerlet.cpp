@@ -16,7 +16,8 @@ void VelocityVerlet::start(State& s, const Request& request) {
     for (std::size_t i = 0; i < s.size(); ++i)
         if (s.role[i] == Role::Top) topMass_ += s.mass[i];
     if (drive_.mode == TopDrive::Mode::Force && topMass_ == 0.0)
-        throw std::invalid_argument("shear mode force needs top boundary disks: the scene has none");
+        throw std::invalid_argument(
+            "shear mode force needs top boundary disks: the scene has none");
     topVelocity_ = drive_.mode == TopDrive::Mode::Fixed ? 0.0 : drive_.velocity;
     for (std::size_t i = 0; i < s.size(); ++i) {
         if (s.role[i] == Role::Bulk) continue;

@@ -26,7 +26,8 @@ PackingDiagnostics diagnosePacking(Engine& engine, const State& state) {
             ++backbone;
         }
     }
-    d.contactNumber = backbone > 0 ? static_cast<double>(contactSum) / static_cast<double>(backbone) : 0.0;
+    d.contactNumber =
+        backbone > 0 ? static_cast<double>(contactSum) / static_cast<double>(backbone) : 0.0;
     d.unjammed = d.pressure <= 1e-12 || backbone == 0;
     return d;
 }

@@ -8,8 +8,8 @@
 namespace granshear {
 
 struct PackingDiagnostics {
-    double energy = 0.0;    ///< potential energy U
-    double maxForce = 0.0;  ///< max over bulk disks of |F_i|
+    double energy = 0.0;   ///< potential energy U
+    double maxForce = 0.0; ///< max over bulk disks of |F_i|
     /// Static pressure P = (W_xx + W_yy)/(2 Lx Ly) from the bulk virial (SPEC §4 counting).
     double pressure = 0.0;
     /// Rattlers: bulk disks with fewer than 3 contacts (SPEC §2; not removed iteratively).

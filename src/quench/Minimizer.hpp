@@ -21,7 +21,7 @@ struct MinimizeOptions {
 struct MinimizeReport {
     std::string method;
     bool converged = false;
-    long iterations = 0;       ///< CG: line searches; FIRE: MD steps
+    long iterations = 0; ///< CG: line searches; FIRE: MD steps
     long forceEvaluations = 0;
     double energy = 0.0;   ///< final potential energy
     double maxForce = 0.0; ///< final max_i |F_i| over bulk disks

@@ -1,1 +1,76 @@
-int main(){}
+// Engine throughput: atom-steps per second of both engines on periodic packings at φ = 0.85,
+// N = 256 … 65,536, with random velocities (r.m.s. 0.05) so that neighbour lists rebuild,
+// damped (b = 0.0375) and undamped. Packings are quenched by CG first (to 1e-12 below N = 4096,
+// to 1e-8 from there on). Each case runs for about `seconds` of wall clock.
+//
+// usage: granshear_bench [max N (65536)] [seconds per case (1.0)] [reference max N (4096)]
+
+#include "core/Random.hpp"
+#include "engine/Engine.hpp"
+#include "integrate/VelocityVerlet.hpp"
+#include "quench/Minimizer.hpp"
+#include "quench/Placement.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+
+using namespace granshear;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+double since(Clock::time_point t0) {
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+} // namespace
+
+int main(int argc, char** argv) {
+    const std::size_t maxN = argc > 1 ? std::strtoul(argv[1], nullptr, 10) : 65536;
+    const double budget = argc > 2 ? std::strtod(argv[2], nullptr) : 1.0;
+    const std::size_t maxReferenceN = argc > 3 ? std::strtoul(argv[3], nullptr, 10) : 4096;
+
+    std::printf("%8s %10s %9s %8s %10s %12s %10s\n", "N", "engine", "damping", "steps", "seconds",
+                "atom-steps/s", "rebuilds");
+    for (std::size_t n = 256; n <= maxN; n *= 4) {
+        const double L = squareSideFor(n, 0.85, 1.4);
+        State packing = randomPlacement(n, Box{L, L, true}, 1);
+        {
+            auto cells = makeEngine("cells");
+            cells->prepare(packing, Interaction{});
+            MinimizeOptions opt;
+            opt.forceTolerance = n >= 4096 ? 1e-8 : 1e-12;
+            const auto t0 = Clock::now();
+            const MinimizeReport q = minimizeConjugateGradient(*cells, packing, opt);
+            std::printf("# N = %zu quench: %s to %.0e in %ld iterations, %.2f s\n", n,
+                        q.converged ? "converged" : "NOT converged", opt.forceTolerance,
+                        q.iterations, since(t0));
+        }
+        Random rng(2);
+        for (std::size_t i = 0; i < n; ++i) {
+            packing.vx[i] = 0.05 * rng.normal();
+            packing.vy[i] = 0.05 * rng.normal();
+        }
+        for (const char* name : {"reference", "cells"}) {
+            if (std::string(name) == "reference" && n > maxReferenceN) continue;
+            for (double b : {0.0, 0.0375}) {
+                State s = packing;
+                auto engine = makeEngine(name);
+                engine->prepare(s, Interaction{1.0, b});
+                VelocityVerlet vv(*engine, 0.05);
+                vv.start(s);
+                long steps = 0;
+                const auto t0 = Clock::now();
+                double t = 0.0;
+                while (steps < 10 || (t = since(t0)) < budget) {
+                    vv.step(s);
+                    ++steps;
+                }
+                std::printf("%8zu %10s %9.4f %8ld %10.3f %12.4e %10ld\n", n, name, b, steps, t,
+                            static_cast<double>(steps) * static_cast<double>(n) / t,
+                            engine->rebuildCount());
+                std::fflush(stdout);
+            }
+        }
+    }
+    return 0;
+}
