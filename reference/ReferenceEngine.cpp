@@ -22,6 +22,7 @@ void ReferenceEngine::evaluate(const State& s, const Request& request, Result& o
     out.fx.assign(n, 0.0);
     out.fy.assign(n, 0.0);
     if (request.contacts) out.contacts.assign(n, 0);
+    if (request.diskVirial) out.diskVirialXY.assign(n, 0.0);
 
     for (std::size_t i = 0; i < n; ++i) {
         for (std::size_t j = i + 1; j < n; ++j) {
@@ -70,6 +71,10 @@ void ReferenceEngine::evaluate(const State& s, const Request& request, Result& o
                 out.contacts[i] += 1;
                 out.contacts[j] += 1;
                 out.contactPairs += 1;
+            }
+            if (request.diskVirial) {
+                out.diskVirialXY[i] += 0.5 * xij * Fy;
+                out.diskVirialXY[j] += 0.5 * xij * Fy;
             }
             if (request.virial) {
                 out.maxPairForce = std::max(out.maxPairForce, std::hypot(Fx, Fy));

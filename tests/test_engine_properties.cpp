@@ -279,6 +279,8 @@ TEST(CellsAgainstReference, EveryTallyAgreesOnGeneratedStates) {
             RC_ASSERT(std::abs(wa.yx - wb.yx) <= sumTol);
             RC_ASSERT(std::abs(wa.yy - wb.yy) <= sumTol);
         }
+        for (std::size_t i = 0; i < s.size(); ++i)
+            RC_ASSERT(std::abs(a.diskVirialXY[i] - b.diskVirialXY[i]) <= sumTol);
         RC_ASSERT(std::abs(a.topForceX - b.topForceX) <= sumTol);
         RC_ASSERT(std::abs(a.topForceY - b.topForceY) <= sumTol);
         RC_ASSERT(std::abs(a.bottomForceX - b.bottomForceX) <= sumTol);

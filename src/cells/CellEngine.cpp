@@ -58,27 +58,24 @@ void CellEngine::evaluate(const State& s, const Request& request, Result& out) {
     fx_.assign(n, 0.0);
     fy_.assign(n, 0.0);
 
-    const bool tally = request.any();
-    if (tally) {
-        out.potentialEnergy = out.dampingPower = 0.0;
+    const Tally tally = !request.any()               ? Tally::None
+                        : request.onlyDissipation() ? Tally::Power
+                                                    : Tally::All;
+    if (tally != Tally::None) out.dampingPower = 0.0;
+    if (tally == Tally::All) {
+        out.potentialEnergy = 0.0;
         out.virialAll = out.virialBulk = Tensor2{};
         out.topForceX = out.topForceY = out.bottomForceX = out.bottomForceY = 0.0;
         out.contactPairs = 0;
         out.maxPairForce = 0.0;
         contacts_.assign(n, 0);
+        diskVirial_.assign(n, 0.0);
     }
     // Chosen per scene (damped, walled) and per step (tally).
-    if (damped_) {
-        if (walled_)
-            tally ? kernel<true, true, true>(out) : kernel<true, true, false>(out);
-        else
-            tally ? kernel<true, false, true>(out) : kernel<true, false, false>(out);
-    } else {
-        if (walled_)
-            tally ? kernel<false, true, true>(out) : kernel<false, true, false>(out);
-        else
-            tally ? kernel<false, false, true>(out) : kernel<false, false, false>(out);
-    }
+    if (damped_)
+        walled_ ? dispatchTally<true, true>(tally, out) : dispatchTally<true, false>(tally, out);
+    else
+        walled_ ? dispatchTally<false, true>(tally, out) : dispatchTally<false, false>(tally, out);
 
     // Scatter back to the caller's order.
     out.fx.resize(n);
@@ -91,10 +88,24 @@ void CellEngine::evaluate(const State& s, const Request& request, Result& out) {
         out.contacts.resize(n);
         for (std::size_t k = 0; k < n; ++k) out.contacts[perm[k]] = contacts_[k];
     }
+    if (request.diskVirial) {
+        out.diskVirialXY.resize(n);
+        for (std::size_t k = 0; k < n; ++k) out.diskVirialXY[perm[k]] = diskVirial_[k];
+    }
 }
 
-template <bool Damped, bool Walled, bool Tally>
+template <bool Damped, bool Walled>
+void CellEngine::dispatchTally(Tally tally, Result& out) {
+    switch (tally) {
+    case Tally::None: return kernel<Damped, Walled, Tally::None>(out);
+    case Tally::Power: return kernel<Damped, Walled, Tally::Power>(out);
+    case Tally::All: return kernel<Damped, Walled, Tally::All>(out);
+    }
+}
+
+template <bool Damped, bool Walled, CellEngine::Tally T>
 void CellEngine::kernel(Result& out) {
+    constexpr bool all = T == Tally::All;
     const std::size_t n = px_.size();
     const auto& first = list_.first();
     const std::uint32_t* __restrict partners = list_.partners().data();
@@ -141,9 +152,11 @@ void CellEngine::kernel(Result& out) {
             fx[j] -= Fx;
             fy[j] -= Fy;
 
-            if constexpr (Tally) {
+            if constexpr (T != Tally::None) power += damp * vn;
+            if constexpr (all) {
                 energy += law_.energy(r, invSigma);
-                power += damp * vn;
+                diskVirial_[i] += 0.5 * dx * Fy;
+                diskVirial_[j] += 0.5 * dx * Fy;
                 ++contacts_[i];
                 ++contacts_[j];
                 ++pairs;
@@ -171,9 +184,9 @@ void CellEngine::kernel(Result& out) {
         fx[i] += fxi;
         fy[i] += fyi;
     }
-    if constexpr (Tally) {
+    if constexpr (T != Tally::None) out.dampingPower = power;
+    if constexpr (all) {
         out.potentialEnergy = energy;
-        out.dampingPower = power;
         out.virialAll = wAll;
         out.virialBulk = wBulk;
         out.topForceX = topX;

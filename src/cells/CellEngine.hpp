@@ -19,8 +19,12 @@ public:
     long rebuildCount() const override { return list_.builds(); }
 
 private:
-    template <bool Damped, bool Walled, bool Tally>
+    /// What a kernel tallies besides forces: nothing, the damping power alone, or everything.
+    enum class Tally { None, Power, All };
+    template <bool Damped, bool Walled, Tally T>
     void kernel(Result& out);
+    template <bool Damped, bool Walled>
+    void dispatchTally(Tally tally, Result& out);
     void rebuild(const State& state);
 
     EngineOptions options_;
@@ -33,6 +37,7 @@ private:
     std::vector<double> px_, py_, pvx_, pvy_, radius_, fx_, fy_;
     std::vector<Role> role_;
     std::vector<int> contacts_;
+    std::vector<double> diskVirial_;
 };
 
 } // namespace granshear::cells

@@ -22,9 +22,12 @@ struct Request {
     bool virial = false;      ///< virial tensors and the wall forces
     bool dissipation = false; ///< damping power
     bool contacts = false;    ///< per-disk contact counts
+    bool diskVirial = false;  ///< per-disk xy virial (stress profiles)
 
-    bool any() const { return energy || virial || dissipation || contacts; }
-    static Request all() { return {true, true, true, true}; }
+    bool any() const { return energy || virial || dissipation || contacts || diskVirial; }
+    /// Only the damping power: the energy budget asks for it every step.
+    bool onlyDissipation() const { return dissipation && !(energy || virial || contacts || diskVirial); }
+    static Request all() { return {true, true, true, true, true}; }
 };
 
 /// 2×2 tensor, components W_ab.
@@ -47,6 +50,9 @@ struct Result {
     double dampingPower = 0.0;
     double maxPairForce = 0.0; ///< largest |F_ij| over interacting pairs (a force scale)
     std::vector<int> contacts; ///< number of overlapping partners of each disk
+    /// Per-disk share of the virial, W_i,xy = ½ Σ_j x_ij F_y,ij over every partner j: summed over
+    /// bulk disks it gives virialBulk.xy (LAMMPS compute stress/atom, up to sign and volume).
+    std::vector<double> diskVirialXY;
     long contactPairs = 0;     ///< number of overlapping pairs
 };
 

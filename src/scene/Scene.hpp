@@ -1,0 +1,76 @@
+#pragma once
+/// \file Scene.hpp
+/// A run described by a TOML scene file (every key, unit, default and range is in README.md).
+/// A scene names only what it needs; everything else takes the paper's defaults.
+
+#include "core/State.hpp"
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+namespace granshear {
+
+/// Bad scene input: the message names the file, the key and the allowed range.
+struct SceneError : std::invalid_argument {
+    using std::invalid_argument::invalid_argument;
+};
+
+struct PackingSpec {
+    std::string from;             ///< LAMMPS data file to start from; empty: prepare one
+    long N0 = 1024;               ///< target number of bulk disks
+    double phi = 0.85;            ///< packing fraction of the quench box
+    std::uint64_t seed = 1;       ///< placement seed
+    double boundaryThickness = 2.0; ///< h, height of each boundary layer (σ)
+    bool walls = true;            ///< false: a periodic L × L box of N0 disks, no boundaries
+    std::string minimizer = "cg"; ///< "cg" | "fire"
+    double forceTolerance = 1e-12; ///< quench stops when max |F_i| is below this (ε/σ)
+};
+
+struct ShearSpec {
+    enum class Mode { None, Velocity, Force };
+    Mode mode = Mode::Velocity;
+    double rate = 1e-3;   ///< u/L_y (1/τ), mode velocity
+    double stress = 4e-4; ///< Σ = F0/L_x (ε/σ²), mode force
+    bool linearProfile = false; ///< enforce ⟨v_x⟩(y) = u y/L_y each step (overshoot study)
+};
+
+struct RunSpec {
+    double strain = 1.0; ///< run until the top boundary has moved strain·L_y (0: use time)
+    double time = 0.0;   ///< run for this long (τ) instead, when > 0
+    double dt = 0.05;
+    long sampleEvery = 10;    ///< steps between samples
+    double averageFrom = 0.0; ///< strain from which samples enter the means and profiles
+    double binWidth = 1.4;    ///< stress-bin width w (σ)
+    std::string engine = "cells";
+    double skin = 0.3;
+    long checkpointEvery = 0; ///< steps between checkpoints (0: only on a signal and at the end)
+    long dumpEvery = 0;       ///< steps between trajectory dump frames (0: none)
+    bool allowUnstableDt = false; ///< run even when dt exceeds the stability bound (warned)
+    bool progress = true;     ///< progress line on a terminal
+};
+
+struct Scene {
+    std::string source = "<default>"; ///< where the scene came from, for messages
+    PackingSpec packing;
+    Interaction interaction;
+    double sizeRatio = 1.4;
+    double mass = 1.0;
+    ShearSpec shear;
+    RunSpec run;
+};
+
+/// The embedded default scene (the paper's N0 ≈ 1024, φ = 0.85, u/L_y = 1e-3) as TOML text.
+const char* defaultSceneText();
+
+/// Parses and checks a scene. Unknown keys, wrong types and out-of-range values throw
+/// SceneError naming `source`, the key and the allowed range.
+Scene parseScene(const std::string& text, const std::string& source);
+Scene loadScene(const std::string& path);
+
+/// The scene with every default filled in, as TOML (for summary.json and `scene --default`).
+std::string sceneToToml(const Scene& scene);
+
+const char* modeName(ShearSpec::Mode mode);
+
+} // namespace granshear
