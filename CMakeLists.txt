@@ -16,6 +16,15 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(GTest REQUIRED)
 find_package(rapidcheck REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json REQUIRED)
+
+# Version and commit recorded in outputs.
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+  OUTPUT_VARIABLE GRANSHEAR_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT GRANSHEAR_GIT_COMMIT)
+  set(GRANSHEAR_GIT_COMMIT unknown)
+endif()
 
 # Warnings and sanitizers for every granshear target.
 add_library(granshear_flags INTERFACE)
@@ -50,11 +59,26 @@ add_library(granshear_dynamics STATIC
   src/integrate/VelocityVerlet.cpp
   src/quench/Placement.cpp
   src/quench/Minimizer.cpp
-  src/observe/PackingDiagnostics.cpp)
+  src/observe/PackingDiagnostics.cpp
+  src/observe/Stress.cpp
+  src/observe/BlockAverage.cpp
+  src/constraints/LinearProfile.cpp)
 target_link_libraries(granshear_dynamics PUBLIC granshear_reference granshear_cells)
 
+# Scenes, files and the run protocols built on them.
+add_library(granshear_protocols STATIC
+  src/scene/Scene.cpp
+  src/io/AtomicFile.cpp
+  src/io/DataFile.cpp
+  src/protocols/Preparation.cpp
+  src/protocols/ShearRun.cpp)
+target_link_libraries(granshear_protocols PUBLIC granshear_dynamics tomlplusplus::tomlplusplus
+  nlohmann_json::nlohmann_json)
+target_compile_definitions(granshear_protocols PRIVATE
+  GRANSHEAR_VERSION="${PROJECT_VERSION}" GRANSHEAR_GIT_COMMIT="${GRANSHEAR_GIT_COMMIT}")
+
 add_executable(granshear src/app/main.cpp src/app/Demo.cpp)
-target_link_libraries(granshear PRIVATE granshear_dynamics CLI11::CLI11)
+target_link_libraries(granshear PRIVATE granshear_protocols CLI11::CLI11)
 
 if(GRANSHEAR_BENCHMARKS)
   add_executable(granshear_bench validation/benchmark/bench_engines.cpp)

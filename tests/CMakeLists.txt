@@ -1,7 +1,7 @@
 include(GoogleTest)
 
 add_library(granshear_test_support STATIC Support.cpp)
-target_link_libraries(granshear_test_support PUBLIC granshear_dynamics GTest::gtest rapidcheck rapidcheck_gtest)
+target_link_libraries(granshear_test_support PUBLIC granshear_protocols GTest::gtest rapidcheck rapidcheck_gtest)
 
 # Fast tests: unit and property tests, also run under ASan+UBSan. Physics tests run long
 # trajectories and run in the Release build only.

@@ -58,7 +58,7 @@ void CellEngine::evaluate(const State& s, const Request& request, Result& out) {
     fx_.assign(n, 0.0);
     fy_.assign(n, 0.0);
 
-    const Tally tally = !request.any()               ? Tally::None
+    const Tally tally = !request.any()              ? Tally::None
                         : request.onlyDissipation() ? Tally::Power
                                                     : Tally::All;
     if (tally != Tally::None) out.dampingPower = 0.0;
@@ -97,9 +97,12 @@ void CellEngine::evaluate(const State& s, const Request& request, Result& out) {
 template <bool Damped, bool Walled>
 void CellEngine::dispatchTally(Tally tally, Result& out) {
     switch (tally) {
-    case Tally::None: return kernel<Damped, Walled, Tally::None>(out);
-    case Tally::Power: return kernel<Damped, Walled, Tally::Power>(out);
-    case Tally::All: return kernel<Damped, Walled, Tally::All>(out);
+    case Tally::None:
+        return kernel<Damped, Walled, Tally::None>(out);
+    case Tally::Power:
+        return kernel<Damped, Walled, Tally::Power>(out);
+    case Tally::All:
+        return kernel<Damped, Walled, Tally::All>(out);
     }
 }
 

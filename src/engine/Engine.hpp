@@ -26,7 +26,9 @@ struct Request {
 
     bool any() const { return energy || virial || dissipation || contacts || diskVirial; }
     /// Only the damping power: the energy budget asks for it every step.
-    bool onlyDissipation() const { return dissipation && !(energy || virial || contacts || diskVirial); }
+    bool onlyDissipation() const {
+        return dissipation && !(energy || virial || contacts || diskVirial);
+    }
     static Request all() { return {true, true, true, true, true}; }
 };
 
@@ -53,7 +55,7 @@ struct Result {
     /// Per-disk share of the virial, W_i,xy = ½ Σ_j x_ij F_y,ij over every partner j: summed over
     /// bulk disks it gives virialBulk.xy (LAMMPS compute stress/atom, up to sign and volume).
     std::vector<double> diskVirialXY;
-    long contactPairs = 0;     ///< number of overlapping pairs
+    long contactPairs = 0; ///< number of overlapping pairs
 };
 
 /// Settings shared by the engines.

@@ -24,10 +24,10 @@ void VelocityVerlet::start(State& s, const Request& request) {
         s.vx[i] = s.role[i] == Role::Top ? topVelocity_ : 0.0;
         s.vy[i] = 0.0;
     }
-    engine_.evaluate(s, request, result_);
+    engine_.evaluate(s, withBudget(request), result_);
 }
 
-void VelocityVerlet::halfKick(State& s) {
+double VelocityVerlet::halfKick(State& s) {
     const double h = 0.5 * dt_;
     double topForce = 0.0;
     for (std::size_t i = 0; i < s.size(); ++i) {
@@ -38,22 +38,30 @@ void VelocityVerlet::halfKick(State& s) {
             topForce += result_.fx[i];
         }
     }
-    if (drive_.mode != TopDrive::Mode::Force) return;
+    if (drive_.mode != TopDrive::Mode::Force) return topForce;
     topVelocity_ += h * (drive_.force + topForce) / topMass_;
     for (std::size_t i = 0; i < s.size(); ++i)
         if (s.role[i] == Role::Top) s.vx[i] = topVelocity_;
+    return topForce;
 }
 
 void VelocityVerlet::step(State& s, const Request& sample) {
-    halfKick(s);
+    const double power0 = result_.dampingPower;
+    const double topForce0 = halfKick(s);
+    const double u = topVelocity_; // the top moves at this velocity during the drift
     for (std::size_t i = 0; i < s.size(); ++i) {
         if (s.role[i] == Role::Bottom) continue;
         s.x[i] += dt_ * s.vx[i]; // top disks: vx = topVelocity, vy = 0
         s.y[i] += dt_ * s.vy[i];
     }
     wrapIntoBox(s);
-    engine_.evaluate(s, sample, result_);
-    halfKick(s);
+    engine_.evaluate(s, withBudget(sample), result_);
+    const double topForce1 = halfKick(s);
+    if (constraint_) constraint_(s, topVelocity_);
+    if (trackEnergy_) {
+        budget_.workByTop -= u * dt_ * 0.5 * (topForce0 + topForce1);
+        budget_.dissipated -= dt_ * 0.5 * (power0 + result_.dampingPower);
+    }
     ++steps_;
 }
 

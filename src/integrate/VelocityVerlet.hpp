@@ -10,6 +10,8 @@
 
 #include "engine/Engine.hpp"
 
+#include <functional>
+
 namespace granshear {
 
 /// How the top boundary of a walled scene moves.
@@ -20,8 +22,19 @@ struct TopDrive {
     double force = 0.0;    ///< F0, total x force applied to the top boundary (Force mode)
 };
 
+/// Energy bookkeeping of a run (SPEC: work = dissipation + ΔE): with E = K_bulk + U,
+/// dE/dt = P_damp − U F_top,x, so the top boundary does work W = −∫ U F_top,x dt on the bulk
+/// and damping removes D = −∫ P_damp dt ≥ 0. Both by the trapezoid rule over each step.
+struct EnergyBudget {
+    double workByTop = 0.0;
+    double dissipated = 0.0;
+};
+
 class VelocityVerlet {
 public:
+    /// Applied to the state after the final half kick of every step, with the top's velocity.
+    using Constraint = std::function<void(State&, double topVelocity)>;
+
     /// The engine must already be prepared for the state that start() receives.
     VelocityVerlet(Engine& engine, double dt, TopDrive drive = {});
 
@@ -30,6 +43,11 @@ public:
     /// Advances one step; `sample` is what the force evaluation at the new positions tallies.
     void step(State& state, const Request& sample = {});
 
+    void setConstraint(Constraint c) { constraint_ = std::move(c); }
+    /// Track the energy budget: every force evaluation then also tallies the damping power.
+    void trackEnergy(bool on) { trackEnergy_ = on; }
+    const EnergyBudget& energyBudget() const { return budget_; }
+
     const Result& result() const { return result_; }
     double dt() const { return dt_; }
     double time() const { return static_cast<double>(steps_) * dt_; }
@@ -37,7 +55,12 @@ public:
     double topVelocity() const { return topVelocity_; }
 
 private:
-    void halfKick(State& state);
+    /// Half kick of the bulk (and of the top in force mode); returns the x force on the top.
+    double halfKick(State& state);
+    Request withBudget(Request r) const {
+        r.dissipation = r.dissipation || trackEnergy_;
+        return r;
+    }
 
     Engine& engine_;
     double dt_;
@@ -45,6 +68,9 @@ private:
     Result result_;
     double topVelocity_ = 0.0;
     double topMass_ = 0.0;
+    Constraint constraint_;
+    bool trackEnergy_ = false;
+    EnergyBudget budget_;
     long steps_ = 0;
 };
 

@@ -36,9 +36,12 @@ engine = "cells"
 
 const char* modeName(ShearSpec::Mode m) {
     switch (m) {
-    case ShearSpec::Mode::None: return "none";
-    case ShearSpec::Mode::Velocity: return "velocity";
-    case ShearSpec::Mode::Force: return "force";
+    case ShearSpec::Mode::None:
+        return "none";
+    case ShearSpec::Mode::Velocity:
+        return "velocity";
+    case ShearSpec::Mode::Force:
+        return "force";
     }
     return "?";
 }
@@ -142,8 +145,9 @@ Scene parseScene(const std::string& text, const std::string& source) {
     for (const auto& [k, v] : root) {
         const std::string key(k.str());
         if (key != "packing" && key != "interaction" && key != "shear" && key != "run")
-            throw SceneError(source + ": [" + key +
-                             "] is not a known table: allowed [packing], [interaction], [shear], [run]");
+            throw SceneError(
+                source + ": [" + key +
+                "] is not a known table: allowed [packing], [interaction], [shear], [run]");
         if (!v.is_table()) throw SceneError(source + ": " + key + " must be a table");
     }
     auto table = [&](const char* name) { return root[name].as_table(); };
@@ -183,7 +187,8 @@ Scene parseScene(const std::string& text, const std::string& source) {
         r.boolean("linear_profile", s.shear.linearProfile);
         r.finish();
         if (s.shear.mode != ShearSpec::Mode::None && !s.packing.walls)
-            r.fail("mode", "= \"" + mode + "\" needs walls: set [packing] walls = true or mode = \"none\"");
+            r.fail("mode",
+                   "= \"" + mode + "\" needs walls: set [packing] walls = true or mode = \"none\"");
         if (s.shear.linearProfile && s.shear.mode == ShearSpec::Mode::None)
             r.fail("linear_profile", "needs mode = \"velocity\" or \"force\"");
     }
@@ -243,17 +248,16 @@ std::string sceneToToml(const Scene& s) {
         run.insert("time", s.run.time);
     else
         run.insert("strain", s.run.strain);
-    toml::table root{
-        {"packing", packing},
-        {"interaction", toml::table{{"epsilon", s.interaction.epsilon},
-                                    {"damping", s.interaction.damping},
-                                    {"size_ratio", s.sizeRatio},
-                                    {"mass", s.mass}}},
-        {"shear", toml::table{{"mode", modeName(s.shear.mode)},
-                              {"rate", s.shear.rate},
-                              {"stress", s.shear.stress},
-                              {"linear_profile", s.shear.linearProfile}}},
-        {"run", run}};
+    toml::table root{{"packing", packing},
+                     {"interaction", toml::table{{"epsilon", s.interaction.epsilon},
+                                                 {"damping", s.interaction.damping},
+                                                 {"size_ratio", s.sizeRatio},
+                                                 {"mass", s.mass}}},
+                     {"shear", toml::table{{"mode", modeName(s.shear.mode)},
+                                           {"rate", s.shear.rate},
+                                           {"stress", s.shear.stress},
+                                           {"linear_profile", s.shear.linearProfile}}},
+                     {"run", run}};
     std::ostringstream out;
     out << root << "\n";
     return out.str();

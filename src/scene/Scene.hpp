@@ -17,21 +17,21 @@ struct SceneError : std::invalid_argument {
 };
 
 struct PackingSpec {
-    std::string from;             ///< LAMMPS data file to start from; empty: prepare one
-    long N0 = 1024;               ///< target number of bulk disks
-    double phi = 0.85;            ///< packing fraction of the quench box
-    std::uint64_t seed = 1;       ///< placement seed
+    std::string from;               ///< LAMMPS data file to start from; empty: prepare one
+    long N0 = 1024;                 ///< target number of bulk disks
+    double phi = 0.85;              ///< packing fraction of the quench box
+    std::uint64_t seed = 1;         ///< placement seed
     double boundaryThickness = 2.0; ///< h, height of each boundary layer (σ)
-    bool walls = true;            ///< false: a periodic L × L box of N0 disks, no boundaries
-    std::string minimizer = "cg"; ///< "cg" | "fire"
-    double forceTolerance = 1e-12; ///< quench stops when max |F_i| is below this (ε/σ)
+    bool walls = true;              ///< false: a periodic L × L box of N0 disks, no boundaries
+    std::string minimizer = "cg";   ///< "cg" | "fire"
+    double forceTolerance = 1e-12;  ///< quench stops when max |F_i| is below this (ε/σ)
 };
 
 struct ShearSpec {
     enum class Mode { None, Velocity, Force };
     Mode mode = Mode::Velocity;
-    double rate = 1e-3;   ///< u/L_y (1/τ), mode velocity
-    double stress = 4e-4; ///< Σ = F0/L_x (ε/σ²), mode force
+    double rate = 1e-3;         ///< u/L_y (1/τ), mode velocity
+    double stress = 4e-4;       ///< Σ = F0/L_x (ε/σ²), mode force
     bool linearProfile = false; ///< enforce ⟨v_x⟩(y) = u y/L_y each step (overshoot study)
 };
 
@@ -47,7 +47,7 @@ struct RunSpec {
     long checkpointEvery = 0; ///< steps between checkpoints (0: only on a signal and at the end)
     long dumpEvery = 0;       ///< steps between trajectory dump frames (0: none)
     bool allowUnstableDt = false; ///< run even when dt exceeds the stability bound (warned)
-    bool progress = true;     ///< progress line on a terminal
+    bool progress = true;         ///< progress line on a terminal
 };
 
 struct Scene {

@@ -1,0 +1,107 @@
+#include "observe/Stress.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <stdexcept>
+
+namespace granshear {
+
+StressBins::StressBins(double Ly, double width) : Ly_(Ly), w_(width) {
+    if (!(width > 0.0 && std::isfinite(width)))
+        throw std::invalid_argument("bin_width must be finite and > 0");
+    n_ = std::max(1, static_cast<int>(std::ceil(Ly / width)));
+}
+
+int StressBins::binOf(double y) const {
+    return std::clamp(static_cast<int>(std::floor(y / w_)), 0, n_ - 1);
+}
+
+namespace {
+/// Mean bulk velocity of each bin.
+void binMeans(const State& s, const StressBins& bins, std::vector<double>& mx,
+              std::vector<double>& my) {
+    std::vector<long> count(static_cast<std::size_t>(bins.count()), 0);
+    mx.assign(count.size(), 0.0);
+    my.assign(count.size(), 0.0);
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        if (s.role[i] != Role::Bulk) continue;
+        const auto b = static_cast<std::size_t>(bins.binOf(s.y[i]));
+        mx[b] += s.vx[i];
+        my[b] += s.vy[i];
+        ++count[b];
+    }
+    for (std::size_t b = 0; b < count.size(); ++b)
+        if (count[b] > 0) mx[b] /= count[b], my[b] /= count[b];
+}
+} // namespace
+
+StressSample measureStress(const State& s, const Result& r, const StressBins& bins) {
+    std::vector<double> mx, my;
+    binMeans(s, bins, mx, my);
+    double kxx = 0.0, kxy = 0.0, kyy = 0.0;
+    StressSample out;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        if (s.role[i] != Role::Bulk) continue;
+        const auto b = static_cast<std::size_t>(bins.binOf(s.y[i]));
+        const double dvx = s.vx[i] - mx[b], dvy = s.vy[i] - my[b];
+        kxx += s.mass[i] * dvx * dvx;
+        kxy += s.mass[i] * dvx * dvy;
+        kyy += s.mass[i] * dvy * dvy;
+        out.kinetic += 0.5 * s.mass[i] * (s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i]);
+    }
+    const double V = s.box.Lx * s.box.Ly;
+    const Tensor2& w = r.virialBulk;
+    out.sigma = -(kxy + w.xy) / V;
+    out.sigmaYX = -(kxy + w.yx) / V;
+    out.pressure = (kxx + kyy + w.xx + w.yy) / (2.0 * V);
+    out.topWall = -r.topForceX / s.box.Lx;
+    out.bottomWall = r.bottomForceX / s.box.Lx;
+    out.potential = r.potentialEnergy;
+    out.contacts = r.contactPairs;
+    return out;
+}
+
+ProfileAccumulator::ProfileAccumulator(const StressBins& bins) : bins_(bins) {
+    const auto n = static_cast<std::size_t>(bins.count());
+    vx.assign(n, 0.0);
+    phi.assign(n, 0.0);
+    sigmaXY.assign(n, 0.0);
+}
+
+void ProfileAccumulator::add(const State& s, const Result& r) {
+    Lx_ = s.box.Lx;
+    std::vector<double> mx, my;
+    binMeans(s, bins_, mx, my);
+    std::vector<double> area(vx.size(), 0.0), stress(vx.size(), 0.0);
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        if (s.role[i] != Role::Bulk) continue;
+        const auto b = static_cast<std::size_t>(bins_.binOf(s.y[i]));
+        area[b] += 0.25 * std::numbers::pi * s.diameter[i] * s.diameter[i];
+        stress[b] += s.mass[i] * (s.vx[i] - mx[b]) * (s.vy[i] - my[b]) + r.diskVirialXY[i];
+    }
+    for (std::size_t b = 0; b < vx.size(); ++b) {
+        const double cell = Lx_ * bins_.height(static_cast<int>(b));
+        vx[b] += mx[b];
+        phi[b] += area[b] / cell;
+        sigmaXY[b] += -stress[b] / cell;
+    }
+    ++samples_;
+}
+
+std::string ProfileAccumulator::csv() const {
+    std::string out = "bin,y_lower,y_center,height,vx_mean,phi,sigma_xy\n";
+    const double n = samples_ > 0 ? static_cast<double>(samples_) : 1.0;
+    char buf[256];
+    for (std::size_t b = 0; b < vx.size(); ++b) {
+        const int k = static_cast<int>(b);
+        std::snprintf(buf, sizeof buf, "%zu,%.10g,%.10g,%.10g,%.10e,%.10e,%.10e\n", b,
+                      bins_.lower(k), bins_.lower(k) + 0.5 * bins_.height(k), bins_.height(k),
+                      vx[b] / n, phi[b] / n, sigmaXY[b] / n);
+        out += buf;
+    }
+    return out;
+}
+
+} // namespace granshear

@@ -1,0 +1,62 @@
+#pragma once
+/// \file Stress.hpp
+/// The bulk stress of SPEC §4 and the wall stresses, from one evaluation with the virial.
+///
+/// Σ = −(1/(L_x L_y)) [ Σ_i m δv_x,i δv_y,i + W_xy ], i over bulk disks, δv_i the velocity minus
+/// its stress bin's mean, W the bulk virial (bulk–boundary pairs count half). Σ > 0 when the top
+/// moves in +x. Top wall stress = −F_x(top, from bulk)/L_x, bottom = +F_x(bottom, from bulk)/L_x.
+
+#include "engine/Engine.hpp"
+
+#include <string>
+#include <vector>
+
+namespace granshear {
+
+/// Horizontal bins of width w over [0, L_y): n = ⌈L_y/w⌉, the last one narrower. A bulk disk
+/// outside [0, L_y) counts in the nearest bin.
+class StressBins {
+public:
+    StressBins(double Ly, double width);
+    int count() const { return n_; }
+    int binOf(double y) const;
+    double lower(int b) const { return b * w_; }
+    double height(int b) const { return b + 1 < n_ ? w_ : Ly_ - (n_ - 1) * w_; }
+
+private:
+    double Ly_, w_;
+    int n_;
+};
+
+struct StressSample {
+    double sigma = 0.0;      ///< bulk shear stress Σ (SPEC §4)
+    double sigmaYX = 0.0;    ///< the same with W_yx (must equal Σ)
+    double pressure = 0.0;   ///< (K_xx + K_yy + W_xx + W_yy)/(2 L_x L_y), profile-subtracted K
+    double topWall = 0.0;    ///< −F_x(top from bulk)/L_x
+    double bottomWall = 0.0; ///< +F_x(bottom from bulk)/L_x
+    double kinetic = 0.0;    ///< Σ_bulk ½ m v² (not profile-subtracted)
+    double potential = 0.0;
+    long contacts = 0;
+};
+
+/// `r` must come from an evaluation of `s` that requested the virial and energy.
+StressSample measureStress(const State& s, const Result& r, const StressBins& bins);
+
+/// Time averages per stress bin over the sampled window: ⟨v_x⟩(y), φ(y) (disk areas by centre)
+/// and σ_xy(y) = −(Σ_{i∈b} m δv_x δv_y + W_i,xy)/(L_x w_b).
+class ProfileAccumulator {
+public:
+    explicit ProfileAccumulator(const StressBins& bins);
+    /// `r` must carry diskVirialXY.
+    void add(const State& s, const Result& r);
+    long samples() const { return samples_; }
+    std::string csv() const;
+
+    std::vector<double> vx, phi, sigmaXY; ///< running sums
+private:
+    StressBins bins_;
+    double Lx_ = 0.0;
+    long samples_ = 0;
+};
+
+} // namespace granshear

@@ -1,0 +1,76 @@
+#include "protocols/Preparation.hpp"
+
+#include "quench/Placement.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace granshear {
+
+namespace {
+double diskArea(double d) { return 0.25 * std::numbers::pi * d * d; }
+} // namespace
+
+PreparedPacking describePacking(const State& s, double h) {
+    PreparedPacking p;
+    p.state = s;
+    p.L = s.box.Lx;
+    p.h = s.box.periodicY ? 0.0 : h;
+    double bulkArea = 0.0, allArea = 0.0;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        allArea += diskArea(s.diameter[i]);
+        switch (s.role[i]) {
+        case Role::Bulk: ++p.nBulk, bulkArea += diskArea(s.diameter[i]); break;
+        case Role::Top: ++p.nTop; break;
+        case Role::Bottom: ++p.nBottom; break;
+        }
+    }
+    p.phiQuench = allArea / (s.box.Lx * (s.box.Ly + 2.0 * p.h));
+    p.phiBulk = bulkArea / (s.box.Lx * s.box.Ly);
+    return p;
+}
+
+PreparedPacking preparePacking(const Scene& sc) {
+    const PackingSpec& ps = sc.packing;
+    const double abar = meanDiskArea(sc.sizeRatio);
+    const double L = std::sqrt(static_cast<double>(ps.N0) * abar / ps.phi);
+    const double h = ps.walls ? ps.boundaryThickness : 0.0;
+    const double Lq = L + 2.0 * h;
+    // N_t = 2 round(φ L (L + 2h) / (2 ā)): even, half small and half large.
+    const auto nTotal = ps.walls ? static_cast<std::size_t>(2 * std::llround(ps.phi * L * Lq / (2 * abar)))
+                                 : static_cast<std::size_t>(ps.N0);
+    if (nTotal < 2) throw SceneError(sc.source + ": [packing] N0 and phi give fewer than 2 disks");
+
+    State s = randomPlacement(nTotal, Box{L, Lq, true}, ps.seed, sc.sizeRatio);
+    for (double& m : s.mass) m = sc.mass;
+    EngineOptions eo;
+    eo.skin = sc.run.skin;
+    auto engine = makeEngine(sc.run.engine, eo);
+    try {
+        engine->prepare(s, sc.interaction);
+    } catch (const std::invalid_argument& e) {
+        throw SceneError(sc.source + ": [packing] N0 = " + std::to_string(ps.N0) +
+                         " is too small for this box: " + e.what());
+    }
+    MinimizeOptions mo;
+    mo.forceTolerance = ps.forceTolerance;
+    PreparedPacking p;
+    p.quench = ps.minimizer == "fire" ? minimizeFire(*engine, s, mo)
+                                      : minimizeConjugateGradient(*engine, s, mo);
+    p.diagnostics = diagnosePacking(*engine, s);
+    if (ps.walls) {
+        // Quench box y ∈ [0, L + 2h) becomes [−h, L + h); then y stops being periodic.
+        for (std::size_t i = 0; i < s.size(); ++i) {
+            s.y[i] -= h;
+            s.imageY[i] = 0;
+            s.role[i] = s.y[i] > L ? Role::Top : s.y[i] < 0.0 ? Role::Bottom : Role::Bulk;
+        }
+        s.box = Box{L, L, false};
+    }
+    PreparedPacking d = describePacking(s, h);
+    d.quench = std::move(p.quench);
+    d.diagnostics = p.diagnostics;
+    return d;
+}
+
+} // namespace granshear

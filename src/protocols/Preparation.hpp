@@ -1,0 +1,28 @@
+#pragma once
+/// \file Preparation.hpp
+/// The paper's preparation (SPEC §2): random placement in the quench box L × (L + 2h), periodic,
+/// a quench to the nearest energy minimum, then the split into bottom boundary (y < 0), bulk and
+/// top boundary (y > L) with y no longer periodic. Periodic-only scenes quench an L × L box of N0.
+
+#include "observe/PackingDiagnostics.hpp"
+#include "quench/Minimizer.hpp"
+#include "scene/Scene.hpp"
+
+namespace granshear {
+
+struct PreparedPacking {
+    State state;            ///< walled: box L × L with y open, boundary disks in y ∈ [−h, L + h)
+    long nBulk = 0, nTop = 0, nBottom = 0;
+    double L = 0.0, h = 0.0;
+    double phiQuench = 0.0; ///< packing fraction of the quench box
+    double phiBulk = 0.0;   ///< area of bulk disks / L²
+    MinimizeReport quench;
+    PackingDiagnostics diagnostics; ///< of the quench box, after the quench
+};
+
+PreparedPacking preparePacking(const Scene& scene);
+
+/// Counts and packing fractions of a state read from a file (no quench).
+PreparedPacking describePacking(const State& state, double h);
+
+} // namespace granshear

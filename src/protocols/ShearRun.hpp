@@ -1,0 +1,29 @@
+#pragma once
+/// \file ShearRun.hpp
+/// One run of a scene: shear a prepared packing (SPEC §3), sample the stresses (SPEC §4) and
+/// write the run directory: packing.data, final.data, timeseries.csv, profiles.csv,
+/// summary.json (and dump.lammpstrj when asked). Each file appears whole or not at all.
+
+#include "protocols/Preparation.hpp"
+#include "scene/Scene.hpp"
+
+#include <string>
+
+namespace granshear {
+
+/// Largest stable dt of velocity Verlet for the stiffest collective mode (SPEC §3):
+/// dt < 2/(γ + √(γ² + ω²)), ω² = 2 z k_max/m_min, γ = z b/m_min, z = 6.
+double stableTimeStep(const Interaction& interaction, double smallestDiameter, double smallestMass);
+
+struct RunReport {
+    long steps = 0;
+    double seconds = 0.0;
+    bool interrupted = false;
+    double meanSigma = 0.0; ///< over the averaging window
+};
+
+/// Runs `scene` from `packing` and writes everything into directory `dir` (created if needed).
+/// Throws SceneError for bad input before anything is written.
+RunReport runScene(const Scene& scene, const PreparedPacking& packing, const std::string& dir);
+
+} // namespace granshear
