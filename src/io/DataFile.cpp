@@ -20,14 +20,19 @@
 namespace granshear {
 
 namespace {
-double sphereVolume(double d) { return 4.0 / 3.0 * std::numbers::pi * std::pow(0.5 * d, 3); }
+double sphereVolume(double d) {
+    return 4.0 / 3.0 * std::numbers::pi * std::pow(0.5 * d, 3);
+}
 
 int typeOf(const State& s, std::size_t i, double dSmall) {
     const int size = s.diameter[i] == dSmall ? 0 : 1;
     switch (s.role[i]) {
-    case Role::Bulk: return 1 + size;
-    case Role::Bottom: return 3 + size;
-    case Role::Top: return 5 + size;
+    case Role::Bulk:
+        return 1 + size;
+    case Role::Bottom:
+        return 3 + size;
+    case Role::Top:
+        return 5 + size;
     }
     return 1;
 }
@@ -131,7 +136,8 @@ State readDataFile(const std::string& path, PackingInfo* infoOut) {
         if (section.empty()) continue; // header lines: types, box bounds
         try {
             const long id = std::stol(w[0]);
-            if (id < 1 || id > atoms) fail(lineNo, "atom id out of range 1.." + std::to_string(atoms));
+            if (id < 1 || id > atoms)
+                fail(lineNo, "atom id out of range 1.." + std::to_string(atoms));
             const auto i = static_cast<std::size_t>(id - 1);
             if (section == "Atoms") {
                 if (w.size() != 10) fail(lineNo, "Atoms lines need 10 fields (atom_style sphere)");
@@ -139,7 +145,8 @@ State readDataFile(const std::string& path, PackingInfo* infoOut) {
                 if (type < 1 || type > 6) fail(lineNo, "atom type must be 1..6");
                 s.diameter[i] = std::stod(w[2]);
                 const double density = std::stod(w[3]);
-                if (!(s.diameter[i] > 0 && density > 0)) fail(lineNo, "diameter and density must be > 0");
+                if (!(s.diameter[i] > 0 && density > 0))
+                    fail(lineNo, "diameter and density must be > 0");
                 s.mass[i] = density * sphereVolume(s.diameter[i]);
                 s.x[i] = std::stod(w[4]);
                 s.y[i] = std::stod(w[5]);

@@ -17,9 +17,9 @@ namespace granshear {
 
 /// Geometry recorded in the data file's first line.
 struct PackingInfo {
-    long N0 = 0;       ///< bulk disks
-    double h = 0.0;    ///< boundary thickness (0 for periodic scenes)
-    double phi = 0.0;  ///< packing fraction of the quench box as prepared
+    long N0 = 0;      ///< bulk disks
+    double h = 0.0;   ///< boundary thickness (0 for periodic scenes)
+    double phi = 0.0; ///< packing fraction of the quench box as prepared
     std::uint64_t seed = 0;
 };
 

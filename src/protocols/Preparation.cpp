@@ -8,7 +8,9 @@
 namespace granshear {
 
 namespace {
-double diskArea(double d) { return 0.25 * std::numbers::pi * d * d; }
+double diskArea(double d) {
+    return 0.25 * std::numbers::pi * d * d;
+}
 } // namespace
 
 PreparedPacking describePacking(const State& s, double h) {
@@ -20,9 +22,15 @@ PreparedPacking describePacking(const State& s, double h) {
     for (std::size_t i = 0; i < s.size(); ++i) {
         allArea += diskArea(s.diameter[i]);
         switch (s.role[i]) {
-        case Role::Bulk: ++p.nBulk, bulkArea += diskArea(s.diameter[i]); break;
-        case Role::Top: ++p.nTop; break;
-        case Role::Bottom: ++p.nBottom; break;
+        case Role::Bulk:
+            ++p.nBulk, bulkArea += diskArea(s.diameter[i]);
+            break;
+        case Role::Top:
+            ++p.nTop;
+            break;
+        case Role::Bottom:
+            ++p.nBottom;
+            break;
         }
     }
     p.phiQuench = allArea / (s.box.Lx * (s.box.Ly + 2.0 * p.h));
@@ -37,8 +45,9 @@ PreparedPacking preparePacking(const Scene& sc) {
     const double h = ps.walls ? ps.boundaryThickness : 0.0;
     const double Lq = L + 2.0 * h;
     // N_t = 2 round(φ L (L + 2h) / (2 ā)): even, half small and half large.
-    const auto nTotal = ps.walls ? static_cast<std::size_t>(2 * std::llround(ps.phi * L * Lq / (2 * abar)))
-                                 : static_cast<std::size_t>(ps.N0);
+    const auto nTotal =
+        ps.walls ? static_cast<std::size_t>(2 * std::llround(ps.phi * L * Lq / (2 * abar)))
+                 : static_cast<std::size_t>(ps.N0);
     if (nTotal < 2) throw SceneError(sc.source + ": [packing] N0 and phi give fewer than 2 disks");
 
     State s = randomPlacement(nTotal, Box{L, Lq, true}, ps.seed, sc.sizeRatio);

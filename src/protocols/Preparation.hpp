@@ -11,7 +11,7 @@
 namespace granshear {
 
 struct PreparedPacking {
-    State state;            ///< walled: box L × L with y open, boundary disks in y ∈ [−h, L + h)
+    State state; ///< walled: box L × L with y open, boundary disks in y ∈ [−h, L + h)
     long nBulk = 0, nTop = 0, nBottom = 0;
     double L = 0.0, h = 0.0;
     double phiQuench = 0.0; ///< packing fraction of the quench box

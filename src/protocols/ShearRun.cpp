@@ -41,7 +41,9 @@ double stableTimeStep(const Interaction& in, double dMin, double mMin) {
 namespace {
 
 std::atomic<bool> stopRequested{false};
-extern "C" void onSignal(int) { stopRequested = true; }
+extern "C" void onSignal(int) {
+    stopRequested = true;
+}
 
 /// Mean unwrapped x of the top boundary (its rigid displacement defines the strain).
 double topX(const State& s) {
@@ -63,11 +65,12 @@ std::string dumpFrame(const State& s, long step, double h) {
     std::ostringstream o;
     const bool walled = !s.box.periodicY;
     const double dSmall = *std::min_element(s.diameter.begin(), s.diameter.end());
-    o << "ITEM: TIMESTEP\n" << step << "\nITEM: NUMBER OF ATOMS\n" << s.size()
-      << "\nITEM: BOX BOUNDS pp " << (walled ? "ff" : "pp") << " pp\n";
+    o << "ITEM: TIMESTEP\n"
+      << step << "\nITEM: NUMBER OF ATOMS\n"
+      << s.size() << "\nITEM: BOX BOUNDS pp " << (walled ? "ff" : "pp") << " pp\n";
     char buf[256];
-    std::snprintf(buf, sizeof buf, "0 %.17g\n%.17g %.17g\n-0.5 0.5\n", s.box.Lx,
-                  walled ? -h : 0.0, walled ? s.box.Ly + h : s.box.Ly);
+    std::snprintf(buf, sizeof buf, "0 %.17g\n%.17g %.17g\n-0.5 0.5\n", s.box.Lx, walled ? -h : 0.0,
+                  walled ? s.box.Ly + h : s.box.Ly);
     o << buf << "ITEM: ATOMS id type x y z vx vy radius\n";
     for (std::size_t i = 0; i < s.size(); ++i) {
         const int size = s.diameter[i] == dSmall ? 0 : 1;
@@ -110,11 +113,14 @@ RunReport runScene(const Scene& sc, const PreparedPacking& pk, const std::string
         refuse("[shear] mode = \"" + std::string(modeName(mode)) +
                "\" needs a walled packing with top boundary disks; this one has none");
     TopDrive drive;
-    if (mode == ShearSpec::Mode::Velocity) drive = {TopDrive::Mode::Velocity, sc.shear.rate * Ly, 0.0};
+    if (mode == ShearSpec::Mode::Velocity)
+        drive = {TopDrive::Mode::Velocity, sc.shear.rate * Ly, 0.0};
     if (mode == ShearSpec::Mode::Force) drive = {TopDrive::Mode::Force, 0.0, sc.shear.stress * Lx};
-    const double totalSteps = run.time > 0.0 ? std::ceil(run.time / run.dt)
-                                             : std::ceil(run.strain * Ly / (drive.velocity * run.dt));
-    if (!(totalSteps >= 1.0 && totalSteps < 1e15)) refuse("[run] strain/time gives no whole number of steps");
+    const double totalSteps = run.time > 0.0
+                                  ? std::ceil(run.time / run.dt)
+                                  : std::ceil(run.strain * Ly / (drive.velocity * run.dt));
+    if (!(totalSteps >= 1.0 && totalSteps < 1e15))
+        refuse("[run] strain/time gives no whole number of steps");
     const auto nSteps = static_cast<long>(totalSteps);
 
     EngineOptions eo;
@@ -136,7 +142,7 @@ RunReport runScene(const Scene& sc, const PreparedPacking& pk, const std::string
     vv.trackEnergy(true);
     if (sc.shear.linearProfile)
         vv.setConstraint([&bins](State& st, double u) { enforceLinearProfile(st, bins, u); });
-    const Request sample{.energy = true, .virial = true, .diskVirial = true};
+    const Request sample{.energy = true, .virial = true, .contacts = true, .diskVirial = true};
     vv.start(s, sample);
     const double x0 = topX(s);
     const double k0 = kineticBulk(s), u0 = vv.result().potentialEnergy;
@@ -180,15 +186,16 @@ RunReport runScene(const Scene& sc, const PreparedPacking& pk, const std::string
             lastProgress = now;
             const double el = std::chrono::duration<double>(now - t0).count();
             const double rate = step / el;
-            std::fprintf(stderr, "\r  step %ld/%ld  strain %.4f  %.0f steps/s  %.0f s left   ", step,
-                         nSteps, gamma, rate, (nSteps - step) / rate);
+            std::fprintf(stderr, "\r  step %ld/%ld  strain %.4f  %.0f steps/s  %.0f s left   ",
+                         step, nSteps, gamma, rate, (nSteps - step) / rate);
         }
     }
     --step;
     if (showProgress) std::fprintf(stderr, "\n");
     std::signal(SIGINT, oldInt);
     std::signal(SIGTERM, oldTerm);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
     // --- outputs
     Result last;
@@ -202,17 +209,19 @@ RunReport runScene(const Scene& sc, const PreparedPacking& pk, const std::string
     nlohmann::json balance;
     if (walled && mode != ShearSpec::Mode::None && mTop.samples > 1) {
         const double walls = 2.0 * std::hypot(mTop.error, mBottom.error);
-        const double bulk = 2.0 * std::hypot(mSigma.error, 0.5 * std::hypot(mTop.error, mBottom.error));
+        const double bulk =
+            2.0 * std::hypot(mSigma.error, 0.5 * std::hypot(mTop.error, mBottom.error));
         const bool wallsAgree = std::abs(mTop.mean - mBottom.mean) <= walls;
         const bool bulkAgrees = std::abs(mSigma.mean - 0.5 * (mTop.mean + mBottom.mean)) <= bulk;
-        balance = {{"steady", wallsAgree && bulkAgrees},
-                   {"walls_differ_by", mTop.mean - mBottom.mean},
-                   {"walls_allowed", walls},
-                   {"bulk_minus_walls", mSigma.mean - 0.5 * (mTop.mean + mBottom.mean)},
-                   {"bulk_allowed", bulk},
-                   {"verdict", wallsAgree && bulkAgrees
-                                   ? "steady: wall stresses agree with each other and the bulk"
-                                   : "NOT steady: wall stresses disagree beyond two standard errors"}};
+        balance = {
+            {"steady", wallsAgree && bulkAgrees},
+            {"walls_differ_by", mTop.mean - mBottom.mean},
+            {"walls_allowed", walls},
+            {"bulk_minus_walls", mSigma.mean - 0.5 * (mTop.mean + mBottom.mean)},
+            {"bulk_allowed", bulk},
+            {"verdict", wallsAgree && bulkAgrees
+                            ? "steady: wall stresses agree with each other and the bulk"
+                            : "NOT steady: wall stresses disagree beyond two standard errors"}};
     }
     nlohmann::json sceneJson;
     {
@@ -223,31 +232,54 @@ RunReport runScene(const Scene& sc, const PreparedPacking& pk, const std::string
     const PackingDiagnostics& d = pk.diagnostics;
     nlohmann::json summary = {
         {"status", stopRequested ? "interrupted" : "complete"},
-        {"program", {{"name", "granshear"}, {"version", GRANSHEAR_VERSION}, {"git_commit", GRANSHEAR_GIT_COMMIT}}},
+        {"program",
+         {{"name", "granshear"},
+          {"version", GRANSHEAR_VERSION},
+          {"git_commit", GRANSHEAR_GIT_COMMIT}}},
         {"scene", sceneJson},
         {"seed", sc.packing.seed},
         {"geometry",
-         {{"N0_target", sc.packing.N0}, {"N_bulk", pk.nBulk}, {"N_top", pk.nTop},
-          {"N_bottom", pk.nBottom}, {"Lx", Lx}, {"Ly", Ly}, {"h", pk.h},
-          {"phi_quench_box", pk.phiQuench}, {"phi_bulk", pk.phiBulk}}},
+         {{"N0_target", sc.packing.N0},
+          {"N_bulk", pk.nBulk},
+          {"N_top", pk.nTop},
+          {"N_bottom", pk.nBottom},
+          {"Lx", Lx},
+          {"Ly", Ly},
+          {"h", pk.h},
+          {"phi_quench_box", pk.phiQuench},
+          {"phi_bulk", pk.phiBulk}}},
         {"quench",
-         {{"method", pk.quench.method}, {"converged", pk.quench.converged},
-          {"iterations", pk.quench.iterations}, {"energy", d.energy}, {"max_force", d.maxForce},
-          {"pressure", d.pressure}, {"contact_number", d.contactNumber},
-          {"rattlers", d.rattlers}, {"unjammed", d.unjammed}}},
-        {"window", {{"from_strain", run.averageFrom}, {"samples", static_cast<long>(sigma.size())}}},
+         {{"method", pk.quench.method},
+          {"converged", pk.quench.converged},
+          {"iterations", pk.quench.iterations},
+          {"energy", d.energy},
+          {"max_force", d.maxForce},
+          {"pressure", d.pressure},
+          {"contact_number", d.contactNumber},
+          {"rattlers", d.rattlers},
+          {"unjammed", d.unjammed}}},
+        {"window",
+         {{"from_strain", run.averageFrom}, {"samples", static_cast<long>(sigma.size())}}},
         {"means",
-         {{"sigma", meanJson(mSigma)}, {"sigma_yx", meanJson(blockAverage(sigmaYX))},
-          {"pressure", meanJson(blockAverage(pressure))}, {"top_wall_stress", meanJson(mTop)},
+         {{"sigma", meanJson(mSigma)},
+          {"sigma_yx", meanJson(blockAverage(sigmaYX))},
+          {"pressure", meanJson(blockAverage(pressure))},
+          {"top_wall_stress", meanJson(mTop)},
           {"bottom_wall_stress", meanJson(mBottom)}}},
         {"momentum_balance", balance},
         {"energy_budget",
-         {{"work_by_top", eb.workByTop}, {"dissipated", eb.dissipated},
-          {"delta_kinetic", dK}, {"delta_potential", dU}, {"residual", residual}}},
+         {{"work_by_top", eb.workByTop},
+          {"dissipated", eb.dissipated},
+          {"delta_kinetic", dK},
+          {"delta_potential", dU},
+          {"residual", residual}}},
         {"performance",
-         {{"steps", step}, {"seconds", seconds}, {"steps_per_second", step / seconds},
+         {{"steps", step},
+          {"seconds", seconds},
+          {"steps_per_second", step / seconds},
           {"atom_steps_per_second", step * static_cast<double>(s.size()) / seconds},
-          {"list_builds", engine->rebuildCount()}, {"engine", run.engine}}}};
+          {"list_builds", engine->rebuildCount()},
+          {"engine", run.engine}}}};
 
     writeFileAtomically(dir + "/timeseries.csv", series);
     writeFileAtomically(dir + "/profiles.csv", profiles.csv());
