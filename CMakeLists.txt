@@ -70,6 +70,7 @@ add_library(granshear_protocols STATIC
   src/scene/Scene.cpp
   src/io/AtomicFile.cpp
   src/io/DataFile.cpp
+  src/io/Checkpoint.cpp
   src/protocols/Preparation.cpp
   src/protocols/ShearRun.cpp)
 target_link_libraries(granshear_protocols PUBLIC granshear_dynamics tomlplusplus::tomlplusplus

@@ -69,7 +69,8 @@ TEST(LinearProfile, EveryBinsMeanVelocityBecomesTheLinearProfile) {
             sv[b] += s.vx[i], sy[b] += s.y[i], ++n[b];
         }
         for (int b = 0; b < bins.count(); ++b)
-            if (n[b] > 0) RC_ASSERT(std::abs(sv[b] / n[b] - u * (sy[b] / n[b]) / s.box.Ly) <= 1e-15);
+            if (n[b] > 0)
+                RC_ASSERT(std::abs(sv[b] / n[b] - u * (sy[b] / n[b]) / s.box.Ly) <= 1e-15);
         RC_ASSERT(s.vy == vy);
     }));
 }
@@ -85,7 +86,8 @@ TEST(BlockAverage, ErrorOfIndependentSamplesIsSigmaOverRootN) {
 
 /// A small walled packing, prepared once.
 const PreparedPacking& smallPacking() {
-    static const PreparedPacking p = preparePacking(parseScene("[packing]\nN0 = 150\nseed = 9\n", "t"));
+    static const PreparedPacking p =
+        preparePacking(parseScene("[packing]\nN0 = 150\nseed = 9\n", "t"));
     return p;
 }
 
@@ -131,9 +133,10 @@ TEST(EnergyBudget, WorkEqualsDissipationPlusEnergyChangeToIntegratorAccuracy) {
 TEST(ShearRun, WritesACompleteRunDirectory) {
     const fs::path dir = fs::temp_directory_path() / "granshear_run_test";
     fs::remove_all(dir);
-    const Scene sc = parseScene("[packing]\nN0 = 150\nseed = 9\n[run]\nstrain = 0.05\nsample_every = 7\n"
-                                "dump_every = 50\n",
-                                "t");
+    const Scene sc =
+        parseScene("[packing]\nN0 = 150\nseed = 9\n[run]\nstrain = 0.05\nsample_every = 7\n"
+                   "dump_every = 50\n",
+                   "t");
     const RunReport rep = runScene(sc, smallPacking(), dir.string());
     EXPECT_FALSE(rep.interrupted);
     for (const char* f : {"packing.data", "final.data", "timeseries.csv", "profiles.csv",
@@ -170,6 +173,44 @@ TEST(ShearRun, RefusesAnUnstableTimeStepBeforeWritingAnything) {
     }
     EXPECT_FALSE(fs::exists(dir));
     EXPECT_NEAR(stableTimeStep(Interaction{}, 1.0, 1.0), 0.54, 0.01);
+}
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream b;
+    b << in.rdbuf();
+    return b.str();
+}
+
+TEST(ShearRun, AResumedRunContinuesBitForBit) {
+    // Stopped twice at steps unrelated to the checkpoint interval (as a signal would), each time
+    // resumed: every output is byte-identical to the uninterrupted run's.
+    for (const char* engine : {"cells", "reference"}) {
+        const std::string text =
+            std::string("[packing]\nN0 = 150\nseed = 9\n[shear]\nlinear_profile = "
+                        "true\n[run]\nstrain = 0.05\nsample_every = 3\n"
+                        "checkpoint_every = 100\ndump_every = 40\nengine = \"") +
+            engine + "\"\n";
+        const Scene sc = parseScene(text, "t");
+        const fs::path whole = fs::temp_directory_path() / "granshear_whole";
+        const fs::path parts = fs::temp_directory_path() / "granshear_parts";
+        fs::remove_all(whole);
+        fs::remove_all(parts);
+        const RunReport a = runScene(sc, smallPacking(), whole.string());
+        const RunReport b1 = runScene(sc, smallPacking(), parts.string(), RunControl{457});
+        ASSERT_TRUE(b1.interrupted);
+        ASSERT_EQ(b1.steps, 457);
+        const RunReport b2 = resumeRun(parts.string(), RunControl{801});
+        ASSERT_TRUE(b2.interrupted);
+        const RunReport b3 = resumeRun(parts.string());
+        ASSERT_FALSE(b3.interrupted);
+        EXPECT_EQ(a.steps, b3.steps);
+        for (const char* f : {"timeseries.csv", "final.data", "profiles.csv", "dump.lammpstrj"})
+            EXPECT_EQ(slurp(whole / f), slurp(parts / f)) << engine << ": " << f;
+        EXPECT_EQ(a.meanSigma, b3.meanSigma);
+        std::ifstream js(parts / "summary.json");
+        EXPECT_EQ(nlohmann::json::parse(js)["status"], "complete");
+    }
 }
 
 TEST(ShearRun, BothEnginesGiveTheSameTimeSeries) {

@@ -79,6 +79,9 @@ int main(int argc, char** argv) {
     runCmd->add_option("scene", scenePath, "scene file (default: the embedded scene)");
     runCmd->add_option("-o,--output", runDir, "run directory");
     runCmd->add_option("--from", fromFile, "start from this packing (overrides [packing] from)");
+    std::string resumeDir;
+    runCmd->add_option("--resume", resumeDir,
+                       "continue the interrupted run in this directory from its checkpoint");
 
     try {
         app.parse(argc, argv);
@@ -105,13 +108,22 @@ int main(int argc, char** argv) {
             return 0;
         }
         if (*runCmd) {
-            const Scene sc = sceneFrom(scenePath);
-            const PreparedPacking p = packingFor(sc, fromFile);
-            printPreparation(p);
-            const RunReport r = runScene(sc, p, runDir);
+            RunReport r;
+            if (!resumeDir.empty()) {
+                runDir = resumeDir;
+                r = resumeRun(resumeDir);
+            } else {
+                const Scene sc = sceneFrom(scenePath);
+                const PreparedPacking p = packingFor(sc, fromFile);
+                printPreparation(p);
+                r = runScene(sc, p, runDir);
+            }
             std::printf("%s: %ld steps in %.2f s (%.0f steps/s), mean Sigma %.6e; outputs in %s/\n",
                         r.interrupted ? "interrupted" : "done", r.steps, r.seconds,
                         r.steps / r.seconds, r.meanSigma, runDir.c_str());
+            if (r.interrupted)
+                std::printf("checkpoint written: continue with granshear run --resume %s\n",
+                            runDir.c_str());
             return r.interrupted ? 130 : 0;
         }
     } catch (const std::invalid_argument& e) { // SceneError and engine refusals

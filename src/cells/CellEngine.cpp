@@ -23,6 +23,23 @@ void CellEngine::prepare(const State& state, const Interaction& interaction) {
     list_.resetBuildCount();
 }
 
+void CellEngine::restoreInternalState(const State& state, const std::vector<double>& anchor) {
+    if (anchor.size() != 4 * state.size())
+        throw std::invalid_argument("engine 'cells': saved neighbour-list anchor has " +
+                                    std::to_string(anchor.size()) +
+                                    " values, expected 4 N = " + std::to_string(4 * state.size()));
+    State at = state;
+    for (std::size_t i = 0; i < state.size(); ++i) {
+        at.x[i] = anchor[4 * i];
+        at.y[i] = anchor[4 * i + 1];
+        at.imageX[i] = static_cast<int>(anchor[4 * i + 2]);
+        at.imageY[i] = static_cast<int>(anchor[4 * i + 3]);
+    }
+    const long builds = list_.builds();
+    rebuild(at);
+    list_.setBuildCount(builds);
+}
+
 void CellEngine::rebuild(const State& state) {
     list_.build(state, options_.skin);
     const std::size_t n = state.size();

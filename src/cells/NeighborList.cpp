@@ -122,9 +122,14 @@ void NeighborList::build(const State& s, double skin) {
     }
     x0_.resize(n);
     y0_.resize(n);
+    anchor_.resize(4 * n);
     for (std::size_t i = 0; i < n; ++i) {
         x0_[i] = s.unwrappedX(i);
         y0_[i] = s.unwrappedY(i);
+        anchor_[4 * i] = s.x[i];
+        anchor_[4 * i + 1] = s.y[i];
+        anchor_[4 * i + 2] = s.imageX[i];
+        anchor_[4 * i + 3] = s.imageY[i];
     }
 }
 

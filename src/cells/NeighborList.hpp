@@ -29,11 +29,16 @@ public:
     const std::vector<std::uint32_t>& first() const { return first_; }
     const std::vector<std::uint32_t>& partners() const { return partners_; }
     long builds() const { return builds_; }
+    /// The positions (x, y, imageX, imageY per disk) the list was last built from: building
+    /// again from them reproduces the list exactly.
+    std::vector<double> anchor() const { return anchor_; }
     void resetBuildCount() { builds_ = 0; }
+    void setBuildCount(long n) { builds_ = n; }
 
 private:
     std::vector<std::uint32_t> perm_, first_, partners_;
     std::vector<double> x0_, y0_; // unwrapped positions at the last build (original order)
+    std::vector<double> anchor_;
     std::vector<std::uint32_t> cellStart_, cellOf_;
     double skin_ = 0.0;
     long builds_ = 0;

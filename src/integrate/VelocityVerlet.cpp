@@ -11,13 +11,25 @@ VelocityVerlet::VelocityVerlet(Engine& engine, double dt, TopDrive drive)
         throw std::invalid_argument("dt = " + std::to_string(dt) + " must be finite and > 0");
 }
 
-void VelocityVerlet::start(State& s, const Request& request) {
+void VelocityVerlet::measureTop(const State& s) {
     topMass_ = 0.0;
     for (std::size_t i = 0; i < s.size(); ++i)
         if (s.role[i] == Role::Top) topMass_ += s.mass[i];
     if (drive_.mode == TopDrive::Mode::Force && topMass_ == 0.0)
         throw std::invalid_argument(
             "shear mode force needs top boundary disks: the scene has none");
+}
+
+void VelocityVerlet::resume(const State& s, const Memory& m) {
+    measureTop(s);
+    result_ = m.result;
+    topVelocity_ = m.topVelocity;
+    steps_ = m.steps;
+    budget_ = m.budget;
+}
+
+void VelocityVerlet::start(State& s, const Request& request) {
+    measureTop(s);
     topVelocity_ = drive_.mode == TopDrive::Mode::Fixed ? 0.0 : drive_.velocity;
     for (std::size_t i = 0; i < s.size(); ++i) {
         if (s.role[i] == Role::Bulk) continue;

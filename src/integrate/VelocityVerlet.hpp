@@ -43,6 +43,19 @@ public:
     /// Advances one step; `sample` is what the force evaluation at the new positions tallies.
     void step(State& state, const Request& sample = {});
 
+    /// Everything besides the state that the next step depends on, for checkpoints: the last
+    /// forces (their damping part saw half-step velocities, so they cannot be recomputed from
+    /// the state), the top's velocity, the step count and the energy budget.
+    struct Memory {
+        Result result;
+        double topVelocity = 0.0;
+        long steps = 0;
+        EnergyBudget budget;
+    };
+    Memory memory() const { return {result_, topVelocity_, steps_, budget_}; }
+    /// Continue from a checkpoint instead of start(): the state must be the one saved with it.
+    void resume(const State& state, const Memory& m);
+
     void setConstraint(Constraint c) { constraint_ = std::move(c); }
     /// Track the energy budget: every force evaluation then also tallies the damping power.
     void trackEnergy(bool on) { trackEnergy_ = on; }
@@ -57,6 +70,7 @@ public:
 private:
     /// Half kick of the bulk (and of the top in force mode); returns the x force on the top.
     double halfKick(State& state);
+    void measureTop(const State& state);
     Request withBudget(Request r) const {
         r.dissipation = r.dissipation || trackEnergy_;
         return r;

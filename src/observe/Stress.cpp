@@ -71,7 +71,6 @@ ProfileAccumulator::ProfileAccumulator(const StressBins& bins) : bins_(bins) {
 }
 
 void ProfileAccumulator::add(const State& s, const Result& r) {
-    Lx_ = s.box.Lx;
     std::vector<double> mx, my;
     binMeans(s, bins_, mx, my);
     std::vector<double> area(vx.size(), 0.0), stress(vx.size(), 0.0);
@@ -82,7 +81,7 @@ void ProfileAccumulator::add(const State& s, const Result& r) {
         stress[b] += s.mass[i] * (s.vx[i] - mx[b]) * (s.vy[i] - my[b]) + r.diskVirialXY[i];
     }
     for (std::size_t b = 0; b < vx.size(); ++b) {
-        const double cell = Lx_ * bins_.height(static_cast<int>(b));
+        const double cell = s.box.Lx * bins_.height(static_cast<int>(b));
         vx[b] += mx[b];
         phi[b] += area[b] / cell;
         sigmaXY[b] += -stress[b] / cell;

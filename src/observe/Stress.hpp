@@ -50,12 +50,12 @@ public:
     /// `r` must carry diskVirialXY.
     void add(const State& s, const Result& r);
     long samples() const { return samples_; }
+    void setSamples(long n) { samples_ = n; }
     std::string csv() const;
 
     std::vector<double> vx, phi, sigmaXY; ///< running sums
 private:
     StressBins bins_;
-    double Lx_ = 0.0;
     long samples_ = 0;
 };
 

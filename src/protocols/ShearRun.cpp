@@ -3,6 +3,7 @@
 #include "constraints/LinearProfile.hpp"
 #include "integrate/VelocityVerlet.hpp"
 #include "io/AtomicFile.hpp"
+#include "io/Checkpoint.hpp"
 #include "io/DataFile.hpp"
 #include "observe/BlockAverage.hpp"
 #include "observe/Stress.hpp"
@@ -86,19 +87,50 @@ nlohmann::json meanJson(const MeanError& m) {
     return {{"mean", m.mean}, {"error", m.error}, {"samples", m.samples}};
 }
 
-} // namespace
+/// The state of one run between steps, so that it can be checkpointed and resumed.
+class ShearRunner {
+public:
+    ShearRunner(const Scene& sc, std::string dir) : sc_(sc), dir_(std::move(dir)) {}
 
-RunReport runScene(const Scene& sc, const PreparedPacking& pk, const std::string& dir) {
-    State s = pk.state;
-    const RunSpec& run = sc.run;
-    const bool walled = !s.box.periodicY;
-    const double Lx = s.box.Lx, Ly = s.box.Ly;
-    auto refuse = [&](const std::string& what) { throw SceneError(sc.source + ": " + what); };
+    /// Checks everything, then writes scene.toml and packing.data and computes first forces.
+    void begin(const PreparedPacking& pk);
+    void resume(const Checkpoint& c);
+    RunReport loop(const RunControl& control);
 
-    // --- checks, before anything is written
-    const double dMin = *std::min_element(s.diameter.begin(), s.diameter.end());
-    const double mMin = *std::min_element(s.mass.begin(), s.mass.end());
-    const double bound = stableTimeStep(sc.interaction, dMin, mMin);
+private:
+    void setUp(); // engine, integrator, bins, step count: shared by begin and resume
+    void sample();
+    Checkpoint checkpoint() const;
+    void writeOutputs(bool interrupted);
+    [[noreturn]] void refuse(const std::string& what) const {
+        throw SceneError(sc_.source + ": " + what);
+    }
+
+    Scene sc_;
+    std::string dir_;
+    State s_;
+    PackingInfo info_;
+    nlohmann::json packingJson_;
+    std::unique_ptr<Engine> engine_;
+    std::unique_ptr<VelocityVerlet> vv_;
+    std::unique_ptr<StressBins> bins_;
+    std::unique_ptr<ProfileAccumulator> profiles_;
+    long nSteps_ = 0;
+    double x0_ = 0.0, k0_ = 0.0, u0_ = 0.0, secondsBefore_ = 0.0, seconds_ = 0.0;
+    std::string series_, dump_;
+    std::vector<double> sigma_, sigmaYX_, pressure_, top_, bottom_;
+};
+
+const Request kSample{.energy = true, .virial = true, .contacts = true, .diskVirial = true};
+const char* kSeriesHeader = "step,time,strain,top_x,top_vx,sigma,sigma_yx,pressure,top_wall_stress,"
+                            "bottom_wall_stress,kinetic,potential,contacts\n";
+
+void ShearRunner::setUp() {
+    const RunSpec& run = sc_.run;
+    const bool walled = !s_.box.periodicY;
+    const double dMin = *std::min_element(s_.diameter.begin(), s_.diameter.end());
+    const double mMin = *std::min_element(s_.mass.begin(), s_.mass.end());
+    const double bound = stableTimeStep(sc_.interaction, dMin, mMin);
     if (run.dt > bound) {
         char msg[256];
         std::snprintf(msg, sizeof msg,
@@ -108,106 +140,235 @@ RunReport runScene(const Scene& sc, const PreparedPacking& pk, const std::string
         if (!run.allowUnstableDt) refuse(std::string(msg) + " (or set allow_unstable_dt = true)");
         std::fprintf(stderr, "granshear: warning: %s; running anyway (allow_unstable_dt)\n", msg);
     }
-    const ShearSpec::Mode mode = sc.shear.mode;
-    if (mode != ShearSpec::Mode::None && (!walled || pk.nTop == 0))
+    const ShearSpec::Mode mode = sc_.shear.mode;
+    long nTop = 0;
+    for (Role r : s_.role) nTop += r == Role::Top;
+    if (mode != ShearSpec::Mode::None && (!walled || nTop == 0))
         refuse("[shear] mode = \"" + std::string(modeName(mode)) +
                "\" needs a walled packing with top boundary disks; this one has none");
     TopDrive drive;
+    const double Lx = s_.box.Lx, Ly = s_.box.Ly;
     if (mode == ShearSpec::Mode::Velocity)
-        drive = {TopDrive::Mode::Velocity, sc.shear.rate * Ly, 0.0};
-    if (mode == ShearSpec::Mode::Force) drive = {TopDrive::Mode::Force, 0.0, sc.shear.stress * Lx};
-    const double totalSteps = run.time > 0.0
-                                  ? std::ceil(run.time / run.dt)
-                                  : std::ceil(run.strain * Ly / (drive.velocity * run.dt));
-    if (!(totalSteps >= 1.0 && totalSteps < 1e15))
-        refuse("[run] strain/time gives no whole number of steps");
-    const auto nSteps = static_cast<long>(totalSteps);
+        drive = {TopDrive::Mode::Velocity, sc_.shear.rate * Ly, 0.0};
+    if (mode == ShearSpec::Mode::Force) drive = {TopDrive::Mode::Force, 0.0, sc_.shear.stress * Lx};
+    const double total = run.time > 0.0 ? std::ceil(run.time / run.dt)
+                                        : std::ceil(run.strain * Ly / (drive.velocity * run.dt));
+    if (!(total >= 1.0 && total < 1e15)) refuse("[run] strain/time gives no whole number of steps");
+    nSteps_ = static_cast<long>(total);
 
     EngineOptions eo;
     eo.skin = run.skin;
-    auto engine = makeEngine(run.engine, eo);
+    engine_ = makeEngine(run.engine, eo);
     try {
-        engine->prepare(s, sc.interaction);
+        engine_->prepare(s_, sc_.interaction);
     } catch (const std::invalid_argument& e) {
         refuse(std::string("packing refused by the engine: ") + e.what());
     }
-    const StressBins bins(Ly, run.binWidth);
+    bins_ = std::make_unique<StressBins>(Ly, run.binWidth);
+    profiles_ = std::make_unique<ProfileAccumulator>(*bins_);
+    vv_ = std::make_unique<VelocityVerlet>(*engine_, run.dt, drive);
+    vv_->trackEnergy(true);
+    if (sc_.shear.linearProfile)
+        vv_->setConstraint(
+            [bins = bins_.get()](State& st, double u) { enforceLinearProfile(st, *bins, u); });
+}
 
-    std::filesystem::create_directories(dir);
-    const PackingInfo info{pk.nBulk, pk.h, pk.phiQuench, sc.packing.seed};
-    writeDataFile(dir + "/packing.data", s, info);
+void ShearRunner::begin(const PreparedPacking& pk) {
+    s_ = pk.state;
+    info_ = PackingInfo{pk.nBulk, pk.h, pk.phiQuench, sc_.packing.seed};
+    const PackingDiagnostics& d = pk.diagnostics;
+    packingJson_ = {{"geometry",
+                     {{"N0_target", sc_.packing.N0},
+                      {"N_bulk", pk.nBulk},
+                      {"N_top", pk.nTop},
+                      {"N_bottom", pk.nBottom},
+                      {"Lx", s_.box.Lx},
+                      {"Ly", s_.box.Ly},
+                      {"h", pk.h},
+                      {"phi_quench_box", pk.phiQuench},
+                      {"phi_bulk", pk.phiBulk}}},
+                    {"quench",
+                     {{"method", pk.quench.method},
+                      {"converged", pk.quench.converged},
+                      {"iterations", pk.quench.iterations},
+                      {"energy", d.energy},
+                      {"max_force", d.maxForce},
+                      {"pressure", d.pressure},
+                      {"contact_number", d.contactNumber},
+                      {"rattlers", d.rattlers},
+                      {"unjammed", d.unjammed}}}};
+    setUp(); // every check before anything is written
+    std::filesystem::create_directories(dir_);
+    writeFileAtomically(dir_ + "/scene.toml", sceneToToml(sc_));
+    writeDataFile(dir_ + "/packing.data", s_, info_);
+    vv_->start(s_, kSample);
+    x0_ = topX(s_);
+    k0_ = kineticBulk(s_);
+    u0_ = vv_->result().potentialEnergy;
+    series_ = kSeriesHeader;
+}
 
-    // --- the run
-    VelocityVerlet vv(*engine, run.dt, drive);
-    vv.trackEnergy(true);
-    if (sc.shear.linearProfile)
-        vv.setConstraint([&bins](State& st, double u) { enforceLinearProfile(st, bins, u); });
-    const Request sample{.energy = true, .virial = true, .contacts = true, .diskVirial = true};
-    vv.start(s, sample);
-    const double x0 = topX(s);
-    const double k0 = kineticBulk(s), u0 = vv.result().potentialEnergy;
+Checkpoint ShearRunner::checkpoint() const {
+    Checkpoint c;
+    auto ints = [](const auto& v) { return std::vector<double>(v.begin(), v.end()); };
+    c.numbers["state.x"] = s_.x;
+    c.numbers["state.y"] = s_.y;
+    c.numbers["state.vx"] = s_.vx;
+    c.numbers["state.vy"] = s_.vy;
+    c.numbers["state.imageX"] = ints(s_.imageX);
+    c.numbers["state.imageY"] = ints(s_.imageY);
+    c.numbers["state.diameter"] = s_.diameter;
+    c.numbers["state.mass"] = s_.mass;
+    std::vector<double> roles;
+    for (Role r : s_.role) roles.push_back(static_cast<double>(r));
+    c.numbers["state.role"] = roles;
+    c.numbers["box"] = {s_.box.Lx, s_.box.Ly, s_.box.periodicY ? 1.0 : 0.0};
+    c.numbers["engine"] = engine_->internalState();
+    const VelocityVerlet::Memory m = vv_->memory();
+    c.numbers["vv.fx"] = m.result.fx;
+    c.numbers["vv.fy"] = m.result.fy;
+    c.put("vv.power", m.result.dampingPower);
+    c.put("vv.topVelocity", m.topVelocity);
+    c.put("vv.steps", static_cast<double>(m.steps));
+    c.put("vv.work", m.budget.workByTop);
+    c.put("vv.dissipated", m.budget.dissipated);
+    c.put("x0", x0_);
+    c.put("k0", k0_);
+    c.put("u0", u0_);
+    c.put("seconds", seconds_);
+    c.numbers["info"] = {static_cast<double>(info_.N0), info_.h, info_.phi,
+                         static_cast<double>(info_.seed)};
+    c.numbers["sigma"] = sigma_;
+    c.numbers["sigmaYX"] = sigmaYX_;
+    c.numbers["pressure"] = pressure_;
+    c.numbers["top"] = top_;
+    c.numbers["bottom"] = bottom_;
+    c.numbers["profile.vx"] = profiles_->vx;
+    c.numbers["profile.phi"] = profiles_->phi;
+    c.numbers["profile.sigma"] = profiles_->sigmaXY;
+    c.put("profile.samples", static_cast<double>(profiles_->samples()));
+    c.texts["timeseries"] = series_;
+    c.texts["dump"] = dump_;
+    c.texts["packing"] = packingJson_.dump();
+    return c;
+}
 
+void ShearRunner::resume(const Checkpoint& c) {
+    const auto& box = c.array("box");
+    s_.box = Box{box.at(0), box.at(1), box.at(2) != 0.0};
+    s_.x = c.array("state.x");
+    s_.y = c.array("state.y");
+    s_.vx = c.array("state.vx");
+    s_.vy = c.array("state.vy");
+    s_.diameter = c.array("state.diameter");
+    s_.mass = c.array("state.mass");
+    for (double v : c.array("state.imageX")) s_.imageX.push_back(static_cast<int>(v));
+    for (double v : c.array("state.imageY")) s_.imageY.push_back(static_cast<int>(v));
+    for (double v : c.array("state.role"))
+        s_.role.push_back(static_cast<Role>(static_cast<int>(v)));
+    const auto& info = c.array("info");
+    info_ = PackingInfo{static_cast<long>(info.at(0)), info.at(1), info.at(2),
+                        static_cast<std::uint64_t>(info.at(3))};
+    packingJson_ = nlohmann::json::parse(c.text("packing"));
+    setUp();
+    engine_->restoreInternalState(s_, c.array("engine"));
+    VelocityVerlet::Memory m;
+    m.result.fx = c.array("vv.fx");
+    m.result.fy = c.array("vv.fy");
+    m.result.dampingPower = c.get("vv.power");
+    m.topVelocity = c.get("vv.topVelocity");
+    m.steps = static_cast<long>(c.get("vv.steps"));
+    m.budget = {c.get("vv.work"), c.get("vv.dissipated")};
+    vv_->resume(s_, m);
+    x0_ = c.get("x0");
+    k0_ = c.get("k0");
+    u0_ = c.get("u0");
+    secondsBefore_ = seconds_ = c.get("seconds");
+    sigma_ = c.array("sigma");
+    sigmaYX_ = c.array("sigmaYX");
+    pressure_ = c.array("pressure");
+    top_ = c.array("top");
+    bottom_ = c.array("bottom");
+    profiles_->vx = c.array("profile.vx");
+    profiles_->phi = c.array("profile.phi");
+    profiles_->sigmaXY = c.array("profile.sigma");
+    profiles_->setSamples(static_cast<long>(c.get("profile.samples")));
+    series_ = c.text("timeseries");
+    dump_ = c.text("dump");
+}
+
+void ShearRunner::sample() {
+    const StressSample m = measureStress(s_, vv_->result(), *bins_);
+    const double gamma = (topX(s_) - x0_) / s_.box.Ly;
+    char row[512];
+    std::snprintf(row, sizeof row,
+                  "%ld,%.10g,%.10g,%.12g,%.10g,%.10e,%.10e,%.10e,%.10e,%.10e,%.10e,%.10e,%ld\n",
+                  vv_->steps(), vv_->time(), gamma, topX(s_), vv_->topVelocity(), m.sigma,
+                  m.sigmaYX, m.pressure, m.topWall, m.bottomWall, m.kinetic, m.potential,
+                  m.contacts);
+    series_ += row;
+    if (gamma < sc_.run.averageFrom) return;
+    sigma_.push_back(m.sigma);
+    sigmaYX_.push_back(m.sigmaYX);
+    pressure_.push_back(m.pressure);
+    top_.push_back(m.topWall);
+    bottom_.push_back(m.bottomWall);
+    profiles_->add(s_, vv_->result());
+}
+
+RunReport ShearRunner::loop(const RunControl& control) {
+    const RunSpec& run = sc_.run;
     stopRequested = false;
     auto oldInt = std::signal(SIGINT, onSignal);
     auto oldTerm = std::signal(SIGTERM, onSignal);
     const bool showProgress = run.progress && isatty(STDERR_FILENO);
-
-    std::string series = "step,time,strain,top_x,top_vx,sigma,sigma_yx,pressure,top_wall_stress,"
-                         "bottom_wall_stress,kinetic,potential,contacts\n";
-    std::vector<double> sigma, sigmaYX, pressure, top, bottom;
-    ProfileAccumulator profiles(bins);
-    std::string dump;
     const auto t0 = std::chrono::steady_clock::now();
     auto lastProgress = t0;
-    long step = 0;
-    char row[512];
-    for (step = 1; step <= nSteps && !stopRequested; ++step) {
-        const bool sampling = step % run.sampleEvery == 0 || step == nSteps;
-        vv.step(s, sampling ? sample : Request{});
-        if (run.dumpEvery > 0 && step % run.dumpEvery == 0) dump += dumpFrame(s, step, pk.h);
-        if (!sampling) continue;
-        const StressSample m = measureStress(s, vv.result(), bins);
-        const double gamma = (topX(s) - x0) / Ly;
-        std::snprintf(row, sizeof row,
-                      "%ld,%.10g,%.10g,%.12g,%.10g,%.10e,%.10e,%.10e,%.10e,%.10e,%.10e,%.10e,%ld\n",
-                      step, vv.time(), gamma, topX(s), vv.topVelocity(), m.sigma, m.sigmaYX,
-                      m.pressure, m.topWall, m.bottomWall, m.kinetic, m.potential, m.contacts);
-        series += row;
-        if (gamma >= run.averageFrom) {
-            sigma.push_back(m.sigma);
-            sigmaYX.push_back(m.sigmaYX);
-            pressure.push_back(m.pressure);
-            top.push_back(m.topWall);
-            bottom.push_back(m.bottomWall);
-            profiles.add(s, vv.result());
-        }
+    const long first = vv_->steps();
+    bool interrupted = false;
+    while (vv_->steps() < nSteps_) {
+        const long step = vv_->steps() + 1;
+        const bool sampling = step % run.sampleEvery == 0 || step == nSteps_;
+        vv_->step(s_, sampling ? kSample : Request{});
+        if (run.dumpEvery > 0 && step % run.dumpEvery == 0) dump_ += dumpFrame(s_, step, info_.h);
+        if (sampling) sample();
         const auto now = std::chrono::steady_clock::now();
+        seconds_ = secondsBefore_ + std::chrono::duration<double>(now - t0).count();
+        interrupted = stopRequested || (control.stopAfterStep > 0 && step >= control.stopAfterStep);
+        if (interrupted || (run.checkpointEvery > 0 && step % run.checkpointEvery == 0))
+            checkpoint().write(dir_ + "/checkpoint.txt");
+        if (interrupted) break;
         if (showProgress && now - lastProgress > std::chrono::milliseconds(500)) {
             lastProgress = now;
-            const double el = std::chrono::duration<double>(now - t0).count();
-            const double rate = step / el;
+            const double rate = (step - first) / (seconds_ - secondsBefore_);
             std::fprintf(stderr, "\r  step %ld/%ld  strain %.4f  %.0f steps/s  %.0f s left   ",
-                         step, nSteps, gamma, rate, (nSteps - step) / rate);
+                         step, nSteps_, (topX(s_) - x0_) / s_.box.Ly, rate,
+                         (nSteps_ - step) / rate);
         }
     }
-    --step;
     if (showProgress) std::fprintf(stderr, "\n");
     std::signal(SIGINT, oldInt);
     std::signal(SIGTERM, oldTerm);
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    writeOutputs(interrupted);
+    RunReport rep;
+    rep.steps = vv_->steps();
+    rep.seconds = seconds_;
+    rep.interrupted = interrupted;
+    rep.meanSigma = blockAverage(sigma_).mean;
+    return rep;
+}
 
-    // --- outputs
+void ShearRunner::writeOutputs(bool interrupted) {
     Result last;
-    engine->evaluate(s, Request{.energy = true}, last);
-    const double dK = kineticBulk(s) - k0, dU = last.potentialEnergy - u0;
-    const EnergyBudget& eb = vv.energyBudget();
+    engine_->evaluate(s_, Request{.energy = true}, last);
+    const double dK = kineticBulk(s_) - k0_, dU = last.potentialEnergy - u0_;
+    const EnergyBudget& eb = vv_->energyBudget();
     const double residual = eb.workByTop - eb.dissipated - (dK + dU);
 
-    const MeanError mSigma = blockAverage(sigma), mTop = blockAverage(top),
-                    mBottom = blockAverage(bottom);
+    const MeanError mSigma = blockAverage(sigma_), mTop = blockAverage(top_),
+                    mBottom = blockAverage(bottom_);
     nlohmann::json balance;
-    if (walled && mode != ShearSpec::Mode::None && mTop.samples > 1) {
+    if (!s_.box.periodicY && sc_.shear.mode != ShearSpec::Mode::None && mTop.samples > 1) {
         const double walls = 2.0 * std::hypot(mTop.error, mBottom.error);
         const double bulk =
             2.0 * std::hypot(mSigma.error, 0.5 * std::hypot(mTop.error, mBottom.error));
@@ -226,44 +387,26 @@ RunReport runScene(const Scene& sc, const PreparedPacking& pk, const std::string
     nlohmann::json sceneJson;
     {
         std::ostringstream js;
-        js << toml::json_formatter{toml::parse(sceneToToml(sc))};
+        js << toml::json_formatter{toml::parse(sceneToToml(sc_))};
         sceneJson = nlohmann::json::parse(js.str());
     }
-    const PackingDiagnostics& d = pk.diagnostics;
+    const long steps = vv_->steps();
     nlohmann::json summary = {
-        {"status", stopRequested ? "interrupted" : "complete"},
+        {"status", interrupted ? "interrupted" : "complete"},
         {"program",
          {{"name", "granshear"},
           {"version", GRANSHEAR_VERSION},
           {"git_commit", GRANSHEAR_GIT_COMMIT}}},
         {"scene", sceneJson},
-        {"seed", sc.packing.seed},
-        {"geometry",
-         {{"N0_target", sc.packing.N0},
-          {"N_bulk", pk.nBulk},
-          {"N_top", pk.nTop},
-          {"N_bottom", pk.nBottom},
-          {"Lx", Lx},
-          {"Ly", Ly},
-          {"h", pk.h},
-          {"phi_quench_box", pk.phiQuench},
-          {"phi_bulk", pk.phiBulk}}},
-        {"quench",
-         {{"method", pk.quench.method},
-          {"converged", pk.quench.converged},
-          {"iterations", pk.quench.iterations},
-          {"energy", d.energy},
-          {"max_force", d.maxForce},
-          {"pressure", d.pressure},
-          {"contact_number", d.contactNumber},
-          {"rattlers", d.rattlers},
-          {"unjammed", d.unjammed}}},
+        {"seed", sc_.packing.seed},
+        {"geometry", packingJson_["geometry"]},
+        {"quench", packingJson_["quench"]},
         {"window",
-         {{"from_strain", run.averageFrom}, {"samples", static_cast<long>(sigma.size())}}},
+         {{"from_strain", sc_.run.averageFrom}, {"samples", static_cast<long>(sigma_.size())}}},
         {"means",
          {{"sigma", meanJson(mSigma)},
-          {"sigma_yx", meanJson(blockAverage(sigmaYX))},
-          {"pressure", meanJson(blockAverage(pressure))},
+          {"sigma_yx", meanJson(blockAverage(sigmaYX_))},
+          {"pressure", meanJson(blockAverage(pressure_))},
           {"top_wall_stress", meanJson(mTop)},
           {"bottom_wall_stress", meanJson(mBottom)}}},
         {"momentum_balance", balance},
@@ -274,25 +417,35 @@ RunReport runScene(const Scene& sc, const PreparedPacking& pk, const std::string
           {"delta_potential", dU},
           {"residual", residual}}},
         {"performance",
-         {{"steps", step},
-          {"seconds", seconds},
-          {"steps_per_second", step / seconds},
-          {"atom_steps_per_second", step * static_cast<double>(s.size()) / seconds},
-          {"list_builds", engine->rebuildCount()},
-          {"engine", run.engine}}}};
+         {{"steps", steps},
+          {"seconds", seconds_},
+          {"steps_per_second", steps / seconds_},
+          {"atom_steps_per_second", steps * static_cast<double>(s_.size()) / seconds_},
+          {"list_builds", engine_->rebuildCount()},
+          {"engine", sc_.run.engine}}}};
 
-    writeFileAtomically(dir + "/timeseries.csv", series);
-    writeFileAtomically(dir + "/profiles.csv", profiles.csv());
-    writeDataFile(dir + "/final.data", s, info);
-    if (!dump.empty()) writeFileAtomically(dir + "/dump.lammpstrj", dump);
-    writeFileAtomically(dir + "/summary.json", summary.dump(2) + "\n");
+    writeFileAtomically(dir_ + "/timeseries.csv", series_);
+    writeFileAtomically(dir_ + "/profiles.csv", profiles_->csv());
+    writeDataFile(dir_ + "/final.data", s_, info_);
+    if (!dump_.empty()) writeFileAtomically(dir_ + "/dump.lammpstrj", dump_);
+    writeFileAtomically(dir_ + "/summary.json", summary.dump(2) + "\n");
+}
 
-    RunReport rep;
-    rep.steps = step;
-    rep.seconds = seconds;
-    rep.interrupted = stopRequested;
-    rep.meanSigma = mSigma.mean;
-    return rep;
+} // namespace
+
+RunReport runScene(const Scene& sc, const PreparedPacking& pk, const std::string& dir,
+                   const RunControl& control) {
+    ShearRunner runner(sc, dir);
+    runner.begin(pk);
+    return runner.loop(control);
+}
+
+RunReport resumeRun(const std::string& dir, const RunControl& control) {
+    const Scene sc = loadScene(dir + "/scene.toml");
+    const Checkpoint c = Checkpoint::read(dir + "/checkpoint.txt");
+    ShearRunner runner(sc, dir);
+    runner.resume(c);
+    return runner.loop(control);
 }
 
 } // namespace granshear

@@ -1,8 +1,11 @@
 #pragma once
 /// \file ShearRun.hpp
 /// One run of a scene: shear a prepared packing (SPEC §3), sample the stresses (SPEC §4) and
-/// write the run directory: packing.data, final.data, timeseries.csv, profiles.csv,
-/// summary.json (and dump.lammpstrj when asked). Each file appears whole or not at all.
+/// write the run directory: scene.toml (as run, defaults filled in), packing.data,
+/// final.data, timeseries.csv, profiles.csv, summary.json, and dump.lammpstrj when asked.
+/// Each file appears whole or not at all. Checkpoints (checkpoint.txt) are written every
+/// run.checkpoint_every steps and on SIGINT/SIGTERM; resuming from one continues the time
+/// series bit for bit as if the run had never stopped.
 
 #include "protocols/Preparation.hpp"
 #include "scene/Scene.hpp"
@@ -16,14 +19,23 @@ namespace granshear {
 double stableTimeStep(const Interaction& interaction, double smallestDiameter, double smallestMass);
 
 struct RunReport {
-    long steps = 0;
-    double seconds = 0.0;
+    long steps = 0;       ///< steps done in total (including before a resume)
+    double seconds = 0.0; ///< wall clock of the stepping, in total
     bool interrupted = false;
     double meanSigma = 0.0; ///< over the averaging window
 };
 
+struct RunControl {
+    /// Stop (as on SIGINT: checkpoint, outputs marked interrupted) after this step; 0: never.
+    long stopAfterStep = 0;
+};
+
 /// Runs `scene` from `packing` and writes everything into directory `dir` (created if needed).
 /// Throws SceneError for bad input before anything is written.
-RunReport runScene(const Scene& scene, const PreparedPacking& packing, const std::string& dir);
+RunReport runScene(const Scene& scene, const PreparedPacking& packing, const std::string& dir,
+                   const RunControl& control = {});
+
+/// Continues the run in `dir` from its checkpoint (its scene.toml gives the scene).
+RunReport resumeRun(const std::string& dir, const RunControl& control = {});
 
 } // namespace granshear
