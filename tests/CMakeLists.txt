@@ -18,3 +18,7 @@ granshear_test(test_quench fast)
 granshear_test(test_trajectory physics)
 granshear_test(test_scene fast)
 granshear_test(test_shear_run fast)
+
+# The command line end to end (exit statuses, refusals, signals, resume).
+add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:granshear>)
+set_tests_properties(cli PROPERTIES LABELS physics TIMEOUT 300)

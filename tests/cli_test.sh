@@ -1,0 +1,70 @@
+#!/usr/bin/env bash
+# End-to-end tests of the granshear command line: bad input exits 2 with one line naming the
+# key and writes nothing; prepare/run/--from work; SIGINT checkpoints and --resume completes.
+# usage: cli_test.sh path/to/granshear
+set -u
+bin=$1
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+failures=0
+passes=0
+check() { # name, condition...
+  local name=$1; shift
+  if "$@"; then passes=$((passes + 1)); else echo "FAIL: $name"; failures=$((failures + 1)); fi
+}
+expect_refusal() { # name, pattern, args...
+  local name=$1 pattern=$2; shift 2
+  "$bin" "$@" > "$work/out" 2> "$work/err"
+  local rc=$?
+  check "$name: exit status 2 (got $rc)" test "$rc" -eq 2
+  check "$name: one line on stderr" test "$(wc -l < "$work/err")" -eq 1
+  check "$name: message names '$pattern'" grep -q -- "$pattern" "$work/err"
+}
+
+"$bin" scene --default > "$work/default.toml"
+check "scene --default prints the paper's N0" grep -q "N0 = 1024" "$work/default.toml"
+"$bin" scene "$work/default.toml" > "$work/full.toml"
+check "scene FILE fills in defaults" grep -q "bin_width" "$work/full.toml"
+
+printf '[packing]\nN0 = 1\n' > "$work/bad.toml"
+expect_refusal "N0 below range" "N0" run "$work/bad.toml" -o "$work/never"
+check "nothing written for a bad scene" test ! -e "$work/never"
+printf '[run]\nsample_evry = 3\n' > "$work/typo.toml"
+expect_refusal "unknown key" "sample_evry is not a known key" run "$work/typo.toml" -o "$work/never"
+expect_refusal "missing scene" "cannot read" run "$work/none.toml" -o "$work/never"
+printf 'not a data file\n' > "$work/bad.data"
+printf '[packing]\nN0 = 64\n[run]\nstrain = 0.01\n' > "$work/small.toml"
+expect_refusal "malformed packing" "bad.data" run "$work/small.toml" --from "$work/bad.data" -o "$work/never"
+printf '[packing]\nN0 = 64\n[interaction]\ndamping = 10\n' > "$work/stiff.toml"
+expect_refusal "unstable dt" "stability bound" run "$work/stiff.toml" -o "$work/never"
+check "nothing written for refused runs" test ! -e "$work/never"
+
+"$bin" prepare "$work/small.toml" -o "$work/p.data" > /dev/null
+check "prepare writes a data file" grep -q "Atoms # sphere" "$work/p.data"
+"$bin" run "$work/small.toml" --from "$work/p.data" -o "$work/r1" > /dev/null
+check "run --from completes" grep -q '"status": "complete"' "$work/r1/summary.json"
+
+# A long run stopped by SIGINT leaves a checkpoint and an interrupted summary; --resume finishes.
+printf '[packing]\nN0 = 256\n[run]\nstrain = 20.0\ncheckpoint_every = 1000\n' > "$work/long.toml"
+"$bin" run "$work/long.toml" -o "$work/r2" > "$work/r2.log" 2>&1 &
+pid=$!
+for _ in $(seq 1 100); do [ -e "$work/r2/packing.data" ] && break; sleep 0.1; done
+sleep 0.5
+kill -INT "$pid"
+wait "$pid"
+rc=$?
+check "SIGINT exits 130 (got $rc)" test "$rc" -eq 130
+check "SIGINT leaves a checkpoint" test -e "$work/r2/checkpoint.txt"
+check "SIGINT marks the summary interrupted" grep -q '"status": "interrupted"' "$work/r2/summary.json"
+"$bin" run --resume "$work/r2" > /dev/null 2>&1 &
+pid=$!
+sleep 0.5
+kill -TERM "$pid"
+wait "$pid"
+rc=$?
+check "SIGTERM during a resumed run exits 130 (got $rc)" test "$rc" -eq 130
+ls "$work/r2" | grep -q '\.tmp$'
+check "no temporary files left" test $? -ne 0
+
+echo "$passes passed, $failures failed"
+test "$failures" -eq 0
