@@ -77,7 +77,8 @@ Checkpoint Checkpoint::read(const std::string& path) {
             c.numbers[name] = std::move(v);
         } else if (kind == "text") {
             std::string t(count, '\0');
-            if (!in.read(t.data(), static_cast<std::streamsize>(count))) fail("truncated in " + name);
+            if (!in.read(t.data(), static_cast<std::streamsize>(count)))
+                fail("truncated in " + name);
             std::getline(in, line); // the newline after the text
             c.texts[name] = std::move(t);
         } else {

@@ -3,6 +3,10 @@
 // damped (b = 0.0375) and undamped. Packings are quenched by CG first (to 1e-12 below N = 4096,
 // to 1e-8 from there on). Each case runs for about `seconds` of wall clock.
 //
+// A second table isolates what the cell engine leaves out: repeated evaluations of one frozen
+// state (no list rebuilds) by the undamped kernel, the damped kernel, and the damped kernel
+// tallying everything (a sampling step).
+//
 // usage: granshear_bench [max N (65536)] [seconds per case (1.0)] [reference max N (4096)]
 
 #include "core/Random.hpp"
@@ -70,6 +74,49 @@ int main(int argc, char** argv) {
                             engine->rebuildCount());
                 std::fflush(stdout);
             }
+        }
+    }
+
+    std::printf("\n# kernel specialisation: cells engine, frozen periodic packing, phi = 0.85\n");
+    std::printf("%8s %-32s %14s %12s\n", "N", "kernel", "evaluations/s", "ns/atom");
+    for (std::size_t n : {std::size_t{4096}, std::size_t{16384}}) {
+        if (n > maxN) break;
+        const double L = squareSideFor(n, 0.85, 1.4);
+        State s = randomPlacement(n, Box{L, L, true}, 3);
+        {
+            auto cells = makeEngine("cells");
+            cells->prepare(s, Interaction{});
+            MinimizeOptions opt;
+            opt.forceTolerance = 1e-6;
+            minimizeConjugateGradient(*cells, s, opt);
+        }
+        Random rng(4);
+        for (std::size_t i = 0; i < n; ++i) {
+            s.vx[i] = 0.05 * rng.normal();
+            s.vy[i] = 0.05 * rng.normal();
+        }
+        struct Case {
+            const char* name;
+            double damping;
+            Request request;
+        };
+        for (const Case& c :
+             {Case{"undamped, forces only", 0.0, Request{}},
+              Case{"damped, forces only", 0.0375, Request{}},
+              Case{"damped, power only (energy budget)", 0.0375, Request{.dissipation = true}},
+              Case{"damped, full tally (sampling step)", 0.0375, Request::all()}}) {
+            auto engine = makeEngine("cells");
+            engine->prepare(s, Interaction{1.0, c.damping});
+            Result r;
+            long evals = 0;
+            const auto t0 = Clock::now();
+            double t = 0.0;
+            while (evals < 10 || (t = since(t0)) < budget) {
+                engine->evaluate(s, c.request, r);
+                ++evals;
+            }
+            std::printf("%8zu %-32s %14.1f %12.2f\n", n, c.name, evals / t,
+                        1e9 * t / (static_cast<double>(evals) * static_cast<double>(n)));
         }
     }
     return 0;
