@@ -18,28 +18,29 @@ int StressBins::binOf(double y) const {
     return std::clamp(static_cast<int>(std::floor(y / w_)), 0, n_ - 1);
 }
 
-namespace {
-/// Mean bulk velocity of each bin.
-void binMeans(const State& s, const StressBins& bins, std::vector<double>& mx,
-              std::vector<double>& my) {
-    std::vector<long> count(static_cast<std::size_t>(bins.count()), 0);
-    mx.assign(count.size(), 0.0);
-    my.assign(count.size(), 0.0);
+BinMeans bulkBinMeans(const State& s, const StressBins& bins) {
+    const auto n = static_cast<std::size_t>(bins.count());
+    BinMeans m{std::vector<double>(n, 0.0), std::vector<double>(n, 0.0),
+               std::vector<double>(n, 0.0), std::vector<long>(n, 0)};
     for (std::size_t i = 0; i < s.size(); ++i) {
         if (s.role[i] != Role::Bulk) continue;
         const auto b = static_cast<std::size_t>(bins.binOf(s.y[i]));
-        mx[b] += s.vx[i];
-        my[b] += s.vy[i];
-        ++count[b];
+        m.vx[b] += s.vx[i];
+        m.vy[b] += s.vy[i];
+        m.y[b] += s.y[i];
+        ++m.count[b];
     }
-    for (std::size_t b = 0; b < count.size(); ++b)
-        if (count[b] > 0) mx[b] /= count[b], my[b] /= count[b];
+    for (std::size_t b = 0; b < n; ++b) {
+        if (m.count[b] == 0) continue;
+        const auto c = static_cast<double>(m.count[b]);
+        m.vx[b] /= c, m.vy[b] /= c, m.y[b] /= c;
+    }
+    return m;
 }
-} // namespace
 
 StressSample measureStress(const State& s, const Result& r, const StressBins& bins) {
-    std::vector<double> mx, my;
-    binMeans(s, bins, mx, my);
+    const BinMeans bm = bulkBinMeans(s, bins);
+    const std::vector<double>&mx = bm.vx, &my = bm.vy;
     double kxx = 0.0, kxy = 0.0, kyy = 0.0;
     StressSample out;
     for (std::size_t i = 0; i < s.size(); ++i) {
@@ -71,8 +72,8 @@ ProfileAccumulator::ProfileAccumulator(const StressBins& bins) : bins_(bins) {
 }
 
 void ProfileAccumulator::add(const State& s, const Result& r) {
-    std::vector<double> mx, my;
-    binMeans(s, bins_, mx, my);
+    const BinMeans bm = bulkBinMeans(s, bins_);
+    const std::vector<double>&mx = bm.vx, &my = bm.vy;
     std::vector<double> area(vx.size(), 0.0), stress(vx.size(), 0.0);
     for (std::size_t i = 0; i < s.size(); ++i) {
         if (s.role[i] != Role::Bulk) continue;

@@ -28,6 +28,13 @@ private:
     int n_;
 };
 
+/// Means over the bulk disks of each bin (zero for an empty bin).
+struct BinMeans {
+    std::vector<double> vx, vy, y;
+    std::vector<long> count;
+};
+BinMeans bulkBinMeans(const State& s, const StressBins& bins);
+
 struct StressSample {
     double sigma = 0.0;      ///< bulk shear stress Σ (SPEC §4)
     double sigmaYX = 0.0;    ///< the same with W_yx (must equal Σ)

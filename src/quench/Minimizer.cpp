@@ -66,6 +66,17 @@ double maxDiskForce(const std::vector<double>& f) {
     return std::sqrt(m2);
 }
 
+/// Fills in the end of a report and folds the result into the box.
+MinimizeReport finish(MinimizeReport rep, const Landscape& land, double energy,
+                      const std::vector<double>& f, const MinimizeOptions& options, State& state) {
+    rep.forceEvaluations = land.evaluations;
+    rep.energy = energy;
+    rep.maxForce = maxDiskForce(f);
+    rep.converged = rep.maxForce < options.forceTolerance;
+    wrapIntoBox(state);
+    return rep;
+}
+
 double maxAbs(const std::vector<double>& v) {
     double m = 0.0;
     for (double a : v) m = std::max(m, std::abs(a));
@@ -157,12 +168,7 @@ MinimizeReport minimizeConjugateGradient(Engine& engine, State& state,
         steepest = beta == 0.0;
         alphaGuess = best;
     }
-    rep.forceEvaluations = land.evaluations;
-    rep.energy = u0;
-    rep.maxForce = maxDiskForce(f0);
-    rep.converged = rep.maxForce < options.forceTolerance;
-    wrapIntoBox(state);
-    return rep;
+    return finish(std::move(rep), land, u0, f0, options, state);
 }
 
 MinimizeReport minimizeFire(Engine& engine, State& state, const MinimizeOptions& options) {
@@ -205,12 +211,7 @@ MinimizeReport minimizeFire(Engine& engine, State& state, const MinimizeOptions&
         u = land.forces(f);
         ++rep.iterations;
     }
-    rep.forceEvaluations = land.evaluations;
-    rep.energy = u;
-    rep.maxForce = maxDiskForce(f);
-    rep.converged = rep.maxForce < options.forceTolerance;
-    wrapIntoBox(state);
-    return rep;
+    return finish(std::move(rep), land, u, f, options, state);
 }
 
 } // namespace granshear
