@@ -22,3 +22,11 @@ granshear_test(test_shear_run fast)
 # The command line end to end (exit statuses, refusals, signals, resume).
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:granshear>)
 set_tests_properties(cli PROPERTIES LABELS physics TIMEOUT 300)
+
+# LAMMPS (the oracle, run as a program) reads granshear's packing files.
+find_program(LMP_EXECUTABLE lmp)
+if(LMP_EXECUTABLE)
+  add_test(NAME lammps_read_data COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lammps_read_test.sh
+    $<TARGET_FILE:granshear> ${LMP_EXECUTABLE})
+  set_tests_properties(lammps_read_data PROPERTIES LABELS physics TIMEOUT 120)
+endif()

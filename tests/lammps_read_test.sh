@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# The packing file contract (SPEC §2b): LAMMPS read_data takes granshear's data file with every
+# atom, every velocity and mass m = 1 from the density column.
+# usage: lammps_read_test.sh path/to/granshear path/to/lmp
+set -euo pipefail
+bin=$1
+lmp=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+printf '[packing]\nN0 = 200\nseed = 3\n[interaction]\nmass = 1.0\n' > "$work/scene.toml"
+"$bin" prepare "$work/scene.toml" -o "$work/p.data" > /dev/null
+n=$(awk 'NR > 1 && $2 == "atoms" {print $1; exit}' "$work/p.data")
+cat > "$work/in.read" <<EOF2
+units lj
+dimension 2
+atom_style sphere
+read_data $work/p.data
+compute m all property/atom mass
+compute mmin all reduce min c_m
+compute mmax all reduce max c_m
+thermo_style custom atoms c_mmin c_mmax
+thermo_modify format float %.17g
+run 0
+EOF2
+(cd "$work" && "$lmp" -in in.read -log none -screen "$work/out") || { cat "$work/out"; exit 1; }
+grep -q "^  $n atoms" "$work/out" || { echo "atom count differs from $n"; exit 1; }
+grep -q "^  $n velocities" "$work/out" || { echo "velocity count differs from $n"; exit 1; }
+line=$(awk '/^ *Atoms +c_mmin/ {getline; print; exit}' "$work/out")
+read -r atoms mmin mmax <<< "$line"
+awk -v a="${atoms:-0}" -v lo="${mmin:-0}" -v hi="${mmax:-0}" -v n="$n" \
+  'BEGIN { d1 = lo - 1; d2 = hi - 1; exit !(a == n && d1 * d1 < 1e-28 && d2 * d2 < 1e-28) }' \
+  || { echo "masses ${mmin:-?}..${mmax:-?}, atoms ${atoms:-?} (expected 1, $n)"; exit 1; }
+echo "LAMMPS read $n atoms with mass 1: 1 passed, 0 failed"
