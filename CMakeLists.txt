@@ -18,6 +18,7 @@ find_package(rapidcheck REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json REQUIRED)
+find_package(SUNDIALS REQUIRED)
 
 # Version and commit recorded in outputs.
 execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
@@ -57,6 +58,9 @@ target_link_libraries(granshear_cells PUBLIC granshear_core)
 add_library(granshear_dynamics STATIC
   src/engine/EngineRegistry.cpp
   src/integrate/VelocityVerlet.cpp
+  src/integrate/RungeKutta4.cpp
+  src/integrate/Gear5.cpp
+  src/integrate/IntegratorRegistry.cpp
   src/quench/Placement.cpp
   src/quench/Minimizer.cpp
   src/observe/PackingDiagnostics.cpp
@@ -77,6 +81,11 @@ target_link_libraries(granshear_protocols PUBLIC granshear_dynamics tomlplusplus
   nlohmann_json::nlohmann_json)
 target_compile_definitions(granshear_protocols PRIVATE
   GRANSHEAR_VERSION="${PROJECT_VERSION}" GRANSHEAR_GIT_COMMIT="${GRANSHEAR_GIT_COMMIT}")
+
+# CVODE ground truth for the integrators (tests and the work–precision study only).
+add_library(granshear_cvode STATIC src/integrate/CvodeReference.cpp)
+target_link_libraries(granshear_cvode PUBLIC granshear_dynamics SUNDIALS::cvode_shared
+  SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared)
 
 add_executable(granshear src/app/main.cpp src/app/Demo.cpp)
 target_link_libraries(granshear PRIVATE granshear_protocols CLI11::CLI11)

@@ -12,6 +12,7 @@ public:
     std::string name() const override { return "reference"; }
     void prepare(const State& state, const Interaction& interaction) override;
     void evaluate(const State& state, const Request& request, Result& result) override;
+    bool velocityDependent() const override { return interaction_.damping > 0.0; }
 
 private:
     Interaction interaction_;

@@ -1,7 +1,7 @@
 include(GoogleTest)
 
 add_library(granshear_test_support STATIC Support.cpp)
-target_link_libraries(granshear_test_support PUBLIC granshear_protocols GTest::gtest rapidcheck rapidcheck_gtest)
+target_link_libraries(granshear_test_support PUBLIC granshear_protocols granshear_cvode GTest::gtest rapidcheck rapidcheck_gtest)
 
 # Fast tests: unit and property tests, also run under ASan+UBSan. Physics tests run long
 # trajectories and run in the Release build only.
@@ -30,3 +30,4 @@ if(LMP_EXECUTABLE)
     $<TARGET_FILE:granshear> ${LMP_EXECUTABLE})
   set_tests_properties(lammps_read_data PROPERTIES LABELS physics TIMEOUT 120)
 endif()
+granshear_test(test_integrators physics)

@@ -17,6 +17,7 @@ public:
     void prepare(const State& state, const Interaction& interaction) override;
     void evaluate(const State& state, const Request& request, Result& result) override;
     long rebuildCount() const override { return list_.builds(); }
+    bool velocityDependent() const override { return damped_; }
     std::vector<double> internalState() const override { return list_.anchor(); }
     void restoreInternalState(const State& state, const std::vector<double>& anchor) override;
 

@@ -81,6 +81,8 @@ public:
     /// Throws std::invalid_argument naming the offending field and the allowed range.
     virtual void prepare(const State& state, const Interaction& interaction) = 0;
     virtual void evaluate(const State& state, const Request& request, Result& result) = 0;
+    /// True when forces depend on velocities (damping b > 0), known after prepare().
+    virtual bool velocityDependent() const = 0;
     /// Number of neighbour-list builds since prepare() (0 for engines without a list).
     virtual long rebuildCount() const { return 0; }
     /// Whatever, besides the state, decides the engine's next results to the last bit (the

@@ -7,8 +7,7 @@ namespace granshear {
 
 VelocityVerlet::VelocityVerlet(Engine& engine, double dt, TopDrive drive)
     : engine_(engine), dt_(dt), drive_(drive) {
-    if (!(std::isfinite(dt) && dt > 0.0))
-        throw std::invalid_argument("dt = " + std::to_string(dt) + " must be finite and > 0");
+    detail::checkIntegrator(name(), dt, drive, true);
 }
 
 void VelocityVerlet::measureTop(const State& s) {

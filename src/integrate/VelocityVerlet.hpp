@@ -8,19 +8,11 @@
 /// M dU/dt = F0 + Σ_{i∈top} F_x,i (M = total top mass; boundary pairs never interact, so the
 /// sum is the force from the bulk). Its y stays fixed.
 
-#include "engine/Engine.hpp"
+#include "integrate/Integrator.hpp"
 
 #include <functional>
 
 namespace granshear {
-
-/// How the top boundary of a walled scene moves.
-struct TopDrive {
-    enum class Mode { Fixed, Velocity, Force };
-    Mode mode = Mode::Fixed;
-    double velocity = 0.0; ///< u (Velocity mode); the starting velocity in Force mode
-    double force = 0.0;    ///< F0, total x force applied to the top boundary (Force mode)
-};
 
 /// Energy bookkeeping of a run (SPEC: work = dissipation + ΔE): with E = K_bulk + U,
 /// dE/dt = P_damp − U F_top,x, so the top boundary does work W = −∫ U F_top,x dt on the bulk
@@ -30,7 +22,7 @@ struct EnergyBudget {
     double dissipated = 0.0;
 };
 
-class VelocityVerlet {
+class VelocityVerlet final : public Integrator {
 public:
     /// Applied to the state after the final half kick of every step, with the top's velocity.
     using Constraint = std::function<void(State&, double topVelocity)>;
@@ -39,9 +31,10 @@ public:
     VelocityVerlet(Engine& engine, double dt, TopDrive drive = {});
 
     /// Sets boundary velocities from the drive and computes the forces of the current state.
-    void start(State& state, const Request& request = {});
+    std::string name() const override { return "velocity-verlet"; }
+    void start(State& state, const Request& request = {}) override;
     /// Advances one step; `sample` is what the force evaluation at the new positions tallies.
-    void step(State& state, const Request& sample = {});
+    void step(State& state, const Request& sample = {}) override;
 
     /// Everything besides the state that the next step depends on, for checkpoints: the last
     /// forces (their damping part saw half-step velocities, so they cannot be recomputed from
@@ -61,10 +54,9 @@ public:
     void trackEnergy(bool on) { trackEnergy_ = on; }
     const EnergyBudget& energyBudget() const { return budget_; }
 
-    const Result& result() const { return result_; }
-    double dt() const { return dt_; }
-    double time() const { return static_cast<double>(steps_) * dt_; }
-    long steps() const { return steps_; }
+    const Result& result() const override { return result_; }
+    double dt() const override { return dt_; }
+    long steps() const override { return steps_; }
     double topVelocity() const { return topVelocity_; }
 
 private:

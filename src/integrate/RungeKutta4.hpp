@@ -1,0 +1,29 @@
+#pragma once
+/// \file RungeKutta4.hpp
+/// The classical fourth-order Runge–Kutta method on (x, v) of the bulk disks: four force
+/// evaluations a step, the last one (at the new state) reused as the first of the next step.
+/// Damping sees each stage's own velocities, so the scheme stays fourth order for smooth motion.
+
+#include "integrate/Integrator.hpp"
+
+namespace granshear {
+
+class RungeKutta4 final : public Integrator {
+public:
+    RungeKutta4(Engine& engine, double dt, TopDrive drive);
+    std::string name() const override { return "rk4"; }
+    void start(State& state, const Request& request = {}) override;
+    void step(State& state, const Request& sample = {}) override;
+    const Result& result() const override { return result_; }
+    double dt() const override { return dt_; }
+    long steps() const override { return steps_; }
+
+private:
+    Engine& engine_;
+    double dt_;
+    double u_;
+    Result result_, stage_;
+    long steps_ = 0;
+};
+
+} // namespace granshear
