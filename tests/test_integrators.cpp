@@ -100,8 +100,10 @@ TEST(Cvode, IsConvergedFarBelowTheIntegratorErrors) {
         const State tight = reference(*e, s0, 10.0, in, 1e-12);
         const State loose = reference(*e, s0, 10.0, in, 1e-10);
         const double refError = maxPositionDifference(tight, loose);
-        const double vvError = maxPositionDifference(tight, integrate(*e, "velocity-verlet", s0, 0.01, 10.0, in));
-        std::printf("CVODE rtol 1e-10 vs 1e-12: %.2e; velocity Verlet dt 0.01: %.2e\n", refError, vvError);
+        const double vvError =
+            maxPositionDifference(tight, integrate(*e, "velocity-verlet", s0, 0.01, 10.0, in));
+        std::printf("CVODE rtol 1e-10 vs 1e-12: %.2e; velocity Verlet dt 0.01: %.2e\n", refError,
+                    vvError);
         EXPECT_LT(refError, 1e-7);
         EXPECT_LT(refError, 1e-3 * vvError);
     }
@@ -122,11 +124,11 @@ TEST(Integrators, GlobalErrorHasTheExpectedOrderForSmoothMotion) {
     // Velocity Verlet is second order without damping and first order with it (damping sees
     // the half-step velocity, SPEC §3); RK4 is fourth order and Gear's six-value method fifth
     // order (with its exact start-up) either way.
-    for (const OrderCase& c : {OrderCase{"velocity-verlet", 0.0, 1.8, 2.2, 0.04},
-                               OrderCase{"velocity-verlet", 0.0375, 0.8, 1.3, 0.04},
-                               OrderCase{"rk4", 0.0, 3.6, 4.4, 0.2}, OrderCase{"rk4", 0.0375, 3.6, 4.4, 0.2},
-                               OrderCase{"gear5", 0.0, 4.4, 5.8, 0.1},
-                               OrderCase{"gear5", 0.0375, 4.4, 5.8, 0.1}}) {
+    for (const OrderCase& c :
+         {OrderCase{"velocity-verlet", 0.0, 1.8, 2.2, 0.04},
+          OrderCase{"velocity-verlet", 0.0375, 0.8, 1.3, 0.04},
+          OrderCase{"rk4", 0.0, 3.6, 4.4, 0.2}, OrderCase{"rk4", 0.0375, 3.6, 4.4, 0.2},
+          OrderCase{"gear5", 0.0, 4.4, 5.8, 0.1}, OrderCase{"gear5", 0.0375, 4.4, 5.8, 0.1}}) {
         const Interaction in{1.0, c.damping};
         e->prepare(s0, in);
         State ref = s0;
@@ -157,7 +159,8 @@ TEST(Integrators, OrderThatSurvivesContactEventsIsReported) {
     for (const std::string& name : integratorNames()) {
         double errors[3];
         const double dts[3] = {0.02, 0.01, 0.005};
-        for (int k = 0; k < 3; ++k) errors[k] = maxPositionDifference(ref, integrate(*e, name, s0, dts[k], T, in));
+        for (int k = 0; k < 3; ++k)
+            errors[k] = maxPositionDifference(ref, integrate(*e, name, s0, dts[k], T, in));
         std::printf("%-16s with %ld contact events: errors %.2e %.2e %.2e, orders %.2f %.2f\n",
                     name.c_str(), rep.contactEvents, errors[0], errors[1], errors[2],
                     std::log2(errors[0] / errors[1]), std::log2(errors[1] / errors[2]));

@@ -213,6 +213,25 @@ TEST(ShearRun, AResumedRunContinuesBitForBit) {
     }
 }
 
+TEST(ShearRun, AnUnstableRunStopsWithADiagnosticAfterACheckpoint) {
+    // dt = 1.2, forced past the bound (0.54) with allow_unstable_dt: the energy explodes.
+    const fs::path dir = fs::temp_directory_path() / "granshear_blowup";
+    fs::remove_all(dir);
+    const Scene sc = parseScene("[run]\ndt = 1.2\nallow_unstable_dt = true\nstrain = 5\n", "t");
+    try {
+        runScene(sc, smallPacking(), dir.string());
+        ADD_FAILURE() << "an unstable run completed";
+    } catch (const RunFailure& e) {
+        const std::string msg = e.what();
+        EXPECT_NE(msg.find("unstable at step"), std::string::npos) << msg;
+        EXPECT_NE(msg.find("disk"), std::string::npos) << msg;
+        EXPECT_NE(msg.find("stability bound"), std::string::npos) << msg;
+    }
+    EXPECT_TRUE(fs::exists(dir / "checkpoint.txt"));
+    std::ifstream js(dir / "summary.json");
+    EXPECT_EQ(nlohmann::json::parse(js)["status"], "failed");
+}
+
 TEST(ShearRun, BothEnginesGiveTheSameTimeSeries) {
     std::string series[2];
     int k = 0;

@@ -126,6 +126,9 @@ int main(int argc, char** argv) {
                             runDir.c_str());
             return r.interrupted ? 130 : 0;
         }
+    } catch (const RunFailure& e) {
+        std::fprintf(stderr, "granshear: %s\n", e.what());
+        return 3;
     } catch (const std::invalid_argument& e) { // SceneError and engine refusals
         std::fprintf(stderr, "granshear: %s\n", e.what());
         return 2;

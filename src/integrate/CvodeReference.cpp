@@ -75,7 +75,9 @@ int roots(double t, N_Vector yv, double* g, void* data) {
 }
 
 void check(int flag, const char* what) {
-    if (flag < 0) throw std::runtime_error(std::string("CVODE: ") + what + " failed (" + std::to_string(flag) + ")");
+    if (flag < 0)
+        throw std::runtime_error(std::string("CVODE: ") + what + " failed (" +
+                                 std::to_string(flag) + ")");
 }
 
 } // namespace
@@ -87,7 +89,8 @@ CvodeReport integrateWithCvode(Engine& engine, State& state, double T, double to
         if (state.role[i] == Role::Bulk) p.bulk.push_back(i);
     for (std::size_t i = 0; i < state.size(); ++i)
         for (std::size_t j = i + 1; j < state.size(); ++j)
-            if (state.role[i] == Role::Bulk || state.role[j] == Role::Bulk) p.pairs.emplace_back(i, j);
+            if (state.role[i] == Role::Bulk || state.role[j] == Role::Bulk)
+                p.pairs.emplace_back(i, j);
     const auto neq = static_cast<sunindextype>(4 * p.bulk.size());
 
     SUNContext ctx = nullptr;
@@ -107,7 +110,8 @@ CvodeReport integrateWithCvode(Engine& engine, State& state, double T, double to
     CvodeReport rep;
     try {
         check(CVodeInit(mem, rhs, 0.0, y), "CVodeInit");
-        check(CVodeSStolerances(mem, options.relativeTolerance, options.absoluteTolerance), "tolerances");
+        check(CVodeSStolerances(mem, options.relativeTolerance, options.absoluteTolerance),
+              "tolerances");
         check(CVodeSetUserData(mem, &p), "CVodeSetUserData");
         check(CVodeSetLinearSolver(mem, LS, A), "CVodeSetLinearSolver");
         check(CVodeSetMaxNumSteps(mem, 100000000), "CVodeSetMaxNumSteps");

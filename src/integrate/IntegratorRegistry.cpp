@@ -7,7 +7,9 @@
 
 namespace granshear {
 
-std::vector<std::string> integratorNames() { return {"velocity-verlet", "rk4", "gear5"}; }
+std::vector<std::string> integratorNames() {
+    return {"velocity-verlet", "rk4", "gear5"};
+}
 
 std::unique_ptr<Integrator> makeIntegrator(const std::string& name, Engine& engine, double dt,
                                            TopDrive drive) {

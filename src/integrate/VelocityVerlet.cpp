@@ -68,7 +68,18 @@ void VelocityVerlet::step(State& s, const Request& sample) {
     wrapIntoBox(s);
     engine_.evaluate(s, withBudget(sample), result_);
     const double topForce1 = halfKick(s);
-    if (constraint_) constraint_(s, topVelocity_);
+    if (constraint_) {
+        auto bulkKinetic = [&s] {
+            double k = 0.0;
+            for (std::size_t i = 0; i < s.size(); ++i)
+                if (s.role[i] == Role::Bulk)
+                    k += 0.5 * s.mass[i] * (s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i]);
+            return k;
+        };
+        const double before = trackEnergy_ ? bulkKinetic() : 0.0;
+        constraint_(s, topVelocity_);
+        if (trackEnergy_) budget_.workByConstraint += bulkKinetic() - before;
+    }
     if (trackEnergy_) {
         budget_.workByTop -= u * dt_ * 0.5 * (topForce0 + topForce1);
         budget_.dissipated -= dt_ * 0.5 * (power0 + result_.dampingPower);

@@ -17,9 +17,13 @@ namespace granshear {
 /// Energy bookkeeping of a run (SPEC: work = dissipation + ΔE): with E = K_bulk + U,
 /// dE/dt = P_damp − U F_top,x, so the top boundary does work W = −∫ U F_top,x dt on the bulk
 /// and damping removes D = −∫ P_damp dt ≥ 0. Both by the trapezoid rule over each step.
+/// A velocity constraint (the linear profile) also does work: the change of bulk kinetic
+/// energy it makes, summed over steps.
 struct EnergyBudget {
     double workByTop = 0.0;
     double dissipated = 0.0;
+    double workByConstraint = 0.0;
+    double workSupplied() const { return workByTop + workByConstraint; }
 };
 
 class VelocityVerlet final : public Integrator {

@@ -100,8 +100,10 @@ public:
 private:
     void setUp(); // engine, integrator, bins, step count: shared by begin and resume
     void sample();
+    /// Empty when the state is sound; else what went wrong, where, and the likely cause.
+    std::string instability(const StressSample& m) const;
     Checkpoint checkpoint() const;
-    void writeOutputs(bool interrupted);
+    void writeOutputs(const std::string& status);
     [[noreturn]] void refuse(const std::string& what) const {
         throw SceneError(sc_.source + ": " + what);
     }
@@ -116,6 +118,8 @@ private:
     std::unique_ptr<StressBins> bins_;
     std::unique_ptr<ProfileAccumulator> profiles_;
     long nSteps_ = 0;
+    double dtBound_ = 0.0;
+    std::string failure_;
     double x0_ = 0.0, k0_ = 0.0, u0_ = 0.0, secondsBefore_ = 0.0, seconds_ = 0.0;
     std::string series_, dump_;
     std::vector<double> sigma_, sigmaYX_, pressure_, top_, bottom_;
@@ -131,6 +135,7 @@ void ShearRunner::setUp() {
     const double dMin = *std::min_element(s_.diameter.begin(), s_.diameter.end());
     const double mMin = *std::min_element(s_.mass.begin(), s_.mass.end());
     const double bound = stableTimeStep(sc_.interaction, dMin, mMin);
+    dtBound_ = bound;
     if (run.dt > bound) {
         char msg[256];
         std::snprintf(msg, sizeof msg,
@@ -232,6 +237,7 @@ Checkpoint ShearRunner::checkpoint() const {
     c.put("vv.steps", static_cast<double>(m.steps));
     c.put("vv.work", m.budget.workByTop);
     c.put("vv.dissipated", m.budget.dissipated);
+    c.put("vv.constraintWork", m.budget.workByConstraint);
     c.put("x0", x0_);
     c.put("k0", k0_);
     c.put("u0", u0_);
@@ -278,7 +284,7 @@ void ShearRunner::resume(const Checkpoint& c) {
     m.result.dampingPower = c.get("vv.power");
     m.topVelocity = c.get("vv.topVelocity");
     m.steps = static_cast<long>(c.get("vv.steps"));
-    m.budget = {c.get("vv.work"), c.get("vv.dissipated")};
+    m.budget = {c.get("vv.work"), c.get("vv.dissipated"), c.get("vv.constraintWork")};
     vv_->resume(s_, m);
     x0_ = c.get("x0");
     k0_ = c.get("k0");
@@ -297,8 +303,46 @@ void ShearRunner::resume(const Checkpoint& c) {
     dump_ = c.text("dump");
 }
 
+std::string ShearRunner::instability(const StressSample& m) const {
+    char msg[512];
+    const long step = vv_->steps();
+    const char* cause = sc_.run.dt > dtBound_ ? "likely cause: dt above the stability bound"
+                                              : "likely cause: the time step is too large for "
+                                                "this scene's deepest overlaps or damping";
+    for (std::size_t i = 0; i < s_.size(); ++i)
+        if (!std::isfinite(s_.x[i]) || !std::isfinite(s_.y[i]) || !std::isfinite(s_.vx[i]) ||
+            !std::isfinite(s_.vy[i])) {
+            std::snprintf(msg, sizeof msg,
+                          "unstable at step %ld: disk %zu has a non-finite position or velocity "
+                          "(dt = %g, stability bound %.4g); %s",
+                          step, i + 1, sc_.run.dt, dtBound_, cause);
+            return msg;
+        }
+    // E = K + U can only grow by the work the top boundary supplies (damping removes energy).
+    const double supplied = vv_->energyBudget().workSupplied();
+    const double grown = m.kinetic + m.potential - (k0_ + u0_) - supplied;
+    const double scale = std::abs(k0_ + u0_) + std::abs(supplied) + 1e-12;
+    if (grown > 0.1 * scale || !std::isfinite(grown)) {
+        std::size_t fastest = 0;
+        double v2 = -1.0;
+        for (std::size_t i = 0; i < s_.size(); ++i) {
+            const double w = s_.vx[i] * s_.vx[i] + s_.vy[i] * s_.vy[i];
+            if (w > v2) v2 = w, fastest = i;
+        }
+        std::snprintf(msg, sizeof msg,
+                      "unstable at step %ld: total energy grew by %.3e beyond the work supplied "
+                      "(%.3e); fastest disk %zu at speed %.3e (dt = %g, stability bound %.4g); %s",
+                      step, grown, supplied, fastest + 1, std::sqrt(v2), sc_.run.dt, dtBound_,
+                      cause);
+        return msg;
+    }
+    return {};
+}
+
 void ShearRunner::sample() {
     const StressSample m = measureStress(s_, vv_->result(), *bins_);
+    failure_ = instability(m);
+    if (!failure_.empty()) return;
     const double gamma = (topX(s_) - x0_) / s_.box.Ly;
     char row[512];
     std::snprintf(row, sizeof row,
@@ -332,6 +376,10 @@ RunReport ShearRunner::loop(const RunControl& control) {
         vv_->step(s_, sampling ? kSample : Request{});
         if (run.dumpEvery > 0 && step % run.dumpEvery == 0) dump_ += dumpFrame(s_, step, info_.h);
         if (sampling) sample();
+        if (!failure_.empty()) {
+            checkpoint().write(dir_ + "/checkpoint.txt");
+            break;
+        }
         const auto now = std::chrono::steady_clock::now();
         seconds_ = secondsBefore_ + std::chrono::duration<double>(now - t0).count();
         interrupted = stopRequested || (control.stopAfterStep > 0 && step >= control.stopAfterStep);
@@ -349,7 +397,11 @@ RunReport ShearRunner::loop(const RunControl& control) {
     if (showProgress) std::fprintf(stderr, "\n");
     std::signal(SIGINT, oldInt);
     std::signal(SIGTERM, oldTerm);
-    writeOutputs(interrupted);
+    if (!failure_.empty()) {
+        writeOutputs("failed");
+        throw RunFailure(sc_.source + ": " + failure_);
+    }
+    writeOutputs(interrupted ? "interrupted" : "complete");
     RunReport rep;
     rep.steps = vv_->steps();
     rep.seconds = seconds_;
@@ -358,12 +410,12 @@ RunReport ShearRunner::loop(const RunControl& control) {
     return rep;
 }
 
-void ShearRunner::writeOutputs(bool interrupted) {
+void ShearRunner::writeOutputs(const std::string& status) {
     Result last;
     engine_->evaluate(s_, Request{.energy = true}, last);
     const double dK = kineticBulk(s_) - k0_, dU = last.potentialEnergy - u0_;
     const EnergyBudget& eb = vv_->energyBudget();
-    const double residual = eb.workByTop - eb.dissipated - (dK + dU);
+    const double residual = eb.workSupplied() - eb.dissipated - (dK + dU);
 
     const MeanError mSigma = blockAverage(sigma_), mTop = blockAverage(top_),
                     mBottom = blockAverage(bottom_);
@@ -392,7 +444,8 @@ void ShearRunner::writeOutputs(bool interrupted) {
     }
     const long steps = vv_->steps();
     nlohmann::json summary = {
-        {"status", interrupted ? "interrupted" : "complete"},
+        {"status", status},
+        {"failure", failure_},
         {"program",
          {{"name", "granshear"},
           {"version", GRANSHEAR_VERSION},
@@ -412,6 +465,7 @@ void ShearRunner::writeOutputs(bool interrupted) {
         {"momentum_balance", balance},
         {"energy_budget",
          {{"work_by_top", eb.workByTop},
+          {"work_by_constraint", eb.workByConstraint},
           {"dissipated", eb.dissipated},
           {"delta_kinetic", dK},
           {"delta_potential", dU},

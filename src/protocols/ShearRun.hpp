@@ -10,6 +10,7 @@
 #include "protocols/Preparation.hpp"
 #include "scene/Scene.hpp"
 
+#include <stdexcept>
 #include <string>
 
 namespace granshear {
@@ -17,6 +18,13 @@ namespace granshear {
 /// Largest stable dt of velocity Verlet for the stiffest collective mode (SPEC §3):
 /// dt < 2/(γ + √(γ² + ω²)), ω² = 2 z k_max/m_min, γ = z b/m_min, z = 6.
 double stableTimeStep(const Interaction& interaction, double smallestDiameter, double smallestMass);
+
+/// A run stopped by the run-time check (non-finite values, or total energy grown beyond the
+/// work supplied): its message names the step, the disk and the likely cause. The checkpoint
+/// and outputs (status "failed") were written before it was thrown.
+struct RunFailure : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
 
 struct RunReport {
     long steps = 0;       ///< steps done in total (including before a resume)
