@@ -97,3 +97,7 @@ endif()
 
 enable_testing()
 add_subdirectory(tests)
+
+# Integrator study (issue 4): work–precision against CVODE and stability limits.
+add_executable(granshear_study_integrators validation/work_precision/study_integrators.cpp)
+target_link_libraries(granshear_study_integrators PRIVATE granshear_cvode granshear_protocols)
