@@ -30,4 +30,19 @@ read -r atoms mmin mmax <<< "$line"
 awk -v a="${atoms:-0}" -v lo="${mmin:-0}" -v hi="${mmax:-0}" -v n="$n" \
   'BEGIN { d1 = lo - 1; d2 = hi - 1; exit !(a == n && d1 * d1 < 1e-28 && d2 * d2 < 1e-28) }' \
   || { echo "masses ${mmin:-?}..${mmax:-?}, atoms ${atoms:-?} (expected 1, $n)"; exit 1; }
-echo "LAMMPS read $n atoms with mass 1: 1 passed, 0 failed"
+# The trajectory dump: LAMMPS read_dump takes its frames.
+printf '[packing]\nN0 = 200\nseed = 3\n[run]\nstrain = 0.01\ndump_every = 20\n' > "$work/dump.toml"
+"$bin" run "$work/dump.toml" -o "$work/run" > /dev/null
+cat > "$work/in.dump" <<EOF2
+units lj
+dimension 2
+atom_style sphere
+read_data $work/run/packing.data
+change_box all boundary p f p
+read_dump $work/run/dump.lammpstrj 40 x y vx vy box no
+run 0
+EOF2
+(cd "$work" && "$lmp" -in in.dump -log none -screen "$work/out2") || { cat "$work/out2"; exit 1; }
+grep -q "^  $n atoms replaced" "$work/out2" \
+  || { echo "read_dump did not replace all $n atoms"; cat "$work/out2"; exit 1; }
+echo "LAMMPS read $n atoms with mass 1 and a dump frame: 2 passed, 0 failed"

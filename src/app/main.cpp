@@ -79,6 +79,9 @@ int main(int argc, char** argv) {
     runCmd->add_option("scene", scenePath, "scene file (default: the embedded scene)");
     runCmd->add_option("-o,--output", runDir, "run directory");
     runCmd->add_option("--from", fromFile, "start from this packing (overrides [packing] from)");
+    bool allowUnstable = false;
+    runCmd->add_flag("--allow-unstable-dt", allowUnstable,
+                     "run even when dt exceeds the stability bound (warned)");
     std::string resumeDir;
     runCmd->add_option("--resume", resumeDir,
                        "continue the interrupted run in this directory from its checkpoint");
@@ -113,7 +116,8 @@ int main(int argc, char** argv) {
                 runDir = resumeDir;
                 r = resumeRun(resumeDir);
             } else {
-                const Scene sc = sceneFrom(scenePath);
+                Scene sc = sceneFrom(scenePath);
+                sc.run.allowUnstableDt = sc.run.allowUnstableDt || allowUnstable;
                 const PreparedPacking p = packingFor(sc, fromFile);
                 printPreparation(p);
                 r = runScene(sc, p, runDir);

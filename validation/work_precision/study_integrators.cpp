@@ -9,11 +9,11 @@
 //
 // usage: study_integrators OUTPUT_DIR
 
+#include "core/MinimumImage.hpp"
 #include "core/Random.hpp"
 #include "engine/Engine.hpp"
 #include "integrate/CvodeReference.hpp"
 #include "integrate/Integrator.hpp"
-#include "core/MinimumImage.hpp"
 #include "protocols/ShearRun.hpp"
 #include "quench/Minimizer.hpp"
 #include "quench/Placement.hpp"
@@ -136,11 +136,13 @@ int main(int argc, char** argv) {
 
     // --- 1. work–precision
     std::FILE* wp = std::fopen((out + "/work_precision.csv").c_str(), "w");
-    std::fprintf(wp, "case,damping,integrator,dt,error,seconds,cvode_seconds,cvode_rhs,contact_events\n");
-    const std::vector<Case> cases = {{"head-on collision", headOn(), 10.0},
-                                     {"4 disks periodic", periodicGas(4, 0.3, 1, 0.2), 5.0},
-                                     {"16 disks periodic", periodicGas(16, 0.6, 2, 0.1), 5.0},
-                                     {"compressed cluster phi=1.1", compressed(16, 1.1, 0.01), 20.0}};
+    std::fprintf(
+        wp, "case,damping,integrator,dt,error,seconds,cvode_seconds,cvode_rhs,contact_events\n");
+    const std::vector<Case> cases = {
+        {"head-on collision", headOn(), 10.0},
+        {"4 disks periodic", periodicGas(4, 0.3, 1, 0.2), 5.0},
+        {"16 disks periodic", periodicGas(16, 0.6, 2, 0.1), 5.0},
+        {"compressed cluster phi=1.1", compressed(16, 1.1, 0.01), 20.0}};
     for (const Case& c : cases) {
         for (double b : {0.0375, 1.0}) {
             const Interaction in{1.0, b};
@@ -154,8 +156,8 @@ int main(int argc, char** argv) {
                     const RunOut r = run(*engine, name, c.state, dt, c.T, true);
                     if (!r.stable) continue;
                     std::fprintf(wp, "%s,%g,%s,%g,%.6e,%.6e,%.6e,%ld,%ld\n", c.name.c_str(), b,
-                                 name.c_str(), dt, maxDifference(ref, r.s), r.seconds,
-                                 cvodeSeconds, rep.rhsEvaluations, rep.contactEvents);
+                                 name.c_str(), dt, maxDifference(ref, r.s), r.seconds, cvodeSeconds,
+                                 rep.rhsEvaluations, rep.contactEvents);
                 }
             }
             std::printf("work-precision: %s, b = %g done (%ld contact events)\n", c.name.c_str(), b,
@@ -189,13 +191,16 @@ int main(int argc, char** argv) {
     std::FILE* st = std::fopen((out + "/stability.csv").c_str(), "w");
     std::FILE* md = std::fopen((out + "/stability.md").c_str(), "w");
     std::fprintf(st, "case,integrator,largest_stable_dt,spec_bound\n");
-    std::fprintf(md, "| case | SPEC §3 bound | velocity-verlet | rk4 | gear5 |\n|---|---:|---:|---:|---:|\n");
+    std::fprintf(
+        md,
+        "| case | SPEC §3 bound | velocity-verlet | rk4 | gear5 |\n|---|---:|---:|---:|---:|\n");
     for (StabilityCase c : sc) {
         if (c.name.rfind("fast approach", 0) == 0) c.state.vx = {5.0, -5.0};
         const double bound = stableTimeStep(c.in, c.dMin, 1.0);
         std::fprintf(md, "| %s | %.4g |", c.name.c_str(), bound);
         engine->prepare(c.state, c.in);
-        const double period = 2.0 * 3.14159265358979 / std::sqrt(2.0 * 6.0 * c.in.epsilon / (c.dMin * c.dMin));
+        const double period =
+            2.0 * 3.14159265358979 / std::sqrt(2.0 * 6.0 * c.in.epsilon / (c.dMin * c.dMin));
         for (const std::string& name : integratorNames()) {
             double best = 0.0;
             const double top = 4.0 * bound; // ladder top: stable there means "at least"
