@@ -15,14 +15,6 @@
 namespace granshear::test {
 namespace {
 
-double maxPositionDifference(const State& a, const State& b) {
-    double d = 0.0;
-    for (std::size_t i = 0; i < a.size(); ++i)
-        d = std::max({d, std::abs(nearestImage(a.x[i] - b.x[i], a.box.Lx, 1.0 / a.box.Lx)),
-                      std::abs(nearestImage(a.y[i] - b.y[i], a.box.Ly, 1.0 / a.box.Ly))});
-    return d;
-}
-
 TEST(Cvode, ReproducesTheExactHeadOnCollision) {
     // Small disks touching at t = 0, approaching at w0: overlap δ = (w0/ω_d) e^{−γt} sin(ω_d t)
     // until t_c = π/ω_d, then separation at e w0 (γ = b/m, ω_d² = 2ε/(σ²m) − γ²).
@@ -99,9 +91,9 @@ TEST(Cvode, IsConvergedFarBelowTheIntegratorErrors) {
     for (const State& s0 : {smoothSystem(*e), collidingSystem()}) {
         const State tight = reference(*e, s0, 10.0, in, 1e-12);
         const State loose = reference(*e, s0, 10.0, in, 1e-10);
-        const double refError = maxPositionDifference(tight, loose);
+        const double refError = maxDisplacement(tight, loose);
         const double vvError =
-            maxPositionDifference(tight, integrate(*e, "velocity-verlet", s0, 0.01, 10.0, in));
+            maxDisplacement(tight, integrate(*e, "velocity-verlet", s0, 0.01, 10.0, in));
         std::printf("CVODE rtol 1e-10 vs 1e-12: %.2e; velocity Verlet dt 0.01: %.2e\n", refError,
                     vvError);
         EXPECT_LT(refError, 1e-7);
@@ -137,7 +129,7 @@ TEST(Integrators, GlobalErrorHasTheExpectedOrderForSmoothMotion) {
         double errors[3];
         const double dts[3] = {c.dt, c.dt / 2, c.dt / 4};
         for (int k = 0; k < 3; ++k)
-            errors[k] = maxPositionDifference(ref, integrate(*e, c.integrator, s0, dts[k], T, in));
+            errors[k] = maxDisplacement(ref, integrate(*e, c.integrator, s0, dts[k], T, in));
         const double order = std::log2(errors[1] / errors[2]);
         std::printf("%-16s b = %.4f: errors %.2e %.2e %.2e, order %.2f (then %.2f)\n",
                     c.integrator.c_str(), c.damping, errors[0], errors[1], errors[2],
@@ -160,7 +152,7 @@ TEST(Integrators, OrderThatSurvivesContactEventsIsReported) {
         double errors[3];
         const double dts[3] = {0.02, 0.01, 0.005};
         for (int k = 0; k < 3; ++k)
-            errors[k] = maxPositionDifference(ref, integrate(*e, name, s0, dts[k], T, in));
+            errors[k] = maxDisplacement(ref, integrate(*e, name, s0, dts[k], T, in));
         std::printf("%-16s with %ld contact events: errors %.2e %.2e %.2e, orders %.2f %.2f\n",
                     name.c_str(), rep.contactEvents, errors[0], errors[1], errors[2],
                     std::log2(errors[0] / errors[1]), std::log2(errors[1] / errors[2]));

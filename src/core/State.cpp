@@ -1,5 +1,7 @@
 #include "core/State.hpp"
 
+#include "core/MinimumImage.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -22,6 +24,17 @@ void wrapIntoBox(State& s) {
         wrapAxis(s.x[i], s.imageX[i], s.box.Lx);
         if (s.box.periodicY) wrapAxis(s.y[i], s.imageY[i], s.box.Ly);
     }
+}
+
+double maxDisplacement(const State& a, const State& b) {
+    double d = 0.0;
+    const double Lx = a.box.Lx, Ly = a.box.Ly;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        const double dy =
+            a.box.periodicY ? nearestImage(a.y[i] - b.y[i], Ly, 1.0 / Ly) : a.y[i] - b.y[i];
+        d = std::max({d, std::abs(nearestImage(a.x[i] - b.x[i], Lx, 1.0 / Lx)), std::abs(dy)});
+    }
+    return d;
 }
 
 double largestContactDistance(const State& s) {

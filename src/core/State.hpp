@@ -64,6 +64,10 @@ struct State {
 /// counts. A disk already inside is untouched, so calling it every step costs no precision.
 void wrapIntoBox(State& s);
 
+/// Largest nearest-image displacement |Δx|, |Δy| of any disk between two states of the same
+/// disks in the same box.
+double maxDisplacement(const State& a, const State& b);
+
 /// Largest contact distance σ_ij = (σ_i + σ_j)/2 over all pairs: the largest diameter.
 double largestContactDistance(const State& s);
 

@@ -4,12 +4,6 @@
 
 namespace granshear {
 
-Gear5::Gear5(Engine& engine, double dt, TopDrive drive)
-    : engine_(engine), dt_(dt), u_(drive.mode == TopDrive::Mode::Velocity ? drive.velocity : 0.0),
-      drive_(drive) {
-    detail::checkIntegrator(name(), dt, drive, false);
-}
-
 void Gear5::start(State& s, const Request& request) {
     detail::placeBoundary(s, s, u_, 0.0);
     alpha0_ = engine_.velocityDependent() ? 3.0 / 20.0 : 3.0 / 16.0;

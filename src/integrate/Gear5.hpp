@@ -14,24 +14,16 @@
 
 namespace granshear {
 
-class Gear5 final : public Integrator {
+class Gear5 final : public KinematicIntegrator {
 public:
-    Gear5(Engine& engine, double dt, TopDrive drive);
+    Gear5(Engine& engine, double dt, TopDrive drive)
+        : KinematicIntegrator("gear5", engine, dt, drive) {}
     std::string name() const override { return "gear5"; }
     void start(State& state, const Request& request = {}) override;
     void step(State& state, const Request& sample = {}) override;
-    const Result& result() const override { return result_; }
-    double dt() const override { return dt_; }
-    long steps() const override { return steps_; }
 
 private:
-    Engine& engine_;
-    double dt_;
-    double u_;
-    TopDrive drive_;
     double alpha0_ = 3.0 / 16.0;
-    Result result_;
-    long steps_ = 0;
     /// r[k][2i] and r[k][2i+1]: x and y of disk i, k = 2 … 5 (r0 and r1 live in the state).
     std::vector<double> r_[6];
 };

@@ -38,6 +38,24 @@ public:
     double time() const { return static_cast<double>(steps()) * dt(); }
 };
 
+/// Common ground of the integrators that move boundaries kinematically (RK4, Gear): the
+/// engine, the step, the top's velocity, the last result and the step count.
+class KinematicIntegrator : public Integrator {
+public:
+    const Result& result() const override { return result_; }
+    double dt() const override { return dt_; }
+    long steps() const override { return steps_; }
+
+protected:
+    KinematicIntegrator(const std::string& name, Engine& engine, double dt, TopDrive drive);
+    Engine& engine_;
+    double dt_;
+    TopDrive drive_;
+    double u_; ///< top velocity (0 unless the drive is Velocity)
+    Result result_;
+    long steps_ = 0;
+};
+
 /// "velocity-verlet", "rk4" or "gear5"; the engine must already be prepared.
 std::unique_ptr<Integrator> makeIntegrator(const std::string& name, Engine& engine, double dt,
                                            TopDrive drive = {});

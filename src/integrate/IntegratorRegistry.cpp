@@ -20,6 +20,13 @@ std::unique_ptr<Integrator> makeIntegrator(const std::string& name, Engine& engi
                                 "' is unknown: allowed are velocity-verlet, rk4, gear5");
 }
 
+KinematicIntegrator::KinematicIntegrator(const std::string& name, Engine& engine, double dt,
+                                         TopDrive drive)
+    : engine_(engine), dt_(dt), drive_(drive),
+      u_(drive.mode == TopDrive::Mode::Velocity ? drive.velocity : 0.0) {
+    detail::checkIntegrator(name, dt, drive, false);
+}
+
 namespace detail {
 
 void placeBoundary(State& s, const State& start, double u, double h) {

@@ -2,11 +2,6 @@
 
 namespace granshear {
 
-RungeKutta4::RungeKutta4(Engine& engine, double dt, TopDrive drive)
-    : engine_(engine), dt_(dt), u_(drive.mode == TopDrive::Mode::Velocity ? drive.velocity : 0.0) {
-    detail::checkIntegrator(name(), dt, drive, false);
-}
-
 void RungeKutta4::start(State& s, const Request& request) {
     detail::placeBoundary(s, s, u_, 0.0);
     engine_.evaluate(s, request, result_);

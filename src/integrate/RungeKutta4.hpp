@@ -8,22 +8,16 @@
 
 namespace granshear {
 
-class RungeKutta4 final : public Integrator {
+class RungeKutta4 final : public KinematicIntegrator {
 public:
-    RungeKutta4(Engine& engine, double dt, TopDrive drive);
+    RungeKutta4(Engine& engine, double dt, TopDrive drive)
+        : KinematicIntegrator("rk4", engine, dt, drive) {}
     std::string name() const override { return "rk4"; }
     void start(State& state, const Request& request = {}) override;
     void step(State& state, const Request& sample = {}) override;
-    const Result& result() const override { return result_; }
-    double dt() const override { return dt_; }
-    long steps() const override { return steps_; }
 
 private:
-    Engine& engine_;
-    double dt_;
-    double u_;
-    Result result_, stage_;
-    long steps_ = 0;
+    Result stage_;
 };
 
 } // namespace granshear

@@ -67,14 +67,6 @@ State compressed(std::size_t n, double phi, double v, double scale = 1.0) {
     return s;
 }
 
-double maxDifference(const State& a, const State& b) {
-    double d = 0.0;
-    for (std::size_t i = 0; i < a.size(); ++i)
-        d = std::max({d, std::abs(nearestImage(a.x[i] - b.x[i], a.box.Lx, 1.0 / a.box.Lx)),
-                      std::abs(nearestImage(a.y[i] - b.y[i], a.box.Ly, 1.0 / a.box.Ly))});
-    return d;
-}
-
 double energy(Engine& e, const State& s) {
     Result r;
     e.evaluate(s, Request{.energy = true}, r);
@@ -156,8 +148,8 @@ int main(int argc, char** argv) {
                     const RunOut r = run(*engine, name, c.state, dt, c.T, true);
                     if (!r.stable) continue;
                     std::fprintf(wp, "%s,%g,%s,%g,%.6e,%.6e,%.6e,%ld,%ld\n", c.name.c_str(), b,
-                                 name.c_str(), dt, maxDifference(ref, r.s), r.seconds, cvodeSeconds,
-                                 rep.rhsEvaluations, rep.contactEvents);
+                                 name.c_str(), dt, maxDisplacement(ref, r.s), r.seconds,
+                                 cvodeSeconds, rep.rhsEvaluations, rep.contactEvents);
                 }
             }
             std::printf("work-precision: %s, b = %g done (%ld contact events)\n", c.name.c_str(), b,
