@@ -43,6 +43,11 @@ PreparedPacking packingFor(const Scene& sc, const std::string& fromFlag) {
     const State s = readDataFile(from, &info);
     PreparedPacking p = describePacking(s, info.h);
     p.phiQuench = info.phi;
+    EngineOptions eo;
+    eo.skin = sc.run.skin;
+    auto engine = makeEngine(sc.run.engine, eo);
+    engine->prepare(s, sc.interaction);
+    p.diagnostics = diagnosePacking(*engine, s); // as read: no quench was run
     return p;
 }
 
