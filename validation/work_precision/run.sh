@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # One command for the integrator study: builds, runs the work–precision and stability sweeps
-# against CVODE, and plots. Outputs in validation/work_precision/output/:
+# against CVODE (about 20 s), and plots. Outputs in validation/work_precision/output/:
 # work_precision.csv, work_precision.png, stability.csv, stability.md.
+# With --sheared [R] it also runs the sheared flow-curve point at several dt against dt/8 over R
+# realizations (default 6; about 6 minutes on 2 cores): sheared.csv, sheared.md.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 bash ci/build.sh > build.log 2>&1 || { cat build.log; exit 1; }
@@ -10,3 +12,9 @@ mkdir -p "$out"
 build/granshear_study_integrators "$out"
 /usr/bin/python3 validation/work_precision/plot.py "$out"
 cat "$out/stability.md"
+if [ "${1:-}" = "--sheared" ]; then
+  scratch=$(mktemp -d)
+  trap 'rm -rf "$scratch"' EXIT
+  /usr/bin/python3 validation/work_precision/sheared.py build/granshear "$scratch" "${2:-6}"
+  cp "$scratch/sheared.csv" "$scratch/sheared.md" "$out/"
+fi
