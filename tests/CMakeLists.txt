@@ -31,3 +31,10 @@ if(LMP_EXECUTABLE)
   set_tests_properties(lammps_read_data PROPERTIES LABELS physics TIMEOUT 120)
 endif()
 granshear_test(test_integrators physics)
+if(LMP_EXECUTABLE)
+  # Issue 5 case 1 at small N: forces, bulk virial and Σ from LAMMPS and both engines.
+  add_test(NAME lammps_forces COMMAND /usr/bin/python3
+    ${CMAKE_SOURCE_DIR}/validation/lammps/compare_forces.py $<TARGET_FILE:granshear>
+    ${LMP_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/lammps_forces 128)
+  set_tests_properties(lammps_forces PROPERTIES LABELS physics TIMEOUT 300)
+endif()

@@ -2,12 +2,14 @@
 /// exits with status 2 and writes nothing.
 
 #include "app/Demo.hpp"
+#include "io/AtomicFile.hpp"
 #include "io/DataFile.hpp"
 #include "protocols/Preparation.hpp"
 #include "protocols/ShearRun.hpp"
 #include "scene/Scene.hpp"
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include <cstdio>
 #include <exception>
@@ -91,6 +93,16 @@ int main(int argc, char** argv) {
     runCmd->add_option("--resume", resumeDir,
                        "continue the interrupted run in this directory from its checkpoint");
 
+    std::string forcesData, forcesOut = "forces.json", forcesEngine = "cells";
+    auto* forcesCmd = app.add_subcommand(
+        "forces", "Evaluate a packing file once: per-disk forces, virials, bulk stress (JSON)");
+    forcesCmd->add_option("data", forcesData, "LAMMPS data file")->required();
+    forcesCmd->add_option("scene", scenePath,
+                          "scene for the interaction (default: the embedded one)");
+    forcesCmd->add_option("-o,--output", forcesOut, "JSON file to write");
+    forcesCmd->add_option("--engine", forcesEngine, "engine")
+        ->check(CLI::IsMember({"cells", "reference"}));
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -104,6 +116,32 @@ int main(int argc, char** argv) {
                 return 0;
             }
             std::fputs(sceneToToml(sceneFrom(scenePath)).c_str(), stdout);
+            return 0;
+        }
+        if (*forcesCmd) {
+            const Scene sc = sceneFrom(scenePath);
+            const State s = readDataFile(forcesData);
+            EngineOptions eo;
+            eo.skin = sc.run.skin;
+            auto engine = makeEngine(forcesEngine, eo);
+            engine->prepare(s, sc.interaction);
+            Result r;
+            engine->evaluate(s, Request::all(), r);
+            auto tensor = [](const Tensor2& w) {
+                return nlohmann::json{{"xx", w.xx}, {"xy", w.xy}, {"yx", w.yx}, {"yy", w.yy}};
+            };
+            const nlohmann::json j = {{"engine", forcesEngine},
+                                      {"fx", r.fx},
+                                      {"fy", r.fy},
+                                      {"potential_energy", r.potentialEnergy},
+                                      {"virial_all", tensor(r.virialAll)},
+                                      {"virial_bulk", tensor(r.virialBulk)},
+                                      {"max_pair_force", r.maxPairForce},
+                                      {"top_force_x", r.topForceX},
+                                      {"bottom_force_x", r.bottomForceX},
+                                      {"Lx", s.box.Lx},
+                                      {"Ly", s.box.Ly}};
+            writeFileAtomically(forcesOut, j.dump(1) + "\n");
             return 0;
         }
         if (*prepareCmd) {
