@@ -38,3 +38,10 @@ if(LMP_EXECUTABLE)
     ${LMP_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/lammps_forces 128)
   set_tests_properties(lammps_forces PROPERTIES LABELS physics TIMEOUT 300)
 endif()
+if(LMP_EXECUTABLE)
+  # Issue 5 case 2 at small N: a damped periodic trajectory of 1000 steps against LAMMPS.
+  add_test(NAME lammps_trajectory COMMAND /usr/bin/python3
+    ${CMAKE_SOURCE_DIR}/validation/lammps/compare_trajectory.py $<TARGET_FILE:granshear>
+    ${LMP_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/lammps_trajectory 128 1000)
+  set_tests_properties(lammps_trajectory PROPERTIES LABELS physics TIMEOUT 300)
+endif()

@@ -9,53 +9,16 @@ diameter) for the bulk virial, and that over the volume for the bulk stress.
 usage: compare_forces.py GRANSHEAR LMP WORKDIR [N0 (256)]
 Prints a table and exits 1 if any comparison fails."""
 import json
-import math
 import os
 import random
 import subprocess
 import sys
 
+from lammps_common import read_data, with_velocities, lammps_header
+
 granshear, lmp, work = sys.argv[1], sys.argv[2], sys.argv[3]
 n0 = int(sys.argv[4]) if len(sys.argv) > 4 else 256
 os.makedirs(work, exist_ok=True)
-DAMPING = 0.0375
-
-
-def read_data(path):
-    lines = open(path).read().split("\n")
-    atoms, vel, section = {}, {}, None
-    for ln in lines[1:]:
-        w = ln.split("#")[0].split()
-        if not w:
-            continue
-        if w[0] in ("Atoms", "Velocities"):
-            section = w[0]
-            continue
-        if section == "Atoms" and len(w) == 10:
-            atoms[int(w[0])] = w
-        elif section == "Velocities" and len(w) == 7:
-            vel[int(w[0])] = w
-    return lines, atoms, vel
-
-
-def with_velocities(src, dst, rms, seed, top_u=0.01):
-    """Rewrites the Velocities section: bulk disks random (rms per component), top u, bottom 0."""
-    lines, atoms, _ = read_data(src)
-    rng = random.Random(seed)
-    out, section = [], None
-    for ln in lines:
-        w = ln.split()
-        if w and w[0] == "Velocities":
-            section = "Velocities"
-            out.append(ln)
-            continue
-        if section == "Velocities" and len(w) == 7:
-            t = int(atoms[int(w[0])][1])
-            vx, vy = (rng.gauss(0, rms), rng.gauss(0, rms)) if t <= 2 else ((top_u, 0.0) if t >= 5 else (0.0, 0.0))
-            out.append(f"{w[0]} {vx:.17g} {vy:.17g} 0 0 0 0")
-        else:
-            out.append(ln)
-    open(dst, "w").write("\n".join(out))
 
 
 def prepare(name, scene):
@@ -68,41 +31,14 @@ def prepare(name, scene):
     return final
 
 
-def lammps_input(data, walled, diam):
-    types = sorted(diam)
-    s = ["units lj", "dimension 2", "atom_style sphere", "comm_modify vel yes",
-         f"read_data {data}"]
-    if walled:
-        s.append("change_box all boundary p f p")
-    s += ["pair_style granular"]
-    for i in types:
-        for j in types:
-            if j < i:
-                continue
-            sig = 0.5 * (diam[i] + diam[j])
-            s.append(f"pair_coeff {i} {j} hooke {1.0 / sig**2:.17g} {DAMPING} tangential "
-                     f"linear_nohistory 0 0 damping velocity")
-    if walled:  # boundary disks never see each other
-        b = [t for t in types if t >= 3]
-        s += [f"neigh_modify exclude type {i} {j}" for i in b for j in b if j >= i]
-    s += ["neighbor 0.3 bin", "group bulk type 1 2",
-          "compute sa all stress/atom NULL pair"]
-    s += [f"compute s{c} bulk reduce sum c_sa[{k}]" for c, k in (("xx", 1), ("yy", 2), ("xy", 4))]
-    s += ["thermo_style custom step c_sxx c_syy c_sxy", "thermo_modify format float %.17g",
-          f"dump d all custom 1 {data}.forces id fx fy", "dump_modify d format float %.17g sort id",
-          "run 0",
-          'print "BULK_STRESS $(c_sxx:%.17g) $(c_syy:%.17g) $(c_sxy:%.17g)"']
-    return "\n".join(s) + "\n"
-
-
 def run_lammps(data):
-    _, atoms, _ = read_data(data)
-    diam = {}
-    for w in atoms.values():
-        diam[int(w[1])] = float(w[2])
-    walled = " walls 1" in open(data).readline()
     inp = data + ".in"
-    open(inp, "w").write(lammps_input(data, walled, diam))
+    body = ["group bulk type 1 2", "compute sa all stress/atom NULL pair"]
+    body += [f"compute s{c} bulk reduce sum c_sa[{k}]" for c, k in (("xx", 1), ("yy", 2), ("xy", 4))]
+    body += ["thermo_style custom step c_sxx c_syy c_sxy", "thermo_modify format float %.17g",
+             f"dump d all custom 1 {data}.forces id fx fy", "dump_modify d format float %.17g sort id",
+             "run 0", 'print "BULK_STRESS $(c_sxx:%.17g) $(c_syy:%.17g) $(c_sxy:%.17g)"']
+    open(inp, "w").write(lammps_header(data) + "\n".join(body) + "\n")
     out = subprocess.run([lmp, "-in", inp, "-log", "none"], check=True, capture_output=True,
                          text=True, cwd=work).stdout
     stress = next(ln for ln in out.splitlines() if ln.startswith("BULK_STRESS")).split()[1:]

@@ -1,0 +1,69 @@
+#!/usr/bin/python3
+"""LAMMPS as oracle, case 2 of issue 5: a quenched periodic packing at phi = 0.85 given random
+velocities (r.m.s. 1e-3), damped (b = 0.0375), run 1000 steps of dt = 0.05 by LAMMPS (fix nve,
+fix enforce2d) and by granshear (velocity Verlet, both engines). Final positions (nearest image)
+and velocities must agree to 1e-9.
+usage: compare_trajectory.py GRANSHEAR LMP WORKDIR [N0 (256)] [steps (1000)]"""
+import os
+import subprocess
+import sys
+
+from lammps_common import read_data, with_velocities, lammps_header
+
+granshear, lmp, work = sys.argv[1], sys.argv[2], sys.argv[3]
+n0 = int(sys.argv[4]) if len(sys.argv) > 4 else 256
+steps = int(sys.argv[5]) if len(sys.argv) > 5 else 1000
+dt = 0.05
+os.makedirs(work, exist_ok=True)
+
+
+
+def scene(engine):
+    return (f"[packing]\nN0 = {n0}\nwalls = false\n[shear]\nmode = \"none\"\n"
+            f"[run]\ntime = {steps * dt}\ndt = {dt}\nsample_every = {steps}\nprogress = false\n"
+            f"engine = \"{engine}\"\n")
+
+
+scene_path = os.path.join(work, "scene.toml")
+open(scene_path, "w").write(scene("cells"))
+quenched = os.path.join(work, "quenched.data")
+subprocess.run([granshear, "prepare", scene_path, "-o", quenched], check=True, stdout=subprocess.DEVNULL)
+start = os.path.join(work, "start.data")
+with_velocities(quenched, start, 1e-3, 11)
+
+# LAMMPS
+inp = os.path.join(work, "in.trajectory")
+open(inp, "w").write(lammps_header(start) + "\n".join([
+    "fix 1 all nve", "fix 2 all enforce2d", f"timestep {dt}", "thermo 0", f"run {steps}",
+    "write_dump all custom lammps_final.dump id x y vx vy modify format float %.17g sort id"]) + "\n")
+subprocess.run([lmp, "-in", inp, "-log", "none", "-screen", "none"], check=True, cwd=work)
+lines = open(os.path.join(work, "lammps_final.dump")).read().split("\n")
+first = lines.index("ITEM: ATOMS id x y vx vy") + 1
+lmp_state = {int(w[0]): [float(v) for v in w[1:]] for w in (ln.split() for ln in lines[first:]) if len(w) == 5}
+
+header = open(start).readline()
+L = float(header.split(" Lx ")[1].split()[0])
+
+
+def nearest(d):
+    return d - L * round(d / L)
+
+
+failures = 0
+print(f"{'engine':10} {'max |dx|':>10} {'max |dv|':>10} {'tolerance':>10}  result")
+for engine in ("cells", "reference"):
+    d = os.path.join(work, engine)
+    path = os.path.join(work, f"scene_{engine}.toml")
+    open(path, "w").write(scene(engine))
+    subprocess.run([granshear, "run", path, "--from", start, "-o", d], check=True,
+                   stdout=subprocess.DEVNULL)
+    _, atoms, vel = read_data(os.path.join(d, "final.data"))
+    dx = max(max(abs(nearest(float(atoms[i][4]) - lmp_state[i][0])),
+                 abs(nearest(float(atoms[i][5]) - lmp_state[i][1]))) for i in lmp_state)
+    dv = max(max(abs(float(vel[i][1]) - lmp_state[i][2]), abs(float(vel[i][2]) - lmp_state[i][3]))
+             for i in lmp_state)
+    ok = dx <= 1e-9 and dv <= 1e-9
+    failures += not ok
+    print(f"{engine:10} {dx:10.2e} {dv:10.2e} {1e-9:10.0e}  {'pass' if ok else 'FAIL'}")
+print(f"{2 - failures} passed, {failures} failed")
+sys.exit(1 if failures else 0)
