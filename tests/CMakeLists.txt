@@ -45,3 +45,10 @@ if(LMP_EXECUTABLE)
     ${LMP_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/lammps_trajectory 128 1000)
   set_tests_properties(lammps_trajectory PROPERTIES LABELS physics TIMEOUT 300)
 endif()
+if(LMP_EXECUTABLE)
+  # Issue 5 case 3 at small N: constant-velocity shear, Σ and wall stresses every step vs LAMMPS.
+  add_test(NAME lammps_shear COMMAND /usr/bin/python3
+    ${CMAKE_SOURCE_DIR}/validation/lammps/compare_shear.py $<TARGET_FILE:granshear>
+    ${LMP_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/lammps_shear 128 500)
+  set_tests_properties(lammps_shear PROPERTIES LABELS physics TIMEOUT 300)
+endif()
