@@ -52,3 +52,10 @@ if(LMP_EXECUTABLE)
     ${LMP_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/lammps_shear 128 500)
   set_tests_properties(lammps_shear PROPERTIES LABELS physics TIMEOUT 300)
 endif()
+if(LMP_EXECUTABLE)
+  # Issue 5 case 4 at small N: constant-force shear (fix aveforce) vs LAMMPS.
+  add_test(NAME lammps_force_shear COMMAND /usr/bin/python3
+    ${CMAKE_SOURCE_DIR}/validation/lammps/compare_shear.py $<TARGET_FILE:granshear>
+    ${LMP_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/lammps_force_shear 128 500 force)
+  set_tests_properties(lammps_force_shear PROPERTIES LABELS physics TIMEOUT 300)
+endif()

@@ -1,14 +1,16 @@
 #!/usr/bin/python3
-"""LAMMPS as oracle, case 3 of issue 5: constant-velocity shear of a walled packing. Every step:
-bulk Sigma (SPEC §4) and both wall stresses from LAMMPS and from granshear (both engines) must
-agree to 1e-8 of their scale for the first `steps` steps.
+"""LAMMPS as oracle, cases 3 and 4 of issue 5: shear of a walled packing at constant velocity
+(mode velocity) or under constant force (mode force: the top starts at rest, LAMMPS's
+fix aveforce F0/N_top per atom plus setforce NULL 0 0). Every step: bulk Sigma (SPEC §4) and both
+wall stresses, and in force mode the top's position and velocity, from LAMMPS and from granshear
+(both engines) must agree to 1e-8 of their scale for the first `steps` steps.
 
 LAMMPS: top and bottom held by fix setforce (the top moving at u), whose f_ID[1] is the wall's
 contact force (with thermo_modify norm no: in lj units LAMMPS otherwise divides extensive thermo
 output by the atom count); the bulk stress is the pair part of compute stress/atom summed over the bulk
 (S = -W) plus SPEC §4's profile-subtracted kinetic part, computed here from dumped velocities
 with the same stress bins (width 1.4 over [0, L_y), the last narrower, outside -> nearest).
-usage: compare_shear.py GRANSHEAR LMP WORKDIR [N0 (256)] [steps (500)]"""
+usage: compare_shear.py GRANSHEAR LMP WORKDIR [N0 (256)] [steps (500)] [velocity|force]"""
 import csv
 import math
 import os
@@ -20,13 +22,16 @@ from lammps_common import lammps_header
 granshear, lmp, work = sys.argv[1], sys.argv[2], sys.argv[3]
 n0 = int(sys.argv[4]) if len(sys.argv) > 4 else 256
 steps = int(sys.argv[5]) if len(sys.argv) > 5 else 500
-dt, rate, width = 0.05, 1e-3, 1.4
+mode = sys.argv[6] if len(sys.argv) > 6 else "velocity"
+dt, rate, stress, width = 0.05, 1e-3, 4e-4, 1.4
 os.makedirs(work, exist_ok=True)
 
 
 def scene(engine):
-    # strain = steps * dt * rate gives `steps` steps; sample every step.
-    return (f"[packing]\nN0 = {n0}\n[shear]\nrate = {rate}\n[run]\nstrain = {steps * dt * rate!r}\n"
+    # Velocity mode: strain = steps * dt * rate gives `steps` steps; force mode: time. Sample every step.
+    shear = (f"rate = {rate}" if mode == "velocity" else f"mode = \"force\"\nstress = {stress}")
+    length = (f"strain = {steps * dt * rate!r}" if mode == "velocity" else f"time = {steps * dt!r}")
+    return (f"[packing]\nN0 = {n0}\n[shear]\n{shear}\n[run]\n{length}\n"
             f"dt = {dt}\nsample_every = 1\nbin_width = {width}\nprogress = false\nengine = \"{engine}\"\n")
 
 
@@ -39,13 +44,20 @@ Lx = float(header[header.index("Lx") + 1])
 Ly = float(header[header.index("Ly") + 1])
 u = rate * Ly
 
+ntop = sum(1 for ln in open(start) if len(ln.split()) == 10 and ln.split()[1] in ("5", "6"))
+if mode == "velocity":
+    top = [f"velocity top set {u!r} 0 0 units box", "fix 2 top setforce 0 0 0"]
+else:  # F0 = Sigma L_x, given per atom; NULL leaves x alone in setforce (SPEC §7)
+    top = ["velocity top set 0 0 0 units box", f"fix 2 top aveforce {stress * Lx / ntop!r} NULL NULL",
+           "fix 5 top setforce NULL 0.0 0.0"]
 inp = os.path.join(work, "in.shear")
 open(inp, "w").write(lammps_header(start) + "\n".join([
-    "group bulk type 1 2", "group bottom type 3 4", "group top type 5 6",
-    f"velocity top set {u!r} 0 0 units box", "velocity bottom set 0 0 0 units box",
-    "fix 1 all nve", "fix 2 top setforce 0 0 0", "fix 3 bottom setforce 0 0 0", "fix 4 all enforce2d",
+    "group bulk type 1 2", "group bottom type 3 4", "group top type 5 6"] + top + [
+    "velocity bottom set 0 0 0 units box",
+    "fix 1 all nve", "fix 3 bottom setforce 0 0 0", "fix 4 all enforce2d",
     f"timestep {dt}", "compute sa bulk stress/atom NULL pair", "compute sxy bulk reduce sum c_sa[4]",
-    "thermo 1", "thermo_style custom step f_2[1] f_3[1] c_sxy",
+    "variable tx equal xcm(top,x)", "variable tv equal vcm(top,x)",
+    "thermo 1", "thermo_style custom step f_2[1] f_3[1] c_sxy v_tx v_tv",
     "thermo_modify norm no format float %.17g",
     "dump d bulk custom 1 bulk.dump id y vx vy", "dump_modify d format float %.17g sort id",
     f"run {steps}"]) + "\n")
@@ -58,7 +70,7 @@ for ln in log:
     if w[:1] == ["Step"]:
         on = True
         continue
-    if on and len(w) == 4 and w[0].isdigit():
+    if on and len(w) == 6 and w[0].isdigit():
         thermo[int(w[0])] = [float(x) for x in w[1:]]
     elif on and w[:1] == ["Loop"]:
         break
@@ -108,6 +120,9 @@ for engine in ("cells", "reference"):
         "bottom wall stress": ([float(ours[s]["bottom_wall_stress"]) for s in common],
                                [thermo[s][1] / Lx for s in common]),
     }
+    if mode == "force":
+        series["top x"] = ([float(ours[s]["top_x"]) for s in common], [thermo[s][3] for s in common])
+        series["top velocity"] = ([float(ours[s]["top_vx"]) for s in common], [thermo[s][4] for s in common])
     for q, (a, b) in series.items():
         scale = max(max(abs(x) for x in b), 1e-300)
         rel = [abs(x - y) / scale for x, y in zip(a, b)]
@@ -115,5 +130,5 @@ for engine in ("cells", "reference"):
         ok = max(rel) <= 1e-8 and len(common) >= steps
         failures += not ok
         print(f"{engine:10} {q:18} {max(rel):12.2e} {1e-8:10.0e}  {str(first):>16}   {'pass' if ok else 'FAIL'}")
-print(f"{6 - failures} passed, {failures} failed")
+print(f"{(6 if mode == 'velocity' else 10) - failures} passed, {failures} failed")
 sys.exit(1 if failures else 0)
