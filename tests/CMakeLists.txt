@@ -59,3 +59,10 @@ if(LMP_EXECUTABLE)
     ${LMP_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/lammps_force_shear 128 500 force)
   set_tests_properties(lammps_force_shear PROPERTIES LABELS physics TIMEOUT 300)
 endif()
+if(LMP_EXECUTABLE)
+  # Issue 5 case 5 (first part): LAMMPS's tabulated harmonic energy at granshear's minimum.
+  add_test(NAME lammps_quench COMMAND /usr/bin/python3
+    ${CMAKE_SOURCE_DIR}/validation/lammps/compare_quench.py $<TARGET_FILE:granshear>
+    ${LMP_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/lammps_quench 128 20000)
+  set_tests_properties(lammps_quench PROPERTIES LABELS physics TIMEOUT 300)
+endif()

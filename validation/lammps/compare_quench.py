@@ -1,0 +1,88 @@
+#!/usr/bin/python3
+"""LAMMPS as oracle, case 5 of issue 5: the quench. pair granular tallies no energy, so LAMMPS
+sees the harmonic potential V = (1/2)(1 - r/sigma)^2 through pair_style table (linear, N points,
+interpolated in r^2). First the table's own interpolation error is measured on single pairs; then
+LAMMPS evaluates energy and max force at granshear's CG minimum, which must agree within that
+error, and LAMMPS's max force there must be at the table's error level. (Still to come: LAMMPS's
+own CG from the same random start, its energy per disk beside ours.) usage: compare_quench.py GRANSHEAR LMP WORKDIR [N0 (256)] [N (20000)]"""
+import json
+import os
+import subprocess
+import sys
+
+from lammps_common import read_data
+
+granshear, lmp, work = sys.argv[1], sys.argv[2], sys.argv[3]
+n0 = int(sys.argv[4]) if len(sys.argv) > 4 else 256
+npts = int(sys.argv[5]) if len(sys.argv) > 5 else 20000
+os.makedirs(work, exist_ok=True)
+
+
+def table_file(path, sigmas):
+    """One table per contact distance: r from sigma/npts to sigma, V and F = -dV/dr exact."""
+    with open(path, "w") as f:
+        for sig in sigmas:
+            f.write(f"\nS{sig:.6f}\nN {npts}\n\n")
+            for k in range(1, npts + 1):
+                r = sig * k / npts
+                f.write(f"{k} {r:.17g} {0.5 * (1 - r / sig) ** 2:.17g} {(1 - r / sig) / sig:.17g}\n")
+
+
+def lammps(data, body):
+    _, atoms, _ = read_data(data)
+    diam = {int(w[1]): float(w[2]) for w in atoms.values()}
+    types = sorted(diam)
+    sig = {(i, j): 0.5 * (diam[i] + diam[j]) for i in types for j in types if j >= i}
+    tab = os.path.join(work, "harmonic.table")
+    table_file(tab, sorted(set(sig.values())))
+    s = ["units lj", "dimension 2", "atom_style sphere", f"read_data {data}",
+         f"pair_style table linear {npts}"]
+    s += [f"pair_coeff {i} {j} {tab} S{v:.6f} {v!r}" for (i, j), v in sig.items()]
+    s += ["neighbor 0.3 bin", "thermo_modify norm no format float %.17g"] + body
+    inp = data + ".in"
+    open(inp, "w").write("\n".join(s) + "\n")
+    return subprocess.run([lmp, "-in", inp, "-log", "none"], check=True, capture_output=True,
+                          text=True, cwd=work).stdout
+
+
+def value(out, key):
+    return float(next(ln for ln in out.splitlines() if ln.startswith(key)).split()[1])
+
+
+scene = os.path.join(work, "scene.toml")
+open(scene, "w").write(f"[packing]\nN0 = {n0}\nwalls = false\n[shear]\nmode = \"none\"\n[run]\ntime = 1\n")
+data = os.path.join(work, "minimum.data")
+subprocess.run([granshear, "prepare", scene, "-o", data], check=True, stdout=subprocess.DEVNULL)
+subprocess.run([granshear, "forces", data, "-o", data + ".json"], check=True)
+ours = json.load(open(data + ".json"))
+n = len(ours["fx"])
+body = ["compute pe all pe", "variable ff atom fx*fx+fy*fy",
+        "compute fm all reduce max v_ff", "thermo_style custom step c_pe c_fm", "run 0",
+        'print "ENERGY $(c_pe:%.17g)"', 'print "FMAX2 $(c_fm:%.17g)"']
+out = lammps(data, body)
+e_lmp, fmax_lmp = value(out, "ENERGY"), value(out, "FMAX2") ** 0.5
+e_ours = ours["potential_energy"]
+
+# The table's own error on single pairs: energy at overlaps 0.001–0.3 of sigma = 1.2, relative
+# to the exact energy there (largest at small overlaps, where V is small).
+single = os.path.join(work, "pair.data")
+worst = 0.0
+for overlap in (0.001, 0.01, 0.1, 0.3):
+    r = 1.2 * (1 - overlap)
+    open(single, "w").write(
+        f"LAMMPS data file: granshear N0 2 Lx 10 Ly 10 h 0 phi 0 seed 0 walls 0\n\n2 atoms\n2 atom types\n\n"
+        f"0 10 xlo xhi\n0 10 ylo yhi\n-0.5 0.5 zlo zhi\n\nAtoms # sphere\n\n"
+        f"1 1 1 1.9098593171027440 5 5 0 0 0 0\n2 2 1.4 0.69599829340 {5 + r!r} 5 0 0 0 0\n")
+    o = lammps(single, body)
+    exact = 0.5 * overlap ** 2
+    worst = max(worst, abs(value(o, "ENERGY") - exact) / exact)
+
+tol_e = 10 * worst * abs(e_ours) + 1e-15
+print(f"table interpolation error on single pairs (N = {npts}): {worst:.2e} relative")
+print(f"energy at granshear's minimum: granshear {e_ours:.12e}, LAMMPS {e_lmp:.12e}, "
+      f"diff {abs(e_lmp - e_ours):.2e} (allowed {tol_e:.2e})")
+print(f"max force at granshear's minimum: LAMMPS {fmax_lmp:.2e} (table error scale "
+      f"{worst * ours['max_pair_force']:.2e})")
+ok = abs(e_lmp - e_ours) <= tol_e and fmax_lmp <= 10 * worst * max(ours["max_pair_force"], 1e-12) + 1e-12
+print(f"{1 if ok else 0} passed, {0 if ok else 1} failed")
+sys.exit(0 if ok else 1)
