@@ -18,51 +18,36 @@ granshear_test(test_quench fast)
 granshear_test(test_trajectory physics)
 granshear_test(test_scene fast)
 granshear_test(test_shear_run fast)
+granshear_test(test_integrators physics)
 
 # The command line end to end (exit statuses, refusals, signals, resume).
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:granshear>)
 set_tests_properties(cli PROPERTIES LABELS physics TIMEOUT 300)
 
-# LAMMPS (the oracle, run as a program) reads granshear's packing files.
+# LAMMPS (the oracle, run as a program, never linked) against granshear, at small N.
 find_program(LMP_EXECUTABLE lmp)
 if(LMP_EXECUTABLE)
-  add_test(NAME lammps_read_data COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lammps_read_test.sh
-    $<TARGET_FILE:granshear> ${LMP_EXECUTABLE})
-  set_tests_properties(lammps_read_data PROPERTIES LABELS physics TIMEOUT 120)
-endif()
-granshear_test(test_integrators physics)
-if(LMP_EXECUTABLE)
-  # Issue 5 case 1 at small N: forces, bulk virial and Σ from LAMMPS and both engines.
-  add_test(NAME lammps_forces COMMAND /usr/bin/python3
-    ${CMAKE_SOURCE_DIR}/validation/lammps/compare_forces.py $<TARGET_FILE:granshear>
+  function(granshear_lammps_test name)
+    add_test(NAME ${name} COMMAND ${ARGN})
+    set_tests_properties(${name} PROPERTIES LABELS physics TIMEOUT 300)
+  endfunction()
+  set(lmp_py /usr/bin/python3)
+  set(lmp_dir ${CMAKE_SOURCE_DIR}/validation/lammps)
+  set(gs $<TARGET_FILE:granshear>)
+  # LAMMPS reads our packing and dump files (SPEC §2b).
+  granshear_lammps_test(lammps_read_data bash ${CMAKE_CURRENT_SOURCE_DIR}/lammps_read_test.sh
+    ${gs} ${LMP_EXECUTABLE})
+  # Issue 5 case 1: forces, bulk virial and Σ; case 2: a damped 1000-step trajectory.
+  granshear_lammps_test(lammps_forces ${lmp_py} ${lmp_dir}/compare_forces.py ${gs}
     ${LMP_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/lammps_forces 128)
-  set_tests_properties(lammps_forces PROPERTIES LABELS physics TIMEOUT 300)
-endif()
-if(LMP_EXECUTABLE)
-  # Issue 5 case 2 at small N: a damped periodic trajectory of 1000 steps against LAMMPS.
-  add_test(NAME lammps_trajectory COMMAND /usr/bin/python3
-    ${CMAKE_SOURCE_DIR}/validation/lammps/compare_trajectory.py $<TARGET_FILE:granshear>
+  granshear_lammps_test(lammps_trajectory ${lmp_py} ${lmp_dir}/compare_trajectory.py ${gs}
     ${LMP_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/lammps_trajectory 128 1000)
-  set_tests_properties(lammps_trajectory PROPERTIES LABELS physics TIMEOUT 300)
-endif()
-if(LMP_EXECUTABLE)
-  # Issue 5 case 3 at small N: constant-velocity shear, Σ and wall stresses every step vs LAMMPS.
-  add_test(NAME lammps_shear COMMAND /usr/bin/python3
-    ${CMAKE_SOURCE_DIR}/validation/lammps/compare_shear.py $<TARGET_FILE:granshear>
+  # Cases 3 and 4: shear at constant velocity and at constant force, every step.
+  granshear_lammps_test(lammps_shear ${lmp_py} ${lmp_dir}/compare_shear.py ${gs}
     ${LMP_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/lammps_shear 128 500)
-  set_tests_properties(lammps_shear PROPERTIES LABELS physics TIMEOUT 300)
-endif()
-if(LMP_EXECUTABLE)
-  # Issue 5 case 4 at small N: constant-force shear (fix aveforce) vs LAMMPS.
-  add_test(NAME lammps_force_shear COMMAND /usr/bin/python3
-    ${CMAKE_SOURCE_DIR}/validation/lammps/compare_shear.py $<TARGET_FILE:granshear>
+  granshear_lammps_test(lammps_force_shear ${lmp_py} ${lmp_dir}/compare_shear.py ${gs}
     ${LMP_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/lammps_force_shear 128 500 force)
-  set_tests_properties(lammps_force_shear PROPERTIES LABELS physics TIMEOUT 300)
-endif()
-if(LMP_EXECUTABLE)
-  # Issue 5 case 5 (first part): LAMMPS's tabulated harmonic energy at granshear's minimum.
-  add_test(NAME lammps_quench COMMAND /usr/bin/python3
-    ${CMAKE_SOURCE_DIR}/validation/lammps/compare_quench.py $<TARGET_FILE:granshear>
+  # Case 5 (first part): the tabulated harmonic energy at granshear's minimum.
+  granshear_lammps_test(lammps_quench ${lmp_py} ${lmp_dir}/compare_quench.py ${gs}
     ${LMP_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/lammps_quench 128 20000)
-  set_tests_properties(lammps_quench PROPERTIES LABELS physics TIMEOUT 300)
 endif()
