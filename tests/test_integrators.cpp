@@ -8,6 +8,7 @@
 #include "core/Random.hpp"
 #include "integrate/CvodeReference.hpp"
 #include "integrate/Integrator.hpp"
+#include "quench/Placement.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -45,11 +46,7 @@ State smoothSystem(Engine& e) {
     const State packed = quenchedPacking(16, 1.2, 41, e);
     for (std::uint64_t seed = 42; seed < 142; ++seed) {
         State s = packed;
-        Random rng(seed);
-        for (std::size_t i = 0; i < s.size(); ++i) {
-            s.vx[i] = 0.005 * rng.normal();
-            s.vy[i] = 0.005 * rng.normal();
-        }
+        randomVelocities(s, 0.005, seed);
         bool smooth = true;
         for (double b : {0.0, 0.0375}) {
             State t = s;

@@ -6,19 +6,12 @@
 
 #include "core/Random.hpp"
 #include "integrate/VelocityVerlet.hpp"
+#include "quench/Placement.hpp"
 
 #include <cmath>
 
 namespace granshear::test {
 namespace {
-
-void randomVelocities(State& s, double rms, std::uint64_t seed) {
-    Random rng(seed);
-    for (std::size_t i = 0; i < s.size(); ++i) {
-        s.vx[i] = rms * rng.normal();
-        s.vy[i] = rms * rng.normal();
-    }
-}
 
 double kinetic(const State& s) {
     double k = 0.0;

@@ -40,11 +40,7 @@ int runDemo(const DemoOptions& o) {
                 diag.energy, diag.maxForce, diag.pressure, diag.contactNumber, diag.rattlers,
                 diag.unjammed ? ", UNJAMMED" : "");
 
-    Random rng(o.seed + 1);
-    for (std::size_t i = 0; i < state.size(); ++i) {
-        state.vx[i] = o.velocityRms * rng.normal();
-        state.vy[i] = o.velocityRms * rng.normal();
-    }
+    randomVelocities(state, o.velocityRms, o.seed + 1);
 
     // Forces of the same state from both engines.
     auto reference = makeEngine("reference");

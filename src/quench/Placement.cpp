@@ -35,6 +35,14 @@ State randomPlacement(std::size_t n, const Box& box, std::uint64_t seed, double 
     return s;
 }
 
+void randomVelocities(State& s, double rms, std::uint64_t seed) {
+    Random rng(seed);
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        s.vx[i] = rms * rng.normal();
+        s.vy[i] = rms * rng.normal();
+    }
+}
+
 double packingFraction(const State& s) {
     double area = 0.0;
     for (double d : s.diameter) area += 0.25 * std::numbers::pi * d * d;

@@ -18,6 +18,10 @@ double squareSideFor(std::size_t n, double phi, double sizeRatio);
 /// the rest large (σ = sizeRatio); all of mass 1 and role Bulk. The seed fixes every bit.
 State randomPlacement(std::size_t n, const Box& box, std::uint64_t seed, double sizeRatio = 1.4);
 
+/// Sets every disk's velocity components to independent normal deviates of r.m.s. `rms`
+/// (drawn v_x then v_y, disk by disk, from the seed).
+void randomVelocities(State& state, double rms, std::uint64_t seed);
+
 /// Packing fraction Σ π σ_i²/4 / (Lx Ly).
 double packingFraction(const State& state);
 

@@ -49,11 +49,7 @@ int main(int argc, char** argv) {
                         q.converged ? "converged" : "NOT converged", opt.forceTolerance,
                         q.iterations, since(t0));
         }
-        Random rng(2);
-        for (std::size_t i = 0; i < n; ++i) {
-            packing.vx[i] = 0.05 * rng.normal();
-            packing.vy[i] = 0.05 * rng.normal();
-        }
+        randomVelocities(packing, 0.05, 2);
         for (const char* name : {"reference", "cells"}) {
             if (std::string(name) == "reference" && n > maxReferenceN) continue;
             for (double b : {0.0, 0.0375}) {
@@ -90,11 +86,7 @@ int main(int argc, char** argv) {
             opt.forceTolerance = 1e-6;
             minimizeConjugateGradient(*cells, s, opt);
         }
-        Random rng(4);
-        for (std::size_t i = 0; i < n; ++i) {
-            s.vx[i] = 0.05 * rng.normal();
-            s.vy[i] = 0.05 * rng.normal();
-        }
+        randomVelocities(s, 0.05, 4);
         struct Case {
             const char* name;
             double damping;

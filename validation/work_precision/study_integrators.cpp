@@ -48,8 +48,7 @@ State headOn() {
 State periodicGas(std::size_t n, double phi, std::uint64_t seed, double v) {
     const double L = std::max(3.5, squareSideFor(n, phi, 1.4));
     State s = randomPlacement(n, Box{L, L, true}, seed);
-    Random rng(seed + 100);
-    for (std::size_t i = 0; i < n; ++i) s.vx[i] = v * rng.normal(), s.vy[i] = v * rng.normal();
+    randomVelocities(s, v, seed + 100);
     return s;
 }
 
@@ -62,8 +61,7 @@ State compressed(std::size_t n, double phi, double v, double scale = 1.0) {
     MinimizeOptions o;
     o.forceTolerance = 1e-10;
     minimizeConjugateGradient(*e, s, o);
-    Random rng(8);
-    for (std::size_t i = 0; i < n; ++i) s.vx[i] = v * rng.normal(), s.vy[i] = v * rng.normal();
+    randomVelocities(s, v, 8);
     return s;
 }
 
