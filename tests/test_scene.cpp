@@ -5,6 +5,7 @@
 
 #include "io/DataFile.hpp"
 #include "protocols/Preparation.hpp"
+#include "quench/Minimizer.hpp"
 #include "quench/Placement.hpp"
 #include "scene/Scene.hpp"
 
@@ -132,6 +133,27 @@ TEST(Preparation, SplitsTheQuenchBoxIntoWallsAndBulk) {
     }
     // The same seed gives the same packing.
     EXPECT_EQ(preparePacking(sc).state.x, p.state.x);
+}
+
+TEST(Preparation, MinimizerNoneKeepsTheRandomPlacementTheQuenchStartsFrom) {
+    const std::string tail =
+        "N0 = 64\nseed = 3\nwalls = false\n[shear]\nmode = \"none\"\n[run]\ntime = 1\n";
+    const Scene sc = parseScene("[packing]\n" + tail, "cg");
+    const Scene raw = parseScene("[packing]\nminimizer = \"none\"\n" + tail, "none");
+    const PreparedPacking quenched = preparePacking(sc), placed = preparePacking(raw);
+    EXPECT_EQ(placed.quench.method, "none");
+    EXPECT_EQ(placed.quench.iterations, 0);
+    EXPECT_EQ(placed.state.size(), quenched.state.size());
+    // Overlapping (energy far above the minimum's) and not at the quenched positions.
+    EXPECT_GT(placed.diagnostics.energy, 10 * quenched.diagnostics.energy);
+    EXPECT_GT(placed.diagnostics.maxForce, 1e-3);
+    EXPECT_NE(placed.state.x, quenched.state.x);
+    // Quenching the placement reproduces the quenched packing exactly.
+    State s = placed.state;
+    auto engine = makeEngine("cells", {});
+    engine->prepare(s, sc.interaction);
+    ASSERT_TRUE(minimizeConjugateGradient(*engine, s).converged);
+    EXPECT_EQ(s.x, quenched.state.x);
 }
 
 } // namespace

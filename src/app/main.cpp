@@ -31,7 +31,10 @@ void printPreparation(const PreparedPacking& p) {
     std::printf("  phi (quench box) = %.6f, phi (bulk) = %.6f\n", p.phiQuench, p.phiBulk);
     if (!p.quench.method.empty())
         std::printf("  quench (%s): %s, %ld iterations\n", p.quench.method.c_str(),
-                    p.quench.converged ? "converged" : "NOT converged", p.quench.iterations);
+                    p.quench.method == "none" ? "skipped (random placement)"
+                    : p.quench.converged      ? "converged"
+                                              : "NOT converged",
+                    p.quench.iterations);
     std::printf("  energy %.10e, max force %.3e, pressure %.6e, z (no rattlers) %.4f, rattlers "
                 "%ld%s\n",
                 d.energy, d.maxForce, d.pressure, d.contactNumber, d.rattlers,

@@ -61,11 +61,17 @@ PreparedPacking preparePacking(const Scene& sc) {
         throw SceneError(sc.source + ": [packing] N0 = " + std::to_string(ps.N0) +
                          " is too small for this box: " + e.what());
     }
-    MinimizeOptions mo;
-    mo.forceTolerance = ps.forceTolerance;
     PreparedPacking p;
-    p.quench = ps.minimizer == "fire" ? minimizeFire(*engine, s, mo)
-                                      : minimizeConjugateGradient(*engine, s, mo);
+    if (ps.minimizer == "none") {
+        // The random placement itself, overlaps and all: the start another code's quench is
+        // compared from (the LAMMPS oracle's CG).
+        p.quench.method = "none";
+    } else {
+        MinimizeOptions mo;
+        mo.forceTolerance = ps.forceTolerance;
+        p.quench = ps.minimizer == "fire" ? minimizeFire(*engine, s, mo)
+                                          : minimizeConjugateGradient(*engine, s, mo);
+    }
     p.diagnostics = diagnosePacking(*engine, s);
     if (ps.walls) {
         // Quench box y ∈ [0, L + 2h) becomes [−h, L + h); then y stops being periodic.

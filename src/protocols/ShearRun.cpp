@@ -76,7 +76,7 @@ std::string dumpFrame(const State& s, long step, double h) {
     for (std::size_t i = 0; i < s.size(); ++i) {
         const int size = s.diameter[i] == dSmall ? 0 : 1;
         const int type = (s.role[i] == Role::Bulk ? 1 : s.role[i] == Role::Bottom ? 3 : 5) + size;
-        std::snprintf(buf, sizeof buf, "%zu %d %.10g %.10g 0 %.10g %.10g %.10g\n", i + 1, type,
+        std::snprintf(buf, sizeof buf, "%zu %d %.17g %.17g 0 %.17g %.17g %.17g\n", i + 1, type,
                       s.x[i], s.y[i], s.vx[i], s.vy[i], 0.5 * s.diameter[i]);
         o << buf;
     }

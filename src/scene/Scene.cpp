@@ -163,7 +163,7 @@ Scene parseScene(const std::string& text, const std::string& source) {
         r.seed("seed", s.packing.seed);
         r.real("boundary_thickness", s.packing.boundaryThickness, 0.0, 1e6);
         r.boolean("walls", s.packing.walls);
-        r.text("minimizer", s.packing.minimizer, {"cg", "fire"});
+        r.text("minimizer", s.packing.minimizer, {"cg", "fire", "none"});
         r.real("force_tolerance", s.packing.forceTolerance, 0.0, 1.0, true);
         r.finish();
     }

@@ -8,13 +8,12 @@ Tolerance: 1e-10 of the largest pair force for forces; 1e-10 of (largest pair fo
 diameter) for the bulk virial, and that over the volume for the bulk stress.
 usage: compare_forces.py GRANSHEAR LMP WORKDIR [N0 (256)]
 Prints a table and exits 1 if any comparison fails."""
-import json
 import os
 import random
 import subprocess
 import sys
 
-from lammps_common import read_data, with_velocities, lammps_header
+from lammps_common import compare_state, finish, read_data, with_velocities
 
 granshear, lmp, work = sys.argv[1], sys.argv[2], sys.argv[3]
 n0 = int(sys.argv[4]) if len(sys.argv) > 4 else 256
@@ -29,27 +28,6 @@ def prepare(name, scene):
     final = os.path.join(work, name + ".data")
     with_velocities(data, final, 1e-2, hash(name) % 1000)
     return final
-
-
-def run_lammps(data):
-    inp = data + ".in"
-    body = ["group bulk type 1 2", "compute sa all stress/atom NULL pair"]
-    body += [f"compute s{c} bulk reduce sum c_sa[{k}]" for c, k in (("xx", 1), ("yy", 2), ("xy", 4))]
-    body += ["thermo_style custom step c_sxx c_syy c_sxy", "thermo_modify format float %.17g",
-             f"dump d all custom 1 {data}.forces id fx fy", "dump_modify d format float %.17g sort id",
-             "run 0", 'print "BULK_STRESS $(c_sxx:%.17g) $(c_syy:%.17g) $(c_sxy:%.17g)"']
-    open(inp, "w").write(lammps_header(data) + "\n".join(body) + "\n")
-    out = subprocess.run([lmp, "-in", inp, "-log", "none"], check=True, capture_output=True,
-                         text=True, cwd=work).stdout
-    stress = next(ln for ln in out.splitlines() if ln.startswith("BULK_STRESS")).split()[1:]
-    forces = {}
-    lines = open(data + ".forces").read().split("\n")
-    start = lines.index("ITEM: ATOMS id fx fy") + 1
-    for ln in lines[start:]:
-        w = ln.split()
-        if len(w) == 3:
-            forces[int(w[0])] = (float(w[1]), float(w[2]))
-    return forces, [float(x) for x in stress]
 
 
 states = {
@@ -77,27 +55,6 @@ dilute = os.path.join(work, "dilute.data")
 open(dilute, "w").write("\n".join(out))
 states["dilute random"] = dilute
 
-failures = 0
-print(f"{'case':22} {'engine':10} {'quantity':12} {'max diff':>10} {'tolerance':>10}  result")
-for name, data in states.items():
-    lf, ls = run_lammps(data)
-    for engine in ("reference", "cells"):
-        fj = os.path.join(work, f"{os.path.basename(data)}.{engine}.json")
-        subprocess.run([granshear, "forces", data, "--engine", engine, "-o", fj], check=True)
-        g = json.load(open(fj))
-        fmax = g["max_pair_force"]
-        dmax = 1.4
-        df = max(max(abs(g["fx"][i - 1] - lf[i][0]), abs(g["fy"][i - 1] - lf[i][1])) for i in lf)
-        wb = g["virial_bulk"]
-        # LAMMPS's per-atom stress is minus the virial: S_ab = -W_ab (pair part).
-        dw = max(abs(ls[0] + wb["xx"]), abs(ls[1] + wb["yy"]), abs(ls[2] + wb["xy"]))
-        V = g["Lx"] * g["Ly"]
-        dsigma = abs(ls[2] / V - (-wb["xy"] / V))
-        for quantity, diff, tol in (("forces", df, 1e-10 * fmax),
-                                    ("bulk virial", dw, 1e-10 * fmax * dmax),
-                                    ("bulk Sigma", dsigma, 1e-10 * fmax * dmax / V)):
-            ok = diff <= tol
-            failures += not ok
-            print(f"{name:22} {engine:10} {quantity:12} {diff:10.2e} {tol:10.2e}  {'pass' if ok else 'FAIL'}")
-print(f"{sum(1 for _ in states) * 6 - failures} passed, {failures} failed")
-sys.exit(1 if failures else 0)
+finish("1 forces", [(f"{name}, {engine}", quantity, diff, tol, diff <= tol)
+                   for name, data in states.items()
+                   for engine, quantity, diff, tol in compare_state(granshear, lmp, data)])

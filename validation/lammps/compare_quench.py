@@ -3,18 +3,23 @@
 sees the harmonic potential V = (1/2)(1 - r/sigma)^2 through pair_style table (linear, N points,
 interpolated in r^2). First the table's own interpolation error is measured on single pairs; then
 LAMMPS evaluates energy and max force at granshear's CG minimum, which must agree within that
-error, and LAMMPS's max force there must be at the table's error level. (Still to come: LAMMPS's
-own CG from the same random start, its energy per disk beside ours.) usage: compare_quench.py GRANSHEAR LMP WORKDIR [N0 (256)] [N (20000)]"""
+error, and LAMMPS's max force there must be at the table's error level. Then LAMMPS's own CG
+(min_style cg with the force-only line search: the energy line search stalls on the table's
+noise at max force ~1e-5; max-norm force tolerance 1e-12 as ours) quenches the same random
+placements (granshear's minimizer = "none"), one per seed.
+usage: compare_quench.py GRANSHEAR LMP WORKDIR [N0 (256)] [N (20000)] [seeds (8)]"""
 import json
+import math
 import os
 import subprocess
 import sys
 
-from lammps_common import read_data
+from lammps_common import DUMP_STATE, finish, read_data, read_dump, write_state
 
 granshear, lmp, work = sys.argv[1], sys.argv[2], sys.argv[3]
 n0 = int(sys.argv[4]) if len(sys.argv) > 4 else 256
 npts = int(sys.argv[5]) if len(sys.argv) > 5 else 20000
+seeds = int(sys.argv[6]) if len(sys.argv) > 6 else 8
 os.makedirs(work, exist_ok=True)
 
 
@@ -83,6 +88,59 @@ print(f"energy at granshear's minimum: granshear {e_ours:.12e}, LAMMPS {e_lmp:.1
       f"diff {abs(e_lmp - e_ours):.2e} (allowed {tol_e:.2e})")
 print(f"max force at granshear's minimum: LAMMPS {fmax_lmp:.2e} (table error scale "
       f"{worst * ours['max_pair_force']:.2e})")
-ok = abs(e_lmp - e_ours) <= tol_e and fmax_lmp <= 10 * worst * max(ours["max_pair_force"], 1e-12) + 1e-12
-print(f"{1 if ok else 0} passed, {0 if ok else 1} failed")
-sys.exit(0 if ok else 1)
+scale_f = 10 * worst * max(ours["max_pair_force"], 1e-12) + 1e-12
+table = [("table on single pairs", "relative energy error", worst, None, True),
+         ("granshear's minimum", "relative energy diff", abs(e_lmp - e_ours) / abs(e_ours),
+          tol_e / abs(e_ours), abs(e_lmp - e_ours) <= tol_e),
+         ("granshear's minimum", "LAMMPS max force", fmax_lmp, scale_f, fmax_lmp <= scale_f)]
+
+# LAMMPS's own CG from granshear's random placements (the starts of granshear's quenches), one
+# per seed: different CG paths reach different minima, so the energies per disk are compared as
+# ensembles (means within 3 combined standard errors), and each LAMMPS minimum must be a minimum
+# of the exact model (granshear's max force there at the table's error level).
+rows = []
+for seed in range(1, seeds + 1):
+    common = f"N0 = {n0}\nwalls = false\nseed = {seed}\n[shear]\nmode = \"none\"\n[run]\ntime = 1\n"
+    open(scene, "w").write("[packing]\nminimizer = \"none\"\n" + common)
+    placed = os.path.join(work, f"placement{seed}.data")
+    subprocess.run([granshear, "prepare", scene, "-o", placed], check=True, stdout=subprocess.DEVNULL)
+    open(scene, "w").write("[packing]\n" + common)
+    quenched = os.path.join(work, f"quenched{seed}.data")
+    subprocess.run([granshear, "prepare", scene, "-o", quenched], check=True, stdout=subprocess.DEVNULL)
+    subprocess.run([granshear, "forces", quenched, "-o", quenched + ".json"], check=True)
+    e_gs = json.load(open(quenched + ".json"))["potential_energy"]
+    out = lammps(placed, ["compute pe all pe", "thermo_style custom step c_pe", "thermo 100000",
+                          "min_style cg", "min_modify norm max line forcezero",
+                          "minimize 0.0 1e-12 1000000 10000000", 'print "ENERGY $(c_pe:%.17g)"',
+                          f"write_dump all custom lammps_minimum.dump id {' '.join(DUMP_STATE)} "
+                          "modify format float %.17g sort id"])
+    criterion = next((ln.split("=", 1)[1].strip() for ln in out.splitlines()
+                      if "Stopping criterion" in ln), "?")
+    frame = read_dump(os.path.join(work, "lammps_minimum.dump"), DUMP_STATE)
+    lmp_min = os.path.join(work, f"lammps_minimum{seed}.data")
+    write_state(placed, next(iter(frame.values())), lmp_min)
+    subprocess.run([granshear, "forces", lmp_min, "-o", lmp_min + ".json"], check=True)
+    at = json.load(open(lmp_min + ".json"))
+    f_exact = max(math.hypot(fx, fy) for fx, fy in zip(at["fx"], at["fy"]))
+    rows.append((seed, e_gs / n, value(out, "ENERGY") / n, criterion, f_exact))
+print("LAMMPS CG (min_style cg, line forcezero, max-norm ftol 1e-12) from granshear's random placements:")
+print(f"{'seed':>4} {'granshear U/N':>14} {'LAMMPS U/N':>14}  {'LAMMPS stopped on':18} {'exact max force':>15}")
+for seed, a, b, c, f in rows:
+    print(f"{seed:4d} {a:14.6e} {b:14.6e}  {c:18} {f:15.2e}")
+
+
+def mean_se(v):
+    m = sum(v) / len(v)
+    return m, math.sqrt(sum((x - m) ** 2 for x in v) / (len(v) - 1) / len(v))
+
+
+(mg, sg), (ml, sl) = mean_se([r[1] for r in rows]), mean_se([r[2] for r in rows])
+print(f"mean energy per disk: granshear {mg:.4e} ± {sg:.1e}, LAMMPS {ml:.4e} ± {sl:.1e}, "
+      f"difference {abs(mg - ml) / math.hypot(sg, sl):.2f} combined SE (allowed 3)")
+table += [(f"LAMMPS CG, seed {r[0]}", "exact max force", r[4], scale_f,
+           r[3] == "force tolerance" and r[4] <= scale_f) for r in rows]
+diff = abs(mg - ml) / math.hypot(sg, sl)
+table += [(f"{seeds} seeds", "granshear U/N", mg, None, True),
+          (f"{seeds} seeds", "LAMMPS U/N", ml, None, True),
+          (f"{seeds} seeds", "U/N diff / combined SE", diff, 3.0, diff <= 3.0)]
+finish("5 quench", table)

@@ -8,7 +8,7 @@ import os
 import subprocess
 import sys
 
-from lammps_common import read_data, with_velocities, lammps_header
+from lammps_common import finish, lammps_header, read_data, with_velocities
 
 granshear, lmp, work = sys.argv[1], sys.argv[2], sys.argv[3]
 n0 = int(sys.argv[4]) if len(sys.argv) > 4 else 256
@@ -49,8 +49,7 @@ def nearest(d):
     return d - L * round(d / L)
 
 
-failures = 0
-print(f"{'engine':10} {'max |dx|':>10} {'max |dv|':>10} {'tolerance':>10}  result")
+rows = []
 for engine in ("cells", "reference"):
     d = os.path.join(work, engine)
     path = os.path.join(work, f"scene_{engine}.toml")
@@ -62,8 +61,6 @@ for engine in ("cells", "reference"):
                  abs(nearest(float(atoms[i][5]) - lmp_state[i][1]))) for i in lmp_state)
     dv = max(max(abs(float(vel[i][1]) - lmp_state[i][2]), abs(float(vel[i][2]) - lmp_state[i][3]))
              for i in lmp_state)
-    ok = dx <= 1e-9 and dv <= 1e-9
-    failures += not ok
-    print(f"{engine:10} {dx:10.2e} {dv:10.2e} {1e-9:10.0e}  {'pass' if ok else 'FAIL'}")
-print(f"{2 - failures} passed, {failures} failed")
-sys.exit(1 if failures else 0)
+    rows += [(engine, f"positions, step {steps}", dx, 1e-9, dx <= 1e-9),
+             (engine, f"velocities, step {steps}", dv, 1e-9, dv <= 1e-9)]
+finish("2 damped trajectory", rows)
