@@ -10,17 +10,23 @@ VelocityVerlet::VelocityVerlet(Engine& engine, double dt, TopDrive drive)
     detail::checkIntegrator(name(), dt, drive, true);
 }
 
-void VelocityVerlet::measureTop(const State& s) {
+void VelocityVerlet::measure(const State& s) {
     topMass_ = 0.0;
-    for (std::size_t i = 0; i < s.size(); ++i)
-        if (s.role[i] == Role::Top) topMass_ += s.mass[i];
+    top_.clear();
+    kick_.assign(s.size(), 0.0);
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        if (s.role[i] == Role::Bulk) kick_[i] = 0.5 * dt_ / s.mass[i]; // as LAMMPS's dtf / m
+        if (s.role[i] != Role::Top) continue;
+        topMass_ += s.mass[i];
+        top_.push_back(i);
+    }
     if (drive_.mode == TopDrive::Mode::Force && topMass_ == 0.0)
         throw std::invalid_argument(
             "shear mode force needs top boundary disks: the scene has none");
 }
 
 void VelocityVerlet::resume(const State& s, const Memory& m) {
-    measureTop(s);
+    measure(s);
     result_ = m.result;
     topVelocity_ = m.topVelocity;
     steps_ = m.steps;
@@ -28,7 +34,7 @@ void VelocityVerlet::resume(const State& s, const Memory& m) {
 }
 
 void VelocityVerlet::start(State& s, const Request& request) {
-    measureTop(s);
+    measure(s);
     topVelocity_ = drive_.mode == TopDrive::Mode::Fixed ? 0.0 : drive_.velocity;
     for (std::size_t i = 0; i < s.size(); ++i) {
         if (s.role[i] == Role::Bulk) continue;
@@ -39,20 +45,22 @@ void VelocityVerlet::start(State& s, const Request& request) {
 }
 
 double VelocityVerlet::halfKick(State& s) {
-    const double h = 0.5 * dt_;
-    double topForce = 0.0;
-    for (std::size_t i = 0; i < s.size(); ++i) {
-        if (s.role[i] == Role::Bulk) {
-            s.vx[i] += h * result_.fx[i] / s.mass[i];
-            s.vy[i] += h * result_.fy[i] / s.mass[i];
-        } else if (s.role[i] == Role::Top) {
-            topForce += result_.fx[i];
-        }
+    // Branch-free over all disks (boundary disks have factor 0), so the loop vectorises.
+    const std::size_t n = s.size();
+    double* __restrict vx = s.vx.data();
+    double* __restrict vy = s.vy.data();
+    const double* __restrict fx = result_.fx.data();
+    const double* __restrict fy = result_.fy.data();
+    const double* __restrict kick = kick_.data();
+    for (std::size_t i = 0; i < n; ++i) {
+        vx[i] += kick[i] * fx[i];
+        vy[i] += kick[i] * fy[i];
     }
+    double topForce = 0.0;
+    for (std::size_t i : top_) topForce += fx[i];
     if (drive_.mode != TopDrive::Mode::Force) return topForce;
-    topVelocity_ += h * (drive_.force + topForce) / topMass_;
-    for (std::size_t i = 0; i < s.size(); ++i)
-        if (s.role[i] == Role::Top) s.vx[i] = topVelocity_;
+    topVelocity_ += 0.5 * dt_ * (drive_.force + topForce) / topMass_;
+    for (std::size_t i : top_) vx[i] = topVelocity_;
     return topForce;
 }
 
@@ -60,9 +68,9 @@ void VelocityVerlet::step(State& s, const Request& sample) {
     const double power0 = result_.dampingPower;
     const double topForce0 = halfKick(s);
     const double u = topVelocity_; // the top moves at this velocity during the drift
+    // Every disk drifts: top disks have vx = topVelocity and vy = 0, bottom disks v = 0.
     for (std::size_t i = 0; i < s.size(); ++i) {
-        if (s.role[i] == Role::Bottom) continue;
-        s.x[i] += dt_ * s.vx[i]; // top disks: vx = topVelocity, vy = 0
+        s.x[i] += dt_ * s.vx[i];
         s.y[i] += dt_ * s.vy[i];
     }
     wrapIntoBox(s);

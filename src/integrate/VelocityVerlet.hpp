@@ -11,6 +11,7 @@
 #include "integrate/Integrator.hpp"
 
 #include <functional>
+#include <vector>
 
 namespace granshear {
 
@@ -66,7 +67,8 @@ public:
 private:
     /// Half kick of the bulk (and of the top in force mode); returns the x force on the top.
     double halfKick(State& state);
-    void measureTop(const State& state);
+    /// The top's mass, its disks, and each disk's half-kick factor (dt/2)/m (0 off the bulk).
+    void measure(const State& state);
     Request withBudget(Request r) const {
         r.dissipation = r.dissipation || trackEnergy_;
         return r;
@@ -78,6 +80,8 @@ private:
     Result result_;
     double topVelocity_ = 0.0;
     double topMass_ = 0.0;
+    std::vector<double> kick_;
+    std::vector<std::size_t> top_;
     Constraint constraint_;
     bool trackEnergy_ = false;
     EnergyBudget budget_;

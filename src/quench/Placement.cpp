@@ -2,10 +2,13 @@
 
 #include "core/Random.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <numeric>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace granshear {
 
@@ -25,13 +28,23 @@ State randomPlacement(std::size_t n, const Box& box, std::uint64_t seed, double 
         throw std::invalid_argument("size_ratio = " + std::to_string(sizeRatio) +
                                     " must be finite and >= 1");
     Random rng(seed);
+    std::vector<double> x(n), y(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        x[i] = rng.uniform(0.0, box.Lx);
+        y[i] = rng.uniform(0.0, box.Ly);
+    }
+    // Stored in row order (bands of width 2 in y, by x within a band) so that memory order
+    // follows space: an engine's gather from the state then streams instead of jumping, and
+    // shear along x keeps a band's disks together.
+    std::vector<std::size_t> order(n);
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    const auto band = [&](std::size_t i) { return std::floor(y[i] / 2.0); };
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+        return band(a) != band(b) ? band(a) < band(b) : x[a] < x[b];
+    });
     State s;
     s.box = box;
-    for (std::size_t i = 0; i < n; ++i) {
-        const double x = rng.uniform(0.0, box.Lx);
-        const double y = rng.uniform(0.0, box.Ly);
-        s.addDisk(x, y, i < n / 2 ? 1.0 : sizeRatio);
-    }
+    for (std::size_t i : order) s.addDisk(x[i], y[i], i < n / 2 ? 1.0 : sizeRatio);
     return s;
 }
 

@@ -14,8 +14,10 @@ double meanDiskArea(double sizeRatio);
 /// Side L of the square box holding n disks at packing fraction phi: L = √(n ā/φ).
 double squareSideFor(std::size_t n, double phi, double sizeRatio);
 
-/// n disks at rest with uniform random positions in `box`; disks 0 … n/2−1 are small (σ = 1),
-/// the rest large (σ = sizeRatio); all of mass 1 and role Bulk. The seed fixes every bit.
+/// n disks at rest with uniform random positions in `box`; the first n/2 drawn are small
+/// (σ = 1), the rest large (σ = sizeRatio); all of mass 1 and role Bulk. They are stored in row
+/// order (bands of width 2 in y, by x within a band) so that memory order follows space. The
+/// seed fixes every bit.
 State randomPlacement(std::size_t n, const Box& box, std::uint64_t seed, double sizeRatio = 1.4);
 
 /// Sets every disk's velocity components to independent normal deviates of r.m.s. `rms`
