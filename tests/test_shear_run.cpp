@@ -213,6 +213,44 @@ TEST(ShearRun, AResumedRunContinuesBitForBit) {
     }
 }
 
+TEST(ShearRun, ConstantForceRunsAreStoppedFlowingOrUndecided) {
+    // SPEC §5's criterion with a 100 τ window: far below the yield stress the top creeps to
+    // rest; far above it flows past flow_strain; a run shorter than the window stays undecided.
+    struct Case {
+        double stress, time;
+        const char* verdict;
+    };
+    for (const Case c : {Case{1e-5, 2000.0, "stopped"}, Case{5e-3, 2000.0, "flowing"},
+                         Case{1e-5, 50.0, "undecided"}}) {
+        const fs::path dir = fs::temp_directory_path() / "granshear_force_outcome";
+        fs::remove_all(dir);
+        const Scene sc = parseScene(
+            "[packing]\nN0 = 150\nseed = 9\n[shear]\nmode = \"force\"\nstress = " +
+                std::to_string(c.stress) +
+                "\nstop_window = 100\nflow_strain = 0.05\n[run]\nsample_every = 20\ntime = " +
+                std::to_string(c.time) + "\n",
+            "t");
+        const RunReport rep = runScene(sc, smallPacking(), dir.string());
+        std::ifstream js(dir / "summary.json");
+        const nlohmann::json out = nlohmann::json::parse(js)["outcome"];
+        EXPECT_EQ(out["verdict"], c.verdict) << c.stress << " " << c.time;
+        const double strain = out["strain"].get<double>(), time = out["time"].get<double>();
+        const std::string verdict = c.verdict;
+        if (verdict == "flowing") {
+            EXPECT_GE(strain, 0.05);
+        } else if (verdict == "stopped") {
+            EXPECT_LT(std::abs(strain), 0.05);
+            EXPECT_GE(time, 100.0);
+        }
+        // A decided run ends at its decision, an undecided one at [run] time.
+        if (verdict == "undecided") {
+            EXPECT_NEAR(time, c.time, 1.0);
+        } else {
+            EXPECT_LT(rep.steps, std::lround(c.time / 0.05));
+        }
+    }
+}
+
 TEST(ShearRun, AnUnstableRunStopsWithADiagnosticAfterACheckpoint) {
     // dt = 1.2, forced past the bound (0.54) with allow_unstable_dt: the energy explodes.
     const fs::path dir = fs::temp_directory_path() / "granshear_blowup";

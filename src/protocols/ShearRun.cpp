@@ -123,6 +123,11 @@ private:
     double x0_ = 0.0, k0_ = 0.0, u0_ = 0.0, secondsBefore_ = 0.0, seconds_ = 0.0;
     std::string series_, dump_;
     std::vector<double> sigma_, sigmaYX_, pressure_, top_, bottom_;
+    // Mode force: (time, strain) of every sample from t = 0, for the stop criterion.
+    std::vector<double> times_, strains_;
+    std::string outcome_; ///< mode force: "stopped" | "flowing" | "undecided" once decided
+    /// Applies SPEC §5's stop criterion after the sample at `time`, `strain`.
+    void judge(double time, double strain);
 };
 
 const Request kSample{.energy = true, .virial = true, .contacts = true, .diskVirial = true};
@@ -211,6 +216,7 @@ void ShearRunner::begin(const PreparedPacking& pk) {
     k0_ = kineticBulk(s_);
     u0_ = vv_->result().potentialEnergy;
     series_ = kSeriesHeader;
+    if (sc_.shear.mode == ShearSpec::Mode::Force) times_ = strains_ = {0.0};
 }
 
 Checkpoint ShearRunner::checkpoint() const {
@@ -253,6 +259,8 @@ Checkpoint ShearRunner::checkpoint() const {
     c.numbers["profile.phi"] = profiles_->phi;
     c.numbers["profile.sigma"] = profiles_->sigmaXY;
     c.put("profile.samples", static_cast<double>(profiles_->samples()));
+    c.numbers["stop.times"] = times_;
+    c.numbers["stop.strains"] = strains_;
     c.texts["timeseries"] = series_;
     c.texts["dump"] = dump_;
     c.texts["packing"] = packingJson_.dump();
@@ -299,6 +307,8 @@ void ShearRunner::resume(const Checkpoint& c) {
     profiles_->phi = c.array("profile.phi");
     profiles_->sigmaXY = c.array("profile.sigma");
     profiles_->setSamples(static_cast<long>(c.get("profile.samples")));
+    times_ = c.array("stop.times");
+    strains_ = c.array("stop.strains");
     series_ = c.text("timeseries");
     dump_ = c.text("dump");
 }
@@ -351,6 +361,7 @@ void ShearRunner::sample() {
                   m.sigmaYX, m.pressure, m.topWall, m.bottomWall, m.kinetic, m.potential,
                   m.contacts);
     series_ += row;
+    if (sc_.shear.mode == ShearSpec::Mode::Force) judge(vv_->time(), gamma);
     if (gamma < sc_.run.averageFrom) return;
     sigma_.push_back(m.sigma);
     sigmaYX_.push_back(m.sigmaYX);
@@ -358,6 +369,21 @@ void ShearRunner::sample() {
     top_.push_back(m.topWall);
     bottom_.push_back(m.bottomWall);
     profiles_->add(s_, vv_->result());
+}
+
+void ShearRunner::judge(double time, double strain) {
+    times_.push_back(time);
+    strains_.push_back(strain);
+    const ShearSpec& sh = sc_.shear;
+    if (std::abs(strain) >= sh.flowStrain) {
+        outcome_ = "flowing";
+        return;
+    }
+    // The latest sample at least stopWindow before this one (times_ starts with t = 0).
+    const auto after = std::upper_bound(times_.begin(), times_.end(), time - sh.stopWindow);
+    if (after == times_.begin()) return;
+    const double then = strains_[static_cast<std::size_t>(after - times_.begin()) - 1];
+    if (std::abs(strain - then) < sh.stopStrain) outcome_ = "stopped";
 }
 
 RunReport ShearRunner::loop(const RunControl& control) {
@@ -376,6 +402,7 @@ RunReport ShearRunner::loop(const RunControl& control) {
         vv_->step(s_, sampling ? kSample : Request{});
         if (run.dumpEvery > 0 && step % run.dumpEvery == 0) dump_ += dumpFrame(s_, step, info_.h);
         if (sampling) sample();
+        if (!outcome_.empty()) break;
         if (!failure_.empty()) {
             checkpoint().write(dir_ + "/checkpoint.txt");
             break;
@@ -401,6 +428,8 @@ RunReport ShearRunner::loop(const RunControl& control) {
         writeOutputs("failed");
         throw RunFailure(sc_.source + ": " + failure_);
     }
+    if (sc_.shear.mode == ShearSpec::Mode::Force && outcome_.empty() && !interrupted)
+        outcome_ = "undecided";
     writeOutputs(interrupted ? "interrupted" : "complete");
     RunReport rep;
     rep.steps = vv_->steps();
@@ -463,6 +492,13 @@ void ShearRunner::writeOutputs(const std::string& status) {
           {"top_wall_stress", meanJson(mTop)},
           {"bottom_wall_stress", meanJson(mBottom)}}},
         {"momentum_balance", balance},
+        {"outcome", outcome_.empty() ? nlohmann::json()
+                                     : nlohmann::json{{"verdict", outcome_},
+                                                      {"strain", strains_.back()},
+                                                      {"time", times_.back()},
+                                                      {"stop_window", sc_.shear.stopWindow},
+                                                      {"stop_strain", sc_.shear.stopStrain},
+                                                      {"flow_strain", sc_.shear.flowStrain}}},
         {"energy_budget",
          {{"work_by_top", eb.workByTop},
           {"work_by_constraint", eb.workByConstraint},

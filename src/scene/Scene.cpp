@@ -185,6 +185,9 @@ Scene parseScene(const std::string& text, const std::string& source) {
         r.real("rate", s.shear.rate, 0.0, 10.0, true);
         r.real("stress", s.shear.stress, -big, big);
         r.boolean("linear_profile", s.shear.linearProfile);
+        r.real("stop_window", s.shear.stopWindow, 0.0, big, true);
+        r.real("stop_strain", s.shear.stopStrain, 0.0, big, true);
+        r.real("flow_strain", s.shear.flowStrain, 0.0, big, true);
         r.finish();
         if (s.shear.mode != ShearSpec::Mode::None && !s.packing.walls)
             r.fail("mode",
@@ -256,7 +259,10 @@ std::string sceneToToml(const Scene& s) {
                      {"shear", toml::table{{"mode", modeName(s.shear.mode)},
                                            {"rate", s.shear.rate},
                                            {"stress", s.shear.stress},
-                                           {"linear_profile", s.shear.linearProfile}}},
+                                           {"linear_profile", s.shear.linearProfile},
+                                           {"stop_window", s.shear.stopWindow},
+                                           {"stop_strain", s.shear.stopStrain},
+                                           {"flow_strain", s.shear.flowStrain}}},
                      {"run", run}};
     std::ostringstream out;
     out << root << "\n";
