@@ -3,7 +3,7 @@
 set -euo pipefail
 packages=(cmake g++ make clang-format libeigen3-dev libsundials-dev libgtest-dev libgmock-dev
           librapidcheck-dev libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev
-          libbenchmark-dev python3-numpy python3-scipy python3-matplotlib lammps)
+          libbenchmark-dev python3-numpy python3-scipy python3-matplotlib lammps openmpi-bin)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

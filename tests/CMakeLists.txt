@@ -47,7 +47,13 @@ if(LMP_EXECUTABLE)
     ${LMP_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/lammps_shear 128 500)
   granshear_lammps_test(lammps_force_shear ${lmp_py} ${lmp_dir}/compare_shear.py ${gs}
     ${LMP_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/lammps_force_shear 128 500 force)
-  # Case 5 (first part): the tabulated harmonic energy at granshear's minimum.
+  # Case 5: the tabulated harmonic energy at granshear's minimum; LAMMPS's own CG from our
+  # random placements (8 seeds).
   granshear_lammps_test(lammps_quench ${lmp_py} ${lmp_dir}/compare_quench.py ${gs}
     ${LMP_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/lammps_quench 128 20000)
 endif()
+
+# Issue 6's study machinery: task slices, resume, mpirun task farm, merge and report.
+add_test(NAME paper_study COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_test.sh
+  $<TARGET_FILE:granshear> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/paper_study)
+set_tests_properties(paper_study PROPERTIES LABELS physics TIMEOUT 600)

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Speed side by side (issue 5): the same scenes, from the same data files, in LAMMPS (single
 thread) and in granshear (cells; reference where feasible), on this machine in one go.
-(a) relaxed periodic packings at phi = 0.85 (CG to max force 1e-8), random velocities r.m.s. 1e-3,
+(a) relaxed periodic packings at phi = 0.85 (CG to max force 1e-6), random velocities r.m.s. 1e-3,
 damped, 2000 steps; (b) the default shear scene (N0 ~ 1024, u/L_y = 1e-3, strain 1, Sigma sampled
 every 10 steps: in LAMMPS compute stress/atom with a temp/profile bias for the kinetic part and
 compute reduce, evaluated by thermo every 10 steps). Both codes' figures are their own timers
@@ -33,11 +33,13 @@ def granshear_run(scene_text, start, name):
 
 rows = []
 for n in sizes:
-    base = (f"[packing]\nN0 = {n}\nwalls = false\nforce_tolerance = 1e-8\n[shear]\nmode = \"none\"\n")
+    base = (f"[packing]\nN0 = {n}\nwalls = false\nforce_tolerance = 1e-6\n[shear]\nmode = \"none\"\n")
     prep = os.path.join(work, f"prep{n}.toml")
     open(prep, "w").write(base + "[run]\ntime = 1\n")
     quenched = os.path.join(work, f"quenched{n}.data")
-    subprocess.run([granshear, "prepare", prep, "-o", quenched], check=True, stdout=subprocess.DEVNULL)
+    if not os.path.exists(quenched):  # a rerun in the same WORKDIR reuses the packings
+        subprocess.run([granshear, "prepare", prep, "-o", quenched], check=True,
+                       stdout=subprocess.DEVNULL)
     start = os.path.join(work, f"start{n}.data")
     with_velocities(quenched, start, 1e-3, 7)
     natoms = n

@@ -1,0 +1,464 @@
+#!/usr/bin/python3
+"""Merges a study (study.py) from whatever runs have finished and reports it: tables (CSV),
+fits with uncertainties (bootstrap over realizations: realization r is one packing shared by
+every rate and stress, so resampling realizations keeps their correlation), plots in the style
+of the paper's Figs. 1-6 (PNG) and report.md with the table against the paper.
+usage: report.py STUDY_OUT [REPORT_DIR (STUDY_OUT/report)]"""
+import csv
+import json
+import math
+import os
+import sys
+
+import matplotlib
+import numpy as np
+from scipy.optimize import brentq, curve_fit
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from study import tasks  # noqa: E402
+
+out = sys.argv[1]
+rep = sys.argv[2] if len(sys.argv) > 2 else os.path.join(out, "report")
+os.makedirs(rep, exist_ok=True)
+study = json.load(open(os.path.join(out, "study.json")))
+rng = np.random.default_rng(12345)
+BOOT = 300
+PAPER = {"sigma_yv": 2.1e-4, "alpha": 0.63, "sigma_yf": 4.4e-4, "beta": 0.20, "sigma_yinf": 1.7e-4,
+         "eta_f": 0.75, "eta_v": 1.1, "uc_slope": -1.2, "delta_085": 0.09, "delta_110": 0.15}
+
+
+def summary(rel):
+    try:
+        j = json.load(open(os.path.join(out, "runs", rel, "summary.json")))
+    except (OSError, ValueError):
+        return None
+    return j if j.get("status") == "complete" else None
+
+
+def series(rel, columns):
+    rows = list(csv.DictReader(open(os.path.join(out, "runs", rel, "timeseries.csv"))))
+    return {c: np.array([float(r[c]) for r in rows]) for c in columns}
+
+
+# ---- merge: every finished run, by part ----
+runs = {"flow_curve": [], "constant_force": [], "overshoot": []}
+expected = {k: 0 for k in runs}
+for kind, n0, phi, r, param, rel, _ in tasks(study):
+    expected[kind] += 1
+    j = summary(rel)
+    if j is not None:
+        runs[kind].append(dict(n0=n0, phi=phi, r=r, param=param, rel=rel, j=j,
+                               seconds=j["performance"]["seconds"]))
+prep_seconds = 0.0
+for f in os.listdir(os.path.join(out, "packings")):
+    if f.endswith(".time.json"):
+        prep_seconds += json.load(open(os.path.join(out, "packings", f)))["seconds"]
+
+
+def mean_se(v):
+    v = np.asarray(v, float)
+    if len(v) == 0:
+        return math.nan, math.nan
+    return float(v.mean()), float(v.std(ddof=1) / math.sqrt(len(v))) if len(v) > 1 else math.nan
+
+
+def fmt(x, e=None, digits=2):
+    if x is None or (isinstance(x, float) and math.isnan(x)):
+        return "—"
+    s = f"{x:.{digits}e}" if abs(x) < 1e-2 or abs(x) >= 1e3 else f"{x:.{digits + 1}g}"
+    if e is not None and not math.isnan(e):
+        s += f" ± {e:.1e}" if abs(e) < 1e-2 else f" ± {e:.2g}"
+    return s
+
+
+def boot_fit(fitter, groups):
+    """fitter(list of per-realization records) -> tuple of parameters; errors by resampling the
+    realizations with replacement. Returns (estimate, standard errors)."""
+    est = fitter(groups)
+    if est is None:
+        return None, None
+    keys = sorted(groups)
+    draws = []
+    for _ in range(BOOT):
+        pick = [keys[i] for i in rng.integers(0, len(keys), len(keys))]
+        sample = {k2: groups[k] for k2, k in enumerate(pick)}
+        p = fitter(sample)
+        if p is not None:
+            draws.append(p)
+    err = np.std(np.array(draws), axis=0, ddof=1) if len(draws) > 10 else np.full(len(est), np.nan)
+    return np.array(est), err
+
+
+# ---- flow curve ----
+def flow_model(x, sy, a, alpha):
+    return sy + a * x ** alpha
+
+
+def fit_flow(groups):
+    """groups: realization -> {rate: Sigma}. Least squares on the ensemble means (weights from
+    their scatter); None when fewer than 4 rates or the fit fails."""
+    rates = sorted({q for g in groups.values() for q in g})
+    means, ses = [], []
+    for q in rates:
+        v = [g[q] for g in groups.values() if q in g]
+        m, e = mean_se(v)
+        means.append(m)
+        ses.append(e if e > 0 else abs(m) * 0.05)
+    if len(rates) < 4:
+        return None
+    x, y, s = np.array(rates), np.array(means), np.array(ses)
+    try:
+        p, _ = curve_fit(flow_model, x, y, p0=(0.8 * y.min(), (y.max() - y.min()) / x.max() ** 0.6, 0.6),
+                         sigma=s, absolute_sigma=True, bounds=([-1, 0, 0.05], [1, 10, 2]), maxfev=20000)
+    except (RuntimeError, ValueError):
+        return None
+    return tuple(p)
+
+
+fc = study["flow_curve"]
+flow_rows, flow_fits = [], {}
+for n0 in fc["N0"]:
+    mine = [x for x in runs["flow_curve"] if x["n0"] == n0]
+    groups = {}
+    for x in mine:
+        groups.setdefault(x["r"], {})[x["param"]] = x["j"]["means"]["sigma"]["mean"]
+    for rate in fc["rates"]:
+        at = [x for x in mine if x["param"] == rate]
+        m, e = mean_se([x["j"]["means"]["sigma"]["mean"] for x in at])
+        steady = sum(bool(x["j"]["momentum_balance"].get("steady")) for x in at)
+        top = mean_se([x["j"]["means"]["top_wall_stress"]["mean"] for x in at])[0]
+        bot = mean_se([x["j"]["means"]["bottom_wall_stress"]["mean"] for x in at])[0]
+        flow_rows.append(dict(N0=n0, rate=rate, realizations=len(at), sigma=m, sigma_se=e,
+                              top_wall=top, bottom_wall=bot, steady=steady,
+                              cpu_seconds=sum(x["seconds"] for x in at)))
+    est, err = boot_fit(fit_flow, groups)
+    if est is not None:
+        flow_fits[n0] = dict(sigma_yv=est[0], sigma_yv_se=err[0], A_v=est[1], A_v_se=err[1],
+                             alpha=est[2], alpha_se=err[2])
+
+# ---- constant force ----
+cf = study["constant_force"]
+force_rows, force_fits, brackets = [], {}, {}
+
+
+def flowing_rate(x):
+    """Mean shear rate of a flowing run over its second half (strain per tau)."""
+    s = series(x["rel"], ["time", "strain"])
+    half = s["time"] >= 0.5 * s["time"][-1]
+    return float(np.polyfit(s["time"][half], s["strain"][half], 1)[0]) if half.sum() > 2 else math.nan
+
+
+def force_model(gs, sy, a, beta):
+    return sy - a * gs ** (-beta)
+
+
+def fit_force(groups):
+    """groups: realization -> {stress: gamma_s of a stopped run}; fit on the realization-averaged
+    gamma_s per stress (SPEC §5); None with fewer than 3 stresses or a failed fit."""
+    stresses = sorted({q for g in groups.values() for q in g})
+    if len(stresses) < 3:
+        return None
+    gs = np.array([np.mean([g[q] for g in groups.values() if q in g]) for q in stresses])
+    y = np.array(stresses)
+    try:
+        p, _ = curve_fit(force_model, gs, y, p0=(1.2 * y.max(), 0.5 * y.max() * gs.min() ** 0.2, 0.2),
+                         bounds=([0, 0, 0.01], [1, 1, 5]), maxfev=20000)
+    except (RuntimeError, ValueError):
+        return None
+    return tuple(p)
+
+
+for n0 in cf["N0"]:
+    mine = [x for x in runs["constant_force"] if x["n0"] == n0]
+    groups = {}
+    stopped_all, flowing_all = [], []
+    for stress in cf["stresses"].get(str(n0), []):
+        at = [x for x in mine if x["param"] == stress]
+        verdict = [x["j"]["outcome"]["verdict"] for x in at]
+        stopped = [x for x in at if x["j"]["outcome"]["verdict"] == "stopped"]
+        flowing = [x for x in at if x["j"]["outcome"]["verdict"] == "flowing"]
+        for x in stopped:
+            groups.setdefault(x["r"], {})[stress] = x["j"]["outcome"]["strain"]
+        g, ge = mean_se([x["j"]["outcome"]["strain"] for x in stopped])
+        rate, rate_se = mean_se([flowing_rate(x) for x in flowing])
+        force_rows.append(dict(N0=n0, stress=stress, realizations=len(at),
+                               stopped=len(stopped), flowing=len(flowing),
+                               undecided=verdict.count("undecided"), gamma_s=g, gamma_s_se=ge,
+                               flow_rate=rate, flow_rate_se=rate_se,
+                               cpu_seconds=sum(x["seconds"] for x in at)))
+        if at and len(stopped) == len(at):
+            stopped_all.append(stress)
+        if at and len(flowing) == len(at):
+            flowing_all.append(stress)
+    brackets[n0] = (max(stopped_all) if stopped_all else math.nan,
+                    min(flowing_all) if flowing_all else math.nan)
+    est, err = boot_fit(fit_force, groups)
+    if est is not None:
+        force_fits[n0] = dict(sigma_yf=est[0], sigma_yf_se=err[0], A_f=est[1], beta=est[2],
+                              beta_se=err[2])
+
+# ---- size dependence and the rate jump ----
+def size_model(n, sinf, b, eta):
+    return sinf + b * n ** (-eta)
+
+
+def fit_size(ns, ys, es):
+    if len(ns) < 4:  # three parameters need at least four sizes to say anything
+        return None, None
+    try:
+        p, c = curve_fit(size_model, np.array(ns, float), np.array(ys), p0=(min(ys) * 0.8, 0.05, 0.8),
+                         sigma=np.array(es), absolute_sigma=True, bounds=([0, 0, 0.05], [1, 100, 5]),
+                         maxfev=20000)
+        return p, np.sqrt(np.diag(c))
+    except (RuntimeError, ValueError):
+        return None, None
+
+
+sizes = sorted(set(flow_fits) & set(force_fits))
+size_rows = []
+for n0 in sorted(set(flow_fits) | set(force_fits)):
+    v, f = flow_fits.get(n0), force_fits.get(n0)
+    uc = math.nan
+    if v and f and f["sigma_yf"] > v["sigma_yv"]:
+        uc = ((f["sigma_yf"] - v["sigma_yv"]) / v["A_v"]) ** (1 / v["alpha"])
+    size_rows.append(dict(N0=n0, sigma_yv=v["sigma_yv"] if v else math.nan,
+                          sigma_yv_se=v["sigma_yv_se"] if v else math.nan,
+                          sigma_yf=f["sigma_yf"] if f else math.nan,
+                          sigma_yf_se=f["sigma_yf_se"] if f else math.nan, u_c=uc))
+fv = fit_size([r["N0"] for r in size_rows if not math.isnan(r["sigma_yv"])],
+              [r["sigma_yv"] for r in size_rows if not math.isnan(r["sigma_yv"])],
+              [max(r["sigma_yv_se"], 1e-9) for r in size_rows if not math.isnan(r["sigma_yv"])])
+ff = fit_size([r["N0"] for r in size_rows if not math.isnan(r["sigma_yf"])],
+              [r["sigma_yf"] for r in size_rows if not math.isnan(r["sigma_yf"])],
+              [max(r["sigma_yf_se"], 1e-9) for r in size_rows if not math.isnan(r["sigma_yf"])])
+ucs = [(r["N0"], r["u_c"]) for r in size_rows if r["u_c"] > 0]
+uc_slope = float(np.polyfit(np.log([a for a, _ in ucs]), np.log([b for _, b in ucs]), 1)[0]) if len(ucs) >= 2 else math.nan
+
+# ---- overshoot ----
+ov = study["overshoot"]
+grid = np.linspace(0.0, ov["strain"], 201)
+over_rows, curves = [], {}
+for n0 in ov["N0"]:
+    for phi in ov["phi"]:
+        for tag in ("free", "constrained"):
+            at = [x for x in runs["overshoot"] if x["n0"] == n0 and x["phi"] == phi and x["param"] == tag]
+            if not at:
+                continue
+            cs = []
+            for x in at:
+                s = series(x["rel"], ["strain", "sigma"])
+                cs.append(np.interp(grid, np.concatenate([[0.0], s["strain"]]),
+                                    np.concatenate([[0.0], s["sigma"]])))
+            cs = np.array(cs)
+
+            def peak_plateau(c):
+                k = max(1, len(grid) // 50)  # running mean over strain 0.02 tempers the max's noise
+                smooth = np.convolve(c.mean(axis=0), np.ones(k) / k, mode="same")
+                plateau = smooth[grid >= 0.5 * ov["strain"]].mean()
+                m = smooth[grid < 0.5 * ov["strain"]].max()
+                return m, plateau, (m - plateau) / plateau
+
+            sm, sp, d = peak_plateau(cs)
+            boot = np.array([peak_plateau(cs[rng.integers(0, len(cs), len(cs))]) for _ in range(BOOT)])
+            e = boot.std(axis=0, ddof=1) if len(cs) > 1 else [math.nan] * 3
+            curves[(n0, phi, tag)] = (cs.mean(axis=0), cs.std(axis=0, ddof=1) / math.sqrt(len(cs)) if len(cs) > 1 else None)
+            over_rows.append(dict(N0=n0, phi=phi, constraint=tag, realizations=len(at),
+                                  sigma_m=sm, sigma_m_se=e[0], sigma_p=sp, sigma_p_se=e[1],
+                                  delta=d, delta_se=e[2], cpu_seconds=sum(x["seconds"] for x in at)))
+
+
+def write_csv(name, rows):
+    if rows:
+        with open(os.path.join(rep, name), "w") as f:
+            w = csv.DictWriter(f, fieldnames=list(rows[0]))
+            w.writeheader()
+            w.writerows(rows)
+
+
+write_csv("flow_curve.csv", flow_rows)
+write_csv("constant_force.csv", force_rows)
+write_csv("size.csv", size_rows)
+write_csv("overshoot.csv", over_rows)
+
+# ---- plots in the style of the paper's figures ----
+cpu = {k: sum(x["seconds"] for x in v) for k, v in runs.items()}
+colors = plt.cm.viridis(np.linspace(0, 0.9, max(1, len(fc["N0"]))))
+if flow_rows:
+    fig, ax = plt.subplots(figsize=(5, 4))
+    for c, n0 in zip(colors, fc["N0"]):
+        rows = [r for r in flow_rows if r["N0"] == n0 and r["realizations"]]
+        ax.errorbar([r["rate"] for r in rows], [r["sigma"] for r in rows],
+                    [r["sigma_se"] for r in rows], fmt="o", color=c, label=f"N0 = {n0}")
+        if n0 in flow_fits:
+            f = flow_fits[n0]
+            x = np.logspace(math.log10(min(fc["rates"])) - 0.5, math.log10(max(fc["rates"])), 50)
+            ax.plot(x, flow_model(x, f["sigma_yv"], f["A_v"], f["alpha"]), "-", color=c)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set(xlabel="u / L_y", ylabel="Σ", title="Fig. 1: flow curve at constant velocity")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(rep, "fig1_flow_curve.png"), dpi=120)
+    plt.close(fig)
+if runs["constant_force"]:
+    n0 = max(x["n0"] for x in runs["constant_force"])
+    fig, ax = plt.subplots(figsize=(5, 4))
+    stresses = cf["stresses"].get(str(n0), [])
+    cmap = plt.cm.plasma(np.linspace(0, 0.9, max(1, len(stresses))))
+    for c, stress in zip(cmap, stresses):
+        for k, x in enumerate(x for x in runs["constant_force"] if x["n0"] == n0 and x["param"] == stress):
+            s = series(x["rel"], ["time", "strain"])
+            ax.plot(s["time"], np.maximum(s["strain"], 1e-6), color=c, lw=0.8,
+                    label=f"Σ = {stress:g}" if k == 0 else None)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set(xlabel="t (τ)", ylabel="γ", title=f"Fig. 2: strain under constant force, N0 = {n0}")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(rep, "fig2_strain_under_force.png"), dpi=120)
+    plt.close(fig)
+    fig, ax = plt.subplots(figsize=(5, 4))
+    for c, n0 in zip(colors, cf["N0"]):
+        rows = [r for r in force_rows if r["N0"] == n0 and r["stopped"]]
+        if n0 in force_fits and rows:
+            f = force_fits[n0]
+            ax.errorbar([r["gamma_s"] for r in rows], [f["sigma_yf"] - r["stress"] for r in rows],
+                        xerr=[r["gamma_s_se"] for r in rows], fmt="o", color=c, label=f"N0 = {n0}")
+            g = np.logspace(math.log10(min(r["gamma_s"] for r in rows)), math.log10(max(r["gamma_s"] for r in rows)), 30)
+            ax.plot(g, f["A_f"] * g ** (-f["beta"]), "-", color=c)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set(xlabel="γ_s", ylabel="Σ_yf − Σ", title="Fig. 3: stop strain against applied stress")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(rep, "fig3_stop_strain.png"), dpi=120)
+    plt.close(fig)
+if size_rows:
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 4))
+    for key, label, fit, m in (("sigma_yv", "Σ_yv", fv, "o"), ("sigma_yf", "Σ_yf", ff, "s")):
+        rows = [r for r in size_rows if not math.isnan(r[key])]
+        a1.errorbar([r["N0"] for r in rows], [r[key] for r in rows], [r[key + "_se"] for r in rows],
+                    fmt=m, label=label)
+        if fit[0] is not None:
+            n = np.logspace(math.log10(min(r["N0"] for r in rows)), math.log10(max(r["N0"] for r in rows)), 30)
+            a1.plot(n, size_model(n, *fit[0]), "-")
+    a1.set_xscale("log")
+    a1.set(xlabel="N0", ylabel="yield stress", title="Fig. 4: size dependence")
+    a1.legend(fontsize=8)
+    if ucs:
+        a2.loglog([a for a, _ in ucs], [b for _, b in ucs], "o-")
+    a2.set(xlabel="N0", ylabel="u_c / L_y", title="rate jump")
+    fig.tight_layout()
+    fig.savefig(os.path.join(rep, "fig4_size_dependence.png"), dpi=120)
+    plt.close(fig)
+if flow_rows and force_rows:
+    fig, ax = plt.subplots(figsize=(5, 4))
+    for c, n0 in zip(colors, fc["N0"]):
+        rows = [r for r in flow_rows if r["N0"] == n0 and r["realizations"]]
+        ax.errorbar([r["rate"] for r in rows], [r["sigma"] for r in rows], [r["sigma_se"] for r in rows],
+                    fmt="o", color=c, label=f"velocity, N0 = {n0}")
+        rows = [r for r in force_rows if r["N0"] == n0 and r["flowing"] and r["flow_rate"] > 0]
+        ax.plot([r["flow_rate"] for r in rows], [r["stress"] for r in rows], "^", color=c, mfc="none",
+                label=f"force (flowing), N0 = {n0}")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set(xlabel="u / L_y", ylabel="Σ", title="Fig. 5: both protocols on the flow curve")
+    ax.legend(fontsize=6)
+    fig.tight_layout()
+    fig.savefig(os.path.join(rep, "fig5_protocols.png"), dpi=120)
+    plt.close(fig)
+if curves:
+    fig, axes = plt.subplots(1, len(ov["phi"]), figsize=(4.5 * len(ov["phi"]), 4), squeeze=False)
+    for ax, phi in zip(axes[0], ov["phi"]):
+        for (n0, p, tag), (m, e) in curves.items():
+            if p == phi:
+                ax.plot(grid, m, label=f"{tag}, N0 = {n0}")
+                if e is not None:
+                    ax.fill_between(grid, m - e, m + e, alpha=0.3)
+        ax.set(xlabel="γ", ylabel="Σ", title=f"Fig. 6: overshoot, φ = {phi:g}")
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(rep, "fig6_overshoot.png"), dpi=120)
+    plt.close(fig)
+
+# ---- report.md ----
+ref_n = 1024 if 1024 in flow_fits else (max(flow_fits) if flow_fits else None)
+ref_f = 1024 if 1024 in force_fits else (max(force_fits) if force_fits else None)
+nreal = lambda part, n0: len({x["r"] for x in runs[part] if x["n0"] == n0})
+lines = [f"# Study report: {os.path.basename(os.path.abspath(out))}", "",
+         f"Runs finished: flow curve {len(runs['flow_curve'])}/{expected['flow_curve']}, constant force "
+         f"{len(runs['constant_force'])}/{expected['constant_force']}, overshoot "
+         f"{len(runs['overshoot'])}/{expected['overshoot']}. CPU time (run loops): flow curve "
+         f"{cpu['flow_curve']:.0f} s, constant force {cpu['constant_force']:.0f} s, overshoot "
+         f"{cpu['overshoot']:.0f} s; packings {prep_seconds:.0f} s.", "",
+         f"Windows: flow curve transient strain {fc['transient']:g}, window strain {fc['window']:g}; "
+         f"constant force: stopped = strain advanced < {cf['stop_strain']:g} over {cf['stop_window']:g} τ, "
+         f"flowing = strain {cf['flow_strain']:g}, undecided at t_max = {cf['t_max']:g} τ; overshoot: "
+         f"u/L_y = {ov['rate']:g} to strain {ov['strain']:g}, Σ_m = max of the ensemble curve "
+         f"(running mean over strain 0.02) before strain {ov['strain'] / 2:g}, Σ_p = its mean beyond.", "",
+         "| quantity | paper | granshear (± error) | N0, realizations, strains used | CPU time |",
+         "|---|---:|---:|---|---:|"]
+if ref_n is not None:
+    f = flow_fits[ref_n]
+    used = f"N0 {ref_n}, {nreal('flow_curve', ref_n)} real., rates {min(fc['rates']):g}–{max(fc['rates']):g}, γ {fc['transient']:g}+{fc['window']:g}"
+    t = sum(r["cpu_seconds"] for r in flow_rows if r["N0"] == ref_n)
+    lines += [f"| Σ_yv | {PAPER['sigma_yv']:g} (N0 1024) | {fmt(f['sigma_yv'], f['sigma_yv_se'])} | {used} | {t:.0f} s |",
+              f"| α | {PAPER['alpha']:g} | {fmt(f['alpha'], f['alpha_se'])} | same | same |"]
+if ref_f is not None:
+    f = force_fits[ref_f]
+    lo, hi = brackets.get(ref_f, (math.nan, math.nan))
+    used = f"N0 {ref_f}, {nreal('constant_force', ref_f)} real., {len(cf['stresses'].get(str(ref_f), []))} stresses, t_max {cf['t_max']:g}"
+    t = sum(r["cpu_seconds"] for r in force_rows if r["N0"] == ref_f)
+    lines += [f"| Σ_yf | {PAPER['sigma_yf']:g} (N0 1024) | {fmt(f['sigma_yf'], f['sigma_yf_se'])} (all stopped ≤ {fmt(lo)}, all flowing ≥ {fmt(hi)}) | {used} | {t:.0f} s |",
+              f"| β | {PAPER['beta']:g} | {fmt(f['beta'], f['beta_se'])} | same | same |"]
+elif force_rows:
+    n0 = max(r["N0"] for r in force_rows)
+    lo, hi = brackets.get(n0, (math.nan, math.nan))
+    lines.append(f"| Σ_yf | {PAPER['sigma_yf']:g} (N0 1024) | fit failed; all stopped ≤ {fmt(lo)}, all flowing ≥ {fmt(hi)} | N0 {n0} | — |")
+size_used = f"N0 {', '.join(str(r['N0']) for r in size_rows)}"
+size_cpu = cpu["flow_curve"] + cpu["constant_force"]
+if ff[0] is not None:
+    lines += [f"| Σ_y∞ (from Σ_yf) | {PAPER['sigma_yinf']:g} | {fmt(ff[0][0], ff[1][0])} | {size_used} | {size_cpu:.0f} s |",
+              f"| η_f | {PAPER['eta_f']:g} | {fmt(ff[0][2], ff[1][2])} | same | same |"]
+else:
+    lines.append(f"| Σ_y∞, η_f | {PAPER['sigma_yinf']:g}, {PAPER['eta_f']:g} | — (needs Σ_yf at ≥ 4 sizes) | {size_used} | — |")
+if fv[0] is not None:
+    lines.append(f"| η_v | {PAPER['eta_v']:g} (N0 > 300) | {fmt(fv[0][2], fv[1][2])} (Σ_y∞ {fmt(fv[0][0], fv[1][0])}) | {size_used} | {size_cpu:.0f} s |")
+else:
+    lines.append(f"| η_v | {PAPER['eta_v']:g} (N0 > 300) | — (needs Σ_yv at ≥ 4 sizes) | {size_used} | — |")
+lines.append(f"| u_c/L_y slope against N0 | {PAPER['uc_slope']:g} | {fmt(uc_slope)} | "
+             f"{', '.join(f'N0 {a}: {b:.2e}' for a, b in ucs) or '—'} | {size_cpu:.0f} s |")
+for phi, key in ((0.85, "delta_085"), (1.10, "delta_110")):
+    for r in over_rows:
+        if abs(r["phi"] - phi) < 1e-9:
+            paper = f"{PAPER[key]:g}" if r["constraint"] == "constrained" else "none (no overshoot)"
+            lines.append(f"| Δ, φ {phi:g}, {r['constraint']} | {paper} | {fmt(r['delta'], r['delta_se'])} | "
+                         f"N0 {r['N0']}, {r['realizations']} real., γ ≤ {ov['strain']:g} | {r['cpu_seconds']:.0f} s |")
+lines += ["", "## Flow curve", "", "| N0 | u/L_y | realizations | Σ (± SE) | top wall | bottom wall | steady (momentum balance) | CPU s |",
+          "|---:|---:|---:|---:|---:|---:|---:|---:|"]
+for r in flow_rows:
+    lines.append(f"| {r['N0']} | {r['rate']:g} | {r['realizations']} | {fmt(r['sigma'], r['sigma_se'])} | "
+                 f"{fmt(r['top_wall'])} | {fmt(r['bottom_wall'])} | {r['steady']}/{r['realizations']} | {r['cpu_seconds']:.0f} |")
+for n0, f in flow_fits.items():
+    lines.append(f"\nN0 {n0}: Σ_yv = {fmt(f['sigma_yv'], f['sigma_yv_se'])}, A_v = {fmt(f['A_v'], f['A_v_se'])}, "
+                 f"α = {fmt(f['alpha'], f['alpha_se'])}")
+lines += ["", "## Constant force", "", "| N0 | Σ | runs | stopped | flowing | undecided | γ_s (± SE) | flowing rate (± SE) | CPU s |",
+          "|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+for r in force_rows:
+    lines.append(f"| {r['N0']} | {r['stress']:g} | {r['realizations']} | {r['stopped']} | {r['flowing']} | "
+                 f"{r['undecided']} | {fmt(r['gamma_s'], r['gamma_s_se'])} | {fmt(r['flow_rate'], r['flow_rate_se'])} | {r['cpu_seconds']:.0f} |")
+for n0, f in force_fits.items():
+    lines.append(f"\nN0 {n0}: Σ_yf = {fmt(f['sigma_yf'], f['sigma_yf_se'])}, β = {fmt(f['beta'], f['beta_se'])}")
+if over_rows:
+    lines += ["", "## Overshoot", "", "| N0 | φ | constraint | realizations | Σ_m | Σ_p | Δ | CPU s |",
+              "|---:|---:|---|---:|---:|---:|---:|---:|"]
+    for r in over_rows:
+        lines.append(f"| {r['N0']} | {r['phi']:g} | {r['constraint']} | {r['realizations']} | "
+                     f"{fmt(r['sigma_m'], r['sigma_m_se'])} | {fmt(r['sigma_p'], r['sigma_p_se'])} | "
+                     f"{fmt(r['delta'], r['delta_se'])} | {r['cpu_seconds']:.0f} |")
+lines += ["", "Figures: " + ", ".join(sorted(f for f in os.listdir(rep) if f.endswith(".png")))]
+open(os.path.join(rep, "report.md"), "w").write("\n".join(lines) + "\n")
+print("\n".join(lines))
