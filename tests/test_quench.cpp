@@ -11,6 +11,7 @@
 #include "quench/Placement.hpp"
 
 #include <cmath>
+#include <tuple>
 
 namespace granshear::test {
 namespace {
@@ -40,10 +41,13 @@ TEST(Placement, HalfSmallHalfLargeInsideTheBox) {
         EXPECT_TRUE(s.x[i] >= 0.0 && s.x[i] < L && s.y[i] >= 0.0 && s.y[i] < L);
     }
     EXPECT_EQ(small, 500);
-    // Stored in row order: bands of width 2 in y, by x within a band.
+    // Memory order follows space: strips 16 wide in x, bands 2 high within a strip, x within a
+    // band.
     for (std::size_t i = 1; i < s.size(); ++i) {
-        const double b0 = std::floor(s.y[i - 1] / 2.0), b1 = std::floor(s.y[i] / 2.0);
-        EXPECT_TRUE(b0 < b1 || (b0 == b1 && s.x[i - 1] <= s.x[i])) << "disk " << i;
+        const auto key = [&](std::size_t k) {
+            return std::tuple{std::floor(s.x[k] / 16.0), std::floor(s.y[k] / 2.0), s.x[k]};
+        };
+        EXPECT_LE(key(i - 1), key(i)) << "disk " << i;
     }
     EXPECT_THROW(randomPlacement(1, Box{L, L, true}, 3), std::invalid_argument);
     EXPECT_THROW(squareSideFor(10, -0.1, 1.4), std::invalid_argument);

@@ -43,38 +43,16 @@ void CellEngine::restoreInternalState(const State& state, const std::vector<doub
 void CellEngine::rebuild(const State& state) {
     list_.build(state, options_.skin);
     const std::size_t n = state.size();
-    const auto& perm = list_.perm();
     radius_.resize(n);
-    role_.resize(n);
-    for (std::size_t k = 0; k < n; ++k) {
-        radius_[k] = 0.5 * state.diameter[perm[k]];
-        role_[k] = state.role[perm[k]];
-    }
+    for (std::size_t i = 0; i < n; ++i) radius_[i] = 0.5 * state.diameter[i];
 }
 
 void CellEngine::evaluate(const State& s, const Request& request, Result& out) {
     if (list_.stale(s)) rebuild(s);
     const std::size_t n = s.size();
-    const auto& perm = list_.perm();
-
-    // Gather into internal order; an undamped scene never touches velocities.
-    px_.resize(n);
-    py_.resize(n);
-    for (std::size_t k = 0; k < n; ++k) {
-        px_[k] = s.x[perm[k]];
-        py_[k] = s.y[perm[k]];
-    }
-    if (damped_) {
-        pvx_.resize(n);
-        pvy_.resize(n);
-        for (std::size_t k = 0; k < n; ++k) {
-            pvx_[k] = s.vx[perm[k]];
-            pvy_[k] = s.vy[perm[k]];
-        }
-    }
-    fx_.assign(n, 0.0);
-    fy_.assign(n, 0.0);
-
+    // The list is in the caller's order: forces accumulate straight into the result.
+    out.fx.assign(n, 0.0);
+    out.fy.assign(n, 0.0);
     const Tally tally = !request.any()              ? Tally::None
                         : request.onlyDissipation() ? Tally::Power
                                                     : Tally::All;
@@ -85,58 +63,47 @@ void CellEngine::evaluate(const State& s, const Request& request, Result& out) {
         out.topForceX = out.topForceY = out.bottomForceX = out.bottomForceY = 0.0;
         out.contactPairs = 0;
         out.maxPairForce = 0.0;
-        contacts_.assign(n, 0);
-        diskVirial_.assign(n, 0.0);
+        out.contacts.assign(n, 0);
+        out.diskVirialXY.assign(n, 0.0);
     }
     // Chosen per scene (damped, walled) and per step (tally).
     if (damped_)
-        walled_ ? dispatchTally<true, true>(tally, out) : dispatchTally<true, false>(tally, out);
+        walled_ ? dispatchTally<true, true>(tally, s, out)
+                : dispatchTally<true, false>(tally, s, out);
     else
-        walled_ ? dispatchTally<false, true>(tally, out) : dispatchTally<false, false>(tally, out);
-
-    // Scatter back to the caller's order.
-    out.fx.resize(n);
-    out.fy.resize(n);
-    for (std::size_t k = 0; k < n; ++k) {
-        out.fx[perm[k]] = fx_[k];
-        out.fy[perm[k]] = fy_[k];
-    }
-    if (request.contacts) {
-        out.contacts.resize(n);
-        for (std::size_t k = 0; k < n; ++k) out.contacts[perm[k]] = contacts_[k];
-    }
-    if (request.diskVirial) {
-        out.diskVirialXY.resize(n);
-        for (std::size_t k = 0; k < n; ++k) out.diskVirialXY[perm[k]] = diskVirial_[k];
-    }
+        walled_ ? dispatchTally<false, true>(tally, s, out)
+                : dispatchTally<false, false>(tally, s, out);
 }
 
 template <bool Damped, bool Walled>
-void CellEngine::dispatchTally(Tally tally, Result& out) {
+void CellEngine::dispatchTally(Tally tally, const State& s, Result& out) {
     switch (tally) {
     case Tally::None:
-        return kernel<Damped, Walled, Tally::None>(out);
+        return kernel<Damped, Walled, Tally::None>(s, out);
     case Tally::Power:
-        return kernel<Damped, Walled, Tally::Power>(out);
+        return kernel<Damped, Walled, Tally::Power>(s, out);
     case Tally::All:
-        return kernel<Damped, Walled, Tally::All>(out);
+        return kernel<Damped, Walled, Tally::All>(s, out);
     }
 }
 
 template <bool Damped, bool Walled, CellEngine::Tally T>
-void CellEngine::kernel(Result& out) {
+void CellEngine::kernel(const State& s, Result& out) {
     constexpr bool all = T == Tally::All;
-    const std::size_t n = px_.size();
+    const std::size_t n = s.size();
     const auto& first = list_.first();
     const std::uint32_t* __restrict partners = list_.partners().data();
     const double Lx = box_.Lx, Ly = box_.Ly, invLx = 1.0 / Lx, invLy = 1.0 / Ly;
-    const double* __restrict x = px_.data();
-    const double* __restrict y = py_.data();
-    const double* __restrict vx = Damped ? pvx_.data() : nullptr;
-    const double* __restrict vy = Damped ? pvy_.data() : nullptr;
+    const double* __restrict x = s.x.data();
+    const double* __restrict y = s.y.data();
+    const double* __restrict vx = Damped ? s.vx.data() : nullptr; // undamped: never loaded
+    const double* __restrict vy = Damped ? s.vy.data() : nullptr;
     const double* __restrict rad = radius_.data();
-    double* __restrict fx = fx_.data();
-    double* __restrict fy = fy_.data();
+    const Role* __restrict role = s.role.data();
+    double* __restrict fx = out.fx.data();
+    double* __restrict fy = out.fy.data();
+    int* __restrict contacts = all ? out.contacts.data() : nullptr;
+    double* __restrict diskVirial = all ? out.diskVirialXY.data() : nullptr;
 
     double energy = 0.0, power = 0.0;
     Tensor2 wAll, wBulk;
@@ -175,10 +142,10 @@ void CellEngine::kernel(Result& out) {
             if constexpr (T != Tally::None) power += damp * vn;
             if constexpr (all) {
                 energy += law_.energy(r, invSigma);
-                diskVirial_[i] += 0.5 * dx * Fy;
-                diskVirial_[j] += 0.5 * dx * Fy;
-                ++contacts_[i];
-                ++contacts_[j];
+                diskVirial[i] += 0.5 * dx * Fy;
+                diskVirial[j] += 0.5 * dx * Fy;
+                ++contacts[i];
+                ++contacts[j];
                 ++pairs;
                 maxF = std::max(maxF, std::abs(f));
                 wAll.xx += dx * Fx;
@@ -187,7 +154,7 @@ void CellEngine::kernel(Result& out) {
                 wAll.yy += dy * Fy;
                 double w = 1.0;
                 if constexpr (Walled) {
-                    const Role a = role_[i], b = role_[j];
+                    const Role a = role[i], b = role[j];
                     w = (a == Role::Bulk && b == Role::Bulk) ? 1.0 : 0.5;
                     // Each boundary disk's partner here is bulk: boundary pairs are never listed.
                     if (a == Role::Top) topX += Fx, topY += Fy;

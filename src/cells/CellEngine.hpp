@@ -25,9 +25,9 @@ private:
     /// What a kernel tallies besides forces: nothing, the damping power alone, or everything.
     enum class Tally { None, Power, All };
     template <bool Damped, bool Walled, Tally T>
-    void kernel(Result& out);
+    void kernel(const State& state, Result& out);
     template <bool Damped, bool Walled>
-    void dispatchTally(Tally tally, Result& out);
+    void dispatchTally(Tally tally, const State& state, Result& out);
     void rebuild(const State& state);
 
     EngineOptions options_;
@@ -36,11 +36,7 @@ private:
     bool walled_ = false; ///< chosen once in prepare(): y open (walls), so no y image
     Box box_;
     NeighborList list_;
-    // Per-disk data in internal (cell) order.
-    std::vector<double> px_, py_, pvx_, pvy_, radius_, fx_, fy_;
-    std::vector<Role> role_;
-    std::vector<int> contacts_;
-    std::vector<double> diskVirial_;
+    std::vector<double> radius_; ///< per disk, the caller's order (as every array here)
 };
 
 } // namespace granshear::cells

@@ -61,7 +61,7 @@ void NeighborList::build(const State& s, double skin) {
     }
     const std::size_t nCells = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
 
-    // Counting sort of disks by cell: the internal order.
+    // Counting sort of disks by cell.
     cellOf_.resize(n);
     cellStart_.assign(nCells + 1, 0);
     for (std::size_t i = 0; i < n; ++i) {
@@ -71,17 +71,18 @@ void NeighborList::build(const State& s, double skin) {
         ++cellStart_[cellOf_[i] + 1];
     }
     for (std::size_t c = 0; c < nCells; ++c) cellStart_[c + 1] += cellStart_[c];
-    perm_.resize(n);
+    order_.resize(n);
     {
         std::vector<std::uint32_t> fill(cellStart_.begin(), cellStart_.end() - 1);
         for (std::size_t i = 0; i < n; ++i)
-            perm_[fill[cellOf_[i]]++] = static_cast<std::uint32_t>(i);
+            order_[fill[cellOf_[i]]++] = static_cast<std::uint32_t>(i);
     }
 
-    // Half list from the 3×3 stencil; duplicate cells (grids 1 or 2 cells wide) are visited once.
-    first_.assign(n + 1, 0);
-    partners_.clear();
-    partners_.reserve(4 * n);
+    // Half list from the 3×3 stencil, in the caller's disk order: pair {i, j} is listed once,
+    // under the smaller index, each row sorted; duplicate cells (grids 1 or 2 cells wide) are
+    // visited once. Memory locality then comes from the caller's order following space
+    // (randomPlacement stores disks in row order), and forces need no gather or scatter.
+    pairs_.clear();
     for (int cy = 0; cy < ny; ++cy) {
         for (int cx = 0; cx < nx; ++cx) {
             std::array<std::uint32_t, 9> stencil{};
@@ -102,24 +103,34 @@ void NeighborList::build(const State& s, double skin) {
             }
             const auto c = static_cast<std::uint32_t>(cy * nx + cx);
             for (std::uint32_t k = cellStart_[c]; k < cellStart_[c + 1]; ++k) {
-                const std::uint32_t i = perm_[k];
+                const std::uint32_t i = order_[k];
                 for (int t = 0; t < ns; ++t) {
                     for (std::uint32_t m = cellStart_[stencil[t]]; m < cellStart_[stencil[t] + 1];
                          ++m) {
-                        const std::uint32_t j = perm_[m];
-                        if (m <= k || (s.role[i] != Role::Bulk && s.role[j] != Role::Bulk))
+                        const std::uint32_t j = order_[m];
+                        if (j <= i || (s.role[i] != Role::Bulk && s.role[j] != Role::Bulk))
                             continue;
                         const double dx = nearestImage(s.x[i] - s.x[j], Lx, invLx);
                         const double dy =
                             pY ? nearestImage(s.y[i] - s.y[j], Ly, invLy) : s.y[i] - s.y[j];
                         const double cut = 0.5 * (s.diameter[i] + s.diameter[j]) + skin;
-                        if (dx * dx + dy * dy < cut * cut) partners_.push_back(m);
+                        if (dx * dx + dy * dy < cut * cut) pairs_.push_back({i, j});
                     }
                 }
-                first_[k + 1] = static_cast<std::uint32_t>(partners_.size());
             }
         }
     }
+    // CSR by the smaller index (counting sort), each row ascending.
+    first_.assign(n + 1, 0);
+    for (const auto& [i, j] : pairs_) ++first_[i + 1];
+    for (std::size_t i = 0; i < n; ++i) first_[i + 1] += first_[i];
+    partners_.resize(pairs_.size());
+    {
+        std::vector<std::uint32_t> fill(first_.begin(), first_.end() - 1);
+        for (const auto& [i, j] : pairs_) partners_[fill[i]++] = j;
+    }
+    for (std::size_t i = 0; i < n; ++i)
+        std::sort(partners_.begin() + first_[i], partners_.begin() + first_[i + 1]);
     x0_.resize(n);
     y0_.resize(n);
     anchor_.resize(4 * n);

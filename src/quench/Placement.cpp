@@ -8,6 +8,7 @@
 #include <numeric>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace granshear {
@@ -33,14 +34,17 @@ State randomPlacement(std::size_t n, const Box& box, std::uint64_t seed, double 
         x[i] = rng.uniform(0.0, box.Lx);
         y[i] = rng.uniform(0.0, box.Ly);
     }
-    // Stored in row order (bands of width 2 in y, by x within a band) so that memory order
-    // follows space: an engine's gather from the state then streams instead of jumping, and
-    // shear along x keeps a band's disks together.
+    // Stored so that memory order follows space: strips 16 wide in x, each in bands of
+    // height 2 from the bottom up, by x within a band. A disk's neighbours are then a few dozen
+    // disks away in memory whatever the box size (within a strip), which keeps the pair loop
+    // in the first-level cache.
     std::vector<std::size_t> order(n);
     std::iota(order.begin(), order.end(), std::size_t{0});
-    const auto band = [&](std::size_t i) { return std::floor(y[i] / 2.0); };
+    const auto key = [&](std::size_t i) {
+        return std::pair{std::floor(x[i] / 16.0), std::floor(y[i] / 2.0)};
+    };
     std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-        return band(a) != band(b) ? band(a) < band(b) : x[a] < x[b];
+        return key(a) != key(b) ? key(a) < key(b) : x[a] < x[b];
     });
     State s;
     s.box = box;
