@@ -171,6 +171,21 @@ def fit_force(groups):
     return tuple(p)
 
 
+def midpoint(groups):
+    """groups: realization -> {stress: verdict}; the stress where the flowing fraction of the
+    decided runs first reaches 1/2, interpolated linearly; None if it never does or at once."""
+    stresses = sorted({q for g in groups.values() for q in g})
+    frac = []
+    for q in stresses:
+        v = [g[q] for g in groups.values() if q in g and g[q] != "undecided"]
+        frac.append(sum(x == "flowing" for x in v) / len(v) if v else math.nan)
+    for k in range(1, len(stresses)):
+        a, b = frac[k - 1], frac[k]
+        if a < 0.5 <= b:
+            return (stresses[k - 1] + (0.5 - a) / (b - a) * (stresses[k] - stresses[k - 1]),)
+    return None
+
+
 for n0 in cf["N0"]:
     mine = [x for x in runs["constant_force"] if x["n0"] == n0]
     groups = {}
@@ -196,9 +211,26 @@ for n0 in cf["N0"]:
     brackets[n0] = (max(stopped_all) if stopped_all else math.nan,
                     min(flowing_all) if flowing_all else math.nan)
     est, err = boot_fit(fit_force, groups)
-    if est is not None:
-        force_fits[n0] = dict(sigma_yf=est[0], sigma_yf_se=err[0], A_f=est[1], beta=est[2],
-                              beta_se=err[2])
+    # The stress where half the decided runs flow (linear between stresses), a yield stress
+    # that needs no γ_s fit; its error by bootstrap over realizations.
+    verdicts = {}
+    for x in mine:
+        verdicts.setdefault(x["r"], {})[x["param"]] = x["j"]["outcome"]["verdict"]
+    half, half_se = boot_fit(lambda g: midpoint(g), verdicts)
+    if est is not None or half is not None:
+        f = dict(sigma_half=half[0] if half is not None else math.nan,
+                 sigma_half_se=half_se[0] if half is not None else math.nan,
+                 fit_sigma_yf=est[0] if est is not None else math.nan,
+                 fit_sigma_yf_se=err[0] if est is not None else math.nan,
+                 A_f=est[1] if est is not None else math.nan,
+                 beta=est[2] if est is not None else math.nan,
+                 beta_se=err[2] if est is not None else math.nan)
+        # The fit when it determines Σ_yf to 30%; else the flowing-fraction midpoint.
+        good = est is not None and f["fit_sigma_yf_se"] < 0.3 * f["fit_sigma_yf"]
+        f["sigma_yf"], f["sigma_yf_se"] = ((f["fit_sigma_yf"], f["fit_sigma_yf_se"]) if good
+                                           else (f["sigma_half"], f["sigma_half_se"]))
+        f["sigma_yf_from"] = "fit" if good else "half flowing"
+        force_fits[n0] = f
 
 # ---- size dependence and the rate jump ----
 def size_model(n, sinf, b, eta):
@@ -255,10 +287,12 @@ for n0 in ov["N0"]:
             cs = np.array(cs)
 
             def peak_plateau(c):
-                k = max(1, len(grid) // 50)  # running mean over strain 0.02 tempers the max's noise
-                smooth = np.convolve(c.mean(axis=0), np.ones(k) / k, mode="same")
-                plateau = smooth[grid >= 0.5 * ov["strain"]].mean()
-                m = smooth[grid < 0.5 * ov["strain"]].max()
+                k = max(1, len(grid) // 20)  # running mean over strain/20 tempers the max's noise
+                mean = c.mean(axis=0)
+                plateau = mean[grid >= 0.5 * ov["strain"]].mean()
+                smooth = np.convolve(mean, np.ones(k) / k, mode="valid")  # no edge padding
+                centre = grid[k // 2: k // 2 + len(smooth)]
+                m = smooth[centre < 0.5 * ov["strain"]].max()
                 return m, plateau, (m - plateau) / plateau
 
             sm, sp, d = peak_plateau(cs)
@@ -323,9 +357,9 @@ if runs["constant_force"]:
     fig, ax = plt.subplots(figsize=(5, 4))
     for c, n0 in zip(colors, cf["N0"]):
         rows = [r for r in force_rows if r["N0"] == n0 and r["stopped"]]
-        if n0 in force_fits and rows:
+        if n0 in force_fits and rows and not math.isnan(force_fits[n0]["fit_sigma_yf"]):
             f = force_fits[n0]
-            ax.errorbar([r["gamma_s"] for r in rows], [f["sigma_yf"] - r["stress"] for r in rows],
+            ax.errorbar([r["gamma_s"] for r in rows], [f["fit_sigma_yf"] - r["stress"] for r in rows],
                         xerr=[r["gamma_s_se"] for r in rows], fmt="o", color=c, label=f"N0 = {n0}")
             g = np.logspace(math.log10(min(r["gamma_s"] for r in rows)), math.log10(max(r["gamma_s"] for r in rows)), 30)
             ax.plot(g, f["A_f"] * g ** (-f["beta"]), "-", color=c)
@@ -398,7 +432,7 @@ lines = [f"# Study report: {os.path.basename(os.path.abspath(out))}", "",
          f"constant force: stopped = strain advanced < {cf['stop_strain']:g} over {cf['stop_window']:g} τ, "
          f"flowing = strain {cf['flow_strain']:g}, undecided at t_max = {cf['t_max']:g} τ; overshoot: "
          f"u/L_y = {ov['rate']:g} to strain {ov['strain']:g}, Σ_m = max of the ensemble curve "
-         f"(running mean over strain 0.02) before strain {ov['strain'] / 2:g}, Σ_p = its mean beyond.", "",
+         f"(running mean over strain {ov['strain'] / 20:g}) before strain {ov['strain'] / 2:g}, Σ_p = its mean beyond.", "",
          "| quantity | paper | granshear (± error) | N0, realizations, strains used | CPU time |",
          "|---|---:|---:|---|---:|"]
 if ref_n is not None:
@@ -412,7 +446,9 @@ if ref_f is not None:
     lo, hi = brackets.get(ref_f, (math.nan, math.nan))
     used = f"N0 {ref_f}, {nreal('constant_force', ref_f)} real., {len(cf['stresses'].get(str(ref_f), []))} stresses, t_max {cf['t_max']:g}"
     t = sum(r["cpu_seconds"] for r in force_rows if r["N0"] == ref_f)
-    lines += [f"| Σ_yf | {PAPER['sigma_yf']:g} (N0 1024) | {fmt(f['sigma_yf'], f['sigma_yf_se'])} (all stopped ≤ {fmt(lo)}, all flowing ≥ {fmt(hi)}) | {used} | {t:.0f} s |",
+    lines += [f"| Σ_yf | {PAPER['sigma_yf']:g} (N0 1024) | {fmt(f['sigma_yf'], f['sigma_yf_se'])} ({f['sigma_yf_from']}; fit "
+              f"{fmt(f['fit_sigma_yf'], f['fit_sigma_yf_se'])}, half flowing {fmt(f['sigma_half'], f['sigma_half_se'])}; "
+              f"all stopped ≤ {fmt(lo)}, all flowing ≥ {fmt(hi)}) | {used} | {t:.0f} s |",
               f"| β | {PAPER['beta']:g} | {fmt(f['beta'], f['beta_se'])} | same | same |"]
 elif force_rows:
     n0 = max(r["N0"] for r in force_rows)
@@ -451,7 +487,9 @@ for r in force_rows:
     lines.append(f"| {r['N0']} | {r['stress']:g} | {r['realizations']} | {r['stopped']} | {r['flowing']} | "
                  f"{r['undecided']} | {fmt(r['gamma_s'], r['gamma_s_se'])} | {fmt(r['flow_rate'], r['flow_rate_se'])} | {r['cpu_seconds']:.0f} |")
 for n0, f in force_fits.items():
-    lines.append(f"\nN0 {n0}: Σ_yf = {fmt(f['sigma_yf'], f['sigma_yf_se'])}, β = {fmt(f['beta'], f['beta_se'])}")
+    lines.append(f"\nN0 {n0}: Σ_yf = {fmt(f['sigma_yf'], f['sigma_yf_se'])} ({f['sigma_yf_from']}); fit Σ_yf = "
+                 f"{fmt(f['fit_sigma_yf'], f['fit_sigma_yf_se'])}, β = {fmt(f['beta'], f['beta_se'])}; half flowing at "
+                 f"{fmt(f['sigma_half'], f['sigma_half_se'])}")
 if over_rows:
     lines += ["", "## Overshoot", "", "| N0 | φ | constraint | realizations | Σ_m | Σ_p | Δ | CPU s |",
               "|---:|---:|---|---:|---:|---:|---:|---:|"]

@@ -196,9 +196,16 @@ def main():
     os.makedirs(os.path.join(a.out, "runs"), exist_ok=True)
     shutil.copyfile(a.study, os.path.join(a.out, "study.toml"))
     json.dump(study, open(os.path.join(a.out, "study.json"), "w"), indent=1)
-    # Longest tasks first keeps every worker busy to the end: constant-force runs may go to t_max.
-    order = {"constant_force": 0, "flow_curve": 1, "overshoot": 2}
-    mine.sort(key=lambda t: (order[t[0]], -t[1]))
+    # Longest tasks first keeps every worker busy to the end (cost ~ N0 x simulated time;
+    # constant-force runs may go to t_max).
+    def cost(t):
+        kind, n0, param = t[0], t[1], t[4]
+        length = {"flow_curve": (fc["transient"] + fc["window"]) / param if kind == "flow_curve" else 0,
+                  "constant_force": cf["t_max"], "overshoot": ov["strain"] / ov["rate"]}[kind]
+        return -n0 * length
+
+    fc, cf, ov = study["flow_curve"], study["constant_force"], study["overshoot"]
+    mine.sort(key=cost)
     print(f"slice {i}/{n}: {len(mine)} of {len(every)} tasks, {jobs} workers", flush=True)
     failed = 0
     with ThreadPoolExecutor(max_workers=jobs) as pool:
