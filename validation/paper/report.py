@@ -122,9 +122,14 @@ fc = study["flow_curve"]
 flow_rows, flow_fits = [], {}
 for n0 in fc["N0"]:
     mine = [x for x in runs["flow_curve"] if x["n0"] == n0]
+    # Rates where most runs fail the momentum balance (not steady) stay out of the fit.
+    unsteady = [q for q in fc["rates"] if 2 * sum(bool(x["j"]["momentum_balance"].get("steady"))
+                                                  for x in mine if x["param"] == q)
+                < sum(1 for x in mine if x["param"] == q)]
     groups = {}
     for x in mine:
-        groups.setdefault(x["r"], {})[x["param"]] = x["j"]["means"]["sigma"]["mean"]
+        if x["param"] not in unsteady:
+            groups.setdefault(x["r"], {})[x["param"]] = x["j"]["means"]["sigma"]["mean"]
     for rate in fc["rates"]:
         at = [x for x in mine if x["param"] == rate]
         m, e = mean_se([x["j"]["means"]["sigma"]["mean"] for x in at])
@@ -137,7 +142,7 @@ for n0 in fc["N0"]:
     est, err = boot_fit(fit_flow, groups)
     if est is not None:
         flow_fits[n0] = dict(sigma_yv=est[0], sigma_yv_se=err[0], A_v=est[1], A_v_se=err[1],
-                             alpha=est[2], alpha_se=err[2])
+                             alpha=est[2], alpha_se=err[2], excluded=unsteady)
 
 # ---- constant force ----
 cf = study["constant_force"]
@@ -182,7 +187,8 @@ def midpoint(groups):
     for k in range(1, len(stresses)):
         a, b = frac[k - 1], frac[k]
         if a < 0.5 <= b:
-            return (stresses[k - 1] + (0.5 - a) / (b - a) * (stresses[k] - stresses[k - 1]),)
+            return (stresses[k - 1] + (0.5 - a) / (b - a) * (stresses[k] - stresses[k - 1]),
+                    stresses[k] - stresses[k - 1])
     return None
 
 
@@ -218,8 +224,11 @@ for n0 in cf["N0"]:
         verdicts.setdefault(x["r"], {})[x["param"]] = x["j"]["outcome"]["verdict"]
     half, half_se = boot_fit(lambda g: midpoint(g), verdicts)
     if est is not None or half is not None:
+        # Its error: the bootstrap's and the grid's (the transition lies somewhere within the
+        # bracketing interval: uniform, spacing/√12), in quadrature.
         f = dict(sigma_half=half[0] if half is not None else math.nan,
-                 sigma_half_se=half_se[0] if half is not None else math.nan,
+                 sigma_half_se=math.hypot(half_se[0], half[1] / math.sqrt(12))
+                 if half is not None else math.nan,
                  fit_sigma_yf=est[0] if est is not None else math.nan,
                  fit_sigma_yf_se=err[0] if est is not None else math.nan,
                  A_f=est[1] if est is not None else math.nan,
@@ -480,7 +489,9 @@ for r in flow_rows:
                  f"{fmt(r['top_wall'])} | {fmt(r['bottom_wall'])} | {r['steady']}/{r['realizations']} | {r['cpu_seconds']:.0f} |")
 for n0, f in flow_fits.items():
     lines.append(f"\nN0 {n0}: Σ_yv = {fmt(f['sigma_yv'], f['sigma_yv_se'])}, A_v = {fmt(f['A_v'], f['A_v_se'])}, "
-                 f"α = {fmt(f['alpha'], f['alpha_se'])}")
+                 f"α = {fmt(f['alpha'], f['alpha_se'])}" +
+                 (f" (not steady, left out of the fit: u/L_y = {', '.join(f'{q:g}' for q in f['excluded'])})"
+                  if f["excluded"] else ""))
 lines += ["", "## Constant force", "", "| N0 | Σ | runs | stopped | flowing | undecided | γ_s (± SE) | flowing rate (± SE) | CPU s |",
           "|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
 for r in force_rows:
