@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The study machinery of issue 6 end to end on a tiny study: two --task slices together run
 # every task once; a rerun redoes nothing; `mpirun -n 2` splits the same study over two ranks;
-# report.py merges into tables, figures and report.md; bad study input is refused naming the key.
+# report.py merges into tables, figures and report.md; combine_sizes.py refuses too few sizes;
+# bad study input is refused naming the key.
 # usage: study_test.sh GRANSHEAR SOURCE_DIR WORKDIR
 set -euo pipefail
 gs=$1 src=$2 work=$3
@@ -51,6 +52,11 @@ for f in fig1_flow_curve.png fig2_strain_under_force.png fig5_protocols.png fig6
          flow_curve.csv constant_force.csv overshoot.csv; do
   [ -s "$work/a/report/$f" ] || fail "report wrote no $f"
 done
+# Two sizes are too few for a size fit: combine_sizes.py says so instead of fitting noise.
+if $py "$src/validation/paper/combine_sizes.py" "$work/a/report" 2> "$work/combine.err"; then
+  fail "combine_sizes.py fitted 2 sizes"
+fi
+grep -q "at least 4" "$work/combine.err" || fail "combine_sizes.py: $(cat "$work/combine.err")"
 sed 's/realizations = 2/realizations = 0/' "$work/tiny.toml" > "$work/bad.toml"
 if $py "$study" "$work/bad.toml" -o "$work/b" --list 2> "$work/bad.err"; then fail "accepted realizations = 0"; fi
 grep -q "realizations" "$work/bad.err" && grep -q "allowed" "$work/bad.err" || fail "unclear error: $(cat "$work/bad.err")"
