@@ -34,6 +34,9 @@ if(LMP_EXECUTABLE)
   set(lmp_py /usr/bin/python3)
   set(lmp_dir ${CMAKE_SOURCE_DIR}/validation/lammps)
   set(gs $<TARGET_FILE:granshear>)
+  # A scene and packing become the equivalent LAMMPS input (validation/lammps/to_lammps.py).
+  granshear_lammps_test(lammps_export bash ${CMAKE_CURRENT_SOURCE_DIR}/lammps_export_test.sh
+    ${gs} ${LMP_EXECUTABLE} ${CMAKE_SOURCE_DIR})
   # LAMMPS reads our packing and dump files (SPEC §2b).
   granshear_lammps_test(lammps_read_data bash ${CMAKE_CURRENT_SOURCE_DIR}/lammps_read_test.sh
     ${gs} ${LMP_EXECUTABLE})

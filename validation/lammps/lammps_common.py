@@ -47,7 +47,7 @@ def with_velocities(src, dst, rms, seed, top_u=0.01):
     open(dst, "w").write("\n".join(out))
 
 
-def lammps_header(data, damping=DAMPING):
+def lammps_header(data, damping=DAMPING, epsilon=1.0):
     """units, atom style, the packing, and pair granular with every type pair explicit (left out,
     LAMMPS would mix k geometrically) and boundary pairs excluded in walled scenes."""
     _, atoms, _ = read_data(data)
@@ -64,7 +64,7 @@ def lammps_header(data, damping=DAMPING):
         for j in types:
             if j >= i:
                 sig = 0.5 * (diam[i] + diam[j])
-                s.append(f"pair_coeff {i} {j} hooke {1.0 / sig**2:.17g} {damping} tangential "
+                s.append(f"pair_coeff {i} {j} hooke {epsilon / sig**2:.17g} {damping} tangential "
                          f"linear_nohistory 0 0 damping velocity")
     if walled:
         b = [t for t in types if t >= 3]
@@ -118,7 +118,7 @@ def box_of(data):
     return float(w[w.index("Lx") + 1]), float(w[w.index("Ly") + 1])
 
 
-def shear_script(start, mode, dt, steps, rate, stress, every=1, dumps=()):
+def shear_script(start, mode, dt, steps, rate, stress, every=1, dumps=(), damping=DAMPING, epsilon=1.0):
     """The LAMMPS input of a shear run of granshear's walled packing `start` (SPEC §7): top and
     bottom held by fix setforce, the top moving at u = rate L_y (mode velocity) or driven by fix
     aveforce F0/N_top per atom from rest (mode force). Thermo every `every` steps: step, the top
@@ -143,7 +143,7 @@ def shear_script(start, mode, dt, steps, rate, stress, every=1, dumps=()):
     for k, (group, n, path, cols) in enumerate(dumps):
         s += [f"dump d{k} {group} custom {n} {path} id {' '.join(cols)}",
               f"dump_modify d{k} format float %.17g sort id"]
-    return lammps_header(start) + "\n".join(s + [f"run {steps}"]) + "\n"
+    return lammps_header(start, damping, epsilon) + "\n".join(s + [f"run {steps}"]) + "\n"
 
 
 def run_thermo(lmp, script, cwd, name="in.lammps"):

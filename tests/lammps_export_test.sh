@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# to_lammps.py: a granshear scene and packing become a LAMMPS input that lmp runs to the same
+# number of steps, with the scene's time step and sampling; the linear-profile constraint, which
+# LAMMPS lacks, is refused naming the key.
+# usage: lammps_export_test.sh GRANSHEAR LMP SOURCE_DIR
+set -euo pipefail
+gs=$1 lmp=$2 src=$3
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+printf '[packing]\nN0 = 100\nseed = 2\n[interaction]\ndamping = 0.05\n[shear]\nrate = 1e-3\n[run]\nstrain = 0.01\ndt = 0.04\nsample_every = 25\n' > "$work/s.toml"
+"$gs" prepare "$work/s.toml" -o "$work/p.data" > /dev/null
+/usr/bin/python3 "$src/validation/lammps/to_lammps.py" "$gs" "$work/s.toml" "$work/p.data" "$work/in.lmp" > /dev/null
+grep -q "timestep 0.04" "$work/in.lmp" || fail "time step not carried over"
+grep -q " 0.05 tangential" "$work/in.lmp" || fail "damping not carried over"
+(cd "$work" && "$lmp" -in in.lmp -log none > out.txt) || fail "lmp refused the input"
+steps=$(awk '$1 == "Loop" {print $9}' "$work/out.txt")
+[ "$steps" = 250 ] || fail "lmp ran $steps steps, the scene 250"
+sed 's/^rate = 1e-3$/rate = 1e-3\nlinear_profile = true/' "$work/s.toml" > "$work/c.toml"
+if /usr/bin/python3 "$src/validation/lammps/to_lammps.py" "$gs" "$work/c.toml" "$work/p.data" "$work/x.in" 2> "$work/err"; then
+  fail "accepted the linear-profile constraint"
+fi
+grep -q "linear_profile" "$work/err" || fail "unclear error: $(cat "$work/err")"
+echo "export test passed"
