@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # One command for the LAMMPS oracle (issue 5): builds, runs every comparison (cases 1-6 and the
-# long-run divergence study; about 4 minutes on 2 cores) against Debian's lmp and prints the table,
+# long-run divergence study; about 2 minutes on 2 cores) against Debian's lmp and prints the table,
 # which also goes to validation/lammps/output/comparison.md. Exits 1 if any comparison fails.
 # usage: validation/lammps/run.sh [N0 (256)]
 set -euo pipefail
