@@ -160,17 +160,21 @@ def force_model(gs, sy, a, beta):
     return sy - a * gs ** (-beta)
 
 
-def fit_force(groups):
+def fit_force(groups, ceiling):
     """groups: realization -> {stress: gamma_s of a stopped run}; fit on the realization-averaged
-    gamma_s per stress (SPEC §5); None with fewer than 3 stresses or a failed fit."""
+    gamma_s per stress (SPEC §5), Σ_yf bounded by what the runs show: above every stress where a
+    run stopped, at most `ceiling` (the smallest stress where every run flowed; 1 if none);
+    None with fewer than 3 stresses or a failed fit."""
     stresses = sorted({q for g in groups.values() for q in g})
     if len(stresses) < 3:
         return None
     gs = np.array([np.mean([g[q] for g in groups.values() if q in g]) for q in stresses])
     y = np.array(stresses)
+    floor = y.max() * (1 + 1e-9)
+    top = max(ceiling, floor * (1 + 1e-6))
     try:
-        p, _ = curve_fit(force_model, gs, y, p0=(1.2 * y.max(), 0.5 * y.max() * gs.min() ** 0.2, 0.2),
-                         bounds=([0, 0, 0.01], [1, 1, 5]), maxfev=20000)
+        p, _ = curve_fit(force_model, gs, y, p0=(0.5 * (floor + min(top, 2 * floor)), 0.5 * y.max(), 0.2),
+                         bounds=([floor, 0, 0.01], [top, 1, 5]), maxfev=20000)
     except (RuntimeError, ValueError):
         return None
     return tuple(p)
@@ -216,7 +220,7 @@ for n0 in cf["N0"]:
             flowing_all.append(stress)
     brackets[n0] = (max(stopped_all) if stopped_all else math.nan,
                     min(flowing_all) if flowing_all else math.nan)
-    est, err = boot_fit(fit_force, groups)
+    est, err = boot_fit(lambda g: fit_force(g, min(flowing_all) if flowing_all else 1.0), groups)
     # The stress where half the decided runs flow (linear between stresses), a yield stress
     # that needs no γ_s fit; its error by bootstrap over realizations.
     verdicts = {}
@@ -234,8 +238,12 @@ for n0 in cf["N0"]:
                  A_f=est[1] if est is not None else math.nan,
                  beta=est[2] if est is not None else math.nan,
                  beta_se=err[2] if est is not None else math.nan)
-        # The fit when it determines Σ_yf to 30%; else the flowing-fraction midpoint.
-        good = est is not None and f["fit_sigma_yf_se"] < 0.3 * f["fit_sigma_yf"]
+        # The fit when it determines Σ_yf to 30%, inside its bounds (not pinned to the largest
+        # stopped stress or to the ceiling) and with β off its bound; else the midpoint.
+        ceiling = min(flowing_all) if flowing_all else 1.0
+        floor = max(q for g in groups.values() for q in g) if groups else 0.0
+        good = (est is not None and f["fit_sigma_yf_se"] < 0.3 * f["fit_sigma_yf"]
+                and f["beta"] > 0.02 and 1.01 * floor < f["fit_sigma_yf"] < 0.99 * ceiling)
         f["sigma_yf"], f["sigma_yf_se"] = ((f["fit_sigma_yf"], f["fit_sigma_yf_se"]) if good
                                            else (f["sigma_half"], f["sigma_half_se"]))
         f["sigma_yf_from"] = "fit" if good else "half flowing"
