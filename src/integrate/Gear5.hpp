@@ -18,7 +18,6 @@ class Gear5 final : public KinematicIntegrator {
 public:
     Gear5(Engine& engine, double dt, TopDrive drive)
         : KinematicIntegrator("gear5", engine, dt, drive) {}
-    std::string name() const override { return "gear5"; }
     void start(State& state, const Request& request = {}) override;
     void step(State& state, const Request& sample = {}) override;
 

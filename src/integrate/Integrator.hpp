@@ -42,12 +42,14 @@ public:
 /// engine, the step, the top's velocity, the last result and the step count.
 class KinematicIntegrator : public Integrator {
 public:
+    std::string name() const override { return name_; }
     const Result& result() const override { return result_; }
     double dt() const override { return dt_; }
     long steps() const override { return steps_; }
 
 protected:
     KinematicIntegrator(const std::string& name, Engine& engine, double dt, TopDrive drive);
+    std::string name_;
     Engine& engine_;
     double dt_;
     TopDrive drive_;

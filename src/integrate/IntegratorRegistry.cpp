@@ -22,7 +22,7 @@ std::unique_ptr<Integrator> makeIntegrator(const std::string& name, Engine& engi
 
 KinematicIntegrator::KinematicIntegrator(const std::string& name, Engine& engine, double dt,
                                          TopDrive drive)
-    : engine_(engine), dt_(dt), drive_(drive),
+    : name_(name), engine_(engine), dt_(dt), drive_(drive),
       u_(drive.mode == TopDrive::Mode::Velocity ? drive.velocity : 0.0) {
     detail::checkIntegrator(name, dt, drive, false);
 }

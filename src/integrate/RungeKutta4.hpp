@@ -12,7 +12,6 @@ class RungeKutta4 final : public KinematicIntegrator {
 public:
     RungeKutta4(Engine& engine, double dt, TopDrive drive)
         : KinematicIntegrator("rk4", engine, dt, drive) {}
-    std::string name() const override { return "rk4"; }
     void start(State& state, const Request& request = {}) override;
     void step(State& state, const Request& sample = {}) override;
 
