@@ -21,6 +21,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <string>
 #include <vector>
@@ -118,6 +119,19 @@ RunOut run(Engine& e, const std::string& name, State s, double dt, double T, boo
     return {first, seconds, stable};
 }
 
+/// Opens an output file or stops with a message naming it (never a crash on a bad directory).
+std::FILE* create(const std::string& path) {
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    if (!f) {
+        std::fprintf(stderr,
+                     "granshear_study_integrators: cannot write %s (does the output "
+                     "directory exist?)\n",
+                     path.c_str());
+        std::exit(2);
+    }
+    return f;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -125,7 +139,7 @@ int main(int argc, char** argv) {
     auto engine = makeEngine("reference");
 
     // --- 1. work–precision
-    std::FILE* wp = std::fopen((out + "/work_precision.csv").c_str(), "w");
+    std::FILE* wp = create(out + "/work_precision.csv");
     std::fprintf(
         wp, "case,damping,integrator,dt,error,seconds,cvode_seconds,cvode_rhs,contact_events\n");
     const std::vector<Case> cases = {
@@ -178,8 +192,8 @@ int main(int argc, char** argv) {
         {"small disks sigma 0.1", compressed(16, 1.1, 0.001, 0.1), {1.0, 0.0375}, 0.1},
         {"near-coincident r = 1e-12", nearCoincident, {1.0, 0.0375}, 1.0},
         {"fast approach speed 10", headOn(), {1.0, 0.0375}, 1.0}};
-    std::FILE* st = std::fopen((out + "/stability.csv").c_str(), "w");
-    std::FILE* md = std::fopen((out + "/stability.md").c_str(), "w");
+    std::FILE* st = create(out + "/stability.csv");
+    std::FILE* md = create(out + "/stability.md");
     std::fprintf(st, "case,integrator,largest_stable_dt,spec_bound\n");
     std::fprintf(
         md,
