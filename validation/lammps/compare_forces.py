@@ -13,7 +13,7 @@ import random
 import subprocess
 import sys
 
-from lammps_common import compare_state, finish, read_data, with_velocities
+from lammps_common import box_of, compare_state, finish, read_data, with_velocities, write_state
 
 granshear, lmp, work = sys.argv[1], sys.argv[2], sys.argv[3]
 n0 = int(sys.argv[4]) if len(sys.argv) > 4 else 256
@@ -38,21 +38,13 @@ states = {
 }
 # Dilute random: a prepared packing's disks moved to random places (overlaps without a quench).
 q = states["quenched phi 0.85"]
-lines, atoms, _ = read_data(q)
+_, atoms, vel = read_data(q)
 rng = random.Random(5)
-L = float(lines[0].split(" Lx ")[1].split()[0])
-out, section = [], None
-for ln in lines:
-    w = ln.split()
-    if w and w[0] in ("Atoms", "Velocities"):
-        section = w[0]
-    if section == "Atoms" and len(w) == 10:
-        w[4], w[5] = f"{rng.uniform(0, L):.17g}", f"{rng.uniform(0, L):.17g}"
-        w[7] = w[8] = "0"
-        ln = " ".join(w)
-    out.append(ln)
+L, _ = box_of(q)
+frame = {i: [rng.uniform(0, L), rng.uniform(0, L), 0, 0, float(vel[i][1]), float(vel[i][2])]
+         for i in atoms}
 dilute = os.path.join(work, "dilute.data")
-open(dilute, "w").write("\n".join(out))
+write_state(q, frame, dilute)
 states["dilute random"] = dilute
 
 finish("1 forces", [(f"{name}, {engine}", quantity, diff, tol, diff <= tol)

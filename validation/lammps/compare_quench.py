@@ -14,7 +14,7 @@ import os
 import subprocess
 import sys
 
-from lammps_common import DUMP_STATE, finish, read_data, read_dump, write_state
+from lammps_common import DUMP_STATE, finish, mean_se, read_data, read_dump, write_state
 
 granshear, lmp, work = sys.argv[1], sys.argv[2], sys.argv[3]
 n0 = int(sys.argv[4]) if len(sys.argv) > 4 else 256
@@ -127,11 +127,6 @@ print("LAMMPS CG (min_style cg, line forcezero, max-norm ftol 1e-12) from gransh
 print(f"{'seed':>4} {'granshear U/N':>14} {'LAMMPS U/N':>14}  {'LAMMPS stopped on':18} {'exact max force':>15}")
 for seed, a, b, c, f in rows:
     print(f"{seed:4d} {a:14.6e} {b:14.6e}  {c:18} {f:15.2e}")
-
-
-def mean_se(v):
-    m = sum(v) / len(v)
-    return m, math.sqrt(sum((x - m) ** 2 for x in v) / (len(v) - 1) / len(v))
 
 
 (mg, sg), (ml, sl) = mean_se([r[1] for r in rows]), mean_se([r[2] for r in rows])

@@ -12,7 +12,7 @@ import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
 
-from lammps_common import box_of, finish, kinetic_xy, read_dump, run_thermo, shear_script
+from lammps_common import box_of, finish, kinetic_xy, mean_se, read_dump, run_thermo, shear_script
 
 granshear, lmp, work = sys.argv[1], sys.argv[2], sys.argv[3]
 n0 = int(sys.argv[4]) if len(sys.argv) > 4 else 256
@@ -56,11 +56,6 @@ def realization(seed):
 
 with ThreadPoolExecutor(max_workers=os.cpu_count() or 2) as pool:
     results = list(pool.map(realization, range(1, realizations + 1)))
-
-
-def mean_se(v):
-    m = sum(v) / len(v)
-    return m, math.sqrt(sum((x - m) ** 2 for x in v) / (len(v) - 1) / len(v))
 
 
 (mg, sg), (ml, sl) = mean_se([r[1] for r in results]), mean_se([r[2] for r in results])

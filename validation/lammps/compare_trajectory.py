@@ -8,7 +8,7 @@ import os
 import subprocess
 import sys
 
-from lammps_common import finish, lammps_header, read_data, with_velocities
+from lammps_common import box_of, finish, lammps_header, read_data, read_dump, with_velocities
 
 granshear, lmp, work = sys.argv[1], sys.argv[2], sys.argv[3]
 n0 = int(sys.argv[4]) if len(sys.argv) > 4 else 256
@@ -37,12 +37,8 @@ open(inp, "w").write(lammps_header(start) + "\n".join([
     "fix 1 all nve", "fix 2 all enforce2d", f"timestep {dt}", "thermo 0", f"run {steps}",
     "write_dump all custom lammps_final.dump id x y vx vy modify format float %.17g sort id"]) + "\n")
 subprocess.run([lmp, "-in", inp, "-log", "none", "-screen", "none"], check=True, cwd=work)
-lines = open(os.path.join(work, "lammps_final.dump")).read().split("\n")
-first = lines.index("ITEM: ATOMS id x y vx vy") + 1
-lmp_state = {int(w[0]): [float(v) for v in w[1:]] for w in (ln.split() for ln in lines[first:]) if len(w) == 5}
-
-header = open(start).readline()
-L = float(header.split(" Lx ")[1].split()[0])
+lmp_state = next(iter(read_dump(os.path.join(work, "lammps_final.dump"), ["x", "y", "vx", "vy"]).values()))
+L, _ = box_of(start)
 
 
 def nearest(d):

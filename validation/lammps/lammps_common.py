@@ -28,23 +28,21 @@ def read_data(path):
 
 
 def with_velocities(src, dst, rms, seed, top_u=0.01):
-    """Rewrites the Velocities section: bulk disks random (rms per component), top u, bottom 0."""
-    lines, atoms, _ = read_data(src)
+    """Rewrites the velocities: bulk disks random (rms per component), top u, bottom 0."""
+    _, atoms, _ = read_data(src)
     rng = random.Random(seed)
-    out, section = [], None
-    for ln in lines:
-        w = ln.split()
-        if w and w[0] == "Velocities":
-            section = "Velocities"
-            out.append(ln)
-            continue
-        if section == "Velocities" and len(w) == 7:
-            t = int(atoms[int(w[0])][1])
-            vx, vy = (rng.gauss(0, rms), rng.gauss(0, rms)) if t <= 2 else ((top_u, 0.0) if t >= 5 else (0.0, 0.0))
-            out.append(f"{w[0]} {vx:.17g} {vy:.17g} 0 0 0 0")
-        else:
-            out.append(ln)
-    open(dst, "w").write("\n".join(out))
+    frame = {}
+    for i, w in atoms.items():  # file order, which is the Velocities section's
+        t = int(w[1])
+        v = (rng.gauss(0, rms), rng.gauss(0, rms)) if t <= 2 else ((top_u, 0.0) if t >= 5 else (0.0, 0.0))
+        frame[i] = [float(w[4]), float(w[5]), int(w[7]), int(w[8]), *v]
+    write_state(src, frame, dst)
+
+
+def mean_se(values):
+    """Mean and standard error of the mean of independent values."""
+    m = sum(values) / len(values)
+    return m, math.sqrt(sum((x - m) ** 2 for x in values) / (len(values) - 1) / len(values))
 
 
 def lammps_header(data, damping=DAMPING, epsilon=1.0):
@@ -93,8 +91,9 @@ DUMP_STATE = ["x", "y", "ix", "iy", "vx", "vy"]
 
 
 def write_state(template, frame, dst):
-    """granshear's data file `template` with positions, images and velocities from a dump frame
-    dumped with DUMP_STATE (LAMMPS's own state, for granshear to evaluate)."""
+    """granshear's data file `template` with positions, images and velocities from `frame`,
+    {id: [x, y, ix, iy, vx, vy]}: a dump frame of DUMP_STATE (LAMMPS's own state, for granshear
+    to evaluate) or a state made up here."""
     lines, _, _ = read_data(template)
     out, section = [], None
     for ln in lines:
