@@ -20,21 +20,21 @@ n0 = int(sys.argv[4]) if len(sys.argv) > 4 else 256
 os.makedirs(work, exist_ok=True)
 
 
-def prepare(name, scene):
+def prepare(name, scene, seed):
     path = os.path.join(work, name + ".toml")
     open(path, "w").write(scene)
     data = os.path.join(work, name + "_quenched.data")
     subprocess.run([granshear, "prepare", path, "-o", data], check=True, stdout=subprocess.DEVNULL)
     final = os.path.join(work, name + ".data")
-    with_velocities(data, final, 1e-2, hash(name) % 1000)
+    with_velocities(data, final, 1e-2, seed)
     return final
 
 
 states = {
     "dilute random": None,
-    "quenched phi 0.85": prepare("q085", f"[packing]\nN0 = {n0}\nwalls = false\n[shear]\nmode = \"none\"\n[run]\ntime = 1\n"),
-    "compressed phi 1.1": prepare("c110", f"[packing]\nN0 = {n0}\nphi = 1.1\nwalls = false\n[shear]\nmode = \"none\"\n[run]\ntime = 1\n"),
-    "walled packing": prepare("walled", f"[packing]\nN0 = {n0}\n"),
+    "quenched phi 0.85": prepare("q085", f"[packing]\nN0 = {n0}\nwalls = false\n[shear]\nmode = \"none\"\n[run]\ntime = 1\n", 1),
+    "compressed phi 1.1": prepare("c110", f"[packing]\nN0 = {n0}\nphi = 1.1\nwalls = false\n[shear]\nmode = \"none\"\n[run]\ntime = 1\n", 2),
+    "walled packing": prepare("walled", f"[packing]\nN0 = {n0}\n", 3),
 }
 # Dilute random: a prepared packing's disks moved to random places (overlaps without a quench).
 q = states["quenched phi 0.85"]
