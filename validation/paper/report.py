@@ -337,23 +337,39 @@ write_csv("overshoot.csv", over_rows)
 # ---- plots in the style of the paper's figures ----
 cpu = {k: sum(x["seconds"] for x in v) for k, v in runs.items()}
 colors = plt.cm.viridis(np.linspace(0, 0.9, max(1, len(fc["N0"]))))
+
+
+def log_axes(ax, xlabel, ylabel, title, legend=8):
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set(xlabel=xlabel, ylabel=ylabel, title=title)
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=legend)
+
+
+def save(fig, name):
+    fig.tight_layout()
+    fig.savefig(os.path.join(rep, name), dpi=120)
+    plt.close(fig)
+
+
+def flow_points(ax, n0, color, label):
+    """The flow curve of one size: ensemble Σ ± SE against u/L_y."""
+    rows = [r for r in flow_rows if r["N0"] == n0 and r["realizations"]]
+    ax.errorbar([r["rate"] for r in rows], [r["sigma"] for r in rows], [r["sigma_se"] for r in rows],
+                fmt="o", color=color, label=label)
+
+
 if flow_rows:
     fig, ax = plt.subplots(figsize=(5, 4))
     for c, n0 in zip(colors, fc["N0"]):
-        rows = [r for r in flow_rows if r["N0"] == n0 and r["realizations"]]
-        ax.errorbar([r["rate"] for r in rows], [r["sigma"] for r in rows],
-                    [r["sigma_se"] for r in rows], fmt="o", color=c, label=f"N0 = {n0}")
+        flow_points(ax, n0, c, f"N0 = {n0}")
         if n0 in flow_fits:
             f = flow_fits[n0]
             x = np.logspace(math.log10(min(fc["rates"])) - 0.5, math.log10(max(fc["rates"])), 50)
             ax.plot(x, flow_model(x, f["sigma_yv"], f["A_v"], f["alpha"]), "-", color=c)
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set(xlabel="u / L_y", ylabel="Σ", title="Fig. 1: flow curve at constant velocity")
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(os.path.join(rep, "fig1_flow_curve.png"), dpi=120)
-    plt.close(fig)
+    log_axes(ax, "u / L_y", "Σ", "Fig. 1: flow curve at constant velocity", legend=8)
+    save(fig, "fig1_flow_curve.png")
 if runs["constant_force"]:
     n0 = max(x["n0"] for x in runs["constant_force"])
     fig, ax = plt.subplots(figsize=(5, 4))
@@ -364,13 +380,8 @@ if runs["constant_force"]:
             s = series(x["rel"], ["time", "strain"])
             ax.plot(s["time"], np.maximum(s["strain"], 1e-6), color=c, lw=0.8,
                     label=f"Σ = {stress:g}" if k == 0 else None)
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set(xlabel="t (τ)", ylabel="γ", title=f"Fig. 2: strain under constant force, N0 = {n0}")
-    ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(os.path.join(rep, "fig2_strain_under_force.png"), dpi=120)
-    plt.close(fig)
+    log_axes(ax, "t (τ)", "γ", f"Fig. 2: strain under constant force, N0 = {n0}", legend=7)
+    save(fig, "fig2_strain_under_force.png")
     fig, ax = plt.subplots(figsize=(5, 4))
     for c, n0 in zip(colors, cf["N0"]):
         rows = [r for r in force_rows if r["N0"] == n0 and r["stopped"]]
@@ -380,13 +391,8 @@ if runs["constant_force"]:
                         xerr=[r["gamma_s_se"] for r in rows], fmt="o", color=c, label=f"N0 = {n0}")
             g = np.logspace(math.log10(min(r["gamma_s"] for r in rows)), math.log10(max(r["gamma_s"] for r in rows)), 30)
             ax.plot(g, f["A_f"] * g ** (-f["beta"]), "-", color=c)
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set(xlabel="γ_s", ylabel="Σ_yf − Σ", title="Fig. 3: stop strain against applied stress")
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(os.path.join(rep, "fig3_stop_strain.png"), dpi=120)
-    plt.close(fig)
+    log_axes(ax, "γ_s", "Σ_yf − Σ", "Fig. 3: stop strain against applied stress", legend=8)
+    save(fig, "fig3_stop_strain.png")
 if size_rows:
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 4))
     for key, label, fit, m in (("sigma_yv", "Σ_yv", fv, "o"), ("sigma_yf", "Σ_yf", ff, "s")):
@@ -402,25 +408,16 @@ if size_rows:
     if ucs:
         a2.loglog([a for a, _ in ucs], [b for _, b in ucs], "o-")
     a2.set(xlabel="N0", ylabel="u_c / L_y", title="rate jump")
-    fig.tight_layout()
-    fig.savefig(os.path.join(rep, "fig4_size_dependence.png"), dpi=120)
-    plt.close(fig)
+    save(fig, "fig4_size_dependence.png")
 if flow_rows and force_rows:
     fig, ax = plt.subplots(figsize=(5, 4))
     for c, n0 in zip(colors, fc["N0"]):
-        rows = [r for r in flow_rows if r["N0"] == n0 and r["realizations"]]
-        ax.errorbar([r["rate"] for r in rows], [r["sigma"] for r in rows], [r["sigma_se"] for r in rows],
-                    fmt="o", color=c, label=f"velocity, N0 = {n0}")
+        flow_points(ax, n0, c, f"velocity, N0 = {n0}")
         rows = [r for r in force_rows if r["N0"] == n0 and r["flowing"] and r["flow_rate"] > 0]
         ax.plot([r["flow_rate"] for r in rows], [r["stress"] for r in rows], "^", color=c, mfc="none",
                 label=f"force (flowing), N0 = {n0}")
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set(xlabel="u / L_y", ylabel="Σ", title="Fig. 5: both protocols on the flow curve")
-    ax.legend(fontsize=6)
-    fig.tight_layout()
-    fig.savefig(os.path.join(rep, "fig5_protocols.png"), dpi=120)
-    plt.close(fig)
+    log_axes(ax, "u / L_y", "Σ", "Fig. 5: both protocols on the flow curve", legend=6)
+    save(fig, "fig5_protocols.png")
 if curves:
     fig, axes = plt.subplots(1, len(ov["phi"]), figsize=(4.5 * len(ov["phi"]), 4), squeeze=False)
     for ax, phi in zip(axes[0], ov["phi"]):
@@ -431,9 +428,7 @@ if curves:
                     ax.fill_between(grid, m - e, m + e, alpha=0.3)
         ax.set(xlabel="γ", ylabel="Σ", title=f"Fig. 6: overshoot, φ = {phi:g}")
         ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(os.path.join(rep, "fig6_overshoot.png"), dpi=120)
-    plt.close(fig)
+    save(fig, "fig6_overshoot.png")
 
 # ---- report.md ----
 ref_n = 1024 if 1024 in flow_fits else (max(flow_fits) if flow_fits else None)
