@@ -76,29 +76,31 @@ def load(path):
     return study
 
 
-def packing_scene(study, n0, r, phi):
-    s = study["study"]
-    return (f"[packing]\nN0 = {n0}\nphi = {phi!r}\nseed = {s['seed'] + r}\n"
-            f"[run]\ndt = {s['dt']!r}\nprogress = false\n")
+def packing_section(study, n0, r, phi):
+    """Realization r's packing: the same for every run that starts from it."""
+    return f"[packing]\nN0 = {n0}\nphi = {phi!r}\nseed = {study['study']['seed'] + r}\n"
+
+
+def run_section(study):
+    return f"[run]\ndt = {study['study']['dt']!r}\nprogress = false\n"
 
 
 def tasks(study):
     """Every run of the study: (kind, N0, phi, realization, parameter, directory, scene text)."""
     s, out = study["study"], []
     fc, cf, ov = study["flow_curve"], study["constant_force"], study["overshoot"]
-    base = lambda n0, r, phi: packing_scene(study, n0, r, phi).split("[run]")[0]
-    run = f"[run]\ndt = {s['dt']!r}\nprogress = false\n"
+    run = run_section(study)
     for n0 in fc["N0"]:
         for rate in fc["rates"]:
             for r in range(fc["realizations"]):
-                scene = (base(n0, r, s["phi"]) + f"[shear]\nrate = {rate!r}\n" + run +
+                scene = (packing_section(study, n0, r, s["phi"]) + f"[shear]\nrate = {rate!r}\n" + run +
                          f"strain = {fc['transient'] + fc['window']!r}\n"
                          f"average_from = {fc['transient']!r}\nsample_every = {fc['sample_every']}\n")
                 out.append(("flow_curve", n0, s["phi"], r, rate, f"flow_curve/N{n0}/rate{rate:g}/r{r}", scene))
     for n0 in cf["N0"]:
         for stress in cf["stresses"].get(str(n0), []):
             for r in range(cf["realizations"]):
-                scene = (base(n0, r, s["phi"]) +
+                scene = (packing_section(study, n0, r, s["phi"]) +
                          f"[shear]\nmode = \"force\"\nstress = {stress!r}\n"
                          f"stop_window = {cf['stop_window']!r}\nstop_strain = {cf['stop_strain']!r}\n"
                          f"flow_strain = {cf['flow_strain']!r}\n" + run +
@@ -109,7 +111,7 @@ def tasks(study):
         for phi in ov["phi"]:
             for constrained in ov["constraint"]:
                 for r in range(ov["realizations"]):
-                    scene = (base(n0, r, phi) + f"[shear]\nrate = {ov['rate']!r}\n"
+                    scene = (packing_section(study, n0, r, phi) + f"[shear]\nrate = {ov['rate']!r}\n"
                              f"linear_profile = {'true' if constrained else 'false'}\n" + run +
                              f"strain = {ov['strain']!r}\nsample_every = {ov['sample_every']}\n")
                     tag = "constrained" if constrained else "free"
@@ -129,7 +131,7 @@ def prepare(granshear, out, study, n0, phi, r):
     if os.path.exists(path):
         return path
     scene = path[:-5] + ".toml"
-    open(scene, "w").write(packing_scene(study, n0, r, phi))
+    open(scene, "w").write(packing_section(study, n0, r, phi) + run_section(study))
     t0 = time.time()
     # Prepared under a name of this process's own, then renamed: two ranks preparing the same
     # packing at once write identical files, and no run ever sees half of one.
