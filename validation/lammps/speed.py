@@ -13,7 +13,7 @@ import os
 import subprocess
 import sys
 
-from lammps_common import box_of, lammps_header, run_thermo, shear_script, with_velocities
+from lammps_common import box_of, lammps_header, read_data, run_thermo, shear_script, with_velocities
 
 granshear, lmp, work = sys.argv[1], sys.argv[2], os.path.abspath(sys.argv[3])
 sizes = [int(x) for x in sys.argv[4:]] or [4096, 16384, 65536]
@@ -42,11 +42,10 @@ for n in sizes:
                        stdout=subprocess.DEVNULL)
     start = os.path.join(work, f"start{n}.data")
     with_velocities(quenched, start, 1e-3, 7)
-    natoms = n
     _, seconds = run_thermo(lmp, lammps_header(start) + "\n".join(
         ["fix 1 all nve", "fix 2 all enforce2d", f"timestep {dt}", f"thermo {steps}",
          f"run {steps}"]) + "\n", work, f"in.periodic{n}")
-    lmp_rate = natoms * steps / seconds
+    lmp_rate = n * steps / seconds
     scene = lambda engine, k: base + (f"[run]\ntime = {k * dt!r}\ndt = {dt}\nsample_every = {k}\n"
                                       f"progress = false\nengine = \"{engine}\"\n")
     cells, _, _ = granshear_run(scene("cells", steps), start, f"cells{n}")
@@ -69,7 +68,7 @@ script = script.replace("compute sa bulk stress/atom NULL pair",
                         f"compute tp bulk temp/profile 1 0 0 y {max(1, round(ly / 1.4))}\n"
                         "compute sa bulk stress/atom tp ke pair")
 _, seconds = run_thermo(lmp, script, work, "in.default")
-natoms = sum(1 for ln in open(start) if len(ln.split()) == 10)
+natoms = len(read_data(start)[1])
 cells, _, _ = granshear_run(text + "progress = false\n", start, "default_cells")
 rows.append((f"(b) default shear scene, N = {natoms}, {shear_steps} steps",
              natoms * shear_steps / seconds, None, cells))

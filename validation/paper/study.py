@@ -200,13 +200,16 @@ def main():
     json.dump(study, open(os.path.join(a.out, "study.json"), "w"), indent=1)
     # Longest tasks first keeps every worker busy to the end (cost ~ N0 x simulated time;
     # constant-force runs may go to t_max).
+    fc, cf, ov = study["flow_curve"], study["constant_force"], study["overshoot"]
+
     def cost(t):
         kind, n0, param = t[0], t[1], t[4]
-        length = {"flow_curve": (fc["transient"] + fc["window"]) / param if kind == "flow_curve" else 0,
-                  "constant_force": cf["t_max"], "overshoot": ov["strain"] / ov["rate"]}[kind]
-        return -n0 * length
+        if kind == "flow_curve":
+            return -n0 * (fc["transient"] + fc["window"]) / param
+        if kind == "constant_force":
+            return -n0 * cf["t_max"]
+        return -n0 * ov["strain"] / ov["rate"]
 
-    fc, cf, ov = study["flow_curve"], study["constant_force"], study["overshoot"]
     mine.sort(key=cost)
     print(f"slice {i}/{n}: {len(mine)} of {len(every)} tasks, {jobs} workers", flush=True)
     failed = 0
