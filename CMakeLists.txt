@@ -19,6 +19,7 @@ find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(SUNDIALS REQUIRED)
+find_package(OpenSSL REQUIRED)
 
 # Version and commit recorded in outputs.
 execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
@@ -73,12 +74,18 @@ target_link_libraries(granshear_dynamics PUBLIC granshear_reference granshear_ce
 add_library(granshear_protocols STATIC
   src/scene/Scene.cpp
   src/io/AtomicFile.cpp
+  src/io/TextFields.cpp
+  src/io/TypeRoles.cpp
+  src/io/Sha256.cpp
   src/io/DataFile.cpp
+  src/io/LammpsDump.cpp
   src/io/Checkpoint.cpp
   src/protocols/Preparation.cpp
-  src/protocols/ShearRun.cpp)
+  src/protocols/ShearRun.cpp
+  src/check/Check.cpp
+  src/check/CheckInput.cpp)
 target_link_libraries(granshear_protocols PUBLIC granshear_dynamics tomlplusplus::tomlplusplus
-  nlohmann_json::nlohmann_json)
+  nlohmann_json::nlohmann_json OpenSSL::Crypto)
 target_compile_definitions(granshear_protocols PRIVATE
   GRANSHEAR_VERSION="${PROJECT_VERSION}" GRANSHEAR_GIT_COMMIT="${GRANSHEAR_GIT_COMMIT}")
 
@@ -87,7 +94,7 @@ add_library(granshear_cvode STATIC src/integrate/CvodeReference.cpp)
 target_link_libraries(granshear_cvode PUBLIC granshear_dynamics SUNDIALS::cvode_shared
   SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared)
 
-add_executable(granshear src/app/main.cpp src/app/Demo.cpp)
+add_executable(granshear src/app/main.cpp src/app/Demo.cpp src/app/Commands.cpp)
 target_link_libraries(granshear PRIVATE granshear_protocols CLI11::CLI11)
 
 if(GRANSHEAR_BENCHMARKS)

@@ -1,6 +1,7 @@
 /// granshear command line. Bad input prints one line naming the file, key and allowed range,
 /// exits with status 2 and writes nothing.
 
+#include "app/Commands.hpp"
 #include "app/Demo.hpp"
 #include "io/AtomicFile.hpp"
 #include "io/DataFile.hpp"
@@ -23,31 +24,40 @@ Scene sceneFrom(const std::string& path) {
     return path.empty() ? parseScene(defaultSceneText(), "<default scene>") : loadScene(path);
 }
 
-void printPreparation(const PreparedPacking& p) {
+void printPreparation(const PreparedPacking& p, std::FILE* out = stdout) {
     const PackingDiagnostics& d = p.diagnostics;
-    std::printf("packing: N0 = %ld bulk, N_top = %ld, N_bottom = %ld, L_x = %.6f, L_y = %.6f, "
-                "h = %.3f\n",
-                p.nBulk, p.nTop, p.nBottom, p.state.box.Lx, p.state.box.Ly, p.h);
-    std::printf("  phi (quench box) = %.6f, phi (bulk) = %.6f\n", p.phiQuench, p.phiBulk);
+    std::fprintf(out,
+                 "packing: N0 = %ld bulk, N_top = %ld, N_bottom = %ld, L_x = %.6f, L_y = %.6f, "
+                 "h = %.3f\n",
+                 p.nBulk, p.nTop, p.nBottom, p.state.box.Lx, p.state.box.Ly, p.h);
+    std::fprintf(out, "  phi (quench box) = %.6f, phi (bulk) = %.6f\n", p.phiQuench, p.phiBulk);
     if (!p.quench.method.empty())
-        std::printf("  quench (%s): %s, %ld iterations\n", p.quench.method.c_str(),
-                    p.quench.method == "none" ? "skipped (random placement)"
-                    : p.quench.converged      ? "converged"
-                                              : "NOT converged",
-                    p.quench.iterations);
-    std::printf("  energy %.10e, max force %.3e, pressure %.6e, z (no rattlers) %.4f, rattlers "
-                "%ld%s\n",
-                d.energy, d.maxForce, d.pressure, d.contactNumber, d.rattlers,
-                d.unjammed ? ", UNJAMMED (no load-bearing network)" : "");
+        std::fprintf(out, "  quench (%s): %s, %ld iterations\n", p.quench.method.c_str(),
+                     p.quench.method == "none" ? "skipped (random placement)"
+                     : p.quench.converged      ? "converged"
+                                               : "NOT converged",
+                     p.quench.iterations);
+    std::fprintf(out,
+                 "  energy %.10e, max force %.3e, pressure %.6e, z (no rattlers) %.4f, rattlers "
+                 "%ld%s\n",
+                 d.energy, d.maxForce, d.pressure, d.contactNumber, d.rattlers,
+                 d.unjammed ? ", UNJAMMED (no load-bearing network)" : "");
 }
 
-PreparedPacking packingFor(const Scene& sc, const std::string& fromFlag) {
+PreparedPacking packingFor(const Scene& sc, const std::string& fromFlag, const TypeRoles& roles) {
     const std::string from = fromFlag.empty() ? sc.packing.from : fromFlag;
     if (from.empty()) return preparePacking(sc);
-    PackingInfo info;
-    const State s = readDataFile(from, &info);
+    const PackingFile file = loadDataFile(from, roles);
+    const State& s = file.state;
+    const PackingInfo& info = file.info;
+    if (!sc.packing.fromSha256.empty() && sc.packing.fromSha256 != file.sha256)
+        throw SceneError(sc.source + ": [packing] from_sha256 = \"" + sc.packing.fromSha256 +
+                         "\" but " + from + " has SHA-256 " + file.sha256);
     PreparedPacking p = describePacking(s, info.h);
     p.phiQuench = info.phi;
+    p.seed = info.seed;
+    p.from = from;
+    p.sha256 = file.sha256;
     EngineOptions eo;
     eo.skin = sc.run.skin;
     auto engine = makeEngine(sc.run.engine, eo);
@@ -96,15 +106,49 @@ int main(int argc, char** argv) {
     runCmd->add_option("--resume", resumeDir,
                        "continue the interrupted run in this directory from its checkpoint");
 
-    std::string forcesData, forcesOut = "forces.json", forcesEngine = "cells";
+    std::vector<std::string> roles;
+    const char* roleHelp = "map a role to atom types, e.g. bulk=1,2 (repeat for bottom, top; "
+                           "default SPEC 2b: bulk=1,2 bottom=3,4 top=5,6)";
+    runCmd->add_option("--role", roles, roleHelp);
+
+    ForcesCommand forces;
     auto* forcesCmd = app.add_subcommand(
         "forces", "Evaluate a packing file once: per-disk forces, virials, bulk stress (JSON)");
-    forcesCmd->add_option("data", forcesData, "LAMMPS data file")->required();
-    forcesCmd->add_option("scene", scenePath,
+    forcesCmd->add_option("data", forces.data, "LAMMPS data file")->required();
+    forcesCmd->add_option("scene", forces.scene,
                           "scene for the interaction (default: the embedded one)");
-    forcesCmd->add_option("-o,--output", forcesOut, "JSON file to write");
-    forcesCmd->add_option("--engine", forcesEngine, "engine")
+    forcesCmd->add_option("-o,--output", forces.output, "JSON file to write ('-': stdout)");
+    forcesCmd->add_option("--engine", forces.engine, "engine")
         ->check(CLI::IsMember({"cells", "reference"}));
+    forcesCmd->add_option("--role", forces.roles, roleHelp);
+
+    CheckCommand check;
+    auto* checkCmd = app.add_subcommand(
+        "check", "Check another code's forces, energies, virials and wall forces against "
+                 "granshear: exit 0 agree, 1 disagree, 2 not judged (bad input)");
+    checkCmd->add_option("state", check.state, "LAMMPS dump (frames) or data file")->required();
+    checkCmd->add_option("scene", check.scene, "scene for the model (default: the embedded one)");
+    checkCmd->add_option("--forces", check.forces, "CSV id,fx,fy of the other code (data files)");
+    checkCmd->add_option("--values", check.values,
+                         "table of scalar quantities per frame (CSV, or fix ave/time output)");
+    checkCmd->add_option("--value", check.valueMap,
+                         "QUANTITY=[-]COLUMN of the values table, e.g. top_force_x=f_2[1]");
+    checkCmd->add_option("--role", check.roles, roleHelp);
+    checkCmd
+        ->add_option("--half-step-dt", check.halfStepDt,
+                     "rebuild the half-step velocities v - (dt/2m) f the damping saw "
+                     "(velocity-Verlet dumps)")
+        ->check(CLI::PositiveNumber);
+    checkCmd->add_option("--tol", check.tolerances,
+                         "CLASS=FACTOR: tolerance factor of a class (force, energy, virial, "
+                         "bulk_virial, wall_force; default 1e-10 of its scale)");
+    checkCmd
+        ->add_option("--reference-max", check.referenceMaxDisks,
+                     "also run the O(N^2) reference engine on frames of at most this many "
+                     "disks")
+        ->check(CLI::Range(0L, 1000000000L));
+    checkCmd->add_option("--json", check.json, "write the verdict as JSON ('-': stdout)");
+    checkCmd->add_option("--junit", check.junit, "write the verdict as JUnit XML");
 
     try {
         app.parse(argc, argv);
@@ -121,39 +165,18 @@ int main(int argc, char** argv) {
             std::fputs(sceneToToml(sceneFrom(scenePath)).c_str(), stdout);
             return 0;
         }
-        if (*forcesCmd) {
-            const Scene sc = sceneFrom(scenePath);
-            const State s = readDataFile(forcesData);
-            EngineOptions eo;
-            eo.skin = sc.run.skin;
-            auto engine = makeEngine(forcesEngine, eo);
-            engine->prepare(s, sc.interaction);
-            Result r;
-            engine->evaluate(s, Request::all(), r);
-            auto tensor = [](const Tensor2& w) {
-                return nlohmann::json{{"xx", w.xx}, {"xy", w.xy}, {"yx", w.yx}, {"yy", w.yy}};
-            };
-            const nlohmann::json j = {{"engine", forcesEngine},
-                                      {"fx", r.fx},
-                                      {"fy", r.fy},
-                                      {"potential_energy", r.potentialEnergy},
-                                      {"virial_all", tensor(r.virialAll)},
-                                      {"virial_bulk", tensor(r.virialBulk)},
-                                      {"max_pair_force", r.maxPairForce},
-                                      {"top_force_x", r.topForceX},
-                                      {"bottom_force_x", r.bottomForceX},
-                                      {"Lx", s.box.Lx},
-                                      {"Ly", s.box.Ly}};
-            writeFileAtomically(forcesOut, j.dump(1) + "\n");
-            return 0;
-        }
+        if (*forcesCmd) return runForcesCommand(forces);
+        if (*checkCmd) return runCheckCommand(check);
         if (*prepareCmd) {
+            checkOutputPath(prepareOut, {scenePath});
             const Scene sc = sceneFrom(scenePath);
             const PreparedPacking p = preparePacking(sc);
-            printPreparation(p);
-            writeDataFile(prepareOut, p.state,
-                          PackingInfo{p.nBulk, p.h, p.phiQuench, sc.packing.seed});
-            std::printf("wrote %s\n", prepareOut.c_str());
+            std::FILE* info = prepareOut == "-" ? stderr : stdout; // stdout may be the file
+            printPreparation(p, info);
+            writeOutput(prepareOut,
+                        formatDataFile(p.state, PackingInfo{p.nBulk, p.h, p.phiQuench, p.seed}));
+            std::fprintf(info, "wrote %s\n",
+                         prepareOut == "-" ? "the packing to stdout" : prepareOut.c_str());
             return 0;
         }
         if (*runCmd) {
@@ -164,7 +187,7 @@ int main(int argc, char** argv) {
             } else {
                 Scene sc = sceneFrom(scenePath);
                 sc.run.allowUnstableDt = sc.run.allowUnstableDt || allowUnstable;
-                const PreparedPacking p = packingFor(sc, fromFile);
+                const PreparedPacking p = packingFor(sc, fromFile, rolesFrom(roles));
                 printPreparation(p);
                 r = runScene(sc, p, runDir);
             }

@@ -41,6 +41,9 @@ struct State {
     std::vector<double> diameter;
     std::vector<double> mass;
     std::vector<Role> role;
+    /// Atom ids (LAMMPS tags), kept from the file a state was read from and written back to
+    /// every output; 1..N in creation order for generated states.
+    std::vector<std::int64_t> id;
 
     std::size_t size() const { return x.size(); }
     double unwrappedX(std::size_t i) const { return x[i] + imageX[i] * box.Lx; }
@@ -57,6 +60,7 @@ struct State {
         diameter.push_back(d);
         mass.push_back(m);
         role.push_back(r);
+        id.push_back(static_cast<std::int64_t>(id.size()) + 1);
     }
 };
 

@@ -22,9 +22,10 @@ void validateForEngine(const State& s, const Interaction& in, double minPeriod,
                        const std::string& engine) {
     const std::size_t n = s.size();
     if (s.y.size() != n || s.vx.size() != n || s.vy.size() != n || s.diameter.size() != n ||
-        s.mass.size() != n || s.role.size() != n || s.imageX.size() != n || s.imageY.size() != n)
-        fail(engine, "state arrays x, y, imageX, imageY, vx, vy, diameter, mass, role must all "
-                     "have length N");
+        s.mass.size() != n || s.role.size() != n || s.imageX.size() != n || s.imageY.size() != n ||
+        s.id.size() != n)
+        fail(engine, "state arrays x, y, imageX, imageY, vx, vy, diameter, mass, role, id must "
+                     "all have length N");
     if (!(std::isfinite(in.epsilon) && in.epsilon > 0.0))
         fail(engine, "interaction.epsilon = " + num(in.epsilon) + " must be finite and > 0");
     if (!(std::isfinite(in.damping) && in.damping >= 0.0))

@@ -1,22 +1,101 @@
 #include "io/AtomicFile.hpp"
 
+#include <cerrno>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fcntl.h>
+#include <filesystem>
 #include <stdexcept>
+#include <sys/stat.h>
+#include <unistd.h>
 
 namespace granshear {
 
-void writeFileAtomically(const std::string& path, const std::string& contents) {
-    const std::string tmp = path + ".tmp";
-    std::FILE* f = std::fopen(tmp.c_str(), "wb");
-    if (!f) throw std::runtime_error("cannot write " + tmp);
-    const bool ok = std::fwrite(contents.data(), 1, contents.size(), f) == contents.size() &&
-                    std::fflush(f) == 0;
-    if (std::fclose(f) != 0 || !ok) {
-        std::remove(tmp.c_str());
-        throw std::runtime_error("cannot write " + tmp + " (disk full?)");
+namespace {
+std::string directoryOf(const std::string& path) {
+    const std::filesystem::path p(path);
+    return p.has_parent_path() ? p.parent_path().string() : ".";
+}
+
+bool sameFile(const std::string& a, const std::string& b) {
+    struct stat sa {
+    }, sb{};
+    if (::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0)
+        return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+    std::error_code ea, eb;
+    return std::filesystem::weakly_canonical(a, ea) == std::filesystem::weakly_canonical(b, eb);
+}
+} // namespace
+
+void checkOutputPath(const std::string& path, const std::vector<std::string>& inputs) {
+    if (path == "-") return;
+    auto refuse = [&](const std::string& why) {
+        throw std::invalid_argument("output " + path + ": " + why);
+    };
+    if (path.empty()) refuse("an empty path");
+    for (const std::string& in : inputs)
+        if (!in.empty() && sameFile(path, in)) refuse("is the input file " + in);
+    struct stat st {};
+    if (::lstat(path.c_str(), &st) == 0) {
+        if (S_ISLNK(st.st_mode)) refuse("is a symbolic link (outputs replace only regular files)");
+        if (S_ISDIR(st.st_mode)) refuse("is a directory");
+        if (!S_ISREG(st.st_mode)) refuse("is a device or special file, not a regular file");
     }
-    if (std::rename(tmp.c_str(), path.c_str()) != 0)
-        throw std::runtime_error("cannot rename " + tmp + " to " + path);
+    const std::string dir = directoryOf(path);
+    struct stat ds {};
+    if (::stat(dir.c_str(), &ds) != 0 || !S_ISDIR(ds.st_mode))
+        refuse("its directory " + dir + " does not exist");
+    if (::access(dir.c_str(), W_OK | X_OK) != 0)
+        refuse("its directory " + dir + " is not writable");
+}
+
+void writeFileAtomically(const std::string& path, const std::string& contents) {
+    std::string hidden(1, '.'); // appended: GCC 12 warns falsely (-Wrestrict) on "." + s
+    hidden.append(std::filesystem::path(path).filename().string()).append(".XXXXXX");
+    std::string name = (std::filesystem::path(directoryOf(path)) / hidden).string();
+    const int fd = ::mkostemp(name.data(), O_CLOEXEC); // O_CREAT | O_EXCL: never an old file
+    if (fd < 0)
+        throw std::runtime_error("cannot create a temporary file beside " + path + ": " +
+                                 std::strerror(errno));
+    auto fail = [&](const std::string& why) {
+        ::unlink(name.c_str());
+        throw std::runtime_error("cannot write " + path + ": " + why);
+    };
+    std::size_t done = 0;
+    while (done < contents.size()) {
+        const ssize_t n = ::write(fd, contents.data() + done, contents.size() - done);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) {
+            const std::string why = std::strerror(errno);
+            ::close(fd);
+            fail(why + " (disk full?)");
+        }
+        done += static_cast<std::size_t>(n);
+    }
+    ::fchmod(fd, 0644);
+    if (::fsync(fd) != 0) {
+        const std::string why = std::strerror(errno);
+        ::close(fd);
+        fail(why);
+    }
+    if (::close(fd) != 0) fail(std::strerror(errno));
+    struct stat st {};
+    if (::lstat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
+        fail("it is no longer a regular file (a symlink, directory or device was put there)");
+    if (std::rename(name.c_str(), path.c_str()) != 0) fail(std::strerror(errno));
+    const int dfd = ::open(directoryOf(path).c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (dfd >= 0) { // the rename itself survives a crash once the directory is synced
+        ::fsync(dfd);
+        ::close(dfd);
+    }
+}
+
+void writeOutput(const std::string& path, const std::string& contents) {
+    if (path != "-") return writeFileAtomically(path, contents);
+    if (std::fwrite(contents.data(), 1, contents.size(), stdout) != contents.size() ||
+        std::fflush(stdout) != 0)
+        throw std::runtime_error("cannot write to standard output");
 }
 
 } // namespace granshear

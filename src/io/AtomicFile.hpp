@@ -1,13 +1,25 @@
 #pragma once
 /// \file AtomicFile.hpp
-/// Files appear whole or not at all: text is written to "<path>.tmp", flushed, then renamed, so a
-/// killed run never leaves a truncated file that looks complete.
+/// Whole-file outputs appear whole or not at all, and never land anywhere but where they were
+/// asked to: the text goes to a new temporary file with an unpredictable name in the target's
+/// directory (created exclusively, so a planted file or symlink is never followed), is flushed
+/// and fsync'ed, then renamed over the target — only when the target is a regular file or does
+/// not exist. A killed run therefore never leaves a truncated file under its final name.
 
 #include <string>
+#include <vector>
 
 namespace granshear {
 
+/// Throws std::invalid_argument naming the path when it cannot take an output: it is a
+/// directory, a device, a symlink, or one of `inputs`, or its directory does not exist or is
+/// not writable. "-" (standard output) is accepted. Call it before any work.
+void checkOutputPath(const std::string& path, const std::vector<std::string>& inputs = {});
+
 /// Throws std::runtime_error naming the path when it cannot write.
 void writeFileAtomically(const std::string& path, const std::string& contents);
+
+/// writeFileAtomically, or standard output for "-".
+void writeOutput(const std::string& path, const std::string& contents);
 
 } // namespace granshear

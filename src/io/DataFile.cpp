@@ -1,14 +1,15 @@
 #include "io/DataFile.hpp"
 
 #include "io/AtomicFile.hpp"
+#include "io/Sha256.hpp"
+#include "io/TextFields.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <iterator>
 #include <map>
 #include <numbers>
+#include <numeric>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -24,30 +25,109 @@ double sphereVolume(double d) {
     return 4.0 / 3.0 * std::numbers::pi * std::pow(0.5 * d, 3);
 }
 
-int typeOf(const State& s, std::size_t i, double dSmall) {
-    const int size = s.diameter[i] == dSmall ? 0 : 1;
-    switch (s.role[i]) {
-    case Role::Bulk:
-        return 1 + size;
-    case Role::Bottom:
-        return 3 + size;
-    case Role::Top:
-        return 5 + size;
+/// Data files up to this size are read (a million disks take about 250 MB).
+constexpr std::size_t kMaxDataFileBytes = std::size_t{4} << 30;
+/// The shortest Atoms line ("1 1 1 1 0 0 0" and its newline): bounds the atom count by the
+/// file's size before anything is allocated.
+constexpr std::size_t kShortestAtomLine = 14;
+
+bool sameLength(double a, double b) {
+    return std::abs(a - b) <= 1e-12 * std::max(std::abs(a), std::abs(b));
+}
+
+std::string num(double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.17g", v);
+    return b;
+}
+
+/// granshear's comment line: "... granshear <version> N0 n Lx a Ly b h c phi d seed e walls w".
+struct Header {
+    long N0 = 0;
+    double Lx = 0, Ly = 0, h = 0, phi = 0;
+    std::optional<std::uint64_t> seed;
+    bool walled = false;
+};
+
+std::optional<Header> parseHeader(const std::string& line, const FieldSource& at) {
+    const auto w = splitFields(line);
+    if (std::find(w.begin(), w.end(), "granshear") == w.end()) return std::nullopt;
+    std::map<std::string_view, std::string_view> kv;
+    for (std::size_t k = 0; k + 1 < w.size(); ++k) kv[w[k]] = w[k + 1];
+    for (const char* key : {"N0", "Lx", "Ly", "h", "phi", "seed", "walls"})
+        if (!kv.count(key)) at.fail(std::string("granshear's comment line lacks '") + key + "'");
+    Header h;
+    h.N0 = parseInteger(kv["N0"], at, "N0");
+    h.Lx = parseReal(kv["Lx"], at, "Lx");
+    h.Ly = parseReal(kv["Ly"], at, "Ly");
+    h.h = parseReal(kv["h"], at, "h");
+    h.phi = parseReal(kv["phi"], at, "phi");
+    if (kv["seed"] != "none") {
+        const std::int64_t s = parseInteger(kv["seed"], at, "seed");
+        if (s < 0) at.fail("seed must be >= 0");
+        h.seed = static_cast<std::uint64_t>(s);
     }
-    return 1;
+    const std::int64_t walls = parseInteger(kv["walls"], at, "walls");
+    if (walls != 0 && walls != 1) at.fail("walls must be 0 or 1");
+    h.walled = walls == 1;
+    return h;
+}
+
+struct Atom {
+    std::int64_t id = 0;
+    std::int64_t type = 0;
+    double diameter = 0, density = 0, x = 0, y = 0;
+    int ix = 0, iy = 0;
+    double vx = 0, vy = 0;
+    long line = 0, velocityLine = 0;
+};
+
+/// The first word of a line's comment: the atom-style hint of "Atoms # sphere".
+std::string commentWord(const std::string& line) {
+    const std::size_t hash = line.find('#');
+    if (hash == std::string::npos) return "";
+    const auto w = splitFields(std::string_view(line).substr(hash + 1));
+    return w.empty() ? "" : std::string(w[0]);
+}
+
+int imageFlag(std::string_view t, const FieldSource& at, const char* field) {
+    const std::int64_t v = parseInteger(t, at, field);
+    if (v < -(1 << 20) || v > (1 << 20)) at.fail(std::string(field) + " is out of range ±2^20");
+    return static_cast<int>(v);
 }
 } // namespace
+
+BoxBounds boxFromBounds(double xlo, double xhi, double ylo, double yhi, bool walled,
+                        const std::string& where) {
+    auto fail = [&](const std::string& what) { throw std::invalid_argument(where + ": " + what); };
+    if (!(xhi > xlo)) fail("xhi must be > xlo");
+    if (!(yhi > ylo)) fail("yhi must be > ylo");
+    BoxBounds b;
+    b.xlo = xlo;
+    b.ylo = ylo;
+    b.box = Box{xhi - xlo, yhi - ylo, !walled};
+    if (walled) {
+        if (!(ylo < 0.0))
+            fail("a walled box needs ylo < 0 (the bottom boundary lies in [ylo, 0)); ylo = " +
+                 num(ylo));
+        b.h = -ylo;
+        b.box.Ly = yhi - b.h;
+        if (!(b.box.Ly > 0.0)) fail("a walled box needs yhi > -ylo (L_y = yhi - h > 0)");
+    }
+    return b;
+}
 
 std::string formatDataFile(const State& s, const PackingInfo& info) {
     const bool walled = !s.box.periodicY;
     const double dSmall = *std::min_element(s.diameter.begin(), s.diameter.end());
     std::ostringstream o;
     char buf[512];
+    const std::string seed = info.seed ? std::to_string(*info.seed) : "none";
     std::snprintf(buf, sizeof buf,
                   "LAMMPS data file: granshear %s N0 %ld Lx %.17g Ly %.17g h %.17g phi %.17g "
-                  "seed %llu walls %d\n\n",
+                  "seed %s walls %d\n\n",
                   GRANSHEAR_VERSION, info.N0, s.box.Lx, s.box.Ly, walled ? info.h : 0.0, info.phi,
-                  static_cast<unsigned long long>(info.seed), walled ? 1 : 0);
+                  seed.c_str(), walled ? 1 : 0);
     o << buf << s.size() << " atoms\n" << (walled ? 6 : 2) << " atom types\n\n";
     const double ylo = walled ? -info.h : 0.0;
     const double yhi = walled ? s.box.Ly + info.h : s.box.Ly;
@@ -55,14 +135,17 @@ std::string formatDataFile(const State& s, const PackingInfo& info) {
                   s.box.Lx, ylo, yhi);
     o << buf << "Atoms # sphere\n\n";
     for (std::size_t i = 0; i < s.size(); ++i) {
-        std::snprintf(buf, sizeof buf, "%zu %d %.17g %.17g %.17g %.17g 0 %d %d 0\n", i + 1,
-                      typeOf(s, i, dSmall), s.diameter[i], s.mass[i] / sphereVolume(s.diameter[i]),
-                      s.x[i], s.y[i], s.imageX[i], walled ? 0 : s.imageY[i]);
+        std::snprintf(buf, sizeof buf, "%lld %d %.17g %.17g %.17g %.17g 0 %d %d 0\n",
+                      static_cast<long long>(s.id[i]),
+                      standardType(s.role[i], s.diameter[i] != dSmall), s.diameter[i],
+                      s.mass[i] / sphereVolume(s.diameter[i]), s.x[i], s.y[i], s.imageX[i],
+                      walled ? 0 : s.imageY[i]);
         o << buf;
     }
     o << "\nVelocities\n\n";
     for (std::size_t i = 0; i < s.size(); ++i) {
-        std::snprintf(buf, sizeof buf, "%zu %.17g %.17g 0 0 0 0\n", i + 1, s.vx[i], s.vy[i]);
+        std::snprintf(buf, sizeof buf, "%lld %.17g %.17g 0 0 0 0\n",
+                      static_cast<long long>(s.id[i]), s.vx[i], s.vy[i]);
         o << buf;
     }
     return o.str();
@@ -72,109 +155,257 @@ void writeDataFile(const std::string& path, const State& s, const PackingInfo& i
     writeFileAtomically(path, formatDataFile(s, info));
 }
 
-State readDataFile(const std::string& path, PackingInfo* infoOut) {
-    std::ifstream in(path);
-    if (!in) throw std::invalid_argument(path + ": cannot read the packing file");
-    auto fail = [&](long line, const std::string& what) {
-        throw std::invalid_argument(path + ":" + std::to_string(line) + ": " + what);
-    };
-    std::string line;
-    long lineNo = 1;
-    std::getline(in, line);
-    // Header comment: "... granshear <version> N0 n Lx a Ly b h c phi d seed e walls w".
-    std::map<std::string, std::string> header;
-    {
-        std::istringstream ws(line);
-        std::vector<std::string> words{std::istream_iterator<std::string>(ws), {}};
-        for (std::size_t k = 0; k + 1 < words.size(); ++k) header[words[k]] = words[k + 1];
-    }
-    for (const char* key : {"N0", "Lx", "Ly", "h", "phi", "seed", "walls"})
-        if (!header.count(key))
-            fail(1, std::string("not a granshear packing: the first line lacks '") + key + "'");
-    State s;
-    PackingInfo info;
-    try {
-        s.box.Lx = std::stod(header["Lx"]);
-        s.box.Ly = std::stod(header["Ly"]);
-        info.N0 = std::stol(header["N0"]);
-        info.h = std::stod(header["h"]);
-        info.phi = std::stod(header["phi"]);
-        info.seed = std::stoull(header["seed"]);
-        s.box.periodicY = header["walls"] == "0";
-    } catch (const std::exception&) {
-        fail(1, "malformed geometry in the first line");
-    }
-    if (!(s.box.Lx > 0 && s.box.Ly > 0 && std::isfinite(s.box.Lx) && std::isfinite(s.box.Ly)))
-        fail(1, "Lx and Ly must be finite and > 0");
+PackingFile loadDataFile(const std::string& path, const TypeRoles& roles) {
+    std::size_t bytes = 0;
+    const std::vector<std::string> lines = readLines(path, kMaxDataFileBytes, &bytes);
+    if (lines.empty()) throw std::invalid_argument(path + ": empty file");
+    FieldSource at{path, 1};
+    // Line 1 is LAMMPS's title line; granshear puts its geometry there.
+    const std::optional<Header> header = parseHeader(lines[0], at);
 
-    long atoms = -1;
-    std::vector<bool> seenAtom, seenVelocity;
-    std::string section;
-    while (std::getline(in, line)) {
-        ++lineNo;
-        const auto hash = line.find('#');
-        std::string body = line.substr(0, hash);
-        std::istringstream ls(body);
-        std::vector<std::string> w{std::istream_iterator<std::string>(ls), {}};
+    // Header section: counts and box bounds, up to the first section keyword.
+    std::int64_t nAtoms = -1, nTypes = -1;
+    std::optional<std::pair<double, double>> xb, yb, zb;
+    std::size_t k = 1;
+    auto isSection = [](const std::vector<std::string_view>& w) {
+        if (w.empty()) return false;
+        const std::string_view a = w[0];
+        return a == "Atoms" || a == "Velocities" || a == "Masses" || a == "Pair" || a == "PairIJ" ||
+               a == "Bonds" || a == "Angles" || a == "Dihedrals" || a == "Impropers" ||
+               a == "Ellipsoids" || a == "Lines" || a == "Triangles" || a == "Bodies" ||
+               a == "Bond" || a == "Angle" || a == "Dihedral" || a == "Improper";
+    };
+    for (; k < lines.size(); ++k) {
+        at.line = static_cast<long>(k + 1);
+        const auto w = splitFields(lines[k]);
         if (w.empty()) continue;
-        if (w.size() >= 2 && w[1] == "atoms") {
-            atoms = std::stol(w[0]);
-            if (atoms < 2) fail(lineNo, "atoms must be >= 2");
-            const Box box = s.box;
-            s = State{};
-            s.box = box;
-            for (long k = 0; k < atoms; ++k) s.addDisk(0, 0, 1);
-            seenAtom.assign(static_cast<std::size_t>(atoms), false);
-            seenVelocity.assign(static_cast<std::size_t>(atoms), false);
-            continue;
-        }
-        if (w[0] == "Atoms" || w[0] == "Velocities") {
-            if (atoms < 0) fail(lineNo, "section before the atom count");
-            section = w[0];
-            continue;
-        }
-        if (section.empty()) continue; // header lines: types, box bounds
-        try {
-            const long id = std::stol(w[0]);
-            if (id < 1 || id > atoms)
-                fail(lineNo, "atom id out of range 1.." + std::to_string(atoms));
-            const auto i = static_cast<std::size_t>(id - 1);
-            if (section == "Atoms") {
-                if (w.size() != 10) fail(lineNo, "Atoms lines need 10 fields (atom_style sphere)");
-                const int type = std::stoi(w[1]);
-                if (type < 1 || type > 6) fail(lineNo, "atom type must be 1..6");
-                s.diameter[i] = std::stod(w[2]);
-                const double density = std::stod(w[3]);
-                if (!(s.diameter[i] > 0 && density > 0))
-                    fail(lineNo, "diameter and density must be > 0");
-                s.mass[i] = density * sphereVolume(s.diameter[i]);
-                s.x[i] = std::stod(w[4]);
-                s.y[i] = std::stod(w[5]);
-                s.imageX[i] = std::stoi(w[7]);
-                s.imageY[i] = std::stoi(w[8]);
-                s.role[i] = type <= 2 ? Role::Bulk : type <= 4 ? Role::Bottom : Role::Top;
-                seenAtom[i] = true;
-            } else {
-                if (w.size() != 7) fail(lineNo, "Velocities lines need 7 fields");
-                s.vx[i] = std::stod(w[1]);
-                s.vy[i] = std::stod(w[2]);
-                seenVelocity[i] = true;
-            }
-        } catch (const std::invalid_argument&) {
-            throw;
-        } catch (const std::exception&) {
-            fail(lineNo, "malformed number");
+        if (isSection(w)) break;
+        auto bound = [&](std::optional<std::pair<double, double>>& b, const char* lo,
+                         const char* hi) {
+            if (w.size() != 4) at.fail(std::string("'") + lo + " " + hi + "' needs two numbers");
+            b = {parseReal(w[0], at, lo), parseReal(w[1], at, hi)};
+        };
+        const std::string_view last = w.back();
+        if (w.size() >= 2 && last == "atoms" && w.size() == 2) {
+            nAtoms = parseInteger(w[0], at, "atoms");
+        } else if (w.size() == 3 && w[1] == "atom" && last == "types") {
+            nTypes = parseInteger(w[0], at, "atom types");
+        } else if (w.size() >= 2 && w[w.size() - 2] == "xlo" && last == "xhi") {
+            bound(xb, "xlo", "xhi");
+        } else if (w.size() >= 2 && w[w.size() - 2] == "ylo" && last == "yhi") {
+            bound(yb, "ylo", "yhi");
+        } else if (w.size() >= 2 && w[w.size() - 2] == "zlo" && last == "zhi") {
+            bound(zb, "zlo", "zhi");
+        } else if (w.size() >= 3 && last == "yz") {
+            at.fail("a triclinic box (xy xz yz) is not supported: granshear's box is rectangular");
+        } else if (w.size() >= 2) {
+            // Other counts ("0 bonds", "0 ellipsoids"): an empty count is harmless.
+            const std::int64_t n = parseInteger(w[0], at, "count of '" + std::string(w[1]) + "'");
+            if (n != 0)
+                at.fail("'" + lines[k] + "': granshear reads disks only (atom_style sphere)");
+        } else {
+            at.fail("'" + lines[k] + "' is not a data-file header line");
         }
     }
-    if (atoms < 0) fail(lineNo, "no atom count");
-    for (std::size_t i = 0; i < seenAtom.size(); ++i)
-        if (!seenAtom[i]) fail(lineNo, "atom " + std::to_string(i + 1) + " missing from Atoms");
-    for (std::size_t i = 0; i < s.size(); ++i)
-        if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i]) || !std::isfinite(s.vx[i]) ||
-            !std::isfinite(s.vy[i]))
-            fail(lineNo, "atom " + std::to_string(i + 1) + " has a non-finite coordinate");
-    if (infoOut) *infoOut = info;
-    return s;
+    if (nAtoms < 0) at.fail("no 'atoms' count in the header");
+    if (nAtoms < 2) at.fail("atoms = " + std::to_string(nAtoms) + ": at least 2 are needed");
+    if (static_cast<std::size_t>(nAtoms) > bytes / kShortestAtomLine)
+        at.fail("atoms = " + std::to_string(nAtoms) + " cannot fit in a file of " +
+                std::to_string(bytes) + " bytes");
+    if (nTypes < 1) at.fail("no 'atom types' count >= 1 in the header");
+    if (!xb || !yb) at.fail("the header needs 'xlo xhi' and 'ylo yhi'");
+    if (zb && !(zb->first <= 0.0 && zb->second >= 0.0))
+        at.fail("zlo zhi must contain z = 0 (granshear is 2D)");
+
+    std::vector<Atom> atoms;
+    atoms.reserve(static_cast<std::size_t>(nAtoms));
+    std::map<std::int64_t, std::size_t> byId;
+    bool haveVelocities = false;
+    while (k < lines.size()) {
+        at.line = static_cast<long>(k + 1);
+        const auto w = splitFields(lines[k]);
+        ++k;
+        if (w.empty()) continue;
+        const std::string_view name = w[0];
+        std::int64_t count = 0;
+        const std::string hint = commentWord(lines[k - 1]);
+        if (name == "Atoms" && w.size() == 1) {
+            if (!atoms.empty()) at.fail("a second Atoms section");
+            if (!hint.empty() && hint != "sphere")
+                at.fail("atom style '" + hint + "': granshear reads atom_style sphere files");
+            count = nAtoms;
+        } else if (name == "Velocities" && w.size() == 1) {
+            if (atoms.empty()) at.fail("Velocities before Atoms");
+            if (haveVelocities) at.fail("a second Velocities section");
+            haveVelocities = true;
+            count = nAtoms;
+        } else if (name == "Pair" && w.size() == 2 && w[1] == "Coeffs") {
+            count = nTypes;
+        } else if (name == "PairIJ" && w.size() == 2 && w[1] == "Coeffs") {
+            count = nTypes * (nTypes + 1) / 2;
+        } else if (name == "Masses") {
+            at.fail("a Masses section: atom_style sphere takes each disk's mass from its density");
+        } else {
+            at.fail("'" + lines[k - 1] +
+                    "' is not a section granshear reads (Atoms, Velocities, "
+                    "Pair Coeffs, PairIJ Coeffs)");
+        }
+        const std::string section(name);
+        for (std::int64_t n = 0; n < count; ++k) {
+            if (k >= lines.size())
+                at.fail(section + " ends after " + std::to_string(n) + " of " +
+                        std::to_string(count) + " lines");
+            at.line = static_cast<long>(k + 1);
+            const auto f = splitFields(lines[k]);
+            if (f.empty()) continue;
+            ++n;
+            if (section == "Pair" || section == "PairIJ") continue; // the model is in the scene
+            if (isSection(f))
+                at.fail(section + " ends after " + std::to_string(n - 1) + " of " +
+                        std::to_string(count) + " lines");
+            const std::int64_t id = parseInteger(f[0], at, "atom id");
+            if (id < 1) at.fail("atom id " + std::to_string(id) + " must be >= 1");
+            if (section == "Atoms") {
+                if (f.size() != 7 && f.size() != 10)
+                    at.fail("Atoms lines of atom_style sphere have 7 or 10 fields (id type "
+                            "diameter density x y z [ix iy iz]); this one has " +
+                            std::to_string(f.size()));
+                Atom a;
+                a.id = id;
+                a.line = at.line;
+                a.type = parseInteger(f[1], at, "type");
+                if (a.type < 1 || a.type > nTypes)
+                    at.fail("type " + std::to_string(a.type) + " is out of range 1.." +
+                            std::to_string(nTypes) + " (atom types)");
+                a.diameter = parseReal(f[2], at, "diameter");
+                a.density = parseReal(f[3], at, "density");
+                if (!(a.diameter > 0.0)) at.fail("diameter must be > 0");
+                if (!(a.density > 0.0)) at.fail("density must be > 0");
+                a.x = parseReal(f[4], at, "x");
+                a.y = parseReal(f[5], at, "y");
+                if (parseReal(f[6], at, "z") != 0.0) at.fail("z must be 0 (granshear is 2D)");
+                if (f.size() == 10) {
+                    a.ix = imageFlag(f[7], at, "ix");
+                    a.iy = imageFlag(f[8], at, "iy");
+                    imageFlag(f[9], at, "iz");
+                }
+                if (!byId.emplace(id, atoms.size()).second)
+                    at.fail("atom id " + std::to_string(id) + " appears twice in Atoms (line " +
+                            std::to_string(atoms[byId[id]].line) + ")");
+                atoms.push_back(a);
+            } else {
+                if (f.size() != 7)
+                    at.fail("Velocities lines of atom_style sphere have 7 fields (id vx vy vz wx "
+                            "wy wz); this one has " +
+                            std::to_string(f.size()));
+                const auto it = byId.find(id);
+                if (it == byId.end())
+                    at.fail("Velocities names atom id " + std::to_string(id) + ", not in Atoms");
+                Atom& a = atoms[it->second];
+                if (a.velocityLine)
+                    at.fail("atom id " + std::to_string(id) +
+                            " appears twice in Velocities (line " + std::to_string(a.velocityLine) +
+                            ")");
+                a.velocityLine = at.line;
+                a.vx = parseReal(f[1], at, "vx");
+                a.vy = parseReal(f[2], at, "vy");
+                if (parseReal(f[3], at, "vz") != 0.0) at.fail("vz must be 0 (granshear is 2D)");
+                for (int c = 4; c < 7; ++c) parseReal(f[static_cast<std::size_t>(c)], at, "w");
+            }
+        }
+    }
+    at.line = static_cast<long>(lines.size());
+    if (atoms.empty()) at.fail("no Atoms section");
+
+    // Roles, and whether the box is walled.
+    State s;
+    std::vector<std::size_t> order(atoms.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::sort(order.begin(), order.end(),
+              [&](std::size_t a, std::size_t b) { return atoms[a].id < atoms[b].id; });
+    bool anyBoundary = false;
+    std::vector<Role> role(atoms.size());
+    for (std::size_t i = 0; i < atoms.size(); ++i) {
+        const auto r = roles.roleOf(atoms[i].type);
+        if (!r) {
+            at.line = atoms[i].line;
+            at.fail("type " + std::to_string(atoms[i].type) + " has no role (roles: " +
+                    roles.describe() + "; map types with --role bulk=...,bottom=...,top=...)");
+        }
+        role[i] = *r;
+        anyBoundary = anyBoundary || *r != Role::Bulk;
+    }
+    at.line = 1;
+    bool walled = anyBoundary;
+    if (header) {
+        walled = header->walled;
+        if (anyBoundary && !walled)
+            at.fail("the comment line says walls 0 but the file has boundary disks");
+    }
+    const BoxBounds bb =
+        boxFromBounds(xb->first, xb->second, yb->first, yb->second, walled, path + ": header");
+    const double Lx = bb.box.Lx, Ly = bb.box.Ly, h = bb.h;
+    if (header) {
+        auto agree = [&](const char* what, double said, double box) {
+            if (!sameLength(said, box))
+                at.fail(std::string("the comment line says ") + what + " " + num(said) +
+                        " but the box bounds give " + num(box));
+        };
+        agree("Lx", header->Lx, Lx);
+        agree("Ly", header->Ly, Ly);
+        if (walled) agree("h", header->h, h);
+    }
+
+    s.box = bb.box;
+    for (std::size_t i : order) {
+        const Atom& a = atoms[i];
+        if (haveVelocities && !a.velocityLine) {
+            at.line = static_cast<long>(lines.size());
+            at.fail("Velocities lacks atom id " + std::to_string(a.id));
+        }
+        // Positions relative to the box's lower corner; a walled box keeps y as it is (its y
+        // origin is the bulk's lower edge, ylo = −h).
+        s.addDisk(bb.x(a.x), bb.y(a.y), a.diameter, a.density * sphereVolume(a.diameter), role[i]);
+        const std::size_t j = s.size() - 1;
+        s.id[j] = a.id;
+        s.imageX[j] = a.ix;
+        s.imageY[j] = walled ? 0 : a.iy;
+        s.vx[j] = a.vx;
+        s.vy[j] = a.vy;
+        at.line = a.line;
+        if (walled && a.iy != 0) at.fail("iy must be 0 in a walled file (y is not periodic)");
+        if (walled && !(a.y >= yb->first && a.y <= yb->second))
+            at.fail("atom id " + std::to_string(a.id) + ": y = " + num(a.y) +
+                    " lies outside the walled box [ylo, yhi] = [" + num(yb->first) + ", " +
+                    num(yb->second) + "]");
+    }
+    wrapIntoBox(s); // as LAMMPS's read_data: periodic coordinates folded, images counted
+
+    PackingFile out;
+    {
+        PackingInfo& info = out.info;
+        long bulk = 0;
+        double area = 0.0;
+        for (std::size_t i = 0; i < s.size(); ++i) {
+            bulk += s.role[i] == Role::Bulk;
+            area += 0.25 * std::numbers::pi * s.diameter[i] * s.diameter[i];
+        }
+        info.N0 = header ? header->N0 : bulk;
+        info.h = h;
+        info.phi = header ? header->phi : area / (Lx * (yb->second - yb->first));
+        info.seed = header ? header->seed : std::nullopt;
+    }
+    out.granshearHeader = header.has_value();
+    out.hasVelocities = haveVelocities;
+    out.sha256 = sha256OfFile(path);
+    out.state = std::move(s);
+    return out;
+}
+
+State readDataFile(const std::string& path, PackingInfo* info, const TypeRoles& roles) {
+    PackingFile f = loadDataFile(path, roles);
+    if (info) *info = f.info;
+    return std::move(f.state);
 }
 
 } // namespace granshear

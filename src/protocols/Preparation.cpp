@@ -85,6 +85,7 @@ PreparedPacking preparePacking(const Scene& sc) {
     PreparedPacking d = describePacking(s, h);
     d.quench = std::move(p.quench);
     d.diagnostics = p.diagnostics;
+    d.seed = ps.seed;
     return d;
 }
 

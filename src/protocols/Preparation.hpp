@@ -8,6 +8,10 @@
 #include "quench/Minimizer.hpp"
 #include "scene/Scene.hpp"
 
+#include <cstdint>
+#include <optional>
+#include <string>
+
 namespace granshear {
 
 struct PreparedPacking {
@@ -18,6 +22,10 @@ struct PreparedPacking {
     double phiBulk = 0.0;   ///< area of bulk disks / L²
     MinimizeReport quench;
     PackingDiagnostics diagnostics; ///< of the quench box, after the quench
+    /// Provenance: the placement seed (absent for a file that does not record one), and for a
+    /// packing read from a file its path and SHA-256.
+    std::optional<std::uint64_t> seed;
+    std::string from, sha256;
 };
 
 PreparedPacking preparePacking(const Scene& scene);

@@ -76,8 +76,9 @@ std::string dumpFrame(const State& s, long step, double h) {
     for (std::size_t i = 0; i < s.size(); ++i) {
         const int size = s.diameter[i] == dSmall ? 0 : 1;
         const int type = (s.role[i] == Role::Bulk ? 1 : s.role[i] == Role::Bottom ? 3 : 5) + size;
-        std::snprintf(buf, sizeof buf, "%zu %d %.17g %.17g 0 %.17g %.17g %.17g\n", i + 1, type,
-                      s.x[i], s.y[i], s.vx[i], s.vy[i], 0.5 * s.diameter[i]);
+        std::snprintf(buf, sizeof buf, "%lld %d %.17g %.17g 0 %.17g %.17g %.17g\n",
+                      static_cast<long long>(s.id[i]), type, s.x[i], s.y[i], s.vx[i], s.vy[i],
+                      0.5 * s.diameter[i]);
         o << buf;
     }
     return o.str();
@@ -185,28 +186,40 @@ void ShearRunner::setUp() {
 
 void ShearRunner::begin(const PreparedPacking& pk) {
     s_ = pk.state;
-    info_ = PackingInfo{pk.nBulk, pk.h, pk.phiQuench, sc_.packing.seed};
+    info_ = PackingInfo{pk.nBulk, pk.h, pk.phiQuench, pk.seed};
+    // A run from a file records the file's provenance, not the scene's placement seed.
+    if (!pk.from.empty()) {
+        sc_.packing.from = pk.from;
+        sc_.packing.fromSha256 = pk.sha256;
+        sc_.packing.seedKnown = pk.seed.has_value();
+        if (pk.seed) sc_.packing.seed = *pk.seed;
+    }
     const PackingDiagnostics& d = pk.diagnostics;
-    packingJson_ = {{"geometry",
-                     {{"N0_target", sc_.packing.N0},
-                      {"N_bulk", pk.nBulk},
-                      {"N_top", pk.nTop},
-                      {"N_bottom", pk.nBottom},
-                      {"Lx", s_.box.Lx},
-                      {"Ly", s_.box.Ly},
-                      {"h", pk.h},
-                      {"phi_quench_box", pk.phiQuench},
-                      {"phi_bulk", pk.phiBulk}}},
-                    {"quench",
-                     {{"method", pk.quench.method},
-                      {"converged", pk.quench.converged},
-                      {"iterations", pk.quench.iterations},
-                      {"energy", d.energy},
-                      {"max_force", d.maxForce},
-                      {"pressure", d.pressure},
-                      {"contact_number", d.contactNumber},
-                      {"rattlers", d.rattlers},
-                      {"unjammed", d.unjammed}}}};
+    packingJson_ = {
+        {"provenance",
+         {{"from", pk.from.empty() ? nlohmann::json(nullptr) : nlohmann::json(pk.from)},
+          {"sha256", pk.sha256.empty() ? nlohmann::json(nullptr) : nlohmann::json(pk.sha256)},
+          {"seed", pk.seed ? nlohmann::json(*pk.seed) : nlohmann::json(nullptr)}}},
+        {"geometry",
+         {{"N0_target", sc_.packing.N0},
+          {"N_bulk", pk.nBulk},
+          {"N_top", pk.nTop},
+          {"N_bottom", pk.nBottom},
+          {"Lx", s_.box.Lx},
+          {"Ly", s_.box.Ly},
+          {"h", pk.h},
+          {"phi_quench_box", pk.phiQuench},
+          {"phi_bulk", pk.phiBulk}}},
+        {"quench",
+         {{"method", pk.quench.method},
+          {"converged", pk.quench.converged},
+          {"iterations", pk.quench.iterations},
+          {"energy", d.energy},
+          {"max_force", d.maxForce},
+          {"pressure", d.pressure},
+          {"contact_number", d.contactNumber},
+          {"rattlers", d.rattlers},
+          {"unjammed", d.unjammed}}}};
     setUp(); // every check before anything is written
     std::filesystem::create_directories(dir_);
     writeFileAtomically(dir_ + "/scene.toml", sceneToToml(sc_));
@@ -233,6 +246,9 @@ Checkpoint ShearRunner::checkpoint() const {
     std::vector<double> roles;
     for (Role r : s_.role) roles.push_back(static_cast<double>(r));
     c.numbers["state.role"] = roles;
+    std::string ids;
+    for (std::int64_t id : s_.id) ids += std::to_string(id) + " ";
+    c.texts["state.id"] = ids;
     c.numbers["box"] = {s_.box.Lx, s_.box.Ly, s_.box.periodicY ? 1.0 : 0.0};
     c.numbers["engine"] = engine_->internalState();
     const VelocityVerlet::Memory m = vv_->memory();
@@ -248,8 +264,8 @@ Checkpoint ShearRunner::checkpoint() const {
     c.put("k0", k0_);
     c.put("u0", u0_);
     c.put("seconds", seconds_);
-    c.numbers["info"] = {static_cast<double>(info_.N0), info_.h, info_.phi,
-                         static_cast<double>(info_.seed)};
+    c.numbers["info"] = {static_cast<double>(info_.N0), info_.h, info_.phi};
+    c.texts["info.seed"] = info_.seed ? std::to_string(*info_.seed) : "none";
     c.numbers["sigma"] = sigma_;
     c.numbers["sigmaYX"] = sigmaYX_;
     c.numbers["pressure"] = pressure_;
@@ -280,9 +296,13 @@ void ShearRunner::resume(const Checkpoint& c) {
     for (double v : c.array("state.imageY")) s_.imageY.push_back(static_cast<int>(v));
     for (double v : c.array("state.role"))
         s_.role.push_back(static_cast<Role>(static_cast<int>(v)));
+    {
+        std::istringstream ids(c.text("state.id"));
+        for (long long id; ids >> id;) s_.id.push_back(id);
+    }
     const auto& info = c.array("info");
-    info_ = PackingInfo{static_cast<long>(info.at(0)), info.at(1), info.at(2),
-                        static_cast<std::uint64_t>(info.at(3))};
+    info_ = PackingInfo{static_cast<long>(info.at(0)), info.at(1), info.at(2), std::nullopt};
+    if (c.text("info.seed") != "none") info_.seed = std::stoull(c.text("info.seed"));
     packingJson_ = nlohmann::json::parse(c.text("packing"));
     setUp();
     engine_->restoreInternalState(s_, c.array("engine"));
@@ -480,7 +500,7 @@ void ShearRunner::writeOutputs(const std::string& status) {
           {"version", GRANSHEAR_VERSION},
           {"git_commit", GRANSHEAR_GIT_COMMIT}}},
         {"scene", sceneJson},
-        {"seed", sc_.packing.seed},
+        {"seed", info_.seed ? nlohmann::json(*info_.seed) : nlohmann::json(nullptr)},
         {"geometry", packingJson_["geometry"]},
         {"quench", packingJson_["quench"]},
         {"window",

@@ -158,6 +158,7 @@ Scene parseScene(const std::string& text, const std::string& source) {
     {
         TableReader r(table("packing"), source, "packing");
         r.text("from", s.packing.from);
+        r.text("from_sha256", s.packing.fromSha256);
         r.integer("N0", s.packing.N0, 2, 100000000);
         r.real("phi", s.packing.phi, 0.0, 2.0, true);
         r.seed("seed", s.packing.seed);
@@ -231,12 +232,13 @@ Scene loadScene(const std::string& path) {
 std::string sceneToToml(const Scene& s) {
     toml::table packing{{"N0", s.packing.N0},
                         {"phi", s.packing.phi},
-                        {"seed", static_cast<std::int64_t>(s.packing.seed)},
                         {"boundary_thickness", s.packing.boundaryThickness},
                         {"walls", s.packing.walls},
                         {"minimizer", s.packing.minimizer},
                         {"force_tolerance", s.packing.forceTolerance}};
+    if (s.packing.seedKnown) packing.insert("seed", static_cast<std::int64_t>(s.packing.seed));
     if (!s.packing.from.empty()) packing.insert("from", s.packing.from);
+    if (!s.packing.fromSha256.empty()) packing.insert("from_sha256", s.packing.fromSha256);
     toml::table run{{"dt", s.run.dt},
                     {"sample_every", s.run.sampleEvery},
                     {"average_from", s.run.averageFrom},

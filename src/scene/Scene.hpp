@@ -18,9 +18,11 @@ struct SceneError : std::invalid_argument {
 
 struct PackingSpec {
     std::string from;               ///< LAMMPS data file to start from; empty: prepare one
+    std::string fromSha256;         ///< when set, the SHA-256 the `from` file must have
     long N0 = 1024;                 ///< target number of bulk disks
     double phi = 0.85;              ///< packing fraction of the quench box
     std::uint64_t seed = 1;         ///< placement seed
+    bool seedKnown = true;          ///< false for a `from` file that records no seed
     double boundaryThickness = 2.0; ///< h, height of each boundary layer (σ)
     bool walls = true;              ///< false: a periodic L × L box of N0 disks, no boundaries
     std::string minimizer = "cg";   ///< "cg" | "fire"

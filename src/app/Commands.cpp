@@ -1,0 +1,170 @@
+#include "app/Commands.hpp"
+
+#include "check/CheckInput.hpp"
+#include "engine/Engine.hpp"
+#include "io/AtomicFile.hpp"
+#include "io/DataFile.hpp"
+#include "observe/Stress.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <charconv>
+#include <cstdio>
+#include <stdexcept>
+
+#ifndef GRANSHEAR_VERSION
+#define GRANSHEAR_VERSION "unknown"
+#endif
+
+namespace granshear {
+
+namespace {
+Scene sceneFrom(const std::string& path) {
+    return path.empty() ? parseScene(defaultSceneText(), "<default scene>") : loadScene(path);
+}
+
+nlohmann::json tensor(const Tensor2& w) {
+    return {{"xx", w.xx}, {"xy", w.xy}, {"yx", w.yx}, {"yy", w.yy}};
+}
+
+std::map<std::string, double> parseTolerances(const std::vector<std::string>& items) {
+    std::map<std::string, double> out;
+    const auto classes = defaultCheckFactors();
+    for (const std::string& t : items) {
+        const auto eq = t.find('=');
+        std::string names;
+        for (const auto& [k, v] : classes) names += " " + k;
+        const std::string cls = t.substr(0, eq);
+        double v = 0.0;
+        const char* b = t.c_str() + (eq == std::string::npos ? t.size() : eq + 1);
+        const auto [p, ec] = std::from_chars(b, t.c_str() + t.size(), v);
+        if (eq == std::string::npos || !classes.count(cls) || ec != std::errc{} ||
+            p != t.c_str() + t.size() || !(v > 0.0 && v < 1.0))
+            throw std::invalid_argument("--tol '" + t + "': expected CLASS=FACTOR with CLASS one "
+                                        "of" + names + " and FACTOR in (0, 1)");
+        out[cls] = v;
+    }
+    return out;
+}
+} // namespace
+
+TypeRoles rolesFrom(const std::vector<std::string>& assignments) {
+    return assignments.empty() ? TypeRoles::standard() : TypeRoles::fromAssignments(assignments);
+}
+
+int runForcesCommand(const ForcesCommand& c) {
+    checkOutputPath(c.output, {c.data, c.scene});
+    const Scene sc = sceneFrom(c.scene);
+    const PackingFile file = loadDataFile(c.data, rolesFrom(c.roles));
+    const State& s = file.state;
+    EngineOptions eo;
+    eo.skin = sc.run.skin;
+    auto engine = makeEngine(c.engine, eo);
+    engine->prepare(s, sc.interaction);
+    Result r;
+    engine->evaluate(s, Request::all(), r);
+    // SPEC §4's Σ: the virial part always; the kinetic part, about the stress bins' mean
+    // velocities, only when the file gives velocities.
+    const double volume = s.box.Lx * s.box.Ly;
+    const StressBins bins(s.box.Ly, sc.run.binWidth);
+    const StressSample m = measureStress(s, r, bins);
+    const double sigmaVirial = -r.virialBulk.xy / volume;
+    nlohmann::json stress = {{"sigma_virial", sigmaVirial},
+                             {"sigma_kinetic", file.hasVelocities
+                                                   ? nlohmann::json(m.sigma - sigmaVirial)
+                                                   : nlohmann::json(nullptr)},
+                             {"sigma", file.hasVelocities ? nlohmann::json(m.sigma)
+                                                          : nlohmann::json(nullptr)},
+                             {"pressure", file.hasVelocities ? nlohmann::json(m.pressure)
+                                                             : nlohmann::json(nullptr)},
+                             {"bin_width", sc.run.binWidth}};
+    const nlohmann::json j = {
+        {"granshear", GRANSHEAR_VERSION},
+        {"engine", c.engine},
+        {"input", {{"file", c.data}, {"sha256", file.sha256}, {"velocities", file.hasVelocities}}},
+        {"units",
+         {{"length", "sigma (small diameter)"},
+          {"force", "epsilon/sigma"},
+          {"energy", "epsilon"},
+          {"virial", "epsilon (W_ab = sum over pairs of r_ij,a F_ij,b)"},
+          {"stress", "epsilon/sigma^2"}}},
+        {"Lx", s.box.Lx},
+        {"Ly", s.box.Ly},
+        {"walled", !s.box.periodicY},
+        {"id", s.id},
+        {"fx", r.fx},
+        {"fy", r.fy},
+        {"contacts", r.contacts},
+        {"contact_pairs", r.contactPairs},
+        {"potential_energy", r.potentialEnergy},
+        {"virial_all", tensor(r.virialAll)},
+        {"virial_bulk", tensor(r.virialBulk)},
+        {"stress", stress},
+        {"max_pair_force", r.maxPairForce},
+        {"top_force_x", r.topForceX},
+        {"top_force_y", r.topForceY},
+        {"bottom_force_x", r.bottomForceX},
+        {"bottom_force_y", r.bottomForceY}};
+    writeOutput(c.output, j.dump(1) + "\n");
+    return 0;
+}
+
+int runCheckCommand(const CheckCommand& c) {
+    auto badInput = [&](const std::string& why) {
+        std::fprintf(stderr, "granshear check: %s\n", why.c_str());
+        std::printf("verdict: bad input (not judged): %s\n", why.c_str());
+        // Machine-readable outputs say so too, where they can be written.
+        try {
+            if (!c.json.empty())
+                writeOutput(c.json, nlohmann::json{{"verdict", "bad_input"}, {"error", why}}
+                                            .dump(1) + "\n");
+            if (!c.junit.empty()) writeOutput(c.junit, junitForError(why));
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "granshear check: %s\n", e.what());
+        }
+        return 2;
+    };
+    try {
+        const std::vector<std::string> inputs{c.state, c.scene, c.forces, c.values};
+        if (!c.json.empty()) checkOutputPath(c.json, inputs);
+        if (!c.junit.empty()) checkOutputPath(c.junit, inputs);
+        if (!c.json.empty() && c.json == c.junit && c.json != "-")
+            throw std::invalid_argument("--json and --junit name the same file");
+        const Scene sc = sceneFrom(c.scene);
+        CheckInputSpec spec;
+        spec.state = c.state;
+        spec.forces = c.forces;
+        spec.values = c.values;
+        spec.valueMap = c.valueMap;
+        spec.roles = rolesFrom(c.roles);
+        spec.mass = sc.mass;
+        spec.halfStepDt = c.halfStepDt;
+        spec.needVelocities = sc.interaction.damping > 0.0;
+        const CheckInputs in = loadCheckInputs(spec);
+        if (!in.lowPrecision.empty()) {
+            std::string what;
+            for (const std::string& l : in.lowPrecision) what += (what.empty() ? "" : "; ") + l;
+            return badInput("input written with too few digits to compare at round-off (" + what +
+                            "): write full precision, e.g. dump_modify ID format float %.17g");
+        }
+        CheckSettings settings;
+        settings.interaction = sc.interaction;
+        settings.skin = sc.run.skin;
+        settings.factor = parseTolerances(c.tolerances);
+        settings.referenceMaxDisks = static_cast<std::size_t>(c.referenceMaxDisks);
+        const CheckVerdict v = runCheck(in.frames, settings);
+        nlohmann::json j = v.json();
+        j["inputs"] = {{"state", c.state},   {"kind", in.kind},
+                       {"scene", c.scene.empty() ? "<default scene>" : c.scene},
+                       {"forces", c.forces}, {"values", c.values},
+                       {"half_step_dt", c.halfStepDt}};
+        std::fputs(v.table().c_str(), stdout);
+        if (!c.json.empty()) writeOutput(c.json, j.dump(1) + "\n");
+        if (!c.junit.empty()) writeOutput(c.junit, v.junit());
+        return v.agree() ? 0 : 1;
+    } catch (const std::exception& e) {
+        return badInput(e.what());
+    }
+}
+
+} // namespace granshear

@@ -1,0 +1,52 @@
+#pragma once
+/// \file CheckInput.hpp
+/// What `granshear check` reads: another code's states and answers, as frames.
+///
+/// - A LAMMPS custom dump, one frame or many: columns `id type`, `x y` (or `xu yu`, `xs ys`),
+///   `radius` (or `diameter`), the velocities `vx vy` the forces were computed with (required in
+///   damped scenes), and optionally `fx fy` and `mass`. The box and its boundary flags come from
+///   each frame (`pp ff pp`: walled, read by SPEC §2b's rule).
+/// - Or a LAMMPS data file (one frame), with the forces in a CSV file `id,fx,fy`.
+/// - Optionally a values table (CSV or whitespace, a header naming the columns; LAMMPS's
+///   `fix ave/time` files work as written: their last `#` line is the header) with one row per
+///   frame (matched by a `step`/`TimeStep` column when there is one) giving scalar quantities:
+///   columns named as Check.hpp's quantities are taken as they are, others are mapped with
+///   QUANTITY=[-]COLUMN (a leading '-' negates: LAMMPS's stress/atom is minus the virial).
+///
+/// Velocity-Verlet dumps write v(t + dt) after the final half kick, but the damping saw the
+/// half-step v(t + dt/2) = v − (dt/2m) f: with halfStepDt > 0 those velocities are rebuilt from
+/// each frame's own forces (for every disk, boundary disks included — their dumped forces are
+/// what the wall fixes made them, so what moved them). Frames at step 0 are left as they are:
+/// LAMMPS's set-up forces see the velocities as given.
+
+#include "check/Check.hpp"
+#include "io/TypeRoles.hpp"
+
+#include <string>
+#include <vector>
+
+namespace granshear {
+
+struct CheckInputSpec {
+    std::string state;                 ///< a LAMMPS dump or data file
+    std::string forces;                ///< CSV id,fx,fy (with a data file)
+    std::string values;                ///< values table (optional)
+    std::vector<std::string> valueMap; ///< QUANTITY=[-]COLUMN
+    TypeRoles roles = TypeRoles::standard();
+    double mass = 1.0;        ///< each disk's mass when a dump has no mass column
+    double halfStepDt = 0.0;  ///< > 0: rebuild half-step velocities with this dt
+    bool needVelocities = true; ///< the scene is damped: velocities must be given
+};
+
+struct CheckInputs {
+    std::vector<CheckFrame> frames;
+    std::string kind; ///< "dump" or "data file"
+    /// Columns written with too few digits to be compared at round-off ("fx: at most 6
+    /// significant digits"): the check is then refused, not judged.
+    std::vector<std::string> lowPrecision;
+};
+
+/// Throws std::invalid_argument naming the file, line and field for anything malformed.
+CheckInputs loadCheckInputs(const CheckInputSpec& spec);
+
+} // namespace granshear

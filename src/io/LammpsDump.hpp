@@ -1,0 +1,33 @@
+#pragma once
+/// \file LammpsDump.hpp
+/// Frames of a LAMMPS custom dump (`dump ... custom N file id type x y ...`): box bounds,
+/// boundary flags and named per-atom columns, read strictly (every number parses whole).
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace granshear {
+
+struct DumpFrame {
+    std::int64_t step = 0;
+    long line = 0;                 ///< line of its ITEM: TIMESTEP
+    double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+    std::string boundary[3];       ///< per axis, as written: "pp", "ff", "fs", ...
+    std::vector<std::string> columns;
+    /// values[c][k]: column c of the frame's k-th atom line (file order).
+    std::vector<std::vector<double>> values;
+    /// Per column, the most significant digits any of its numbers was written with.
+    std::vector<int> digits;
+
+    /// Index of a column, or −1.
+    int column(const std::string& name) const;
+    std::size_t atoms() const { return values.empty() ? 0 : values[0].size(); }
+};
+
+/// Throws std::invalid_argument naming the file and line when it is not a custom dump, a frame
+/// is truncated, a box is triclinic or a number does not parse. Integer columns (id, type, ix,
+/// iy, iz) must hold integers.
+std::vector<DumpFrame> readLammpsDump(const std::string& path);
+
+} // namespace granshear
