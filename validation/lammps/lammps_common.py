@@ -1,13 +1,157 @@
-"""What the LAMMPS comparisons share: reading and editing granshear's packing files (SPEC §2b)
-and the LAMMPS set-up of this model (SPEC §7)."""
+"""What the LAMMPS comparisons share: reading and editing granshear's packing files (SPEC §2b),
+the LAMMPS set-up of this model (SPEC §7), running `lmp`, and the scripts' common command line
+and exit statuses (0 every comparison passed, 1 one disagreed, 2 bad arguments, 3 crashed: LAMMPS
+or granshear failed, or nothing was compared)."""
+import argparse
 import json
 import math
 import os
 import random
+import shlex
+import shutil
 import subprocess
 import sys
+import traceback
 
 DAMPING = 0.0375
+PASSED, DISAGREED, BAD_ARGUMENTS, CRASHED = 0, 1, 2, 3
+TAIL = 20  # lines of a failed program's output shown
+EXIT_STATUSES = """exit status:
+  0  every comparison passed
+  1  a comparison ran and disagreed (its rows say which)
+  2  bad arguments
+  3  crashed: LAMMPS or granshear failed or timed out, or nothing was compared (the failed
+     program's last lines of output are printed)"""
+LMP_HELP = ("LAMMPS command, split as a shell would: a path, or a launcher such as "
+            "'mpirun -np 2 lmp_mpi'; '-' takes $LMP (default: lmp on PATH)")
+
+
+class LammpsError(RuntimeError):
+    """lmp failed (non-zero exit, an ERROR line, or none of the output asked for); `tail` is the
+    last lines of what it printed."""
+
+    def __init__(self, message, tail=""):
+        super().__init__(message)
+        self.tail = tail
+
+
+def tail_of(text, n=TAIL):
+    lines = (text or "").rstrip("\n").split("\n")
+    return "\n".join(lines[-n:])
+
+
+def lmp_command(lmp=None):
+    """The argument list of the LAMMPS command `lmp`: a list as it is; a string naming an existing
+    file as one word; else split with shlex (a launcher and its arguments). None, '' or '-' take
+    $LMP, default lmp. A relative program path is made absolute (lmp runs in other directories)."""
+    if isinstance(lmp, (list, tuple)):
+        words = list(lmp)
+    else:
+        if lmp in (None, "", "-"):
+            lmp = os.environ.get("LMP") or "lmp"
+        words = [lmp] if os.path.isfile(lmp) else shlex.split(lmp)
+    if not words:
+        raise LammpsError("empty LAMMPS command")
+    if os.sep in words[0] and os.path.exists(words[0]):
+        words[0] = os.path.abspath(words[0])
+    return words
+
+
+def lmp_found(lmp=None):
+    """Whether the program of the LAMMPS command `lmp` exists (the launcher's, for mpirun ...)."""
+    w = lmp_command(lmp)[0]
+    return os.access(w, os.X_OK) if os.sep in w else shutil.which(w) is not None
+
+
+def run_lmp(lmp, args, cwd, timeout=None):
+    """Runs the LAMMPS command `lmp` with `args` in `cwd`; returns its screen output. Raises
+    LammpsError, with the output's last lines, if it cannot start, exits non-zero, prints an
+    ERROR line or prints no 'LAMMPS (version)' banner (keep the screen on: no -screen none)."""
+    cmd = lmp_command(lmp) + list(args)
+    try:
+        r = subprocess.run(cmd, capture_output=True, text=True, cwd=cwd, timeout=timeout)
+    except OSError as e:
+        raise LammpsError(f"cannot run {shlex.join(cmd)}: {e}") from e
+    out = "\n".join(x.rstrip("\n") for x in (r.stdout, r.stderr) if x.strip())
+    what = f"{shlex.join(cmd)} (in {cwd})"
+    if r.returncode != 0:
+        raise LammpsError(f"{what} exited {r.returncode}", tail_of(out))
+    errors = [ln for ln in out.splitlines() if ln.startswith("ERROR")]
+    if errors:
+        raise LammpsError(f"{what} exited 0 but printed {errors[0]}", tail_of(out))
+    if not any(ln.startswith("LAMMPS (") for ln in r.stdout.splitlines()):
+        raise LammpsError(f"{what} exited 0 without LAMMPS's banner 'LAMMPS (version)': "
+                          "not LAMMPS, or its screen output is off", tail_of(out))
+    return r.stdout
+
+
+def lmp_version(lmp=None, timeout=120):
+    """(version line, installed packages) of the LAMMPS command `lmp`, from `lmp -h`; on failure
+    the reason as version and None as packages."""
+    try:
+        r = subprocess.run(lmp_command(lmp) + ["-h"], capture_output=True, text=True,
+                           timeout=timeout, stdin=subprocess.DEVNULL)
+    except (OSError, subprocess.TimeoutExpired, LammpsError) as e:
+        return f"lmp -h failed: {e}", None
+    lines = r.stdout.splitlines()
+    version = next((ln.strip() for ln in lines if ln.strip()), "")
+    if r.returncode != 0:
+        version = f"lmp -h exited {r.returncode}: {version or tail_of(r.stderr, 1)}"
+    packages, on = [], False
+    for ln in lines:
+        if ln.startswith("Installed packages:"):
+            on = True
+        elif on and ln.strip():
+            packages += ln.split()
+        elif on and packages:
+            break
+    return version, (packages if on else None)
+
+
+def arguments(doc, extra=(), argv=None):
+    """The comparison scripts' command line: GRANSHEAR LMP WORKDIR, then `extra` positionals
+    (name, type, default, help), all after WORKDIR optional, in that order. --help prints `doc`;
+    bad arguments exit 2."""
+    p = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawDescriptionHelpFormatter,
+                                epilog=EXIT_STATUSES)
+    p.add_argument("granshear", metavar="GRANSHEAR", help="the granshear program")
+    p.add_argument("lmp", metavar="LMP", help=LMP_HELP)
+    p.add_argument("work", metavar="WORKDIR", help="scratch directory (created)")
+    for name, kind, default, text in extra:
+        kw = dict(choices=kind) if isinstance(kind, (list, tuple)) else dict(type=kind)
+        if "choices" in kw:
+            text += f": {' or '.join(kind)}"
+        p.add_argument(name, nargs="?", default=default, metavar=name.upper(),
+                       help=f"{text} (default {default})", **kw)
+    return p.parse_args(argv)
+
+
+def guarded(case, main):
+    """Runs a comparison's `main`; a failure of LAMMPS, granshear or this script is reported as
+    `case` crashed, with the failed program's last lines of output, and exits 3 (not 1, which is
+    a comparison that ran and disagreed)."""
+    try:
+        main()
+    except LammpsError as e:
+        crash(case, f"LAMMPS failed: {e}", e.tail)
+    except subprocess.CalledProcessError as e:
+        out = "".join(x for x in (e.stdout, e.stderr) if isinstance(x, str))
+        crash(case, f"{shlex.join(map(str, e.cmd))} exited {e.returncode}", tail_of(out))
+    except subprocess.TimeoutExpired as e:
+        crash(case, f"{e.cmd} timed out after {e.timeout} s")
+    except KeyboardInterrupt:
+        raise
+    except Exception as e:  # noqa: BLE001 -- every other failure is a crash too, with its trace
+        crash(case, f"{type(e).__name__}: {e}", tail_of(traceback.format_exc()))
+
+
+def crash(case, message, tail=""):
+    sys.stdout.flush()
+    sys.stderr.write(f"{case}: crashed: {message}\n")
+    if tail:
+        sys.stderr.write("".join(f"  | {ln}\n" for ln in tail.split("\n")))
+    sys.stderr.flush()
+    sys.exit(CRASHED)
 
 
 def read_data(path):
@@ -145,13 +289,13 @@ def shear_script(start, mode, dt, steps, rate, stress, every=1, dumps=(), dampin
     return lammps_header(start, damping, epsilon) + "\n".join(s + [f"run {steps}"]) + "\n"
 
 
-def run_thermo(lmp, script, cwd, name="in.lammps"):
+def run_thermo(lmp, script, cwd, name="in.lammps", timeout=None):
     """Runs `script` in `cwd`; returns thermo rows {step: [values after step]} and the wall time
-    LAMMPS reports for its run loop (s)."""
+    LAMMPS reports for its run loop (s). LammpsError if lmp fails or prints no thermo rows."""
     path = os.path.join(cwd, name)
     open(path, "w").write(script)
-    out = subprocess.run([lmp, "-in", path, "-log", "none"], check=True, capture_output=True,
-                         text=True, cwd=cwd).stdout.splitlines()
+    text = run_lmp(lmp, ["-in", path, "-log", "none"], cwd, timeout)
+    out = text.splitlines()
     rows, on, seconds = {}, False, float("nan")
     for ln in out:
         w = ln.split()
@@ -161,6 +305,8 @@ def run_thermo(lmp, script, cwd, name="in.lammps"):
             rows[int(w[0])] = [float(x) for x in w[1:]]
         elif w[:2] == ["Loop", "time"]:
             on, seconds = False, float(w[3])
+    if not rows:
+        raise LammpsError(f"{lmp} printed no thermo rows for {path}", tail_of(text))
     return rows, seconds
 
 
@@ -194,9 +340,12 @@ def lammps_forces(lmp, data):
              "run 0", 'print "BULK_STRESS $(c_sxx:%.17g) $(c_syy:%.17g) $(c_sxy:%.17g)"']
     inp = data + ".in"
     open(inp, "w").write(lammps_header(data) + "\n".join(body) + "\n")
-    out = subprocess.run([lmp, "-in", inp, "-log", "none"], check=True, capture_output=True,
-                         text=True, cwd=os.path.dirname(os.path.abspath(data))).stdout
-    stress = next(ln for ln in out.splitlines() if ln.startswith("BULK_STRESS")).split()[1:]
+    out = run_lmp(lmp, ["-in", inp, "-log", "none"], os.path.dirname(os.path.abspath(data)))
+    stress = next((ln for ln in out.splitlines() if ln.startswith("BULK_STRESS")), None)
+    if stress is None or not os.path.exists(data + ".forces"):
+        raise LammpsError(f"{lmp} printed no BULK_STRESS line or wrote no dump for {inp}",
+                          tail_of(out))
+    stress = stress.split()[1:]
     frame = next(iter(read_dump(data + ".forces", ["fx", "fy"]).values()))
     return {i: tuple(f) for i, f in frame.items()}, [float(x) for x in stress]
 
@@ -223,21 +372,37 @@ def compare_state(granshear, lmp, data):
     return rows
 
 
+def result(tolerance, ok):
+    """A row's result: info (a figure reported without a tolerance), pass or fail."""
+    return "info" if tolerance is None else "pass" if ok else "fail"
+
+
+def counts(results):
+    """'N passed, M failed, K info' of a list of results."""
+    return (f"{results.count('pass')} passed, {results.count('fail')} failed, "
+            f"{results.count('info')} info")
+
+
 def finish(case, rows):
     """Prints a comparison's rows (what, quantity, value, tolerance, ok) as a table, appends them
-    to the file named by $GRANSHEAR_LAMMPS_TABLE (compare_all.py's summary) and exits 1 if any
-    failed. A value of None is a report without a tolerance (always ok)."""
+    to the file named by $GRANSHEAR_LAMMPS_TABLE (compare_all.py's summary) and exits: 1 if any
+    failed, 3 if none was compared, else 0. A row whose tolerance is None reports a figure: info,
+    counted apart, neither pass nor fail."""
+    res = [result(r[3], r[4]) for r in rows]
     print(f"{'case':20} {'what':24} {'quantity':34} {'value':>10} {'tolerance':>10}  result")
-    for what, quantity, value, tol, ok in rows:
+    for (what, quantity, value, tol, ok), r in zip(rows, res):
         v = "-" if value is None else str(value) if isinstance(value, int) else f"{value:.2e}"
         t = "-" if tol is None else f"{tol:.1e}"
-        print(f"{case:20} {what:24} {quantity:34} {v:>10} {t:>10}  {'pass' if ok else 'FAIL'}")
+        print(f"{case:20} {what:24} {quantity:34} {v:>10} {t:>10}  {r.upper() if r == 'fail' else r}")
     path = os.environ.get("GRANSHEAR_LAMMPS_TABLE")
     if path:
         with open(path, "a") as f:
-            for what, quantity, value, tol, ok in rows:
+            for (what, quantity, value, tol, ok), r in zip(rows, res):
                 f.write(json.dumps(dict(case=case, what=what, quantity=quantity, value=value,
-                                        tolerance=tol, ok=bool(ok))) + "\n")
-    failed = sum(1 for r in rows if not r[4])
-    print(f"{len(rows) - failed} passed, {failed} failed")
-    sys.exit(1 if failed else 0)
+                                        tolerance=tol, ok=bool(ok), result=r)) + "\n")
+    print(counts(res))
+    if res.count("fail"):
+        sys.exit(DISAGREED)
+    if not res.count("pass"):
+        crash(case, "nothing was compared (no row with a tolerance)")
+    sys.exit(PASSED)
