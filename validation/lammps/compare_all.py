@@ -5,7 +5,8 @@ fails; a figure reported without one is `info`, counted apart. Each case is one 
 its own process (and process group, killed on timeout); a case that crashes, times out or adds
 no rows is a failure of its own, with its last lines of output printed. The table, headed by the
 LAMMPS command, its version and packages, granshear's `git describe`, N0 and the date, is
-written to WORKDIR/comparison.md, its rows to WORKDIR/table.jsonl."""
+written to WORKDIR/comparison.md, its rows to WORKDIR/table.jsonl, each case's output to
+WORKDIR/logs/CASE.log."""
 import argparse
 import datetime
 import json
@@ -64,10 +65,10 @@ def git_describe():
         return f"unknown ({e})"
 
 
-def run_case(key, a, scratch, tables):
+def run_case(key, a, scratch, logs):
     """Runs one case; returns (status word, return code, seconds, rows, output tail)."""
     script, extra = CASES[key]
-    table = os.path.join(tables, f"{key}.jsonl")
+    table = os.path.join(logs, f"{key}.jsonl")
     if os.path.exists(table):
         os.remove(table)
     cmd = [sys.executable, os.path.join(HERE, script), a.granshear, a.lmp,
@@ -87,7 +88,7 @@ def run_case(key, a, scratch, tables):
         os.killpg(p.pid, signal.SIGKILL)
         raise
     seconds = time.time() - t0
-    open(os.path.join(scratch, f"{key}.log"), "w").write(out)
+    open(os.path.join(logs, f"{key}.log"), "w").write(out)
     rows = [json.loads(ln) for ln in open(table)] if os.path.exists(table) else []
     if rc is None:
         word = f"timed out after {a.timeout:g} s"
@@ -119,19 +120,21 @@ def main():
         a.granshear = os.path.abspath(a.granshear)
     work = os.path.abspath(a.work)
     scratch = os.path.abspath(a.scratch or os.path.join(work, "cases"))
+    logs = os.path.join(work, "logs")
     os.makedirs(scratch, exist_ok=True)
+    os.makedirs(logs, exist_ok=True)
     head = header(a)
     print("\n".join(head), flush=True)
 
     status, rows = {}, []
     for key in a.cases:
-        word, rc, seconds, case_rows, tail = run_case(key, a, scratch, scratch)
+        word, rc, seconds, case_rows, tail = run_case(key, a, scratch, logs)
         name = f"{key} ({CASES[key][0]})"
         status[name] = word
         rows += case_rows
         print(f"{name}: {word} ({seconds:.0f} s)", flush=True)
         if word not in ("ok", "disagreed"):
-            print(f"  last lines of its output ({os.path.join(scratch, key + '.log')}):")
+            print(f"  last lines of its output ({os.path.join(logs, key + '.log')}):")
             print("".join(f"  | {ln}\n" for ln in tail.split("\n")), end="", flush=True)
 
     results = [r.get("result") or result(r["tolerance"], r["ok"]) for r in rows]

@@ -6,17 +6,23 @@ damped, 2000 steps; (b) the default shear scene (N0 ~ 1024, u/L_y = 1e-3, strain
 every 10 steps: in LAMMPS compute stress/atom with a temp/profile bias for the kinetic part and
 compute reduce, evaluated by thermo every 10 steps). Both codes' figures are their own timers
 of the run loop (LAMMPS: "Loop time"; granshear: summary.json). Prints atom-steps/s and the
-ratio cells / LAMMPS; writes speed.md in WORKDIR.
-usage: speed.py GRANSHEAR LMP WORKDIR [N ... (4096 16384 65536)]"""
+ratio cells / LAMMPS; writes speed.md in WORKDIR."""
+import argparse
 import json
 import os
 import subprocess
-import sys
 
-from lammps_common import box_of, lammps_header, read_data, run_thermo, shear_script, with_velocities
+from lammps_common import (LMP_HELP, box_of, lammps_header, read_data, run_thermo, shear_script,
+                           with_velocities)
 
-granshear, lmp, work = sys.argv[1], sys.argv[2], os.path.abspath(sys.argv[3])
-sizes = [int(x) for x in sys.argv[4:]] or [4096, 16384, 65536]
+ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+ap.add_argument("granshear", metavar="GRANSHEAR", help="the granshear program")
+ap.add_argument("lmp", metavar="LMP", help=LMP_HELP)
+ap.add_argument("work", metavar="WORKDIR", help="working directory; packings are reused from it")
+ap.add_argument("sizes", metavar="N", nargs="*", type=int, default=[4096, 16384, 65536],
+                help="N0 of the periodic packings of (a) (default 4096 16384 65536)")
+args = ap.parse_args()
+granshear, lmp, work, sizes = args.granshear, args.lmp, os.path.abspath(args.work), args.sizes
 reference_max, reference_steps, steps, dt = 4096, 200, 2000, 0.05
 os.makedirs(work, exist_ok=True)
 

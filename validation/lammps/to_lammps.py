@@ -2,8 +2,8 @@
 """The LAMMPS input script equivalent to a granshear scene run from a packing file (SPEC §7):
 pair granular with the scene's ε and b, the walls of its shear mode, its dt, run length and
 sampling interval (thermo: step, top and bottom wall forces, bulk pair stress sum, the top's x
-and v_x). The linear-profile constraint has no LAMMPS counterpart and is refused.
-usage: to_lammps.py GRANSHEAR SCENE.toml PACKING.data OUT.in"""
+and v_x). The linear-profile constraint has no LAMMPS counterpart and is refused."""
+import argparse
 import math
 import subprocess
 import sys
@@ -11,7 +11,13 @@ import tomllib
 
 from lammps_common import box_of, lammps_header, shear_script
 
-granshear, scene_path, data, out = sys.argv[1:5]
+ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+ap.add_argument("granshear", metavar="GRANSHEAR", help="the granshear program")
+ap.add_argument("scene_path", metavar="SCENE.toml", help="the granshear scene")
+ap.add_argument("data", metavar="PACKING.data", help="the packing it runs from")
+ap.add_argument("out", metavar="OUT.in", help="the LAMMPS input written")
+args = ap.parse_args()
+granshear, scene_path, data, out = args.granshear, args.scene_path, args.data, args.out
 r = subprocess.run([granshear, "scene", scene_path], capture_output=True, text=True)
 if r.returncode != 0:
     sys.exit(r.stderr.strip())
