@@ -101,8 +101,8 @@ def run_case(key, a, scratch, logs):
     return word, rc, seconds, rows, tail_of(out)
 
 
-def header(a):
-    version, packages = lmp_version(a.lmp)
+def header(a, work):
+    version, packages = lmp_version(a.lmp, min(a.timeout, 60), work)
     pk = "unknown (no 'Installed packages:' in lmp -h)" if packages is None else " ".join(packages)
     if packages is not None and "GRANULAR" not in packages:
         pk += " (no GRANULAR: pair granular will fail)"
@@ -123,7 +123,7 @@ def main():
     logs = os.path.join(work, "logs")
     os.makedirs(scratch, exist_ok=True)
     os.makedirs(logs, exist_ok=True)
-    head = header(a)
+    head = header(a, work)
     print("\n".join(head), flush=True)
 
     status, rows = {}, []

@@ -9,6 +9,7 @@ import os
 import random
 import shlex
 import shutil
+import signal
 import subprocess
 import sys
 import traceback
@@ -69,7 +70,7 @@ def run_lmp(lmp, args, cwd, timeout=None):
     ERROR line or prints no 'LAMMPS (version)' banner (keep the screen on: no -screen none)."""
     cmd = lmp_command(lmp) + list(args)
     try:
-        r = subprocess.run(cmd, capture_output=True, text=True, cwd=cwd, timeout=timeout)
+        r = run_group(cmd, cwd, timeout)
     except OSError as e:
         raise LammpsError(f"cannot run {shlex.join(cmd)}: {e}") from e
     out = "\n".join(x.rstrip("\n") for x in (r.stdout, r.stderr) if x.strip())
@@ -85,12 +86,27 @@ def run_lmp(lmp, args, cwd, timeout=None):
     return r.stdout
 
 
-def lmp_version(lmp=None, timeout=120):
+def run_group(cmd, cwd=None, timeout=None):
+    """subprocess.run(cmd, capture_output=True, text=True) in a process group of its own, all of
+    which (an MPI launcher's ranks too) is killed if `timeout` (s) runs out."""
+    p = subprocess.Popen(cmd, cwd=cwd, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True, start_new_session=timeout is not None)
+    try:
+        out, err = p.communicate(timeout=timeout)
+    except BaseException:
+        if timeout is not None:
+            os.killpg(p.pid, signal.SIGKILL)
+        p.kill()
+        p.communicate()
+        raise
+    return subprocess.CompletedProcess(cmd, p.returncode, out, err)
+
+
+def lmp_version(lmp=None, timeout=60, cwd=None):
     """(version line, installed packages) of the LAMMPS command `lmp`, from `lmp -h`; on failure
     the reason as version and None as packages."""
     try:
-        r = subprocess.run(lmp_command(lmp) + ["-h"], capture_output=True, text=True,
-                           timeout=timeout, stdin=subprocess.DEVNULL)
+        r = run_group(lmp_command(lmp) + ["-h"], cwd, timeout)
     except (OSError, subprocess.TimeoutExpired, LammpsError) as e:
         return f"lmp -h failed: {e}", None
     lines = r.stdout.splitlines()

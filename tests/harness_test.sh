@@ -1,0 +1,99 @@
+#!/usr/bin/env bash
+# The LAMMPS oracle harness tells the truth (issue 10): with a broken lmp (fake ones in
+# tests/fake_lmp/) compare_all.py and run.sh fail with the crash status 3, naming each case and
+# showing LAMMPS's last lines; a hung case is killed at its timeout; bad arguments exit 2; figures
+# without a tolerance are info, not passes. Small N0 and two cases: a few seconds.
+# usage: harness_test.sh MODE GRANSHEAR SOURCE_DIR WORKDIR
+#   MODE: exit_nonzero | garbage | no_granular | timeout | cli
+set -uo pipefail
+mode=$1 gs=$2 src=$3 work=$4
+py=/usr/bin/python3
+all="$src/validation/lammps/compare_all.py"
+run="$src/validation/lammps/run.sh"
+fake="$src/tests/fake_lmp"
+rm -rf "$work" && mkdir -p "$work"
+fail() { echo "FAIL ($mode): $*" >&2; [ -f "$work/out" ] && sed 's/^/  > /' "$work/out" >&2; exit 1; }
+expect() {  # expect STATUS: the last command's status
+  [ "$rc" = "$1" ] || fail "exit status $rc, expected $1"
+}
+has() { grep -qF -- "$1" "$work/out" || fail "output lacks: $1"; }
+
+case "$mode" in
+  exit_nonzero)
+    "$py" "$all" "$gs" "$fake/exit_nonzero.sh" "$work/o" 32 --cases trajectory,forces > "$work/out" 2>&1
+    rc=$?; expect 3
+    has "trajectory (compare_trajectory.py): crashed (exit 3)"
+    has "forces (compare_forces.py): crashed (exit 3)"
+    has "exited 7"
+    has "fake lmp: cannot start"
+    has "0 passed, 0 failed, 0 info"
+    grep -q "did not finish: trajectory" "$work/o/comparison.md" || fail "comparison.md does not say which case"
+    ;;
+  garbage)
+    "$py" "$all" "$gs" "$fake/garbage.sh" "$work/o" 32 --cases trajectory,forces > "$work/out" 2>&1
+    rc=$?; expect 3
+    has "trajectory (compare_trajectory.py): crashed (exit 3)"
+    has "forces (compare_forces.py): crashed (exit 3)"
+    has "without LAMMPS's banner"
+    has "%%% 1 2 3 garbage"
+    ;;
+  no_granular)  # through run.sh, as a user would: --no-build, --lmp, -o
+    bash "$run" --no-build --granshear "$gs" --lmp "$fake/no_granular.sh" -o "$work/o" \
+      --cases forces,trajectory 32 > "$work/out" 2>&1
+    rc=$?; expect 3
+    has "forces (compare_forces.py): crashed (exit 3)"
+    has "trajectory (compare_trajectory.py): crashed (exit 3)"
+    has "ERROR: Unrecognized pair style 'granular'"
+    for f in comparison.md table.jsonl logs/forces.log; do [ -f "$work/o/$f" ] || fail "no $f in -o DIR"; done
+    [ -d "$work/o/cases" ] && fail "run.sh kept the scratch directory without --keep"
+    grep -q "no GRANULAR: pair granular will fail" "$work/o/comparison.md" || fail "header misses the packages"
+    grep -q "^- N0: 32" "$work/o/comparison.md" || fail "header misses N0"
+    grep -q "^- granshear: .*git " "$work/o/comparison.md" || fail "header misses git describe"
+    # $LMP reaches the scripts as well as --lmp.
+    LMP="$fake/no_granular.sh" bash "$run" --no-build --granshear "$gs" -o "$work/o2" --cases trajectory 32 > "$work/out" 2>&1
+    rc=$?; expect 3
+    has "lmp: \`$fake/no_granular.sh\`"
+    has "Unrecognized pair style 'granular'"
+    ;;
+  timeout)
+    "$py" "$all" "$gs" "$fake/hang.sh" "$work/o" 32 --cases trajectory --timeout 3 > "$work/out" 2>&1
+    rc=$?; expect 3
+    has "trajectory (compare_trajectory.py): timed out after 3 s"
+    pid=$(cat "$work/o/cases/trajectory/hang.pid") || fail "the fake lmp never ran"
+    has "lmp -h failed"  # the header's lmp -h hangs too, and is killed at the timeout
+    alive() { [ -r "/proc/$1/stat" ] && ! awk '{exit $3 != "Z"}' "/proc/$1/stat"; }
+    for _ in 1 2 3 4 5 6 7 8 9 10; do alive "$pid" || break; sleep 0.5; done
+    alive "$pid" && { kill "$pid"; fail "the hung lmp ($pid) was left running"; }
+    ;;
+  cli)
+    bash "$run" --help > "$work/out" 2>&1; rc=$?; expect 0
+    has "exit status:"; has "--no-build"; has "info"
+    bash "$run" --no-such-option > "$work/out" 2>&1; rc=$?; expect 2
+    bash "$run" --no-build 64 128 > "$work/out" 2>&1; rc=$?; expect 2
+    "$py" "$all" "$gs" lmp "$work/o" --no-such-option > "$work/out" 2>&1; rc=$?; expect 2
+    "$py" "$all" "$gs" lmp "$work/o" --cases forces,nonsense > "$work/out" 2>&1; rc=$?; expect 2
+    for s in compare_all compare_forces compare_trajectory compare_shear compare_quench \
+             compare_statistics divergence speed to_lammps; do
+      "$py" "$src/validation/lammps/$s.py" --help > "$work/out" 2>&1; rc=$?; expect 0
+      has "usage: $s.py"
+      "$py" "$src/validation/lammps/$s.py" a b c 1 2 3 4 5 6 7 --bogus > "$work/out" 2>&1; rc=$?; expect 2
+    done
+    "$py" "$src/validation/lammps/compare_shear.py" "$gs" lmp "$work/s" 32 10 sideways > "$work/out" 2>&1
+    rc=$?; expect 2
+    # finish(): a row without a tolerance is info, never a pass; nothing compared is a crash.
+    cd "$src/validation/lammps" || fail "no validation/lammps"
+    GRANSHEAR_LAMMPS_TABLE="$work/t.jsonl" "$py" -c 'from lammps_common import finish
+finish("x", [("a", "q", 1e-16, 1e-10, True), ("a", "figure", 3.0, None, True), ("a", "first", None, None, True)])' > "$work/out" 2>&1
+    rc=$?; expect 0
+    has "1 passed, 0 failed, 2 info"
+    grep -c '"result": "info"' "$work/t.jsonl" | grep -qx 2 || fail "table.jsonl rows not marked info"
+    "$py" -c 'from lammps_common import finish
+finish("x", [("a", "figure", 3.0, None, True)])' > "$work/out" 2>&1; rc=$?; expect 3
+    has "nothing was compared"
+    "$py" -c 'from lammps_common import finish
+finish("x", [("a", "q", 1.0, 1e-10, False), ("a", "figure", 3.0, None, True)])' > "$work/out" 2>&1; rc=$?; expect 1
+    has "0 passed, 1 failed, 1 info"
+    ;;
+  *) echo "harness_test.sh: unknown mode $mode" >&2; exit 2 ;;
+esac
+echo "harness test $mode passed"
