@@ -2,9 +2,10 @@
 # to_lammps.py: a granshear scene and packing become a LAMMPS input that lmp runs to the same
 # number of steps, with the scene's time step and sampling; the linear-profile constraint, which
 # LAMMPS lacks, is refused naming the key.
-# usage: lammps_export_test.sh GRANSHEAR LMP SOURCE_DIR
+# usage: lammps_export_test.sh GRANSHEAR LMP SOURCE_DIR   (LMP: a path, or a launcher and a path)
 set -euo pipefail
-gs=$1 lmp=$2 src=$3
+gs=$1 src=$3
+if [ -x "$2" ]; then lmp=("$2"); else read -r -a lmp <<< "$2"; fi
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
@@ -13,7 +14,7 @@ printf '[packing]\nN0 = 100\nseed = 2\n[interaction]\ndamping = 0.05\n[shear]\nr
 /usr/bin/python3 "$src/validation/lammps/to_lammps.py" "$gs" "$work/s.toml" "$work/p.data" "$work/in.lmp" > /dev/null
 grep -q "timestep 0.04" "$work/in.lmp" || fail "time step not carried over"
 grep -q " 0.05 tangential" "$work/in.lmp" || fail "damping not carried over"
-(cd "$work" && "$lmp" -in in.lmp -log none > out.txt) || fail "lmp refused the input"
+(cd "$work" && "${lmp[@]}" -in in.lmp -log none > out.txt) || fail "lmp refused the input"
 steps=$(awk '$1 == "Loop" {print $9}' "$work/out.txt")
 [ "$steps" = 250 ] || fail "lmp ran $steps steps, the scene 250"
 sed 's/^rate = 1e-3$/rate = 1e-3\nlinear_profile = true/' "$work/s.toml" > "$work/c.toml"

@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # The packing file contract (SPEC §2b): LAMMPS read_data takes granshear's data file with every
 # atom, every velocity and mass m = 1 from the density column.
-# usage: lammps_read_test.sh path/to/granshear path/to/lmp
+# usage: lammps_read_test.sh path/to/granshear LMP   (LMP: a path, or a launcher and a path)
 set -euo pipefail
 bin=$1
-lmp=$2
+if [ -x "$2" ]; then lmp=("$2"); else read -r -a lmp <<< "$2"; fi
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 printf '[packing]\nN0 = 200\nseed = 3\n[interaction]\nmass = 1.0\n' > "$work/scene.toml"
@@ -22,7 +22,7 @@ thermo_style custom atoms c_mmin c_mmax
 thermo_modify format float %.17g
 run 0
 EOF2
-(cd "$work" && "$lmp" -in in.read -log none -screen "$work/out") || { cat "$work/out"; exit 1; }
+(cd "$work" && "${lmp[@]}" -in in.read -log none -screen "$work/out") || { cat "$work/out"; exit 1; }
 grep -q "^  $n atoms" "$work/out" || { echo "atom count differs from $n"; exit 1; }
 grep -q "^  $n velocities" "$work/out" || { echo "velocity count differs from $n"; exit 1; }
 line=$(awk '/^ *Atoms +c_mmin/ {getline; print; exit}' "$work/out")
@@ -42,7 +42,7 @@ change_box all boundary p f p
 read_dump $work/run/dump.lammpstrj 40 x y vx vy box no
 run 0
 EOF2
-(cd "$work" && "$lmp" -in in.dump -log none -screen "$work/out2") || { cat "$work/out2"; exit 1; }
+(cd "$work" && "${lmp[@]}" -in in.dump -log none -screen "$work/out2") || { cat "$work/out2"; exit 1; }
 grep -q "^  $n atoms replaced" "$work/out2" \
   || { echo "read_dump did not replace all $n atoms"; cat "$work/out2"; exit 1; }
 echo "LAMMPS read $n atoms with mass 1 and a dump frame: 2 passed, 0 failed"
