@@ -1,9 +1,16 @@
 #!/usr/bin/env bash
 # Installs, with apt-get, whatever granshear needs that this Debian machine does not have yet.
+# With LMP set (your own LAMMPS command, e.g. LMP=/opt/lammps/bin/lmp or "mpirun -np 2 lmp_mpi"),
+# Debian's lammps is not installed: the oracle scripts and ctest use $LMP instead.
 set -euo pipefail
 packages=(cmake g++ make clang-format libeigen3-dev libsundials-dev libgtest-dev libgmock-dev
           librapidcheck-dev libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev
-          libbenchmark-dev python3-numpy python3-scipy python3-matplotlib lammps openmpi-bin)
+          libbenchmark-dev python3-numpy python3-scipy python3-matplotlib openmpi-bin)
+if [ -n "${LMP:-}" ]; then
+  echo "ci/deps.sh: LMP is set ($LMP): not installing Debian's lammps"
+else
+  packages+=(lammps)
+fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
