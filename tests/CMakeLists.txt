@@ -74,6 +74,10 @@ foreach(mode exit_nonzero garbage no_granular timeout cli)
     ${mode} ${gs} ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/lammps_harness_${mode})
   set_tests_properties(lammps_harness_${mode} PROPERTIES LABELS physics TIMEOUT 120)
 endforeach()
+# ... and with a real LAMMPS given the wrong damping: compared and disagreed, exit 1.
+granshear_lammps_test(lammps_harness_disagree bash ${CMAKE_CURRENT_SOURCE_DIR}/harness_test.sh
+  disagree ${gs} ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/lammps_harness_disagree
+  ${LMP_EXECUTABLE})
 
 # Issue 6's study machinery: task slices, resume, mpirun task farm, merge and report.
 add_test(NAME paper_study COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_test.sh

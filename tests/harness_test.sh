@@ -3,10 +3,11 @@
 # tests/fake_lmp/) compare_all.py and run.sh fail with the crash status 3, naming each case and
 # showing LAMMPS's last lines; a hung case is killed at its timeout; bad arguments exit 2; figures
 # without a tolerance are info, not passes. Small N0 and two cases: a few seconds.
-# usage: harness_test.sh MODE GRANSHEAR SOURCE_DIR WORKDIR
-#   MODE: exit_nonzero | garbage | no_granular | timeout | cli
+# A real LAMMPS with the wrong damping (mode disagree) is the other side: exit 1, rows **FAIL**.
+# usage: harness_test.sh MODE GRANSHEAR SOURCE_DIR WORKDIR [LMP (disagree only)]
+#   MODE: exit_nonzero | garbage | no_granular | timeout | cli | disagree
 set -uo pipefail
-mode=$1 gs=$2 src=$3 work=$4
+mode=$1 gs=$2 src=$3 work=$4 real_lmp=${5:-lmp}
 py=/usr/bin/python3
 all="$src/validation/lammps/compare_all.py"
 run="$src/validation/lammps/run.sh"
@@ -93,6 +94,16 @@ finish("x", [("a", "figure", 3.0, None, True)])' > "$work/out" 2>&1; rc=$?; expe
     "$py" -c 'from lammps_common import finish
 finish("x", [("a", "q", 1.0, 1e-10, False), ("a", "figure", 3.0, None, True)])' > "$work/out" 2>&1; rc=$?; expect 1
     has "0 passed, 1 failed, 1 info"
+    ;;
+  disagree)  # compared and disagreed: 1, not 3; every row a failure, none crashed
+    REAL_LMP="$real_lmp" "$py" "$all" "$gs" "$fake/wrong_damping.sh" "$work/o" 32 \
+      --cases trajectory,forces > "$work/out" 2>&1
+    rc=$?; expect 1
+    has "trajectory (compare_trajectory.py): disagreed"
+    has "forces (compare_forces.py): disagreed"
+    has "0 passed, 28 failed, 0 info"
+    grep -q "crashed" "$work/out" && fail "a disagreement reported as a crash"
+    [ "$(grep -c '| \*\*FAIL\*\* |' "$work/o/comparison.md")" = 28 ] || fail "comparison.md: not 28 **FAIL** rows"
     ;;
   *) echo "harness_test.sh: unknown mode $mode" >&2; exit 2 ;;
 esac
