@@ -36,10 +36,12 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "..", "validation", "lammps"))
 import lammps_common as lc  # noqa: E402
 
-EPSILON, DAMPING, DT = 1.0, lc.DAMPING, 0.05
+EPSILON, DAMPING, DT = 1.0, 0.0375, 0.05  # SPEC section 1 defaults, dt of record
+DUMP_STATE = ["x", "y", "ix", "iy", "vx", "vy"]
 N0 = 64
 SHEAR_RATE, SHEAR_STRESS = 1e-3, 4e-4
 TRAJ_STEPS, TRAJ_EVERY, SHEAR_STEPS = 100, 10, 200
+MADE_BY = "/usr/bin/python3 tests/golden/regenerate.py --lmp lmp --granshear build/granshear"
 NEAR = 1e-12  # distance from contact of the near-contact pairs (sigma)
 
 PERIODIC = '[packing]\nN0 = {n0}\nphi = {phi}\nseed = {seed}\nwalls = false\nminimizer = "{mini}"\n' \
@@ -182,7 +184,7 @@ def state_json(name, data, lmp, version, work):
         "state": name,
         "description": PREPARED[name][0] if name in PREPARED else EDITED[name],
         "data_file": os.path.basename(data),
-        "made_by": "tests/golden/regenerate.py",
+        "made_by": MADE_BY,
         "interaction": {"epsilon": EPSILON, "damping": DAMPING},
         "tolerance": {
             "forces": tolerance(ftol, "absolute, per disk and component, in units of "
@@ -214,7 +216,7 @@ def state_json(name, data, lmp, version, work):
                                     *a["w_bulk"])
         return doc
     frame, row = lammps_state(lmp, data, work)
-    pair = f"lammps {version}, pair granular hooke k = eps/sigma_ij^2, damping velocity b"
+    pair = f"{version}, pair granular hooke k = eps/sigma_ij^2, damping velocity b"
     doc["forces"] = {"source": f"{pair}: dump fx fy after run 0", "unit": "epsilon/sigma",
                      "id": sorted(frame), "fx": [frame[i][0] for i in sorted(frame)],
                      "fy": [frame[i][1] for i in sorted(frame)]}
@@ -249,25 +251,25 @@ def state_json(name, data, lmp, version, work):
 def trajectory_json(data, lmp, version, work):
     dump = os.path.join(work, "trajectory.dump")
     s = ["fix 1 all nve", "fix 2 all enforce2d", f"timestep {DT}", "thermo 0",
-         f"dump d all custom {TRAJ_EVERY} {dump} id {' '.join(lc.DUMP_STATE)}",
+         f"dump d all custom {TRAJ_EVERY} {dump} id {' '.join(DUMP_STATE)}",
          "dump_modify d format float %.17g sort id", f"run {TRAJ_STEPS}"]
     lc.run_thermo(lmp, lc.lammps_header(data, DAMPING, EPSILON) + "\n".join(s) + "\n", work,
                   "in.trajectory")
-    frames = lc.read_dump(dump, lc.DUMP_STATE)
+    frames = lc.read_dump(dump, DUMP_STATE)
     steps = sorted(frames)
     ids = sorted(frames[steps[0]])
-    col = {c: k for k, c in enumerate(lc.DUMP_STATE)}
+    col = {c: k for k, c in enumerate(DUMP_STATE)}
     series = {c: [[frames[st][i][col[c]] for i in ids] for st in steps] for c in ("x", "y", "vx", "vy")}
     return {
         "name": "trajectory",
         "description": f"{TRAJ_STEPS} steps of dt = {DT} of the damped periodic state quenched_085 "
                        "(velocity Verlet as LAMMPS fix nve), state every "
                        f"{TRAJ_EVERY} steps (step 0 is the data file)",
-        "data_file": os.path.basename(data), "made_by": "tests/golden/regenerate.py",
+        "data_file": os.path.basename(data), "made_by": MADE_BY,
         "interaction": {"epsilon": EPSILON, "damping": DAMPING}, "dt": DT, "steps": TRAJ_STEPS,
         "tolerance": {"frames": tolerance(1e-12, "absolute, per disk and component: positions "
                                           "in sigma (nearest image), velocities in sigma/tau")},
-        "frames": {"source": f"lammps {version}, pair granular hooke, damping velocity; fix nve, "
+        "frames": {"source": f"{version}, pair granular hooke, damping velocity; fix nve, "
                              f"fix enforce2d, dump x y vx vy every {TRAJ_EVERY} steps",
                    "step": steps, "id": ids, **series},
     }
@@ -280,11 +282,11 @@ def shear_json(mode, data, lmp, version, work):
     rows, _ = lc.run_thermo(lmp, lc.shear_script(data, mode, DT, SHEAR_STEPS, SHEAR_RATE,
                                                  SHEAR_STRESS, 1), work, f"in.shear_{mode}")
     steps = sorted(rows)
-    src = (f"lammps {version}, pair granular hooke, damping velocity; "
+    src = (f"{version}, pair granular hooke, damping velocity; "
            f"lammps_common.shear_script(mode {mode!r}), thermo every step")
     doc = {
         "name": f"shear_{mode}", "data_file": os.path.basename(data),
-        "made_by": "tests/golden/regenerate.py",
+        "made_by": MADE_BY,
         "interaction": {"epsilon": EPSILON, "damping": DAMPING}, "dt": DT, "steps": SHEAR_STEPS,
         "Lx": lx, "Ly": ly, "N_top": ntop, "step": steps,
     }
