@@ -299,7 +299,7 @@ def shear_json(mode, data, lmp, version, work):
             "tolerance": {
                 "top_wall_stress": tolerance(1e-13, "absolute, per step, in eps/sigma^2"),
                 "bottom_wall_stress": tolerance(1e-13, "absolute, per step, in eps/sigma^2"),
-                "bulk_pair_virial_xy": tolerance(1e-11, "absolute, per step, in eps")},
+                "bulk_pair_virial_xy": tolerance(1e-12, "absolute, per step, in eps")},
             "top_wall_stress": {"source": src + ": -f_2[1]/L_x (fix setforce 0 0 0 on top)",
                                 "unit": "epsilon/sigma^2", "values": [-rows[s][0] / lx for s in steps]},
             "bottom_wall_stress": {"source": src + ": +f_3[1]/L_x (fix setforce 0 0 0 on bottom)",
