@@ -396,8 +396,11 @@ def compare(new_dir, old_dir, files):
             if a.keys() != b.keys():
                 drift.append(f"{f}: {q}: different shape ({len(a)} values, now {len(b)})")
                 continue
-            worst = max(a, key=lambda k: abs(a[k] - b[k]) if a else 0) if a else None
-            if worst is not None and not abs(a[worst] - b[worst]) <= tol["abs"]:
+            def diff(k):  # NaN counts as the largest drift
+                d = abs(a[k] - b[k])
+                return d if d == d else math.inf
+            worst = max(a, key=diff) if a else None
+            if worst is not None and not diff(worst) <= tol["abs"]:
                 drift.append(f"{f}: {q} drifted: {worst} was {a[worst]!r}, now {b[worst]!r} "
                              f"(|diff| {abs(a[worst] - b[worst]):.3g} > {tol['abs']:g}, {tol['meaning']})")
         src_old = json.dumps({k: v.get("source") for k, v in old.items() if isinstance(v, dict)})
@@ -428,8 +431,9 @@ def main():
     with tempfile.TemporaryDirectory(prefix="golden.") as work:
         if args.states_from:
             for name in STATES:
-                shutil.copyfile(os.path.join(args.states_from, name + ".data"),
-                                os.path.join(out, name + ".data"))
+                src, dst = (os.path.join(d, name + ".data") for d in (args.states_from, out))
+                if not os.path.samefile(os.path.dirname(src), out):
+                    shutil.copyfile(src, dst)
         else:
             make_states(args.granshear, out, work)
         docs = {name + ".json": state_json(name, os.path.join(out, name + ".data"), args.lmp,
