@@ -18,6 +18,8 @@ granshear_test(test_quench fast)
 granshear_test(test_trajectory physics)
 granshear_test(test_scene fast)
 granshear_test(test_shear_run fast)
+granshear_test(test_data_file fast)
+granshear_test(test_check fast)
 granshear_test(test_integrators physics)
 # Both engines against the stored LAMMPS and analytic answers of tests/golden/ (no lmp needed).
 granshear_test(test_golden fast)

@@ -40,8 +40,10 @@ std::map<std::string, double> parseTolerances(const std::vector<std::string>& it
         const auto [p, ec] = std::from_chars(b, t.c_str() + t.size(), v);
         if (eq == std::string::npos || !classes.count(cls) || ec != std::errc{} ||
             p != t.c_str() + t.size() || !(v > 0.0 && v < 1.0))
-            throw std::invalid_argument("--tol '" + t + "': expected CLASS=FACTOR with CLASS one "
-                                        "of" + names + " and FACTOR in (0, 1)");
+            throw std::invalid_argument("--tol '" + t +
+                                        "': expected CLASS=FACTOR with CLASS one "
+                                        "of" +
+                                        names + " and FACTOR in (0, 1)");
         out[cls] = v;
     }
     return out;
@@ -69,15 +71,13 @@ int runForcesCommand(const ForcesCommand& c) {
     const StressBins bins(s.box.Ly, sc.run.binWidth);
     const StressSample m = measureStress(s, r, bins);
     const double sigmaVirial = -r.virialBulk.xy / volume;
-    nlohmann::json stress = {{"sigma_virial", sigmaVirial},
-                             {"sigma_kinetic", file.hasVelocities
-                                                   ? nlohmann::json(m.sigma - sigmaVirial)
-                                                   : nlohmann::json(nullptr)},
-                             {"sigma", file.hasVelocities ? nlohmann::json(m.sigma)
-                                                          : nlohmann::json(nullptr)},
-                             {"pressure", file.hasVelocities ? nlohmann::json(m.pressure)
-                                                             : nlohmann::json(nullptr)},
-                             {"bin_width", sc.run.binWidth}};
+    nlohmann::json stress = {
+        {"sigma_virial", sigmaVirial},
+        {"sigma_kinetic",
+         file.hasVelocities ? nlohmann::json(m.sigma - sigmaVirial) : nlohmann::json(nullptr)},
+        {"sigma", file.hasVelocities ? nlohmann::json(m.sigma) : nlohmann::json(nullptr)},
+        {"pressure", file.hasVelocities ? nlohmann::json(m.pressure) : nlohmann::json(nullptr)},
+        {"bin_width", sc.run.binWidth}};
     const nlohmann::json j = {
         {"granshear", GRANSHEAR_VERSION},
         {"engine", c.engine},
@@ -116,8 +116,9 @@ int runCheckCommand(const CheckCommand& c) {
         // Machine-readable outputs say so too, where they can be written.
         try {
             if (!c.json.empty())
-                writeOutput(c.json, nlohmann::json{{"verdict", "bad_input"}, {"error", why}}
-                                            .dump(1) + "\n");
+                writeOutput(c.json,
+                            nlohmann::json{{"verdict", "bad_input"}, {"error", why}}.dump(1) +
+                                "\n");
             if (!c.junit.empty()) writeOutput(c.junit, junitForError(why));
         } catch (const std::exception& e) {
             std::fprintf(stderr, "granshear check: %s\n", e.what());
@@ -154,9 +155,11 @@ int runCheckCommand(const CheckCommand& c) {
         settings.referenceMaxDisks = static_cast<std::size_t>(c.referenceMaxDisks);
         const CheckVerdict v = runCheck(in.frames, settings);
         nlohmann::json j = v.json();
-        j["inputs"] = {{"state", c.state},   {"kind", in.kind},
+        j["inputs"] = {{"state", c.state},
+                       {"kind", in.kind},
                        {"scene", c.scene.empty() ? "<default scene>" : c.scene},
-                       {"forces", c.forces}, {"values", c.values},
+                       {"forces", c.forces},
+                       {"values", c.values},
                        {"half_step_dt", c.halfStepDt}};
         std::fputs(v.table().c_str(), stdout);
         if (!c.json.empty()) writeOutput(c.json, j.dump(1) + "\n");

@@ -200,7 +200,9 @@ bool CheckVerdict::agree() const {
 nlohmann::json CheckVerdict::json() const {
     nlohmann::json qs = nlohmann::json::array();
     for (const QuantityVerdict& q : quantities) {
-        auto finite = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json("inf"); };
+        auto finite = [](double v) {
+            return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json("inf");
+        };
         qs.push_back({{"quantity", q.quantity},
                       {"class", quantityClass(q.quantity)},
                       {"engine", q.engine},
@@ -209,7 +211,8 @@ nlohmann::json CheckVerdict::json() const {
                       {"max_relative_difference", finite(q.maxRel)},
                       {"tolerance", q.tolerance},
                       {"tolerance_factor", q.factor},
-                      {"worst_atom_id", q.worstId >= 0 ? nlohmann::json(q.worstId) : nlohmann::json(nullptr)},
+                      {"worst_atom_id",
+                       q.worstId >= 0 ? nlohmann::json(q.worstId) : nlohmann::json(nullptr)},
                       {"worst_step", q.worstStep},
                       {"granshear_value", finite(q.granshearValue)},
                       {"other_value", finite(q.otherValue)},
@@ -236,7 +239,8 @@ std::string CheckVerdict::junit() const {
         if (q.ok()) {
             o += "/>\n";
         } else {
-            o += ">\n      <failure message=\"" + xmlEscaped(describe(q)) + "\"/>\n    </testcase>\n";
+            o += ">\n      <failure message=\"" + xmlEscaped(describe(q)) +
+                 "\"/>\n    </testcase>\n";
         }
     }
     return o + "  </testsuite>\n</testsuites>\n";
@@ -257,8 +261,8 @@ std::string CheckVerdict::table() const {
                   "max |diff|", "tolerance", "compared", "worst id", "result");
     o += b;
     for (const QuantityVerdict& q : quantities) {
-        std::snprintf(b, sizeof b, "%-16s %-10s %12.3e %12.3e %10ld %9s  %s\n",
-                      q.quantity.c_str(), q.engine.c_str(), q.maxAbs, q.tolerance, q.compared,
+        std::snprintf(b, sizeof b, "%-16s %-10s %12.3e %12.3e %10ld %9s  %s\n", q.quantity.c_str(),
+                      q.engine.c_str(), q.maxAbs, q.tolerance, q.compared,
                       q.worstId >= 0 ? std::to_string(q.worstId).c_str() : "-",
                       q.ok() ? "agree" : "DISAGREE");
         o += b;

@@ -56,8 +56,8 @@ std::vector<std::string> scalarQuantities();
 
 struct QuantityVerdict {
     std::string quantity, engine;
-    double maxAbs = 0.0;   ///< largest |granshear − other|
-    double maxRel = 0.0;   ///< the same over its scale
+    double maxAbs = 0.0; ///< largest |granshear − other|
+    double maxRel = 0.0; ///< the same over its scale
     double tolerance = 0.0;
     double factor = 0.0;
     std::int64_t worstId = -1; ///< atom id of the largest difference (per-disk quantities)

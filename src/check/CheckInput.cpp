@@ -68,7 +68,8 @@ Table readTable(const std::string& path) {
         if (t.columns.empty()) {
             const bool numeric = !f.empty() && (std::isdigit(static_cast<unsigned char>(f[0][0])) ||
                                                 f[0][0] == '-' || f[0][0] == '+' || f[0][0] == '.');
-            for (std::string_view c : numeric ? splitFields(lastComment) : f) t.columns.emplace_back(c);
+            for (std::string_view c : numeric ? splitFields(lastComment) : f)
+                t.columns.emplace_back(c);
             if (t.columns.empty()) at.fail("no header naming the columns");
             t.digits.assign(t.columns.size(), 0);
             if (!numeric) continue;
@@ -149,7 +150,8 @@ CheckFrame frameFromDump(const DumpFrame& d, const CheckInputSpec& spec, CheckIn
     auto at = [&](int c, std::size_t k) { return V[static_cast<std::size_t>(c)][k]; };
     for (std::size_t k = 0; k < d.atoms(); ++k) {
         const auto role = spec.roles.roleOf(static_cast<long>(at(type.first, k)));
-        const std::string atom = "atom id " + std::to_string(static_cast<long long>(at(id.first, k)));
+        const std::string atom =
+            "atom id " + std::to_string(static_cast<long long>(at(id.first, k)));
         if (!role)
             fail(atom + ": type " + std::to_string(static_cast<long long>(at(type.first, k))) +
                  " has no role (roles: " + spec.roles.describe() + "; map types with --role)");
@@ -224,21 +226,20 @@ void attachValues(std::vector<CheckFrame>& frames, const CheckInputSpec& spec, C
         if (eq == std::string::npos || quantityClass(q).empty() || q == "force") {
             std::string known;
             for (const std::string& k : scalarQuantities()) known += " " + k;
-            throw std::invalid_argument("--value '" + m +
-                                        "': expected QUANTITY=[-]COLUMN with QUANTITY one of" +
-                                        known);
+            throw std::invalid_argument(
+                "--value '" + m + "': expected QUANTITY=[-]COLUMN with QUANTITY one of" + known);
         }
         std::string c = m.substr(eq + 1);
         const double sign = !c.empty() && c[0] == '-' ? -1.0 : 1.0;
         if (sign < 0) c.erase(0, 1);
         if (t.column(c) < 0)
-            throw std::invalid_argument("--value '" + m + "': " + spec.values +
-                                        " has no column '" + c + "'");
+            throw std::invalid_argument("--value '" + m + "': " + spec.values + " has no column '" +
+                                        c + "'");
         use[q] = {t.column(c), sign};
     }
     if (use.empty())
         throw std::invalid_argument(spec.values + ": no column names a quantity (map columns "
-                                    "with --value QUANTITY=COLUMN)");
+                                                  "with --value QUANTITY=COLUMN)");
     int stepCol = -1;
     for (const char* name : {"step", "Step", "TimeStep", "timestep"})
         if (t.column(name) >= 0) stepCol = t.column(name);
@@ -255,8 +256,8 @@ void attachValues(std::vector<CheckFrame>& frames, const CheckInputSpec& spec, C
             const auto it = byStep.find(static_cast<std::int64_t>(st));
             if (it == byStep.end())
                 FieldSource{spec.values, t.lines[k]}.fail(
-                    "step " + std::to_string(static_cast<long long>(st)) +
-                    " matches no frame of " + spec.state);
+                    "step " + std::to_string(static_cast<long long>(st)) + " matches no frame of " +
+                    spec.state);
             f = it->second;
         }
         for (const auto& [q, cs] : use)

@@ -33,8 +33,8 @@ struct CheckInputSpec {
     std::string values;                ///< values table (optional)
     std::vector<std::string> valueMap; ///< QUANTITY=[-]COLUMN
     TypeRoles roles = TypeRoles::standard();
-    double mass = 1.0;        ///< each disk's mass when a dump has no mass column
-    double halfStepDt = 0.0;  ///< > 0: rebuild half-step velocities with this dt
+    double mass = 1.0;          ///< each disk's mass when a dump has no mass column
+    double halfStepDt = 0.0;    ///< > 0: rebuild half-step velocities with this dt
     bool needVelocities = true; ///< the scene is damped: velocities must be given
 };
 

@@ -165,6 +165,7 @@ PackingFile loadDataFile(const std::string& path, const TypeRoles& roles) {
 
     // Header section: counts and box bounds, up to the first section keyword.
     std::int64_t nAtoms = -1, nTypes = -1;
+    long atomsLine = 0, yLine = 0, xLine = 0;
     std::optional<std::pair<double, double>> xb, yb, zb;
     std::size_t k = 1;
     auto isSection = [](const std::vector<std::string_view>& w) {
@@ -188,12 +189,15 @@ PackingFile loadDataFile(const std::string& path, const TypeRoles& roles) {
         const std::string_view last = w.back();
         if (w.size() >= 2 && last == "atoms" && w.size() == 2) {
             nAtoms = parseInteger(w[0], at, "atoms");
+            atomsLine = at.line;
         } else if (w.size() == 3 && w[1] == "atom" && last == "types") {
             nTypes = parseInteger(w[0], at, "atom types");
         } else if (w.size() >= 2 && w[w.size() - 2] == "xlo" && last == "xhi") {
             bound(xb, "xlo", "xhi");
+            xLine = at.line;
         } else if (w.size() >= 2 && w[w.size() - 2] == "ylo" && last == "yhi") {
             bound(yb, "ylo", "yhi");
+            yLine = at.line;
         } else if (w.size() >= 2 && w[w.size() - 2] == "zlo" && last == "zhi") {
             bound(zb, "zlo", "zhi");
         } else if (w.size() >= 3 && last == "yz") {
@@ -208,10 +212,12 @@ PackingFile loadDataFile(const std::string& path, const TypeRoles& roles) {
         }
     }
     if (nAtoms < 0) at.fail("no 'atoms' count in the header");
+    at.line = atomsLine;
     if (nAtoms < 2) at.fail("atoms = " + std::to_string(nAtoms) + ": at least 2 are needed");
     if (static_cast<std::size_t>(nAtoms) > bytes / kShortestAtomLine)
         at.fail("atoms = " + std::to_string(nAtoms) + " cannot fit in a file of " +
                 std::to_string(bytes) + " bytes");
+    at.line = static_cast<long>(k);
     if (nTypes < 1) at.fail("no 'atom types' count >= 1 in the header");
     if (!xb || !yb) at.fail("the header needs 'xlo xhi' and 'ylo yhi'");
     if (zb && !(zb->first <= 0.0 && zb->second >= 0.0))
@@ -342,8 +348,9 @@ PackingFile loadDataFile(const std::string& path, const TypeRoles& roles) {
         if (anyBoundary && !walled)
             at.fail("the comment line says walls 0 but the file has boundary disks");
     }
-    const BoxBounds bb =
-        boxFromBounds(xb->first, xb->second, yb->first, yb->second, walled, path + ": header");
+    if (!(xb->second > xb->first)) FieldSource{path, xLine}.fail("xhi must be > xlo");
+    const BoxBounds bb = boxFromBounds(xb->first, xb->second, yb->first, yb->second, walled,
+                                       path + ":" + std::to_string(yLine));
     const double Lx = bb.box.Lx, Ly = bb.box.Ly, h = bb.h;
     if (header) {
         auto agree = [&](const char* what, double said, double box) {
@@ -359,10 +366,6 @@ PackingFile loadDataFile(const std::string& path, const TypeRoles& roles) {
     s.box = bb.box;
     for (std::size_t i : order) {
         const Atom& a = atoms[i];
-        if (haveVelocities && !a.velocityLine) {
-            at.line = static_cast<long>(lines.size());
-            at.fail("Velocities lacks atom id " + std::to_string(a.id));
-        }
         // Positions relative to the box's lower corner; a walled box keeps y as it is (its y
         // origin is the bulk's lower edge, ylo = −h).
         s.addDisk(bb.x(a.x), bb.y(a.y), a.diameter, a.density * sphereVolume(a.diameter), role[i]);

@@ -56,8 +56,8 @@ std::vector<DumpFrame> readLammpsDump(const std::string& path) {
                 if (w.size() != 1) at.fail("the number of atoms must be one integer");
                 n = parseInteger(w[0], at, "number of atoms");
                 if (n < 0 || static_cast<std::size_t>(n) > bytes / 4)
-                    at.fail("number of atoms = " + std::to_string(n) +
-                            " cannot fit in a file of " + std::to_string(bytes) + " bytes");
+                    at.fail("number of atoms = " + std::to_string(n) + " cannot fit in a file of " +
+                            std::to_string(bytes) + " bytes");
             } else if (item.rfind("ITEM: BOX BOUNDS", 0) == 0) {
                 const auto w = splitFields(item);
                 if (std::find(w.begin(), w.end(), "xy") != w.end())
@@ -95,8 +95,10 @@ std::vector<DumpFrame> readLammpsDump(const std::string& path) {
         for (std::int64_t a = 0; a < n; ++a) {
             const auto w = splitFields(next("the frame's last atom"));
             if (w.size() != nc)
-                at.fail("an atom line has " + std::to_string(w.size()) + " fields; ITEM: ATOMS "
-                        "names " + std::to_string(nc));
+                at.fail("an atom line has " + std::to_string(w.size()) +
+                        " fields; ITEM: ATOMS "
+                        "names " +
+                        std::to_string(nc));
             for (std::size_t c = 0; c < nc; ++c) {
                 const double v = isIntegerColumn(f.columns[c])
                                      ? static_cast<double>(parseInteger(w[c], at, f.columns[c]))

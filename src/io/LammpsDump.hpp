@@ -11,9 +11,9 @@ namespace granshear {
 
 struct DumpFrame {
     std::int64_t step = 0;
-    long line = 0;                 ///< line of its ITEM: TIMESTEP
+    long line = 0; ///< line of its ITEM: TIMESTEP
     double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
-    std::string boundary[3];       ///< per axis, as written: "pp", "ff", "fs", ...
+    std::string boundary[3]; ///< per axis, as written: "pp", "ff", "fs", ...
     std::vector<std::string> columns;
     /// values[c][k]: column c of the frame's k-th atom line (file order).
     std::vector<std::vector<double>> values;

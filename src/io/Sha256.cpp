@@ -16,8 +16,7 @@ std::string sha256OfFile(const std::string& path) {
         throw std::runtime_error("SHA-256 is not available from OpenSSL");
     unsigned char buf[1 << 16];
     std::size_t n = 0;
-    while ((n = std::fread(buf, 1, sizeof buf, f.get())) > 0)
-        EVP_DigestUpdate(ctx.get(), buf, n);
+    while ((n = std::fread(buf, 1, sizeof buf, f.get())) > 0) EVP_DigestUpdate(ctx.get(), buf, n);
     if (std::ferror(f.get())) throw std::runtime_error(path + ": read error while hashing");
     unsigned char digest[EVP_MAX_MD_SIZE];
     unsigned int len = 0;

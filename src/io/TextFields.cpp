@@ -77,7 +77,8 @@ std::vector<std::string_view> splitFields(std::string_view line) {
 std::vector<std::string> readLines(const std::string& path, std::size_t maxBytes,
                                    std::size_t* bytes) {
     struct stat st {};
-    if (::stat(path.c_str(), &st) != 0) throw std::invalid_argument(path + ": cannot read the file");
+    if (::stat(path.c_str(), &st) != 0)
+        throw std::invalid_argument(path + ": cannot read the file");
     if (!S_ISREG(st.st_mode))
         throw std::invalid_argument(path + ": not a regular file (a directory or a device?)");
     if (static_cast<std::size_t>(st.st_size) > maxBytes)

@@ -55,9 +55,8 @@ std::optional<Role> TypeRoles::roleOf(long type) const {
 
 std::string TypeRoles::describe() const {
     std::string out;
-    for (const auto& [r, name] : {std::pair{Role::Bulk, "bulk"},
-                                  {Role::Bottom, "bottom"},
-                                  {Role::Top, "top"}}) {
+    for (const auto& [r, name] :
+         {std::pair{Role::Bulk, "bulk"}, {Role::Bottom, "bottom"}, {Role::Top, "top"}}) {
         std::string types;
         for (const auto& [type, role] : role_) {
             if (role != r) continue;

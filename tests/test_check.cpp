@@ -1,0 +1,181 @@
+/// `granshear check` judged on answers we know: a walled, damped packing evolved by velocity
+/// Verlet and dumped as LAMMPS would dump it. granshear's own answers must agree; one force off
+/// by 1e-6, full-step velocities without the half-step rebuild, or numbers written with %g must
+/// not.
+
+#include "Support.hpp"
+#include "check/CheckInput.hpp"
+#include "integrate/VelocityVerlet.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+using namespace granshear;
+
+namespace {
+
+std::string tempPath(const std::string& name) {
+    return (std::filesystem::temp_directory_path() / ("granshear_check_" + name)).string();
+}
+
+/// A LAMMPS custom dump frame of `s` with forces `r` (boundary disks' forces zeroed, as
+/// fix setforce leaves them), numbers written with `fmt`. The file's ids are shuffled.
+std::string dumpFrame(const State& s, const Result& r, long step, double h, const char* fmt) {
+    char b[512];
+    std::string o = "ITEM: TIMESTEP\n" + std::to_string(step) + "\nITEM: NUMBER OF ATOMS\n" +
+                    std::to_string(s.size()) + "\nITEM: BOX BOUNDS pp ff pp\n";
+    std::snprintf(b, sizeof b, "0 %.17g\n%.17g %.17g\n-0.5 0.5\n", s.box.Lx, -h, s.box.Ly + h);
+    o += b;
+    o += "ITEM: ATOMS id type x y radius vx vy fx fy\n";
+    const std::string line = std::string("%lld %d ") + fmt + " " + fmt + " 0.5 " + fmt + " " +
+                             fmt + " " + fmt + " " + fmt + "\n";
+    for (std::size_t k = 0; k < s.size(); ++k) {
+        const std::size_t i = (k * 7) % s.size(); // another order than the state's
+        const bool bulk = s.role[i] == Role::Bulk;
+        const int type = bulk ? 1 : s.role[i] == Role::Bottom ? 3 : 5;
+        std::snprintf(b, sizeof b, line.c_str(), static_cast<long long>(s.id[i]), type, s.x[i],
+                      s.y[i], s.vx[i], s.vy[i], bulk ? r.fx[i] : 0.0, bulk ? r.fy[i] : 0.0);
+        o += b;
+    }
+    return o;
+}
+
+struct DumpedRun {
+    std::string dump, values;
+    double dt = 0.05;
+};
+
+/// Three frames (steps 0, 20, 40) of a sheared walled packing of equal disks (radius 0.5 in
+/// the dump), with the wall forces and the bulk virial in a fix ave/time-style table.
+DumpedRun shearedRun(const char* fmt = "%.17g") {
+    State s = test::randomState(80, 0.9, true, 1.0, 11, 0.05, 0.02);
+    for (double& d : s.diameter) d = 1.0;
+    auto engine = makeEngine("cells");
+    engine->prepare(s, Interaction{});
+    DumpedRun run;
+    VelocityVerlet vv(*engine, run.dt, TopDrive{TopDrive::Mode::Velocity, 0.02, 0.0});
+    vv.start(s, Request::all());
+    std::string dump, table = "# Time-averaged data for fix walls\n# TimeStep f_top c_sxy\n";
+    for (long step = 0; step <= 40; ++step) {
+        if (step > 0) vv.step(s, Request::all());
+        if (step % 20) continue;
+        dump += dumpFrame(s, vv.result(), step, 1.2, fmt);
+        char b[128];
+        std::snprintf(b, sizeof b, "%ld %.17g %.17g\n", step, vv.result().topForceX,
+                      -vv.result().virialBulk.xy);
+        table += b;
+    }
+    run.dump = tempPath("run.dump");
+    run.values = tempPath("values.txt");
+    std::ofstream(run.dump) << dump;
+    std::ofstream(run.values) << table;
+    return run;
+}
+
+CheckVerdict judge(const CheckInputSpec& spec) {
+    const CheckInputs in = loadCheckInputs(spec);
+    EXPECT_TRUE(in.lowPrecision.empty());
+    return runCheck(in.frames, CheckSettings{});
+}
+
+const QuantityVerdict& find(const CheckVerdict& v, const std::string& q, const std::string& e) {
+    for (const QuantityVerdict& x : v.quantities)
+        if (x.quantity == q && x.engine == e) return x;
+    throw std::runtime_error("no verdict for " + q + " on " + e);
+}
+
+} // namespace
+
+TEST(Check, AgreesWithItsOwnVelocityVerletDumpAfterTheHalfStepRebuild) {
+    const DumpedRun run = shearedRun();
+    CheckInputSpec spec;
+    spec.state = run.dump;
+    spec.values = run.values;
+    spec.valueMap = {"top_force_x=f_top", "bulk_virial_xy=-c_sxy"};
+    spec.halfStepDt = run.dt;
+    const CheckVerdict v = judge(spec);
+    EXPECT_TRUE(v.agree()) << v.table();
+    EXPECT_EQ(v.frames, 3u);
+    EXPECT_EQ(v.engines, (std::vector<std::string>{"cells", "reference"}));
+    // The bulk forces of 3 frames, both components; the boundary disks are not compared.
+    long bulk = 0;
+    for (const CheckFrame& f : loadCheckInputs(spec).frames)
+        for (Role r : f.state.role) bulk += r == Role::Bulk;
+    EXPECT_EQ(find(v, "force", "cells").compared, 2 * bulk);
+    EXPECT_EQ(find(v, "top_force_x", "reference").compared, 3);
+    const auto j = v.json();
+    EXPECT_EQ(j["verdict"], "agree");
+    EXPECT_NE(v.junit().find("failures=\"0\""), std::string::npos);
+}
+
+TEST(Check, FullStepVelocitiesAreNotWhatTheDampingSaw) {
+    const DumpedRun run = shearedRun();
+    CheckInputSpec spec;
+    spec.state = run.dump;
+    const CheckVerdict v = judge(spec); // no rebuild: frames 20 and 40 disagree
+    EXPECT_FALSE(v.agree());
+    EXPECT_GT(find(v, "force", "cells").worstStep, 0);
+}
+
+TEST(Check, OneForceOffByOneMillionthIsADisagreementNamingTheAtom) {
+    const DumpedRun run = shearedRun();
+    const CheckInputs clean = [&] {
+        CheckInputSpec spec;
+        spec.state = run.dump;
+        spec.halfStepDt = run.dt;
+        return loadCheckInputs(spec);
+    }();
+    std::vector<CheckFrame> frames = clean.frames;
+    CheckFrame& f = frames[1];
+    std::size_t i = 0;
+    while (f.state.role[i] != Role::Bulk) ++i;
+    f.fx[i] += 1e-6;
+    const CheckVerdict v = runCheck(frames, CheckSettings{});
+    EXPECT_FALSE(v.agree());
+    for (const char* engine : {"cells", "reference"}) {
+        const QuantityVerdict& q = find(v, "force", engine);
+        EXPECT_FALSE(q.ok());
+        EXPECT_EQ(q.worstId, f.state.id[i]);
+        EXPECT_EQ(q.worstStep, 20);
+        EXPECT_NEAR(q.maxAbs, 1e-6, 1e-9);
+    }
+    EXPECT_NE(v.table().find("atom id " + std::to_string(f.state.id[i])), std::string::npos);
+    EXPECT_NE(v.junit().find("<failure"), std::string::npos);
+    EXPECT_EQ(v.json()["verdict"], "disagree");
+    // A looser stated tolerance accepts it.
+    CheckSettings loose;
+    loose.factor["force"] = 1e-2;
+    EXPECT_TRUE(runCheck(frames, loose).agree());
+}
+
+TEST(Check, NumbersWrittenWithPercentGAreReportedAsTooFewDigits) {
+    const DumpedRun run = shearedRun("%g");
+    CheckInputSpec spec;
+    spec.state = run.dump;
+    spec.halfStepDt = run.dt;
+    const CheckInputs in = loadCheckInputs(spec);
+    ASSERT_FALSE(in.lowPrecision.empty());
+    EXPECT_NE(in.lowPrecision[0].find("at most 6 significant digits"), std::string::npos)
+        << in.lowPrecision[0];
+}
+
+TEST(Check, RefusesInputsItCannotJudge) {
+    const DumpedRun run = shearedRun();
+    CheckInputSpec spec;
+    spec.state = run.dump;
+    spec.values = run.values;
+    spec.valueMap = {"top_force_x=f_nope"};
+    EXPECT_THROW(loadCheckInputs(spec), std::invalid_argument);
+    spec.valueMap = {"stress=f_top"};
+    EXPECT_THROW(loadCheckInputs(spec), std::invalid_argument);
+    spec.valueMap = {};
+    spec.values.clear();
+    spec.roles = TypeRoles::fromAssignments({"bulk=1", "top=5"}); // type 3 has no role
+    EXPECT_THROW(loadCheckInputs(spec), std::invalid_argument);
+    // A state with no answers: nothing to compare is not a pass.
+    State s = test::randomState(20, 0.5, false, 1.0, 1);
+    CheckFrame bare;
+    bare.state = s;
+    EXPECT_THROW(runCheck({bare}, CheckSettings{}), std::invalid_argument);
+}

@@ -1,0 +1,194 @@
+/// LAMMPS data files read as LAMMPS's read_data reads them (SPEC §2b): the box from its bounds,
+/// ids in any order, optional velocities, foreign numberings of types; and every malformed or
+/// self-contradicting file refused with its file, line and field.
+
+#include "Support.hpp"
+#include "io/DataFile.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+using namespace granshear;
+
+namespace {
+
+std::string writeTemp(const std::string& name, const std::string& text) {
+    const auto path = (std::filesystem::temp_directory_path() / ("granshear_df_" + name)).string();
+    std::ofstream(path, std::ios::binary) << text;
+    return path;
+}
+
+/// A periodic file as LAMMPS's write_data would write it: no granshear comment, the box not at
+/// the origin, atoms in shuffled id order with gaps, velocities in yet another order.
+const char* kForeign = "LAMMPS data file via write_data, version 29 Sep 2021, timestep = 0\n"
+                       "\n"
+                       "4 atoms\n"
+                       "2 atom types\n"
+                       "\n"
+                       "-3.5 3.5 xlo xhi\n"
+                       "-1 6 ylo yhi\n"
+                       "-0.5 0.5 zlo zhi\n"
+                       "\n"
+                       "Pair Coeffs # granular\n"
+                       "\n"
+                       "1 hooke 1 0.0375 tangential linear_nohistory 0 0 damping velocity\n"
+                       "2 hooke 0.51 0.0375 tangential linear_nohistory 0 0 damping velocity\n"
+                       "\n"
+                       "Atoms # sphere\n"
+                       "\n"
+                       "40 2 1.4 0.696 -3 5 0 0 0 0\n"
+                       "7 1 1 1.9098593171027443 0.25 0.5 0 1 -1 0\n"
+                       "12 1 1 1.9098593171027443 4.0 2 0 0 0 0\n"
+                       "3 2 1.4 0.696 1.0 0.5 0 0 0 0\n"
+                       "\n"
+                       "Velocities\n"
+                       "\n"
+                       "12 0.5 0 0 0 0 0\n"
+                       "3 -0.25 0.125 0 0 0 0\n"
+                       "40 0 1 0 0 0 0\n"
+                       "7 1 2 0 0 0 0\n";
+
+void expectRefused(const std::string& name, const std::string& text, const std::string& line,
+                   const std::string& words, const TypeRoles& roles = TypeRoles::standard()) {
+    const std::string path = writeTemp(name, text);
+    try {
+        readDataFile(path, nullptr, roles);
+        ADD_FAILURE() << name << ": accepted";
+    } catch (const std::invalid_argument& e) {
+        const std::string msg = e.what();
+        EXPECT_NE(msg.find(path + ":" + line + ":"), std::string::npos) << name << ": " << msg;
+        EXPECT_NE(msg.find(words), std::string::npos) << name << ": " << msg;
+    }
+}
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+    const auto k = text.find(from);
+    EXPECT_NE(k, std::string::npos) << from;
+    return text.replace(k, from.size(), to);
+}
+
+} // namespace
+
+TEST(DataFile, ReadsAForeignFileInIdOrderWithItsBoxAndIds) {
+    PackingInfo info;
+    const State s = readDataFile(writeTemp("foreign.data", kForeign), &info);
+    ASSERT_EQ(s.size(), 4u);
+    EXPECT_EQ(s.id, (std::vector<std::int64_t>{3, 7, 12, 40}));
+    EXPECT_EQ(s.box.Lx, 7.0);
+    EXPECT_EQ(s.box.Ly, 7.0);
+    EXPECT_TRUE(s.box.periodicY);
+    // Positions relative to (xlo, ylo); x = 4.0 lies beyond xhi and is wrapped, as LAMMPS does.
+    EXPECT_EQ(s.x[0], 4.5);
+    EXPECT_EQ(s.y[0], 1.5);
+    EXPECT_EQ(s.x[2], 0.5);
+    EXPECT_EQ(s.imageX[2], 1);
+    EXPECT_EQ(s.imageX[1], 1);
+    EXPECT_EQ(s.imageY[1], -1);
+    EXPECT_EQ(s.vx[0], -0.25);
+    EXPECT_EQ(s.vy[3], 1.0);
+    EXPECT_EQ(s.diameter[3], 1.4);
+    EXPECT_NEAR(s.mass[1], 1.0, 1e-15); // density 1/((4π/3)(1/2)³)
+    EXPECT_FALSE(info.seed.has_value());
+    EXPECT_EQ(info.N0, 4);
+}
+
+TEST(DataFile, AcceptsCrlfCommentsBlankLinesAndNoVelocities) {
+    std::string text = kForeign;
+    text = text.substr(0, text.find("Velocities"));
+    std::string crlf;
+    for (char c : text) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+    crlf = replaced(crlf, "4 atoms", "4 atoms # counted\r\n");
+    const PackingFile f = loadDataFile(writeTemp("crlf.data", crlf));
+    EXPECT_FALSE(f.hasVelocities);
+    EXPECT_EQ(f.state.vx, std::vector<double>(4, 0.0));
+    EXPECT_EQ(f.state.id.back(), 40);
+    EXPECT_EQ(f.sha256.size(), 64u);
+}
+
+TEST(DataFile, WalledWithoutTheCommentWhenBoundaryTypesArePresent) {
+    // h = −ylo = 1.5, L_y = yhi − h = 8: the SPEC §2b rule for files without granshear's line.
+    const std::string text = "title\n\n3 atoms\n6 atom types\n0 10 xlo xhi\n-1.5 9.5 ylo yhi\n\n"
+                             "Atoms\n\n1 3 1 1.9 5 -1 0\n2 1 1 1.9 5 4 0\n3 6 1.4 0.7 5 9 0\n";
+    PackingInfo info;
+    const State s = readDataFile(writeTemp("walled.data", text), &info);
+    EXPECT_FALSE(s.box.periodicY);
+    EXPECT_EQ(s.box.Ly, 8.0);
+    EXPECT_EQ(info.h, 1.5);
+    EXPECT_EQ(s.role, (std::vector<Role>{Role::Bottom, Role::Bulk, Role::Top}));
+    EXPECT_EQ(s.y[0], -1.0); // walled y keeps its frame: the bulk spans [0, L_y)
+    // The same file with another numbering of types.
+    const std::string other = replaced(replaced(text, "1 3 1 1.9", "1 2 1 1.9"), "3 6 1.4", "3 4 1.4");
+    const State t = readDataFile(writeTemp("walled_roles.data", other), nullptr,
+                                 TypeRoles::fromAssignments({"bulk=1", "bottom=2", "top=3,4"}));
+    EXPECT_EQ(t.role, s.role);
+    expectRefused("walled_unmapped.data", other, "12", "type 4 has no role",
+                  TypeRoles::fromAssignments({"bulk=1", "bottom=2", "top=3"}));
+    expectRefused("walled_ylo.data", replaced(text, "-1.5 9.5", "0 9.5"), "6", "ylo < 0");
+    expectRefused("walled_outside.data", replaced(text, "5 9 0", "5 9.75 0"), "12",
+                  "outside the walled box");
+}
+
+TEST(DataFile, TheCommentLineMustAgreeWithTheBox) {
+    State s = test::randomState(40, 0.8, true, 1.0, 5);
+    const PackingInfo info{36, 2.0, 0.8, 9};
+    const std::string text = formatDataFile(s, info);
+    char lx[64];
+    std::snprintf(lx, sizeof lx, "Lx %.17g", s.box.Lx);
+    expectRefused("lie.data", replaced(text, lx, "Lx 14.0"), "1", "says Lx 14");
+    expectRefused("walls0.data", replaced(text, "walls 1", "walls 0"), "1", "walls 0");
+    expectRefused("badseed.data", replaced(text, "seed 9", "seed 9x"), "1", "seed = '9x'");
+}
+
+TEST(DataFile, RefusesEveryMalformedClassNamingFileLineAndField) {
+    const std::string t = kForeign;
+    expectRefused("comma.data", replaced(t, "0.25 0.5 0 1 -1 0", "0,25 0.5 0 1 -1 0"), "18",
+                  "x = '0,25' is not a number");
+    expectRefused("suffix.data", replaced(t, "4.0 2 0", "9.35abc 2 0"), "19", "'9.35abc'");
+    expectRefused("count.data", replaced(t, "4 atoms", "92.5 atoms"), "3", "not an integer");
+    expectRefused("type.data", replaced(t, "12 1 1", "12 2.5 1"), "19", "type = '2.5'");
+    expectRefused("typerange.data", replaced(t, "12 1 1", "12 3 1"), "19", "out of range 1..2");
+    expectRefused("nan.data", replaced(t, "4.0 2 0", "nan 2 0"), "19", "must be finite");
+    expectRefused("inf.data", replaced(t, "-0.25 0.125", "-0.25 inf"), "25", "vy");
+    expectRefused("huge.data", replaced(t, "4 atoms", "4000000 atoms"), "3", "cannot fit");
+    expectRefused("dup.data", replaced(t, "12 1 1", "7 1 1"), "19", "appears twice in Atoms");
+    expectRefused("dupv.data", replaced(t, "12 0.5 0", "7 0.5 0"), "27", "twice in Velocities");
+    expectRefused("missingv.data", t.substr(0, t.rfind("7 1 2")), "26",
+                  "Velocities ends after 3 of 4");
+    expectRefused("unknownv.data", replaced(t, "12 0.5 0", "13 0.5 0"), "24", "not in Atoms");
+    expectRefused("short.data", t.substr(0, t.find("3 2 1.4 0.696 1.0")), "19",
+                  "Atoms ends after 3 of 4");
+    expectRefused("fields.data", replaced(t, "4.0 2 0 0 0 0", "4.0 2 0 0"), "19", "7 or 10 fields");
+    expectRefused("z.data", replaced(t, "4.0 2 0", "4.0 2 0.5"), "19", "z must be 0");
+    expectRefused("vz.data", replaced(t, "12 0.5 0 0", "12 0.5 0 1"), "24", "vz must be 0");
+    expectRefused("tri.data", replaced(t, "-0.5 0.5 zlo zhi\n", "-0.5 0.5 zlo zhi\n0 0 0 xy xz yz\n"),
+                  "9", "triclinic");
+    expectRefused("style.data", replaced(t, "Atoms # sphere", "Atoms # atomic"), "15",
+                  "atom style 'atomic'");
+    expectRefused("bonds.data", replaced(t, "2 atom types", "2 atom types\n3 bonds"), "5",
+                  "disks only");
+    expectRefused("masses.data", replaced(t, "Pair Coeffs # granular", "Masses"), "10", "Masses");
+    expectRefused("box.data", replaced(t, "-3.5 3.5 xlo", "3.5 3.5 xlo"), "6", "xhi must be > xlo");
+    expectRefused("neg.data", replaced(t, "12 1 1 1.9", "12 1 -1 1.9"), "19",
+                  "diameter must be > 0");
+    expectRefused("noatoms.data", "title\n\n2 atom types\n0 1 xlo xhi\n0 1 ylo yhi\n", "5",
+                  "no 'atoms' count");
+    EXPECT_THROW(readDataFile(std::filesystem::temp_directory_path().string()),
+                 std::invalid_argument); // a directory
+    EXPECT_THROW(readDataFile("/dev/zero"), std::invalid_argument); // a device
+}
+
+TEST(DataFile, GranshearFilesRoundTripWithTheirIds) {
+    State s = test::randomState(30, 0.8, false, 1.0, 2);
+    for (std::size_t i = 0; i < s.size(); ++i) s.id[i] = static_cast<std::int64_t>(1000 - 3 * i);
+    const std::string path = writeTemp("ids.data", formatDataFile(s, PackingInfo{30, 0, 0.8, 2}));
+    const State t = readDataFile(path);
+    // Read back in id order.
+    for (std::size_t k = 0; k < t.size(); ++k) {
+        const std::size_t i = s.size() - 1 - k;
+        EXPECT_EQ(t.id[k], s.id[i]);
+        EXPECT_EQ(t.x[k], s.x[i]);
+        EXPECT_EQ(t.vy[k], s.vy[i]);
+    }
+}
