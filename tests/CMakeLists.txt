@@ -76,6 +76,11 @@ granshear_lammps_test(lammps_quench ${lmp_py} ${lmp_dir}/compare_quench.py ${gs}
 granshear_lammps_test(golden_drift ${lmp_py} ${CMAKE_CURRENT_SOURCE_DIR}/golden/regenerate.py
   --lmp ${LMP_EXECUTABLE} --states-from ${CMAKE_CURRENT_SOURCE_DIR}/golden
   -o ${CMAKE_CURRENT_BINARY_DIR}/golden_drift --check ${CMAKE_CURRENT_SOURCE_DIR}/golden)
+# The README's gate for other codes (validation/gate/): LAMMPS's run of the default scene's
+# packing passes `granshear check`; one force moved by 1e-6 fails naming the atom; a %g dump
+# and bad input are not judged (exit 2); LAMMPS's write_data file is read.
+granshear_lammps_test(lammps_gate bash ${CMAKE_CURRENT_SOURCE_DIR}/gate_test.sh ${gs}
+  ${LMP_EXECUTABLE} ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/lammps_gate)
 # The harness itself (issue 10), with fake lmp programs (tests/fake_lmp/), no LAMMPS needed: a
 # crashing, garbage-printing, GRANULAR-less or hung lmp makes compare_all.py / run.sh exit 3
 # naming the case; bad arguments exit 2; figures without a tolerance are info.

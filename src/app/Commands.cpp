@@ -112,7 +112,7 @@ int runForcesCommand(const ForcesCommand& c) {
 int runCheckCommand(const CheckCommand& c) {
     auto badInput = [&](const std::string& why) {
         std::fprintf(stderr, "granshear check: %s\n", why.c_str());
-        std::printf("verdict: bad input (not judged): %s\n", why.c_str());
+        std::printf("verdict: bad input (not judged; the reason is on stderr)\n");
         // Machine-readable outputs say so too, where they can be written.
         try {
             if (!c.json.empty())

@@ -89,10 +89,12 @@ Table readTable(const std::string& path) {
     return t;
 }
 
+/// Notes a column written with too few digits, once per column however many frames have it.
 void notePrecision(CheckInputs& in, const std::string& what, int digits) {
-    if (digits > 0 && digits < kRoundOffDigits)
-        in.lowPrecision.push_back(what + ": at most " + std::to_string(digits) +
-                                  " significant digits");
+    if (digits <= 0 || digits >= kRoundOffDigits) return;
+    for (const std::string& l : in.lowPrecision)
+        if (l.rfind(what + ":", 0) == 0) return;
+    in.lowPrecision.push_back(what + ": at most " + std::to_string(digits) + " significant digits");
 }
 
 /// Sorts a frame's disks by id (the order every output keeps) and its forces with them.
