@@ -3,7 +3,7 @@
 # With LMP set (your own LAMMPS command, e.g. LMP=/opt/lammps/bin/lmp or "mpirun -np 2 lmp_mpi"),
 # Debian's lammps is not installed: the oracle scripts and ctest use $LMP instead.
 set -euo pipefail
-packages=(cmake g++ make clang-format libeigen3-dev libsundials-dev libgtest-dev libgmock-dev
+packages=(cmake g++ make clang-format libeigen3-dev libsundials-dev libgtest-dev libgmock-dev libssl-dev
           librapidcheck-dev libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev
           libbenchmark-dev python3-numpy python3-scipy python3-matplotlib openmpi-bin)
 if [ -n "${LMP:-}" ]; then

@@ -63,8 +63,48 @@ kill -TERM "$pid"
 wait "$pid"
 rc=$?
 check "SIGTERM during a resumed run exits 130 (got $rc)" test "$rc" -eq 130
-ls "$work/r2" | grep -q '\.tmp$'
+ls -A "$work/r2" | grep -q '^\.'
 check "no temporary files left" test $? -ne 0
+
+# Outputs that cannot hurt (issue 10): refused before any work when they name a directory, a
+# device, a symlink or the input; '-' is standard output; a planted temporary is never followed.
+"$bin" forces "$work/p.data" -o - > "$work/stdout.json" 2> /dev/null
+check "forces -o - writes JSON to stdout" grep -q '"potential_energy"' "$work/stdout.json"
+check "forces JSON keeps atom ids and units" grep -q '"units"' "$work/stdout.json"
+"$bin" prepare "$work/small.toml" -o - > "$work/stdout.data" 2> /dev/null
+check "prepare -o - writes the data file to stdout" grep -q "Atoms # sphere" "$work/stdout.data"
+expect_refusal "output is a directory" "is a directory" forces "$work/p.data" -o "$work"
+expect_refusal "output is the input" "is the input file" forces "$work/p.data" -o "$work/p.data"
+expect_refusal "output is a device" "is a symbolic link" forces "$work/p.data" -o /dev/stdout
+ln -s "$work/victim" "$work/link.json"
+expect_refusal "output is a symlink" "is a symbolic link" forces "$work/p.data" -o "$work/link.json"
+check "nothing written through the symlink" test ! -e "$work/victim"
+expect_refusal "output directory missing" "does not exist" forces "$work/p.data" -o "$work/no/f.json"
+check "/dev/stdout is still a link" test -L /dev/stdout
+echo precious > "$work/victim2"
+ln -s "$work/victim2" "$work/.f.json.XXXXXX"
+"$bin" forces "$work/p.data" -o "$work/f.json" > /dev/null
+check "a planted temporary name is not followed" grep -q precious "$work/victim2"
+
+# Provenance of a run from a packing file: its seed and SHA-256, not the scene's seed.
+printf '[packing]\nN0 = 64\nseed = 77\n[run]\nstrain = 0.01\n' > "$work/seed77.toml"
+"$bin" prepare "$work/seed77.toml" -o "$work/p77.data" > /dev/null
+"$bin" run "$work/small.toml" --from "$work/p77.data" -o "$work/r77" > /dev/null
+sha=$(sha256sum "$work/p77.data" | cut -d' ' -f1)
+check "scene.toml records the packing's seed" grep -q '^seed = 77' "$work/r77/scene.toml"
+check "scene.toml records the packing's SHA-256" grep -q "from_sha256 = '$sha'" "$work/r77/scene.toml"
+check "summary.json records the packing's SHA-256" grep -q "\"sha256\": \"$sha\"" "$work/r77/summary.json"
+sed "s/^from_sha256 = .*/from_sha256 = '0000'/" "$work/r77/scene.toml" > "$work/wrongsha.toml"
+expect_refusal "a packing whose SHA-256 differs" "from_sha256" run "$work/wrongsha.toml" -o "$work/never2"
+# Another code's numbering of types, mapped with --role.
+awk 'BEGIN { s = 0 } /^Atoms/ { s = 1 } /^Velocities/ { s = 0 }
+     s && NF == 10 { $2 = $2 + 10 } { print }' "$work/p77.data" | sed '1s/.*/foreign/' \
+  | sed 's/^6 atom types/16 atom types/' > "$work/foreign.data"
+expect_refusal "unmapped types" "has no role" run "$work/small.toml" --from "$work/foreign.data" -o "$work/never3"
+"$bin" run "$work/small.toml" --from "$work/foreign.data" --role bulk=11,12 --role bottom=13,14 \
+  --role top=15,16 -o "$work/rf" > /dev/null 2>&1
+check "--role maps another numbering" grep -q '"status": "complete"' "$work/rf/summary.json"
+check "a file without a seed records none" grep -q '"seed": null' "$work/rf/summary.json"
 
 echo "$passes passed, $failures failed"
 test "$failures" -eq 0

@@ -28,8 +28,8 @@ std::string dumpFrame(const State& s, const Result& r, long step, double h, cons
     std::snprintf(b, sizeof b, "0 %.17g\n%.17g %.17g\n-0.5 0.5\n", s.box.Lx, -h, s.box.Ly + h);
     o += b;
     o += "ITEM: ATOMS id type x y radius vx vy fx fy\n";
-    const std::string line = std::string("%lld %d ") + fmt + " " + fmt + " 0.5 " + fmt + " " +
-                             fmt + " " + fmt + " " + fmt + "\n";
+    const std::string line = std::string("%lld %d ") + fmt + " " + fmt + " 0.5 " + fmt + " " + fmt +
+                             " " + fmt + " " + fmt + "\n";
     for (std::size_t k = 0; k < s.size(); ++k) {
         const std::size_t i = (k * 7) % s.size(); // another order than the state's
         const bool bulk = s.role[i] == Role::Bulk;

@@ -119,7 +119,8 @@ TEST(DataFile, WalledWithoutTheCommentWhenBoundaryTypesArePresent) {
     EXPECT_EQ(s.role, (std::vector<Role>{Role::Bottom, Role::Bulk, Role::Top}));
     EXPECT_EQ(s.y[0], -1.0); // walled y keeps its frame: the bulk spans [0, L_y)
     // The same file with another numbering of types.
-    const std::string other = replaced(replaced(text, "1 3 1 1.9", "1 2 1 1.9"), "3 6 1.4", "3 4 1.4");
+    const std::string other =
+        replaced(replaced(text, "1 3 1 1.9", "1 2 1 1.9"), "3 6 1.4", "3 4 1.4");
     const State t = readDataFile(writeTemp("walled_roles.data", other), nullptr,
                                  TypeRoles::fromAssignments({"bulk=1", "bottom=2", "top=3,4"}));
     EXPECT_EQ(t.role, s.role);
@@ -162,8 +163,9 @@ TEST(DataFile, RefusesEveryMalformedClassNamingFileLineAndField) {
     expectRefused("fields.data", replaced(t, "4.0 2 0 0 0 0", "4.0 2 0 0"), "19", "7 or 10 fields");
     expectRefused("z.data", replaced(t, "4.0 2 0", "4.0 2 0.5"), "19", "z must be 0");
     expectRefused("vz.data", replaced(t, "12 0.5 0 0", "12 0.5 0 1"), "24", "vz must be 0");
-    expectRefused("tri.data", replaced(t, "-0.5 0.5 zlo zhi\n", "-0.5 0.5 zlo zhi\n0 0 0 xy xz yz\n"),
-                  "9", "triclinic");
+    expectRefused("tri.data",
+                  replaced(t, "-0.5 0.5 zlo zhi\n", "-0.5 0.5 zlo zhi\n0 0 0 xy xz yz\n"), "9",
+                  "triclinic");
     expectRefused("style.data", replaced(t, "Atoms # sphere", "Atoms # atomic"), "15",
                   "atom style 'atomic'");
     expectRefused("bonds.data", replaced(t, "2 atom types", "2 atom types\n3 bonds"), "5",
@@ -175,7 +177,7 @@ TEST(DataFile, RefusesEveryMalformedClassNamingFileLineAndField) {
     expectRefused("noatoms.data", "title\n\n2 atom types\n0 1 xlo xhi\n0 1 ylo yhi\n", "5",
                   "no 'atoms' count");
     EXPECT_THROW(readDataFile(std::filesystem::temp_directory_path().string()),
-                 std::invalid_argument); // a directory
+                 std::invalid_argument);                            // a directory
     EXPECT_THROW(readDataFile("/dev/zero"), std::invalid_argument); // a device
 }
 

@@ -83,7 +83,9 @@ TEST(DataFile, RoundTripsBitForBit) {
     EXPECT_FALSE(t.box.periodicY);
     EXPECT_EQ(info.N0, 50);
     EXPECT_EQ(info.seed, 42u);
-    EXPECT_FALSE(std::filesystem::exists(path.string() + ".tmp"));
+    for (const auto& e : std::filesystem::directory_iterator(path.parent_path()))
+        EXPECT_NE(e.path().filename().string().rfind(".granshear_roundtrip.data.", 0), 0u)
+            << "temporary left: " << e.path();
 }
 
 TEST(DataFile, RefusesMalformedFilesWithFileAndLine) {

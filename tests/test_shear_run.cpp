@@ -143,7 +143,7 @@ TEST(ShearRun, WritesACompleteRunDirectory) {
                           "summary.json", "dump.lammpstrj"})
         EXPECT_TRUE(fs::exists(dir / f)) << f;
     for (const auto& entry : fs::directory_iterator(dir))
-        EXPECT_NE(entry.path().extension(), ".tmp") << entry.path();
+        EXPECT_NE(entry.path().filename().string()[0], '.') << "temporary left: " << entry.path();
     std::ifstream js(dir / "summary.json");
     const nlohmann::json j = nlohmann::json::parse(js);
     EXPECT_EQ(j["status"], "complete");

@@ -501,6 +501,7 @@ void ShearRunner::writeOutputs(const std::string& status) {
           {"git_commit", GRANSHEAR_GIT_COMMIT}}},
         {"scene", sceneJson},
         {"seed", info_.seed ? nlohmann::json(*info_.seed) : nlohmann::json(nullptr)},
+        {"provenance", packingJson_["provenance"]},
         {"geometry", packingJson_["geometry"]},
         {"quench", packingJson_["quench"]},
         {"window",
