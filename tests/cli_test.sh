@@ -106,5 +106,26 @@ expect_refusal "unmapped types" "has no role" run "$work/small.toml" --from "$wo
 check "--role maps another numbering" grep -q '"status": "complete"' "$work/rf/summary.json"
 check "a file without a seed records none" grep -q '"seed": null' "$work/rf/summary.json"
 
+# check: outputs refused without writing, special files refused without hanging, option ranges.
+"$bin" forces "$work/p.data" -o "$work/pf.json" > /dev/null
+awk '{ print }' "$work/p.data" > "$work/copy.data"
+printf 'id,fx,fy\n' > "$work/forces.csv"
+cp "$work/copy.data" "$work/copy.orig"
+expect_refusal "check --json naming the input" "is the input file" check "$work/copy.data" --forces "$work/forces.csv" --json "$work/copy.data"
+check "the input is left as it was" cmp -s "$work/copy.data" "$work/copy.orig"
+expect_refusal "check --json and --junit one file" "same file" check "$work/copy.data" --json "$work/v.json" --junit "$work/./v.json"
+check "nothing written for refused outputs" test ! -e "$work/v.json"
+expect_refusal "check --half-step-dt nan" "half-step-dt" check "$work/copy.data" --half-step-dt nan
+mkfifo "$work/fifo"
+timeout 10 "$bin" check "$work/fifo" > "$work/out" 2> "$work/err"
+rc=$?
+check "check refuses a FIFO as state (exit $rc)" test "$rc" -eq 2
+timeout 10 "$bin" forces "$work/p.data" "$work/fifo" -o - > "$work/out" 2> "$work/err"
+rc=$?
+check "forces refuses a FIFO as scene (exit $rc)" test "$rc" -eq 2
+"$bin" check "$work/copy.data" --forces "$work/forces.csv" --json - > "$work/verdict.out" 2> /dev/null
+/usr/bin/python3 -c 'import json, sys; json.load(open(sys.argv[1]))' "$work/verdict.out"
+check "check --json - is valid JSON on stdout" test $? -eq 0
+
 echo "$passes passed, $failures failed"
 test "$failures" -eq 0

@@ -179,3 +179,97 @@ TEST(Check, RefusesInputsItCannotJudge) {
     bare.state = s;
     EXPECT_THROW(runCheck({bare}, CheckSettings{}), std::invalid_argument);
 }
+
+namespace {
+std::string writeText(const std::string& name, const std::string& text) {
+    const std::string path = tempPath(name);
+    std::ofstream(path) << text;
+    return path;
+}
+std::string readText(const std::string& path) {
+    std::ifstream in(path);
+    return {std::istreambuf_iterator<char>(in), {}};
+}
+} // namespace
+
+TEST(Check, NothingComparedIsNeverAgreement) {
+    // A frame of boundary disks only: their forces are the wall fixes', so nothing is compared.
+    const std::string dump =
+        writeText("allboundary.dump",
+                  "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS pp ff pp\n"
+                  "0 10\n-2 12\n-0.5 0.5\nITEM: ATOMS id type x y radius vx vy fx fy\n"
+                  "1 3 1.5 -1.25 0.5 0 0 123.456789012345 0\n"
+                  "2 5 4.5 11.25 0.5 0 0 123.456789012345 0\n");
+    CheckInputSpec spec;
+    spec.state = dump;
+    const CheckInputs in = loadCheckInputs(spec);
+    EXPECT_THROW(runCheck(in.frames, CheckSettings{}), std::invalid_argument);
+    QuantityVerdict q;
+    EXPECT_FALSE(q.ok()); // compared 0
+}
+
+TEST(Check, OneFastDiskDoesNotLoosenEveryOtherDisksTolerance) {
+    const DumpedRun run = shearedRun();
+    CheckInputSpec spec;
+    spec.state = run.dump;
+    CheckInputs in = loadCheckInputs(spec);
+    CheckFrame f = in.frames[0];
+    std::size_t fast = 0;
+    while (f.state.role[fast] != Role::Bulk) ++fast;
+    f.state.vx[fast] = 1e6;
+    auto engine = makeEngine("cells");
+    engine->prepare(f.state, Interaction{});
+    Result r;
+    engine->evaluate(f.state, Request::all(), r);
+    f.fx = r.fx, f.fy = r.fy;
+    for (std::size_t i = 0; i < f.state.size(); ++i)
+        if (i != fast) f.fx[i] += 1e-6; // every other disk wrong
+    EXPECT_FALSE(runCheck({f}, CheckSettings{}).agree());
+}
+
+TEST(Check, ValuesRowsMatchFramesExactly) {
+    const DumpedRun run = shearedRun();
+    const std::string good = readText(run.values);
+    CheckInputSpec spec;
+    spec.state = run.dump;
+    spec.halfStepDt = run.dt;
+    spec.valueMap = {"top_force_x=f_top"};
+    const auto refused = [&](const std::string& name, const std::string& text) {
+        spec.values = writeText(name, text);
+        EXPECT_THROW(loadCheckInputs(spec), std::invalid_argument) << name;
+    };
+    refused("dup.txt", good + "20 5 5\n"); // a second row for step 20
+    refused("frac.txt", good.substr(0, good.rfind("40 ")) + "40.5 1 1\n"); // not an integer
+    refused("missing.txt", good.substr(0, good.rfind("40 ")));             // step 40 has no row
+    refused("extra.txt", good + "60 1 1\n");                               // no frame at step 60
+    spec.values = run.values;
+    EXPECT_NO_THROW(loadCheckInputs(spec));
+}
+
+TEST(Check, DumpsAreReadStrictly) {
+    const DumpedRun run = shearedRun();
+    const std::string good = readText(run.dump);
+    CheckInputSpec spec;
+    const auto refused = [&](const std::string& name, const std::string& from,
+                             const std::string& to) {
+        std::string text = good;
+        const auto k = text.find(from);
+        ASSERT_NE(k, std::string::npos) << from;
+        spec.state = writeText(name, text.replace(k, from.size(), to));
+        EXPECT_THROW(loadCheckInputs(spec), std::invalid_argument) << name;
+    };
+    refused("flags.dump", "BOX BOUNDS pp ff pp", "BOX BOUNDS zz qq rr");
+    refused("xfixed.dump", "BOX BOUNDS pp ff pp", "BOX BOUNDS ff ff pp");
+    refused("count.dump", "NUMBER OF ATOMS\n", "NUMBER OF ATOMS\n1");
+    refused("columns.dump", "radius vx vy fx fy", "radius vx vy fx fy extra");
+    refused("nan.dump", " 0.5 ", " nan ");
+    // Ids keep all 64 bits: 2^53 + 1 and 2^53 are two atoms.
+    std::string text = good;
+    const auto first = text.find("ITEM: ATOMS");
+    const auto line = text.find('\n', first) + 1;
+    const auto sp = text.find(' ', line);
+    text.replace(line, sp - line, "9007199254740993");
+    spec.state = writeText("bigid.dump", text);
+    const CheckInputs in = loadCheckInputs(spec);
+    EXPECT_EQ(in.frames[0].state.id.back(), 9007199254740993);
+}

@@ -194,3 +194,28 @@ TEST(DataFile, GranshearFilesRoundTripWithTheirIds) {
         EXPECT_EQ(t.vy[k], s.vy[i]);
     }
 }
+
+TEST(DataFile, RefusesWhatAHostileReviewFound) {
+    const std::string t = kForeign;
+    // A periodic coordinate 1e17 box lengths away is a corrupt number, not a position.
+    expectRefused("far.data", replaced(t, "4.0 2 0", "1e17 2 0"), "19", "2^20 box lengths");
+    expectRefused("types.data", replaced(t, "2 atom types", "9223372036854775807 atom types"), "4",
+                  "out of range 1..1000000");
+    expectRefused("negatoms.data", replaced(t, "4 atoms", "-3 atoms"), "3", "at least 2");
+    expectRefused("tinymass.data", replaced(t, "12 1 1 1.9", "12 1 1e-300 1.9"), "19",
+                  "not a positive normal number");
+    // A 5 MB field is quoted, not echoed.
+    const std::string longField(5000000, '7');
+    const std::string path = writeTemp("long.data", replaced(t, "4.0 2 0", longField + "x 2 0"));
+    try {
+        readDataFile(path);
+        ADD_FAILURE() << "accepted";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_LT(std::string(e.what()).size(), 300u);
+    }
+    State s = test::randomState(40, 0.8, true, 1.0, 5);
+    long bulk = 0;
+    for (Role r : s.role) bulk += r == Role::Bulk;
+    const std::string text = formatDataFile(s, PackingInfo{bulk + 1, 2.0, 0.8, 9});
+    expectRefused("n0.data", text, "1", "says N0 " + std::to_string(bulk + 1));
+}

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
@@ -71,6 +72,13 @@ int runForcesCommand(const ForcesCommand& c) {
     const StressBins bins(s.box.Ly, sc.run.binWidth);
     const StressSample m = measureStress(s, r, bins);
     const double sigmaVirial = -r.virialBulk.xy / volume;
+    if (!std::isfinite(m.sigma + m.pressure + sigmaVirial + r.potentialEnergy + r.maxPairForce))
+        throw std::invalid_argument(c.data + ": the evaluation is not finite (velocities or "
+                                             "positions too large for the model)");
+    for (std::size_t i = 0; i < s.size(); ++i)
+        if (!std::isfinite(r.fx[i] + r.fy[i]))
+            throw std::invalid_argument(c.data + ": the force on atom id " +
+                                        std::to_string(s.id[i]) + " is not finite");
     nlohmann::json stress = {
         {"sigma_virial", sigmaVirial},
         {"sigma_kinetic",
@@ -110,11 +118,30 @@ int runForcesCommand(const ForcesCommand& c) {
 }
 
 int runCheckCommand(const CheckCommand& c) {
-    auto badInput = [&](const std::string& why) {
+    auto refuse = [](const std::string& why) {
         std::fprintf(stderr, "granshear check: %s\n", why.c_str());
-        std::printf("verdict: bad input (not judged; the reason is on stderr)\n");
-        // Machine-readable outputs say so too, where they can be written.
-        try {
+        return 2;
+    };
+    // Outputs first: one that cannot be written is refused before anything is read, and is
+    // never written, not even with the error.
+    try {
+        const std::vector<std::string> inputs{c.state, c.scene, c.forces, c.values};
+        if (!c.json.empty()) checkOutputPath(c.json, inputs);
+        if (!c.junit.empty()) checkOutputPath(c.junit, inputs);
+        if (!c.json.empty() && !c.junit.empty() &&
+            (c.json == c.junit || (c.json != "-" && sameFile(c.json, c.junit))))
+            throw std::invalid_argument("--json and --junit name the same file");
+        if (!(c.halfStepDt >= 0.0 && std::isfinite(c.halfStepDt)))
+            throw std::invalid_argument("--half-step-dt must be a finite time step > 0");
+    } catch (const std::exception& e) {
+        return refuse(e.what());
+    }
+    // With the JSON verdict on stdout, the table goes to stderr.
+    std::FILE* table = c.json == "-" ? stderr : stdout;
+    auto notJudged = [&](const std::string& why) {
+        refuse(why);
+        std::fprintf(table, "verdict: bad input (not judged; the reason is on stderr)\n");
+        try { // the machine-readable outputs say so too
             if (!c.json.empty())
                 writeOutput(c.json,
                             nlohmann::json{{"verdict", "bad_input"}, {"error", why}}.dump(1) +
@@ -126,11 +153,6 @@ int runCheckCommand(const CheckCommand& c) {
         return 2;
     };
     try {
-        const std::vector<std::string> inputs{c.state, c.scene, c.forces, c.values};
-        if (!c.json.empty()) checkOutputPath(c.json, inputs);
-        if (!c.junit.empty()) checkOutputPath(c.junit, inputs);
-        if (!c.json.empty() && c.json == c.junit && c.json != "-")
-            throw std::invalid_argument("--json and --junit name the same file");
         const Scene sc = sceneFrom(c.scene);
         CheckInputSpec spec;
         spec.state = c.state;
@@ -145,8 +167,9 @@ int runCheckCommand(const CheckCommand& c) {
         if (!in.lowPrecision.empty()) {
             std::string what;
             for (const std::string& l : in.lowPrecision) what += (what.empty() ? "" : "; ") + l;
-            return badInput("input written with too few digits to compare at round-off (" + what +
-                            "): write full precision, e.g. dump_modify ID format float %.17g");
+            return notJudged("input written with too few digits to compare at round-off (" + what +
+                             "): write full precision, e.g. dump_modify ID format float "
+                             "%.17g");
         }
         CheckSettings settings;
         settings.interaction = sc.interaction;
@@ -161,12 +184,12 @@ int runCheckCommand(const CheckCommand& c) {
                        {"forces", c.forces},
                        {"values", c.values},
                        {"half_step_dt", c.halfStepDt}};
-        std::fputs(v.table().c_str(), stdout);
+        std::fputs(v.table().c_str(), table);
         if (!c.json.empty()) writeOutput(c.json, j.dump(1) + "\n");
         if (!c.junit.empty()) writeOutput(c.junit, v.junit());
         return v.agree() ? 0 : 1;
     } catch (const std::exception& e) {
-        return badInput(e.what());
+        return notJudged(e.what());
     }
 }
 

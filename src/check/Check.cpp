@@ -96,6 +96,15 @@ void record(QuantityVerdict& q, double mine, double other, double tolerance, dou
     q.granshearValue = mine;
     q.otherValue = other;
 }
+bool finiteResult(const Result& r) {
+    auto finite = [](const std::vector<double>& v) {
+        return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+    };
+    return finite(r.fx) && finite(r.fy) &&
+           std::isfinite(r.potentialEnergy + r.virialAll.xx + r.virialAll.xy + r.virialAll.yx +
+                         r.virialAll.yy + r.virialBulk.xy + r.topForceX + r.topForceY +
+                         r.bottomForceX + r.bottomForceY + r.maxPairForce);
+}
 } // namespace
 
 std::map<std::string, double> defaultCheckFactors() {
@@ -155,8 +164,14 @@ CheckVerdict runCheck(const std::vector<CheckFrame>& frames, const CheckSettings
             Result r;
             engine->evaluate(s, Request::all(), r);
             const double dMax = largestContactDistance(s);
-            const double F =
-                r.maxPairForce > 0.0 ? r.maxPairForce : settings.interaction.epsilon / dMax;
+            const double dMin = *std::min_element(s.diameter.begin(), s.diameter.end());
+            const double eps = settings.interaction.epsilon;
+            if (!finiteResult(r))
+                throw std::invalid_argument(
+                    "check: granshear's own evaluation of the frame at step " +
+                    std::to_string(f.step) +
+                    " is not finite (velocities or positions too large for the model)");
+            const double F = std::clamp(r.maxPairForce, 1e-3 * eps / dMax, eps / dMin);
             const double rootP = std::sqrt(std::max(1.0, static_cast<double>(r.contactPairs)));
             const std::map<std::string, double> scale = {{"force", F},
                                                          {"energy", F * dMax * rootP},
@@ -186,6 +201,11 @@ CheckVerdict runCheck(const std::vector<CheckFrame>& frames, const CheckSettings
     if (order.empty())
         throw std::invalid_argument("check: nothing to compare: give per-disk forces (fx fy "
                                     "columns or --forces) or values (--values)");
+    for (const auto& key : order)
+        if (byKey.at(key).compared == 0)
+            throw std::invalid_argument("check: nothing to compare for " + key.first +
+                                        ": every disk of every frame is a boundary disk, whose "
+                                        "forces the wall fixes overwrite");
     verdict.engines = {"cells"};
     if (referenceRan) verdict.engines.emplace_back("reference");
     for (const auto& key : order) verdict.quantities.push_back(byKey.at(key));

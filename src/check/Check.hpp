@@ -4,8 +4,10 @@
 /// against granshear's engines, with scaled tolerances and a verdict a CI job can gate on.
 ///
 /// Tolerances are absolute: factor × scale, per quantity class. F is the largest pair force
-/// granshear finds in the frame (ε/σ_max when no pair touches), d the largest diameter, P the
-/// number of touching pairs (at least 1):
+/// granshear finds in the frame, clamped to [1e-3 ε/σ_max, ε/σ_min]: below, because near contact
+/// the rounding of (ε/σ)(1 − r/σ) against another code's k(σ − r) is absolute in ε/σ; above,
+/// because ε/σ_min bounds every elastic force, so one fast disk's damping cannot loosen every
+/// other disk's tolerance. d is the largest diameter, P the number of touching pairs (≥ 1):
 ///
 /// | class       | quantities                                   | scale          | factor |
 /// |-------------|----------------------------------------------|----------------|--------|
@@ -64,7 +66,8 @@ struct QuantityVerdict {
     std::int64_t worstStep = 0;
     double granshearValue = 0.0, otherValue = 0.0; ///< at the largest difference
     long compared = 0;                             ///< values compared
-    bool ok() const { return maxAbs <= tolerance; }
+    /// Nothing compared is never a pass.
+    bool ok() const { return compared > 0 && maxAbs <= tolerance; }
 };
 
 struct CheckVerdict {

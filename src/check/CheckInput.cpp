@@ -51,23 +51,24 @@ std::vector<std::string_view> splitRow(const std::string& line) {
 /// The header is the first line when it is not numeric, else the last '#' comment before the
 /// first row (fix ave/time's "# TimeStep c_a c_b").
 Table readTable(const std::string& path) {
-    const std::vector<std::string> lines = readLines(path, kMaxTableBytes);
+    TextFile file(path, kMaxTableBytes);
     FieldSource at{path, 0};
     Table t;
     std::string lastComment;
-    for (std::size_t k = 0; k < lines.size(); ++k) {
-        at.line = static_cast<long>(k + 1);
-        const std::string& ln = lines[k];
+    for (std::string_view ln; file.next(ln);) {
+        at.line = file.line();
         const std::size_t first = ln.find_first_not_of(" \t");
-        if (first == std::string::npos) continue;
+        if (first == std::string_view::npos) continue;
         if (ln[first] == '#') {
-            if (t.columns.empty()) lastComment = ln.substr(first + 1);
+            if (t.columns.empty()) lastComment = std::string(ln.substr(first + 1));
             continue;
         }
-        const auto f = splitRow(ln);
+        const std::string line(ln);
+        const auto f = splitRow(line);
         if (t.columns.empty()) {
-            const bool numeric = !f.empty() && (std::isdigit(static_cast<unsigned char>(f[0][0])) ||
-                                                f[0][0] == '-' || f[0][0] == '+' || f[0][0] == '.');
+            const bool numeric = !f.empty() && !f[0].empty() &&
+                                 (std::isdigit(static_cast<unsigned char>(f[0][0])) ||
+                                  f[0][0] == '-' || f[0][0] == '+' || f[0][0] == '.');
             for (std::string_view c : numeric ? splitFields(lastComment) : f)
                 t.columns.emplace_back(c);
             if (t.columns.empty()) at.fail("no header naming the columns");
@@ -89,7 +90,13 @@ Table readTable(const std::string& path) {
     return t;
 }
 
-/// Notes a column written with too few digits, once per column however many frames have it.
+/// A table value that must be an integer (an id, a step), exactly.
+std::int64_t integerValue(double v, const FieldSource& at, const std::string& what) {
+    if (!(v == std::floor(v) && std::abs(v) < 9007199254740992.0))
+        at.fail(what + " = " + std::to_string(v) + " is not an integer below 2^53");
+    return static_cast<std::int64_t>(v);
+}
+
 void notePrecision(CheckInputs& in, const std::string& what, int digits) {
     if (digits <= 0 || digits >= kRoundOffDigits) return;
     for (const std::string& l : in.lowPrecision)
@@ -122,10 +129,9 @@ void rebuildHalfStep(CheckFrame& f, double dt) {
 }
 
 CheckFrame frameFromDump(const DumpFrame& d, const CheckInputSpec& spec, CheckInputs& in) {
-    const std::string where = spec.state + ":" + std::to_string(d.line);
-    auto fail = [&](const std::string& what) {
-        throw std::invalid_argument(where + ": frame at step " + std::to_string(d.step) + ": " +
-                                    what);
+    auto fail = [&](const std::string& what, long line) {
+        throw std::invalid_argument(spec.state + ":" + std::to_string(line) + ": frame at step " +
+                                    std::to_string(d.step) + ": " + what);
     };
     auto col = [&](std::initializer_list<const char*> names) -> std::pair<int, std::string> {
         for (const char* n : names)
@@ -137,49 +143,58 @@ CheckFrame frameFromDump(const DumpFrame& d, const CheckInputSpec& spec, CheckIn
                vy = col({"vy"}), fx = col({"fx"}), fy = col({"fy"}), m = col({"mass"}),
                z = col({"z", "zu", "zs"});
     if (id.first < 0 || type.first < 0 || x.first < 0 || y.first < 0 || r.first < 0)
-        fail("the dump needs columns id, type, x y (or xu yu / xs ys) and radius (or diameter)");
-    if ((vx.first < 0) != (vy.first < 0)) fail("give both vx and vy");
-    if ((fx.first < 0) != (fy.first < 0)) fail("give both fx and fy");
+        fail("the dump needs columns id, type, x y (or xu yu / xs ys) and radius (or diameter)",
+             d.line);
+    if ((vx.first < 0) != (vy.first < 0)) fail("give both vx and vy", d.line);
+    if ((fx.first < 0) != (fy.first < 0)) fail("give both fx and fy", d.line);
     if (vx.first < 0 && spec.needVelocities)
-        fail("the scene is damped, so forces depend on velocities: the dump needs vx vy");
+        fail("the scene is damped, so forces depend on velocities: the dump needs vx vy", d.line);
     const bool walled = d.boundary[1] != "pp";
-    const BoxBounds bb = boxFromBounds(d.lo[0], d.hi[0], d.lo[1], d.hi[1], walled, where);
+    const BoxBounds bb = boxFromBounds(d.lo[0], d.hi[0], d.lo[1], d.hi[1], walled,
+                                       spec.state + ":" + std::to_string(d.line));
     CheckFrame f;
     f.step = d.step;
     State& s = f.state;
     s.box = bb.box;
-    const auto& V = d.values;
-    auto at = [&](int c, std::size_t k) { return V[static_cast<std::size_t>(c)][k]; };
+    auto at = [&](const std::pair<int, std::string>& c, std::size_t k) {
+        return d.values[static_cast<std::size_t>(c.first)][k];
+    };
+    const auto& ids = d.integers[static_cast<std::size_t>(id.first)];
+    const auto& types = d.integers[static_cast<std::size_t>(type.first)];
     for (std::size_t k = 0; k < d.atoms(); ++k) {
-        const auto role = spec.roles.roleOf(static_cast<long>(at(type.first, k)));
-        const std::string atom =
-            "atom id " + std::to_string(static_cast<long long>(at(id.first, k)));
+        const long line = d.firstAtomLine + static_cast<long>(k);
+        const std::string atom = "atom id " + std::to_string(ids[k]);
+        if (ids[k] < 1) fail(atom + ": ids must be >= 1", line);
+        const auto role = spec.roles.roleOf(types[k]);
         if (!role)
-            fail(atom + ": type " + std::to_string(static_cast<long long>(at(type.first, k))) +
-                 " has no role (roles: " + spec.roles.describe() + "; map types with --role)");
+            fail(atom + ": type " + std::to_string(types[k]) +
+                     " has no role (roles: " + spec.roles.describe() + "; map types with --role)",
+                 line);
         if (*role != Role::Bulk && !walled)
-            fail(atom + " is a boundary disk but the box is periodic in y (pp)");
-        double px = at(x.first, k), py = at(y.first, k);
+            fail(atom + " is a boundary disk but the box is periodic in y (pp)", line);
+        double px = at(x, k), py = at(y, k);
         if (x.second == "xs") px = d.lo[0] + px * (d.hi[0] - d.lo[0]);
         if (y.second == "ys") py = d.lo[1] + py * (d.hi[1] - d.lo[1]);
         if (walled && !(py >= d.lo[1] && py <= d.hi[1]))
-            fail(atom + ": y lies outside the walled box");
-        if (z.first >= 0 && at(z.first, k) != 0.0 && z.second != "zs")
-            fail(atom + ": z must be 0 (granshear is 2D)");
-        const double diameter = (r.second == "radius" ? 2.0 : 1.0) * at(r.first, k);
-        if (!(diameter > 0.0)) fail(atom + ": the diameter must be > 0");
-        const double mass = m.first >= 0 ? at(m.first, k) : spec.mass;
-        if (!(mass > 0.0)) fail(atom + ": the mass must be > 0");
+            fail(atom + ": y lies outside the walled box", line);
+        if (!bb.withinImages(bb.x(px), bb.y(py)))
+            fail(atom + " lies more than 2^20 box lengths away", line);
+        if (z.first >= 0 && at(z, k) != 0.0 && z.second != "zs")
+            fail(atom + ": z must be 0 (granshear is 2D)", line);
+        const double diameter = (r.second == "radius" ? 2.0 : 1.0) * at(r, k);
+        if (!(diameter > 0.0)) fail(atom + ": the diameter must be > 0", line);
+        const double mass = m.first >= 0 ? at(m, k) : spec.mass;
+        if (!(mass > 0.0)) fail(atom + ": the mass must be > 0", line);
         s.addDisk(bb.x(px), bb.y(py), diameter, mass, *role);
-        s.id.back() = static_cast<std::int64_t>(at(id.first, k));
-        if (vx.first >= 0) s.vx.back() = at(vx.first, k), s.vy.back() = at(vy.first, k);
-        if (fx.first >= 0) f.fx.push_back(at(fx.first, k)), f.fy.push_back(at(fy.first, k));
+        s.id.back() = ids[k];
+        if (vx.first >= 0) s.vx.back() = at(vx, k), s.vy.back() = at(vy, k);
+        if (fx.first >= 0) f.fx.push_back(at(fx, k)), f.fy.push_back(at(fy, k));
     }
-    if (s.size() < 2) fail("fewer than 2 atoms");
     wrapIntoBox(s);
     sortById(f);
     for (std::size_t k = 1; k < s.size(); ++k)
-        if (s.id[k] == s.id[k - 1]) fail("atom id " + std::to_string(s.id[k]) + " appears twice");
+        if (s.id[k] == s.id[k - 1])
+            fail("atom id " + std::to_string(s.id[k]) + " appears twice", d.line);
     for (const auto& c : {x, y, vx, vy, fx, fy})
         if (c.first >= 0)
             notePrecision(in, spec.state + " column " + c.second,
@@ -198,10 +213,10 @@ void attachForces(CheckFrame& f, const std::string& path, CheckInputs& in) {
     f.fy.assign(f.state.size(), NAN);
     std::vector<bool> seen(f.state.size(), false);
     for (std::size_t k = 0; k < t.rows.size(); ++k) {
-        const double idv = t.rows[k][static_cast<std::size_t>(id)];
-        const auto it = index.find(static_cast<std::int64_t>(idv));
         FieldSource at{path, t.lines[k]};
-        if (idv != std::floor(idv) || it == index.end())
+        const std::int64_t idv = integerValue(t.rows[k][static_cast<std::size_t>(id)], at, "id");
+        const auto it = index.find(idv);
+        if (it == index.end())
             at.fail("id " + std::to_string(idv) + " is not an atom of the state");
         if (seen[it->second]) at.fail("atom id " + std::to_string(it->first) + " appears twice");
         seen[it->second] = true;
@@ -250,21 +265,36 @@ void attachValues(std::vector<CheckFrame>& frames, const CheckInputSpec& spec, C
                                     " rows for " + std::to_string(frames.size()) +
                                     " frames: give a step column to match them");
     std::map<std::int64_t, CheckFrame*> byStep;
-    for (CheckFrame& f : frames) byStep[f.step] = &f;
+    for (CheckFrame& f : frames) {
+        if (stepCol >= 0 && byStep.count(f.step))
+            throw std::invalid_argument(spec.state + ": two frames at step " +
+                                        std::to_string(f.step) +
+                                        ": a values table cannot tell them apart");
+        byStep[f.step] = &f;
+    }
+    std::map<std::int64_t, long> rowOfStep;
     for (std::size_t k = 0; k < t.rows.size(); ++k) {
         CheckFrame* f = frames.data();
         if (stepCol >= 0) {
-            const double st = t.rows[k][static_cast<std::size_t>(stepCol)];
-            const auto it = byStep.find(static_cast<std::int64_t>(st));
+            const FieldSource at{spec.values, t.lines[k]};
+            const std::int64_t st =
+                integerValue(t.rows[k][static_cast<std::size_t>(stepCol)], at, "step");
+            if (!rowOfStep.emplace(st, t.lines[k]).second)
+                at.fail("step " + std::to_string(st) + " appears twice (line " +
+                        std::to_string(rowOfStep[st]) + ")");
+            const auto it = byStep.find(st);
             if (it == byStep.end())
-                FieldSource{spec.values, t.lines[k]}.fail(
-                    "step " + std::to_string(static_cast<long long>(st)) + " matches no frame of " +
-                    spec.state);
+                at.fail("step " + std::to_string(st) + " matches no frame of " + spec.state);
             f = it->second;
         }
         for (const auto& [q, cs] : use)
             f->values[q] = cs.second * t.rows[k][static_cast<std::size_t>(cs.first)];
     }
+    // Every frame is judged on the same quantities: a frame without its row is refused.
+    for (const CheckFrame& f : frames)
+        if (stepCol >= 0 && !rowOfStep.count(f.step))
+            throw std::invalid_argument(spec.values + ": no row for step " +
+                                        std::to_string(f.step) + " of " + spec.state);
     for (const auto& [q, cs] : use)
         notePrecision(in, spec.values + " column " + t.columns[static_cast<std::size_t>(cs.first)],
                       t.digits[static_cast<std::size_t>(cs.first)]);
@@ -272,6 +302,7 @@ void attachValues(std::vector<CheckFrame>& frames, const CheckInputSpec& spec, C
 
 /// A dump's first non-blank line is an ITEM; a data file's is its title.
 bool looksLikeDump(const std::string& path) {
+    requireRegularFile(path, std::size_t{16} << 30); // a FIFO or device is never opened
     std::ifstream in(path);
     for (std::string l; std::getline(in, l);)
         if (!splitFields(l).empty()) return l.rfind("ITEM:", 0) == 0;

@@ -17,6 +17,7 @@ std::string directoryOf(const std::string& path) {
     const std::filesystem::path p(path);
     return p.has_parent_path() ? p.parent_path().string() : ".";
 }
+} // namespace
 
 bool sameFile(const std::string& a, const std::string& b) {
     struct stat sa {
@@ -26,7 +27,6 @@ bool sameFile(const std::string& a, const std::string& b) {
     std::error_code ea, eb;
     return std::filesystem::weakly_canonical(a, ea) == std::filesystem::weakly_canonical(b, eb);
 }
-} // namespace
 
 void checkOutputPath(const std::string& path, const std::vector<std::string>& inputs) {
     if (path == "-") return;

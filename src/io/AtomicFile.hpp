@@ -16,6 +16,9 @@ namespace granshear {
 /// not writable. "-" (standard output) is accepted. Call it before any work.
 void checkOutputPath(const std::string& path, const std::vector<std::string>& inputs = {});
 
+/// Whether two paths name one file (same device and inode, or the same canonical path).
+bool sameFile(const std::string& a, const std::string& b);
+
 /// Throws std::runtime_error naming the path when it cannot write.
 void writeFileAtomically(const std::string& path, const std::string& contents);
 

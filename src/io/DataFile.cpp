@@ -30,6 +30,8 @@ constexpr std::size_t kMaxDataFileBytes = std::size_t{4} << 30;
 /// The shortest Atoms line ("1 1 1 1 0 0 0" and its newline): bounds the atom count by the
 /// file's size before anything is allocated.
 constexpr std::size_t kShortestAtomLine = 14;
+/// More atom types than this is no packing of disks (and would overflow PairIJ's count).
+constexpr std::int64_t kMaxTypes = 1000000;
 
 bool sameLength(double a, double b) {
     return std::abs(a - b) <= 1e-12 * std::max(std::abs(a), std::abs(b));
@@ -156,18 +158,18 @@ void writeDataFile(const std::string& path, const State& s, const PackingInfo& i
 }
 
 PackingFile loadDataFile(const std::string& path, const TypeRoles& roles) {
-    std::size_t bytes = 0;
-    const std::vector<std::string> lines = readLines(path, kMaxDataFileBytes, &bytes);
-    if (lines.empty()) throw std::invalid_argument(path + ": empty file");
+    TextFile file(path, kMaxDataFileBytes);
+    const std::size_t bytes = file.bytes();
     FieldSource at{path, 1};
+    std::string_view ln;
+    if (!file.next(ln)) at.fail("an empty file");
     // Line 1 is LAMMPS's title line; granshear puts its geometry there.
-    const std::optional<Header> header = parseHeader(lines[0], at);
+    const std::optional<Header> header = parseHeader(std::string(ln), at);
 
     // Header section: counts and box bounds, up to the first section keyword.
     std::int64_t nAtoms = -1, nTypes = -1;
-    long atomsLine = 0, yLine = 0, xLine = 0;
+    long atomsLine = 0, typesLine = 0, yLine = 0, xLine = 0;
     std::optional<std::pair<double, double>> xb, yb, zb;
-    std::size_t k = 1;
     auto isSection = [](const std::vector<std::string_view>& w) {
         if (w.empty()) return false;
         const std::string_view a = w[0];
@@ -176,22 +178,31 @@ PackingFile loadDataFile(const std::string& path, const TypeRoles& roles) {
                a == "Ellipsoids" || a == "Lines" || a == "Triangles" || a == "Bodies" ||
                a == "Bond" || a == "Angle" || a == "Dihedral" || a == "Improper";
     };
-    for (; k < lines.size(); ++k) {
-        at.line = static_cast<long>(k + 1);
-        const auto w = splitFields(lines[k]);
+    bool more = false;
+    std::vector<std::string_view> w;
+    while ((more = file.next(ln))) {
+        at.line = file.line();
+        w = splitFields(ln);
         if (w.empty()) continue;
         if (isSection(w)) break;
         auto bound = [&](std::optional<std::pair<double, double>>& b, const char* lo,
                          const char* hi) {
             if (w.size() != 4) at.fail(std::string("'") + lo + " " + hi + "' needs two numbers");
+            if (b) at.fail(std::string("a second '") + lo + " " + hi + "' line");
             b = {parseReal(w[0], at, lo), parseReal(w[1], at, hi)};
         };
         const std::string_view last = w.back();
-        if (w.size() >= 2 && last == "atoms" && w.size() == 2) {
+        if (w.size() == 2 && last == "atoms") {
+            if (atomsLine) at.fail("a second 'atoms' count");
             nAtoms = parseInteger(w[0], at, "atoms");
             atomsLine = at.line;
         } else if (w.size() == 3 && w[1] == "atom" && last == "types") {
+            if (typesLine) at.fail("a second 'atom types' count");
             nTypes = parseInteger(w[0], at, "atom types");
+            typesLine = at.line;
+            if (nTypes < 1 || nTypes > kMaxTypes)
+                at.fail("atom types = " + std::to_string(nTypes) + " is out of range 1.." +
+                        std::to_string(kMaxTypes));
         } else if (w.size() >= 2 && w[w.size() - 2] == "xlo" && last == "xhi") {
             bound(xb, "xlo", "xhi");
             xLine = at.line;
@@ -204,21 +215,20 @@ PackingFile loadDataFile(const std::string& path, const TypeRoles& roles) {
             at.fail("a triclinic box (xy xz yz) is not supported: granshear's box is rectangular");
         } else if (w.size() >= 2) {
             // Other counts ("0 bonds", "0 ellipsoids"): an empty count is harmless.
-            const std::int64_t n = parseInteger(w[0], at, "count of '" + std::string(w[1]) + "'");
-            if (n != 0)
-                at.fail("'" + lines[k] + "': granshear reads disks only (atom_style sphere)");
+            const std::int64_t n = parseInteger(w[0], at, "count of " + quoted(w[1]));
+            if (n != 0) at.fail(quoted(ln) + ": granshear reads disks only (atom_style sphere)");
         } else {
-            at.fail("'" + lines[k] + "' is not a data-file header line");
+            at.fail(quoted(ln) + " is not a data-file header line");
         }
     }
-    if (nAtoms < 0) at.fail("no 'atoms' count in the header");
+    if (!atomsLine) at.fail("no 'atoms' count in the header");
     at.line = atomsLine;
     if (nAtoms < 2) at.fail("atoms = " + std::to_string(nAtoms) + ": at least 2 are needed");
     if (static_cast<std::size_t>(nAtoms) > bytes / kShortestAtomLine)
         at.fail("atoms = " + std::to_string(nAtoms) + " cannot fit in a file of " +
                 std::to_string(bytes) + " bytes");
-    at.line = static_cast<long>(k);
-    if (nTypes < 1) at.fail("no 'atom types' count >= 1 in the header");
+    at.line = file.line();
+    if (!typesLine) at.fail("no 'atom types' count in the header");
     if (!xb || !yb) at.fail("the header needs 'xlo xhi' and 'ylo yhi'");
     if (zb && !(zb->first <= 0.0 && zb->second >= 0.0))
         at.fail("zlo zhi must contain z = 0 (granshear is 2D)");
@@ -227,18 +237,18 @@ PackingFile loadDataFile(const std::string& path, const TypeRoles& roles) {
     atoms.reserve(static_cast<std::size_t>(nAtoms));
     std::map<std::int64_t, std::size_t> byId;
     bool haveVelocities = false;
-    while (k < lines.size()) {
-        at.line = static_cast<long>(k + 1);
-        const auto w = splitFields(lines[k]);
-        ++k;
+    // `ln`, `w` hold the section line that ended the header (when `more`).
+    for (; more; more = file.next(ln)) {
+        at.line = file.line();
+        w = splitFields(ln);
         if (w.empty()) continue;
         const std::string_view name = w[0];
         std::int64_t count = 0;
-        const std::string hint = commentWord(lines[k - 1]);
+        const std::string hint = commentWord(std::string(ln));
         if (name == "Atoms" && w.size() == 1) {
             if (!atoms.empty()) at.fail("a second Atoms section");
             if (!hint.empty() && hint != "sphere")
-                at.fail("atom style '" + hint + "': granshear reads atom_style sphere files");
+                at.fail("atom style " + quoted(hint) + ": granshear reads atom_style sphere files");
             count = nAtoms;
         } else if (name == "Velocities" && w.size() == 1) {
             if (atoms.empty()) at.fail("Velocities before Atoms");
@@ -252,17 +262,17 @@ PackingFile loadDataFile(const std::string& path, const TypeRoles& roles) {
         } else if (name == "Masses") {
             at.fail("a Masses section: atom_style sphere takes each disk's mass from its density");
         } else {
-            at.fail("'" + lines[k - 1] +
-                    "' is not a section granshear reads (Atoms, Velocities, "
-                    "Pair Coeffs, PairIJ Coeffs)");
+            at.fail(quoted(ln) +
+                    " is not a section granshear reads (Atoms, Velocities, Pair Coeffs, PairIJ "
+                    "Coeffs)");
         }
         const std::string section(name);
-        for (std::int64_t n = 0; n < count; ++k) {
-            if (k >= lines.size())
+        for (std::int64_t n = 0; n < count;) {
+            if (!file.next(ln))
                 at.fail(section + " ends after " + std::to_string(n) + " of " +
                         std::to_string(count) + " lines");
-            at.line = static_cast<long>(k + 1);
-            const auto f = splitFields(lines[k]);
+            at.line = file.line();
+            const auto f = splitFields(ln);
             if (f.empty()) continue;
             ++n;
             if (section == "Pair" || section == "PairIJ") continue; // the model is in the scene
@@ -287,6 +297,10 @@ PackingFile loadDataFile(const std::string& path, const TypeRoles& roles) {
                 a.density = parseReal(f[3], at, "density");
                 if (!(a.diameter > 0.0)) at.fail("diameter must be > 0");
                 if (!(a.density > 0.0)) at.fail("density must be > 0");
+                const double mass = a.density * sphereVolume(a.diameter);
+                if (!(std::isnormal(mass)))
+                    at.fail("the mass density x (4 pi/3) r^3 = " + num(mass) +
+                            " is not a positive normal number");
                 a.x = parseReal(f[4], at, "x");
                 a.y = parseReal(f[5], at, "y");
                 if (parseReal(f[6], at, "z") != 0.0) at.fail("z must be 0 (granshear is 2D)");
@@ -320,7 +334,7 @@ PackingFile loadDataFile(const std::string& path, const TypeRoles& roles) {
             }
         }
     }
-    at.line = static_cast<long>(lines.size());
+    at.line = file.line();
     if (atoms.empty()) at.fail("no Atoms section");
 
     // Roles, and whether the box is walled.
@@ -376,6 +390,8 @@ PackingFile loadDataFile(const std::string& path, const TypeRoles& roles) {
         s.vx[j] = a.vx;
         s.vy[j] = a.vy;
         at.line = a.line;
+        if (!bb.withinImages(s.x[j], s.y[j]))
+            at.fail("atom id " + std::to_string(a.id) + " lies more than 2^20 box lengths away");
         if (walled && a.iy != 0) at.fail("iy must be 0 in a walled file (y is not periodic)");
         if (walled && !(a.y >= yb->first && a.y <= yb->second))
             at.fail("atom id " + std::to_string(a.id) + ": y = " + num(a.y) +
@@ -383,6 +399,12 @@ PackingFile loadDataFile(const std::string& path, const TypeRoles& roles) {
                     num(yb->second) + "]");
     }
     wrapIntoBox(s); // as LAMMPS's read_data: periodic coordinates folded, images counted
+    if (header) {
+        const auto bulk = std::count(s.role.begin(), s.role.end(), Role::Bulk);
+        if (bulk != header->N0)
+            FieldSource{path, 1}.fail("the comment line says N0 " + std::to_string(header->N0) +
+                                      " but the file has " + std::to_string(bulk) + " bulk disks");
+    }
 
     PackingFile out;
     {

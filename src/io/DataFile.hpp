@@ -19,6 +19,7 @@
 #include "core/State.hpp"
 #include "io/TypeRoles.hpp"
 
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -52,6 +53,13 @@ struct BoxBounds {
     /// A file position in the state's frame (walled y is kept as it is).
     double x(double fileX) const { return fileX - xlo; }
     double y(double fileY) const { return box.periodicY ? fileY - ylo : fileY; }
+    /// True when a state position lies within 2^20 periods of the box (image counts are ints;
+    /// farther is no packing but a corrupt number).
+    bool withinImages(double stateX, double stateY) const {
+        constexpr double far = 1 << 20;
+        return std::abs(stateX) < far * box.Lx &&
+               (!box.periodicY || std::abs(stateY) < far * box.Ly);
+    }
 };
 /// Throws std::invalid_argument naming `where` when the bounds are empty or a walled box has
 /// ylo >= 0 or yhi <= −ylo.

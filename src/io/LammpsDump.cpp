@@ -10,11 +10,17 @@ namespace granshear {
 namespace {
 constexpr std::size_t kMaxDumpBytes = std::size_t{16} << 30;
 
-bool isIntegerColumn(const std::string& c) {
+bool validBoundary(std::string_view b) {
+    if (b == "pp") return true;
+    auto fixedKind = [](char c) { return c == 'f' || c == 's' || c == 'm'; };
+    return b.size() == 2 && fixedKind(b[0]) && fixedKind(b[1]);
+}
+} // namespace
+
+bool DumpFrame::isInteger(const std::string& c) {
     return c == "id" || c == "type" || c == "ix" || c == "iy" || c == "iz" || c == "mol" ||
            c == "proc";
 }
-} // namespace
 
 int DumpFrame::column(const std::string& name) const {
     const auto it = std::find(columns.begin(), columns.end(), name);
@@ -22,43 +28,42 @@ int DumpFrame::column(const std::string& name) const {
 }
 
 std::vector<DumpFrame> readLammpsDump(const std::string& path) {
-    std::size_t bytes = 0;
-    const std::vector<std::string> lines = readLines(path, kMaxDumpBytes, &bytes);
+    TextFile file(path, kMaxDumpBytes);
+    const std::size_t bytes = file.bytes();
     FieldSource at{path, 0};
     std::vector<DumpFrame> frames;
-    std::size_t k = 0;
-    auto next = [&](const char* what) -> const std::string& {
-        if (k >= lines.size()) at.fail(std::string("the file ends before ") + what);
-        at.line = static_cast<long>(++k);
-        return lines[k - 1];
+    std::string_view ln;
+    auto next = [&](const char* what) -> std::string_view {
+        if (!file.next(ln)) at.fail(std::string("the file ends before ") + what);
+        at.line = file.line();
+        return ln;
     };
-    while (k < lines.size()) {
-        if (splitFields(lines[k]).empty()) {
-            ++k;
-            continue;
-        }
+    while (file.next(ln)) {
+        at.line = file.line();
+        if (splitFields(ln).empty()) continue;
         DumpFrame f;
         std::int64_t n = -1;
         bool haveStep = false, haveBox = false;
         // Items up to ITEM: ATOMS, in any order (LAMMPS may add TIME and UNITS).
-        while (true) {
-            const std::string& item = next("ITEM: ATOMS");
-            if (item.rfind("ITEM: ", 0) != 0)
-                at.fail("expected an 'ITEM:' line of a LAMMPS dump, found '" + item + "'");
-            if (item == "ITEM: TIMESTEP") {
+        for (std::string_view item = ln;; item = next("ITEM: ATOMS")) {
+            const std::string itemText(item);
+            if (itemText.rfind("ITEM: ", 0) != 0)
+                at.fail("expected an 'ITEM:' line of a LAMMPS dump, found " + quoted(item));
+            if (itemText == "ITEM: TIMESTEP") {
                 f.line = at.line;
                 const auto w = splitFields(next("the timestep"));
                 if (w.size() != 1) at.fail("the timestep must be one integer");
                 f.step = parseInteger(w[0], at, "timestep");
                 haveStep = true;
-            } else if (item == "ITEM: NUMBER OF ATOMS") {
+            } else if (itemText == "ITEM: NUMBER OF ATOMS") {
                 const auto w = splitFields(next("the number of atoms"));
                 if (w.size() != 1) at.fail("the number of atoms must be one integer");
                 n = parseInteger(w[0], at, "number of atoms");
-                if (n < 0 || static_cast<std::size_t>(n) > bytes / 4)
-                    at.fail("number of atoms = " + std::to_string(n) + " cannot fit in a file of " +
-                            std::to_string(bytes) + " bytes");
-            } else if (item.rfind("ITEM: BOX BOUNDS", 0) == 0) {
+                if (n < 2 || static_cast<std::size_t>(n) > bytes / 4)
+                    at.fail("number of atoms = " + std::to_string(n) +
+                            ": allowed 2 up to what a file of " + std::to_string(bytes) +
+                            " bytes can hold");
+            } else if (itemText.rfind("ITEM: BOX BOUNDS", 0) == 0) {
                 const auto w = splitFields(item);
                 if (std::find(w.begin(), w.end(), "xy") != w.end())
                     at.fail("a triclinic box (xy xz yz) is not supported");
@@ -66,43 +71,59 @@ std::vector<DumpFrame> readLammpsDump(const std::string& path) {
                     at.fail("ITEM: BOX BOUNDS needs three boundary flags (e.g. pp ff pp)");
                 for (int a = 0; a < 3; ++a) {
                     f.boundary[a] = std::string(w[3 + static_cast<std::size_t>(a)]);
+                    if (!validBoundary(f.boundary[a]))
+                        at.fail("boundary flags " + quoted(f.boundary[a]) +
+                                " are not LAMMPS's (pp, or two of f, s, m)");
                     const auto b = splitFields(next("the box bounds"));
                     if (b.size() != 2) at.fail("a box-bounds line needs lo and hi");
                     f.lo[a] = parseReal(b[0], at, "lo");
                     f.hi[a] = parseReal(b[1], at, "hi");
                 }
+                if (f.boundary[0] != "pp")
+                    at.fail("x must be periodic (pp): granshear shears along a periodic x");
                 haveBox = true;
-            } else if (item.rfind("ITEM: ATOMS", 0) == 0) {
+            } else if (itemText.rfind("ITEM: ATOMS", 0) == 0) {
                 const auto w = splitFields(item);
                 for (std::size_t c = 2; c < w.size(); ++c) f.columns.emplace_back(w[c]);
                 if (f.columns.empty()) at.fail("ITEM: ATOMS names no columns");
                 for (std::size_t c = 0; c < f.columns.size(); ++c)
                     if (std::count(f.columns.begin(), f.columns.end(), f.columns[c]) > 1)
-                        at.fail("column '" + f.columns[c] + "' appears twice");
+                        at.fail("column " + quoted(f.columns[c]) + " appears twice");
                 break;
-            } else if (item == "ITEM: TIME" || item.rfind("ITEM: UNITS", 0) == 0) {
+            } else if (itemText == "ITEM: TIME" || itemText.rfind("ITEM: UNITS", 0) == 0) {
                 next("its value");
             } else {
-                at.fail("'" + item + "' is not an item granshear reads");
+                at.fail(quoted(item) + " is not an item granshear reads");
             }
         }
         if (!haveStep || n < 0 || !haveBox)
             at.fail("a frame needs ITEM: TIMESTEP, NUMBER OF ATOMS and BOX BOUNDS before ATOMS");
         const std::size_t nc = f.columns.size();
+        // Every value takes at least 2 bytes ("0 "): bound the allocation by the file's size.
+        if (static_cast<std::size_t>(n) * nc > bytes / 2)
+            at.fail(std::to_string(n) + " atoms of " + std::to_string(nc) +
+                    " columns cannot fit in a file of " + std::to_string(bytes) + " bytes");
         f.values.assign(nc, {});
+        f.integers.assign(nc, {});
         f.digits.assign(nc, 0);
-        for (auto& v : f.values) v.reserve(static_cast<std::size_t>(n));
+        for (std::size_t c = 0; c < nc; ++c) {
+            f.values[c].reserve(static_cast<std::size_t>(n));
+            if (DumpFrame::isInteger(f.columns[c]))
+                f.integers[c].reserve(static_cast<std::size_t>(n));
+        }
         for (std::int64_t a = 0; a < n; ++a) {
             const auto w = splitFields(next("the frame's last atom"));
+            if (a == 0) f.firstAtomLine = at.line;
             if (w.size() != nc)
                 at.fail("an atom line has " + std::to_string(w.size()) +
-                        " fields; ITEM: ATOMS "
-                        "names " +
-                        std::to_string(nc));
+                        " fields; ITEM: ATOMS names " + std::to_string(nc));
             for (std::size_t c = 0; c < nc; ++c) {
-                const double v = isIntegerColumn(f.columns[c])
-                                     ? static_cast<double>(parseInteger(w[c], at, f.columns[c]))
-                                     : parseReal(w[c], at, f.columns[c]);
+                if (DumpFrame::isInteger(f.columns[c])) {
+                    f.integers[c].push_back(parseInteger(w[c], at, f.columns[c]));
+                    f.values[c].push_back(0.0);
+                    continue;
+                }
+                const double v = parseReal(w[c], at, f.columns[c]);
                 f.values[c].push_back(v);
                 if (v != 0.0) f.digits[c] = std::max(f.digits[c], significantDigits(w[c]));
             }

@@ -15,19 +15,24 @@ struct DumpFrame {
     double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
     std::string boundary[3]; ///< per axis, as written: "pp", "ff", "fs", ...
     std::vector<std::string> columns;
-    /// values[c][k]: column c of the frame's k-th atom line (file order).
+    /// values[c][k]: column c of the frame's k-th atom line (file order); integer columns
+    /// (id, type, ix, iy, iz) hold 0 here and their values in `integers`.
     std::vector<std::vector<double>> values;
+    std::vector<std::vector<std::int64_t>> integers;
+    long firstAtomLine = 0; ///< line of the frame's first atom (atom k is on firstAtomLine + k)
     /// Per column, the most significant digits any of its numbers was written with.
     std::vector<int> digits;
 
     /// Index of a column, or −1.
     int column(const std::string& name) const;
+    static bool isInteger(const std::string& column);
     std::size_t atoms() const { return values.empty() ? 0 : values[0].size(); }
 };
 
 /// Throws std::invalid_argument naming the file and line when it is not a custom dump, a frame
-/// is truncated, a box is triclinic or a number does not parse. Integer columns (id, type, ix,
-/// iy, iz) must hold integers.
+/// is truncated, a box is triclinic, its boundary flags are not LAMMPS's (p, or two of f, s, m
+/// per axis), a number does not parse, or an integer column (id, type, ix, iy, iz) holds
+/// anything but integers.
 std::vector<DumpFrame> readLammpsDump(const std::string& path);
 
 } // namespace granshear

@@ -1,5 +1,6 @@
 #include "io/TextFields.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -11,14 +12,12 @@ void FieldSource::fail(const std::string& what) const {
     throw std::invalid_argument(path + ":" + std::to_string(line) + ": " + what);
 }
 
-namespace {
 std::string quoted(std::string_view t) {
     std::string q(1, '\'');
-    q.append(t); // appended, not "'" + s: GCC 12 warns falsely (-Wrestrict) on that form
+    q.append(excerpt(t)); // appended, not "'" + s: GCC 12 warns falsely (-Wrestrict) on that form
     q.push_back('\'');
     return q;
 }
-} // namespace
 
 double parseReal(std::string_view t, const FieldSource& at, const std::string& field) {
     double v = 0.0;
@@ -74,32 +73,46 @@ std::vector<std::string_view> splitFields(std::string_view line) {
     return out;
 }
 
-std::vector<std::string> readLines(const std::string& path, std::size_t maxBytes,
-                                   std::size_t* bytes) {
+std::string excerpt(std::string_view text) {
+    std::string out;
+    for (char c : text.substr(0, 60)) out.push_back(static_cast<unsigned char>(c) < 32 ? '?' : c);
+    if (text.size() > 60) out.append("...");
+    return out;
+}
+
+void requireRegularFile(const std::string& path, std::size_t maxBytes) {
     struct stat st {};
     if (::stat(path.c_str(), &st) != 0)
         throw std::invalid_argument(path + ": cannot read the file");
     if (!S_ISREG(st.st_mode))
-        throw std::invalid_argument(path + ": not a regular file (a directory or a device?)");
+        throw std::invalid_argument(path + ": not a regular file (a directory, device or FIFO?)");
     if (static_cast<std::size_t>(st.st_size) > maxBytes)
         throw std::invalid_argument(path + ": " + std::to_string(st.st_size) +
                                     " bytes is larger than the limit of " +
                                     std::to_string(maxBytes) + " bytes");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw std::invalid_argument(path + ": cannot read the file");
-    std::vector<std::string> lines;
-    std::string line;
-    std::size_t total = 0;
-    while (std::getline(in, line)) {
-        total += line.size() + 1;
-        if (total > maxBytes + 1)
-            throw std::invalid_argument(path + ": grew beyond the limit of " +
+}
+
+TextFile::TextFile(std::string path, std::size_t maxBytes) : path_(std::move(path)) {
+    requireRegularFile(path_, maxBytes);
+    std::ifstream in(path_, std::ios::binary);
+    if (!in) throw std::invalid_argument(path_ + ": cannot read the file");
+    char buf[1 << 16];
+    while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+        text_.append(buf, static_cast<std::size_t>(in.gcount()));
+        if (text_.size() > maxBytes)
+            throw std::invalid_argument(path_ + ": grew beyond the limit of " +
                                         std::to_string(maxBytes) + " bytes while being read");
-        if (!line.empty() && line.back() == '\r') line.pop_back();
-        lines.push_back(std::move(line));
     }
-    if (bytes) *bytes = total;
-    return lines;
+}
+
+bool TextFile::next(std::string_view& line) {
+    if (pos_ >= text_.size()) return false;
+    const std::size_t end = std::min(text_.find('\n', pos_), text_.size());
+    line = std::string_view(text_).substr(pos_, end - pos_);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    pos_ = end + 1;
+    ++line_;
+    return true;
 }
 
 } // namespace granshear

@@ -32,9 +32,32 @@ int significantDigits(std::string_view text);
 /// Whitespace-separated fields of `line` before any '#' comment.
 std::vector<std::string_view> splitFields(std::string_view line);
 
-/// A text file as lines, each without its line ending (LF or CRLF). Refuses a path that is not
-/// a regular file (a directory, a device) and files larger than maxBytes, naming the path.
-std::vector<std::string> readLines(const std::string& path, std::size_t maxBytes,
-                                   std::size_t* bytes = nullptr);
+/// At most 60 characters of `text`, control characters shown as '?', for messages that quote
+/// input (a 5 MB line or binary garbage is not echoed whole).
+std::string excerpt(std::string_view text);
+/// The excerpt in single quotes.
+std::string quoted(std::string_view text);
+
+/// A text file held whole (one copy of its bytes, nothing per line) and read line by line.
+class TextFile {
+public:
+    /// Refuses, naming the path, what is not a regular file (a directory, a device, a FIFO:
+    /// checked before it is opened for reading) and files larger than maxBytes.
+    TextFile(std::string path, std::size_t maxBytes);
+    /// The next line without its LF or CRLF; false at the end of the file.
+    bool next(std::string_view& line);
+    long line() const { return line_; } ///< 1-based number of the line next() returned
+    std::size_t bytes() const { return text_.size(); }
+    const std::string& path() const { return path_; }
+
+private:
+    std::string path_, text_;
+    std::size_t pos_ = 0;
+    long line_ = 0;
+};
+
+/// Refuses (std::invalid_argument naming the path) a path that is not a regular file or is
+/// larger than maxBytes, without opening it.
+void requireRegularFile(const std::string& path, std::size_t maxBytes);
 
 } // namespace granshear

@@ -1,5 +1,7 @@
 #include "scene/Scene.hpp"
 
+#include "io/TextFields.hpp"
+
 #include <toml++/toml.h>
 
 #include <cmath>
@@ -222,6 +224,11 @@ Scene parseScene(const std::string& text, const std::string& source) {
 }
 
 Scene loadScene(const std::string& path) {
+    try { // a directory, device or FIFO is refused before it is opened; scenes are small
+        requireRegularFile(path, std::size_t{16} << 20);
+    } catch (const std::invalid_argument& e) {
+        throw SceneError(std::string(e.what()) + " (the scene file)");
+    }
     std::ifstream in(path);
     if (!in) throw SceneError(path + ": cannot read the scene file");
     std::stringstream buf;
