@@ -67,6 +67,7 @@ add_library(granshear_dynamics STATIC
   src/observe/PackingDiagnostics.cpp
   src/observe/Stress.cpp
   src/observe/BlockAverage.cpp
+  src/observe/OutputSchema.cpp
   src/constraints/LinearProfile.cpp)
 target_link_libraries(granshear_dynamics PUBLIC granshear_reference granshear_cells)
 
@@ -79,8 +80,11 @@ add_library(granshear_protocols STATIC
   src/io/Sha256.cpp
   src/io/DataFile.cpp
   src/io/LammpsDump.cpp
+  src/io/StreamedFile.cpp
   src/io/Checkpoint.cpp
   src/protocols/Preparation.cpp
+  src/observe/RunSummary.cpp
+  src/protocols/StopCriterion.cpp
   src/protocols/ShearRun.cpp
   src/check/Check.cpp
   src/check/CheckInput.cpp)
@@ -96,6 +100,8 @@ target_link_libraries(granshear_cvode PUBLIC granshear_dynamics SUNDIALS::cvode_
 
 add_executable(granshear src/app/main.cpp src/app/Demo.cpp src/app/Commands.cpp)
 target_link_libraries(granshear PRIVATE granshear_protocols CLI11::CLI11)
+target_compile_definitions(granshear PRIVATE
+  GRANSHEAR_VERSION="${PROJECT_VERSION}" GRANSHEAR_GIT_COMMIT="${GRANSHEAR_GIT_COMMIT}")
 
 if(GRANSHEAR_BENCHMARKS)
   add_executable(granshear_bench validation/benchmark/bench_engines.cpp)

@@ -5,6 +5,7 @@
 #include "app/Demo.hpp"
 #include "io/AtomicFile.hpp"
 #include "io/DataFile.hpp"
+#include "observe/OutputSchema.hpp"
 #include "protocols/Preparation.hpp"
 #include "protocols/ShearRun.hpp"
 #include "scene/Scene.hpp"
@@ -15,6 +16,13 @@
 #include <cstdio>
 #include <exception>
 #include <stdexcept>
+
+#ifndef GRANSHEAR_VERSION
+#define GRANSHEAR_VERSION "unknown"
+#endif
+#ifndef GRANSHEAR_GIT_COMMIT
+#define GRANSHEAR_GIT_COMMIT "unknown"
+#endif
 
 namespace {
 
@@ -70,6 +78,8 @@ PreparedPacking packingFor(const Scene& sc, const std::string& fromFlag, const T
 
 int main(int argc, char** argv) {
     CLI::App app{"granshear: boundary-driven shear of 2D frictionless granular packings"};
+    app.set_version_flag("--version", std::string("granshear ") + GRANSHEAR_VERSION + " (commit " +
+                                          GRANSHEAR_GIT_COMMIT + ")");
     app.require_subcommand(1);
 
     DemoOptions demo;
@@ -122,6 +132,10 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"cells", "reference"}));
     forcesCmd->add_option("--role", forces.roles, roleHelp);
 
+    auto* outputsCmd = app.add_subcommand(
+        "outputs", "Print the schema of a run's outputs (every column and summary key, with its "
+                   "unit and meaning) as JSON");
+
     CheckCommand check;
     auto* checkCmd = app.add_subcommand(
         "check", "Check another code's forces, energies, virials and wall forces against "
@@ -166,6 +180,14 @@ int main(int argc, char** argv) {
             return 0;
         }
         if (*forcesCmd) return runForcesCommand(forces);
+        if (*outputsCmd) {
+            nlohmann::json j = nlohmann::json::array();
+            for (const OutputField& f : outputSchema())
+                j.push_back(
+                    {{"file", f.file}, {"name", f.name}, {"unit", f.unit}, {"meaning", f.meaning}});
+            std::puts(j.dump(1).c_str());
+            return 0;
+        }
         if (*checkCmd) return runCheckCommand(check);
         if (*prepareCmd) {
             checkOutputPath(prepareOut, {scenePath});
@@ -191,9 +213,12 @@ int main(int argc, char** argv) {
                 printPreparation(p);
                 r = runScene(sc, p, runDir);
             }
-            std::printf("%s: %ld steps in %.2f s (%.0f steps/s), mean Sigma %.6e; outputs in %s/\n",
+            char mean[64] = "no samples in the averaging window";
+            if (r.sampled) std::snprintf(mean, sizeof mean, "mean Sigma %.6e", r.meanSigma);
+            std::printf("%s: %ld steps in %.2f s (%.0f steps/s), %s%s%s; outputs in %s/\n",
                         r.interrupted ? "interrupted" : "done", r.steps, r.seconds,
-                        r.steps / r.seconds, r.meanSigma, runDir.c_str());
+                        r.steps / r.seconds, mean, r.verdict.empty() ? "" : "; ", r.verdict.c_str(),
+                        runDir.c_str());
             if (r.interrupted)
                 std::printf("checkpoint written: continue with granshear run --resume %s\n",
                             runDir.c_str());

@@ -2,6 +2,8 @@
 
 #include "io/AtomicFile.hpp"
 
+#include <cerrno>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -11,7 +13,7 @@
 namespace granshear {
 
 namespace {
-constexpr const char* kMagic = "granshear-checkpoint 1";
+constexpr const char* kMagic = "granshear-checkpoint 2";
 }
 
 double Checkpoint::get(const std::string& name) const {
@@ -24,6 +26,28 @@ const std::vector<double>& Checkpoint::array(const std::string& name) const {
     const auto it = numbers.find(name);
     if (it == numbers.end()) throw std::invalid_argument("checkpoint: '" + name + "' is missing");
     return it->second;
+}
+
+const std::vector<std::int64_t>& Checkpoint::integerArray(const std::string& name) const {
+    const auto it = integers.find(name);
+    if (it == integers.end()) throw std::invalid_argument("checkpoint: '" + name + "' is missing");
+    return it->second;
+}
+
+void CheckpointLoader::field(const std::string& n, std::vector<int>& v) {
+    v.clear();
+    for (std::int64_t x : c.integerArray(n)) {
+        if (x < INT32_MIN || x > INT32_MAX)
+            throw std::invalid_argument("checkpoint: '" + n + "' holds " + std::to_string(x) +
+                                        ", out of the range of an int");
+        v.push_back(static_cast<int>(x));
+    }
+}
+
+void CheckpointLoader::field(const std::string& n, std::int64_t& v) {
+    const auto& a = c.integerArray(n);
+    if (a.size() != 1) throw std::invalid_argument("checkpoint: '" + n + "' is not a scalar");
+    v = a[0];
 }
 
 const std::string& Checkpoint::text(const std::string& name) const {
@@ -41,6 +65,10 @@ void Checkpoint::write(const std::string& path) const {
             std::snprintf(buf, sizeof buf, "%a\n", v);
             out += buf;
         }
+    }
+    for (const auto& [name, values] : integers) {
+        out += "integers " + name + " " + std::to_string(values.size()) + "\n";
+        for (std::int64_t v : values) out += std::to_string(v) + "\n";
     }
     for (const auto& [name, t] : texts) {
         out += "text " + name + " " + std::to_string(t.size()) + "\n";
@@ -75,6 +103,17 @@ Checkpoint Checkpoint::read(const std::string& path) {
                 if (end == line.c_str()) fail("bad number in " + name);
             }
             c.numbers[name] = std::move(v);
+        } else if (kind == "integers") {
+            std::vector<std::int64_t> v(count);
+            for (std::int64_t& x : v) {
+                if (!std::getline(in, line)) fail("truncated in " + name);
+                char* end = nullptr;
+                errno = 0;
+                x = std::strtoll(line.c_str(), &end, 10);
+                if (end == line.c_str() || *end != '\0' || errno != 0)
+                    fail("bad integer in " + name);
+            }
+            c.integers[name] = std::move(v);
         } else if (kind == "text") {
             std::string t(count, '\0');
             if (!in.read(t.data(), static_cast<std::streamsize>(count)))

@@ -1,6 +1,10 @@
 #include "io/LammpsDump.hpp"
 
 #include "io/TextFields.hpp"
+#include "io/TypeRoles.hpp"
+#include "observe/OutputSchema.hpp"
+
+#include <cstdio>
 
 #include <algorithm>
 #include <stdexcept>
@@ -20,6 +24,27 @@ bool validBoundary(std::string_view b) {
 bool DumpFrame::isInteger(const std::string& c) {
     return c == "id" || c == "type" || c == "ix" || c == "iy" || c == "iz" || c == "mol" ||
            c == "proc";
+}
+
+std::string formatDumpFrame(const State& s, long step, double h) {
+    const bool walled = !s.box.periodicY;
+    const double dSmall = *std::min_element(s.diameter.begin(), s.diameter.end());
+    std::string o = "ITEM: TIMESTEP\n" + std::to_string(step) + "\nITEM: NUMBER OF ATOMS\n" +
+                    std::to_string(s.size()) + "\nITEM: BOX BOUNDS pp " + (walled ? "ff" : "pp") +
+                    " pp\n";
+    char buf[320];
+    std::snprintf(buf, sizeof buf, "0 %.17g\n%.17g %.17g\n-0.5 0.5\n", s.box.Lx, walled ? -h : 0.0,
+                  walled ? s.box.Ly + h : s.box.Ly);
+    o += buf;
+    o += "ITEM: ATOMS " + columnNames("dump.lammpstrj") + "\n";
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        std::snprintf(buf, sizeof buf, "%lld %d %.17g %.17g 0 %.17g %.17g %.17g %d %d\n",
+                      static_cast<long long>(s.id[i]),
+                      standardType(s.role[i], s.diameter[i] != dSmall), s.x[i], s.y[i], s.vx[i],
+                      s.vy[i], 0.5 * s.diameter[i], s.imageX[i], walled ? 0 : s.imageY[i]);
+        o += buf;
+    }
+    return o;
 }
 
 int DumpFrame::column(const std::string& name) const {

@@ -3,11 +3,19 @@
 /// Frames of a LAMMPS custom dump (`dump ... custom N file id type x y ...`): box bounds,
 /// boundary flags and named per-atom columns, read strictly (every number parses whole).
 
+#include "core/State.hpp"
+
 #include <cstdint>
 #include <string>
 #include <vector>
 
 namespace granshear {
+
+/// Columns of the frames granshear writes: `id type x y z vx vy radius ix iy` (types as in data
+/// files, SPEC §2b; positions wrapped into the box with image flags, so sheared positions
+/// unwrap as x + ix·L_x, in OVITO too), at full precision. Walled frames have y bounds
+/// [−h, L_y + h) and flags `pp ff pp`.
+std::string formatDumpFrame(const State& state, long step, double h);
 
 struct DumpFrame {
     std::int64_t step = 0;

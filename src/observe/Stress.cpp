@@ -1,5 +1,7 @@
 #include "observe/Stress.hpp"
 
+#include "observe/OutputSchema.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -91,7 +93,7 @@ void ProfileAccumulator::add(const State& s, const Result& r) {
 }
 
 std::string ProfileAccumulator::csv() const {
-    std::string out = "bin,y_lower,y_center,height,vx_mean,phi,sigma_xy\n";
+    std::string out = csvHeader("profiles.csv");
     const double n = samples_ > 0 ? static_cast<double>(samples_) : 1.0;
     char buf[256];
     for (std::size_t b = 0; b < vx.size(); ++b) {
@@ -102,6 +104,23 @@ std::string ProfileAccumulator::csv() const {
         out += buf;
     }
     return out;
+}
+
+std::vector<double> ProfileAccumulator::save() const {
+    std::vector<double> v{static_cast<double>(samples_)};
+    for (const auto* a : {&vx, &phi, &sigmaXY}) v.insert(v.end(), a->begin(), a->end());
+    return v;
+}
+
+void ProfileAccumulator::restore(const std::vector<double>& v) {
+    const std::size_t n = vx.size();
+    if (v.size() != 1 + 3 * n || !(v[0] >= 0.0 && v[0] == std::floor(v[0])))
+        throw std::invalid_argument("checkpoint: profiles do not match " + std::to_string(n) +
+                                    " stress bins");
+    samples_ = static_cast<long>(v[0]);
+    std::size_t k = 1;
+    for (auto* a : {&vx, &phi, &sigmaXY})
+        for (double& x : *a) x = v[k++];
 }
 
 } // namespace granshear

@@ -57,11 +57,14 @@ public:
     /// `r` must carry diskVirialXY.
     void add(const State& s, const Result& r);
     long samples() const { return samples_; }
-    void setSamples(long n) { samples_ = n; }
     std::string csv() const;
+    /// The running sums and the sample count, for checkpoints; restore() takes them back and
+    /// throws std::invalid_argument when they are not this accumulator's.
+    std::vector<double> save() const;
+    void restore(const std::vector<double>& saved);
 
-    std::vector<double> vx, phi, sigmaXY; ///< running sums
 private:
+    std::vector<double> vx, phi, sigmaXY; ///< running sums
     StressBins bins_;
     long samples_ = 0;
 };

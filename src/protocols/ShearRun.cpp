@@ -5,8 +5,13 @@
 #include "io/AtomicFile.hpp"
 #include "io/Checkpoint.hpp"
 #include "io/DataFile.hpp"
+#include "io/LammpsDump.hpp"
+#include "io/StreamedFile.hpp"
 #include "observe/BlockAverage.hpp"
+#include "observe/OutputSchema.hpp"
+#include "observe/RunSummary.hpp"
 #include "observe/Stress.hpp"
+#include "protocols/StopCriterion.hpp"
 
 #include <nlohmann/json.hpp>
 #include <toml++/toml.h>
@@ -62,36 +67,14 @@ double kineticBulk(const State& s) {
     return k;
 }
 
-std::string dumpFrame(const State& s, long step, double h) {
-    std::ostringstream o;
-    const bool walled = !s.box.periodicY;
-    const double dSmall = *std::min_element(s.diameter.begin(), s.diameter.end());
-    o << "ITEM: TIMESTEP\n"
-      << step << "\nITEM: NUMBER OF ATOMS\n"
-      << s.size() << "\nITEM: BOX BOUNDS pp " << (walled ? "ff" : "pp") << " pp\n";
-    char buf[256];
-    std::snprintf(buf, sizeof buf, "0 %.17g\n%.17g %.17g\n-0.5 0.5\n", s.box.Lx, walled ? -h : 0.0,
-                  walled ? s.box.Ly + h : s.box.Ly);
-    o << buf << "ITEM: ATOMS id type x y z vx vy radius\n";
-    for (std::size_t i = 0; i < s.size(); ++i) {
-        const int size = s.diameter[i] == dSmall ? 0 : 1;
-        const int type = (s.role[i] == Role::Bulk ? 1 : s.role[i] == Role::Bottom ? 3 : 5) + size;
-        std::snprintf(buf, sizeof buf, "%lld %d %.17g %.17g 0 %.17g %.17g %.17g\n",
-                      static_cast<long long>(s.id[i]), type, s.x[i], s.y[i], s.vx[i], s.vy[i],
-                      0.5 * s.diameter[i]);
-        o << buf;
-    }
-    return o.str();
-}
-
-nlohmann::json meanJson(const MeanError& m) {
-    return {{"mean", m.mean}, {"error", m.error}, {"samples", m.samples}};
-}
-
-/// The state of one run between steps, so that it can be checkpointed and resumed.
+/// The state of one run between steps, so that it can be checkpointed and resumed. Its parts:
+/// the integrator and engine, the sampler (StressSample → timeseries.csv, running averages,
+/// profiles), the dump, the stop criterion, and the checkpoint's one field list (visit).
 class ShearRunner {
 public:
-    ShearRunner(const Scene& sc, std::string dir) : sc_(sc), dir_(std::move(dir)) {}
+    ShearRunner(const Scene& sc, std::string dir)
+        : sc_(sc), dir_(std::move(dir)),
+          stop_(sc.shear.stopWindow, sc.shear.stopStrain, sc.shear.flowStrain) {}
 
     /// Checks everything, then writes scene.toml and packing.data and computes first forces.
     void begin(const PreparedPacking& pk);
@@ -103,7 +86,10 @@ private:
     void sample();
     /// Empty when the state is sound; else what went wrong, where, and the likely cause.
     std::string instability(const StressSample& m) const;
-    Checkpoint checkpoint() const;
+    /// Every field of the checkpoint, once, for saving and loading alike.
+    template <class Archive>
+    void visit(Archive& a);
+    void writeCheckpoint();
     void writeOutputs(const std::string& status);
     [[noreturn]] void refuse(const std::string& what) const {
         throw SceneError(sc_.source + ": " + what);
@@ -113,7 +99,7 @@ private:
     std::string dir_;
     State s_;
     PackingInfo info_;
-    nlohmann::json packingJson_;
+    std::string packingJson_; ///< provenance, geometry and quench of the packing (JSON text)
     std::unique_ptr<Engine> engine_;
     std::unique_ptr<VelocityVerlet> vv_;
     std::unique_ptr<StressBins> bins_;
@@ -122,18 +108,18 @@ private:
     double dtBound_ = 0.0;
     std::string failure_;
     double x0_ = 0.0, k0_ = 0.0, u0_ = 0.0, secondsBefore_ = 0.0, seconds_ = 0.0;
-    std::string series_, dump_;
-    std::vector<double> sigma_, sigmaYX_, pressure_, top_, bottom_;
-    // Mode force: (time, strain) of every sample from t = 0, for the stop criterion.
-    std::vector<double> times_, strains_;
+    StreamedFile series_, dump_;
+    BlockAccumulator sigma_, sigmaYX_, pressure_, top_, bottom_;
+    StopCriterion stop_;
     std::string outcome_; ///< mode force: "stopped" | "flowing" | "undecided" once decided
-    /// Applies SPEC §5's stop criterion after the sample at `time`, `strain`.
-    void judge(double time, double strain);
+    std::string verdict_; ///< the outcome, or the momentum balance's verdict
+    // What the checkpoint carries of the engine and integrator, between visit() and use.
+    std::vector<double> engineState_, profileState_;
+    VelocityVerlet::Memory vvMemory_;
+    std::int64_t seriesBytes_ = 0, dumpBytes_ = 0;
 };
 
 const Request kSample{.energy = true, .virial = true, .contacts = true, .diskVirial = true};
-const char* kSeriesHeader = "step,time,strain,top_x,top_vx,sigma,sigma_yx,pressure,top_wall_stress,"
-                            "bottom_wall_stress,kinetic,potential,contacts\n";
 
 void ShearRunner::setUp() {
     const RunSpec& run = sc_.run;
@@ -195,31 +181,33 @@ void ShearRunner::begin(const PreparedPacking& pk) {
         if (pk.seed) sc_.packing.seed = *pk.seed;
     }
     const PackingDiagnostics& d = pk.diagnostics;
-    packingJson_ = {
-        {"provenance",
-         {{"from", pk.from.empty() ? nlohmann::json(nullptr) : nlohmann::json(pk.from)},
-          {"sha256", pk.sha256.empty() ? nlohmann::json(nullptr) : nlohmann::json(pk.sha256)},
-          {"seed", pk.seed ? nlohmann::json(*pk.seed) : nlohmann::json(nullptr)}}},
-        {"geometry",
-         {{"N0_target", sc_.packing.N0},
-          {"N_bulk", pk.nBulk},
-          {"N_top", pk.nTop},
-          {"N_bottom", pk.nBottom},
-          {"Lx", s_.box.Lx},
-          {"Ly", s_.box.Ly},
-          {"h", pk.h},
-          {"phi_quench_box", pk.phiQuench},
-          {"phi_bulk", pk.phiBulk}}},
-        {"quench",
-         {{"method", pk.quench.method},
-          {"converged", pk.quench.converged},
-          {"iterations", pk.quench.iterations},
-          {"energy", d.energy},
-          {"max_force", d.maxForce},
-          {"pressure", d.pressure},
-          {"contact_number", d.contactNumber},
-          {"rattlers", d.rattlers},
-          {"unjammed", d.unjammed}}}};
+    packingJson_ =
+        nlohmann::json{
+            {"provenance",
+             {{"from", pk.from.empty() ? nlohmann::json(nullptr) : nlohmann::json(pk.from)},
+              {"sha256", pk.sha256.empty() ? nlohmann::json(nullptr) : nlohmann::json(pk.sha256)},
+              {"seed", pk.seed ? nlohmann::json(*pk.seed) : nlohmann::json(nullptr)}}},
+            {"geometry",
+             {{"N0_target", sc_.packing.N0},
+              {"N_bulk", pk.nBulk},
+              {"N_top", pk.nTop},
+              {"N_bottom", pk.nBottom},
+              {"Lx", s_.box.Lx},
+              {"Ly", s_.box.Ly},
+              {"h", pk.h},
+              {"phi_quench_box", pk.phiQuench},
+              {"phi_bulk", pk.phiBulk}}},
+            {"quench",
+             {{"method", pk.quench.method},
+              {"converged", pk.quench.converged},
+              {"iterations", pk.quench.iterations},
+              {"energy", d.energy},
+              {"max_force", d.maxForce},
+              {"pressure", d.pressure},
+              {"contact_number", d.contactNumber},
+              {"rattlers", d.rattlers},
+              {"unjammed", d.unjammed}}}}
+            .dump();
     setUp(); // every check before anything is written
     std::filesystem::create_directories(dir_);
     writeFileAtomically(dir_ + "/scene.toml", sceneToToml(sc_));
@@ -228,109 +216,115 @@ void ShearRunner::begin(const PreparedPacking& pk) {
     x0_ = topX(s_);
     k0_ = kineticBulk(s_);
     u0_ = vv_->result().potentialEnergy;
-    series_ = kSeriesHeader;
-    if (sc_.shear.mode == ShearSpec::Mode::Force) times_ = strains_ = {0.0};
+    series_.create(dir_ + "/timeseries.csv");
+    series_.append(csvHeader("timeseries.csv"));
+    if (sc_.run.dumpEvery > 0) {
+        dump_.create(dir_ + "/dump.lammpstrj");
+        dump_.append(formatDumpFrame(s_, 0, info_.h));
+    }
+    if (sc_.shear.mode == ShearSpec::Mode::Force) stop_.judge(0.0, 0.0);
 }
 
-Checkpoint ShearRunner::checkpoint() const {
+template <class Archive>
+void ShearRunner::visit(Archive& a) {
+    a.field("state.x", s_.x);
+    a.field("state.y", s_.y);
+    a.field("state.vx", s_.vx);
+    a.field("state.vy", s_.vy);
+    a.field("state.imageX", s_.imageX);
+    a.field("state.imageY", s_.imageY);
+    a.field("state.diameter", s_.diameter);
+    a.field("state.mass", s_.mass);
+    a.field("state.id", s_.id);
+    a.custom(
+        "state.role",
+        [&] {
+            std::vector<double> v;
+            for (Role r : s_.role) v.push_back(static_cast<double>(r));
+            return v;
+        },
+        [&](const std::vector<double>& v) {
+            s_.role.clear();
+            for (double r : v) {
+                if (r != 0.0 && r != 1.0 && r != 2.0)
+                    throw std::invalid_argument("checkpoint: state.role holds " +
+                                                std::to_string(r));
+                s_.role.push_back(static_cast<Role>(static_cast<int>(r)));
+            }
+        });
+    a.custom(
+        "box",
+        [&] {
+            return std::vector<double>{s_.box.Lx, s_.box.Ly, s_.box.periodicY ? 1.0 : 0.0};
+        },
+        [&](const std::vector<double>& b) {
+            s_.box = Box{b.at(0), b.at(1), b.at(2) != 0.0};
+        });
+    a.field("engine", engineState_);
+    a.field("vv.fx", vvMemory_.result.fx);
+    a.field("vv.fy", vvMemory_.result.fy);
+    a.field("vv.power", vvMemory_.result.dampingPower);
+    a.field("vv.topVelocity", vvMemory_.topVelocity);
+    a.field("vv.steps", vvMemory_.steps);
+    a.field("vv.work", vvMemory_.budget.workByTop);
+    a.field("vv.dissipated", vvMemory_.budget.dissipated);
+    a.field("vv.constraintWork", vvMemory_.budget.workByConstraint);
+    a.field("x0", x0_);
+    a.field("k0", k0_);
+    a.field("u0", u0_);
+    a.field("seconds", seconds_);
+    std::int64_t N0 = info_.N0;
+    a.field("info.N0", N0);
+    info_.N0 = N0;
+    a.field("info.h", info_.h);
+    a.field("info.phi", info_.phi);
+    std::vector<std::int64_t> seed;
+    if (info_.seed) seed = {static_cast<std::int64_t>(*info_.seed)};
+    a.field("info.seed", seed); // empty: the packing records none
+    info_.seed = seed.empty() ? std::nullopt
+                              : std::optional<std::uint64_t>(static_cast<std::uint64_t>(seed[0]));
+    a.field("packing", packingJson_);
+    for (auto [name, acc] : {std::pair{"mean.sigma", &sigma_},
+                             {"mean.sigmaYX", &sigmaYX_},
+                             {"mean.pressure", &pressure_},
+                             {"mean.top", &top_},
+                             {"mean.bottom", &bottom_}})
+        a.custom(
+            name, [acc = acc] { return acc->save(); },
+            [acc = acc](const std::vector<double>& v) { acc->restore(v); });
+    a.field("profiles", profileState_);
+    a.custom(
+        "stop", [&] { return stop_.save(); },
+        [&](const std::vector<double>& v) { stop_.restore(v); });
+    a.field("timeseries.bytes", seriesBytes_);
+    a.field("dump.bytes", dumpBytes_);
+}
+
+void ShearRunner::writeCheckpoint() {
+    // The streamed files first: the checkpoint records how long they were when it was taken.
+    seriesBytes_ = static_cast<std::int64_t>(series_.sync());
+    dumpBytes_ = dump_.isOpen() ? static_cast<std::int64_t>(dump_.sync()) : 0;
+    engineState_ = engine_->internalState();
+    vvMemory_ = vv_->memory();
+    profileState_ = profiles_->save();
     Checkpoint c;
-    auto ints = [](const auto& v) { return std::vector<double>(v.begin(), v.end()); };
-    c.numbers["state.x"] = s_.x;
-    c.numbers["state.y"] = s_.y;
-    c.numbers["state.vx"] = s_.vx;
-    c.numbers["state.vy"] = s_.vy;
-    c.numbers["state.imageX"] = ints(s_.imageX);
-    c.numbers["state.imageY"] = ints(s_.imageY);
-    c.numbers["state.diameter"] = s_.diameter;
-    c.numbers["state.mass"] = s_.mass;
-    std::vector<double> roles;
-    for (Role r : s_.role) roles.push_back(static_cast<double>(r));
-    c.numbers["state.role"] = roles;
-    std::string ids;
-    for (std::int64_t id : s_.id) ids += std::to_string(id) + " ";
-    c.texts["state.id"] = ids;
-    c.numbers["box"] = {s_.box.Lx, s_.box.Ly, s_.box.periodicY ? 1.0 : 0.0};
-    c.numbers["engine"] = engine_->internalState();
-    const VelocityVerlet::Memory m = vv_->memory();
-    c.numbers["vv.fx"] = m.result.fx;
-    c.numbers["vv.fy"] = m.result.fy;
-    c.put("vv.power", m.result.dampingPower);
-    c.put("vv.topVelocity", m.topVelocity);
-    c.put("vv.steps", static_cast<double>(m.steps));
-    c.put("vv.work", m.budget.workByTop);
-    c.put("vv.dissipated", m.budget.dissipated);
-    c.put("vv.constraintWork", m.budget.workByConstraint);
-    c.put("x0", x0_);
-    c.put("k0", k0_);
-    c.put("u0", u0_);
-    c.put("seconds", seconds_);
-    c.numbers["info"] = {static_cast<double>(info_.N0), info_.h, info_.phi};
-    c.texts["info.seed"] = info_.seed ? std::to_string(*info_.seed) : "none";
-    c.numbers["sigma"] = sigma_;
-    c.numbers["sigmaYX"] = sigmaYX_;
-    c.numbers["pressure"] = pressure_;
-    c.numbers["top"] = top_;
-    c.numbers["bottom"] = bottom_;
-    c.numbers["profile.vx"] = profiles_->vx;
-    c.numbers["profile.phi"] = profiles_->phi;
-    c.numbers["profile.sigma"] = profiles_->sigmaXY;
-    c.put("profile.samples", static_cast<double>(profiles_->samples()));
-    c.numbers["stop.times"] = times_;
-    c.numbers["stop.strains"] = strains_;
-    c.texts["timeseries"] = series_;
-    c.texts["dump"] = dump_;
-    c.texts["packing"] = packingJson_.dump();
-    return c;
+    CheckpointSaver saver{c};
+    visit(saver);
+    c.write(dir_ + "/checkpoint.txt");
 }
 
 void ShearRunner::resume(const Checkpoint& c) {
-    const auto& box = c.array("box");
-    s_.box = Box{box.at(0), box.at(1), box.at(2) != 0.0};
-    s_.x = c.array("state.x");
-    s_.y = c.array("state.y");
-    s_.vx = c.array("state.vx");
-    s_.vy = c.array("state.vy");
-    s_.diameter = c.array("state.diameter");
-    s_.mass = c.array("state.mass");
-    for (double v : c.array("state.imageX")) s_.imageX.push_back(static_cast<int>(v));
-    for (double v : c.array("state.imageY")) s_.imageY.push_back(static_cast<int>(v));
-    for (double v : c.array("state.role"))
-        s_.role.push_back(static_cast<Role>(static_cast<int>(v)));
-    {
-        std::istringstream ids(c.text("state.id"));
-        for (long long id; ids >> id;) s_.id.push_back(id);
-    }
-    const auto& info = c.array("info");
-    info_ = PackingInfo{static_cast<long>(info.at(0)), info.at(1), info.at(2), std::nullopt};
-    if (c.text("info.seed") != "none") info_.seed = std::stoull(c.text("info.seed"));
-    packingJson_ = nlohmann::json::parse(c.text("packing"));
-    setUp();
-    engine_->restoreInternalState(s_, c.array("engine"));
-    VelocityVerlet::Memory m;
-    m.result.fx = c.array("vv.fx");
-    m.result.fy = c.array("vv.fy");
-    m.result.dampingPower = c.get("vv.power");
-    m.topVelocity = c.get("vv.topVelocity");
-    m.steps = static_cast<long>(c.get("vv.steps"));
-    m.budget = {c.get("vv.work"), c.get("vv.dissipated"), c.get("vv.constraintWork")};
-    vv_->resume(s_, m);
-    x0_ = c.get("x0");
-    k0_ = c.get("k0");
-    u0_ = c.get("u0");
-    secondsBefore_ = seconds_ = c.get("seconds");
-    sigma_ = c.array("sigma");
-    sigmaYX_ = c.array("sigmaYX");
-    pressure_ = c.array("pressure");
-    top_ = c.array("top");
-    bottom_ = c.array("bottom");
-    profiles_->vx = c.array("profile.vx");
-    profiles_->phi = c.array("profile.phi");
-    profiles_->sigmaXY = c.array("profile.sigma");
-    profiles_->setSamples(static_cast<long>(c.get("profile.samples")));
-    times_ = c.array("stop.times");
-    strains_ = c.array("stop.strains");
-    series_ = c.text("timeseries");
-    dump_ = c.text("dump");
+    CheckpointLoader loader{c};
+    s_.id.clear();
+    visit(loader);
+    setUp(); // on the loaded state; then what the checkpoint holds of the parts it built
+    profiles_->restore(profileState_);
+    engine_->restoreInternalState(s_, engineState_);
+    vv_->resume(s_, vvMemory_);
+    secondsBefore_ = seconds_;
+    series_.resumeAt(dir_ + "/timeseries.csv", static_cast<std::uint64_t>(seriesBytes_));
+    if (sc_.run.dumpEvery > 0)
+        dump_.resumeAt(dir_ + "/dump.lammpstrj", static_cast<std::uint64_t>(dumpBytes_));
 }
 
 std::string ShearRunner::instability(const StressSample& m) const {
@@ -380,30 +374,15 @@ void ShearRunner::sample() {
                   vv_->steps(), vv_->time(), gamma, topX(s_), vv_->topVelocity(), m.sigma,
                   m.sigmaYX, m.pressure, m.topWall, m.bottomWall, m.kinetic, m.potential,
                   m.contacts);
-    series_ += row;
-    if (sc_.shear.mode == ShearSpec::Mode::Force) judge(vv_->time(), gamma);
+    series_.append(row);
+    if (sc_.shear.mode == ShearSpec::Mode::Force) outcome_ = stop_.judge(vv_->time(), gamma);
     if (gamma < sc_.run.averageFrom) return;
-    sigma_.push_back(m.sigma);
-    sigmaYX_.push_back(m.sigmaYX);
-    pressure_.push_back(m.pressure);
-    top_.push_back(m.topWall);
-    bottom_.push_back(m.bottomWall);
+    sigma_.add(m.sigma);
+    sigmaYX_.add(m.sigmaYX);
+    pressure_.add(m.pressure);
+    top_.add(m.topWall);
+    bottom_.add(m.bottomWall);
     profiles_->add(s_, vv_->result());
-}
-
-void ShearRunner::judge(double time, double strain) {
-    times_.push_back(time);
-    strains_.push_back(strain);
-    const ShearSpec& sh = sc_.shear;
-    if (std::abs(strain) >= sh.flowStrain) {
-        outcome_ = "flowing";
-        return;
-    }
-    // The latest sample at least stopWindow before this one (times_ starts with t = 0).
-    const auto after = std::upper_bound(times_.begin(), times_.end(), time - sh.stopWindow);
-    if (after == times_.begin()) return;
-    const double then = strains_[static_cast<std::size_t>(after - times_.begin()) - 1];
-    if (std::abs(strain - then) < sh.stopStrain) outcome_ = "stopped";
 }
 
 RunReport ShearRunner::loop(const RunControl& control) {
@@ -420,18 +399,19 @@ RunReport ShearRunner::loop(const RunControl& control) {
         const long step = vv_->steps() + 1;
         const bool sampling = step % run.sampleEvery == 0 || step == nSteps_;
         vv_->step(s_, sampling ? kSample : Request{});
-        if (run.dumpEvery > 0 && step % run.dumpEvery == 0) dump_ += dumpFrame(s_, step, info_.h);
+        if (run.dumpEvery > 0 && step % run.dumpEvery == 0)
+            dump_.append(formatDumpFrame(s_, step, info_.h));
         if (sampling) sample();
         if (!outcome_.empty()) break;
         if (!failure_.empty()) {
-            checkpoint().write(dir_ + "/checkpoint.txt");
+            writeCheckpoint();
             break;
         }
         const auto now = std::chrono::steady_clock::now();
         seconds_ = secondsBefore_ + std::chrono::duration<double>(now - t0).count();
         interrupted = stopRequested || (control.stopAfterStep > 0 && step >= control.stopAfterStep);
         if (interrupted || (run.checkpointEvery > 0 && step % run.checkpointEvery == 0))
-            checkpoint().write(dir_ + "/checkpoint.txt");
+            writeCheckpoint();
         if (interrupted) break;
         if (showProgress && now - lastProgress > std::chrono::milliseconds(500)) {
             lastProgress = now;
@@ -455,7 +435,9 @@ RunReport ShearRunner::loop(const RunControl& control) {
     rep.steps = vv_->steps();
     rep.seconds = seconds_;
     rep.interrupted = interrupted;
-    rep.meanSigma = blockAverage(sigma_).mean;
+    rep.meanSigma = sigma_.result().mean;
+    rep.sampled = sigma_.samples() > 0;
+    rep.verdict = verdict_;
     return rep;
 }
 
@@ -466,25 +448,15 @@ void ShearRunner::writeOutputs(const std::string& status) {
     const EnergyBudget& eb = vv_->energyBudget();
     const double residual = eb.workSupplied() - eb.dissipated - (dK + dU);
 
-    const MeanError mSigma = blockAverage(sigma_), mTop = blockAverage(top_),
-                    mBottom = blockAverage(bottom_);
-    nlohmann::json balance;
-    if (!s_.box.periodicY && sc_.shear.mode != ShearSpec::Mode::None && mTop.samples > 1) {
-        const double walls = 2.0 * std::hypot(mTop.error, mBottom.error);
-        const double bulk =
-            2.0 * std::hypot(mSigma.error, 0.5 * std::hypot(mTop.error, mBottom.error));
-        const bool wallsAgree = std::abs(mTop.mean - mBottom.mean) <= walls;
-        const bool bulkAgrees = std::abs(mSigma.mean - 0.5 * (mTop.mean + mBottom.mean)) <= bulk;
-        balance = {
-            {"steady", wallsAgree && bulkAgrees},
-            {"walls_differ_by", mTop.mean - mBottom.mean},
-            {"walls_allowed", walls},
-            {"bulk_minus_walls", mSigma.mean - 0.5 * (mTop.mean + mBottom.mean)},
-            {"bulk_allowed", bulk},
-            {"verdict", wallsAgree && bulkAgrees
-                            ? "steady: wall stresses agree with each other and the bulk"
-                            : "NOT steady: wall stresses disagree beyond two standard errors"}};
-    }
+    const MeanError mSigma = sigma_.result(), mTop = top_.result(), mBottom = bottom_.result();
+    const nlohmann::json balance = !s_.box.periodicY && sc_.shear.mode != ShearSpec::Mode::None
+                                       ? momentumBalance(mSigma, mTop, mBottom)
+                                       : nlohmann::json();
+    verdict_ = !outcome_.empty()       ? outcome_
+               : balance.is_object()   ? balance["verdict"].get<std::string>()
+               : sigma_.samples() == 0 ? "no samples in the averaging window"
+                                       : "";
+    const nlohmann::json packing = nlohmann::json::parse(packingJson_);
     nlohmann::json sceneJson;
     {
         std::ostringstream js;
@@ -492,7 +464,7 @@ void ShearRunner::writeOutputs(const std::string& status) {
         sceneJson = nlohmann::json::parse(js.str());
     }
     const long steps = vv_->steps();
-    nlohmann::json summary = {
+    nlohmann::json summary = nlohmann::json{
         {"status", status},
         {"failure", failure_},
         {"program",
@@ -501,22 +473,21 @@ void ShearRunner::writeOutputs(const std::string& status) {
           {"git_commit", GRANSHEAR_GIT_COMMIT}}},
         {"scene", sceneJson},
         {"seed", info_.seed ? nlohmann::json(*info_.seed) : nlohmann::json(nullptr)},
-        {"provenance", packingJson_["provenance"]},
-        {"geometry", packingJson_["geometry"]},
-        {"quench", packingJson_["quench"]},
-        {"window",
-         {{"from_strain", sc_.run.averageFrom}, {"samples", static_cast<long>(sigma_.size())}}},
+        {"provenance", packing["provenance"]},
+        {"geometry", packing["geometry"]},
+        {"quench", packing["quench"]},
+        {"window", {{"from_strain", sc_.run.averageFrom}, {"samples", sigma_.samples()}}},
         {"means",
          {{"sigma", meanJson(mSigma)},
-          {"sigma_yx", meanJson(blockAverage(sigmaYX_))},
-          {"pressure", meanJson(blockAverage(pressure_))},
+          {"sigma_yx", meanJson(sigmaYX_.result())},
+          {"pressure", meanJson(pressure_.result())},
           {"top_wall_stress", meanJson(mTop)},
           {"bottom_wall_stress", meanJson(mBottom)}}},
         {"momentum_balance", balance},
         {"outcome", outcome_.empty() ? nlohmann::json()
                                      : nlohmann::json{{"verdict", outcome_},
-                                                      {"strain", strains_.back()},
-                                                      {"time", times_.back()},
+                                                      {"strain", stop_.lastStrain()},
+                                                      {"time", stop_.lastTime()},
                                                       {"stop_window", sc_.shear.stopWindow},
                                                       {"stop_strain", sc_.shear.stopStrain},
                                                       {"flow_strain", sc_.shear.flowStrain}}},
@@ -535,10 +506,13 @@ void ShearRunner::writeOutputs(const std::string& status) {
           {"list_builds", engine_->rebuildCount()},
           {"engine", sc_.run.engine}}}};
 
-    writeFileAtomically(dir_ + "/timeseries.csv", series_);
+    // The streamed files are synced before the summary that vouches for them is written.
+    const bool whole = status == "complete";
+    summary["streamed"] = {{"timeseries.csv", {{"bytes", series_.sync()}, {"complete", whole}}}};
+    if (dump_.isOpen())
+        summary["streamed"]["dump.lammpstrj"] = {{"bytes", dump_.sync()}, {"complete", whole}};
     writeFileAtomically(dir_ + "/profiles.csv", profiles_->csv());
     writeDataFile(dir_ + "/final.data", s_, info_);
-    if (!dump_.empty()) writeFileAtomically(dir_ + "/dump.lammpstrj", dump_);
     writeFileAtomically(dir_ + "/summary.json", summary.dump(2) + "\n");
 }
 

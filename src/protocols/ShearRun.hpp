@@ -3,7 +3,9 @@
 /// One run of a scene: shear a prepared packing (SPEC §3), sample the stresses (SPEC §4) and
 /// write the run directory: scene.toml (as run, defaults filled in), packing.data,
 /// final.data, timeseries.csv, profiles.csv, summary.json, and dump.lammpstrj when asked.
-/// Each file appears whole or not at all. Checkpoints (checkpoint.txt) are written every
+/// timeseries.csv and dump.lammpstrj are streamed (appended as the run goes, synced at each
+/// checkpoint, cut back to the checkpoint's length on resume); every other file appears whole
+/// or not at all. Checkpoints (checkpoint.txt) are written every
 /// run.checkpoint_every steps and on SIGINT/SIGTERM; resuming from one continues the time
 /// series bit for bit as if the run had never stopped.
 
@@ -30,7 +32,9 @@ struct RunReport {
     long steps = 0;       ///< steps done in total (including before a resume)
     double seconds = 0.0; ///< wall clock of the stepping, in total
     bool interrupted = false;
-    double meanSigma = 0.0; ///< over the averaging window
+    double meanSigma = 0.0; ///< over the averaging window (meaningless when !sampled)
+    bool sampled = false;   ///< the averaging window holds samples
+    std::string verdict;    ///< mode force's outcome, or the momentum balance's verdict
 };
 
 struct RunControl {

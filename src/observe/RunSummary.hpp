@@ -1,0 +1,22 @@
+#pragma once
+/// \file RunSummary.hpp
+/// What summary.json says of a run's averages: each mean with its block-averaged error and
+/// sample count (absent, never 0 ± 0, without samples), and SPEC §5's momentum balance — in
+/// steady shear the top and bottom wall stresses agree with each other and with the bulk Σ.
+
+#include "observe/BlockAverage.hpp"
+
+#include <nlohmann/json.hpp>
+
+namespace granshear {
+
+/// {"mean", "error", "samples"}; mean and error are null when there are no samples.
+nlohmann::json meanJson(const MeanError& m);
+
+/// The balance within two combined standard errors: {"steady", "walls_differ_by",
+/// "walls_allowed", "bulk_minus_walls", "bulk_allowed", "verdict"}; null with fewer than 2
+/// samples of the wall stresses.
+nlohmann::json momentumBalance(const MeanError& sigma, const MeanError& top,
+                               const MeanError& bottom);
+
+} // namespace granshear
