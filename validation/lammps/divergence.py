@@ -83,7 +83,7 @@ def main():
             subprocess.run([granshear, "run", path, "--from", start, "-o", os.path.join(cdir, engine)],
                            check=True, stdout=subprocess.DEVNULL)
             ours[engine] = read_dump(os.path.join(cdir, engine, "dump.lammpstrj"),
-                                     ["type", "x", "y", "z", "vx", "vy", "radius"])
+                                     ["type", "x", "y", "z", "vx", "vy", "radius", "ix", "iy"])
 
         def distance(a, b):
             d = 0.0
