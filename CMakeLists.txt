@@ -73,6 +73,7 @@ target_link_libraries(granshear_dynamics PUBLIC granshear_reference granshear_ce
 # Scenes, files and the run protocols built on them.
 add_library(granshear_protocols STATIC
   src/scene/Scene.cpp
+  src/scene/SceneSchema.cpp
   src/io/AtomicFile.cpp
   src/io/TextFields.cpp
   src/io/TypeRoles.cpp

@@ -8,7 +8,11 @@
 #include "quench/Minimizer.hpp"
 #include "quench/Placement.hpp"
 #include "scene/Scene.hpp"
+#include "scene/SceneSchema.hpp"
 
+#include <nlohmann/json.hpp>
+
+#include <bit>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -61,6 +65,157 @@ TEST(Scene, RefusesBadInputNamingKeyAndRange) {
     expectRefusal("[packing]\nwalls = false\n", "needs walls");
     expectRefusal("[packing\nN0 = 3\n", "malformed TOML");
     EXPECT_THROW(loadScene("/nonexistent/scene.toml"), SceneError);
+}
+
+// The scene schema: one table drives the parser, the printer and `scene --schema`.
+
+/// Whether two scenes give every schema key the same value (doubles compared bit for bit).
+::testing::AssertionResult sameScene(const Scene& a, const Scene& b) {
+    for (const auto& k : sceneSchema()) {
+        const auto va = k.get(a), vb = k.get(b);
+        const auto* da = std::get_if<double>(&va);
+        const bool same = da ? std::bit_cast<std::uint64_t>(*da) ==
+                                   std::bit_cast<std::uint64_t>(std::get<double>(vb))
+                             : va == vb;
+        if (!same || k.isSet(a) != k.isSet(b))
+            return ::testing::AssertionFailure() << "[" << k.table << "] " << k.name << " differs";
+    }
+    if (a.packing.seedKnown != b.packing.seedKnown)
+        return ::testing::AssertionFailure() << "seedKnown differs";
+    return ::testing::AssertionSuccess();
+}
+
+/// A value the key allows: anywhere in a real's range (any exponent for an unbounded end).
+SceneKey::Value genAllowed(const SceneKey& k) {
+    using Type = SceneKey::Type;
+    switch (k.type) {
+    case Type::Real: {
+        double v;
+        if (std::isfinite(k.lo) && std::isfinite(k.hi)) {
+            const double u = std::ldexp(double(*rc::gen::arbitrary<std::uint64_t>() >> 11), -53);
+            v = k.lo + u * (k.hi - k.lo);
+        } else {
+            const double mant =
+                1.0 + std::ldexp(double(*rc::gen::arbitrary<std::uint64_t>() >> 11), -53);
+            v = std::ldexp(mant, *rc::gen::inRange(-60, 60));
+            if (!std::isfinite(k.lo) && *rc::gen::arbitrary<bool>()) v = -v;
+            if (std::isfinite(k.lo)) v += k.lo;
+        }
+        if ((k.loOpen && v <= k.lo) || v < k.lo || (k.hiOpen && v >= k.hi) || v > k.hi)
+            v = k.hi; // the closed upper end (every bounded real range here has one)
+        return v;
+    }
+    case Type::Integer:
+        return *rc::gen::inRange<std::int64_t>(k.intLo,
+                                               k.intHi == INT64_MAX ? k.intHi : k.intHi + 1);
+    case Type::Boolean:
+        return *rc::gen::arbitrary<bool>();
+    case Type::String:
+        if (!k.choices.empty()) return *rc::gen::elementOf(k.choices);
+        // Any text a path may hold, quotes, backslashes and control characters included.
+        return *rc::gen::container<std::string>(rc::gen::inRange<char>(1, 127));
+    }
+    return {};
+}
+
+TEST(SceneSchema, EveryValidSceneRoundTripsExactly) {
+    EXPECT_TRUE(rc::check([] {
+        Scene s;
+        for (const auto& k : sceneSchema()) k.set(s, genAllowed(k));
+        // The rules across keys: a moving top needs walls, the profile needs a moving top,
+        // and a run ends at either a strain (velocity mode only) or a time.
+        if (s.shear.mode != ShearSpec::Mode::None) s.packing.walls = true;
+        if (s.shear.mode == ShearSpec::Mode::None) s.shear.linearProfile = false;
+        if (s.shear.mode != ShearSpec::Mode::Velocity || *rc::gen::arbitrary<bool>())
+            s.run.strain = 0.0;
+        else
+            s.run.time = 0.0;
+        const std::string text = sceneToToml(s);
+        const Scene back = parseScene(text, "round");
+        RC_ASSERT(sameScene(s, back));
+        RC_ASSERT(sceneToToml(back) == text);
+    }));
+}
+
+TEST(SceneSchema, DefaultSceneNamesEveryKeyInDeclarationOrderWithUnits) {
+    const std::string text = defaultSceneText();
+    std::size_t at = 0;
+    std::string table;
+    for (const auto& k : sceneSchema()) {
+        if (table != k.table) {
+            table = k.table;
+            at = text.find("[" + table + "]\n", at);
+            ASSERT_NE(at, std::string::npos) << table;
+        }
+        const std::string set = std::string("\n").append(k.name).append(" = ");
+        const std::string unset = std::string("\n# ").append(k.name).append(": ");
+        const std::size_t found = std::min(text.find(set, at), text.find(unset, at));
+        ASSERT_NE(found, std::string::npos) << k.name << " missing or out of order";
+        at = found + 1;
+        const std::string line = text.substr(at, text.find('\n', at) - at);
+        if (k.isSet(Scene{})) {
+            EXPECT_NE(line.find(std::string("  # ") + (*k.unit ? k.unit : "—")), std::string::npos)
+                << line;
+        }
+    }
+    // The default is the struct's: parsing the text gives Scene{} exactly.
+    EXPECT_TRUE(sameScene(parseScene(text, "default"), Scene{}));
+}
+
+TEST(SceneSchema, UnknownSeedIsLeftOut) {
+    Scene s;
+    s.packing.from = "it's \"quoted\".data";
+    s.packing.seedKnown = false;
+    const std::string text = sceneToToml(s);
+    EXPECT_EQ(text.find("\nseed = "), std::string::npos) << text;
+    EXPECT_NE(text.find("\n# seed: "), std::string::npos) << text;
+    EXPECT_EQ(parseScene(text, "t").packing.from, s.packing.from);
+}
+
+TEST(SceneSchema, EveryKeyRefusesWrongTypesAndValuesOutsideItsRange) {
+    for (const auto& k : sceneSchema()) {
+        const std::string head = std::string("[") + k.table + "]\n" + k.name + " = ";
+        const bool number = k.type == SceneKey::Type::Real || k.type == SceneKey::Type::Integer;
+        expectRefusal(head + (number ? "\"x\"" : "[1]") + "\n", std::string(k.name) + " must be");
+        if (k.type == SceneKey::Type::Real) {
+            const std::string allowed = "is out of range: allowed " + k.allowedText();
+            expectRefusal(head + "nan\n", "nan " + allowed);
+            if (std::isfinite(k.lo)) { // the value is quoted exactly (shortest round trip)
+                const std::string below = shortestReal(k.lo - 0.12345678901234567);
+                expectRefusal(head + below + "\n", "= " + below + " " + allowed);
+            }
+            if (std::isfinite(k.hi)) expectRefusal(head + "1e305\n", "1e+305 " + allowed);
+        }
+        if (k.type == SceneKey::Type::Integer && k.intLo > INT64_MIN)
+            expectRefusal(head + std::to_string(k.intLo - 1) + "\n",
+                          std::to_string(k.intLo - 1) + " is out of range: allowed integers in [");
+        if (!k.choices.empty())
+            expectRefusal(head + "\"nope\"\n", "\"nope\" is not allowed: one of");
+    }
+}
+
+TEST(SceneSchema, JsonListsEveryKeyWithItsDefault) {
+    const auto j = nlohmann::json::parse(sceneSchemaJson());
+    ASSERT_EQ(j.size(), sceneSchema().size());
+    const Scene d;
+    for (std::size_t i = 0; i < j.size(); ++i) {
+        const auto& k = sceneSchema()[i];
+        EXPECT_EQ(j[i]["table"], k.table);
+        EXPECT_EQ(j[i]["key"], k.name);
+        EXPECT_EQ(j[i]["allowed"]["text"], k.allowedText());
+        EXPECT_EQ(j[i]["changes_results"], k.changesResults);
+        if (!k.isSet(d)) {
+            EXPECT_TRUE(j[i]["default"].is_null()) << k.name;
+        } else if (k.type == SceneKey::Type::Real) {
+            EXPECT_EQ(j[i]["default"].get<double>(), std::get<double>(k.get(d))) << k.name;
+        }
+    }
+    // The keys that do not change the numbers a run produces.
+    std::vector<std::string> neutral;
+    for (const auto& k : sceneSchema())
+        if (!k.changesResults) neutral.emplace_back(k.name);
+    EXPECT_EQ(neutral, (std::vector<std::string>{"from_sha256", "checkpoint_every", "dump_every",
+                                                 "allow_unstable_dt", "progress"}));
 }
 
 TEST(DataFile, RoundTripsBitForBit) {

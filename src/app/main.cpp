@@ -86,6 +86,8 @@ int main(int argc, char** argv) {
     std::string scenePath;
     auto* sceneCmd = app.add_subcommand("scene", "Print a scene with every default filled in");
     sceneCmd->add_flag("--default", printDefault, "print the embedded default scene");
+    bool printSchema = false;
+    sceneCmd->add_flag("--schema", printSchema, "print every scene key (unit, range) as JSON");
     sceneCmd->add_option("file", scenePath, "scene file to check and print in full");
 
     std::string prepareOut = "packing.data";
@@ -158,6 +160,10 @@ int main(int argc, char** argv) {
     try {
         if (*demoCmd) return runDemo(demo);
         if (*sceneCmd) {
+            if (printSchema) {
+                std::fputs(sceneSchemaJson().c_str(), stdout);
+                return 0;
+            }
             if (printDefault && scenePath.empty()) {
                 std::fputs(defaultSceneText(), stdout);
                 return 0;

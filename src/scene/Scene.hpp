@@ -1,6 +1,7 @@
 #pragma once
 /// \file Scene.hpp
-/// A run described by a TOML scene file (every key, unit, default and range is in README.md).
+/// A run described by a TOML scene file. Every key, with its unit, range and meaning, is
+/// declared once in scene/SceneSchema.cpp (defaults: the member initialisers below).
 /// A scene names only what it needs; everything else takes the paper's defaults.
 
 #include "core/State.hpp"
@@ -76,8 +77,16 @@ const char* defaultSceneText();
 Scene parseScene(const std::string& text, const std::string& source);
 Scene loadScene(const std::string& path);
 
-/// The scene with every default filled in, as TOML (for summary.json and `scene --default`).
+/// The scene with every default filled in, as TOML (for summary.json and `scene --default`):
+/// every key of the schema in its order, each with a unit comment; a key without a value
+/// (`from`, `time` or `strain`, an unknown `seed`) as a comment line. parseScene reads it
+/// back to an identical Scene (floats are written as their shortest round-trip text).
 std::string sceneToToml(const Scene& scene);
+
+/// The scene schema as a JSON array of {table, key, type, unit, default, unset, allowed,
+/// meaning, changes_results} (`granshear scene --schema`); default is null for a key unset by
+/// default (then `unset` says what that means); an unbounded end of a range is null.
+std::string sceneSchemaJson();
 
 const char* modeName(ShearSpec::Mode mode);
 

@@ -65,7 +65,9 @@ def main():
     text = subprocess.run([granshear, "scene", "--default"], check=True, capture_output=True,
                           text=True).stdout
     default = os.path.join(work, "default.toml")
-    open(default, "w").write(text + "progress = false\n")
+    # `scene --default` names every key: quiet its progress line in place.
+    text = text.replace("\nprogress = true", "\nprogress = false")
+    open(default, "w").write(text)
     start = os.path.join(work, "default.data")
     subprocess.run([granshear, "prepare", default, "-o", start], check=True, stdout=subprocess.DEVNULL)
     lx, ly = box_of(start)
@@ -77,7 +79,7 @@ def main():
                             "compute sa bulk stress/atom tp ke pair")
     _, seconds = run_thermo(lmp, script, work, "in.default")
     natoms = len(read_data(start)[1])
-    cells, _, _ = granshear_run(text + "progress = false\n", start, "default_cells")
+    cells, _, _ = granshear_run(text, start, "default_cells")
     rows.append((f"(b) default shear scene, N = {natoms}, {shear_steps} steps",
                  natoms * shear_steps / seconds, None, cells))
 
