@@ -184,7 +184,7 @@ TEST(SceneSchema, EveryKeyRefusesWrongTypesAndValuesOutsideItsRange) {
                 const std::string below = shortestReal(k.lo - 0.12345678901234567);
                 expectRefusal(head + below + "\n", "= " + below + " " + allowed);
             }
-            if (std::isfinite(k.hi)) expectRefusal(head + "1e305\n", "1e+305 " + allowed);
+            if (std::isfinite(k.hi)) expectRefusal(head + "1e305\n", "= 1e305 " + allowed);
         }
         if (k.type == SceneKey::Type::Integer && k.intLo > INT64_MIN)
             expectRefusal(head + std::to_string(k.intLo - 1) + "\n",

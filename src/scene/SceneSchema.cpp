@@ -1,8 +1,9 @@
 #include "scene/SceneSchema.hpp"
 
+#include <algorithm>
 #include <charconv>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <sstream>
 #include <type_traits>
@@ -14,7 +15,15 @@ std::string shortestReal(double v) {
     if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
     char buf[64];
     const auto r = std::to_chars(buf, buf + sizeof buf, v);
-    return std::string(buf, r.ptr);
+    std::string t(buf, r.ptr);
+    // "1e+06" -> "1e6", "4e-04" -> "4e-4": the same double, as people write it (valid TOML).
+    const auto e = t.find('e');
+    if (e == std::string::npos) return t;
+    std::string mant = t.substr(0, e), exp = t.substr(e + 1);
+    const bool negative = exp[0] == '-';
+    if (exp[0] == '+' || exp[0] == '-') exp.erase(0, 1);
+    exp.erase(0, std::min(exp.find_first_not_of('0'), exp.size() - 1));
+    return mant + "e" + (negative ? "-" : "") + exp;
 }
 
 std::string SceneKey::allowedText() const {
@@ -43,11 +52,17 @@ using Value = SceneKey::Value;
 using Type = SceneKey::Type;
 
 /// Accessors of a member of a part of the Scene (`s.packing.N0`) or of the Scene itself.
-template <class Part, class T> auto at(Part Scene::*part, T Part::*member) {
-    return [=](auto& s) -> auto& { return (s.*part).*member; };
+template <class Part, class T>
+auto at(Part Scene::*part, T Part::*member) {
+    return [=](auto& s) -> auto& {
+        return (s.*part).*member;
+    };
 }
-template <class T> auto at(T Scene::*member) {
-    return [=](auto& s) -> auto& { return s.*member; };
+template <class T>
+auto at(T Scene::*member) {
+    return [=](auto& s) -> auto& {
+        return s.*member;
+    };
 }
 
 struct Range {
@@ -76,8 +91,8 @@ SceneKey real(const char* table, const char* name, Acc acc, const char* unit, Ra
 }
 
 template <class Acc>
-SceneKey integer(const char* table, const char* name, Acc acc, const char* unit,
-                 std::int64_t lo, std::int64_t hi, const char* meaning) {
+SceneKey integer(const char* table, const char* name, Acc acc, const char* unit, std::int64_t lo,
+                 std::int64_t hi, const char* meaning) {
     SceneKey k = base(table, name, Type::Integer, unit, meaning);
     k.intLo = lo, k.intHi = hi;
     k.get = [acc](const Scene& s) -> Value { return static_cast<std::int64_t>(acc(s)); };
@@ -126,14 +141,13 @@ std::vector<SceneKey> makeSchema() {
     constexpr std::int64_t longMax = std::numeric_limits<long>::max();
     std::vector<SceneKey> k;
     // [packing]
-    k.push_back(unsetWhenEmpty(
-        text("packing", "from", at(P, &PackingSpec::from), {},
-             "start from this LAMMPS data file instead of preparing one"),
-        "path", "none: prepare the packing"));
-    k.push_back(resultNeutral(unsetWhenEmpty(
-        text("packing", "from_sha256", at(P, &PackingSpec::fromSha256), {},
-             "the SHA-256 the `from` file must have (runs from a file record it)"),
-        "hex", "none: not checked")));
+    k.push_back(unsetWhenEmpty(text("packing", "from", at(P, &PackingSpec::from), {},
+                                    "start from this LAMMPS data file instead of preparing one"),
+                               "path", "none: prepare the packing"));
+    k.push_back(resultNeutral(
+        unsetWhenEmpty(text("packing", "from_sha256", at(P, &PackingSpec::fromSha256), {},
+                            "the SHA-256 the `from` file must have (runs from a file record it)"),
+                       "hex", "none: not checked")));
     k.push_back(integer("packing", "N0", at(P, &PackingSpec::N0), "disks", 2, 100000000,
                         "target number of bulk disks"));
     k.push_back(real("packing", "phi", at(P, &PackingSpec::phi), "", {0.0, 2.0, true, false},
@@ -150,12 +164,11 @@ std::vector<SceneKey> makeSchema() {
         };
         k.push_back(std::move(seed));
     }
-    k.push_back(real("packing", "boundary_thickness", at(P, &PackingSpec::boundaryThickness),
-                     "σ", {0.0, 1e6, false, false}, "h, height of each boundary layer"));
+    k.push_back(real("packing", "boundary_thickness", at(P, &PackingSpec::boundaryThickness), "σ",
+                     {0.0, 1e6, false, false}, "h, height of each boundary layer"));
     k.push_back(boolean("packing", "walls", at(P, &PackingSpec::walls),
                         "false: periodic L × L box of N0 disks, no walls (`mode = \"none\"`)"));
-    k.push_back(text("packing", "minimizer", at(P, &PackingSpec::minimizer),
-                     {"cg", "fire", "none"},
+    k.push_back(text("packing", "minimizer", at(P, &PackingSpec::minimizer), {"cg", "fire", "none"},
                      "quench method; \"none\" keeps the random placement (overlaps and all)"));
     k.push_back(real("packing", "force_tolerance", at(P, &PackingSpec::forceTolerance), "ε/σ",
                      {0.0, 1.0, true, false}, "quench stops when max |F_i| is below"));
@@ -163,12 +176,11 @@ std::vector<SceneKey> makeSchema() {
     const auto I = &Scene::interaction;
     k.push_back(real("interaction", "epsilon", at(I, &Interaction::epsilon), "ε", positive,
                      "spring energy scale"));
-    k.push_back(real("interaction", "damping", at(I, &Interaction::damping), "√(mε)/σ",
-                     nonNegative, "normal damping b"));
+    k.push_back(real("interaction", "damping", at(I, &Interaction::damping), "√(mε)/σ", nonNegative,
+                     "normal damping b"));
     k.push_back(real("interaction", "size_ratio", at(&Scene::sizeRatio), "",
                      {1.0, 100.0, false, false}, "σ_large/σ_small"));
-    k.push_back(
-        real("interaction", "mass", at(&Scene::mass), "m", positive, "mass of every disk"));
+    k.push_back(real("interaction", "mass", at(&Scene::mass), "m", positive, "mass of every disk"));
     // [shear]
     {
         SceneKey mode = base("shear", "mode", Type::String, "", "how the top boundary moves");
@@ -212,23 +224,22 @@ std::vector<SceneKey> makeSchema() {
     }
     k.push_back(real("run", "dt", at(R, &RunSpec::dt), "τ", {0.0, 10.0, true, false},
                      "time step; above the stability bound of SPEC §3 it is refused"));
-    k.push_back(integer("run", "sample_every", at(R, &RunSpec::sampleEvery), "steps", 1,
-                        1000000000, "steps between samples (and the last step)"));
-    k.push_back(real("run", "average_from", at(R, &RunSpec::averageFrom), "strain",
-                     nonNegative, "samples from this strain on enter the means and profiles"));
+    k.push_back(integer("run", "sample_every", at(R, &RunSpec::sampleEvery), "steps", 1, 1000000000,
+                        "steps between samples (and the last step)"));
+    k.push_back(real("run", "average_from", at(R, &RunSpec::averageFrom), "strain", nonNegative,
+                     "samples from this strain on enter the means and profiles"));
     k.push_back(real("run", "bin_width", at(R, &RunSpec::binWidth), "σ", {0.0, 1e6, true, false},
                      "stress-bin width w (SPEC §4)"));
-    k.push_back(text("run", "engine", at(R, &RunSpec::engine), {"cells", "reference"},
-                     "force engine"));
+    k.push_back(
+        text("run", "engine", at(R, &RunSpec::engine), {"cells", "reference"}, "force engine"));
     k.push_back(real("run", "skin", at(R, &RunSpec::skin), "σ", {0.0, 100.0, true, false},
                      "Verlet skin of the cell engine"));
-    k.push_back(resultNeutral(integer("run", "checkpoint_every",
-                                      at(R, &RunSpec::checkpointEvery), "steps", 0,
-                                      1000000000000L,
+    k.push_back(resultNeutral(integer("run", "checkpoint_every", at(R, &RunSpec::checkpointEvery),
+                                      "steps", 0, 1000000000000L,
                                       "steps between checkpoints (0: only on a signal)")));
-    k.push_back(resultNeutral(integer("run", "dump_every", at(R, &RunSpec::dumpEvery), "steps",
-                                      0, 1000000000000L,
-                                      "steps between frames of dump.lammpstrj (0: none)")));
+    k.push_back(
+        resultNeutral(integer("run", "dump_every", at(R, &RunSpec::dumpEvery), "steps", 0,
+                              1000000000000L, "steps between frames of dump.lammpstrj (0: none)")));
     k.push_back(resultNeutral(boolean("run", "allow_unstable_dt", at(R, &RunSpec::allowUnstableDt),
                                       "run above the stability bound anyway, with a warning")));
     k.push_back(resultNeutral(boolean("run", "progress", at(R, &RunSpec::progress),

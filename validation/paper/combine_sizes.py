@@ -3,6 +3,7 @@
 each REPORT_DIR/size.csv and fits Σ_y − Σ_y∞ = B N0^(−η) to Σ_yf and to Σ_yv (standard errors as
 weights; parameter errors from the fit's covariance), and the slope of log u_c against log N0.
 usage: combine_sizes.py REPORT_DIR [REPORT_DIR ...]"""
+import argparse
 import csv
 import math
 import os
@@ -16,8 +17,12 @@ def model(n, sinf, b, eta):
     return sinf + b * n ** (-eta)
 
 
+ap = argparse.ArgumentParser(description=__doc__.split("\nusage:")[0])
+ap.add_argument("report_dirs", metavar="REPORT_DIR", nargs="*",
+                help="a study's report directory (report.py's output, holding size.csv)")
+args = ap.parse_args()
 rows = {}
-for d in sys.argv[1:]:
+for d in args.report_dirs:
     path = os.path.join(d, "size.csv")
     if not os.path.exists(path):
         sys.exit(f"combine_sizes.py: {path} not found (run report.py on that study first)")

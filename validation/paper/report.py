@@ -4,6 +4,7 @@ fits with uncertainties (bootstrap over realizations: realization r is one packi
 every rate and stress, so resampling realizations keeps their correlation), plots in the style
 of the paper's Figs. 1-6 (PNG) and report.md with the table against the paper.
 usage: report.py STUDY_OUT [REPORT_DIR (STUDY_OUT/report)]"""
+import argparse
 import csv
 import json
 import math
@@ -20,8 +21,13 @@ import matplotlib.pyplot as plt  # noqa: E402
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from study import tasks  # noqa: E402
 
-out = sys.argv[1]
-rep = sys.argv[2] if len(sys.argv) > 2 else os.path.join(out, "report")
+ap = argparse.ArgumentParser(description=__doc__.split("\nusage:")[0])
+ap.add_argument("out", metavar="STUDY_OUT", help="the study's output directory (study.py -o)")
+ap.add_argument("rep", metavar="REPORT_DIR", nargs="?",
+                help="where to write the report (default: STUDY_OUT/report)")
+args = ap.parse_args()
+out = args.out
+rep = args.rep or os.path.join(out, "report")
 os.makedirs(rep, exist_ok=True)
 study = json.load(open(os.path.join(out, "study.json")))
 rng = np.random.default_rng(12345)

@@ -1,8 +1,8 @@
 #!/usr/bin/python3
 """Plots of the integrator study: error against run time (one panel per case, b = 0.0375 and
 b = 1) from work_precision.csv. usage: plot.py OUTPUT_DIR"""
+import argparse
 import csv
-import sys
 from collections import defaultdict
 
 import matplotlib
@@ -10,7 +10,10 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-out = sys.argv[1] if len(sys.argv) > 1 else "."
+ap = argparse.ArgumentParser(description=__doc__.split(" usage:")[0])
+ap.add_argument("out", metavar="OUTPUT_DIR", nargs="?", default=".",
+                help="the study's output directory, holding work_precision.csv (default: .)")
+out = ap.parse_args().out
 rows = list(csv.DictReader(open(f"{out}/work_precision.csv")))
 cases = list(dict.fromkeys(r["case"] for r in rows))
 dampings = list(dict.fromkeys(r["damping"] for r in rows))

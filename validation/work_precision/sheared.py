@@ -18,6 +18,7 @@ below 10% of one point's statistical error.
 
 Writes sheared.csv, sheared_fit.csv and sheared.md.
 usage: sheared.py GRANSHEAR OUTPUT_DIR [DIRECT [FIT]]"""
+import argparse
 import csv
 import json
 import math
@@ -29,9 +30,17 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
-binary, out = sys.argv[1], sys.argv[2]
-direct_n = int(sys.argv[3]) if len(sys.argv) > 3 else 6
-fit_n = int(sys.argv[4]) if len(sys.argv) > 4 else 0
+ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                             formatter_class=argparse.RawDescriptionHelpFormatter,
+                             epilog=__doc__.split("\n\n", 1)[1].split("\nusage:")[0])
+ap.add_argument("binary", metavar="GRANSHEAR", help="the granshear binary")
+ap.add_argument("out", metavar="OUTPUT_DIR", help="where to write the tables (runs in OUTPUT_DIR/sheared_runs)")
+ap.add_argument("direct_n", metavar="DIRECT", type=int, nargs="?", default=6,
+                help="realizations of the direct comparison (default 6)")
+ap.add_argument("fit_n", metavar="FIT", type=int, nargs="?", default=0,
+                help="realizations of the extrapolation fit (default 0: none)")
+args = ap.parse_args()
+binary, out, direct_n, fit_n = args.binary, args.out, args.direct_n, args.fit_n
 direct_dts = [0.2, 0.1, 0.05, 0.025]
 ref_dt = min(direct_dts) / 8
 fit_dts = [0.5, 0.4, 0.3, 0.2, 0.1, 0.05, 0.025]  # SPEC §3 bound here: 0.541
