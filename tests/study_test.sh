@@ -32,7 +32,12 @@ TOML
 fail() { echo "FAIL: $*" >&2; exit 1; }
 total=$($py "$study" "$work/tiny.toml" -o "$work/a" --list | wc -l)
 [ "$total" = 28 ] || fail "expected 28 tasks, listed $total"
-$py "$study" "$work/tiny.toml" -o "$work/a" --granshear "$gs" --task 0/2 --jobs 2 > "$work/s0.log"
+$py "$study" "$work/tiny.toml" -o "$work/a" --granshear "$gs" --task 0/2 --jobs 2 > "$work/s0.log" \
+  2> "$work/s0.err"
+# Progress on stderr: one line per finished task, with the time left once a run has finished.
+[ "$(grep -c "tasks done, .* elapsed" "$work/s0.err")" = "$(grep -c "^\[" "$work/s0.log")" ] \
+  || fail "not one progress line per task: $(cat "$work/s0.err")"
+grep -q "14/14 tasks done, .* about 0:00:00 left" "$work/s0.err" || fail "no ETA: $(cat "$work/s0.err")"
 $py "$study" "$work/tiny.toml" -o "$work/a" --granshear "$gs" --task 1/2 --jobs 2 > "$work/s1.log"
 ran=$(cat "$work/s0.log" "$work/s1.log" | grep -c ": ran$")
 [ "$ran" = "$total" ] || fail "two slices ran $ran of $total tasks"
@@ -60,4 +65,10 @@ grep -q "at least 4" "$work/combine.err" || fail "combine_sizes.py: $(cat "$work
 sed 's/realizations = 2/realizations = 0/' "$work/tiny.toml" > "$work/bad.toml"
 if $py "$study" "$work/bad.toml" -o "$work/b" --list 2> "$work/bad.err"; then fail "accepted realizations = 0"; fi
 grep -q "realizations" "$work/bad.err" && grep -q "allowed" "$work/bad.err" || fail "unclear error: $(cat "$work/bad.err")"
+# Scenes are checked against `granshear scene --schema`: a misspelt key is refused by name.
+echo '{"run": {"sample_evry": 10}}' > "$work/typo.json"
+if $py "$src/validation/schema/scene_schema.py" "$gs" "$work/typo.json" 2> "$work/typo.err"; then
+  fail "scene_schema.py accepted sample_evry"
+fi
+grep -q "\[run\] sample_evry is not a known key" "$work/typo.err" || fail "typo: $(cat "$work/typo.err")"
 echo "study test passed"

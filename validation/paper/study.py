@@ -9,6 +9,12 @@ checkpoint is resumed, anything else is rerun. Parallel: --jobs K local workers 
 cores). Beyond one machine: --task i/n runs only every n-th task starting at i (Slurm job
 arrays), and under `mpirun -n K` each rank takes its own slice (rank/size from Open MPI's
 environment), a static task farm. `report.py OUT` merges whatever has finished.
+
+Scenes are built as dicts and written with tomli_w after checking every key against
+`granshear scene --schema` (validation/schema/scene_schema.py), so a misspelt key is refused by
+name before anything runs. Progress: one line per finished task on stderr (done/total, elapsed,
+time left estimated from the finished runs' seconds per unit of cost, cost ~ N0 x simulated
+time, shared over the workers).
 usage: study.py STUDY.toml -o OUT [--jobs K] [--task i/n] [--granshear PATH] [--list]"""
 import argparse
 import json
@@ -18,7 +24,10 @@ import subprocess
 import sys
 import time
 import tomllib
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import ThreadPoolExecutor, as_completed
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "schema"))
+import scene_schema  # noqa: E402
 
 DEFAULTS = {
     "study": {"seed": 1000, "realizations": 4, "N0": [256], "phi": 0.85, "dt": 0.05},
@@ -78,45 +87,58 @@ def load(path):
 
 def packing_section(study, n0, r, phi):
     """Realization r's packing: the same for every run that starts from it."""
-    return f"[packing]\nN0 = {n0}\nphi = {phi!r}\nseed = {study['study']['seed'] + r}\n"
+    return {"N0": n0, "phi": phi, "seed": study["study"]["seed"] + r}
 
 
-def run_section(study):
-    return f"[run]\ndt = {study['study']['dt']!r}\nprogress = false\n"
+def run_section(study, **more):
+    return {"dt": study["study"]["dt"], "progress": False, **more}
+
+
+def scene(packing, run, shear=None):
+    """A scene as {table: {key: value}} (written by scene_schema.scene_text)."""
+    return {"packing": packing, **({"shear": shear} if shear else {}), "run": run}
 
 
 def tasks(study):
-    """Every run of the study: (kind, N0, phi, realization, parameter, directory, scene text)."""
+    """Every run of the study: (kind, N0, phi, realization, parameter, directory, scene dict)."""
     s, out = study["study"], []
     fc, cf, ov = study["flow_curve"], study["constant_force"], study["overshoot"]
-    run = run_section(study)
     for n0 in fc["N0"]:
         for rate in fc["rates"]:
             for r in range(fc["realizations"]):
-                scene = (packing_section(study, n0, r, s["phi"]) + f"[shear]\nrate = {rate!r}\n" + run +
-                         f"strain = {fc['transient'] + fc['window']!r}\n"
-                         f"average_from = {fc['transient']!r}\nsample_every = {fc['sample_every']}\n")
-                out.append(("flow_curve", n0, s["phi"], r, rate, f"flow_curve/N{n0}/rate{rate:g}/r{r}", scene))
+                sc = scene(packing_section(study, n0, r, s["phi"]),
+                           run_section(study, strain=fc["transient"] + fc["window"],
+                                       average_from=fc["transient"], sample_every=fc["sample_every"]),
+                           {"rate": rate})
+                out.append(("flow_curve", n0, s["phi"], r, rate, f"flow_curve/N{n0}/rate{rate:g}/r{r}", sc))
     for n0 in cf["N0"]:
         for stress in cf["stresses"].get(str(n0), []):
             for r in range(cf["realizations"]):
-                scene = (packing_section(study, n0, r, s["phi"]) +
-                         f"[shear]\nmode = \"force\"\nstress = {stress!r}\n"
-                         f"stop_window = {cf['stop_window']!r}\nstop_strain = {cf['stop_strain']!r}\n"
-                         f"flow_strain = {cf['flow_strain']!r}\n" + run +
-                         f"time = {cf['t_max']!r}\nsample_every = {cf['sample_every']}\n")
+                sc = scene(packing_section(study, n0, r, s["phi"]),
+                           run_section(study, time=cf["t_max"], sample_every=cf["sample_every"]),
+                           {"mode": "force", "stress": stress, "stop_window": cf["stop_window"],
+                            "stop_strain": cf["stop_strain"], "flow_strain": cf["flow_strain"]})
                 out.append(("constant_force", n0, s["phi"], r, stress,
-                            f"constant_force/N{n0}/stress{stress:g}/r{r}", scene))
+                            f"constant_force/N{n0}/stress{stress:g}/r{r}", sc))
     for n0 in ov["N0"]:
         for phi in ov["phi"]:
             for constrained in ov["constraint"]:
                 for r in range(ov["realizations"]):
-                    scene = (packing_section(study, n0, r, phi) + f"[shear]\nrate = {ov['rate']!r}\n"
-                             f"linear_profile = {'true' if constrained else 'false'}\n" + run +
-                             f"strain = {ov['strain']!r}\nsample_every = {ov['sample_every']}\n")
+                    sc = scene(packing_section(study, n0, r, phi),
+                               run_section(study, strain=ov["strain"], sample_every=ov["sample_every"]),
+                               {"rate": ov["rate"], "linear_profile": bool(constrained)})
                     tag = "constrained" if constrained else "free"
-                    out.append(("overshoot", n0, phi, r, tag, f"overshoot/N{n0}/phi{phi:g}/{tag}/r{r}", scene))
+                    out.append(("overshoot", n0, phi, r, tag, f"overshoot/N{n0}/phi{phi:g}/{tag}/r{r}", sc))
     return out
+
+
+def scene_texts(schema, every):
+    """Each task's scene as TOML, every key checked against the schema first (a typo in a study
+    is refused by name before anything runs)."""
+    try:
+        return {t[5]: scene_schema.scene_text(schema, t[6], t[5]) for t in every}
+    except scene_schema.SchemaError as e:
+        fail(f"scene {e}")
 
 
 def status(d):
@@ -126,12 +148,13 @@ def status(d):
         return None
 
 
-def prepare(granshear, out, study, n0, phi, r):
+def prepare(granshear, schema, out, study, n0, phi, r):
     path = os.path.join(out, "packings", f"N{n0}_phi{phi:g}_r{r}.data")
     if os.path.exists(path):
         return path
     scene = path[:-5] + ".toml"
-    open(scene, "w").write(packing_section(study, n0, r, phi) + run_section(study))
+    open(scene, "w").write(scene_schema.scene_text(
+        schema, {"packing": packing_section(study, n0, r, phi), "run": run_section(study)}, scene))
     t0 = time.time()
     # Prepared under a name of this process's own, then renamed: two ranks preparing the same
     # packing at once write identical files, and no run ever sees half of one.
@@ -142,20 +165,20 @@ def prepare(granshear, out, study, n0, phi, r):
     return path
 
 
-def execute(granshear, out, study, task):
-    kind, n0, phi, r, param, rel, scene = task
+def execute(granshear, schema, out, study, task, text):
+    kind, n0, phi, r, param, rel, _ = task
     d = os.path.join(out, "runs", rel)
     st = status(d)
     if st == "complete":
         return rel, "done before"
-    packing = prepare(granshear, out, study, n0, phi, r)
+    packing = prepare(granshear, schema, out, study, n0, phi, r)
     if st == "interrupted" and os.path.exists(os.path.join(d, "checkpoint.txt")):
         cmd = [granshear, "run", "--resume", d]
     else:
         shutil.rmtree(d, ignore_errors=True)
         os.makedirs(os.path.dirname(d), exist_ok=True)
         path = d + ".toml"
-        open(path, "w").write(scene)
+        open(path, "w").write(text)
         cmd = [granshear, "run", path, "--from", packing, "-o", d]
     r = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     if r.returncode != 0:
@@ -194,6 +217,8 @@ def main():
         return
     if not os.access(a.granshear, os.X_OK):
         fail(f"--granshear {a.granshear}: not an executable (build first: bash ci/build.sh)")
+    schema = scene_schema.load_schema(a.granshear)
+    texts = scene_texts(schema, mine)
     os.makedirs(os.path.join(a.out, "packings"), exist_ok=True)
     os.makedirs(os.path.join(a.out, "runs"), exist_ok=True)
     shutil.copyfile(a.study, os.path.join(a.out, "study.toml"))
@@ -213,14 +238,54 @@ def main():
     mine.sort(key=cost)
     print(f"slice {i}/{n}: {len(mine)} of {len(every)} tasks, {jobs} workers", flush=True)
     failed = 0
+    t0 = time.time()
     with ThreadPoolExecutor(max_workers=jobs) as pool:
         # Packings first (each distinct one once), then the runs that start from them.
         needed = sorted({(t[1], t[2], t[3]) for t in mine if status(os.path.join(a.out, "runs", t[5])) != "complete"})
-        list(pool.map(lambda p: prepare(a.granshear, a.out, study, *p), needed))
-        for k, (rel, what) in enumerate(pool.map(lambda t: execute(a.granshear, a.out, study, t), mine)):
+        list(pool.map(lambda p: prepare(a.granshear, schema, a.out, study, *p), needed))
+
+        def timed(t):
+            start = time.time()
+            rel, what = execute(a.granshear, schema, a.out, study, t, texts[t[5]])
+            return t, rel, what, time.time() - start
+
+        futures = [pool.submit(timed, t) for t in mine]
+        progress = Progress(len(mine), jobs, -sum(cost(t) for t in mine), t0)
+        for k, f in enumerate(as_completed(futures)):
+            t, rel, what, seconds = f.result()
             failed += what.startswith("FAILED")
             print(f"[{k + 1}/{len(mine)}] {rel}: {what}", flush=True)
+            progress.finished(-cost(t), seconds if what == "ran" else None)
     sys.exit(1 if failed else 0)
+
+
+class Progress:
+    """One stderr line per finished task: done/total, elapsed, and the time left estimated from
+    the finished runs' seconds per unit of cost, over the remaining cost shared by the workers
+    (a task done before costs nothing and is not counted in the rate)."""
+
+    def __init__(self, total, workers, cost, t0):
+        self.total, self.workers, self.left, self.t0 = total, workers, cost, t0
+        self.done, self.ran_cost, self.ran_seconds = 0, 0.0, 0.0
+
+    def finished(self, cost, seconds):
+        self.done += 1
+        self.left -= cost
+        if seconds is not None:
+            self.ran_cost += cost
+            self.ran_seconds += seconds
+        elapsed = time.time() - self.t0
+        if self.ran_cost > 0:
+            eta = f"about {clock(self.left * self.ran_seconds / self.ran_cost / self.workers)} left"
+        else:
+            eta = "time left unknown (no run finished yet)"
+        print(f"study.py: {self.done}/{self.total} tasks done, {clock(elapsed)} elapsed, {eta}",
+              file=sys.stderr, flush=True)
+
+
+def clock(seconds):
+    s = max(0, round(seconds))
+    return f"{s // 3600}:{s // 60 % 60:02d}:{s % 60:02d}"
 
 
 if __name__ == "__main__":
