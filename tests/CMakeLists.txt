@@ -99,11 +99,12 @@ add_test(NAME paper_study COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_test.sh
   $<TARGET_FILE:granshear> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/paper_study)
 set_tests_properties(paper_study PROPERTIES LABELS physics TIMEOUT 600)
 
-# The README's "Scene keys" table is exactly what the scene schema gives (`scene --schema`).
-add_test(NAME readme_scene_table COMMAND /usr/bin/python3
+# The README's "Scene keys" and "Output columns" tables are exactly what the schemas give
+# (`scene --schema`, `outputs`).
+add_test(NAME readme_tables COMMAND /usr/bin/python3
   ${CMAKE_SOURCE_DIR}/validation/schema/readme_tables.py $<TARGET_FILE:granshear>
   --check ${CMAKE_SOURCE_DIR}/README.md)
-set_tests_properties(readme_scene_table PROPERTIES LABELS physics TIMEOUT 60)
+set_tests_properties(readme_tables PROPERTIES LABELS physics TIMEOUT 60)
 # Every Python script answers --help (exit 0, a usage line) and writes nothing doing so.
 add_test(NAME python_help COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_help.py
   ${CMAKE_SOURCE_DIR})

@@ -41,8 +41,8 @@ void StreamedFile::resumeAt(const std::string& path, std::uint64_t length) {
                                  std::to_string(length) + " bytes): it was changed or cut");
     if (::ftruncate(fd_, static_cast<off_t>(length)) != 0 ||
         ::lseek(fd_, static_cast<off_t>(length), SEEK_SET) < 0)
-        throw std::runtime_error("cannot cut " + path + " back to its checkpoint: " +
-                                 std::strerror(errno));
+        throw std::runtime_error("cannot cut " + path +
+                                 " back to its checkpoint: " + std::strerror(errno));
     written_ = length;
     buffer_.clear();
 }

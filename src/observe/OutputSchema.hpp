@@ -11,9 +11,9 @@
 namespace granshear {
 
 struct OutputField {
-    const char* file;    ///< "timeseries.csv", "profiles.csv", "dump.lammpstrj", "summary.json"
-    const char* name;    ///< column, or summary key path ("means.sigma")
-    const char* unit;    ///< in SPEC §1's units (σ, ε, m, τ); "—" for pure numbers and labels
+    const char* file; ///< "timeseries.csv", "profiles.csv", "dump.lammpstrj", "summary.json"
+    const char* name; ///< column, or summary key path ("means.sigma")
+    const char* unit; ///< in SPEC §1's units (σ, ε, m, τ); "—" for pure numbers and labels
     const char* meaning;
 };
 

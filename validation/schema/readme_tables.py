@@ -1,16 +1,18 @@
 #!/usr/bin/python3
-"""The README's "Scene keys" table from the scene schema (`granshear scene --schema`): one row
-per key in the schema's order (key, unit, default, allowed, meaning, whether it changes the
-numbers a run produces). Prints the table; --check README.md exits 1 naming the first row
-that differs from the README's table; --write README.md replaces that table in place (only the
-table: the lines from the first `|` line after the "## Scene keys" header to the next line
-that is not part of the table)."""
+"""The README's tables generated from granshear's schemas: "Scene keys" from
+`granshear scene --schema` (one row per key in the schema's order: key, unit, default, allowed,
+meaning, whether it changes the numbers a run produces) and one "Output columns" table per run
+file from `granshear outputs` (column or key, unit, meaning). Prints the tables; --check
+README.md exits 1 naming the first row that differs from the README's; --write README.md
+replaces them in place (only the tables: the lines from the first `|` line after each header
+to the next line that is not part of the table)."""
 import argparse
 import json
 import subprocess
 import sys
 
 HEADER = "## Scene keys"
+OUTPUT_HEADER = "### Output columns: "
 INT64_MAX = 2**63 - 1
 
 
@@ -62,16 +64,26 @@ def table(schema):
     return lines
 
 
-def find_table(lines, path):
-    """(first, end) line indices of the table under the Scene keys header."""
+def output_tables(outputs):
+    """{header: table lines} for every file of the output schema, in its order."""
+    tables = {}
+    for row in outputs:
+        header = OUTPUT_HEADER + f"`{row['file']}`"
+        t = tables.setdefault(header, ["| column | unit | meaning |", "|---|---|---|"])
+        t.append(f"| `{cell(row['name'])}` | {cell(row['unit'])} | {cell(row['meaning'])} |")
+    return tables
+
+
+def find_table(lines, path, header):
+    """(first, end) line indices of the table under `header`."""
     try:
-        h = lines.index(HEADER)
+        h = lines.index(header)
     except ValueError:
-        sys.exit(f"readme_tables.py: {path}: no '{HEADER}' header")
+        sys.exit(f"readme_tables.py: {path}: no '{header}' header")
     first = h + 1
     while first < len(lines) and not lines[first].startswith("|"):
         if lines[first].startswith("#"):
-            sys.exit(f"readme_tables.py: {path}: no table under '{HEADER}'")
+            sys.exit(f"readme_tables.py: {path}: no table under '{header}'")
         first += 1
     end = first
     while end < len(lines) and lines[end].startswith("|"):
@@ -87,31 +99,36 @@ def main():
                       help="exit 1 naming the first row where README.md's table differs")
     mode.add_argument("--write", metavar="README.md", help="replace README.md's table")
     a = ap.parse_args()
-    out = subprocess.run([a.granshear, "scene", "--schema"], check=True, capture_output=True,
-                         text=True).stdout
-    want = table(json.loads(out))
+    def run(*args):
+        return json.loads(subprocess.run([a.granshear, *args], check=True, capture_output=True,
+                                         text=True).stdout)
+    tables = {HEADER: table(run("scene", "--schema")), **output_tables(run("outputs"))}
     path = a.check or a.write
     if not path:
-        print("\n".join(want))
+        for header, want in tables.items():
+            print(header + "\n\n" + "\n".join(want) + "\n")
         return
-    text = open(path, encoding="utf-8").read()
-    lines = text.split("\n")
-    first, end = find_table(lines, path)
-    have = lines[first:end]
+    lines = open(path, encoding="utf-8").read().split("\n")
+    for header, want in tables.items():
+        first, end = find_table(lines, path, header)
+        have = lines[first:end]
+        if a.write:
+            lines = lines[:first] + want + lines[end:]
+            continue
+        for k in range(max(len(want), len(have))):
+            w = want[k] if k < len(want) else "(no row)"
+            h = have[k] if k < len(have) else "(no row)"
+            if w != h:
+                print(f"readme_tables.py: {path}:{first + k + 1}: the table under '{header}' "
+                      f"differs from the schema:\n  README: {h}\n  schema: {w}\n"
+                      f"regenerate: /usr/bin/python3 validation/schema/readme_tables.py GRANSHEAR "
+                      f"--write {path}", file=sys.stderr)
+                sys.exit(1)
     if a.write:
-        if have != want:
-            open(path, "w", encoding="utf-8").write("\n".join(lines[:first] + want + lines[end:]))
+        open(path, "w", encoding="utf-8").write("\n".join(lines))
         return
-    for k in range(max(len(want), len(have))):
-        w = want[k] if k < len(want) else "(no row)"
-        h = have[k] if k < len(have) else "(no row)"
-        if w != h:
-            print(f"readme_tables.py: {path}:{first + k + 1}: the Scene keys table differs from "
-                  f"the schema:\n  README: {h}\n  schema: {w}\n"
-                  f"regenerate: /usr/bin/python3 validation/schema/readme_tables.py GRANSHEAR "
-                  f"--write {path}", file=sys.stderr)
-            sys.exit(1)
-    print(f"{path}: the Scene keys table matches the schema ({len(want) - 2} keys)")
+    print(f"{path}: {len(tables)} tables match the schemas "
+          f"({sum(len(t) - 2 for t in tables.values())} rows)")
 
 
 if __name__ == "__main__":
