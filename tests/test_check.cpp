@@ -10,13 +10,18 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <unistd.h>
 
 using namespace granshear;
 
 namespace {
 
+/// A file of this test's own: ctest runs the tests of this binary in parallel processes.
 std::string tempPath(const std::string& name) {
-    return (std::filesystem::temp_directory_path() / ("granshear_check_" + name)).string();
+    const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    return (std::filesystem::temp_directory_path() /
+            ("granshear_check_" + test + "_" + std::to_string(::getpid()) + "_" + name))
+        .string();
 }
 
 /// A LAMMPS custom dump frame of `s` with forces `r` (boundary disks' forces zeroed, as

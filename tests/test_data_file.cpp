@@ -9,13 +9,17 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <unistd.h>
 
 using namespace granshear;
 
 namespace {
 
 std::string writeTemp(const std::string& name, const std::string& text) {
-    const auto path = (std::filesystem::temp_directory_path() / ("granshear_df_" + name)).string();
+    // The process id keeps ctest's parallel test processes apart.
+    const auto path = (std::filesystem::temp_directory_path() /
+                       ("granshear_df_" + std::to_string(::getpid()) + "_" + name))
+                          .string();
     std::ofstream(path, std::ios::binary) << text;
     return path;
 }
