@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -202,6 +203,10 @@ TEST(ShearRun, AResumedRunContinuesBitForBit) {
         ASSERT_EQ(b1.steps, 457);
         const RunReport b2 = resumeRun(parts.string(), RunControl{801});
         ASSERT_TRUE(b2.interrupted);
+        // A run killed after its last checkpoint has streamed rows and frames past it, the last
+        // one cut off: resuming cuts them back.
+        for (const char* f : {"timeseries.csv", "dump.lammpstrj"})
+            std::ofstream(parts / f, std::ios::app) << "900,rows written after the checkpoint\n9";
         const RunReport b3 = resumeRun(parts.string());
         ASSERT_FALSE(b3.interrupted);
         EXPECT_EQ(a.steps, b3.steps);
@@ -211,6 +216,59 @@ TEST(ShearRun, AResumedRunContinuesBitForBit) {
         std::ifstream js(parts / "summary.json");
         EXPECT_EQ(nlohmann::json::parse(js)["status"], "complete");
     }
+}
+
+TEST(ShearRun, StreamedFilesAreWrittenAsTheRunGoesAndTheSummarySaysSo) {
+    // Memory does not hold the series: it is on disk, in whole rows, by the first checkpoint.
+    const fs::path dir = fs::temp_directory_path() / "granshear_streamed";
+    fs::remove_all(dir);
+    const Scene sc = parseScene("[packing]\nN0 = 150\nseed = 9\n[run]\nstrain = 0.05\n"
+                                "sample_every = 5\ncheckpoint_every = 100\ndump_every = 50\n",
+                                "t");
+    const RunReport r = runScene(sc, smallPacking(), dir.string(), RunControl{300});
+    ASSERT_TRUE(r.interrupted);
+    const std::string series = slurp(dir / "timeseries.csv");
+    EXPECT_EQ(std::count(series.begin(), series.end(), '\n'), 1 + 300 / 5); // header + rows
+    EXPECT_EQ(series.back(), '\n');
+    const std::string dump = slurp(dir / "dump.lammpstrj");
+    EXPECT_EQ(dump.rfind("ITEM: TIMESTEP\n0\n", 0), 0u) << "the dump starts with step 0";
+    EXPECT_NE(dump.find("radius ix iy\n"), std::string::npos);
+    std::ifstream js(dir / "summary.json");
+    const nlohmann::json j = nlohmann::json::parse(js);
+    EXPECT_EQ(j["status"], "interrupted");
+    EXPECT_FALSE(j["streamed"]["timeseries.csv"]["complete"]);
+    EXPECT_EQ(j["streamed"]["timeseries.csv"]["bytes"], series.size());
+    EXPECT_EQ(j["streamed"]["dump.lammpstrj"]["bytes"], dump.size());
+    // A window past the end of the run: no samples, and no mean (never 0 ± 0).
+    const Scene late = parseScene("[packing]\nN0 = 150\nseed = 9\n[run]\nstrain = 0.01\n"
+                                  "average_from = 5\n",
+                                  "t");
+    fs::remove_all(dir);
+    EXPECT_FALSE(runScene(late, smallPacking(), dir.string()).sampled);
+    std::ifstream js2(dir / "summary.json");
+    const nlohmann::json k = nlohmann::json::parse(js2);
+    EXPECT_TRUE(k["means"]["sigma"]["mean"].is_null());
+    EXPECT_EQ(k["means"]["sigma"]["samples"], 0);
+}
+
+TEST(BlockAverage, TheRunningAccumulatorSurvivesACheckpoint) {
+    Random rng(7);
+    BlockAccumulator whole, first;
+    for (int k = 0; k < 1000; ++k) {
+        const double x = rng.normal();
+        whole.add(x);
+        if (k < 613) first.add(x);
+    }
+    BlockAccumulator resumed;
+    resumed.restore(first.save());
+    Random again(7);
+    for (int k = 0; k < 1000; ++k) {
+        const double x = again.normal();
+        if (k >= 613) resumed.add(x);
+    }
+    EXPECT_EQ(whole.result().mean, resumed.result().mean);
+    EXPECT_EQ(whole.result().error, resumed.result().error);
+    EXPECT_EQ(whole.save(), resumed.save());
 }
 
 TEST(ShearRun, ConstantForceRunsAreStoppedFlowingOrUndecided) {
