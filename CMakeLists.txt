@@ -85,6 +85,7 @@ add_library(granshear_protocols STATIC
   src/io/Checkpoint.cpp
   src/protocols/Preparation.cpp
   src/observe/RunSummary.cpp
+  src/observe/RunSampler.cpp
   src/protocols/StopCriterion.cpp
   src/protocols/ShearRun.cpp
   src/check/Check.cpp

@@ -8,7 +8,7 @@
 #include "io/LammpsDump.hpp"
 #include "io/StreamedFile.hpp"
 #include "observe/BlockAverage.hpp"
-#include "observe/OutputSchema.hpp"
+#include "observe/RunSampler.hpp"
 #include "observe/RunSummary.hpp"
 #include "observe/Stress.hpp"
 #include "protocols/StopCriterion.hpp"
@@ -102,19 +102,17 @@ private:
     std::string packingJson_; ///< provenance, geometry and quench of the packing (JSON text)
     std::unique_ptr<Engine> engine_;
     std::unique_ptr<VelocityVerlet> vv_;
-    std::unique_ptr<StressBins> bins_;
-    std::unique_ptr<ProfileAccumulator> profiles_;
+    std::unique_ptr<RunSampler> sampler_;
     long nSteps_ = 0;
     double dtBound_ = 0.0;
     std::string failure_;
     double x0_ = 0.0, k0_ = 0.0, u0_ = 0.0, secondsBefore_ = 0.0, seconds_ = 0.0;
-    StreamedFile series_, dump_;
-    BlockAccumulator sigma_, sigmaYX_, pressure_, top_, bottom_;
+    StreamedFile dump_;
     StopCriterion stop_;
     std::string outcome_; ///< mode force: "stopped" | "flowing" | "undecided" once decided
     std::string verdict_; ///< the outcome, or the momentum balance's verdict
     // What the checkpoint carries of the engine and integrator, between visit() and use.
-    std::vector<double> engineState_, profileState_;
+    std::vector<double> engineState_;
     VelocityVerlet::Memory vvMemory_;
     std::int64_t seriesBytes_ = 0, dumpBytes_ = 0;
 };
@@ -161,13 +159,13 @@ void ShearRunner::setUp() {
     } catch (const std::invalid_argument& e) {
         refuse(std::string("packing refused by the engine: ") + e.what());
     }
-    bins_ = std::make_unique<StressBins>(Ly, run.binWidth);
-    profiles_ = std::make_unique<ProfileAccumulator>(*bins_);
+    sampler_ = std::make_unique<RunSampler>(Ly, run.binWidth, run.averageFrom);
     vv_ = std::make_unique<VelocityVerlet>(*engine_, run.dt, drive);
     vv_->trackEnergy(true);
     if (sc_.shear.linearProfile)
-        vv_->setConstraint(
-            [bins = bins_.get()](State& st, double u) { enforceLinearProfile(st, *bins, u); });
+        vv_->setConstraint([bins = &sampler_->bins()](State& st, double u) {
+            enforceLinearProfile(st, *bins, u);
+        });
 }
 
 void ShearRunner::begin(const PreparedPacking& pk) {
@@ -216,8 +214,7 @@ void ShearRunner::begin(const PreparedPacking& pk) {
     x0_ = topX(s_);
     k0_ = kineticBulk(s_);
     u0_ = vv_->result().potentialEnergy;
-    series_.create(dir_ + "/timeseries.csv");
-    series_.append(csvHeader("timeseries.csv"));
+    sampler_->create(dir_ + "/timeseries.csv");
     if (sc_.run.dumpEvery > 0) {
         dump_.create(dir_ + "/dump.lammpstrj");
         dump_.append(formatDumpFrame(s_, 0, info_.h));
@@ -284,15 +281,7 @@ void ShearRunner::visit(Archive& a) {
     info_.seed = seed.empty() ? std::nullopt
                               : std::optional<std::uint64_t>(static_cast<std::uint64_t>(seed[0]));
     a.field("packing", packingJson_);
-    for (auto [name, acc] : {std::pair{"mean.sigma", &sigma_},
-                             {"mean.sigmaYX", &sigmaYX_},
-                             {"mean.pressure", &pressure_},
-                             {"mean.top", &top_},
-                             {"mean.bottom", &bottom_}})
-        a.custom(
-            name, [acc = acc] { return acc->save(); },
-            [acc = acc](const std::vector<double>& v) { acc->restore(v); });
-    a.field("profiles", profileState_);
+    if (sampler_) sampler_->visit(a); // the means and profiles
     a.custom(
         "stop", [&] { return stop_.save(); },
         [&](const std::vector<double>& v) { stop_.restore(v); });
@@ -302,11 +291,10 @@ void ShearRunner::visit(Archive& a) {
 
 void ShearRunner::writeCheckpoint() {
     // The streamed files first: the checkpoint records how long they were when it was taken.
-    seriesBytes_ = static_cast<std::int64_t>(series_.sync());
+    seriesBytes_ = static_cast<std::int64_t>(sampler_->sync());
     dumpBytes_ = dump_.isOpen() ? static_cast<std::int64_t>(dump_.sync()) : 0;
     engineState_ = engine_->internalState();
     vvMemory_ = vv_->memory();
-    profileState_ = profiles_->save();
     Checkpoint c;
     CheckpointSaver saver{c};
     visit(saver);
@@ -314,15 +302,17 @@ void ShearRunner::writeCheckpoint() {
 }
 
 void ShearRunner::resume(const Checkpoint& c) {
+    // The state and geometry first (the sampler, built on them by setUp(), does not exist yet
+    // and visit() skips it), then the sampler's part.
     CheckpointLoader loader{c};
     s_.id.clear();
     visit(loader);
-    setUp(); // on the loaded state; then what the checkpoint holds of the parts it built
-    profiles_->restore(profileState_);
+    setUp();
+    sampler_->visit(loader);
     engine_->restoreInternalState(s_, engineState_);
     vv_->resume(s_, vvMemory_);
     secondsBefore_ = seconds_;
-    series_.resumeAt(dir_ + "/timeseries.csv", static_cast<std::uint64_t>(seriesBytes_));
+    sampler_->resumeAt(dir_ + "/timeseries.csv", static_cast<std::uint64_t>(seriesBytes_));
     if (sc_.run.dumpEvery > 0)
         dump_.resumeAt(dir_ + "/dump.lammpstrj", static_cast<std::uint64_t>(dumpBytes_));
 }
@@ -364,25 +354,13 @@ std::string ShearRunner::instability(const StressSample& m) const {
 }
 
 void ShearRunner::sample() {
-    const StressSample m = measureStress(s_, vv_->result(), *bins_);
+    const StressSample m = sampler_->measure(s_, vv_->result());
     failure_ = instability(m);
     if (!failure_.empty()) return;
     const double gamma = (topX(s_) - x0_) / s_.box.Ly;
-    char row[512];
-    std::snprintf(row, sizeof row,
-                  "%ld,%.10g,%.10g,%.12g,%.10g,%.10e,%.10e,%.10e,%.10e,%.10e,%.10e,%.10e,%ld\n",
-                  vv_->steps(), vv_->time(), gamma, topX(s_), vv_->topVelocity(), m.sigma,
-                  m.sigmaYX, m.pressure, m.topWall, m.bottomWall, m.kinetic, m.potential,
-                  m.contacts);
-    series_.append(row);
+    sampler_->record(m, {vv_->steps(), vv_->time(), gamma, topX(s_), vv_->topVelocity()}, s_,
+                     vv_->result());
     if (sc_.shear.mode == ShearSpec::Mode::Force) outcome_ = stop_.judge(vv_->time(), gamma);
-    if (gamma < sc_.run.averageFrom) return;
-    sigma_.add(m.sigma);
-    sigmaYX_.add(m.sigmaYX);
-    pressure_.add(m.pressure);
-    top_.add(m.topWall);
-    bottom_.add(m.bottomWall);
-    profiles_->add(s_, vv_->result());
 }
 
 RunReport ShearRunner::loop(const RunControl& control) {
@@ -435,8 +413,8 @@ RunReport ShearRunner::loop(const RunControl& control) {
     rep.steps = vv_->steps();
     rep.seconds = seconds_;
     rep.interrupted = interrupted;
-    rep.meanSigma = sigma_.result().mean;
-    rep.sampled = sigma_.samples() > 0;
+    rep.meanSigma = sampler_->sigma().mean;
+    rep.sampled = sampler_->sigma().samples > 0;
     rep.verdict = verdict_;
     return rep;
 }
@@ -448,14 +426,15 @@ void ShearRunner::writeOutputs(const std::string& status) {
     const EnergyBudget& eb = vv_->energyBudget();
     const double residual = eb.workSupplied() - eb.dissipated - (dK + dU);
 
-    const MeanError mSigma = sigma_.result(), mTop = top_.result(), mBottom = bottom_.result();
+    const MeanError mSigma = sampler_->sigma(), mTop = sampler_->topWall(),
+                    mBottom = sampler_->bottomWall();
     const nlohmann::json balance = !s_.box.periodicY && sc_.shear.mode != ShearSpec::Mode::None
                                        ? momentumBalance(mSigma, mTop, mBottom)
                                        : nlohmann::json();
-    verdict_ = !outcome_.empty()       ? outcome_
-               : balance.is_object()   ? balance["verdict"].get<std::string>()
-               : sigma_.samples() == 0 ? "no samples in the averaging window"
-                                       : "";
+    verdict_ = !outcome_.empty()     ? outcome_
+               : balance.is_object() ? balance["verdict"].get<std::string>()
+               : mSigma.samples == 0 ? "no samples in the averaging window"
+                                     : "";
     const nlohmann::json packing = nlohmann::json::parse(packingJson_);
     nlohmann::json sceneJson;
     {
@@ -476,13 +455,8 @@ void ShearRunner::writeOutputs(const std::string& status) {
         {"provenance", packing["provenance"]},
         {"geometry", packing["geometry"]},
         {"quench", packing["quench"]},
-        {"window", {{"from_strain", sc_.run.averageFrom}, {"samples", sigma_.samples()}}},
-        {"means",
-         {{"sigma", meanJson(mSigma)},
-          {"sigma_yx", meanJson(sigmaYX_.result())},
-          {"pressure", meanJson(pressure_.result())},
-          {"top_wall_stress", meanJson(mTop)},
-          {"bottom_wall_stress", meanJson(mBottom)}}},
+        {"window", {{"from_strain", sc_.run.averageFrom}, {"samples", mSigma.samples}}},
+        {"means", sampler_->means()},
         {"momentum_balance", balance},
         {"outcome", outcome_.empty() ? nlohmann::json()
                                      : nlohmann::json{{"verdict", outcome_},
@@ -508,10 +482,10 @@ void ShearRunner::writeOutputs(const std::string& status) {
 
     // The streamed files are synced before the summary that vouches for them is written.
     const bool whole = status == "complete";
-    summary["streamed"] = {{"timeseries.csv", {{"bytes", series_.sync()}, {"complete", whole}}}};
+    summary["streamed"] = {{"timeseries.csv", {{"bytes", sampler_->sync()}, {"complete", whole}}}};
     if (dump_.isOpen())
         summary["streamed"]["dump.lammpstrj"] = {{"bytes", dump_.sync()}, {"complete", whole}};
-    writeFileAtomically(dir_ + "/profiles.csv", profiles_->csv());
+    writeFileAtomically(dir_ + "/profiles.csv", sampler_->profilesCsv());
     writeDataFile(dir_ + "/final.data", s_, info_);
     writeFileAtomically(dir_ + "/summary.json", summary.dump(2) + "\n");
 }

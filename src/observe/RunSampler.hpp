@@ -1,0 +1,72 @@
+#pragma once
+/// \file RunSampler.hpp
+/// What a shear run measures at each sample (SPEC §4): the stresses of the current state, a row
+/// of timeseries.csv (streamed to disk), and — from strain average_from on — the running means
+/// of Σ, σ_yx, the pressure and both wall stresses, and the stress profiles. Nothing in it
+/// grows with the run.
+
+#include "io/StreamedFile.hpp"
+#include "observe/BlockAverage.hpp"
+#include "observe/Stress.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace granshear {
+
+class RunSampler {
+public:
+    RunSampler(double Ly, double binWidth, double averageFrom);
+
+    const StressBins& bins() const { return bins_; }
+    /// timeseries.csv: created with its header, or reopened and cut to its checkpoint length.
+    void create(const std::string& path);
+    void resumeAt(const std::string& path, std::uint64_t bytes);
+
+    /// `r` must come from an evaluation of `s` with the virial, energy, contacts, disk virials.
+    StressSample measure(const State& s, const Result& r) const { return measureStress(s, r, bins_); }
+    /// Where the run is when sampled.
+    struct Moment {
+        long step;
+        double time, strain, topX, topVx;
+    };
+    /// Appends the row of `m` and, in the averaging window, adds it to the means and profiles.
+    void record(const StressSample& m, const Moment& at, const State& s, const Result& r);
+    /// Writes out and fsyncs timeseries.csv; returns its length.
+    std::uint64_t sync() { return series_.sync(); }
+
+    /// summary.json's "means" (each with error and samples; absent without samples).
+    nlohmann::json means() const;
+    MeanError sigma() const { return sigma_.result(); }
+    MeanError topWall() const { return top_.result(); }
+    MeanError bottomWall() const { return bottom_.result(); }
+    std::string profilesCsv() const { return profiles_.csv(); }
+
+    /// The means and profiles, for the run's checkpoint (see Checkpoint.hpp's archives).
+    template <class Archive>
+    void visit(Archive& a) {
+        for (auto [name, acc] : {std::pair{"mean.sigma", &sigma_},
+                                 {"mean.sigmaYX", &sigmaYX_},
+                                 {"mean.pressure", &pressure_},
+                                 {"mean.top", &top_},
+                                 {"mean.bottom", &bottom_}})
+            a.custom(
+                name, [acc = acc] { return acc->save(); },
+                [acc = acc](const std::vector<double>& v) { acc->restore(v); });
+        a.custom(
+            "profiles", [this] { return profiles_.save(); },
+            [this](const std::vector<double>& v) { profiles_.restore(v); });
+    }
+
+private:
+    StressBins bins_;
+    double averageFrom_;
+    StreamedFile series_;
+    BlockAccumulator sigma_, sigmaYX_, pressure_, top_, bottom_;
+    ProfileAccumulator profiles_;
+};
+
+} // namespace granshear
