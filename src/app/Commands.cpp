@@ -1,4 +1,5 @@
 #include "app/Commands.hpp"
+#include "core/Version.hpp"
 
 #include "check/CheckInput.hpp"
 #include "engine/Engine.hpp"
@@ -12,10 +13,6 @@
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
-
-#ifndef GRANSHEAR_VERSION
-#define GRANSHEAR_VERSION "unknown"
-#endif
 
 namespace granshear {
 

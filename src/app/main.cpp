@@ -3,6 +3,7 @@
 
 #include "app/Commands.hpp"
 #include "app/Demo.hpp"
+#include "core/Version.hpp"
 #include "io/AtomicFile.hpp"
 #include "io/DataFile.hpp"
 #include "observe/OutputSchema.hpp"
@@ -16,13 +17,6 @@
 #include <cstdio>
 #include <exception>
 #include <stdexcept>
-
-#ifndef GRANSHEAR_VERSION
-#define GRANSHEAR_VERSION "unknown"
-#endif
-#ifndef GRANSHEAR_GIT_COMMIT
-#define GRANSHEAR_GIT_COMMIT "unknown"
-#endif
 
 namespace {
 

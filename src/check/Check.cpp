@@ -1,4 +1,5 @@
 #include "check/Check.hpp"
+#include "core/Version.hpp"
 
 #include "engine/Engine.hpp"
 
@@ -7,13 +8,6 @@
 #include <cstdio>
 #include <functional>
 #include <stdexcept>
-
-#ifndef GRANSHEAR_VERSION
-#define GRANSHEAR_VERSION "unknown"
-#endif
-#ifndef GRANSHEAR_GIT_COMMIT
-#define GRANSHEAR_GIT_COMMIT "unknown"
-#endif
 
 namespace granshear {
 

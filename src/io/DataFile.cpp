@@ -1,4 +1,5 @@
 #include "io/DataFile.hpp"
+#include "core/Version.hpp"
 
 #include "io/AtomicFile.hpp"
 #include "io/Sha256.hpp"
@@ -13,10 +14,6 @@
 #include <sstream>
 #include <stdexcept>
 #include <vector>
-
-#ifndef GRANSHEAR_VERSION
-#define GRANSHEAR_VERSION "unknown"
-#endif
 
 namespace granshear {
 

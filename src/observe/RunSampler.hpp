@@ -27,7 +27,9 @@ public:
     void resumeAt(const std::string& path, std::uint64_t bytes);
 
     /// `r` must come from an evaluation of `s` with the virial, energy, contacts, disk virials.
-    StressSample measure(const State& s, const Result& r) const { return measureStress(s, r, bins_); }
+    StressSample measure(const State& s, const Result& r) const {
+        return measureStress(s, r, bins_);
+    }
     /// Where the run is when sampled.
     struct Moment {
         long step;

@@ -1,4 +1,5 @@
 #include "protocols/ShearRun.hpp"
+#include "core/Version.hpp"
 
 #include "constraints/LinearProfile.hpp"
 #include "integrate/VelocityVerlet.hpp"
@@ -26,13 +27,6 @@
 #include <fstream>
 #include <sstream>
 #include <unistd.h>
-
-#ifndef GRANSHEAR_VERSION
-#define GRANSHEAR_VERSION "unknown"
-#endif
-#ifndef GRANSHEAR_GIT_COMMIT
-#define GRANSHEAR_GIT_COMMIT "unknown"
-#endif
 
 namespace granshear {
 
