@@ -235,6 +235,7 @@ TEST(DataFile, RoundTripsBitForBit) {
     EXPECT_EQ(t.imageX, s.imageX);
     for (std::size_t i = 0; i < s.size(); ++i) EXPECT_NEAR(t.mass[i], 1.7, 1e-15);
     EXPECT_EQ(t.box.Lx, s.box.Lx);
+    EXPECT_EQ(t.box.Ly, s.box.Ly); // not yhi − h, which can differ by an ulp
     EXPECT_FALSE(t.box.periodicY);
     EXPECT_EQ(info.N0, 50);
     EXPECT_EQ(info.seed, 42u);

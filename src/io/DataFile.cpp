@@ -363,18 +363,23 @@ PackingFile loadDataFile(const std::string& path, const TypeRoles& roles) {
     const BoxBounds bb = boxFromBounds(xb->first, xb->second, yb->first, yb->second, walled,
                                        path + ":" + std::to_string(yLine));
     const double Lx = bb.box.Lx, Ly = bb.box.Ly, h = bb.h;
+    Box box = bb.box;
     if (header) {
-        auto agree = [&](const char* what, double said, double box) {
-            if (!sameLength(said, box))
+        auto agree = [&](const char* what, double said, double bounds) {
+            if (!sameLength(said, bounds))
                 at.fail(std::string("the comment line says ") + what + " " + num(said) +
-                        " but the box bounds give " + num(box));
+                        " but the box bounds give " + num(bounds));
         };
         agree("Lx", header->Lx, Lx);
         agree("Ly", header->Ly, Ly);
         if (walled) agree("h", header->h, h);
+        // The bounds were written as L_y + h and agree to round-off; the comment holds the
+        // lengths themselves, so granshear reads its own files back bit for bit.
+        box.Lx = header->Lx;
+        box.Ly = header->Ly;
     }
 
-    s.box = bb.box;
+    s.box = box;
     for (std::size_t i : order) {
         const Atom& a = atoms[i];
         // Positions relative to the box's lower corner; a walled box keeps y as it is (its y
