@@ -127,5 +127,9 @@ check "forces refuses a FIFO as scene (exit $rc)" test "$rc" -eq 2
 /usr/bin/python3 -c 'import json, sys; json.load(open(sys.argv[1]))' "$work/verdict.out"
 check "check --json - is valid JSON on stdout" test $? -eq 0
 
+# A run from a prepared file is the run from the scene, bit for bit (the file reads back exactly).
+"$bin" run "$work/small.toml" -o "$work/direct" > /dev/null
+check "run SCENE and prepare + run --from give one time series" cmp -s "$work/direct/timeseries.csv" "$work/r1/timeseries.csv"
+
 echo "$passes passed, $failures failed"
 test "$failures" -eq 0
