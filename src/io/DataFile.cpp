@@ -401,8 +401,8 @@ PackingFile loadDataFile(const std::string& path, const TypeRoles& roles) {
                     num(yb->second) + "]");
     }
     wrapIntoBox(s); // as LAMMPS's read_data: periodic coordinates folded, images counted
+    const long bulk = std::count(s.role.begin(), s.role.end(), Role::Bulk);
     if (header) {
-        const auto bulk = std::count(s.role.begin(), s.role.end(), Role::Bulk);
         if (bulk != header->N0)
             FieldSource{path, 1}.fail("the comment line says N0 " + std::to_string(header->N0) +
                                       " but the file has " + std::to_string(bulk) + " bulk disks");
@@ -411,12 +411,8 @@ PackingFile loadDataFile(const std::string& path, const TypeRoles& roles) {
     PackingFile out;
     {
         PackingInfo& info = out.info;
-        long bulk = 0;
         double area = 0.0;
-        for (std::size_t i = 0; i < s.size(); ++i) {
-            bulk += s.role[i] == Role::Bulk;
-            area += 0.25 * std::numbers::pi * s.diameter[i] * s.diameter[i];
-        }
+        for (double d : s.diameter) area += 0.25 * std::numbers::pi * d * d;
         info.N0 = header ? header->N0 : bulk;
         info.h = h;
         info.phi = header ? header->phi : area / (Lx * (yb->second - yb->first));
@@ -424,7 +420,7 @@ PackingFile loadDataFile(const std::string& path, const TypeRoles& roles) {
     }
     out.granshearHeader = header.has_value();
     out.hasVelocities = haveVelocities;
-    out.sha256 = sha256OfFile(path);
+    out.sha256 = sha256(file.text()); // the bytes just parsed: the file is read once
     out.state = std::move(s);
     return out;
 }

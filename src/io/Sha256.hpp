@@ -1,12 +1,13 @@
 #pragma once
 /// \file Sha256.hpp
-/// SHA-256 of a file (OpenSSL), recorded as the provenance of packings a run starts from.
+/// SHA-256 (OpenSSL), recorded as the provenance of packings a run starts from.
 
 #include <string>
+#include <string_view>
 
 namespace granshear {
 
-/// Lower-case hex digest; throws std::runtime_error naming the path when it cannot be read.
-std::string sha256OfFile(const std::string& path);
+/// Lower-case hex digest of `bytes`.
+std::string sha256(std::string_view bytes);
 
 } // namespace granshear

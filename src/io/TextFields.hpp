@@ -48,6 +48,7 @@ public:
     bool next(std::string_view& line);
     long line() const { return line_; } ///< 1-based number of the line next() returned
     std::size_t bytes() const { return text_.size(); }
+    const std::string& text() const { return text_; } ///< the file's bytes, as read
     const std::string& path() const { return path_; }
 
 private:
