@@ -50,6 +50,16 @@ void checkOutputPath(const std::string& path, const std::vector<std::string>& in
         refuse("its directory " + dir + " is not writable");
 }
 
+bool writeAll(int fd, std::string_view bytes) {
+    while (!bytes.empty()) {
+        const ssize_t n = ::write(fd, bytes.data(), bytes.size());
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) return false;
+        bytes.remove_prefix(static_cast<std::size_t>(n));
+    }
+    return true;
+}
+
 void writeFileAtomically(const std::string& path, const std::string& contents) {
     std::string hidden(1, '.'); // appended: GCC 12 warns falsely (-Wrestrict) on "." + s
     hidden.append(std::filesystem::path(path).filename().string()).append(".XXXXXX");
@@ -62,16 +72,10 @@ void writeFileAtomically(const std::string& path, const std::string& contents) {
         ::unlink(name.c_str());
         throw std::runtime_error("cannot write " + path + ": " + why);
     };
-    std::size_t done = 0;
-    while (done < contents.size()) {
-        const ssize_t n = ::write(fd, contents.data() + done, contents.size() - done);
-        if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) {
-            const std::string why = std::strerror(errno);
-            ::close(fd);
-            fail(why + " (disk full?)");
-        }
-        done += static_cast<std::size_t>(n);
+    if (!writeAll(fd, contents)) {
+        const std::string why = std::strerror(errno);
+        ::close(fd);
+        fail(why + " (disk full?)");
     }
     ::fchmod(fd, 0644);
     if (::fsync(fd) != 0) {

@@ -7,6 +7,7 @@
 /// not exist. A killed run therefore never leaves a truncated file under its final name.
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace granshear {
@@ -18,6 +19,10 @@ void checkOutputPath(const std::string& path, const std::vector<std::string>& in
 
 /// Whether two paths name one file (same device and inode, or the same canonical path).
 bool sameFile(const std::string& a, const std::string& b);
+
+/// Writes all of `bytes` to the open descriptor (retrying short writes and EINTR); false with
+/// errno set when the write fails (a full disk, say).
+bool writeAll(int fd, std::string_view bytes);
 
 /// Throws std::runtime_error naming the path when it cannot write.
 void writeFileAtomically(const std::string& path, const std::string& contents);

@@ -1,5 +1,7 @@
 #include "io/StreamedFile.hpp"
 
+#include "io/AtomicFile.hpp"
+
 #include <cerrno>
 #include <cstring>
 #include <fcntl.h>
@@ -53,15 +55,9 @@ void StreamedFile::append(const std::string& records) {
 }
 
 void StreamedFile::flush() {
-    std::size_t done = 0;
-    while (done < buffer_.size()) {
-        const ssize_t n = ::write(fd_, buffer_.data() + done, buffer_.size() - done);
-        if (n < 0 && errno == EINTR) continue;
-        if (n <= 0)
-            throw std::runtime_error("cannot write " + path_ + ": " + std::strerror(errno) +
-                                     " (disk full?)");
-        done += static_cast<std::size_t>(n);
-    }
+    if (!writeAll(fd_, buffer_))
+        throw std::runtime_error("cannot write " + path_ + ": " + std::strerror(errno) +
+                                 " (disk full?)");
     written_ += buffer_.size();
     buffer_.clear();
 }
