@@ -17,10 +17,6 @@
 namespace granshear {
 
 namespace {
-Scene sceneFrom(const std::string& path) {
-    return path.empty() ? parseScene(defaultSceneText(), "<default scene>") : loadScene(path);
-}
-
 nlohmann::json tensor(const Tensor2& w) {
     return {{"xx", w.xx}, {"xy", w.xy}, {"yx", w.yx}, {"yy", w.yy}};
 }
@@ -47,6 +43,10 @@ std::map<std::string, double> parseTolerances(const std::vector<std::string>& it
     return out;
 }
 } // namespace
+
+Scene sceneFrom(const std::string& path) {
+    return path.empty() ? parseScene(defaultSceneText(), "<default scene>") : loadScene(path);
+}
 
 TypeRoles rolesFrom(const std::vector<std::string>& assignments) {
     return assignments.empty() ? TypeRoles::standard() : TypeRoles::fromAssignments(assignments);

@@ -30,6 +30,9 @@ struct CheckCommand {
 /// and as JSON / JUnit XML where asked — also for status 2, marked "bad_input" / an error.
 int runCheckCommand(const CheckCommand& c);
 
+/// The scene file at `path`, or the embedded default scene when it is empty.
+Scene sceneFrom(const std::string& path);
+
 /// Types → roles from --role assignments (SPEC §2b's numbering when none are given).
 TypeRoles rolesFrom(const std::vector<std::string>& assignments);
 

@@ -22,10 +22,6 @@ namespace {
 
 using namespace granshear;
 
-Scene sceneFrom(const std::string& path) {
-    return path.empty() ? parseScene(defaultSceneText(), "<default scene>") : loadScene(path);
-}
-
 void printPreparation(const PreparedPacking& p, std::FILE* out = stdout) {
     const PackingDiagnostics& d = p.diagnostics;
     std::fprintf(out,
