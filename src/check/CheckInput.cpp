@@ -104,22 +104,6 @@ void notePrecision(CheckInputs& in, const std::string& what, int digits) {
     in.lowPrecision.push_back(what + ": at most " + std::to_string(digits) + " significant digits");
 }
 
-/// Sorts a frame's disks by id (the order every output keeps) and its forces with them.
-void sortById(CheckFrame& f) {
-    State& s = f.state;
-    std::vector<std::size_t> p(s.size());
-    std::iota(p.begin(), p.end(), std::size_t{0});
-    std::sort(p.begin(), p.end(), [&](std::size_t a, std::size_t b) { return s.id[a] < s.id[b]; });
-    auto permute = [&](auto& v) {
-        if (v.empty()) return;
-        auto copy = v;
-        for (std::size_t k = 0; k < p.size(); ++k) v[k] = copy[p[k]];
-    };
-    permute(s.x), permute(s.y), permute(s.imageX), permute(s.imageY), permute(s.vx);
-    permute(s.vy), permute(s.diameter), permute(s.mass), permute(s.role), permute(s.id);
-    permute(f.fx), permute(f.fy);
-}
-
 void rebuildHalfStep(CheckFrame& f, double dt) {
     State& s = f.state;
     for (std::size_t i = 0; i < s.size(); ++i) {
@@ -161,7 +145,12 @@ CheckFrame frameFromDump(const DumpFrame& d, const CheckInputSpec& spec, CheckIn
     };
     const auto& ids = d.integers[static_cast<std::size_t>(id.first)];
     const auto& types = d.integers[static_cast<std::size_t>(type.first)];
-    for (std::size_t k = 0; k < d.atoms(); ++k) {
+    // The state in id order, the order every output keeps.
+    std::vector<std::size_t> order(d.atoms());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::sort(order.begin(), order.end(),
+              [&](std::size_t a, std::size_t b) { return ids[a] < ids[b]; });
+    for (std::size_t k : order) {
         const long line = d.firstAtomLine + static_cast<long>(k);
         const std::string atom = "atom id " + std::to_string(ids[k]);
         if (ids[k] < 1) fail(atom + ": ids must be >= 1", line);
@@ -191,7 +180,6 @@ CheckFrame frameFromDump(const DumpFrame& d, const CheckInputSpec& spec, CheckIn
         if (fx.first >= 0) f.fx.push_back(at(fx, k)), f.fy.push_back(at(fy, k));
     }
     wrapIntoBox(s);
-    sortById(f);
     for (std::size_t k = 1; k < s.size(); ++k)
         if (s.id[k] == s.id[k - 1])
             fail("atom id " + std::to_string(s.id[k]) + " appears twice", d.line);
