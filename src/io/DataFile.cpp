@@ -116,6 +116,10 @@ BoxBounds boxFromBounds(double xlo, double xhi, double ylo, double yhi, bool wal
     return b;
 }
 
+std::pair<double, double> writtenYBounds(const Box& box, double h) {
+    return box.periodicY ? std::pair{0.0, box.Ly} : std::pair{-h, box.Ly + h};
+}
+
 std::string formatDataFile(const State& s, const PackingInfo& info) {
     const bool walled = !s.box.periodicY;
     const double dSmall = *std::min_element(s.diameter.begin(), s.diameter.end());
@@ -128,8 +132,7 @@ std::string formatDataFile(const State& s, const PackingInfo& info) {
                   GRANSHEAR_VERSION, info.N0, s.box.Lx, s.box.Ly, walled ? info.h : 0.0, info.phi,
                   seed.c_str(), walled ? 1 : 0);
     o << buf << s.size() << " atoms\n" << (walled ? 6 : 2) << " atom types\n\n";
-    const double ylo = walled ? -info.h : 0.0;
-    const double yhi = walled ? s.box.Ly + info.h : s.box.Ly;
+    const auto [ylo, yhi] = writtenYBounds(s.box, info.h);
     std::snprintf(buf, sizeof buf, "0 %.17g xlo xhi\n%.17g %.17g ylo yhi\n-0.5 0.5 zlo zhi\n\n",
                   s.box.Lx, ylo, yhi);
     o << buf << "Atoms # sphere\n\n";

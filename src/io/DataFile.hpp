@@ -23,6 +23,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 
 namespace granshear {
 
@@ -65,6 +66,10 @@ struct BoxBounds {
 /// ylo >= 0 or yhi <= −ylo.
 BoxBounds boxFromBounds(double xlo, double xhi, double ylo, double yhi, bool walled,
                         const std::string& where);
+
+/// The y bounds granshear writes for a box, data files and dumps alike (boxFromBounds reads
+/// them back): [−h, L_y + h) walled, [0, L_y) periodic.
+std::pair<double, double> writtenYBounds(const Box& box, double h);
 
 std::string formatDataFile(const State& state, const PackingInfo& info);
 void writeDataFile(const std::string& path, const State& state, const PackingInfo& info);

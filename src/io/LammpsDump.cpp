@@ -1,5 +1,6 @@
 #include "io/LammpsDump.hpp"
 
+#include "io/DataFile.hpp"
 #include "io/TextFields.hpp"
 #include "io/TypeRoles.hpp"
 #include "observe/OutputSchema.hpp"
@@ -33,8 +34,8 @@ std::string formatDumpFrame(const State& s, long step, double h) {
                     std::to_string(s.size()) + "\nITEM: BOX BOUNDS pp " + (walled ? "ff" : "pp") +
                     " pp\n";
     char buf[320];
-    std::snprintf(buf, sizeof buf, "0 %.17g\n%.17g %.17g\n-0.5 0.5\n", s.box.Lx, walled ? -h : 0.0,
-                  walled ? s.box.Ly + h : s.box.Ly);
+    const auto [ylo, yhi] = writtenYBounds(s.box, h);
+    std::snprintf(buf, sizeof buf, "0 %.17g\n%.17g %.17g\n-0.5 0.5\n", s.box.Lx, ylo, yhi);
     o += buf;
     o += "ITEM: ATOMS " + columnNames("dump.lammpstrj") + "\n";
     for (std::size_t i = 0; i < s.size(); ++i) {

@@ -299,7 +299,6 @@ void ShearRunner::resume(const Checkpoint& c) {
     // The state and geometry first (the sampler, built on them by setUp(), does not exist yet
     // and visit() skips it), then the sampler's part.
     CheckpointLoader loader{c};
-    s_.id.clear();
     visit(loader);
     setUp();
     sampler_->visit(loader);
