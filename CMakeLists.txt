@@ -22,6 +22,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(SUNDIALS REQUIRED)
 find_package(OpenSSL REQUIRED)
 find_package(PkgConfig REQUIRED)
+find_package(OpenMP REQUIRED) # threads of the cell engine and the integrator (GCC's libgomp)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash) # checkpoint checksums
 
 # The commit recorded in outputs, taken at every build (not at configure time).
@@ -54,6 +55,7 @@ if(GRANSHEAR_FUZZ)
   target_link_options(granshear_flags INTERFACE -fsanitize=address,undefined)
 endif()
 target_include_directories(granshear_flags INTERFACE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR})
+target_link_libraries(granshear_flags INTERFACE OpenMP::OpenMP_CXX)
 
 # Shared core: types, random numbers, the engine interface and its checks.
 add_library(granshear_core STATIC
@@ -62,6 +64,7 @@ add_library(granshear_core STATIC
   src/core/Random.cpp
   src/core/Interrupt.cpp
   src/core/StressBins.cpp
+  src/core/Threads.cpp
   src/engine/Validate.cpp)
 target_link_libraries(granshear_core PUBLIC granshear_flags)
 add_dependencies(granshear_core granshear_git_commit)
@@ -73,6 +76,7 @@ target_link_libraries(granshear_reference PUBLIC granshear_core)
 
 add_library(granshear_cells STATIC
   src/cells/NeighborList.cpp
+  src/cells/SpatialOrder.cpp
   src/cells/CellEngine.cpp)
 target_link_libraries(granshear_cells PUBLIC granshear_core)
 

@@ -30,6 +30,8 @@ granshear_test(test_run_setup fast)
 granshear_test(test_integrators physics)
 # Both engines against the stored LAMMPS and analytic answers of tests/golden/ (no lmp needed).
 granshear_test(test_golden fast)
+granshear_test(test_memory_order fast)
+granshear_test(test_determinism fast)
 target_compile_definitions(test_golden PRIVATE GRANSHEAR_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
 
 # The command line end to end (exit statuses, refusals, signals, resume).

@@ -21,12 +21,23 @@ struct ReferenceKind {
 struct CellsKind {
     static std::unique_ptr<Engine> make() { return makeEngine("cells"); }
 };
-using EngineKinds = ::testing::Types<ReferenceKind, CellsKind>;
+/// The cell engine cut into blocks of 7 disks, so that even the smallest test states run the
+/// blocked loop (pairs across blocks computed from both sides) on every thread.
+struct CellsBlockedKind {
+    static std::unique_ptr<Engine> make() {
+        EngineOptions o;
+        o.disksPerBlock = 7;
+        return makeEngine("cells", o);
+    }
+};
+using EngineKinds = ::testing::Types<ReferenceKind, CellsKind, CellsBlockedKind>;
 
 struct EngineKindNames {
     template <typename T>
     static std::string GetName(int) {
-        return std::is_same_v<T, ReferenceKind> ? "reference" : "cells";
+        return std::is_same_v<T, ReferenceKind> ? "reference"
+               : std::is_same_v<T, CellsKind>   ? "cells"
+                                                : "cells_blocks7";
     }
 };
 

@@ -217,7 +217,7 @@ TEST(SceneSchema, JsonListsEveryKeyWithItsDefault) {
         if (!k.changesResults) neutral.emplace_back(k.name);
     EXPECT_EQ(neutral,
               (std::vector<std::string>{"from_sha256", "checkpoint_every", "checkpoint_minutes",
-                                        "dump_every", "allow_unstable_dt", "progress"}));
+                                        "dump_every", "allow_unstable_dt", "progress", "threads"}));
 }
 
 TEST(DataFile, RoundTripsBitForBit) {

@@ -185,12 +185,13 @@ std::string slurp(const fs::path& p) {
 }
 
 TEST(ShearRun, AResumedRunContinuesBitForBit) {
-    // Stopped twice at steps unrelated to the checkpoint interval (as a signal would), each time
+    // Stopped twice at steps unrelated to the checkpoint interval (as a signal would), once
+    // between the sorts into memory order (every 1000 steps) and once right after one, each time
     // resumed: every output is byte-identical to the uninterrupted run's.
     for (const char* engine : {"cells", "reference"}) {
         const std::string text =
             std::string("[packing]\nN0 = 150\nseed = 9\n[shear]\nlinear_profile = "
-                        "true\n[run]\nstrain = 0.05\nsample_every = 3\n"
+                        "true\n[run]\nstrain = 0.12\nsample_every = 3\n"
                         "checkpoint_every = 100\ndump_every = 40\nengine = \"") +
             engine + "\"\n";
         const Scene sc = parseScene(text, "t");
@@ -199,10 +200,10 @@ TEST(ShearRun, AResumedRunContinuesBitForBit) {
         fs::remove_all(whole);
         fs::remove_all(parts);
         const RunReport a = runScene(sc, smallPacking(), whole.string());
-        const RunReport b1 = runScene(sc, smallPacking(), parts.string(), RunControl{457});
+        const RunReport b1 = runScene(sc, smallPacking(), parts.string(), RunControl{1457});
         ASSERT_TRUE(b1.interrupted);
-        ASSERT_EQ(b1.steps, 457);
-        const RunReport b2 = resumeRun(parts.string(), RunControl{801});
+        ASSERT_EQ(b1.steps, 1457);
+        const RunReport b2 = resumeRun(parts.string(), RunControl{2000});
         ASSERT_TRUE(b2.interrupted);
         // A run killed after its last checkpoint has streamed rows and frames past it, the last
         // one cut off: resuming cuts them back.

@@ -4,6 +4,7 @@
 #include "app/Commands.hpp"
 #include "app/Demo.hpp"
 #include "core/Interrupt.hpp"
+#include "core/Threads.hpp"
 #include "core/Version.hpp"
 #include "io/AtomicFile.hpp"
 #include "io/DataFile.hpp"
@@ -223,6 +224,7 @@ int main(int argc, char** argv) {
         if (*prepareCmd) {
             checkOutputPath(prepareOut, {scenePath});
             const Scene sc = sceneFrom(scenePath);
+            useThreads(sc.run.threads);
             checkedPlan(sc, std::nullopt, ignoreMemoryLimit);
             const PreparedPacking p = preparePacking(sc);
             std::FILE* info = prepareOut == "-" ? stderr : stdout; // stdout may be the file
@@ -258,6 +260,7 @@ int main(int argc, char** argv) {
             } else {
                 Scene sc = sceneFrom(scenePath);
                 sc.run.allowUnstableDt = sc.run.allowUnstableDt || allowUnstable;
+                useThreads(sc.run.threads);
                 const std::optional<PackingFile> file = packingFile(sc, fromFile, rolesFrom(roles));
                 checkedPlan(sc, file, ignoreMemoryLimit);
                 RunDirectory owner(

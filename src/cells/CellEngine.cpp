@@ -1,6 +1,8 @@
 #include "cells/CellEngine.hpp"
 
+#include "cells/SpatialOrder.hpp"
 #include "core/MinimumImage.hpp"
+#include "core/Threads.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -50,24 +52,39 @@ void CellEngine::restoreInternalState(const State& state, const std::vector<doub
 }
 
 void CellEngine::rebuild(const State& state) {
-    list_.build(state, options_.skin);
+    list_.build(state, options_.skin, options_.disksPerBlock);
     const std::size_t n = state.size();
     radius_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) radius_[i] = 0.5 * state.diameter[i];
+    top_.clear();
+    bottom_.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+        radius_[i] = 0.5 * state.diameter[i];
+        if (state.role[i] == Role::Top) top_.push_back(static_cast<std::uint32_t>(i));
+        if (state.role[i] == Role::Bottom) bottom_.push_back(static_cast<std::uint32_t>(i));
+    }
+}
+
+Permutation CellEngine::preferredOrder(const State& state) const {
+    return hilbertOrder(state, largestContactDistance(state) + options_.skin);
+}
+
+void CellEngine::reordered(const State& state) {
+    rebuild(state);
 }
 
 void CellEngine::evaluate(const State& s, const Request& request, Result& out) {
     if (list_.stale(s)) rebuild(s);
     const std::size_t n = s.size();
-    // The list is in the caller's order: forces accumulate straight into the result.
-    out.fx.assign(n, 0.0);
-    out.fy.assign(n, 0.0);
+    // The list is in the caller's order: forces accumulate straight into the result (each block
+    // of the kernel clears its own disks).
+    out.fx.resize(n);
+    out.fy.resize(n);
     const Tally tally = !request.any()              ? Tally::None
                         : request.onlyDissipation() ? Tally::Power
                                                     : Tally::All;
     if (tally == Tally::All) {
-        out.contacts.assign(n, 0);
-        out.diskVirialXY.assign(n, 0.0);
+        out.contacts.resize(n);
+        out.diskVirialXY.resize(n);
     }
     out.contactList.clear();
     ContactList* list = request.contactList ? &out.contactList : nullptr;
@@ -80,10 +97,15 @@ void CellEngine::evaluate(const State& s, const Request& request, Result& out) {
                 : dispatchTally<false, false>(tally, s, out, list);
     // The kernels tally all or nothing; what was not asked for reads zero, as Result states.
     if (!request.energy) out.potentialEnergy = 0.0;
+    out.topForceX = out.topForceY = out.bottomForceX = out.bottomForceY = 0.0;
     if (!request.virial) {
         out.virialAll = out.virialBulk = Tensor2{};
-        out.topForceX = out.topForceY = out.bottomForceX = out.bottomForceY = 0.0;
         out.maxPairForce = 0.0;
+    } else {
+        // Boundary disks touch bulk disks only: the force on a wall is the sum of its disks'.
+        for (std::uint32_t i : top_) out.topForceX += out.fx[i], out.topForceY += out.fy[i];
+        for (std::uint32_t i : bottom_)
+            out.bottomForceX += out.fx[i], out.bottomForceY += out.fy[i];
     }
     if (!request.dissipation) out.dampingPower = 0.0;
     if (!request.contacts) {
@@ -106,11 +128,9 @@ void CellEngine::dispatchTally(Tally tally, const State& s, Result& out, Contact
 }
 
 template <bool Damped, bool Walled, CellEngine::Tally T>
-void CellEngine::kernel(const State& s, Result& out, ContactList* list) {
+CellEngine::Tallies CellEngine::block(std::size_t b, const State& s, Result& out,
+                                      ContactList* pairsOut) const {
     constexpr bool all = T == Tally::All;
-    const std::size_t n = s.size();
-    const auto& first = list_.first();
-    const std::uint32_t* __restrict partners = list_.partners().data();
     const Separation sep(box_);
     const double* __restrict x = s.x.data();
     const double* __restrict y = s.y.data();
@@ -122,23 +142,30 @@ void CellEngine::kernel(const State& s, Result& out, ContactList* list) {
     double* __restrict fy = out.fy.data();
     int* __restrict contacts = all ? out.contacts.data() : nullptr;
     double* __restrict diskVirial = all ? out.diskVirialXY.data() : nullptr;
+    const std::uint32_t* __restrict partners = list_.partners(b);
+    const std::uint32_t lo = list_.blockBegin(b), hi = list_.blockBegin(b + 1);
 
-    double energy = 0.0, power = 0.0;
-    Tensor2 wAll, wBulk;
-    double topX = 0.0, topY = 0.0, botX = 0.0, botY = 0.0;
-    long pairs = 0;
-    double maxF = 0.0;
-
-    for (std::size_t i = 0; i < n; ++i) {
+    // The block writes only its own disks [lo, hi): it clears them first.
+    std::fill(fx + lo, fx + hi, 0.0);
+    std::fill(fy + lo, fy + hi, 0.0);
+    if constexpr (all) {
+        std::fill(contacts + lo, contacts + hi, 0);
+        std::fill(diskVirial + lo, diskVirial + hi, 0.0);
+    }
+    Tallies t;
+    for (std::uint32_t i = lo; i < hi; ++i) {
         const double xi = x[i], yi = y[i], ri = rad[i];
         double fxi = 0.0, fyi = 0.0;
-        for (std::uint32_t e = first[i]; e < first[i + 1]; ++e) {
-            const std::uint32_t j = partners[e];
+        // Partners before cross(i) are pairs of this block: computed once, added to i and j.
+        // The rest are pairs across blocks, computed from each side and added to its own disk,
+        // so they count half (share) in every sum over pairs.
+        const auto pair = [&](std::uint32_t j, auto both) {
+            constexpr bool Both = decltype(both)::value;
             const double dx = sep.dx(xi - x[j]);
             const double dy = sep.dyFor<Walled>(yi - y[j]);
             const double sigma = ri + rad[j];
             const double r2 = dx * dx + dy * dy;
-            if (r2 >= sigma * sigma) continue;
+            if (r2 >= sigma * sigma) return;
 
             const double r = std::sqrt(r2);
             const double invR = r > 0.0 ? 1.0 / r : 0.0; // r = 0: no direction, no force
@@ -154,53 +181,83 @@ void CellEngine::kernel(const State& s, Result& out, ContactList* list) {
             const double Fx = f * nx, Fy = f * ny;
             fxi += Fx;
             fyi += Fy;
-            fx[j] -= Fx;
-            fy[j] -= Fy;
-
-            if constexpr (T != Tally::None) power += damp * vn;
-            if constexpr (all) {
-                energy += law_.energy(r, invSigma);
-                diskVirial[i] += 0.5 * dx * Fy;
-                diskVirial[j] += 0.5 * dx * Fy;
-                ++contacts[i];
-                ++contacts[j];
-                ++pairs;
-                if (list) list->emplace_back(i, j);
-                maxF = std::max(maxF, r > 0.0 ? std::abs(f) : 0.0); // r = 0: no force
-                wAll.xx += dx * Fx;
-                wAll.xy += dx * Fy;
-                wAll.yx += dy * Fx;
-                wAll.yy += dy * Fy;
-                double w = 1.0;
-                if constexpr (Walled) {
-                    const Role a = role[i], b = role[j];
-                    w = (a == Role::Bulk && b == Role::Bulk) ? 1.0 : 0.5;
-                    // Each boundary disk's partner here is bulk: boundary pairs are never listed.
-                    if (a == Role::Top) topX += Fx, topY += Fy;
-                    if (b == Role::Top) topX -= Fx, topY -= Fy;
-                    if (a == Role::Bottom) botX += Fx, botY += Fy;
-                    if (b == Role::Bottom) botX -= Fx, botY -= Fy;
-                }
-                wBulk.xx += w * dx * Fx;
-                wBulk.xy += w * dx * Fy;
-                wBulk.yx += w * dy * Fx;
-                wBulk.yy += w * dy * Fy;
+            if constexpr (Both) {
+                fx[j] -= Fx;
+                fy[j] -= Fy;
             }
-        }
+            constexpr double share = Both ? 1.0 : 0.5;
+            if constexpr (T != Tally::None) t.power += share * damp * vn;
+            if constexpr (all) {
+                t.energy += share * law_.energy(r, invSigma);
+                diskVirial[i] += 0.5 * dx * Fy;
+                ++contacts[i];
+                if constexpr (Both) {
+                    diskVirial[j] += 0.5 * dx * Fy;
+                    ++contacts[j];
+                }
+                if (Both || i < j) {
+                    ++t.pairs;
+                    if (pairsOut) pairsOut->emplace_back(i, j);
+                }
+                t.maxF = std::max(t.maxF, r > 0.0 ? std::abs(f) : 0.0); // r = 0: no force
+                t.wAll.xx += share * dx * Fx;
+                t.wAll.xy += share * dx * Fy;
+                t.wAll.yx += share * dy * Fx;
+                t.wAll.yy += share * dy * Fy;
+                double w = share;
+                if constexpr (Walled) // SPEC §4: bulk–boundary pairs count half
+                    w = role[i] == Role::Bulk && role[j] == Role::Bulk ? share : 0.5 * share;
+                t.wBulk.xx += w * dx * Fx;
+                t.wBulk.xy += w * dx * Fy;
+                t.wBulk.yx += w * dy * Fx;
+                t.wBulk.yy += w * dy * Fy;
+            }
+        };
+        const std::uint32_t crossFrom = list_.cross(i), rowEnd = list_.end(i);
+        for (std::uint32_t e = list_.own(i); e < crossFrom; ++e)
+            pair(partners[e], std::true_type{});
+        for (std::uint32_t e = crossFrom; e < rowEnd; ++e) pair(partners[e], std::false_type{});
         fx[i] += fxi;
         fy[i] += fyi;
     }
-    if constexpr (T != Tally::None) out.dampingPower = power;
-    if constexpr (all) {
-        out.potentialEnergy = energy;
-        out.virialAll = wAll;
-        out.virialBulk = wBulk;
-        out.topForceX = topX;
-        out.topForceY = topY;
-        out.bottomForceX = botX;
-        out.bottomForceY = botY;
-        out.contactPairs = pairs;
-        out.maxPairForce = maxF;
+    return t;
+}
+
+template <bool Damped, bool Walled, CellEngine::Tally T>
+void CellEngine::kernel(const State& s, Result& out, ContactList* list) {
+    const std::size_t nBlocks = list_.blocks();
+    tallies_.resize(nBlocks);
+    blockContacts_.resize(list ? nBlocks : 0);
+    forBlocks(nBlocks, [&](std::size_t b) {
+        ContactList* pairsOut = list ? &blockContacts_[b] : nullptr;
+        if (pairsOut) pairsOut->clear();
+        tallies_[b] = block<Damped, Walled, T>(b, s, out, pairsOut);
+    });
+    if constexpr (T != Tally::None) {
+        // In block order: the sums do not depend on the thread count.
+        Tallies sum;
+        for (const Tallies& t : tallies_) {
+            sum.power += t.power;
+            sum.energy += t.energy;
+            sum.maxF = std::max(sum.maxF, t.maxF);
+            sum.pairs += t.pairs;
+            for (auto [to, from] : {std::pair{&sum.wAll, &t.wAll}, {&sum.wBulk, &t.wBulk}}) {
+                to->xx += from->xx;
+                to->xy += from->xy;
+                to->yx += from->yx;
+                to->yy += from->yy;
+            }
+        }
+        out.dampingPower = sum.power;
+        out.potentialEnergy = sum.energy;
+        out.virialAll = sum.wAll;
+        out.virialBulk = sum.wBulk;
+        out.contactPairs = sum.pairs;
+        out.maxPairForce = sum.maxF;
+    }
+    if (list) {
+        for (const ContactList& c : blockContacts_) list->insert(list->end(), c.begin(), c.end());
+        std::sort(list->begin(), list->end()); // by i, then j, as Result states
     }
 }
 

@@ -2,7 +2,8 @@
 /// \file CellEngine.hpp
 /// The fast engine: Verlet list over a cell grid, one templated pair loop specialised on what
 /// the scene contains (damped or not, walled or periodic in y) and on whether this step tallies
-/// anything (energy, virial, wall forces, dissipation, contacts).
+/// anything (energy, virial, dissipation, contacts). Blocks of disks (NeighborList) run on
+/// OpenMP threads; the sums are combined in block order, so every thread count gives the same bits.
 
 #include "cells/NeighborList.hpp"
 #include "cells/PairLaw.hpp"
@@ -24,14 +25,27 @@ public:
     bool velocityDependent() const override { return damped_; }
     std::vector<double> internalState() const override { return list_.anchor(); }
     void restoreInternalState(const State& state, const std::vector<double>& anchor) override;
+    /// Hilbert order over cells one list cutoff wide (cells/SpatialOrder.hpp).
+    Permutation preferredOrder(const State& state) const override;
+    void reordered(const State& state) override;
 
 private:
     /// What a kernel tallies besides forces: nothing, the damping power alone, or everything.
     enum class Tally { None, Power, All };
     using ContactList = decltype(Result::contactList);
     /// `list`: where the contact list goes (Tally::All only), or null.
+    /// One block's tallies, combined in block order after the loop (so the sums do not depend on
+    /// the thread count).
+    struct Tallies {
+        double energy = 0.0, power = 0.0, maxF = 0.0;
+        Tensor2 wAll, wBulk;
+        long pairs = 0;
+    };
     template <bool Damped, bool Walled, Tally T>
     void kernel(const State& state, Result& out, ContactList* list);
+    /// The pair loop over the rows of block b (NeighborList): forces of its own disks, its tallies.
+    template <bool Damped, bool Walled, Tally T>
+    Tallies block(std::size_t b, const State& state, Result& out, ContactList* pairsOut) const;
     template <bool Damped, bool Walled>
     void dispatchTally(Tally tally, const State& state, Result& out, ContactList* list);
     void rebuild(const State& state);
@@ -43,6 +57,9 @@ private:
     Box box_;
     NeighborList list_;
     std::vector<double> radius_; ///< per disk, the caller's order (as every array here)
+    std::vector<std::uint32_t> top_, bottom_; ///< the boundary disks, for the wall forces
+    std::vector<Tallies> tallies_;            ///< per block (kept to spare allocations)
+    std::vector<ContactList> blockContacts_;  ///< per block, when the contact list is asked for
 };
 
 } // namespace granshear::cells

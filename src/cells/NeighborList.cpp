@@ -1,9 +1,10 @@
 #include "cells/NeighborList.hpp"
 
 #include "core/MinimumImage.hpp"
+#include "core/Threads.hpp"
 
-#include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -22,24 +23,18 @@ double fold(double v, double L) {
 }
 } // namespace
 
-void NeighborList::build(const State& s, double skin) {
+void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock) {
     const std::size_t n = s.size();
     if (n >= std::numeric_limits<std::uint32_t>::max())
         throw std::invalid_argument("cells engine: N = " + std::to_string(n) +
                                     " exceeds the neighbour list limit of 2^32 - 1 disks");
+    n_ = n;
     skin_ = skin;
     ++builds_;
     const double Lx = s.box.Lx, Ly = s.box.Ly;
     const Separation sep(s.box);
     const bool pY = s.box.periodicY;
     const double cutoff = largestContactDistance(s) + skin;
-
-    // Binning coordinates: folded into the box along periodic axes.
-    std::vector<double> bx(n), by(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        bx[i] = fold(s.x[i], Lx);
-        by[i] = pY ? fold(s.y[i], Ly) : s.y[i];
-    }
 
     // Cell grid: cells at least `cutoff` wide; an open y axis spans the disks' extent.
     const int nx = std::max(1, static_cast<int>(Lx / cutoff));
@@ -51,7 +46,7 @@ void NeighborList::build(const State& s, double skin) {
         ny = std::max(1, static_cast<int>(Ly / cutoff));
         wy = Ly / ny;
     } else if (n > 0) {
-        const auto [lo, hi] = std::minmax_element(by.begin(), by.end());
+        const auto [lo, hi] = std::minmax_element(s.y.begin(), s.y.end());
         yBase = *lo;
         const double range = *hi - *lo;
         // At most ~N cells in all, so a disk far from the rest cannot blow up memory.
@@ -65,26 +60,33 @@ void NeighborList::build(const State& s, double skin) {
     cellOf_.resize(n);
     cellStart_.assign(nCells + 1, 0);
     for (std::size_t i = 0; i < n; ++i) {
-        const int cx = cellIndex(bx[i], wx, nx);
-        const int cy = cellIndex(by[i] - yBase, wy, ny);
+        const int cx = cellIndex(fold(s.x[i], Lx), wx, nx);
+        const int cy = cellIndex((pY ? fold(s.y[i], Ly) : s.y[i]) - yBase, wy, ny);
         cellOf_[i] = static_cast<std::uint32_t>(cy * nx + cx);
         ++cellStart_[cellOf_[i] + 1];
     }
     for (std::size_t c = 0; c < nCells; ++c) cellStart_[c + 1] += cellStart_[c];
-    order_.resize(n);
+    byCell_.resize(n);
     {
         std::vector<std::uint32_t> fill(cellStart_.begin(), cellStart_.end() - 1);
         for (std::size_t i = 0; i < n; ++i)
-            order_[fill[cellOf_[i]]++] = static_cast<std::uint32_t>(i);
+            byCell_[fill[cellOf_[i]]++] = static_cast<std::uint32_t>(i);
     }
 
-    // Half list from the 3×3 stencil, in the caller's disk order: pair {i, j} is listed once,
-    // under the smaller index, each row sorted; duplicate cells (grids 1 or 2 cells wide) are
-    // visited once. Memory locality then comes from the caller's order following space
-    // (randomPlacement stores disks in row order), and forces need no gather or scatter.
-    pairs_.clear();
-    for (int cy = 0; cy < ny; ++cy) {
-        for (int cx = 0; cx < nx; ++cx) {
+    // Rows, block by block (each block its own buffer, so blocks build in parallel). Row i takes
+    // the disks of the 3×3 cells around its own (duplicate cells of grids 1 or 2 wide once).
+    blocks_.resize(blockCount(n, disksPerBlock));
+    begin_.resize(n);
+    cross_.resize(n);
+    end_.resize(n);
+    forBlocks(blocks_.size(), [&](std::size_t b) {
+        const std::uint32_t lo = blockBegin(b), hi = blockBegin(b + 1);
+        std::vector<std::uint32_t>& rows = blocks_[b];
+        rows.clear();
+        std::vector<std::uint32_t> other;
+        for (std::uint32_t i = lo; i < hi; ++i) {
+            const int cx = static_cast<int>(cellOf_[i] % static_cast<std::uint32_t>(nx));
+            const int cy = static_cast<int>(cellOf_[i] / static_cast<std::uint32_t>(nx));
             std::array<std::uint32_t, 9> stencil{};
             int ns = 0;
             for (int ddy = -1; ddy <= 1; ++ddy) {
@@ -94,42 +96,33 @@ void NeighborList::build(const State& s, double skin) {
                 else if (ncy < 0 || ncy >= ny)
                     continue;
                 for (int ddx = -1; ddx <= 1; ++ddx) {
-                    const int ncx = (cx + ddx + nx) % nx;
-                    const auto cell = static_cast<std::uint32_t>(ncy * nx + ncx);
+                    const auto cell = static_cast<std::uint32_t>(ncy * nx + (cx + ddx + nx) % nx);
                     if (std::find(stencil.begin(), stencil.begin() + ns, cell) ==
                         stencil.begin() + ns)
                         stencil[ns++] = cell;
                 }
             }
-            const auto c = static_cast<std::uint32_t>(cy * nx + cx);
-            for (std::uint32_t k = cellStart_[c]; k < cellStart_[c + 1]; ++k) {
-                const std::uint32_t i = order_[k];
-                for (int t = 0; t < ns; ++t) {
-                    for (std::uint32_t m = cellStart_[stencil[t]]; m < cellStart_[stencil[t] + 1];
-                         ++m) {
-                        const std::uint32_t j = order_[m];
-                        if (j <= i || (s.role[i] != Role::Bulk && s.role[j] != Role::Bulk))
-                            continue;
-                        const double dx = sep.dx(s.x[i] - s.x[j]);
-                        const double dy = sep.dy(s.y[i] - s.y[j]);
-                        const double cut = 0.5 * (s.diameter[i] + s.diameter[j]) + skin;
-                        if (dx * dx + dy * dy < cut * cut) pairs_.push_back({i, j});
-                    }
+            begin_[i] = static_cast<std::uint32_t>(rows.size());
+            other.clear();
+            const bool bulkI = s.role[i] == Role::Bulk;
+            for (int t = 0; t < ns; ++t)
+                for (std::uint32_t m = cellStart_[stencil[t]]; m < cellStart_[stencil[t] + 1];
+                     ++m) {
+                    const std::uint32_t j = byCell_[m];
+                    const bool mine = j >= lo && j < hi;
+                    if ((mine && j <= i) || (!bulkI && s.role[j] != Role::Bulk)) continue;
+                    const double dx = sep.dx(s.x[i] - s.x[j]);
+                    const double dy = sep.dy(s.y[i] - s.y[j]);
+                    const double cut = 0.5 * (s.diameter[i] + s.diameter[j]) + skin;
+                    if (dx * dx + dy * dy < cut * cut) (mine ? rows : other).push_back(j);
                 }
-            }
+            std::sort(rows.begin() + begin_[i], rows.end());
+            std::sort(other.begin(), other.end());
+            cross_[i] = static_cast<std::uint32_t>(rows.size());
+            rows.insert(rows.end(), other.begin(), other.end());
+            end_[i] = static_cast<std::uint32_t>(rows.size());
         }
-    }
-    // CSR by the smaller index (counting sort), each row ascending.
-    first_.assign(n + 1, 0);
-    for (const auto& [i, j] : pairs_) ++first_[i + 1];
-    for (std::size_t i = 0; i < n; ++i) first_[i + 1] += first_[i];
-    partners_.resize(pairs_.size());
-    {
-        std::vector<std::uint32_t> fill(first_.begin(), first_.end() - 1);
-        for (const auto& [i, j] : pairs_) partners_[fill[i]++] = j;
-    }
-    for (std::size_t i = 0; i < n; ++i)
-        std::sort(partners_.begin() + first_[i], partners_.begin() + first_[i + 1]);
+    });
     x0_.resize(n);
     y0_.resize(n);
     anchor_.resize(4 * n);
@@ -144,14 +137,21 @@ void NeighborList::build(const State& s, double skin) {
 }
 
 bool NeighborList::stale(const State& s) const {
-    if (x0_.size() != s.size()) return true;
+    const std::size_t n = s.size();
+    if (n != n_) return true;
     const double limit2 = 0.25 * skin_ * skin_;
-    for (std::size_t i = 0; i < s.size(); ++i) {
-        const double dx = s.unwrappedX(i) - x0_[i];
-        const double dy = s.unwrappedY(i) - y0_[i];
-        if (dx * dx + dy * dy > limit2) return true;
-    }
-    return false;
+    const double Lx = s.box.Lx, Ly = s.box.Ly;
+    std::atomic<bool> moved{false};
+    forRanges(n, kDisksPerRange, [&](std::size_t lo, std::size_t hi) {
+        int any = 0; // or-ed without branches, so the loop vectorises
+        for (std::size_t i = lo; i < hi; ++i) {
+            const double dx = (s.x[i] + s.imageX[i] * Lx) - x0_[i];
+            const double dy = (s.y[i] + s.imageY[i] * Ly) - y0_[i];
+            any |= dx * dx + dy * dy > limit2;
+        }
+        if (any) moved.store(true, std::memory_order_relaxed);
+    });
+    return moved.load();
 }
 
 } // namespace granshear::cells

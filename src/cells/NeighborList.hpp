@@ -1,43 +1,67 @@
 #pragma once
 /// \file NeighborList.hpp
-/// Cell list + Verlet (half) neighbour list with a skin, O(N) in time and memory.
+/// Cell list + Verlet neighbour list with a skin, O(N) in time and memory, in blocks.
 ///
 /// At each build the disks are binned into cells at least (σ_ij,max + skin) wide. Each listed
-/// pair i < j (the caller's indices) is closer than σ_ij + skin at the build; the list stays valid
-/// until some disk has moved more than skin/2 (unwrapped) from where it was then. Pairs of two
-/// boundary disks are never listed. The periodic image is not stored: the force loop takes the
-/// nearest image of every listed pair, so disks may cross the box edge between builds.
+/// pair is closer than σ_ij + skin at the build; the list stays valid until some disk has moved
+/// more than skin/2 (unwrapped) from where it was then. Pairs of two boundary disks are never
+/// listed. The periodic image is not stored: the force loop takes the nearest image of every
+/// listed pair, so disks may cross the box edge between builds.
+///
+/// Blocks (for threads, and the same bits on any number of them): the disks, in the caller's
+/// order, are cut into blockCount(N) contiguous ranges by a rule fixed by N alone (and the
+/// engine's disks per block). A pair inside
+/// a block is listed once, under its smaller index, and its force is added to both disks; a pair
+/// across two blocks is listed in both disks' rows and each row adds the force to its own disk
+/// only. A block's loop therefore writes its own disks alone, in an order that does not depend on
+/// which thread runs it.
 
 #include "core/State.hpp"
 
+#include <algorithm>
 #include <cstdint>
-#include <utility>
 #include <vector>
 
 namespace granshear::cells {
 
 class NeighborList {
 public:
-    void build(const State& state, double skin);
+    /// A block per `disksPerBlock` disks (rounded down), at most 1024: fixed by N, never by the
+    /// thread count.
+    static std::size_t blockCount(std::size_t n, std::size_t disksPerBlock) {
+        return std::clamp<std::size_t>(n / std::max<std::size_t>(disksPerBlock, 1), 1, 1024);
+    }
+
+    void build(const State& state, double skin, std::size_t disksPerBlock);
     /// True when some disk has moved more than skin/2 since the last build.
     bool stale(const State& state) const;
 
-    /// CSR list: the partners j > i of disk i are partners[first[i] .. first[i+1]), ascending.
-    const std::vector<std::uint32_t>& first() const { return first_; }
-    const std::vector<std::uint32_t>& partners() const { return partners_; }
+    std::size_t blocks() const { return blocks_.size(); }
+    /// The disks of block b are [blockBegin(b), blockBegin(b + 1)).
+    std::uint32_t blockBegin(std::size_t b) const {
+        return static_cast<std::uint32_t>(b * n_ / blocks_.size());
+    }
+    /// Row i (in block b): partners(b)[own(i) .. cross(i)) are its partners j > i in its own
+    /// block; partners(b)[cross(i) .. end(i)) its partners in other blocks. Each part ascending.
+    const std::uint32_t* partners(std::size_t b) const { return blocks_[b].data(); }
+    std::uint32_t own(std::size_t i) const { return begin_[i]; }
+    std::uint32_t cross(std::size_t i) const { return cross_[i]; }
+    std::uint32_t end(std::size_t i) const { return end_[i]; }
+
     long builds() const { return builds_; }
     /// The positions (x, y, imageX, imageY per disk) the list was last built from: building
     /// again from them reproduces the list exactly.
-    std::vector<double> anchor() const { return anchor_; }
+    const std::vector<double>& anchor() const { return anchor_; }
     void resetBuildCount() { builds_ = 0; }
     void setBuildCount(long n) { builds_ = n; }
 
 private:
-    std::vector<std::uint32_t> order_, first_, partners_;        // order_: disks sorted by cell
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs_; // build scratch
-    std::vector<double> x0_, y0_; // unwrapped positions at the last build (original order)
+    std::size_t n_ = 0;
+    std::vector<std::vector<std::uint32_t>> blocks_; ///< each block's rows, concatenated
+    std::vector<std::uint32_t> begin_, cross_, end_; ///< per disk, offsets into its block's rows
+    std::vector<std::uint32_t> byCell_, cellStart_, cellOf_; // byCell_: disks sorted by cell
+    std::vector<double> x0_, y0_; ///< unwrapped positions at the last build (for stale())
     std::vector<double> anchor_;
-    std::vector<std::uint32_t> cellStart_, cellOf_;
     double skin_ = 0.0;
     long builds_ = 0;
 };

@@ -1,9 +1,13 @@
 #include "core/State.hpp"
 
 #include "core/MinimumImage.hpp"
+#include "core/Threads.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
+#include <stdexcept>
+#include <string>
 
 namespace granshear {
 
@@ -20,10 +24,12 @@ void wrapAxis(double& pos, int& image, double L) {
 } // namespace
 
 void wrapIntoBox(State& s) {
-    for (std::size_t i = 0; i < s.size(); ++i) {
-        wrapAxis(s.x[i], s.imageX[i], s.box.Lx);
-        if (s.box.periodicY) wrapAxis(s.y[i], s.imageY[i], s.box.Ly);
-    }
+    forRanges(s.size(), kDisksPerRange, [&s](std::size_t lo, std::size_t hi) {
+        for (std::size_t i = lo; i < hi; ++i) {
+            wrapAxis(s.x[i], s.imageX[i], s.box.Lx);
+            if (s.box.periodicY) wrapAxis(s.y[i], s.imageY[i], s.box.Ly);
+        }
+    });
 }
 
 double maxDisplacement(const State& a, const State& b) {
@@ -32,6 +38,52 @@ double maxDisplacement(const State& a, const State& b) {
     for (std::size_t i = 0; i < a.size(); ++i)
         d = std::max({d, std::abs(sep.dx(a.x[i] - b.x[i])), std::abs(sep.dy(a.y[i] - b.y[i]))});
     return d;
+}
+
+namespace {
+template <class T>
+void apply(std::vector<T>& v, const Permutation& order) {
+    std::vector<T> out(order.size());
+    for (std::size_t k = 0; k < order.size(); ++k) out[k] = v[order[k]];
+    v = std::move(out);
+}
+} // namespace
+
+Permutation inverse(const Permutation& p) {
+    Permutation inv(p.size(), static_cast<std::uint32_t>(p.size()));
+    for (std::size_t k = 0; k < p.size(); ++k) {
+        if (p[k] >= p.size() || inv[p[k]] != p.size())
+            throw std::invalid_argument("not a permutation of 0.." + std::to_string(p.size()) +
+                                        " - 1: entry " + std::to_string(k) + " is " +
+                                        std::to_string(p[k]));
+        inv[p[k]] = static_cast<std::uint32_t>(k);
+    }
+    return inv;
+}
+
+void permute(State& s, const Permutation& order) {
+    if (order.size() != s.size())
+        throw std::invalid_argument("permutation of " + std::to_string(order.size()) +
+                                    " entries for " + std::to_string(s.size()) + " disks");
+    inverse(order); // checks it is one
+    apply(s.x, order);
+    apply(s.y, order);
+    apply(s.imageX, order);
+    apply(s.imageY, order);
+    apply(s.vx, order);
+    apply(s.vy, order);
+    apply(s.diameter, order);
+    apply(s.mass, order);
+    apply(s.role, order);
+    apply(s.id, order);
+}
+
+Permutation idOrder(const State& s) {
+    Permutation order(s.size());
+    std::iota(order.begin(), order.end(), std::uint32_t{0});
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::uint32_t a, std::uint32_t b) { return s.id[a] < s.id[b]; });
+    return order;
 }
 
 double largestContactDistance(const State& s) {

@@ -72,6 +72,20 @@ void wrapIntoBox(State& s);
 /// disks in the same box.
 double maxDisplacement(const State& a, const State& b);
 
+/// A reordering of the disks: order[k] is the index of the disk that goes to position k.
+using Permutation = std::vector<std::uint32_t>;
+
+/// Puts disk order[k] of `s` at position k, every per-disk array alike (ids travel with
+/// their disks). Refuses (std::invalid_argument) an `order` that is not a permutation of 0..N-1.
+void permute(State& s, const Permutation& order);
+
+/// The positions of the disks in ascending id: files and checkpoints are written in this order,
+/// whatever order the disks are kept in memory.
+Permutation idOrder(const State& s);
+
+/// inverse(p)[p[k]] = k.
+Permutation inverse(const Permutation& p);
+
 /// Largest contact distance σ_ij = (σ_i + σ_j)/2 over all pairs: the largest diameter.
 double largestContactDistance(const State& s);
 

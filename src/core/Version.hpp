@@ -17,5 +17,5 @@ namespace granshear {
 /// 12 hex digits, "-dirty" when tracked files differed from it, "unknown" outside git.
 const char* gitCommit();
 
-inline constexpr int kResultsVersion = 3;
+inline constexpr int kResultsVersion = 4;
 } // namespace granshear

@@ -72,6 +72,10 @@ struct EngineOptions {
     /// rebuilds when a disk has moved more than skin/2. Boxes must be at least
     /// 2 × (σ_ij,max + skin) long in each periodic direction for its minimum image to be unique.
     double skin = 0.3;
+    /// Disks per block of the cell engine's pair loop (cells/NeighborList.hpp): the unit of its
+    /// threads. It decides the summation order, so it is fixed (never taken from the thread
+    /// count); tests set it small to give small systems many blocks.
+    std::size_t disksPerBlock = 4096;
 };
 
 /// A force engine. prepare() takes everything that stays fixed between steps (box, diameters,
@@ -103,6 +107,13 @@ public:
     virtual std::vector<double> internalState() const { return {}; }
     /// After prepare(): restore what internalState() returned for the same disks.
     virtual void restoreInternalState(const State&, const std::vector<double>&) {}
+    /// Memory order: the order in which this engine would have the disks kept, order[k] being
+    /// the index of the disk to keep at k (apply it with permute()); a function of positions and
+    /// ids alone, so the same disks in any input order end in the same order. Empty: the engine
+    /// has no preference (the reference engine).
+    virtual Permutation preferredOrder(const State&) const { return {}; }
+    /// After the caller permuted the disks of a prepared state: re-index whatever follows them.
+    virtual void reordered(const State&) {}
 };
 
 /// Shared validation of what prepare() receives: array sizes, positive diameters and masses,

@@ -1,5 +1,8 @@
 #include "integrate/VelocityVerlet.hpp"
 
+#include "core/Threads.hpp"
+
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -33,6 +36,25 @@ void VelocityVerlet::resume(const State& s, const Memory& m) {
     budget_ = m.budget;
 }
 
+void VelocityVerlet::reordered(const State& s, const Permutation& order) {
+    const auto follow = [&](auto& v) {
+        if (v.size() != order.size()) return; // not computed (or not asked for)
+        auto old = v;
+        for (std::size_t k = 0; k < order.size(); ++k) v[k] = old[order[k]];
+    };
+    follow(result_.fx);
+    follow(result_.fy);
+    follow(result_.contacts);
+    follow(result_.diskVirialXY);
+    const Permutation where = inverse(order);
+    for (auto& [i, j] : result_.contactList) {
+        i = where[i], j = where[j];
+        if (i > j) std::swap(i, j);
+    }
+    std::sort(result_.contactList.begin(), result_.contactList.end());
+    measure(s);
+}
+
 void VelocityVerlet::start(State& s, const Request& request) {
     measure(s);
     topVelocity_ = drive_.mode == TopDrive::Mode::Fixed ? 0.0 : drive_.velocity;
@@ -52,10 +74,12 @@ double VelocityVerlet::halfKick(State& s) {
     const double* __restrict fx = result_.fx.data();
     const double* __restrict fy = result_.fy.data();
     const double* __restrict kick = kick_.data();
-    for (std::size_t i = 0; i < n; ++i) {
-        vx[i] += kick[i] * fx[i];
-        vy[i] += kick[i] * fy[i];
-    }
+    forRanges(n, kDisksPerRange, [=](std::size_t lo, std::size_t hi) {
+        for (std::size_t i = lo; i < hi; ++i) {
+            vx[i] += kick[i] * fx[i];
+            vy[i] += kick[i] * fy[i];
+        }
+    });
     double topForce = 0.0;
     for (std::size_t i : top_) topForce += fx[i];
     if (drive_.mode != TopDrive::Mode::Force) return topForce;
@@ -69,10 +93,16 @@ void VelocityVerlet::step(State& s, const Request& sample) {
     const double topForce0 = halfKick(s);
     const double u = topVelocity_; // the top moves at this velocity during the drift
     // Every disk drifts: top disks have vx = topVelocity and vy = 0, bottom disks v = 0.
-    for (std::size_t i = 0; i < s.size(); ++i) {
-        s.x[i] += dt_ * s.vx[i];
-        s.y[i] += dt_ * s.vy[i];
-    }
+    double* __restrict x = s.x.data();
+    double* __restrict y = s.y.data();
+    const double* __restrict vx = s.vx.data();
+    const double* __restrict vy = s.vy.data();
+    forRanges(s.size(), kDisksPerRange, [=, dt = dt_](std::size_t lo, std::size_t hi) {
+        for (std::size_t i = lo; i < hi; ++i) {
+            x[i] += dt * vx[i];
+            y[i] += dt * vy[i];
+        }
+    });
     wrapIntoBox(s);
     engine_.evaluate(s, withBudget(sample), result_);
     const double topForce1 = halfKick(s);

@@ -54,6 +54,9 @@ public:
     /// Continue from a checkpoint instead of start(): the state must be the one saved with it.
     void resume(const State& state, const Memory& m);
 
+    /// After the caller permuted the disks (permute(state, order)): the last forces follow them.
+    void reordered(const State& state, const Permutation& order);
+
     void setConstraint(Constraint c) { constraint_ = std::move(c); }
     /// Track the energy budget: every force evaluation then also tallies the damping power.
     void trackEnergy(bool on) { trackEnergy_ = on; }

@@ -169,7 +169,8 @@ std::string formatDataFile(const State& s, const PackingInfo& info) {
     std::snprintf(buf, sizeof buf, "0 %.17g xlo xhi\n%.17g %.17g ylo yhi\n-0.5 0.5 zlo zhi\n\n",
                   s.box.Lx, ylo, yhi);
     o << buf << "Atoms # sphere\n\n";
-    for (std::size_t i = 0; i < s.size(); ++i) {
+    const Permutation byId = idOrder(s); // whatever order memory keeps them in
+    for (std::size_t i : byId) {
         std::snprintf(buf, sizeof buf, "%lld %d %.17g %.17g %.17g %.17g 0 %d %d 0\n",
                       static_cast<long long>(s.id[i]), type[i], s.diameter[i],
                       s.mass[i] / sphereVolume(s.diameter[i]), s.x[i], s.y[i], s.imageX[i],
@@ -177,7 +178,7 @@ std::string formatDataFile(const State& s, const PackingInfo& info) {
         o << buf;
     }
     o << "\nVelocities\n\n";
-    for (std::size_t i = 0; i < s.size(); ++i) {
+    for (std::size_t i : byId) {
         std::snprintf(buf, sizeof buf, "%lld %.17g %.17g 0 0 0 0\n",
                       static_cast<long long>(s.id[i]), s.vx[i], s.vy[i]);
         o << buf;

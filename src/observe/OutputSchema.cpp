@@ -69,7 +69,7 @@ const std::vector<OutputField>& outputSchema() {
         {"summary.json", "energy_budget", "ε",
          "work_by_top, work_by_constraint, dissipated, delta_kinetic, delta_potential, residual"},
         {"summary.json", "performance", "s, 1/s",
-         "steps, seconds, steps_per_second, atom_steps_per_second, list_builds, engine"},
+         "steps, seconds, steps_per_second, atom_steps_per_second, list_builds, threads, engine"},
         {"summary.json", "streamed", "bytes",
          "per streamed file (timeseries.csv, dump.lammpstrj): bytes, and complete (the run "
          "finished, so the file holds every row it will)"},

@@ -1,5 +1,6 @@
 #include "protocols/ShearRun.hpp"
 #include "core/Interrupt.hpp"
+#include "core/Threads.hpp"
 #include "core/Version.hpp"
 
 #include "constraints/LinearProfile.hpp"
@@ -78,8 +79,12 @@ private:
     std::string instability(const StressSample& m) const;
     std::string likelyCause() const; ///< for instability's messages
     /// Every field of the checkpoint, once, for saving and loading alike.
+    /// The state `st` is the run's state in id order; memoryOrder_ says how it is kept.
     template <class Archive>
-    void visit(Archive& a);
+    void visit(Archive& a, State& st);
+    /// Puts the disks in the engine's memory order (preferredOrder), at the start and every
+    /// kSortEvery steps.
+    void reorder();
     void writeCheckpoint();
     void writeOutputs(const std::string& status);
     [[noreturn]] void refuse(const std::string& what) const {
@@ -109,14 +114,21 @@ private:
     std::string verdict_; ///< the outcome, or the momentum balance's verdict
     // What the checkpoint carries of the engine and integrator, between visit() and use.
     std::vector<double> engineState_;
+    /// For each memory position, the rank by id of the disk kept there.
+    std::vector<std::int64_t> memoryOrder_;
     VelocityVerlet::Memory vvMemory_;
     std::int64_t seriesBytes_ = 0, dumpBytes_ = 0;
 };
+
+/// Every this many steps the disks go back into the engine's memory order (as LAMMPS's
+/// atom_modify sort every 1000 steps). A fixed rule, so a resumed run sorts at the same steps.
+constexpr long kSortEvery = 1000;
 
 const Request kSample{.energy = true, .virial = true, .contacts = true, .diskVirial = true};
 
 void ShearRunner::setUp() {
     const RunSpec& run = sc_.run;
+    useThreads(run.threads);
     const double dMin = *std::min_element(s_.diameter.begin(), s_.diameter.end());
     const double mMin = *std::min_element(s_.mass.begin(), s_.mass.end());
     dtBound_ = checkTimeStep(sc_, dMin, mMin);
@@ -196,6 +208,7 @@ void ShearRunner::begin(const PreparedPacking& pk) {
     sceneText_ = sceneToToml(sc_);
     writeFileAtomically(dir_ + "/scene.toml", sceneText_);
     writeDataFile(dir_ + "/packing.data", s_, info_);
+    reorder();
     vv_->start(s_, kSample);
     x0_ = topX(s_);
     k0_ = kineticBulk(s_);
@@ -209,42 +222,43 @@ void ShearRunner::begin(const PreparedPacking& pk) {
 }
 
 template <class Archive>
-void ShearRunner::visit(Archive& a) {
-    a.field("state.x", s_.x);
-    a.field("state.y", s_.y);
-    a.field("state.vx", s_.vx);
-    a.field("state.vy", s_.vy);
-    a.field("state.imageX", s_.imageX);
-    a.field("state.imageY", s_.imageY);
-    a.field("state.diameter", s_.diameter);
-    a.field("state.mass", s_.mass);
-    a.field("state.id", s_.id);
+void ShearRunner::visit(Archive& a, State& st) {
+    a.field("state.x", st.x);
+    a.field("state.y", st.y);
+    a.field("state.vx", st.vx);
+    a.field("state.vy", st.vy);
+    a.field("state.imageX", st.imageX);
+    a.field("state.imageY", st.imageY);
+    a.field("state.diameter", st.diameter);
+    a.field("state.mass", st.mass);
+    a.field("state.id", st.id);
+    a.field("state.memory_order", memoryOrder_);
     a.custom(
         "state.role",
         [&] {
             std::vector<double> v;
-            for (Role r : s_.role) v.push_back(static_cast<double>(r));
+            for (Role r : st.role) v.push_back(static_cast<double>(r));
             return v;
         },
         [&](const std::vector<double>& v) {
-            s_.role.clear();
+            st.role.clear();
             for (double r : v) {
                 if (r != 0.0 && r != 1.0 && r != 2.0)
                     throw std::invalid_argument("holds " + std::to_string(r) +
                                                 "; roles are 0, 1, 2 (bulk, bottom, top)");
-                s_.role.push_back(static_cast<Role>(static_cast<int>(r)));
+                st.role.push_back(static_cast<Role>(static_cast<int>(r)));
             }
         });
     a.custom(
         "box",
         [&] {
-            return std::vector<double>{s_.box.Lx, s_.box.Ly, s_.box.periodicY ? 1.0 : 0.0};
+            return std::vector<double>{st.box.Lx, st.box.Ly, st.box.periodicY ? 1.0 : 0.0};
         },
         [&](const std::vector<double>& b) {
             const auto length = [](double L) { return std::isfinite(L) && L > 0.0; };
             if (b.size() != 3 || !length(b[0]) || !length(b[1]) || (b[2] != 0.0 && b[2] != 1.0))
                 throw std::invalid_argument("not Lx Ly periodicY (finite lengths > 0, 0 or 1)");
-            s_.box = Box{b[0], b[1], b[2] != 0.0};
+            st.box = Box{b[0], b[1], b[2] != 0.0};
         });
     a.field("engine", engineState_);
     a.field("vv.fx", vvMemory_.result.fx);
@@ -285,9 +299,14 @@ void ShearRunner::writeCheckpoint() {
     dumpBytes_ = dump_.isOpen() ? static_cast<std::int64_t>(dump_.sync()) : 0;
     engineState_ = engine_->internalState();
     vvMemory_ = vv_->memory();
+    const Permutation byId = idOrder(s_);
+    const Permutation rank = inverse(byId);
+    memoryOrder_.assign(rank.begin(), rank.end());
+    State stored = s_;
+    permute(stored, byId);
     Checkpoint c;
     CheckpointSaver saver{c};
-    visit(saver);
+    visit(saver, stored);
     c.write(dir_ + "/checkpoint.txt");
 }
 
@@ -295,13 +314,13 @@ void ShearRunner::resume(const Checkpoint& c) {
     // The state and geometry first (the sampler, built on them by setUp(), does not exist yet
     // and visit() skips it), then the sampler's part.
     CheckpointLoader loader{c};
-    visit(loader);
+    visit(loader, s_);
     // A checkpoint that parses must still describe this run before anything uses it.
     const std::size_t n = s_.x.size();
     if (n == 0) c.refuse("state.x", "no disks");
     for (const char* f :
          {"state.y", "state.vx", "state.vy", "state.imageX", "state.imageY", "state.diameter",
-          "state.mass", "state.id", "state.role", "vv.fx", "vv.fy"})
+          "state.mass", "state.id", "state.role", "state.memory_order", "vv.fx", "vv.fy"})
         c.requireSize(f, n);
     const auto positive = [&](const char* f, const std::vector<double>& v) {
         for (std::size_t i = 0; i < n; ++i)
@@ -330,6 +349,21 @@ void ShearRunner::resume(const Checkpoint& c) {
     if (!changed.empty())
         refuse(changed + ": a resumed run keeps every key that changes results, and dump_every "
                          "(`granshear scene --schema`: changes_results)");
+    {
+        Permutation rank(n);
+        for (std::size_t k = 0; k < n; ++k) {
+            if (memoryOrder_[k] < 0 || memoryOrder_[k] >= static_cast<std::int64_t>(n))
+                c.refuse("state.memory_order", "entry " + std::to_string(k) + " is " +
+                                                   std::to_string(memoryOrder_[k]) +
+                                                   ", outside 0.." + std::to_string(n - 1));
+            rank[k] = static_cast<std::uint32_t>(memoryOrder_[k]);
+        }
+        try {
+            permute(s_, rank); // back into the order the run kept them in
+        } catch (const std::invalid_argument& e) {
+            c.refuse("state.memory_order", e.what());
+        }
+    }
     setUp();
     if (vvMemory_.steps < 0 || vvMemory_.steps > nSteps_)
         c.refuse("vv.steps", std::to_string(vvMemory_.steps) + " is outside this run's 0.." +
@@ -359,6 +393,14 @@ void ShearRunner::resume(const Checkpoint& c) {
                        streamed("dump.bytes", dumpBytes_, dir_ + "/dump.lammpstrj"));
 }
 
+void ShearRunner::reorder() {
+    const Permutation order = engine_->preferredOrder(s_);
+    if (order.empty()) return;
+    permute(s_, order);
+    engine_->reordered(s_);
+    vv_->reordered(s_, order);
+}
+
 std::string ShearRunner::likelyCause() const {
     if (!(topKick_ <= 0.1 * dMin_)) {
         char msg[256];
@@ -380,9 +422,10 @@ std::string ShearRunner::instability(const StressSample& m) const {
         if (!std::isfinite(s_.x[i]) || !std::isfinite(s_.y[i]) || !std::isfinite(s_.vx[i]) ||
             !std::isfinite(s_.vy[i])) {
             std::snprintf(msg, sizeof msg,
-                          "unstable at step %ld: disk %zu has a non-finite position or velocity "
-                          "(dt = %g, stability bound %.4g); %s",
-                          step, i + 1, sc_.run.dt, dtBound_, likelyCause().c_str());
+                          "unstable at step %ld: disk id %lld has a non-finite position or "
+                          "velocity (dt = %g, stability bound %.4g); %s",
+                          step, static_cast<long long>(s_.id[i]), sc_.run.dt, dtBound_,
+                          likelyCause().c_str());
             return msg;
         }
     // E = K + U can only grow by the work the top boundary supplies (damping removes energy).
@@ -396,11 +439,12 @@ std::string ShearRunner::instability(const StressSample& m) const {
             const double w = s_.vx[i] * s_.vx[i] + s_.vy[i] * s_.vy[i];
             if (w > v2) v2 = w, fastest = i;
         }
-        std::snprintf(msg, sizeof msg,
-                      "unstable at step %ld: total energy grew by %.3e beyond the work supplied "
-                      "(%.3e); fastest disk %zu at speed %.3e (dt = %g, stability bound %.4g); %s",
-                      step, grown, supplied, fastest + 1, std::sqrt(v2), sc_.run.dt, dtBound_,
-                      likelyCause().c_str());
+        std::snprintf(
+            msg, sizeof msg,
+            "unstable at step %ld: total energy grew by %.3e beyond the work supplied "
+            "(%.3e); fastest disk id %lld at speed %.3e (dt = %g, stability bound %.4g); %s",
+            step, grown, supplied, static_cast<long long>(s_.id[fastest]), std::sqrt(v2),
+            sc_.run.dt, dtBound_, likelyCause().c_str());
         return msg;
     }
     return {};
@@ -433,6 +477,7 @@ RunReport ShearRunner::loop(const RunControl& control) {
             dump_.append(formatDumpFrame(s_, step, info_.h));
         if (sampling) sample();
         if (!outcome_.empty()) break;
+        if (failure_.empty() && step % kSortEvery == 0) reorder();
         if (!failure_.empty()) {
             writeCheckpoint();
             break;
@@ -536,6 +581,7 @@ void ShearRunner::writeOutputs(const std::string& status) {
           {"atom_steps_per_second",
            static_cast<double>(steps) * static_cast<double>(s_.size()) / seconds_},
           {"list_builds", engine_->rebuildCount()},
+          {"threads", threadCount()},
           {"engine", sc_.run.engine}}}};
 
     // The streamed files are synced before the summary that vouches for them is written.

@@ -60,6 +60,9 @@ struct RunSpec {
     long dumpEvery = 0;           ///< steps between trajectory dump frames (0: none)
     bool allowUnstableDt = false; ///< run even when dt exceeds the stability bound (warned)
     bool progress = true;         ///< progress line on a terminal
+    /// Threads of the cell engine and the integrator (0: OpenMP's default, OMP_NUM_THREADS or
+    /// else the cores this process may run on). The results are the same bits for any count.
+    long threads = 0;
 };
 
 struct Scene {

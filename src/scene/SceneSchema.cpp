@@ -249,6 +249,9 @@ std::vector<SceneKey> makeSchema() {
                                       "run above the stability bound anyway, with a warning")));
     k.push_back(resultNeutral(boolean("run", "progress", at(R, &RunSpec::progress),
                                       "progress line on stderr when it is a terminal")));
+    k.push_back(resultNeutral(integer(
+        "run", "threads", at(R, &RunSpec::threads), "", 0, 1024,
+        "threads (0: OMP_NUM_THREADS, else the cores allowed); the same bits for any count")));
     return k;
 }
 

@@ -1,0 +1,51 @@
+#pragma once
+/// \file Threads.hpp
+/// The threads of the loops over disks and over the cell engine's blocks (OpenMP), in one
+/// place. Work is cut by rules that the thread count cannot change the bits of: element-wise
+/// updates (each disk alone) split any way, and sums over pairs are taken per block (a rule
+/// fixed by N, cells/NeighborList.hpp) and combined in block order by the caller.
+
+#include <algorithm>
+#include <cstddef>
+
+namespace granshear {
+
+/// Sets the thread count: `requested` > 0 uses that many; 0 keeps OpenMP's default
+/// (OMP_NUM_THREADS, else the cores in this process's affinity mask). Returns the count in use.
+int useThreads(long requested);
+
+/// The thread count the next parallel loop will use.
+int threadCount();
+
+/// Calls body(lo, hi) on consecutive ranges covering [0, n). With one thread, or fewer than
+/// 2·grain items, that is one call on this thread and OpenMP is not entered at all (waking a
+/// team costs more than a small loop). For element-wise work only: the split follows the
+/// thread count.
+template <class Body>
+void forRanges(std::size_t n, std::size_t grain, const Body& body) {
+    const auto threads = static_cast<std::size_t>(threadCount());
+    if (threads <= 1 || n < 2 * grain) {
+        body(std::size_t{0}, n);
+        return;
+    }
+    const std::size_t parts = std::min(threads, n / grain);
+#pragma omp parallel for schedule(static) num_threads(static_cast <int>(parts))
+    for (std::size_t p = 0; p < parts; ++p) body(p * n / parts, (p + 1) * n / parts);
+}
+
+/// Calls body(b) for every b in [0, count), handed out to the threads one at a time (blocks
+/// differ in cost); serially, without entering OpenMP, when there is one block or one thread.
+template <class Body>
+void forBlocks(std::size_t count, const Body& body) {
+    if (count <= 1 || threadCount() <= 1) {
+        for (std::size_t b = 0; b < count; ++b) body(b);
+        return;
+    }
+#pragma omp parallel for schedule(dynamic, 1)
+    for (std::size_t b = 0; b < count; ++b) body(b);
+}
+
+/// Disks per range of the element-wise loops: below twice this a loop stays on one thread.
+constexpr std::size_t kDisksPerRange = 8192;
+
+} // namespace granshear

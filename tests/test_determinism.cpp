@@ -1,0 +1,107 @@
+// Threads (issue 13): the cell engine's blocks are fixed by N, never by the thread count, and
+// their sums are combined in block order; element-wise loops update each disk alone. So a run
+// gives the same bits on one thread and on two, periodic or sheared, sampled or not.
+
+#include "Support.hpp"
+
+#include "core/Threads.hpp"
+#include "integrate/VelocityVerlet.hpp"
+
+#include <cstring>
+
+namespace granshear::test {
+namespace {
+
+bool sameBits(const std::vector<double>& a, const std::vector<double>& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+bool sameBits(double a, double b) {
+    return std::memcmp(&a, &b, sizeof a) == 0;
+}
+
+struct Trajectory {
+    State state;
+    std::vector<Result> samples;
+    long builds = 0;
+};
+
+/// `steps` velocity-Verlet steps on `threads` threads, everything tallied every 7th step.
+Trajectory run(State s, int threads, std::size_t disksPerBlock, long steps, TopDrive drive = {}) {
+    const int before = threadCount();
+    useThreads(threads);
+    EngineOptions o;
+    o.disksPerBlock = disksPerBlock;
+    auto e = makeEngine("cells", o);
+    e->prepare(s, Interaction{});
+    VelocityVerlet vv(*e, 0.05, drive);
+    vv.trackEnergy(true);
+    vv.start(s, Request::all());
+    Trajectory t;
+    for (long k = 1; k <= steps; ++k) {
+        vv.step(s, k % 7 == 0 ? Request::all() : Request{});
+        if (k % 7 == 0) t.samples.push_back(vv.result());
+    }
+    t.state = s;
+    t.builds = e->rebuildCount();
+    useThreads(before);
+    return t;
+}
+
+void expectSameBits(const Trajectory& a, const Trajectory& b) {
+    EXPECT_TRUE(sameBits(a.state.x, b.state.x));
+    EXPECT_TRUE(sameBits(a.state.y, b.state.y));
+    EXPECT_TRUE(sameBits(a.state.vx, b.state.vx));
+    EXPECT_TRUE(sameBits(a.state.vy, b.state.vy));
+    EXPECT_EQ(a.builds, b.builds);
+    ASSERT_EQ(a.samples.size(), b.samples.size());
+    for (std::size_t k = 0; k < a.samples.size(); ++k) {
+        const Result &p = a.samples[k], &q = b.samples[k];
+        EXPECT_TRUE(sameBits(p.fx, q.fx) && sameBits(p.fy, q.fy)) << "sample " << k;
+        EXPECT_TRUE(sameBits(p.potentialEnergy, q.potentialEnergy)) << k;
+        EXPECT_TRUE(sameBits(p.virialBulk.xy, q.virialBulk.xy)) << k;
+        EXPECT_TRUE(sameBits(p.virialAll.yy, q.virialAll.yy)) << k;
+        EXPECT_TRUE(sameBits(p.dampingPower, q.dampingPower)) << k;
+        EXPECT_TRUE(sameBits(p.topForceX, q.topForceX)) << k;
+        EXPECT_TRUE(sameBits(p.diskVirialXY, q.diskVirialXY)) << k;
+        EXPECT_EQ(p.contacts, q.contacts) << k;
+        EXPECT_EQ(p.contactList, q.contactList) << k;
+    }
+}
+
+TEST(Determinism, APeriodicRunIsTheSameBitsOnOneAndTwoThreads) {
+    // 20,000 disks: five blocks at the default size, and the element-wise loops split too.
+    const State s = randomState(20000, 0.85, false, 1.0, 21, 0.05);
+    const Trajectory one = run(s, 1, EngineOptions{}.disksPerBlock, 60);
+    const Trajectory two = run(s, 2, EngineOptions{}.disksPerBlock, 60);
+    EXPECT_GT(one.builds, 1);
+    expectSameBits(one, two);
+}
+
+TEST(Determinism, AShearedRunIsTheSameBitsOnOneAndTwoThreads) {
+    const State s = randomState(3000, 0.85, true, 2.0, 8, 0.05, 0.0);
+    const TopDrive drive{TopDrive::Mode::Velocity, 0.05, 0.0};
+    const Trajectory one = run(s, 1, 100, 300, drive);
+    const Trajectory two = run(s, 2, 100, 300, drive);
+    expectSameBits(one, two);
+}
+
+TEST(Determinism, BlocksChangeTheRoundingOnly) {
+    // The block size decides the summation order, not the physics: forces agree to round-off.
+    const State s = randomState(3000, 0.9, true, 1.0, 4);
+    for (std::size_t block : {std::size_t{13}, std::size_t{500}}) {
+        EngineOptions o;
+        o.disksPerBlock = block;
+        auto blocked = makeEngine("cells", o);
+        auto plain = makeEngine("cells");
+        const Result a = evaluateAll(*blocked, s), b = evaluateAll(*plain, s);
+        EXPECT_LT(maxForceDifference(a, b), 1e-14);
+        EXPECT_NEAR(a.potentialEnergy, b.potentialEnergy, 1e-12 * b.potentialEnergy);
+        EXPECT_NEAR(a.virialBulk.xy, b.virialBulk.xy, 1e-12 * std::abs(b.virialAll.xx));
+        EXPECT_EQ(a.contactPairs, b.contactPairs);
+        EXPECT_EQ(a.contacts, b.contacts);
+        EXPECT_EQ(a.contactList, b.contactList);
+    }
+}
+
+} // namespace
+} // namespace granshear::test
