@@ -105,11 +105,17 @@ granshear_lammps_test(lammps_harness_disagree bash ${CMAKE_CURRENT_SOURCE_DIR}/h
   disagree ${gs} ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/lammps_harness_disagree
   ${LMP_EXECUTABLE})
 
-# Issue 6's study machinery: task slices, resume, mpirun task farm, merge and report; issue 12:
+# Issue 6's study machinery: task slices, resume, merge and report; issue 12:
 # bad study input refused up front, runs and packings cached by content, atomic writes.
 add_test(NAME paper_study COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_test.sh
   $<TARGET_FILE:granshear> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/paper_study)
 set_tests_properties(paper_study PROPERTIES LABELS end_to_end TIMEOUT 600)
+# Issue 13: the same tiny study as a dynamic MPI task farm (mpirun -n 3, mpi4py): every task
+# once, by the worker ranks, results as the local pool's, a farm efficiency in (0, 1]; without
+# mpi4py a one-line refusal. Fails (not skipped) without mpirun or mpi4py.
+add_test(NAME paper_study_farm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_farm_test.sh
+  $<TARGET_FILE:granshear> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/paper_study_farm)
+set_tests_properties(paper_study_farm PROPERTIES LABELS end_to_end TIMEOUT 300)
 
 # The README's "Scene keys" and "Output columns" tables are exactly what the schemas give
 # (`scene --schema`, `outputs`).

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The study machinery of issue 6 end to end on a tiny study: two --task slices together run
-# every task once; a rerun redoes nothing; `mpirun -n 2` splits the same study over two ranks;
+# every task once; a rerun redoes nothing (the mpirun task farm: study_farm_test.sh);
 # report.py merges into tables, figures and report.md; combine_sizes.py refuses too few sizes;
 # bad study input is refused up front (exit 2, one line naming file, key, value and what is
 # allowed, OUT not created); runs and packings are cached by content and results version (a
@@ -48,11 +48,6 @@ n=$(find "$work/a/runs" -name summary.json | wc -l)
 [ "$n" = "$total" ] || fail "$n run directories complete, expected $total"
 $py "$study" "$work/tiny.toml" -o "$work/a" --granshear "$gs" > "$work/again.log"
 grep -q ": ran$" "$work/again.log" && fail "a rerun redid finished runs"
-mpirun --allow-run-as-root --oversubscribe -n 2 $py "$study" "$work/tiny.toml" -o "$work/m" \
-  --granshear "$gs" > "$work/mpi.log"
-grep -q "slice 0/2" "$work/mpi.log" && grep -q "slice 1/2" "$work/mpi.log" || fail "mpirun did not split"
-n=$(find "$work/m/runs" -name summary.json | wc -l)
-[ "$n" = "$total" ] || fail "mpirun: $n of $total runs complete"
 $py "$src/validation/paper/report.py" "$work/a" > "$work/report.log"
 grep -q "flow curve 16/16, constant force 8/8, overshoot 4/4" "$work/a/report/report.md" \
   || fail "report does not count every run"

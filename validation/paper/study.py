@@ -24,12 +24,18 @@ key of its run and packing (report.py reads the runs through it); OUT/study.toml
 Every file this script writes is written to a temporary in the same directory, fsynced and
 renamed, so a killed study never leaves a half-written file under its final name.
 
-Parallel: --jobs K local workers (default: all cores). Beyond one machine: --task i/n runs only
-every n-th task starting at i (Slurm job arrays), and under `mpirun -n K` each rank takes its
-own slice (rank/size from Open MPI's environment), a static task farm. `report.py OUT` merges
-whatever has finished. Progress: one line per finished task on stderr (done/total, elapsed,
-time left estimated from the finished runs' seconds per unit of cost, cost ~ N0 x simulated
-time, shared over the workers). Exit status: 0 every task done, 1 a task failed, 2 bad input.
+Parallel: --jobs K local workers (default: all cores), tasks longest first (cost ~ N0 x
+simulated time), each to the next free worker. Beyond one machine: --task i/n runs only every
+n-th task starting at i (Slurm job arrays), and under `mpirun -n K` (Open MPI's environment;
+needs mpi4py, Debian's python3-mpi4py) a dynamic task farm: rank 0 hands out the packings, then
+the next-longest run whose packing is ready, to whichever of the K - 1 worker ranks asks; each
+worker runs one task at a time, its granshear with OMP_NUM_THREADS=1 (so give K = cores + 1).
+`report.py OUT` merges whatever has finished. Progress: one line per finished task on stderr
+(done/total, elapsed, time left estimated from the finished runs' seconds per unit of cost,
+shared over the workers). At the end, the farm's efficiency: the CPU time of the tasks (their
+granshear processes' user + system time, from os.wait4) over workers x wall time, printed and
+recorded in OUT/study.json ("farm"; the record is otherwise the study's, and a rerun of the same
+study is still the same study). Exit status: 0 every task done, 1 a task failed, 2 bad input.
 usage: study.py STUDY.toml -o OUT [--jobs K] [--task i/n] [--granshear PATH] [--list]"""
 import argparse
 import copy
@@ -518,7 +524,7 @@ def record(out, record_text, source):
     different study already recorded there is kept under OUT/studies/ID/ first, and said."""
     path = os.path.join(out, "study.json")
     old = read_bytes(path)
-    if old is not None and old != record_text.encode():
+    if old is not None and not same_study(old, record_text):
         sid = hashlib.sha256(old).hexdigest()[:16]
         keep = os.path.join(out, "studies", sid)
         os.makedirs(keep, exist_ok=True)
@@ -536,6 +542,33 @@ def record(out, record_text, source):
     write_atomic(os.path.join(out, "study.toml"), source)
 
 
+def same_study(old, record_text):
+    """Whether the record old (bytes) is record_text's study: the same record but for the farm
+    figures a finished study run added to it."""
+    if old == record_text.encode():
+        return True
+    try:
+        j = json.loads(old)
+    except ValueError:
+        return False
+    if not isinstance(j, dict) or "farm" not in j:
+        return False
+    j.pop("farm")
+    return j == json.loads(record_text)
+
+
+def record_farm(out, record_text, farm):
+    """OUT/study.json with the farm figures of this study run added, unless OUT meanwhile holds
+    another study's record."""
+    path = os.path.join(out, "study.json")
+    old = read_bytes(path)
+    if old is None or not same_study(old, record_text):
+        return
+    j = json.loads(record_text)
+    j["farm"] = farm
+    write_atomic(path, json.dumps(j, indent=1, ensure_ascii=False) + "\n")
+
+
 def status(d):
     try:
         with open(os.path.join(d, "summary.json")) as f:
@@ -549,7 +582,36 @@ def last_line(text):
     return lines[-1] if lines else "no message"
 
 
-def prepare(granshear, out, pkey, text):
+class Usage:
+    """The CPU time (user + system seconds) of one task's granshear processes."""
+
+    def __init__(self):
+        self.seconds = 0.0
+
+
+def child(cmd, usage, env=None):
+    """cmd run to its end, stdout discarded, as subprocess.run would: (exit status, stderr
+    text). Reaped with os.wait4, so that its CPU time is added to usage."""
+    with subprocess.Popen(
+        cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=env
+    ) as p:
+        try:
+            err = p.stderr.read()
+            _, st, ru = os.wait4(p.pid, 0)
+        except BaseException as e:
+            if isinstance(e, KeyboardInterrupt):  # as subprocess.run: a moment to stop itself
+                try:
+                    p.wait(timeout=0.25)
+                except subprocess.TimeoutExpired:
+                    pass
+            p.kill()
+            raise
+        p.returncode = os.waitstatus_to_exitcode(st)
+    usage.seconds += ru.ru_utime + ru.ru_stime
+    return p.returncode, err
+
+
+def prepare(granshear, out, pkey, text, usage, env=None):
     """The packing OUT/packings/KEY.data, prepared unless it exists; TaskError if it fails."""
     path = os.path.join(out, "packings", f"{pkey}.data")
     if os.path.exists(path):
@@ -560,18 +622,13 @@ def prepare(granshear, out, pkey, text):
     # Prepared under a name of this process's and thread's own, then renamed: two ranks
     # preparing the same packing at once write identical files, and no run sees half of one.
     mine = os.path.join(out, "packings", f".{pkey}.{os.getpid()}.{threading.get_ident()}.data")
-    p = subprocess.run(
-        [granshear, "prepare", scene_path, "-o", mine],
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
-    if p.returncode != 0:
+    code, err = child([granshear, "prepare", scene_path, "-o", mine], usage, env)
+    if code != 0:
         try:
             os.unlink(mine)
         except OSError:
             pass
-        raise TaskError(f"packing {pkey}: prepare exit {p.returncode}: {last_line(p.stderr)}")
+        raise TaskError(f"packing {pkey}: prepare exit {code}: {last_line(err)}")
     with open(mine, "rb") as f:
         os.fsync(f.fileno())
     write_atomic(path[:-5] + ".time.json", json.dumps({"seconds": time.time() - t0}))
@@ -580,7 +637,7 @@ def prepare(granshear, out, pkey, text):
     return path
 
 
-def execute(granshear, out, rel, entry, packings):
+def execute(granshear, out, rel, entry, packings, usage, env=None):
     d = os.path.join(out, "runs", entry["run"])
     st = status(d)
     if st == "complete":
@@ -588,7 +645,9 @@ def execute(granshear, out, rel, entry, packings):
     packing = packings.get(entry["packing"])
     if isinstance(packing, TaskError):
         raise packing
-    packing = packing or prepare(granshear, out, entry["packing"], entry["packing_text"])
+    packing = packing or prepare(
+        granshear, out, entry["packing"], entry["packing_text"], usage, env
+    )
     if st == "interrupted" and os.path.exists(os.path.join(d, "checkpoint.txt")):
         cmd = [granshear, "run", "--resume", d]
     else:
@@ -596,9 +655,9 @@ def execute(granshear, out, rel, entry, packings):
         path = d + ".toml"
         write_atomic(path, entry["text"])
         cmd = [granshear, "run", path, "--from", packing, "-o", d]
-    p = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    if p.returncode != 0:
-        raise TaskError(f"exit {p.returncode}: {last_line(p.stderr)}")
+    code, err = child(cmd, usage, env)
+    if code != 0:
+        raise TaskError(f"exit {code}: {last_line(err)}")
     return "ran"
 
 
@@ -651,12 +710,53 @@ def read_study(path):
         raise BadInput(f"{path}: invalid TOML: {e}")
 
 
+def mpi_world(i, n):
+    """mpi4py's MPI and its world communicator, whose rank and size must be Open MPI's i and
+    n; BadInput without mpi4py (under mpirun the study is a task farm, never a static split)."""
+    try:
+        from mpi4py import MPI
+    except ImportError as e:
+        raise BadInput(
+            f"under mpirun (OMPI_COMM_WORLD_RANK is set) the task farm needs mpi4py, which "
+            f"cannot be imported ({e}): install Debian's python3-mpi4py (bash ci/deps.sh), or "
+            f"run without mpirun (--jobs K, --task i/n)"
+        )
+    comm = MPI.COMM_WORLD
+    if (comm.Get_rank(), comm.Get_size()) != (i, n):
+        raise BadInput(
+            f"mpi4py gives rank {comm.Get_rank()} of {comm.Get_size()}, Open MPI's environment "
+            f"{i} of {n}: mpi4py is not built for this mpirun's MPI"
+        )
+    return MPI, comm
+
+
 def main():
     a = parse_args()
+    under_mpirun = not a.task and "OMPI_COMM_WORLD_RANK" in os.environ
     try:
         if a.jobs < 0:
             raise BadInput(f"--jobs {a.jobs}: expected K >= 0 (0: all cores)")
         i, n = slice_of(a)
+        mpi = mpi_world(i, n) if under_mpirun else None
+    except BadInput as e:
+        if under_mpirun and os.environ["OMPI_COMM_WORLD_RANK"] != "0":
+            # Rank 0 says why, once, and its exit ends the job (mpirun's default) before this
+            # rank says it too; the line comes from here only if rank 0 went on.
+            time.sleep(2)
+        fail(str(e), 2)
+    # With more than one rank, rank 0 coordinates and the others work; an mpirun -n 1 is a
+    # local run.
+    farm = mpi if mpi and n > 1 else None
+    if farm:
+        abort_on_exception(farm)
+        if i > 0:
+            sys.exit(work(farm, a))
+    try:
+        if farm and a.jobs > 1:
+            raise BadInput(
+                f"--jobs {a.jobs}: under mpirun each worker rank runs one task at a time "
+                f"(start more ranks instead)"
+            )
         source, raw = read_study(a.study)
         if not os.path.isfile(a.granshear) or not os.access(a.granshear, os.X_OK):
             raise BadInput(
@@ -673,7 +773,14 @@ def main():
         if not a.list:
             check_out(a.out)
     except BadInput as e:
+        if farm:  # said before the workers are let go: their exit may end the job
+            print(f"study.py: {' '.join(str(e).splitlines())}", file=sys.stderr, flush=True)
+            farm[1].bcast("refused", root=0)
+            sys.exit(2)
         fail(str(e), 2)
+    if farm:
+        farm[1].bcast("listed" if a.list else "go", root=0)
+        i, n = 0, 1  # every task, handed out by this rank
     mine = every[i::n]
     if a.list:
         for t in mine:
@@ -681,14 +788,134 @@ def main():
         return
     jobs = a.jobs or (1 if n > 1 and "OMPI_COMM_WORLD_RANK" in os.environ else os.cpu_count() or 1)
     try:
-        sys.exit(run(a, study, version, source, every, mine, entries, i, n, jobs))
+        code = run(a, study, version, source, every, mine, entries, i, n, jobs, farm)
     except OSError as e:
-        fail(f"{a.out}: {e}", 1)
+        stop(farm, f"{a.out}: {e}", 1)
     except KeyboardInterrupt:
-        fail("interrupted (rerun to resume)", 130)
+        stop(farm, "interrupted (rerun to resume)", 130)
+    sys.exit(code)
 
 
-def run(a, study, version, source, every, mine, entries, i, n, jobs):
+def abort_on_exception(farm):
+    """An uncaught exception in a rank ends the whole job (MPI_Abort) instead of leaving the
+    other ranks waiting for its messages."""
+    comm = farm[1]
+    hook = sys.excepthook
+
+    def aborting(*exc):
+        hook(*exc)
+        sys.stderr.flush()
+        comm.Abort(1)
+
+    sys.excepthook = aborting
+
+
+def stop(farm, msg, code):
+    """fail(msg, code); in the farm's coordinator by MPI_Abort after the message, since the
+    workers wait for its messages."""
+    if farm:
+        print(f"study.py: {msg}", file=sys.stderr, flush=True)
+        farm[1].Abort(code)
+    fail(msg, code)
+
+
+# ---- the MPI task farm: rank 0 hands out tasks, ranks 1 ... K-1 run them ----
+TAG = 7
+
+
+def receive(farm, source):
+    """The next message from source (MPI.ANY_SOURCE: any rank) as (sender, message), polled for
+    with short sleeps: a blocking receive in Open MPI spins, taking a core from the tasks."""
+    MPI, comm = farm
+    st, nap = MPI.Status(), 1e-4
+    while not comm.iprobe(source=source, tag=TAG, status=st):
+        time.sleep(nap)
+        nap = min(2 * nap, 5e-3)
+    return st.Get_source(), comm.recv(source=st.Get_source(), tag=TAG)
+
+
+def work(farm, a):
+    """A worker rank: asks rank 0 for a task, runs it (its granshear with OMP_NUM_THREADS=1),
+    answers with the outcome and its CPU time, and asks again until told to stop."""
+    comm = farm[1]
+    verdict = comm.bcast(None, root=0)
+    if verdict != "go":
+        return 2 if verdict == "refused" else 0  # rank 0 said why, or listed the tasks
+    env = {**os.environ, "OMP_NUM_THREADS": "1"}
+    comm.send(("ready",), dest=0, tag=TAG)
+    while True:
+        _, msg = receive(farm, 0)
+        usage, start = Usage(), time.time()
+        if msg[0] == "stop":
+            return 0
+        if msg[0] == "packing":
+            _, pkey, text = msg
+            try:
+                prepare(a.granshear, a.out, pkey, text, usage, env)
+                failure = None
+            except (TaskError, OSError) as e:
+                failure = str(e)
+            comm.send(("packing", pkey, failure, usage.seconds), dest=0, tag=TAG)
+        else:
+            _, rel, entry, packing, failure = msg
+            packings = {entry["packing"]: TaskError(failure) if failure else packing}
+            try:
+                what = execute(a.granshear, a.out, rel, entry, packings, usage, env)
+            except (TaskError, OSError) as e:
+                what = f"FAILED ({e})"
+            comm.send(("run", rel, what, time.time() - start, usage.seconds), dest=0, tag=TAG)
+
+
+def coordinate(farm, a, mine, entries, needed, finished):
+    """Rank 0: hands out the needed packings (each once), then to whichever worker asks the
+    longest run not waiting for a packing still being prepared; finished(t, what, seconds) for
+    every run. The CPU seconds of all the tasks."""
+    MPI, comm = farm
+    pending = list(needed.items())  # in the order of the longest run that needs each
+    packings, preparing = {}, set()  # packing key -> path or failure; being prepared
+    queue, idle, left, cpu = list(mine), [], len(mine), 0.0
+    workers = comm.Get_size() - 1
+    by_name = {t[5]: t for t in mine}
+
+    def next_task():
+        if pending:
+            pkey, text = pending.pop(0)
+            preparing.add(pkey)
+            return ("packing", pkey, text)
+        for k, t in enumerate(queue):
+            e = entries[t[5]]
+            if e["packing"] not in preparing:
+                del queue[k]
+                p = packings.get(e["packing"])
+                failure = p[1] if isinstance(p, tuple) else None
+                return ("run", t[5], e, None if failure else p, failure)
+        return None
+
+    while left or len(idle) < workers:  # to the end, every worker's last message received
+        src, msg = receive(farm, MPI.ANY_SOURCE)
+        if msg[0] == "packing":
+            _, pkey, failure, seconds = msg
+            path = os.path.join(a.out, "packings", f"{pkey}.data")
+            packings[pkey] = ("failed", failure) if failure else path
+            preparing.discard(pkey)
+            cpu += seconds
+        elif msg[0] == "run":
+            _, rel, what, seconds, used = msg
+            cpu += used
+            left -= 1
+            finished(by_name[rel], what, seconds)
+        idle.append(src)
+        while idle:
+            task = next_task()
+            if task is None:
+                break
+            comm.send(task, dest=idle.pop(0), tag=TAG)
+    for w in idle:
+        comm.send(("stop",), dest=w, tag=TAG)
+    return cpu
+
+
+def run(a, study, version, source, every, mine, entries, i, n, jobs, farm=None):
     out = a.out
     os.makedirs(os.path.join(out, "packings"), exist_ok=True)
     os.makedirs(os.path.join(out, "runs"), exist_ok=True)
@@ -713,42 +940,95 @@ def run(a, study, version, source, every, mine, entries, i, n, jobs):
         return -n0 * ov["strain"] / ov["rate"]
 
     mine.sort(key=cost)
-    print(f"slice {i}/{n}: {len(mine)} of {len(every)} tasks, {jobs} workers", flush=True)
+    if farm:
+        workers = farm[1].Get_size() - 1
+        print(
+            f"farm: {len(mine)} of {len(every)} tasks, {workers} worker ranks (rank 0 hands "
+            f"them out)",
+            flush=True,
+        )
+    else:
+        workers = jobs
+        print(f"slice {i}/{n}: {len(mine)} of {len(every)} tasks, {jobs} workers", flush=True)
     failed = 0
     t0 = time.time()
     packings = {}  # packing key -> path, or the TaskError preparing it gave
+    used = []  # the CPU seconds of every task (packings and runs)
+    progress = None
 
-    def prepared(pkey, text):
-        try:
-            packings[pkey] = prepare(a.granshear, out, pkey, text)
-        except (TaskError, OSError) as e:
-            packings[pkey] = TaskError(str(e))
+    def finished(t, what, seconds):
+        nonlocal failed
+        failed += what.startswith("FAILED")
+        print(f"[{progress.done + 1}/{len(mine)}] {t[5]}: {what}", flush=True)
+        progress.finished(-cost(t), seconds if what == "ran" else None)
 
-    with ThreadPoolExecutor(max_workers=jobs) as pool:
+    def needed_packings():
         # Packings first (each distinct one once), then the runs that start from them.
         needed = {}
         for t in mine:
             e = entries[t[5]]
             if status(os.path.join(out, "runs", e["run"])) != "complete":
                 needed[e["packing"]] = e["packing_text"]
-        list(pool.map(lambda kv: prepared(*kv), sorted(needed.items())))
+        return needed
 
-        def timed(t):
-            start = time.time()
+    if farm:
+        needed = needed_packings()
+        progress = Progress(len(mine), workers, -sum(cost(t) for t in mine), t0)
+        used.append(coordinate(farm, a, mine, entries, needed, finished))
+    else:
+
+        def prepared(pkey, text):
+            usage = Usage()
             try:
-                what = execute(a.granshear, out, t[5], entries[t[5]], packings)
+                packings[pkey] = prepare(a.granshear, out, pkey, text, usage)
             except (TaskError, OSError) as e:
-                what = f"FAILED ({e})"
-            return t, what, time.time() - start
+                packings[pkey] = TaskError(str(e))
+            used.append(usage.seconds)
 
-        futures = [pool.submit(timed, t) for t in mine]
-        progress = Progress(len(mine), jobs, -sum(cost(t) for t in mine), t0)
-        for k, f in enumerate(as_completed(futures)):
-            t, what, seconds = f.result()
-            failed += what.startswith("FAILED")
-            print(f"[{k + 1}/{len(mine)}] {t[5]}: {what}", flush=True)
-            progress.finished(-cost(t), seconds if what == "ran" else None)
+        with ThreadPoolExecutor(max_workers=jobs) as pool:
+            needed = needed_packings()
+            list(pool.map(lambda kv: prepared(*kv), sorted(needed.items())))
+
+            def timed(t):
+                start, usage = time.time(), Usage()
+                try:
+                    what = execute(a.granshear, out, t[5], entries[t[5]], packings, usage)
+                except (TaskError, OSError) as e:
+                    what = f"FAILED ({e})"
+                return t, what, time.time() - start, usage.seconds
+
+            futures = [pool.submit(timed, t) for t in mine]
+            progress = Progress(len(mine), jobs, -sum(cost(t) for t in mine), t0)
+            for f in as_completed(futures):
+                t, what, seconds, cpu = f.result()
+                used.append(cpu)
+                finished(t, what, seconds)
+    wall = time.time() - t0
+    efficiency(out, text + "\n", farm, workers, sum(used), wall, len(mine), f"{i}/{n}")
     return 1 if failed else 0
+
+
+def efficiency(out, record_text, farm, workers, cpu, wall, count, where):
+    """The farm's efficiency, the CPU time of the tasks over workers x wall time: printed, and
+    recorded in OUT/study.json under "farm"."""
+    eff = cpu / (workers * wall) if wall > 0 else 0.0
+    ranks = farm[1].Get_size() if farm else None
+    how = f"{workers} worker ranks of {ranks}" if farm else f"{workers} workers"
+    print(
+        f"farm efficiency {eff:.3f}: {cpu:.2f} s CPU time of the tasks / ({how} x "
+        f"{wall:.2f} s wall)",
+        flush=True,
+    )
+    figures = {
+        "mode": "mpi" if farm else "local",
+        "workers": workers,
+        **({"ranks": ranks} if farm else {"slice": where}),
+        "tasks": count,
+        "cpu_seconds": cpu,
+        "wall_seconds": wall,
+        "efficiency": eff,
+    }
+    record_farm(out, record_text, figures)
 
 
 class Progress:
