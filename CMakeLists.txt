@@ -127,6 +127,15 @@ target_link_libraries(granshear PRIVATE granshear_protocols CLI11::CLI11)
 if(GRANSHEAR_BENCHMARKS)
   add_executable(granshear_bench validation/benchmark/bench_engines.cpp)
   target_link_libraries(granshear_bench PRIVATE granshear_dynamics)
+  # STREAM-like triad: the memory bandwidth at 1 and 2 threads beside validation/lammps/speed.py's
+  # table (built only where the compiler has OpenMP).
+  find_package(OpenMP COMPONENTS CXX)
+  if(OpenMP_CXX_FOUND)
+    add_executable(granshear_triad validation/benchmark/triad.cpp)
+    target_link_libraries(granshear_triad PRIVATE granshear_flags OpenMP::OpenMP_CXX)
+  else()
+    message(STATUS "No OpenMP: granshear_triad (validation/benchmark/triad.cpp) is not built")
+  endif()
 endif()
 
 if(GRANSHEAR_FUZZ)

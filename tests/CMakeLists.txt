@@ -104,6 +104,11 @@ endforeach()
 granshear_lammps_test(lammps_harness_disagree bash ${CMAKE_CURRENT_SOURCE_DIR}/harness_test.sh
   disagree ${gs} ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/lammps_harness_disagree
   ${LMP_EXECUTABLE})
+# ... and speed.py (issue 13) on its smallest slice with a real LAMMPS: a table, and a rerun
+# that takes every row from its cache.
+granshear_lammps_test(lammps_harness_speed bash ${CMAKE_CURRENT_SOURCE_DIR}/harness_test.sh
+  speed ${gs} ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/lammps_harness_speed
+  ${LMP_EXECUTABLE})
 
 # Issue 6's study machinery: task slices, resume, mpirun task farm, merge and report; issue 12:
 # bad study input refused up front, runs and packings cached by content, atomic writes.

@@ -73,17 +73,24 @@ def run_lmp(lmp, args, cwd, timeout=None):
         r = run_group(cmd, cwd, timeout)
     except OSError as e:
         raise LammpsError(f"cannot run {shlex.join(cmd)}: {e}") from e
-    out = "\n".join(x.rstrip("\n") for x in (r.stdout, r.stderr) if x.strip())
+    return checked_lmp(cmd, cwd, r.returncode, r.stdout, r.stderr)
+
+
+def checked_lmp(cmd, cwd, returncode, stdout, stderr=""):
+    """The screen output `stdout` of the finished LAMMPS command `cmd` (run in `cwd`); raises
+    LammpsError, with the output's last lines, if it exited non-zero, printed an ERROR line or
+    printed no 'LAMMPS (version)' banner."""
+    out = "\n".join(x.rstrip("\n") for x in (stdout, stderr) if x.strip())
     what = f"{shlex.join(cmd)} (in {cwd})"
-    if r.returncode != 0:
-        raise LammpsError(f"{what} exited {r.returncode}", tail_of(out))
+    if returncode != 0:
+        raise LammpsError(f"{what} exited {returncode}", tail_of(out))
     errors = [ln for ln in out.splitlines() if ln.startswith("ERROR")]
     if errors:
         raise LammpsError(f"{what} exited 0 but printed {errors[0]}", tail_of(out))
-    if not any(ln.startswith("LAMMPS (") for ln in r.stdout.splitlines()):
+    if not any(ln.startswith("LAMMPS (") for ln in stdout.splitlines()):
         raise LammpsError(f"{what} exited 0 without LAMMPS's banner 'LAMMPS (version)': "
                           "not LAMMPS, or its screen output is off", tail_of(out))
-    return r.stdout
+    return stdout
 
 
 def run_group(cmd, cwd=None, timeout=None):
@@ -311,9 +318,14 @@ def run_thermo(lmp, script, cwd, name="in.lammps", timeout=None):
     path = os.path.join(cwd, name)
     open(path, "w").write(script)
     text = run_lmp(lmp, ["-in", path, "-log", "none"], cwd, timeout)
-    out = text.splitlines()
+    return thermo_of(text, f"{lmp} printed no thermo rows for {path}")
+
+
+def thermo_of(text, what="lmp printed no thermo rows"):
+    """Thermo rows {step: [values after step]} and the "Loop time" (s) of LAMMPS's screen output
+    `text`; LammpsError(`what`) if it has no thermo rows."""
     rows, on, seconds = {}, False, float("nan")
-    for ln in out:
+    for ln in text.splitlines():
         w = ln.split()
         if w[:1] == ["Step"]:
             on, ncol = True, len(w)
@@ -322,7 +334,7 @@ def run_thermo(lmp, script, cwd, name="in.lammps", timeout=None):
         elif w[:2] == ["Loop", "time"]:
             on, seconds = False, float(w[3])
     if not rows:
-        raise LammpsError(f"{lmp} printed no thermo rows for {path}", tail_of(text))
+        raise LammpsError(what, tail_of(text))
     return rows, seconds
 
 
