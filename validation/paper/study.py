@@ -976,11 +976,13 @@ def run(a, study, version, source, every, mine, entries, i, n, jobs, farm=None):
         progress = Progress(len(mine), workers, -sum(cost(t) for t in mine), t0)
         used.append(coordinate(farm, a, mine, entries, needed, finished))
     else:
+        # Parallel jobs get one thread each (OpenMP would give every one all the cores).
+        env = {**os.environ, "OMP_NUM_THREADS": "1"} if jobs > 1 else None
 
         def prepared(pkey, text):
             usage = Usage()
             try:
-                packings[pkey] = prepare(a.granshear, out, pkey, text, usage)
+                packings[pkey] = prepare(a.granshear, out, pkey, text, usage, env)
             except (TaskError, OSError) as e:
                 packings[pkey] = TaskError(str(e))
             used.append(usage.seconds)
@@ -992,7 +994,7 @@ def run(a, study, version, source, every, mine, entries, i, n, jobs, farm=None):
             def timed(t):
                 start, usage = time.time(), Usage()
                 try:
-                    what = execute(a.granshear, out, t[5], entries[t[5]], packings, usage)
+                    what = execute(a.granshear, out, t[5], entries[t[5]], packings, usage, env)
                 except (TaskError, OSError) as e:
                     what = f"FAILED ({e})"
                 return t, what, time.time() - start, usage.seconds
