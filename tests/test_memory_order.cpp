@@ -1,6 +1,6 @@
-// Memory order (issue 13): the cell engine keeps disks along a Hilbert curve. The curve visits
-// every cell once, each step to a neighbouring cell; the order depends on positions and ids
-// alone; permuting a state moves every per-disk array alike and files stay in id order.
+// Memory order (issue 13): the cell engine keeps disks sorted by cell, cells row by row. The
+// order depends on positions and ids alone; permuting a state moves every per-disk array alike
+// and files stay in id order.
 
 #include "Support.hpp"
 
@@ -10,7 +10,6 @@
 
 #include <algorithm>
 #include <numeric>
-#include <set>
 
 namespace granshear::test {
 namespace {
@@ -24,39 +23,34 @@ Permutation shuffled(std::size_t n, std::uint64_t seed) {
     return p;
 }
 
-TEST(HilbertIndex, VisitsEveryCellOnceEachStepToANeighbour) {
-    for (int bits = 1; bits <= 6; ++bits) {
-        const std::uint32_t side = 1u << bits;
-        std::vector<std::pair<std::uint32_t, std::uint32_t>> at(std::size_t{side} * side);
-        std::set<std::uint64_t> seen;
-        for (std::uint32_t x = 0; x < side; ++x)
-            for (std::uint32_t y = 0; y < side; ++y) {
-                const std::uint64_t d = cells::hilbertIndex(x, y, bits);
-                ASSERT_LT(d, at.size());
-                ASSERT_TRUE(seen.insert(d).second) << "cell (" << x << ", " << y << ") twice";
-                at[d] = {x, y};
-            }
-        for (std::size_t d = 1; d < at.size(); ++d) {
-            const long dx = static_cast<long>(at[d].first) - static_cast<long>(at[d - 1].first);
-            const long dy = static_cast<long>(at[d].second) - static_cast<long>(at[d - 1].second);
-            EXPECT_EQ(std::abs(dx) + std::abs(dy), 1) << "bits " << bits << ", step " << d;
+TEST(CellOrder, WalksTheCellsRowByRowAndEachCellByIds) {
+    const State s = randomState(3000, 0.8, false, 1.5, 2);
+    const double w = 1.7;
+    const Permutation a = cells::cellOrder(s, w);
+    const long nx = static_cast<long>(s.box.Lx / w), ny = static_cast<long>(s.box.Ly / w);
+    const auto cellOf = [&](std::size_t i) {
+        const auto c = [](double v, double L, long n) {
+            return std::min(static_cast<long>(v / L * static_cast<double>(n)), n - 1);
+        };
+        return c(s.y[i], s.box.Ly, ny) * nx + c(s.x[i], s.box.Lx, nx);
+    };
+    for (std::size_t k = 1; k < a.size(); ++k) {
+        const long c0 = cellOf(a[k - 1]), c1 = cellOf(a[k]);
+        ASSERT_LE(c0, c1) << k;
+        if (c0 == c1) {
+            EXPECT_LT(s.id[a[k - 1]], s.id[a[k]]) << k;
         }
     }
 }
 
-TEST(HilbertOrder, DependsOnPositionsAndIdsNotOnTheInputOrder) {
+TEST(CellOrder, DependsOnPositionsAndIdsNotOnTheInputOrder) {
     for (bool walled : {false, true}) {
         const State s = randomState(2000, 0.8, walled, 1.5, 17);
-        const Permutation a = cells::hilbertOrder(s, 1.7);
+        const Permutation a = cells::cellOrder(s, 1.7);
         State t = s;
         permute(t, shuffled(s.size(), 5));
-        const Permutation b = cells::hilbertOrder(t, 1.7);
+        const Permutation b = cells::cellOrder(t, 1.7);
         for (std::size_t k = 0; k < s.size(); ++k) ASSERT_EQ(s.id[a[k]], t.id[b[k]]) << k;
-        // Near in memory is near in space: consecutive disks are a few cells apart on average.
-        double hop = 0.0;
-        for (std::size_t k = 1; k < a.size(); ++k)
-            hop += std::hypot(s.x[a[k]] - s.x[a[k - 1]], s.y[a[k]] - s.y[a[k - 1]]);
-        EXPECT_LT(hop / static_cast<double>(a.size() - 1), 3.0);
     }
 }
 

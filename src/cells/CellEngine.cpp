@@ -65,7 +65,7 @@ void CellEngine::rebuild(const State& state) {
 }
 
 Permutation CellEngine::preferredOrder(const State& state) const {
-    return hilbertOrder(state, largestContactDistance(state) + options_.skin);
+    return cellOrder(state, largestContactDistance(state) + options_.skin);
 }
 
 void CellEngine::reordered(const State& state) {

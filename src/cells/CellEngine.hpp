@@ -25,7 +25,7 @@ public:
     bool velocityDependent() const override { return damped_; }
     std::vector<double> internalState() const override { return list_.anchor(); }
     void restoreInternalState(const State& state, const std::vector<double>& anchor) override;
-    /// Hilbert order over cells one list cutoff wide (cells/SpatialOrder.hpp).
+    /// Sorted by cells one list cutoff wide (cells/SpatialOrder.hpp).
     Permutation preferredOrder(const State& state) const override;
     void reordered(const State& state) override;
 

@@ -1,19 +1,21 @@
 #pragma once
 /// \file SpatialOrder.hpp
-/// The fast engine's memory order: disks sorted along a Hilbert curve over a grid of square
-/// cells, so that disks near in space are near in memory (the pair loop then reads its
-/// partners from cache, whatever order a file listed them in). As LAMMPS's atom_modify sort.
+/// The fast engine's memory order: disks sorted by the cell they lie in, cells in row-major
+/// order (x fastest), as LAMMPS's atom_modify sort bins them. Disks near in space are then near
+/// in memory, so the pair loop finds its partners in cache whatever order a file listed them in.
+///
+/// Row-major rather than a Hilbert or Morton curve: measured on this machine (periodic φ = 0.85,
+/// N = 65,536, one thread, cells 1.7 σ), row-major cells ran 3.27e7 atom-steps/s, strips 4 cells
+/// wide 3.09e7, a Hilbert curve 2.30e7. The pair loop walks partners j > i of each disk, and in
+/// row-major order those are the next cells of its row and the row above: a forward stream.
 
 #include "core/State.hpp"
 
 namespace granshear::cells {
 
-/// The Hilbert order of the disks over cells `cellWidth` wide (x folded into the box, y too when
+/// The disks sorted by cell (cells `cellWidth` wide or wider, x folded into the box, y too when
 /// periodic; an open y axis spans the disks' extent), ties broken by id. It depends on the
 /// positions and ids alone, so the same disks listed in any order get the same memory order.
-Permutation hilbertOrder(const State& s, double cellWidth);
-
-/// Distance along the Hilbert curve of cell (x, y) on a 2^bits × 2^bits grid.
-std::uint64_t hilbertIndex(std::uint32_t x, std::uint32_t y, int bits);
+Permutation cellOrder(const State& s, double cellWidth);
 
 } // namespace granshear::cells
