@@ -40,6 +40,9 @@ target_compile_options(granshear_flags INTERFACE -Wall -Wextra -Wshadow -Wpedant
 # No fused multiply-adds: both engines, the list builder and LAMMPS must round a*b + c the same
 # way for separations (and so forces, trajectories) to be bit-identical, whatever the target CPU.
 target_compile_options(granshear_flags INTERFACE -ffp-contract=off)
+# sqrt need not set errno (it never sees a negative argument): the pair loop's square root is
+# then one instruction, without a branch to the library. Its result is IEEE's either way.
+target_compile_options(granshear_flags INTERFACE -fno-math-errno)
 if(GRANSHEAR_SANITIZE)
   target_compile_options(granshear_flags INTERFACE -fsanitize=address,undefined
     -fno-sanitize-recover=all -fno-omit-frame-pointer)
@@ -94,7 +97,7 @@ add_library(granshear_dynamics STATIC
   src/observe/BlockAverage.cpp
   src/observe/OutputSchema.cpp
   src/constraints/LinearProfile.cpp)
-target_link_libraries(granshear_dynamics PUBLIC granshear_reference granshear_cells)
+target_link_libraries(granshear_dynamics PUBLIC granshear_reference granshear_cells Eigen3::Eigen)
 
 # Scenes, files and the run protocols built on them.
 add_library(granshear_protocols STATIC

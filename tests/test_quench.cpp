@@ -95,6 +95,21 @@ TYPED_TEST(Quench, TheSameSeedGivesTheSamePackingBitForBit) {
     EXPECT_NE(a.x, c.x);
 }
 
+TYPED_TEST(Quench, LbfgsNeverRaisesTheEnergyAndReachesTheTolerance) {
+    State s = this->placed(128, 0.9, 11);
+    const MinimizeReport rep = minimizeLbfgs(*this->engine, s);
+    ASSERT_TRUE(rep.converged);
+    EXPECT_LT(rep.maxForce, 1e-12);
+    EXPECT_EQ(rep.method, "l-bfgs");
+    for (std::size_t k = 1; k < rep.energies.size(); ++k)
+        ASSERT_LE(rep.energies[k], rep.energies[k - 1] * (1.0 + 1e-12)) << "step " << k;
+    const PackingDiagnostics d = diagnosePacking(*this->engine, s);
+    EXPECT_LT(d.maxForce, 1e-12);
+    EXPECT_FALSE(d.unjammed);
+    // A quasi-Newton direction needs about one force evaluation per iteration (CG needs more).
+    EXPECT_LT(static_cast<double>(rep.forceEvaluations), 1.5 * static_cast<double>(rep.iterations));
+}
+
 TYPED_TEST(Quench, FireReachesTheTolerance) {
     State s = this->placed(64, 0.9, 2);
     const MinimizeReport rep = minimizeFire(*this->engine, s);
@@ -102,7 +117,7 @@ TYPED_TEST(Quench, FireReachesTheTolerance) {
     EXPECT_LT(rep.maxForce, 1e-12);
 }
 
-TYPED_TEST(Quench, BothMinimisersReturnToAJammedMinimumAfterASmallKick) {
+TYPED_TEST(Quench, EveryMinimiserReturnsToAJammedMinimumAfterASmallKick) {
     State minimum = this->placed(64, 0.95, 4);
     ASSERT_TRUE(minimizeConjugateGradient(*this->engine, minimum).converged);
     const PackingDiagnostics d = diagnosePacking(*this->engine, minimum);
@@ -110,7 +125,7 @@ TYPED_TEST(Quench, BothMinimisersReturnToAJammedMinimumAfterASmallKick) {
     Result contacts;
     this->engine->evaluate(minimum, Request{.contacts = true}, contacts);
 
-    for (auto minimise : {minimizeConjugateGradient, minimizeFire}) {
+    for (auto minimise : {minimizeConjugateGradient, minimizeLbfgs, minimizeFire}) {
         State s = minimum;
         Random rng(99);
         for (std::size_t i = 0; i < s.size(); ++i) {

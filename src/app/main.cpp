@@ -40,6 +40,16 @@ void printPreparation(const PreparedPacking& p, std::FILE* out = stdout) {
                      : p.quench.converged      ? "converged"
                                                : "NOT converged",
                      p.quench.iterations);
+    if (p.quench.iterations > 0)
+        std::fprintf(out,
+                     "  quench cost: %ld force evaluations (%.2f per iteration), %.2f s (%.3g ms "
+                     "per iteration, %.3g ms per evaluation)\n",
+                     p.quench.forceEvaluations,
+                     static_cast<double>(p.quench.forceEvaluations) /
+                         static_cast<double>(p.quench.iterations),
+                     p.quench.seconds,
+                     1e3 * p.quench.seconds / static_cast<double>(p.quench.iterations),
+                     1e3 * p.quench.seconds / static_cast<double>(p.quench.forceEvaluations));
     std::fprintf(out,
                  "  energy %.10e, max force %.3e, pressure %.6e, z (no rattlers) %.4f, rattlers "
                  "%ld%s\n",
@@ -71,7 +81,8 @@ RunPlan checkedPlan(const Scene& sc, const std::optional<PackingFile>& file,
     return plan;
 }
 
-PreparedPacking packingFor(const Scene& sc, const std::optional<PackingFile>& file) {
+/// The packing a run starts from; a file's disks are moved into it (never held twice).
+PreparedPacking packingFor(const Scene& sc, std::optional<PackingFile>&& file) {
     if (!file) return preparePacking(sc);
     const State& s = file->state;
     const PackingInfo& info = file->info;
@@ -85,6 +96,7 @@ PreparedPacking packingFor(const Scene& sc, const std::optional<PackingFile>& fi
     auto engine = makeEngine(sc.run.engine, eo);
     engine->prepare(s, sc.interaction);
     p.diagnostics = diagnosePacking(*engine, s); // as read: no quench was run
+    p.state = std::move(file->state);
     return p;
 }
 
@@ -229,8 +241,11 @@ int main(int argc, char** argv) {
             const PreparedPacking p = preparePacking(sc);
             std::FILE* info = prepareOut == "-" ? stderr : stdout; // stdout may be the file
             printPreparation(p, info);
-            writeOutput(prepareOut,
-                        formatDataFile(p.state, PackingInfo{p.nBulk, p.h, p.phiQuench, p.seed}));
+            const PackingInfo packing{p.nBulk, p.h, p.phiQuench, p.seed};
+            if (prepareOut == "-")
+                writeOutput(prepareOut, formatDataFile(p.state, packing));
+            else
+                writeDataFile(prepareOut, p.state, packing); // in pieces: never all in memory
             std::fprintf(info, "wrote %s\n",
                          prepareOut == "-" ? "the packing to stdout" : prepareOut.c_str());
             return 0;
@@ -261,15 +276,15 @@ int main(int argc, char** argv) {
                 Scene sc = sceneFrom(scenePath);
                 sc.run.allowUnstableDt = sc.run.allowUnstableDt || allowUnstable;
                 useThreads(sc.run.threads);
-                const std::optional<PackingFile> file = packingFile(sc, fromFile, rolesFrom(roles));
+                std::optional<PackingFile> file = packingFile(sc, fromFile, rolesFrom(roles));
                 checkedPlan(sc, file, ignoreMemoryLimit);
                 RunDirectory owner(
                     runDir, overwrite ? RunDirectory::Claim::Overwrite : RunDirectory::Claim::New,
                     runOutputs(), {scenePath, sc.packing.from});
-                const PreparedPacking p = packingFor(sc, file);
+                PreparedPacking p = packingFor(sc, std::move(file));
                 printPreparation(p);
                 owner.clearStaleOutputs();
-                r = runScene(sc, p, runDir);
+                r = runScene(sc, std::move(p), runDir);
             }
             char mean[64] = "no samples in the averaging window";
             if (r.sampled) std::snprintf(mean, sizeof mean, "mean Sigma %.6e", r.meanSigma);

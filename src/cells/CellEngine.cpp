@@ -81,6 +81,7 @@ void CellEngine::evaluate(const State& s, const Request& request, Result& out) {
     out.fy.resize(n);
     const Tally tally = !request.any()              ? Tally::None
                         : request.onlyDissipation() ? Tally::Power
+                        : request.onlyEnergy()      ? Tally::Energy
                                                     : Tally::All;
     if (tally == Tally::All) {
         out.contacts.resize(n);
@@ -122,6 +123,8 @@ void CellEngine::dispatchTally(Tally tally, const State& s, Result& out, Contact
         return kernel<Damped, Walled, Tally::None>(s, out, list);
     case Tally::Power:
         return kernel<Damped, Walled, Tally::Power>(s, out, list);
+    case Tally::Energy:
+        return kernel<Damped, Walled, Tally::Energy>(s, out, list);
     case Tally::All:
         return kernel<Damped, Walled, Tally::All>(s, out, list);
     }
@@ -187,8 +190,8 @@ CellEngine::Tallies CellEngine::block(std::size_t b, const State& s, Result& out
             }
             constexpr double share = Both ? 1.0 : 0.5;
             if constexpr (T != Tally::None) t.power += share * damp * vn;
+            if constexpr (T == Tally::Energy || all) t.energy += share * law_.energy(r, invSigma);
             if constexpr (all) {
-                t.energy += share * law_.energy(r, invSigma);
                 diskVirial[i] += 0.5 * dx * Fy;
                 ++contacts[i];
                 if constexpr (Both) {

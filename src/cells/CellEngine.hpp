@@ -30,8 +30,9 @@ public:
     void reordered(const State& state) override;
 
 private:
-    /// What a kernel tallies besides forces: nothing, the damping power alone, or everything.
-    enum class Tally { None, Power, All };
+    /// What a kernel tallies besides forces: nothing, the damping power alone, the energy and
+    /// the power (the minimisers' line searches), or everything.
+    enum class Tally { None, Power, Energy, All };
     using ContactList = decltype(Result::contactList);
     /// `list`: where the contact list goes (Tally::All only), or null.
     /// One block's tallies, combined in block order after the loop (so the sums do not depend on

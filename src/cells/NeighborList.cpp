@@ -74,8 +74,11 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock)
     }
 
     // Rows, block by block (each block its own buffer, so blocks build in parallel). Row i takes
-    // the disks of the 3×3 cells around its own (duplicate cells of grids 1 or 2 wide once).
+    // the disks of the 3×3 cells around its own, in ascending cell order; a grid 1 or 2 cells
+    // wide along a periodic axis would visit a cell twice, so its stencil drops repeats.
+    const bool repeats = nx < 3 || (pY && ny < 3);
     blocks_.resize(blockCount(n, disksPerBlock));
+    longest_.assign(blocks_.size(), 0);
     begin_.resize(n);
     cross_.resize(n);
     end_.resize(n);
@@ -97,30 +100,35 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock)
                     continue;
                 for (int ddx = -1; ddx <= 1; ++ddx) {
                     const auto cell = static_cast<std::uint32_t>(ncy * nx + (cx + ddx + nx) % nx);
-                    if (std::find(stencil.begin(), stencil.begin() + ns, cell) ==
-                        stencil.begin() + ns)
+                    if (!repeats || std::find(stencil.begin(), stencil.begin() + ns, cell) ==
+                                        stencil.begin() + ns)
                         stencil[ns++] = cell;
                 }
             }
             begin_[i] = static_cast<std::uint32_t>(rows.size());
             other.clear();
             const bool bulkI = s.role[i] == Role::Bulk;
+            const double xi = s.x[i], yi = s.y[i], ri = 0.5 * s.diameter[i] + skin;
             for (int t = 0; t < ns; ++t)
                 for (std::uint32_t m = cellStart_[stencil[t]]; m < cellStart_[stencil[t] + 1];
                      ++m) {
                     const std::uint32_t j = byCell_[m];
                     const bool mine = j >= lo && j < hi;
                     if ((mine && j <= i) || (!bulkI && s.role[j] != Role::Bulk)) continue;
-                    const double dx = sep.dx(s.x[i] - s.x[j]);
-                    const double dy = sep.dy(s.y[i] - s.y[j]);
-                    const double cut = 0.5 * (s.diameter[i] + s.diameter[j]) + skin;
+                    const double dx = sep.dx(xi - s.x[j]);
+                    const double dy = sep.dy(yi - s.y[j]);
+                    const double cut = ri + 0.5 * s.diameter[j];
                     if (dx * dx + dy * dy < cut * cut) (mine ? rows : other).push_back(j);
                 }
-            std::sort(rows.begin() + begin_[i], rows.end());
-            std::sort(other.begin(), other.end());
+            // Cells in ascending order hold ascending indices once the disks are in cell order
+            // (the engine's memory order): then nothing needs sorting.
+            if (!std::is_sorted(rows.begin() + begin_[i], rows.end()))
+                std::sort(rows.begin() + begin_[i], rows.end());
+            if (!std::is_sorted(other.begin(), other.end())) std::sort(other.begin(), other.end());
             cross_[i] = static_cast<std::uint32_t>(rows.size());
             rows.insert(rows.end(), other.begin(), other.end());
             end_[i] = static_cast<std::uint32_t>(rows.size());
+            longest_[b] = std::max<std::size_t>(longest_[b], end_[i] - begin_[i]);
         }
     });
     x0_.resize(n);

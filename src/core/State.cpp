@@ -11,18 +11,6 @@
 
 namespace granshear {
 
-namespace {
-void wrapAxis(double& pos, int& image, double L) {
-    if (pos >= 0.0 && pos < L) return;
-    const double k = std::floor(pos / L);
-    pos -= k * L;
-    image += static_cast<int>(k);
-    // Round-off can land exactly on L (or just below 0): fold once more.
-    if (pos >= L) pos -= L, image += 1;
-    if (pos < 0.0) pos += L, image -= 1;
-}
-} // namespace
-
 void wrapIntoBox(State& s) {
     forRanges(s.size(), kDisksPerRange, [&s](std::size_t lo, std::size_t hi) {
         for (std::size_t i = lo; i < hi; ++i) {

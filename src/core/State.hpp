@@ -4,6 +4,7 @@
 ///
 /// Units (SPEC §1): small diameter σ = 1, energy ε = 1, mass m = 1, time σ√(m/ε).
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -67,6 +68,18 @@ struct State {
 /// Folds every position into the box along periodic axes, counting the crossings in the image
 /// counts. A disk already inside is untouched, so calling it every step costs no precision.
 void wrapIntoBox(State& s);
+
+/// wrapIntoBox for one coordinate: folds `pos` into [0, L), counting the periods in `image`.
+/// Inline, so that an integrator's drift folds each disk as it moves it (one pass, not two).
+inline void wrapAxis(double& pos, int& image, double L) {
+    if (pos >= 0.0 && pos < L) return;
+    const double k = std::floor(pos / L);
+    pos -= k * L;
+    image += static_cast<int>(k);
+    // Round-off can land exactly on L (or just below 0): fold once more.
+    if (pos >= L) pos -= L, image += 1;
+    if (pos < 0.0) pos += L, image -= 1;
+}
 
 /// Largest nearest-image displacement |Δx|, |Δy| of any disk between two states of the same
 /// disks in the same box.

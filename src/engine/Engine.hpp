@@ -35,6 +35,8 @@ struct Request {
     bool onlyDissipation() const {
         return dissipation && !(energy || virial || contacts || diskVirial || contactList);
     }
+    /// The energy, and perhaps the damping power: what a minimiser's line search asks for.
+    bool onlyEnergy() const { return energy && !(virial || contacts || diskVirial || contactList); }
     static Request all() { return {true, true, true, true, true, true}; }
 };
 

@@ -93,17 +93,22 @@ void VelocityVerlet::step(State& s, const Request& sample) {
     const double topForce0 = halfKick(s);
     const double u = topVelocity_; // the top moves at this velocity during the drift
     // Every disk drifts: top disks have vx = topVelocity and vy = 0, bottom disks v = 0.
+    // Each disk is folded back into the box as it moves (as wrapIntoBox, in the same pass).
     double* __restrict x = s.x.data();
     double* __restrict y = s.y.data();
+    int* __restrict ix = s.imageX.data();
+    int* __restrict iy = s.imageY.data();
     const double* __restrict vx = s.vx.data();
     const double* __restrict vy = s.vy.data();
+    const Box box = s.box;
     forRanges(s.size(), kDisksPerRange, [=, dt = dt_](std::size_t lo, std::size_t hi) {
         for (std::size_t i = lo; i < hi; ++i) {
             x[i] += dt * vx[i];
             y[i] += dt * vy[i];
+            wrapAxis(x[i], ix[i], box.Lx);
+            if (box.periodicY) wrapAxis(y[i], iy[i], box.Ly);
         }
     });
-    wrapIntoBox(s);
     engine_.evaluate(s, withBudget(sample), result_);
     const double topForce1 = halfKick(s);
     if (constraint_) {

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <stdexcept>
 #include <sys/stat.h>
+#include <system_error>
 #include <unistd.h>
 
 namespace granshear {
@@ -68,6 +69,11 @@ std::string writeFailure(int err) {
 }
 
 void writeFileAtomically(const std::string& path, const std::string& contents) {
+    writeFileAtomically(path, [&](const TextSink& put) { put(contents); });
+}
+
+void writeFileAtomically(const std::string& path,
+                         const std::function<void(const TextSink&)>& produce) {
     std::string hidden(1, '.'); // appended: GCC 12 warns falsely (-Wrestrict) on "." + s
     hidden.append(std::filesystem::path(path).filename().string()).append(".XXXXXX");
     std::string name = (std::filesystem::path(directoryOf(path)) / hidden).string();
@@ -79,10 +85,17 @@ void writeFileAtomically(const std::string& path, const std::string& contents) {
         ::unlink(name.c_str());
         throw std::runtime_error("cannot write " + path + ": " + why);
     };
-    if (!writeAll(fd, contents)) {
-        const std::string why = writeFailure(errno);
+    try {
+        produce([&](std::string_view piece) {
+            if (!writeAll(fd, piece)) throw std::system_error(errno, std::generic_category());
+        });
+    } catch (const std::system_error& e) {
         ::close(fd);
-        fail(why);
+        fail(writeFailure(e.code().value()));
+    } catch (...) {
+        ::close(fd);
+        ::unlink(name.c_str());
+        throw;
     }
     ::fchmod(fd, 0644);
     if (::fsync(fd) != 0) {

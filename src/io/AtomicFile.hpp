@@ -6,6 +6,7 @@
 /// and fsync'ed, then renamed over the target — only when the target is a regular file or does
 /// not exist. A killed run therefore never leaves a truncated file under its final name.
 
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -28,8 +29,15 @@ bool writeAll(int fd, std::string_view bytes);
 /// "the file-size limit (ulimit -f)" for EFBIG.
 std::string writeFailure(int err);
 
+/// Receives an output's text piece by piece.
+using TextSink = std::function<void(std::string_view)>;
+
 /// Throws std::runtime_error naming the path when it cannot write.
 void writeFileAtomically(const std::string& path, const std::string& contents);
+/// The same for text too large to hold twice: `produce` hands it to the sink in pieces, each
+/// written as it comes.
+void writeFileAtomically(const std::string& path,
+                         const std::function<void(const TextSink&)>& produce);
 
 /// writeFileAtomically, or standard output for "-".
 void writeOutput(const std::string& path, const std::string& contents);

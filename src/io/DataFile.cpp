@@ -141,7 +141,7 @@ std::pair<double, double> writtenYBounds(const Box& box, double h) {
     return box.periodicY ? std::pair{0.0, box.Ly} : std::pair{-h, box.Ly + h};
 }
 
-std::string formatDataFile(const State& s, const PackingInfo& info) {
+void formatDataFile(const State& s, const PackingInfo& info, const TextSink& put) {
     const bool walled = !s.box.periodicY;
     const double dSmall = *std::min_element(s.diameter.begin(), s.diameter.end());
     std::vector<int> type(s.size());
@@ -152,7 +152,16 @@ std::string formatDataFile(const State& s, const PackingInfo& info) {
         const auto [it, first] = mass.emplace(type[i], s.mass[i]);
         if (!first && it->second != s.mass[i]) it->second.reset();
     }
-    std::ostringstream o;
+    // Lines gather in a buffer handed on at about 1 MiB, so a million disks never sit in memory
+    // as text.
+    std::string out;
+    constexpr std::size_t kPiece = std::size_t{1} << 20;
+    out.reserve(kPiece + 1024);
+    const auto flush = [&](bool always) {
+        if (out.size() < kPiece && !always) return;
+        put(out);
+        out.clear();
+    };
     char buf[512];
     const std::string seed = info.seed ? std::to_string(*info.seed) : "none";
     std::snprintf(buf, sizeof buf,
@@ -160,34 +169,44 @@ std::string formatDataFile(const State& s, const PackingInfo& info) {
                   "seed %s walls %d",
                   GRANSHEAR_VERSION, info.N0, s.box.Lx, s.box.Ly, walled ? info.h : 0.0, info.phi,
                   seed.c_str(), walled ? 1 : 0);
-    o << buf;
+    out += buf;
     // The masses themselves: m/V and back through the density column can be an ulp off.
     for (const auto& [t, m] : mass)
-        if (m) o << " mass" << t << " " << num(*m);
-    o << "\n\n" << s.size() << " atoms\n" << (walled ? 6 : 2) << " atom types\n\n";
+        if (m) out += " mass" + std::to_string(t) + " " + num(*m);
+    out +=
+        "\n\n" + std::to_string(s.size()) + " atoms\n" + (walled ? "6" : "2") + " atom types\n\n";
     const auto [ylo, yhi] = writtenYBounds(s.box, info.h);
     std::snprintf(buf, sizeof buf, "0 %.17g xlo xhi\n%.17g %.17g ylo yhi\n-0.5 0.5 zlo zhi\n\n",
                   s.box.Lx, ylo, yhi);
-    o << buf << "Atoms # sphere\n\n";
+    out += buf;
+    out += "Atoms # sphere\n\n";
     const Permutation byId = idOrder(s); // whatever order memory keeps them in
     for (std::size_t i : byId) {
         std::snprintf(buf, sizeof buf, "%lld %d %.17g %.17g %.17g %.17g 0 %d %d 0\n",
                       static_cast<long long>(s.id[i]), type[i], s.diameter[i],
                       s.mass[i] / sphereVolume(s.diameter[i]), s.x[i], s.y[i], s.imageX[i],
                       walled ? 0 : s.imageY[i]);
-        o << buf;
+        out += buf;
+        flush(false);
     }
-    o << "\nVelocities\n\n";
+    out += "\nVelocities\n\n";
     for (std::size_t i : byId) {
         std::snprintf(buf, sizeof buf, "%lld %.17g %.17g 0 0 0 0\n",
                       static_cast<long long>(s.id[i]), s.vx[i], s.vy[i]);
-        o << buf;
+        out += buf;
+        flush(false);
     }
-    return o.str();
+    flush(true);
+}
+
+std::string formatDataFile(const State& s, const PackingInfo& info) {
+    std::string text;
+    formatDataFile(s, info, [&](std::string_view piece) { text += piece; });
+    return text;
 }
 
 void writeDataFile(const std::string& path, const State& s, const PackingInfo& info) {
-    writeFileAtomically(path, formatDataFile(s, info));
+    writeFileAtomically(path, [&](const TextSink& put) { formatDataFile(s, info, put); });
 }
 
 namespace {

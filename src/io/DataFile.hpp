@@ -19,6 +19,7 @@
 /// number must parse whole; anything else is refused with the file, line and field.
 
 #include "core/State.hpp"
+#include "io/AtomicFile.hpp"
 #include "io/TypeRoles.hpp"
 
 #include <cmath>
@@ -73,7 +74,10 @@ BoxBounds boxFromBounds(double xlo, double xhi, double ylo, double yhi, bool wal
 /// them back): [−h, L_y + h) walled, [0, L_y) periodic.
 std::pair<double, double> writtenYBounds(const Box& box, double h);
 
+/// The data file's text in disk id order, handed to `put` in pieces of about 1 MiB.
+void formatDataFile(const State& state, const PackingInfo& info, const TextSink& put);
 std::string formatDataFile(const State& state, const PackingInfo& info);
+/// Written piece by piece (writeFileAtomically): the whole text is never held in memory.
 void writeDataFile(const std::string& path, const State& state, const PackingInfo& info);
 /// Throws std::invalid_argument naming the file and line when it is malformed or contradicts
 /// itself. `roles` maps the file's atom types to bulk / bottom / top.

@@ -54,8 +54,9 @@ const std::vector<OutputField>& outputSchema() {
         {"summary.json", "geometry", "σ",
          "N0_target, N_bulk, N_top, N_bottom, Lx, Ly, h, phi_quench_box, phi_bulk"},
         {"summary.json", "quench", "ε, ε/σ, ε/σ²",
-         "method, converged, iterations, energy, max_force, pressure, contact_number, rattlers, "
-         "unjammed"},
+         "method, converged, iterations, force_evaluations, seconds (wall clock), energy, "
+         "max_force, "
+         "pressure, contact_number, rattlers, unjammed"},
         {"summary.json", "window", "—", "from_strain and the number of samples averaged"},
         {"summary.json", "means", "ε/σ²",
          "sigma, sigma_yx, pressure, top_wall_stress, bottom_wall_stress: each mean, "

@@ -3,6 +3,7 @@
 #include "quench/Placement.hpp"
 #include "registry/EngineRegistry.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <numbers>
 
@@ -75,8 +76,12 @@ PreparedPacking preparePacking(const Scene& sc) {
     } else {
         MinimizeOptions mo;
         mo.forceTolerance = ps.forceTolerance;
-        p.quench = ps.minimizer == "fire" ? minimizeFire(*engine, s, mo)
-                                          : minimizeConjugateGradient(*engine, s, mo);
+        const auto t0 = std::chrono::steady_clock::now();
+        p.quench = ps.minimizer == "fire"    ? minimizeFire(*engine, s, mo)
+                   : ps.minimizer == "lbfgs" ? minimizeLbfgs(*engine, s, mo)
+                                             : minimizeConjugateGradient(*engine, s, mo);
+        p.quench.seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
     p.diagnostics = diagnosePacking(*engine, s);
     if (ps.walls) {

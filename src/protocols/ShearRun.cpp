@@ -68,7 +68,7 @@ public:
           stop_(sc.shear.stopWindow, sc.shear.stopStrain, sc.shear.flowStrain) {}
 
     /// Checks everything, then writes scene.toml and packing.data and computes first forces.
-    void begin(const PreparedPacking& pk);
+    void begin(PreparedPacking&& pk);
     void resume(const Checkpoint& c);
     RunReport loop(const RunControl& control);
 
@@ -165,8 +165,8 @@ void ShearRunner::setUp() {
         });
 }
 
-void ShearRunner::begin(const PreparedPacking& pk) {
-    s_ = pk.state;
+void ShearRunner::begin(PreparedPacking&& pk) {
+    s_ = std::move(pk.state);
     info_ = PackingInfo{pk.nBulk, pk.h, pk.phiQuench, pk.seed};
     // A run from a file records the file's provenance, not the scene's placement seed.
     if (!pk.from.empty()) {
@@ -196,6 +196,8 @@ void ShearRunner::begin(const PreparedPacking& pk) {
              {{"method", pk.quench.method},
               {"converged", pk.quench.converged},
               {"iterations", pk.quench.iterations},
+              {"force_evaluations", pk.quench.forceEvaluations},
+              {"seconds", pk.quench.seconds},
               {"energy", d.energy},
               {"max_force", d.maxForce},
               {"pressure", d.pressure},
@@ -596,10 +598,10 @@ void ShearRunner::writeOutputs(const std::string& status) {
 
 } // namespace
 
-RunReport runScene(const Scene& sc, const PreparedPacking& pk, const std::string& dir,
+RunReport runScene(const Scene& sc, PreparedPacking pk, const std::string& dir,
                    const RunControl& control) {
     ShearRunner runner(sc, dir);
-    runner.begin(pk);
+    runner.begin(std::move(pk));
     return runner.loop(control);
 }
 

@@ -47,8 +47,9 @@ struct RunControl {
 };
 
 /// Runs `scene` from `packing` and writes everything into directory `dir` (created if needed).
-/// Throws SceneError for bad input before anything is written.
-RunReport runScene(const Scene& scene, const PreparedPacking& packing, const std::string& dir,
+/// Throws SceneError for bad input before anything is written. The packing is taken by value:
+/// move it in, and its disks are not held twice.
+RunReport runScene(const Scene& scene, PreparedPacking packing, const std::string& dir,
                    const RunControl& control = {});
 
 /// Continues the run in `dir` from its checkpoint (its scene.toml gives the scene, and every

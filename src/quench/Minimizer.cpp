@@ -2,8 +2,11 @@
 
 #include "core/Interrupt.hpp"
 
+#include <Eigen/Core>
+
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <limits>
 
 namespace granshear {
@@ -60,6 +63,12 @@ double dot(const std::vector<double>& a, const std::vector<double>& b) {
     return sum;
 }
 
+/// Eigen's view of a coordinate vector, for L-BFGS's vector algebra: its dot products run
+/// several sums at once (one running sum is latency-bound), in an order fixed by the build.
+Eigen::Map<Eigen::VectorXd> vec(std::vector<double>& v) {
+    return {v.data(), static_cast<Eigen::Index>(v.size())};
+}
+
 /// max_i |F_i| over disks, F stored as (x, y) pairs.
 double maxDiskForce(const std::vector<double>& f) {
     double m2 = 0.0;
@@ -85,6 +94,61 @@ double maxAbs(const std::vector<double>& v) {
     return m;
 }
 
+/// The accepted point of a line search along d: α (0 when no point was allowed), U there, and
+/// the forces there in `f`.
+struct Step {
+    double alpha = 0.0;
+    double energy = 0.0;
+};
+
+/// Line search on U(q0 + α d) from α = `alpha`, g0 = dU/dα at 0 (< 0): brackets the root of
+/// dU/dα, then secant steps, until |dU/dα| <= tolerance·|g0|. U is a sum over many pairs, so
+/// differences below 1e-12 U are noise (about 100 ulps, which the sum's round-off reaches):
+/// brackets are decided by the sign of dU/dα, which the forces give accurately, and the energy
+/// only guards against a rise. `q` and `f` are scratch; on return `f` holds the forces at the
+/// accepted point and the landscape is left at the last point tried.
+Step lineSearch(Landscape& land, const std::vector<double>& q0, const std::vector<double>& d,
+                double u0, double g0, double alpha, double tolerance, std::vector<double>& q,
+                std::vector<double>& f) {
+    const double noise = 1e-12 * std::abs(u0);
+    double lo = 0.0, gLo = g0, hi = 0.0, gHi = 0.0;
+    bool haveHi = false;
+    Step best{0.0, u0};
+    std::vector<double> trial;
+    for (int ls = 0; ls < 60; ++ls) {
+        q.resize(q0.size());
+        for (std::size_t k = 0; k < q.size(); ++k) q[k] = q0[k] + alpha * d[k];
+        land.set(q);
+        const double u = land.forces(trial);
+        const double g = -dot(trial, d);
+        const bool allowed = u <= u0 + noise;
+        if (allowed && g < 0.0) {
+            lo = alpha;
+            gLo = g;
+        } else {
+            hi = alpha;
+            gHi = g;
+            haveHi = true;
+        }
+        if (allowed) { // the point nearest the root of dU/dα so far
+            best = {alpha, u};
+            f.swap(trial);
+        }
+        if (allowed && std::abs(g) <= tolerance * std::abs(g0)) break;
+        if (!haveHi) {
+            // Extrapolate the secant through (0, g0) and (lo, gLo), growing 1.5× to 10×.
+            alpha = gLo > g0 ? lo * g0 / (g0 - gLo) : 4.0 * lo;
+            alpha = std::clamp(alpha, 1.5 * lo, 10.0 * lo);
+        } else {
+            const double w = hi - lo;
+            if (w <= 1e-15 * hi) break;
+            alpha = (gHi > gLo && gHi > 0.0) ? lo - gLo * w / (gHi - gLo) : lo + 0.5 * w;
+            alpha = std::clamp(alpha, lo + 0.01 * w, hi - 0.01 * w);
+        }
+    }
+    return best;
+}
+
 } // namespace
 
 MinimizeReport minimizeConjugateGradient(Engine& engine, State& state,
@@ -92,7 +156,7 @@ MinimizeReport minimizeConjugateGradient(Engine& engine, State& state,
     MinimizeReport rep;
     rep.method = "conjugate-gradient";
     Landscape land(engine, state);
-    std::vector<double> q0, q, f0, f, fBest, d;
+    std::vector<double> q0, q, f0, fBest, d;
     land.get(q0);
     double u0 = land.forces(f0);
     rep.energies.push_back(u0);
@@ -110,48 +174,8 @@ MinimizeReport minimizeConjugateGradient(Engine& engine, State& state,
             steepest = true;
             g0 = -dot(f0, f0);
         }
-        // U is a sum over many pairs: differences below this are noise (it is about 100 ulps of
-        // U, which the sum's round-off reaches). Brackets are therefore decided by the sign of
-        // dU/dα, which the forces give accurately, and the energy only guards against a rise.
-        const double noise = 1e-12 * std::abs(u0);
-
-        // Line search on U(q0 + α d): bracket the root of dU/dα, then secant steps.
-        double lo = 0.0, gLo = g0, hi = 0.0, gHi = 0.0;
-        bool haveHi = false;
-        double best = 0.0, uBest = u0;
-        double alpha = alphaGuess;
-        for (int ls = 0; ls < 60; ++ls) {
-            q.resize(q0.size());
-            for (std::size_t k = 0; k < q.size(); ++k) q[k] = q0[k] + alpha * d[k];
-            land.set(q);
-            const double u = land.forces(f);
-            const double g = -dot(f, d);
-            const bool allowed = u <= u0 + noise;
-            if (allowed && g < 0.0) {
-                lo = alpha;
-                gLo = g;
-            } else {
-                hi = alpha;
-                gHi = g;
-                haveHi = true;
-            }
-            if (allowed) { // the point nearest the root of dU/dα so far
-                best = alpha;
-                uBest = u;
-                fBest = f;
-            }
-            if (allowed && std::abs(g) <= 1e-2 * std::abs(g0)) break;
-            if (!haveHi) {
-                // Extrapolate the secant through (0, g0) and (lo, gLo), growing 1.5× to 10×.
-                alpha = gLo > g0 ? lo * g0 / (g0 - gLo) : 4.0 * lo;
-                alpha = std::clamp(alpha, 1.5 * lo, 10.0 * lo);
-            } else {
-                const double w = hi - lo;
-                if (w <= 1e-15 * hi) break;
-                alpha = (gHi > gLo && gHi > 0.0) ? lo - gLo * w / (gHi - gLo) : lo + 0.5 * w;
-                alpha = std::clamp(alpha, lo + 0.01 * w, hi - 0.01 * w);
-            }
-        }
+        const Step step = lineSearch(land, q0, d, u0, g0, alphaGuess, 1e-2, q, fBest);
+        const double best = step.alpha, uBest = step.energy;
         ++rep.iterations;
         if (best == 0.0) {
             land.set(q0);
@@ -170,6 +194,74 @@ MinimizeReport minimizeConjugateGradient(Engine& engine, State& state,
         f0.swap(fBest);
         steepest = beta == 0.0;
         alphaGuess = best;
+    }
+    return finish(std::move(rep), land, u0, f0, options, state);
+}
+
+MinimizeReport minimizeLbfgs(Engine& engine, State& state, const MinimizeOptions& options) {
+    // Limited-memory BFGS (Nocedal & Wright, Numerical Optimization, algorithm 7.4): the
+    // direction is H f with H from the last kMemory steps s and gradient changes y (two-loop
+    // recursion), scaled by s·y / y·y; the line search stops at |dU/dα| <= 0.9 |g0|.
+    constexpr std::size_t kMemory = 8;
+    MinimizeReport rep;
+    rep.method = "l-bfgs";
+    Landscape land(engine, state);
+    std::vector<double> q0, q, f0, f1, d;
+    land.get(q0);
+    double u0 = land.forces(f0);
+    rep.energies.push_back(u0);
+    std::deque<std::vector<double>> S, Y; // newest last
+    std::deque<double> rho;
+    std::vector<double> a(kMemory);
+    while (rep.iterations < options.maxIterations) {
+        if (maxDiskForce(f0) < options.forceTolerance) break;
+        if (const int sig = interruptSignal()) throw Interrupted{sig, "the quench"};
+        // d = H f0 (the gradient is −f).
+        d = f0;
+        for (std::size_t m = S.size(); m-- > 0;) {
+            a[m] = rho[m] * vec(S[m]).dot(vec(d));
+            vec(d) -= a[m] * vec(Y[m]);
+        }
+        if (!S.empty()) vec(d) *= vec(S.back()).dot(vec(Y.back())) / vec(Y.back()).squaredNorm();
+        for (std::size_t m = 0; m < S.size(); ++m)
+            vec(d) += (a[m] - rho[m] * vec(Y[m]).dot(vec(d))) * vec(S[m]);
+        double g0 = -vec(f0).dot(vec(d));
+        if (!(g0 < 0.0)) { // not downhill: forget the curvature, go along the force
+            S.clear(), Y.clear(), rho.clear();
+            d = f0;
+            g0 = -dot(f0, f0);
+        }
+        // A quasi-Newton step is tried whole (α = 1), but no coordinate moves more than 0.1 σ.
+        const double alpha = S.empty() ? 0.1 / maxAbs(d) : std::min(1.0, 0.1 / maxAbs(d));
+        const Step step = lineSearch(land, q0, d, u0, g0, alpha, 0.9, q, f1);
+        ++rep.iterations;
+        if (step.alpha == 0.0) {
+            land.set(q0);
+            if (S.empty()) break; // no descent even along the force: round-off floor reached
+            S.clear(), Y.clear(), rho.clear();
+            continue;
+        }
+        // The oldest pair's storage is reused: no allocation per iteration.
+        std::vector<double> s, y;
+        if (S.size() == kMemory) {
+            s = std::move(S.front()), y = std::move(Y.front());
+            S.pop_front(), Y.pop_front(), rho.pop_front();
+        }
+        s.resize(d.size());
+        y.resize(d.size());
+        vec(s) = step.alpha * vec(d);
+        vec(q0) += vec(s);
+        vec(y) = vec(f0) - vec(f1); // change of the gradient −f
+        land.set(q0);
+        u0 = step.energy;
+        rep.energies.push_back(u0);
+        f0.swap(f1);
+        const double sy = vec(s).dot(vec(y));
+        if (sy > 0.0) { // keep only pairs with positive curvature, so H stays positive
+            S.push_back(std::move(s));
+            Y.push_back(std::move(y));
+            rho.push_back(1.0 / sy);
+        }
     }
     return finish(std::move(rep), land, u0, f0, options, state);
 }

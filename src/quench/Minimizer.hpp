@@ -1,8 +1,8 @@
 #pragma once
 /// \file Minimizer.hpp
 /// Energy minimisation of the bulk disks (boundary disks stay put): conjugate gradient
-/// (Polak–Ribière with a line search, as the paper) and FIRE. Both zero all velocities first,
-/// so that the damping force plays no part, and leave them zero.
+/// (Polak–Ribière with a line search, as the paper), L-BFGS and FIRE. Each zeroes all velocities
+/// first, so that the damping force plays no part, and leaves them zero.
 /// The engine must already be prepared for the state.
 
 #include "engine/Engine.hpp"
@@ -23,6 +23,7 @@ struct MinimizeReport {
     bool converged = false;
     long iterations = 0; ///< CG: line searches; FIRE: MD steps
     long forceEvaluations = 0;
+    double seconds = 0.0;  ///< wall clock (set by the preparation protocol)
     double energy = 0.0;   ///< final potential energy
     double maxForce = 0.0; ///< final max_i |F_i| over bulk disks
     /// CG only: the energy after each accepted step (energies[0] is the start). Each is at most
@@ -35,5 +36,6 @@ struct MinimizeReport {
 MinimizeReport minimizeConjugateGradient(Engine& engine, State& state,
                                          const MinimizeOptions& options = {});
 MinimizeReport minimizeFire(Engine& engine, State& state, const MinimizeOptions& options = {});
+MinimizeReport minimizeLbfgs(Engine& engine, State& state, const MinimizeOptions& options = {});
 
 } // namespace granshear

@@ -169,7 +169,8 @@ std::vector<SceneKey> makeSchema() {
                      {0.0, 1e6, false, false}, "h, height of each boundary layer"));
     k.push_back(boolean("packing", "walls", at(P, &PackingSpec::walls),
                         "false: periodic L × L box of N0 disks, no walls (`mode = \"none\"`)"));
-    k.push_back(text("packing", "minimizer", at(P, &PackingSpec::minimizer), {"cg", "fire", "none"},
+    k.push_back(text("packing", "minimizer", at(P, &PackingSpec::minimizer),
+                     {"cg", "lbfgs", "fire", "none"},
                      "quench method; \"none\" keeps the random placement (overlaps and all)"));
     k.push_back(real("packing", "force_tolerance", at(P, &PackingSpec::forceTolerance), "ε/σ",
                      {0.0, 1.0, true, false}, "quench stops when max |F_i| is below"));
