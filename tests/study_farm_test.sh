@@ -16,26 +16,7 @@ command -v mpirun > /dev/null || fail "no mpirun on PATH (Debian: openmpi-bin, b
 $py -c 'import mpi4py' 2> /dev/null || fail "$py cannot import mpi4py (Debian: python3-mpi4py, bash ci/deps.sh)"
 rm -rf "$work" && mkdir -p "$work"
 mpi() { mpirun --oversubscribe --allow-run-as-root -n 3 "$@"; }
-cat > "$work/tiny.toml" <<'TOML'
-[study]
-seed = 10
-realizations = 2
-N0 = [32, 48]
-[flow_curve]
-rates = [1e-2, 5e-3, 2e-3, 1e-3]
-transient = 1.0
-window = 2.0
-[constant_force]
-t_max = 600
-stop_window = 200
-flow_strain = 1.0
-stresses = [2e-4, 5e-3]
-[overshoot]
-N0 = [32]
-phi = [0.85]
-strain = 0.3
-rate = 1e-2
-TOML
+cp "$src/tests/studies/tiny.toml" "$work/tiny.toml"
 # granshear, logging who called it: rank, OMP_NUM_THREADS, command, scene.
 cat > "$work/granshear_log" <<SH
 #!/usr/bin/env bash

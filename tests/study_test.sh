@@ -12,26 +12,7 @@ gs=$1 src=$2 work=$3
 py=/usr/bin/python3
 study=$src/validation/paper/study.py
 rm -rf "$work" && mkdir -p "$work"
-cat > "$work/tiny.toml" <<'TOML'
-[study]
-seed = 10
-realizations = 2
-N0 = [32, 48]
-[flow_curve]
-rates = [1e-2, 5e-3, 2e-3, 1e-3]
-transient = 1.0
-window = 2.0
-[constant_force]
-t_max = 600
-stop_window = 200
-flow_strain = 1.0
-stresses = [2e-4, 5e-3]
-[overshoot]
-N0 = [32]
-phi = [0.85]
-strain = 0.3
-rate = 1e-2
-TOML
+cp "$src/tests/studies/tiny.toml" "$work/tiny.toml"
 fail() { echo "FAIL: $*" >&2; exit 1; }
 total=$($py "$study" "$work/tiny.toml" -o "$work/a" --granshear "$gs" --list | wc -l)
 [ "$total" = 28 ] || fail "expected 28 tasks, listed $total"

@@ -91,7 +91,7 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock)
             const int cx = static_cast<int>(cellOf_[i] % static_cast<std::uint32_t>(nx));
             const int cy = static_cast<int>(cellOf_[i] / static_cast<std::uint32_t>(nx));
             std::array<std::uint32_t, 9> stencil{};
-            int ns = 0;
+            std::ptrdiff_t ns = 0;
             for (int ddy = -1; ddy <= 1; ++ddy) {
                 int ncy = cy + ddy;
                 if (pY)
@@ -102,14 +102,14 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock)
                     const auto cell = static_cast<std::uint32_t>(ncy * nx + (cx + ddx + nx) % nx);
                     if (!repeats || std::find(stencil.begin(), stencil.begin() + ns, cell) ==
                                         stencil.begin() + ns)
-                        stencil[ns++] = cell;
+                        stencil[static_cast<std::size_t>(ns++)] = cell;
                 }
             }
             begin_[i] = static_cast<std::uint32_t>(rows.size());
             other.clear();
             const bool bulkI = s.role[i] == Role::Bulk;
             const double xi = s.x[i], yi = s.y[i], ri = 0.5 * s.diameter[i] + skin;
-            for (int t = 0; t < ns; ++t)
+            for (std::size_t t = 0; t < static_cast<std::size_t>(ns); ++t)
                 for (std::uint32_t m = cellStart_[stencil[t]]; m < cellStart_[stencil[t] + 1];
                      ++m) {
                     const std::uint32_t j = byCell_[m];

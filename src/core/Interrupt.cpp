@@ -18,7 +18,8 @@ void catchInterrupts() {
     struct sigaction sa {};
     sa.sa_handler = onInterrupt;
     sigemptyset(&sa.sa_mask);
-    sa.sa_flags = SA_RESTART | SA_RESETHAND; // SA_RESTART: no read or write cut short
+    sa.sa_flags =
+        static_cast<int>(SA_RESTART | SA_RESETHAND); // SA_RESTART: no read or write cut short
     for (int s : {SIGINT, SIGTERM, SIGHUP}) sigaction(s, &sa, nullptr);
 }
 
