@@ -84,9 +84,9 @@ RunPlan checkedPlan(const Scene& sc, const std::optional<PackingFile>& file,
 /// The packing a run starts from; a file's disks are moved into it (never held twice).
 PreparedPacking packingFor(const Scene& sc, std::optional<PackingFile>&& file) {
     if (!file) return preparePacking(sc);
-    const State& s = file->state;
     const PackingInfo& info = file->info;
-    PreparedPacking p = describePacking(s, info.h);
+    PreparedPacking p = describePacking(std::move(file->state), info.h);
+    const State& s = p.state;
     p.phiQuench = info.phi;
     p.seed = info.seed;
     p.from = sc.packing.from;
@@ -96,7 +96,6 @@ PreparedPacking packingFor(const Scene& sc, std::optional<PackingFile>&& file) {
     auto engine = makeEngine(sc.run.engine, eo);
     engine->prepare(s, sc.interaction);
     p.diagnostics = diagnosePacking(*engine, s); // as read: no quench was run
-    p.state = std::move(file->state);
     return p;
 }
 

@@ -34,7 +34,6 @@ private:
     /// the power (the minimisers' line searches), or everything.
     enum class Tally { None, Power, Energy, All };
     using ContactList = decltype(Result::contactList);
-    /// `list`: where the contact list goes (Tally::All only), or null.
     /// One block's tallies, combined in block order after the loop (so the sums do not depend on
     /// the thread count).
     struct Tallies {
@@ -42,6 +41,7 @@ private:
         Tensor2 wAll, wBulk;
         long pairs = 0;
     };
+    /// `list`: where the contact list goes (Tally::All only), or null.
     template <bool Damped, bool Walled, Tally T>
     void kernel(const State& state, Result& out, ContactList* list);
     /// The pair loop over the rows of block b (NeighborList): forces of its own disks, its tallies.

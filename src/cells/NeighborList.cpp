@@ -78,7 +78,6 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock)
     // wide along a periodic axis would visit a cell twice, so its stencil drops repeats.
     const bool repeats = nx < 3 || (pY && ny < 3);
     blocks_.resize(blockCount(n, disksPerBlock));
-    longest_.assign(blocks_.size(), 0);
     begin_.resize(n);
     cross_.resize(n);
     end_.resize(n);
@@ -128,7 +127,6 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock)
             cross_[i] = static_cast<std::uint32_t>(rows.size());
             rows.insert(rows.end(), other.begin(), other.end());
             end_[i] = static_cast<std::uint32_t>(rows.size());
-            longest_[b] = std::max<std::size_t>(longest_[b], end_[i] - begin_[i]);
         }
     });
     x0_.resize(n);

@@ -10,11 +10,10 @@
 ///
 /// Blocks (for threads, and the same bits on any number of them): the disks, in the caller's
 /// order, are cut into blockCount(N) contiguous ranges by a rule fixed by N alone (and the
-/// engine's disks per block). A pair inside
-/// a block is listed once, under its smaller index, and its force is added to both disks; a pair
-/// across two blocks is listed in both disks' rows and each row adds the force to its own disk
-/// only. A block's loop therefore writes its own disks alone, in an order that does not depend on
-/// which thread runs it.
+/// engine's disks per block). A pair inside a block is listed once, under its smaller index,
+/// and its force is added to both disks; a pair across two blocks is listed in both disks' rows
+/// and each row adds the force to its own disk only. A block's loop therefore writes its own disks
+/// alone, in an order that does not depend on which thread runs it.
 
 #include "core/State.hpp"
 
@@ -47,8 +46,6 @@ public:
     std::uint32_t own(std::size_t i) const { return begin_[i]; }
     std::uint32_t cross(std::size_t i) const { return cross_[i]; }
     std::uint32_t end(std::size_t i) const { return end_[i]; }
-    /// The most partners any row of block b has.
-    std::size_t longestRow(std::size_t b) const { return longest_[b]; }
 
     long builds() const { return builds_; }
     /// The positions (x, y, imageX, imageY per disk) the list was last built from: building
@@ -61,7 +58,6 @@ private:
     std::size_t n_ = 0;
     std::vector<std::vector<std::uint32_t>> blocks_; ///< each block's rows, concatenated
     std::vector<std::uint32_t> begin_, cross_, end_; ///< per disk, offsets into its block's rows
-    std::vector<std::size_t> longest_;               ///< per block, its longest row
     std::vector<std::uint32_t> byCell_, cellStart_, cellOf_; // byCell_: disks sorted by cell
     std::vector<double> x0_, y0_; ///< unwrapped positions at the last build (for stale())
     std::vector<double> anchor_;

@@ -28,15 +28,6 @@ double maxDisplacement(const State& a, const State& b) {
     return d;
 }
 
-namespace {
-template <class T>
-void apply(std::vector<T>& v, const Permutation& order) {
-    std::vector<T> out(order.size());
-    for (std::size_t k = 0; k < order.size(); ++k) out[k] = v[order[k]];
-    v = std::move(out);
-}
-} // namespace
-
 Permutation inverse(const Permutation& p) {
     Permutation inv(p.size(), static_cast<std::uint32_t>(p.size()));
     for (std::size_t k = 0; k < p.size(); ++k) {
@@ -49,21 +40,28 @@ Permutation inverse(const Permutation& p) {
     return inv;
 }
 
-void permute(State& s, const Permutation& order) {
+State permuted(const State& s, const Permutation& order) {
     if (order.size() != s.size())
         throw std::invalid_argument("permutation of " + std::to_string(order.size()) +
                                     " entries for " + std::to_string(s.size()) + " disks");
     inverse(order); // checks it is one
-    apply(s.x, order);
-    apply(s.y, order);
-    apply(s.imageX, order);
-    apply(s.imageY, order);
-    apply(s.vx, order);
-    apply(s.vy, order);
-    apply(s.diameter, order);
-    apply(s.mass, order);
-    apply(s.role, order);
-    apply(s.id, order);
+    State out;
+    out.box = s.box;
+    out.x = permuted(s.x, order);
+    out.y = permuted(s.y, order);
+    out.imageX = permuted(s.imageX, order);
+    out.imageY = permuted(s.imageY, order);
+    out.vx = permuted(s.vx, order);
+    out.vy = permuted(s.vy, order);
+    out.diameter = permuted(s.diameter, order);
+    out.mass = permuted(s.mass, order);
+    out.role = permuted(s.role, order);
+    out.id = permuted(s.id, order);
+    return out;
+}
+
+void permute(State& s, const Permutation& order) {
+    s = permuted(s, order);
 }
 
 Permutation idOrder(const State& s) {

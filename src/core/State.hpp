@@ -88,8 +88,20 @@ double maxDisplacement(const State& a, const State& b);
 /// A reordering of the disks: order[k] is the index of the disk that goes to position k.
 using Permutation = std::vector<std::uint32_t>;
 
-/// Puts disk order[k] of `s` at position k, every per-disk array alike (ids travel with
-/// their disks). Refuses (std::invalid_argument) an `order` that is not a permutation of 0..N-1.
+/// out[k] = v[order[k]]: one per-disk array in a new order (order must be a permutation of
+/// v's indices).
+template <class T>
+std::vector<T> permuted(const std::vector<T>& v, const Permutation& order) {
+    std::vector<T> out(order.size());
+    for (std::size_t k = 0; k < order.size(); ++k) out[k] = v[order[k]];
+    return out;
+}
+
+/// The state with disk order[k] of `s` at position k, every per-disk array alike (ids travel
+/// with their disks). Refuses (std::invalid_argument) an `order` that is not a permutation of
+/// 0..N-1.
+State permuted(const State& s, const Permutation& order);
+/// s = permuted(s, order).
 void permute(State& s, const Permutation& order);
 
 /// The positions of the disks in ascending id: files and checkpoints are written in this order,

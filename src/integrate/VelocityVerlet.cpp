@@ -38,9 +38,7 @@ void VelocityVerlet::resume(const State& s, const Memory& m) {
 
 void VelocityVerlet::reordered(const State& s, const Permutation& order) {
     const auto follow = [&](auto& v) {
-        if (v.size() != order.size()) return; // not computed (or not asked for)
-        auto old = v;
-        for (std::size_t k = 0; k < order.size(); ++k) v[k] = old[order[k]];
+        if (v.size() == order.size()) v = permuted(v, order); // else not computed or asked for
     };
     follow(result_.fx);
     follow(result_.fy);

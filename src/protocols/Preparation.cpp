@@ -15,9 +15,10 @@ double diskArea(double d) {
 }
 } // namespace
 
-PreparedPacking describePacking(const State& s, double h) {
+PreparedPacking describePacking(State state, double h) {
     PreparedPacking p;
-    p.state = s;
+    p.state = std::move(state);
+    const State& s = p.state;
     p.L = s.box.Lx;
     p.h = s.box.periodicY ? 0.0 : h;
     double bulkArea = 0.0, allArea = 0.0;
@@ -93,7 +94,7 @@ PreparedPacking preparePacking(const Scene& sc) {
         }
         s.box = Box{L, L, false};
     }
-    PreparedPacking d = describePacking(s, h);
+    PreparedPacking d = describePacking(std::move(s), h);
     d.quench = std::move(p.quench);
     d.diagnostics = p.diagnostics;
     d.seed = ps.seed;

@@ -39,7 +39,8 @@ PackingGeometry packingGeometry(const Scene& scene);
 
 PreparedPacking preparePacking(const Scene& scene);
 
-/// Counts and packing fractions of a state read from a file (no quench).
-PreparedPacking describePacking(const State& state, double h);
+/// Counts and packing fractions of a state read from a file (no quench). The state is taken
+/// by value: move it in, and its disks are not copied.
+PreparedPacking describePacking(State state, double h);
 
 } // namespace granshear

@@ -304,8 +304,7 @@ void ShearRunner::writeCheckpoint() {
     const Permutation byId = idOrder(s_);
     const Permutation rank = inverse(byId);
     memoryOrder_.assign(rank.begin(), rank.end());
-    State stored = s_;
-    permute(stored, byId);
+    State stored = permuted(s_, byId);
     Checkpoint c;
     CheckpointSaver saver{c};
     visit(saver, stored);

@@ -105,16 +105,16 @@ struct Step {
 /// dU/dα, then secant steps, until |dU/dα| <= tolerance·|g0|. U is a sum over many pairs, so
 /// differences below 1e-12 U are noise (about 100 ulps, which the sum's round-off reaches):
 /// brackets are decided by the sign of dU/dα, which the forces give accurately, and the energy
-/// only guards against a rise. `q` and `f` are scratch; on return `f` holds the forces at the
-/// accepted point and the landscape is left at the last point tried.
+/// only guards against a rise. `q` and `trial` are scratch, kept by the caller across
+/// iterations so that no line search allocates; on return `f` holds the forces at the accepted
+/// point and the landscape is left at the last point tried.
 Step lineSearch(Landscape& land, const std::vector<double>& q0, const std::vector<double>& d,
                 double u0, double g0, double alpha, double tolerance, std::vector<double>& q,
-                std::vector<double>& f) {
+                std::vector<double>& trial, std::vector<double>& f) {
     const double noise = 1e-12 * std::abs(u0);
     double lo = 0.0, gLo = g0, hi = 0.0, gHi = 0.0;
     bool haveHi = false;
     Step best{0.0, u0};
-    std::vector<double> trial;
     for (int ls = 0; ls < 60; ++ls) {
         q.resize(q0.size());
         for (std::size_t k = 0; k < q.size(); ++k) q[k] = q0[k] + alpha * d[k];
@@ -156,7 +156,7 @@ MinimizeReport minimizeConjugateGradient(Engine& engine, State& state,
     MinimizeReport rep;
     rep.method = "conjugate-gradient";
     Landscape land(engine, state);
-    std::vector<double> q0, q, f0, fBest, d;
+    std::vector<double> q0, q, trial, f0, fBest, d;
     land.get(q0);
     double u0 = land.forces(f0);
     rep.energies.push_back(u0);
@@ -174,7 +174,7 @@ MinimizeReport minimizeConjugateGradient(Engine& engine, State& state,
             steepest = true;
             g0 = -dot(f0, f0);
         }
-        const Step step = lineSearch(land, q0, d, u0, g0, alphaGuess, 1e-2, q, fBest);
+        const Step step = lineSearch(land, q0, d, u0, g0, alphaGuess, 1e-2, q, trial, fBest);
         const double best = step.alpha, uBest = step.energy;
         ++rep.iterations;
         if (best == 0.0) {
@@ -206,7 +206,7 @@ MinimizeReport minimizeLbfgs(Engine& engine, State& state, const MinimizeOptions
     MinimizeReport rep;
     rep.method = "l-bfgs";
     Landscape land(engine, state);
-    std::vector<double> q0, q, f0, f1, d;
+    std::vector<double> q0, q, trial, f0, f1, d;
     land.get(q0);
     double u0 = land.forces(f0);
     rep.energies.push_back(u0);
@@ -233,7 +233,7 @@ MinimizeReport minimizeLbfgs(Engine& engine, State& state, const MinimizeOptions
         }
         // A quasi-Newton step is tried whole (α = 1), but no coordinate moves more than 0.1 σ.
         const double alpha = S.empty() ? 0.1 / maxAbs(d) : std::min(1.0, 0.1 / maxAbs(d));
-        const Step step = lineSearch(land, q0, d, u0, g0, alpha, 0.9, q, f1);
+        const Step step = lineSearch(land, q0, d, u0, g0, alpha, 0.9, q, trial, f1);
         ++rep.iterations;
         if (step.alpha == 0.0) {
             land.set(q0);
