@@ -71,7 +71,9 @@ void ReferenceEngine::evaluate(const State& s, const Request& request, Result& o
                 out.contacts[j] += 1;
                 out.contactPairs += 1;
             }
-            if (request.contactList) out.contactList.emplace_back(i, j);
+            if (request.contactList)
+                out.contactList.emplace_back(static_cast<std::uint32_t>(i),
+                                             static_cast<std::uint32_t>(j));
             if (request.diskVirial) {
                 out.diskVirialXY[i] += 0.5 * xij * Fy;
                 out.diskVirialXY[j] += 0.5 * xij * Fy;

@@ -4,6 +4,7 @@
 
 #include "Support.hpp"
 #include "io/DataFile.hpp"
+#include "io/Sha256.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -309,4 +310,28 @@ TEST(DataFile, GranshearFilesReadTheirMassesBackBitForBit) {
     const State v = readDataFile(writeTemp("masses_mixed.data", m));
     for (std::size_t i = 0; i < s.size(); ++i)
         EXPECT_NEAR(v.mass[i], mixed.mass[i], ulps4 * mixed.mass[i]);
+}
+
+TEST(DataFile, AFileOfManyPiecesReadsAsItsBytesInMemory) {
+    // 40,000 disks, CRLF line ends and ids in reverse: about 3 MiB, so the 1 MiB pieces of the
+    // reader split lines (and CR from LF) at arbitrary places.
+    std::string t = "big\n\n40000 atoms\n2 atom types\n0 400 xlo xhi\n0 100 ylo yhi\n\n"
+                    "Atoms # sphere\n\n";
+    for (int k = 40000; k >= 1; --k)
+        t += std::to_string(k) + " " + std::to_string(1 + k % 2) + " 1 1.9098593171027440 " +
+             std::to_string((k % 400) + 0.25) + " " + std::to_string((k / 400) + 0.5) + " 0\r\n";
+    t += "\r\nVelocities\r\n\r\n";
+    for (int k = 1; k <= 40000; ++k) t += std::to_string(k) + " 0.5 -0.25 0 0 0 0\r\n";
+    const PackingFile fromFile = loadDataFile(writeTemp("pieces.data", t));
+    const PackingFile fromBytes = parseDataFile(t, "pieces.data");
+    EXPECT_EQ(fromFile.state.x, fromBytes.state.x);
+    EXPECT_EQ(fromFile.state.y, fromBytes.state.y);
+    EXPECT_EQ(fromFile.state.id.front(), 1);
+    EXPECT_EQ(fromFile.state.vy, std::vector<double>(40000, -0.25));
+    EXPECT_EQ(fromFile.sha256, sha256(t));
+    // A repeated id is named at its second line, the first repeat in the file.
+    std::string dup = replaced(t, "\r\n39000 ", "\r\n17 ");
+    dup = replaced(dup, "\r\n30000 ", "\r\n5 ");
+    expectRefused("pieces_dup.data", dup, std::to_string(10 + 40000 - 17),
+                  "atom id 17 appears twice in Atoms (line " + std::to_string(10 + 40000 - 39000));
 }

@@ -86,7 +86,7 @@ PreparedPacking packingFor(const Scene& sc, std::optional<PackingFile>&& file) {
     if (!file) return preparePacking(sc);
     const PackingInfo& info = file->info;
     PreparedPacking p = describePacking(std::move(file->state), info.h);
-    const State& s = p.state;
+    State& s = p.state;
     p.phiQuench = info.phi;
     p.seed = info.seed;
     p.from = sc.packing.from;

@@ -200,7 +200,9 @@ CellEngine::Tallies CellEngine::block(std::size_t b, const State& s, Result& out
                 }
                 if (Both || i < j) {
                     ++t.pairs;
-                    if (pairsOut) pairsOut->emplace_back(i, j);
+                    if (pairsOut)
+                        pairsOut->emplace_back(static_cast<std::uint32_t>(i),
+                                               static_cast<std::uint32_t>(j));
                 }
                 t.maxF = std::max(t.maxF, r > 0.0 ? std::abs(f) : 0.0); // r = 0: no force
                 t.wAll.xx += share * dx * Fx;
@@ -235,6 +237,9 @@ void CellEngine::kernel(const State& s, Result& out, ContactList* list) {
         ContactList* pairsOut = list ? &blockContacts_[b] : nullptr;
         if (pairsOut) pairsOut->clear();
         tallies_[b] = block<Damped, Walled, T>(b, s, out, pairsOut);
+        // A block lists the pairs whose lower index is its own: sorted block by block, the
+        // blocks in order are sorted whole.
+        if (pairsOut) std::sort(pairsOut->begin(), pairsOut->end());
     });
     if constexpr (T != Tally::None) {
         // In block order: the sums do not depend on the thread count.
@@ -259,8 +264,13 @@ void CellEngine::kernel(const State& s, Result& out, ContactList* list) {
         out.maxPairForce = sum.maxF;
     }
     if (list) {
-        for (const ContactList& c : blockContacts_) list->insert(list->end(), c.begin(), c.end());
-        std::sort(list->begin(), list->end()); // by i, then j, as Result states
+        std::size_t total = 0;
+        for (const ContactList& c : blockContacts_) total += c.size();
+        list->reserve(total);
+        for (ContactList& c : blockContacts_) {
+            list->insert(list->end(), c.begin(), c.end());
+            ContactList().swap(c); // freed as it is copied: a diagnosis is rare, memory is not
+        }
     }
 }
 

@@ -50,6 +50,13 @@ struct State {
     double unwrappedX(std::size_t i) const { return x[i] + imageX[i] * box.Lx; }
     double unwrappedY(std::size_t i) const { return y[i] + imageY[i] * box.Ly; }
 
+    void reserve(std::size_t n) {
+        for (auto* v : {&x, &y, &vx, &vy, &diameter, &mass}) v->reserve(n);
+        imageX.reserve(n);
+        imageY.reserve(n);
+        role.reserve(n);
+        id.reserve(n);
+    }
     /// Appends one disk at rest, at the given position (call wrapIntoBox to fold it).
     void addDisk(double px, double py, double d, double m = 1.0, Role r = Role::Bulk) {
         x.push_back(px);

@@ -10,6 +10,7 @@
 #include "core/State.hpp"
 
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <utility>
@@ -60,8 +61,9 @@ struct Result {
     double dampingPower = 0.0;
     double maxPairForce = 0.0; ///< largest |F_ij| over interacting pairs (a force scale)
     std::vector<int> contacts; ///< number of overlapping partners of each disk
-    /// Every overlapping pair (i, j), i < j, ordered by i then j (disk indices of the state).
-    std::vector<std::pair<std::size_t, std::size_t>> contactList;
+    /// Every overlapping pair (i, j), i < j, ordered by i then j (disk indices of the state;
+    /// 32 bits, as Permutation: half the memory of a million-disk contact network).
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> contactList;
     /// Per-disk share of the virial, W_i,xy = ½ Σ_j x_ij F_y,ij over every partner j: summed over
     /// bulk disks it gives virialBulk.xy (LAMMPS compute stress/atom, up to sign and volume).
     std::vector<double> diskVirialXY;

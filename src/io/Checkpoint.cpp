@@ -171,8 +171,7 @@ void Checkpoint::write(const std::string& path) const {
 }
 
 Checkpoint Checkpoint::read(const std::string& path) {
-    const TextFile file(path, kMaxCheckpointBytes);
-    return parse(file.text(), path);
+    return parse(readTextFile(path, kMaxCheckpointBytes), path);
 }
 
 Checkpoint Checkpoint::parse(std::string_view bytes, const std::string& source) {

@@ -297,7 +297,36 @@ PackingFile readPacking(TextFile& file, const TypeRoles& roles) {
 
     std::vector<Atom> atoms;
     atoms.reserve(static_cast<std::size_t>(nAtoms));
-    std::map<std::int64_t, std::size_t> byId;
+    // Atoms by id, built when the Atoms section ends: a sorted index, not a map (a node per
+    // disk would be the largest allocation of a million-disk read).
+    std::vector<std::size_t> order;
+    auto indexAtoms = [&] {
+        if (!order.empty()) return;
+        order.resize(atoms.size());
+        std::iota(order.begin(), order.end(), std::size_t{0});
+        std::stable_sort(order.begin(), order.end(),
+                         [&](std::size_t a, std::size_t b) { return atoms[a].id < atoms[b].id; });
+        // The repeat met first in the file is the one named, as a reader going line by line
+        // would.
+        std::size_t repeat = 0, first = 0;
+        for (std::size_t k = 1; k < order.size(); ++k)
+            if (atoms[order[k]].id == atoms[order[k - 1]].id &&
+                (!repeat || atoms[order[k]].line < atoms[repeat].line)) {
+                repeat = order[k];
+                first = order[k - 1];
+            }
+        if (repeat) {
+            at.line = atoms[repeat].line;
+            at.fail("atom id " + std::to_string(atoms[repeat].id) +
+                    " appears twice in Atoms (line " + std::to_string(atoms[first].line) + ")");
+        }
+    };
+    auto atomWithId = [&](std::int64_t id) -> Atom* {
+        const auto it =
+            std::lower_bound(order.begin(), order.end(), id,
+                             [&](std::size_t a, std::int64_t v) { return atoms[a].id < v; });
+        return it != order.end() && atoms[*it].id == id ? &atoms[*it] : nullptr;
+    };
     bool haveVelocities = false;
     // `ln`, `w` hold the section line that ended the header (when `more`).
     for (; more; more = file.next(ln)) {
@@ -316,6 +345,8 @@ PackingFile readPacking(TextFile& file, const TypeRoles& roles) {
             if (atoms.empty()) at.fail("Velocities before Atoms");
             if (haveVelocities) at.fail("a second Velocities section");
             haveVelocities = true;
+            indexAtoms();
+            at.line = file.line();
             count = nAtoms;
         } else if (name == "Pair" && w.size() == 2 && w[1] == "Coeffs") {
             count = nTypes;
@@ -382,19 +413,16 @@ PackingFile readPacking(TextFile& file, const TypeRoles& roles) {
                     a.iy = imageFlag(f[8], at, "iy");
                     imageFlag(f[9], at, "iz");
                 }
-                if (!byId.emplace(id, atoms.size()).second)
-                    at.fail("atom id " + std::to_string(id) + " appears twice in Atoms (line " +
-                            std::to_string(atoms[byId[id]].line) + ")");
                 atoms.push_back(a);
             } else {
                 if (f.size() != 7)
                     at.fail("Velocities lines of atom_style sphere have 7 fields (id vx vy vz wx "
                             "wy wz); this one has " +
                             std::to_string(f.size()));
-                const auto it = byId.find(id);
-                if (it == byId.end())
+                Atom* found = atomWithId(id);
+                if (!found)
                     at.fail("Velocities names atom id " + std::to_string(id) + ", not in Atoms");
-                Atom& a = atoms[it->second];
+                Atom& a = *found;
                 if (a.velocityLine)
                     at.fail("atom id " + std::to_string(id) +
                             " appears twice in Velocities (line " + std::to_string(a.velocityLine) +
@@ -409,13 +437,11 @@ PackingFile readPacking(TextFile& file, const TypeRoles& roles) {
     }
     at.line = file.line();
     if (atoms.empty()) at.fail("no Atoms section");
+    indexAtoms();
 
     // Roles, and whether the box is walled.
     State s;
-    std::vector<std::size_t> order(atoms.size());
-    std::iota(order.begin(), order.end(), std::size_t{0});
-    std::sort(order.begin(), order.end(),
-              [&](std::size_t a, std::size_t b) { return atoms[a].id < atoms[b].id; });
+    s.reserve(atoms.size());
     bool anyBoundary = false;
     std::vector<Role> role(atoms.size());
     for (std::size_t i = 0; i < atoms.size(); ++i) {
@@ -508,7 +534,7 @@ PackingFile readPacking(TextFile& file, const TypeRoles& roles) {
     }
     out.granshearHeader = header.has_value();
     out.hasVelocities = haveVelocities;
-    out.sha256 = sha256(file.text()); // the bytes just parsed: the file is read once
+    out.sha256 = file.sha256(); // of the bytes just parsed: the file is read once
     out.state = std::move(s);
     return out;
 }

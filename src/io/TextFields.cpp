@@ -92,34 +92,76 @@ void requireRegularFile(const std::string& path, std::size_t maxBytes) {
                                     std::to_string(maxBytes) + " bytes");
 }
 
-TextFile::TextFile(std::string path, std::size_t maxBytes) : path_(std::move(path)) {
+namespace {
+constexpr std::size_t kPiece = std::size_t{1} << 20;
+}
+
+TextFile::TextFile(std::string path, std::size_t maxBytes)
+    : path_(std::move(path)), maxBytes_(maxBytes) {
     requireRegularFile(path_, maxBytes);
-    std::ifstream in(path_, std::ios::binary);
-    if (!in) throw std::invalid_argument(path_ + ": cannot read the file");
-    char buf[1 << 16];
-    while (in.read(buf, sizeof buf) || in.gcount() > 0) {
-        text_.append(buf, static_cast<std::size_t>(in.gcount()));
-        if (text_.size() > maxBytes)
-            throw std::invalid_argument(path_ + ": grew beyond the limit of " +
-                                        std::to_string(maxBytes) + " bytes while being read");
-    }
+    in_ = std::make_unique<std::ifstream>(path_, std::ios::binary);
+    if (!*in_) throw std::invalid_argument(path_ + ": cannot read the file");
+    in_->seekg(0, std::ios::end);
+    size_ = static_cast<std::size_t>(in_->tellg());
+    in_->seekg(0);
 }
 
 TextFile TextFile::fromBytes(std::string name, std::string bytes) {
     TextFile f;
     f.path_ = std::move(name);
-    f.text_ = std::move(bytes);
+    f.size_ = f.read_ = f.maxBytes_ = bytes.size();
+    f.hash_.update(bytes);
+    f.buf_ = std::move(bytes);
     return f;
 }
 
+bool TextFile::fill() {
+    if (!in_ || !*in_) return false;
+    const std::size_t kept = buf_.size();
+    buf_.resize(kept + kPiece);
+    in_->read(buf_.data() + kept, static_cast<std::streamsize>(kPiece));
+    const auto got = static_cast<std::size_t>(in_->gcount());
+    buf_.resize(kept + got);
+    if (got == 0) return false;
+    hash_.update(std::string_view(buf_).substr(kept));
+    read_ += got;
+    if (read_ > maxBytes_)
+        throw std::invalid_argument(path_ + ": grew beyond the limit of " +
+                                    std::to_string(maxBytes_) + " bytes while being read");
+    return true;
+}
+
 bool TextFile::next(std::string_view& line) {
-    if (pos_ >= text_.size()) return false;
-    const std::size_t end = std::min(text_.find('\n', pos_), text_.size());
-    line = std::string_view(text_).substr(pos_, end - pos_);
+    std::size_t end = buf_.find('\n', pos_);
+    while (end == std::string::npos) {
+        buf_.erase(0, pos_); // the lines returned are done with: keep only the partial one
+        pos_ = 0;
+        const std::size_t from = buf_.size();
+        if (!fill()) break;
+        end = buf_.find('\n', from);
+    }
+    if (pos_ >= buf_.size()) return false;
+    end = std::min(end, buf_.size());
+    line = std::string_view(buf_).substr(pos_, end - pos_);
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
     pos_ = end + 1;
     ++line_;
     return true;
+}
+
+std::string TextFile::sha256() {
+    buf_.clear(); // next() has nothing more to return
+    pos_ = 0;
+    while (fill()) buf_.clear();
+    return hash_.hex();
+}
+
+std::string readTextFile(const std::string& path, std::size_t maxBytes) {
+    TextFile file(path, maxBytes);
+    file.buf_.reserve(file.bytes());
+    while (file.fill()) {
+    }
+    return std::move(file.buf_);
 }
 
 } // namespace granshear

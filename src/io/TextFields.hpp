@@ -3,8 +3,12 @@
 /// Strict reading of text input files: a number parses whole or the file is refused, with the
 /// file, the line and the field named. Used by the data-file, dump and CSV readers.
 
+#include "io/Sha256.hpp"
+
 #include <cstddef>
 #include <cstdint>
+#include <fstream>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -38,7 +42,8 @@ std::string excerpt(std::string_view text);
 /// The excerpt in single quotes.
 std::string quoted(std::string_view text);
 
-/// A text file held whole (one copy of its bytes, nothing per line) and read line by line.
+/// A text file read line by line in pieces of 1 MiB, so a million-disk data file never sits
+/// in memory whole; its SHA-256 is taken over the bytes as they pass.
 class TextFile {
 public:
     /// Refuses, naming the path, what is not a regular file (a directory, a device, a FIFO:
@@ -46,19 +51,29 @@ public:
     TextFile(std::string path, std::size_t maxBytes);
     /// Bytes already in memory (a fuzzer's input, say), named `name` in messages.
     static TextFile fromBytes(std::string name, std::string bytes);
-    /// The next line without its LF or CRLF; false at the end of the file.
+    /// The next line without its LF or CRLF; false at the end of the file. The view lives
+    /// until the next call.
     bool next(std::string_view& line);
-    long line() const { return line_; } ///< 1-based number of the line next() returned
-    std::size_t bytes() const { return text_.size(); }
-    const std::string& text() const { return text_; } ///< the file's bytes, as read
+    long line() const { return line_; }         ///< 1-based number of the line next() returned
+    std::size_t bytes() const { return size_; } ///< the file's size when it was opened
+    /// Lower-case hex SHA-256 of all the file's bytes (what next() has not reached is read).
+    std::string sha256();
     const std::string& path() const { return path_; }
 
 private:
+    friend std::string readTextFile(const std::string& path, std::size_t maxBytes);
     TextFile() = default;
-    std::string path_, text_;
-    std::size_t pos_ = 0;
+    bool fill(); ///< appends the next piece to buf_; false at the end of the file
+    std::string path_, buf_;
+    std::size_t pos_ = 0, size_ = 0, read_ = 0, maxBytes_ = 0;
+    std::unique_ptr<std::ifstream> in_; ///< absent for fromBytes
+    Sha256 hash_;
     long line_ = 0;
 };
+
+/// The whole of a small text file (a scene, a summary, a checkpoint), refused as TextFile
+/// refuses it.
+std::string readTextFile(const std::string& path, std::size_t maxBytes);
 
 /// Refuses (std::invalid_argument naming the path) a path that is not a regular file or is
 /// larger than maxBytes, without opening it.

@@ -6,12 +6,22 @@
 
 namespace granshear {
 
-PackingDiagnostics diagnosePacking(Engine& engine, const State& state) {
-    State still = state;
-    std::fill(still.vx.begin(), still.vx.end(), 0.0);
-    std::fill(still.vy.begin(), still.vy.end(), 0.0);
+PackingDiagnostics diagnosePacking(Engine& engine, State& state) {
     Result r;
-    engine.evaluate(still, Request::all(), r);
+    {
+        std::vector<double> vx(state.size(), 0.0), vy(state.size(), 0.0);
+        state.vx.swap(vx);
+        state.vy.swap(vy);
+        struct PutBack { // also when evaluate throws
+            State& s;
+            std::vector<double>&vx, &vy;
+            ~PutBack() {
+                s.vx.swap(vx);
+                s.vy.swap(vy);
+            }
+        } putBack{state, vx, vy};
+        engine.evaluate(state, Request::all(), r);
+    }
 
     PackingDiagnostics d;
     d.energy = r.potentialEnergy;

@@ -25,7 +25,8 @@ struct PackingDiagnostics {
 };
 
 /// Evaluates the state once (engine already prepared) and summarises it. Velocities are
-/// ignored: the damping term is left out by evaluating with zero velocities.
-PackingDiagnostics diagnosePacking(Engine& engine, const State& state);
+/// ignored: the damping term is left out by evaluating with zero velocities, set for the
+/// evaluation and put back after it (not a copy of the state: a million disks are large).
+PackingDiagnostics diagnosePacking(Engine& engine, State& state);
 
 } // namespace granshear

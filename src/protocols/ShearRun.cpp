@@ -606,8 +606,8 @@ RunReport runScene(const Scene& sc, PreparedPacking pk, const std::string& dir,
 
 RunReport resumeRun(const std::string& dir, const RunControl& control) {
     if (std::filesystem::exists(dir + "/summary.json")) {
-        const TextFile summary(dir + "/summary.json", std::size_t{64} << 20);
-        const nlohmann::json j = nlohmann::json::parse(summary.text(), nullptr, false);
+        const nlohmann::json j = nlohmann::json::parse(
+            readTextFile(dir + "/summary.json", std::size_t{64} << 20), nullptr, false);
         const nlohmann::json status = j.is_object() ? j.value("status", nlohmann::json()) : j;
         if (!status.is_string())
             throw std::invalid_argument(dir + "/summary.json: not a granshear summary (no status)");

@@ -184,7 +184,7 @@ Scene loadScene(const std::string& path) {
     // A directory, device or FIFO is refused before it is opened; scenes are small.
     std::string text;
     try {
-        text = TextFile(path, std::size_t{16} << 20).text();
+        text = readTextFile(path, std::size_t{16} << 20);
     } catch (const std::exception& e) {
         throw SceneError(std::string(e.what()) + " (the scene file)");
     }
