@@ -78,6 +78,7 @@ add_library(granshear_reference STATIC reference/ReferenceEngine.cpp)
 target_link_libraries(granshear_reference PUBLIC granshear_core)
 
 add_library(granshear_cells STATIC
+  src/cells/CellGrid.cpp
   src/cells/NeighborList.cpp
   src/cells/SpatialOrder.cpp
   src/cells/CellEngine.cpp)

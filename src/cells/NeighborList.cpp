@@ -1,5 +1,7 @@
 #include "cells/NeighborList.hpp"
 
+#include "cells/CellGrid.hpp"
+
 #include "core/MinimumImage.hpp"
 #include "core/Threads.hpp"
 
@@ -12,17 +14,6 @@
 
 namespace granshear::cells {
 
-namespace {
-/// Cell index along one axis, clamped so that round-off at the box edge stays inside.
-int cellIndex(double coord, double width, int count) {
-    const int c = static_cast<int>(std::floor(coord / width));
-    return std::clamp(c, 0, count - 1);
-}
-double fold(double v, double L) {
-    return v - L * std::floor(v / L);
-}
-} // namespace
-
 void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock) {
     const std::size_t n = s.size();
     if (n >= std::numeric_limits<std::uint32_t>::max())
@@ -31,38 +22,17 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock)
     n_ = n;
     skin_ = skin;
     ++builds_;
-    const double Lx = s.box.Lx, Ly = s.box.Ly;
     const Separation sep(s.box);
     const bool pY = s.box.periodicY;
-    const double cutoff = largestContactDistance(s) + skin;
-
-    // Cell grid: cells at least `cutoff` wide; an open y axis spans the disks' extent.
-    const int nx = std::max(1, static_cast<int>(Lx / cutoff));
-    const double wx = Lx / nx;
-    double yBase = 0.0;
-    int ny = 1;
-    double wy = 1.0;
-    if (pY) {
-        ny = std::max(1, static_cast<int>(Ly / cutoff));
-        wy = Ly / ny;
-    } else if (n > 0) {
-        const auto [lo, hi] = std::minmax_element(s.y.begin(), s.y.end());
-        yBase = *lo;
-        const double range = *hi - *lo;
-        // At most ~N cells in all, so a disk far from the rest cannot blow up memory.
-        const int cap = static_cast<int>(n / static_cast<std::size_t>(nx)) + 1;
-        ny = std::clamp(static_cast<int>(range / cutoff), 1, cap);
-        wy = range > 0.0 ? range / ny : 1.0;
-    }
-    const std::size_t nCells = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
+    const CellGrid grid = CellGrid::over(s, largestContactDistance(s) + skin);
+    const int nx = grid.nx, ny = grid.ny;
+    const std::size_t nCells = grid.cells();
 
     // Counting sort of disks by cell.
     cellOf_.resize(n);
     cellStart_.assign(nCells + 1, 0);
     for (std::size_t i = 0; i < n; ++i) {
-        const int cx = cellIndex(fold(s.x[i], Lx), wx, nx);
-        const int cy = cellIndex((pY ? fold(s.y[i], Ly) : s.y[i]) - yBase, wy, ny);
-        cellOf_[i] = static_cast<std::uint32_t>(cy * nx + cx);
+        cellOf_[i] = grid.cellOf(s.x[i], s.y[i]);
         ++cellStart_[cellOf_[i] + 1];
     }
     for (std::size_t c = 0; c < nCells; ++c) cellStart_[c + 1] += cellStart_[c];

@@ -13,8 +13,8 @@
 
 namespace granshear::cells {
 
-/// The disks sorted by cell (cells `cellWidth` wide or wider, x folded into the box, y too when
-/// periodic; an open y axis spans the disks' extent), ties broken by id. It depends on the
+/// The disks sorted by cell of CellGrid::over(s, cellWidth) (the neighbour list's grid), ties
+/// broken by id. It depends on the
 /// positions and ids alone, so the same disks listed in any order get the same memory order.
 Permutation cellOrder(const State& s, double cellWidth);
 
