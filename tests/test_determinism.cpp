@@ -6,6 +6,7 @@
 
 #include "core/Threads.hpp"
 #include "integrate/VelocityVerlet.hpp"
+#include "quench/Minimizer.hpp"
 
 #include <cstring>
 
@@ -101,6 +102,27 @@ TEST(Determinism, BlocksChangeTheRoundingOnly) {
         EXPECT_EQ(a.contacts, b.contacts);
         EXPECT_EQ(a.contactList, b.contactList);
     }
+}
+
+TEST(Determinism, AnLbfgsQuenchIsTheSameBitsOnOneAndTwoThreads) {
+    // 6,000 disks: 12,000 coordinates, two chunks of L-BFGS's algebra and one block.
+    const State start = randomState(6000, 0.85, false, 1.0, 41, 0.0);
+    State out[2] = {start, start};
+    MinimizeReport rep[2];
+    const int before = threadCount();
+    for (int t = 0; t < 2; ++t) {
+        useThreads(t + 1);
+        auto e = makeEngine("cells");
+        e->prepare(out[t], Interaction{});
+        MinimizeOptions o;
+        o.maxIterations = 150;
+        rep[t] = minimizeLbfgs(*e, out[t], o);
+    }
+    useThreads(before);
+    EXPECT_EQ(rep[0].iterations, 150);
+    EXPECT_EQ(rep[0].energies, rep[1].energies);
+    EXPECT_TRUE(sameBits(out[0].x, out[1].x));
+    EXPECT_TRUE(sameBits(out[0].y, out[1].y));
 }
 
 } // namespace

@@ -17,5 +17,5 @@ namespace granshear {
 /// 12 hex digits, "-dirty" when tracked files differed from it, "unknown" outside git.
 const char* gitCommit();
 
-inline constexpr int kResultsVersion = 4;
+inline constexpr int kResultsVersion = 5; // 5: L-BFGS algebra in fixed chunks
 } // namespace granshear

@@ -1,10 +1,12 @@
 #include "quench/Minimizer.hpp"
 
 #include "core/Interrupt.hpp"
+#include "core/Threads.hpp"
 
 #include <Eigen/Core>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <deque>
 #include <limits>
@@ -63,10 +65,28 @@ double dot(const std::vector<double>& a, const std::vector<double>& b) {
     return sum;
 }
 
-/// Eigen's view of a coordinate vector, for L-BFGS's vector algebra: its dot products run
-/// several sums at once (one running sum is latency-bound), in an order fixed by the build.
-Eigen::Map<Eigen::VectorXd> vec(std::vector<double>& v) {
-    return {v.data(), static_cast<Eigen::Index>(v.size())};
+/// L-BFGS's vector algebra, over fixed chunks of coordinates (a rule fixed by N): the chunks
+/// run on the threads and each pass's dot products sum their chunks' parts in chunk order, so
+/// the bits do not depend on the thread count. A chunk (64 KiB) stays in cache between the
+/// update and the dot product of one pass. Eigen's segments run several sums at once (one
+/// running sum is latency-bound), in an order fixed by the build.
+constexpr std::size_t kChunk = 8192;
+using Segment = Eigen::Map<Eigen::VectorXd>;
+Segment seg(std::vector<double>& v, std::size_t lo, std::size_t len) {
+    return {v.data() + lo, static_cast<Eigen::Index>(len)};
+}
+/// Runs pass(lo, len) -> {a, b} on every chunk [lo, lo + len) and returns the sums of a and b.
+template <class Pass>
+std::array<double, 2> chunked(std::size_t n, const Pass& pass) {
+    const std::size_t chunks = (n + kChunk - 1) / kChunk;
+    std::vector<std::array<double, 2>> part(chunks);
+    forBlocks(chunks, [&](std::size_t c) {
+        const std::size_t lo = c * kChunk;
+        part[c] = pass(lo, std::min(kChunk, n - lo));
+    });
+    std::array<double, 2> sum{0.0, 0.0};
+    for (const auto& p : part) sum[0] += p[0], sum[1] += p[1];
+    return sum;
 }
 
 /// max_i |F_i| over disks, F stored as (x, y) pairs.
@@ -211,23 +231,46 @@ MinimizeReport minimizeLbfgs(Engine& engine, State& state, const MinimizeOptions
     double u0 = land.forces(f0);
     rep.energies.push_back(u0);
     std::deque<std::vector<double>> S, Y; // newest last
-    std::deque<double> rho;
+    std::deque<double> rho, yy;           // 1 / s·y and y·y of each pair
     std::vector<double> a(kMemory);
     while (rep.iterations < options.maxIterations) {
         if (maxDiskForce(f0) < options.forceTolerance) break;
         if (const int sig = interruptSignal()) throw Interrupted{sig, "the quench"};
-        // d = H f0 (the gradient is −f).
-        d = f0;
-        for (std::size_t m = S.size(); m-- > 0;) {
-            a[m] = rho[m] * vec(S[m]).dot(vec(d));
-            vec(d) -= a[m] * vec(Y[m]);
+        // d = H f0 (the gradient is −f), each pass updating d and taking the next dot product.
+        const std::size_t n = f0.size(), top = S.size();
+        d.resize(n);
+        std::size_t m = top;
+        double next = chunked(n, [&](std::size_t lo, std::size_t len) {
+            seg(d, lo, len) = seg(f0, lo, len);
+            return std::array{m > 0 ? seg(S[m - 1], lo, len).dot(seg(d, lo, len)) : 0.0, 0.0};
+        })[0];
+        for (; m-- > 0;) { // newest to oldest
+            a[m] = rho[m] * next;
+            next = chunked(n, [&](std::size_t lo, std::size_t len) {
+                seg(d, lo, len) -= a[m] * seg(Y[m], lo, len);
+                return std::array{m > 0 ? seg(S[m - 1], lo, len).dot(seg(d, lo, len)) : 0.0, 0.0};
+            })[0];
         }
-        if (!S.empty()) vec(d) *= vec(S.back()).dot(vec(Y.back())) / vec(Y.back()).squaredNorm();
-        for (std::size_t m = 0; m < S.size(); ++m)
-            vec(d) += (a[m] - rho[m] * vec(Y[m]).dot(vec(d))) * vec(S[m]);
-        double g0 = -vec(f0).dot(vec(d));
+        // Scaled by s·y / y·y of the newest pair, and the first dot product of the second loop.
+        const double gamma = top ? 1.0 / (rho[top - 1] * yy.back()) : 1.0;
+        next = chunked(n, [&](std::size_t lo, std::size_t len) {
+            seg(d, lo, len) *= gamma;
+            return std::array{top ? seg(Y[0], lo, len).dot(seg(d, lo, len)) : 0.0, 0.0};
+        })[0];
+        double g0 = 0.0;
+        for (m = 0; m < top; ++m) { // oldest to newest; the last pass takes g0 = −f0·d
+            const double c = a[m] - rho[m] * next;
+            const auto sums = chunked(n, [&](std::size_t lo, std::size_t len) {
+                seg(d, lo, len) += c * seg(S[m], lo, len);
+                return std::array{m + 1 < top ? seg(Y[m + 1], lo, len).dot(seg(d, lo, len)) : 0.0,
+                                  m + 1 == top ? seg(f0, lo, len).dot(seg(d, lo, len)) : 0.0};
+            });
+            next = sums[0];
+            g0 = -sums[1];
+        }
+        if (!top) g0 = -dot(f0, d);
         if (!(g0 < 0.0)) { // not downhill: forget the curvature, go along the force
-            S.clear(), Y.clear(), rho.clear();
+            S.clear(), Y.clear(), rho.clear(), yy.clear();
             d = f0;
             g0 = -dot(f0, f0);
         }
@@ -238,29 +281,32 @@ MinimizeReport minimizeLbfgs(Engine& engine, State& state, const MinimizeOptions
         if (step.alpha == 0.0) {
             land.set(q0);
             if (S.empty()) break; // no descent even along the force: round-off floor reached
-            S.clear(), Y.clear(), rho.clear();
+            S.clear(), Y.clear(), rho.clear(), yy.clear();
             continue;
         }
         // The oldest pair's storage is reused: no allocation per iteration.
         std::vector<double> s, y;
         if (S.size() == kMemory) {
             s = std::move(S.front()), y = std::move(Y.front());
-            S.pop_front(), Y.pop_front(), rho.pop_front();
+            S.pop_front(), Y.pop_front(), rho.pop_front(), yy.pop_front();
         }
         s.resize(d.size());
         y.resize(d.size());
-        vec(s) = step.alpha * vec(d);
-        vec(q0) += vec(s);
-        vec(y) = vec(f0) - vec(f1); // change of the gradient −f
+        const auto [sy, y2] = chunked(d.size(), [&](std::size_t lo, std::size_t len) {
+            seg(s, lo, len) = step.alpha * seg(d, lo, len);
+            seg(q0, lo, len) += seg(s, lo, len);
+            seg(y, lo, len) = seg(f0, lo, len) - seg(f1, lo, len); // change of the gradient −f
+            return std::array{seg(s, lo, len).dot(seg(y, lo, len)), seg(y, lo, len).squaredNorm()};
+        });
         land.set(q0);
         u0 = step.energy;
         rep.energies.push_back(u0);
         f0.swap(f1);
-        const double sy = vec(s).dot(vec(y));
         if (sy > 0.0) { // keep only pairs with positive curvature, so H stays positive
             S.push_back(std::move(s));
             Y.push_back(std::move(y));
             rho.push_back(1.0 / sy);
+            yy.push_back(y2);
         }
     }
     return finish(std::move(rep), land, u0, f0, options, state);
