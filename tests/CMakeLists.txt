@@ -124,6 +124,19 @@ add_test(NAME paper_study_farm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_fa
   $<TARGET_FILE:granshear> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/paper_study_farm)
 set_tests_properties(paper_study_farm PROPERTIES LABELS end_to_end TIMEOUT 300)
 
+# Every committed study reproduces: the cheapest recorded runs of each kind rerun bit for bit
+# (validation/paper/reproduce.py; a study directory without records.jsonl fails).
+file(GLOB paper_results LIST_DIRECTORIES true ${CMAKE_SOURCE_DIR}/validation/paper/results/*)
+foreach(dir ${paper_results})
+  if(IS_DIRECTORY ${dir})
+    get_filename_component(study ${dir} NAME)
+    add_test(NAME paper_reproduce_${study} COMMAND /usr/bin/python3
+      ${CMAKE_SOURCE_DIR}/validation/paper/reproduce.py ${dir}/records.jsonl
+      --granshear $<TARGET_FILE:granshear> --per-kind 2
+      --work ${CMAKE_CURRENT_BINARY_DIR}/paper_reproduce_${study})
+    set_tests_properties(paper_reproduce_${study} PROPERTIES LABELS end_to_end TIMEOUT 120)
+  endif()
+endforeach()
 # The README's "Scene keys" and "Output columns" tables are exactly what the schemas give
 # (`scene --schema`, `outputs`).
 add_test(NAME readme_tables COMMAND /usr/bin/python3

@@ -36,6 +36,51 @@ for f in fig1_flow_curve.png fig2_strain_under_force.png fig5_protocols.png fig6
          flow_curve.csv constant_force.csv overshoot.csv; do
   [ -s "$work/a/report/$f" ] || fail "report wrote no $f"
 done
+# Per-run records (records.py): the report made from the records alone is the same report.
+recs=$work/a/report/records.jsonl
+[ "$(wc -l < "$recs")" = $((total + 1)) ] || fail "records: $(wc -l < "$recs") lines for $total runs"
+grep -q "Study file SHA-256 $(sha256sum "$work/tiny.toml" | cut -c1-64)" "$work/a/report/report.md" \
+  || fail "report.md does not state the study file's SHA-256"
+mkdir -p "$work/from_records" && cp "$recs" "$work/from_records/"
+$py "$src/validation/paper/report.py" "$work/from_records/records.jsonl" > /dev/null
+diff <(sed 1d "$work/a/report/report.md") <(sed 1d "$work/from_records/report.md") \
+  || fail "the report from the records alone differs"
+# A slice's records accumulate: records of runs no longer in OUT are kept.
+mkdir -p "$work/slice" && cp "$work/a/study.json" "$work/slice/" && mkdir -p "$work/slice/runs"
+$py "$src/validation/paper/records.py" "$work/slice" "$work/from_records/records.jsonl" \
+  | grep -q "0 runs from .*, $total kept, 0 dropped" || fail "records of earlier slices not kept"
+# The reproduction check: recorded runs rerun bit for bit; a changed number, another results
+# version and a changed scene are each caught.
+$py "$src/validation/paper/reproduce.py" "$recs" --granshear "$gs" --per-kind 1 \
+  --json "$work/repro.json" > "$work/repro.log" || fail "reproduce: $(cat "$work/repro.log")"
+grep -q "PASS: 3 of 3" "$work/repro.log" || fail "reproduce: $(cat "$work/repro.log")"
+task=$(sed -n 2p "$recs" | $py -c 'import json,sys; print(json.load(sys.stdin)["task"])')
+$py - "$recs" "$work/tampered.jsonl" <<'PY'
+import json, math, sys
+lines = [json.loads(x) for x in open(sys.argv[1])]
+n = lines[1]["numbers"]
+k = next(k for k, v in n.items() if isinstance(v, float))
+n[k] = math.nextafter(n[k], math.inf)  # one ulp
+open(sys.argv[2], "w").write("".join(json.dumps(x) + "\n" for x in lines))
+PY
+rc=0
+$py "$src/validation/paper/reproduce.py" "$work/tampered.jsonl" --granshear "$gs" --task "$task" \
+  > "$work/repro.log" || rc=$?
+[ "$rc" = 1 ] && grep -q "$task: DIFFERS: numbers" "$work/repro.log" \
+  || fail "one ulp not caught (exit $rc): $(cat "$work/repro.log")"
+printf '#!/usr/bin/env bash\nif [ "$1" = --version ]; then echo "granshear (commit test, results version 99)"; exit 0; fi\nexec "%s" "$@"\n' "$gs" > "$work/granshear_v99"
+chmod +x "$work/granshear_v99"
+rc=0
+$py "$src/validation/paper/reproduce.py" "$recs" --granshear "$work/granshear_v99" --task "$task" \
+  > "$work/repro.log" || rc=$?
+[ "$rc" = 1 ] && grep -q "renew the records" "$work/repro.log" \
+  || fail "another results version not caught (exit $rc): $(cat "$work/repro.log")"
+sed '2s/"scene_sha256": "[0-9a-f]*"/"scene_sha256": "00"/' "$recs" > "$work/scene.jsonl"
+rc=0
+$py "$src/validation/paper/reproduce.py" "$work/scene.jsonl" --granshear "$gs" --task "$task" \
+  > "$work/repro.log" || rc=$?
+[ "$rc" = 1 ] && grep -q "scene text: SHA-256 recorded 00" "$work/repro.log" \
+  || fail "a changed scene not caught (exit $rc): $(cat "$work/repro.log")"
 # Two sizes are too few for a size fit: combine_sizes.py says so instead of fitting noise.
 if $py "$src/validation/paper/combine_sizes.py" "$work/a/report" 2> "$work/combine.err"; then
   fail "combine_sizes.py fitted 2 sizes"

@@ -1,9 +1,14 @@
 #!/usr/bin/python3
-"""Merges a study (study.py) from whatever runs have finished and reports it: tables (CSV),
-fits with uncertainties (bootstrap over realizations: realization r is one packing shared by
-every rate and stress, so resampling realizations keeps their correlation), plots in the style
-of the paper's Figs. 1-6 (PNG) and report.md with the table against the paper.
-usage: report.py STUDY_OUT [REPORT_DIR (STUDY_OUT/report)]"""
+"""Reports a study (study.py) from its per-run records (records.py): tables (CSV), fits with
+uncertainties (bootstrap over realizations: realization r is one packing shared by every rate
+and stress, so resampling realizations keeps their correlation), plots in the style of the
+paper's Figs. 1-6 (PNG) and report.md with the table against the paper, the commits the runs
+were made with and the study file's SHA-256.
+
+SOURCE is a study's output directory (its finished runs are first merged into
+REPORT_DIR/records.jsonl, which keeps the runs of earlier slices) or a records file (the report
+is then made from the records alone, REPORT_DIR defaulting to the file's directory).
+usage: report.py SOURCE [REPORT_DIR (STUDY_OUT/report)]"""
 import argparse
 import csv
 import json
@@ -19,59 +24,53 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import records  # noqa: E402
 from study import tasks  # noqa: E402
 
 ap = argparse.ArgumentParser(description=__doc__.split("\nusage:")[0])
-ap.add_argument("out", metavar="STUDY_OUT", help="the study's output directory (study.py -o)")
+ap.add_argument("source", metavar="SOURCE",
+                help="a study's output directory (study.py -o) or its records file (records.jsonl)")
 ap.add_argument("rep", metavar="REPORT_DIR", nargs="?",
-                help="where to write the report (default: STUDY_OUT/report)")
+                help="where to write the report (default: STUDY_OUT/report, or the records' directory)")
 args = ap.parse_args()
-out = args.out
-rep = args.rep or os.path.join(out, "report")
+from_runs = os.path.isdir(args.source)
+if from_runs and not os.path.isfile(os.path.join(args.source, "study.json")):
+    sys.exit(f"report.py: {args.source}: no study.json (not a study.py output directory)")
+if not from_runs and not os.path.isfile(args.source):
+    sys.exit(f"report.py: {args.source}: no such directory or records file")
+rep = args.rep or (os.path.join(args.source, "report") if from_runs
+                   else os.path.dirname(os.path.abspath(args.source)))
 os.makedirs(rep, exist_ok=True)
-study = json.load(open(os.path.join(out, "study.json")))
+records_path = os.path.join(rep, "records.jsonl") if from_runs else args.source
+try:
+    if from_runs:
+        kept, added, dropped = records.collect(args.source, records_path)
+        print(f"report.py: {records_path}: {added} runs from {args.source}, {kept} kept from "
+              f"earlier slices, {dropped} dropped", file=sys.stderr)
+    header, recorded = records.read_records(records_path)
+except records.RecordError as e:
+    sys.exit(f"report.py: {e}")
+study = header["study"]
+out = os.path.dirname(os.path.abspath(records_path))
 rng = np.random.default_rng(12345)
 BOOT = 300
 PAPER = {"sigma_yv": 2.1e-4, "alpha": 0.63, "sigma_yf": 4.4e-4, "beta": 0.20, "sigma_yinf": 1.7e-4,
          "eta_f": 0.75, "eta_v": 1.1, "uc_slope": -1.2, "delta_085": 0.09, "delta_110": 0.15}
 
 
-# study.py's record names each task's run directory by its cache key (OUT/runs/KEY); an OUT
-# written before the cache has them under the task's name.
-cached = study.get("cache", {}).get("runs", {})
-
-
-def run_dir(rel):
-    return os.path.join(out, "runs", cached[rel]["run"] if rel in cached else rel)
-
-
-def summary(rel):
-    try:
-        j = json.load(open(os.path.join(run_dir(rel), "summary.json")))
-    except (OSError, ValueError):
-        return None
-    return j if j.get("status") == "complete" else None
-
-
-def series(rel, columns):
-    rows = list(csv.DictReader(open(os.path.join(run_dir(rel), "timeseries.csv"))))
-    return {c: np.array([float(r[c]) for r in rows]) for c in columns}
-
-
-# ---- merge: every finished run, by part ----
+# ---- every recorded run, by part ----
 runs = {"flow_curve": [], "constant_force": [], "overshoot": []}
 expected = {k: 0 for k in runs}
 for kind, n0, phi, r, param, rel, _ in tasks(study):
     expected[kind] += 1
-    j = summary(rel)
-    if j is not None:
-        runs[kind].append(dict(n0=n0, phi=phi, r=r, param=param, rel=rel, j=j,
-                               seconds=j["performance"]["seconds"]))
-prep_seconds = 0.0
-ours = {e["packing"] + ".time.json" for e in cached.values()}  # this study's packings only
-for f in os.listdir(os.path.join(out, "packings")):
-    if f in ours if cached else f.endswith(".time.json"):
-        prep_seconds += json.load(open(os.path.join(out, "packings", f)))["seconds"]
+    x = recorded.get(rel)
+    if x is not None:
+        runs[kind].append(dict(n0=n0, phi=phi, r=r, param=param, rel=rel, num=x["numbers"],
+                               curve=x["curve"], seconds=x["cpu_seconds"]))
+prep = {x["packing_key"]: x.get("packing_seconds") or 0.0 for x in recorded.values()}
+prep_seconds = sum(prep.values())
+commits = sorted({x["commit"] for x in recorded.values()})
+versions = sorted({x["results_version"] for x in recorded.values()})
 
 
 def mean_se(v):
@@ -139,19 +138,19 @@ flow_rows, flow_fits = [], {}
 for n0 in fc["N0"]:
     mine = [x for x in runs["flow_curve"] if x["n0"] == n0]
     # Rates where most runs fail the momentum balance (not steady) stay out of the fit.
-    unsteady = [q for q in fc["rates"] if 2 * sum(bool(x["j"]["momentum_balance"].get("steady"))
+    unsteady = [q for q in fc["rates"] if 2 * sum(x["num"]["steady"]
                                                   for x in mine if x["param"] == q)
                 < sum(1 for x in mine if x["param"] == q)]
     groups = {}
     for x in mine:
         if x["param"] not in unsteady:
-            groups.setdefault(x["r"], {})[x["param"]] = x["j"]["means"]["sigma"]["mean"]
+            groups.setdefault(x["r"], {})[x["param"]] = x["num"]["sigma"]
     for rate in fc["rates"]:
         at = [x for x in mine if x["param"] == rate]
-        m, e = mean_se([x["j"]["means"]["sigma"]["mean"] for x in at])
-        steady = sum(bool(x["j"]["momentum_balance"].get("steady")) for x in at)
-        top = mean_se([x["j"]["means"]["top_wall_stress"]["mean"] for x in at])[0]
-        bot = mean_se([x["j"]["means"]["bottom_wall_stress"]["mean"] for x in at])[0]
+        m, e = mean_se([x["num"]["sigma"] for x in at])
+        steady = sum(x["num"]["steady"] for x in at)
+        top = mean_se([x["num"]["top_wall"] for x in at])[0]
+        bot = mean_se([x["num"]["bottom_wall"] for x in at])[0]
         flow_rows.append(dict(N0=n0, rate=rate, realizations=len(at), sigma=m, sigma_se=e,
                               top_wall=top, bottom_wall=bot, steady=steady,
                               cpu_seconds=sum(x["seconds"] for x in at)))
@@ -166,10 +165,9 @@ force_rows, force_fits, brackets = [], {}, {}
 
 
 def flowing_rate(x):
-    """Mean shear rate of a flowing run over its second half (strain per tau)."""
-    s = series(x["rel"], ["time", "strain"])
-    half = s["time"] >= 0.5 * s["time"][-1]
-    return float(np.polyfit(s["time"][half], s["strain"][half], 1)[0]) if half.sum() > 2 else math.nan
+    """Mean shear rate of a flowing run over its second half (strain per tau; records.py)."""
+    v = x["num"].get("flowing_rate")
+    return math.nan if v is None else v
 
 
 def force_model(gs, sy, a, beta):
@@ -218,12 +216,12 @@ for n0 in cf["N0"]:
     stopped_all, flowing_all = [], []
     for stress in cf["stresses"].get(str(n0), []):
         at = [x for x in mine if x["param"] == stress]
-        verdict = [x["j"]["outcome"]["verdict"] for x in at]
-        stopped = [x for x in at if x["j"]["outcome"]["verdict"] == "stopped"]
-        flowing = [x for x in at if x["j"]["outcome"]["verdict"] == "flowing"]
+        verdict = [x["num"]["verdict"] for x in at]
+        stopped = [x for x in at if x["num"]["verdict"] == "stopped"]
+        flowing = [x for x in at if x["num"]["verdict"] == "flowing"]
         for x in stopped:
-            groups.setdefault(x["r"], {})[stress] = x["j"]["outcome"]["strain"]
-        g, ge = mean_se([x["j"]["outcome"]["strain"] for x in stopped])
+            groups.setdefault(x["r"], {})[stress] = x["num"]["strain"]
+        g, ge = mean_se([x["num"]["strain"] for x in stopped])
         rate, rate_se = mean_se([flowing_rate(x) for x in flowing])
         force_rows.append(dict(N0=n0, stress=stress, realizations=len(at),
                                stopped=len(stopped), flowing=len(flowing),
@@ -241,7 +239,7 @@ for n0 in cf["N0"]:
     # that needs no γ_s fit; its error by bootstrap over realizations.
     verdicts = {}
     for x in mine:
-        verdicts.setdefault(x["r"], {})[x["param"]] = x["j"]["outcome"]["verdict"]
+        verdicts.setdefault(x["r"], {})[x["param"]] = x["num"]["verdict"]
     half, half_se = boot_fit(lambda g: midpoint(g), verdicts)
     if est is not None or half is not None:
         # Its error: the bootstrap's and the grid's (the transition lies somewhere within the
@@ -304,7 +302,7 @@ uc_slope = float(np.polyfit(np.log([a for a, _ in ucs]), np.log([b for _, b in u
 
 # ---- overshoot ----
 ov = study["overshoot"]
-grid = np.linspace(0.0, ov["strain"], 201)
+grid = np.linspace(0.0, ov["strain"], records.GRID_POINTS)
 over_rows, curves = [], {}
 for n0 in ov["N0"]:
     for phi in ov["phi"]:
@@ -312,12 +310,7 @@ for n0 in ov["N0"]:
             at = [x for x in runs["overshoot"] if x["n0"] == n0 and x["phi"] == phi and x["param"] == tag]
             if not at:
                 continue
-            cs = []
-            for x in at:
-                s = series(x["rel"], ["strain", "sigma"])
-                cs.append(np.interp(grid, np.concatenate([[0.0], s["strain"]]),
-                                    np.concatenate([[0.0], s["sigma"]])))
-            cs = np.array(cs)
+            cs = np.array([x["curve"]["sigma"] for x in at])  # on the grid (records.py)
 
             def peak_plateau(c):
                 k = max(1, len(grid) // 20)  # running mean over strain/20 tempers the max's noise
@@ -393,7 +386,7 @@ if runs["constant_force"]:
     cmap = plt.cm.plasma(np.linspace(0, 0.9, max(1, len(stresses))))
     for c, stress in zip(cmap, stresses):
         for k, x in enumerate(x for x in runs["constant_force"] if x["n0"] == n0 and x["param"] == stress):
-            s = series(x["rel"], ["time", "strain"])
+            s = x["curve"]
             ax.plot(s["time"], np.maximum(s["strain"], 1e-6), color=c, lw=0.8,
                     label=f"Σ = {stress:g}" if k == 0 else None)
     log_axes(ax, "t (τ)", "γ", f"Fig. 2: strain under constant force, N0 = {n0}", legend=7)
@@ -450,7 +443,12 @@ if curves:
 ref_n = 1024 if 1024 in flow_fits else (max(flow_fits) if flow_fits else None)
 ref_f = 1024 if 1024 in force_fits else (max(force_fits) if force_fits else None)
 nreal = lambda part, n0: len({x["r"] for x in runs[part] if x["n0"] == n0})
-lines = [f"# Study report: {os.path.basename(os.path.abspath(out))}", "",
+title = os.path.basename(os.path.abspath(args.source if from_runs else out))
+lines = [f"# Study report: {title}", "",
+         f"Study file SHA-256 {header['study_sha256']}; runs made by granshear commit"
+         f"{'s' if len(commits) > 1 else ''} {', '.join(commits) or '—'} (results version"
+         f"{'s' if len(versions) > 1 else ''} {', '.join(map(str, versions)) or '—'}); "
+         f"records: {os.path.basename(records_path)}.", "",
          f"Runs finished: flow curve {len(runs['flow_curve'])}/{expected['flow_curve']}, constant force "
          f"{len(runs['constant_force'])}/{expected['constant_force']}, overshoot "
          f"{len(runs['overshoot'])}/{expected['overshoot']}. CPU time (run loops): flow curve "
