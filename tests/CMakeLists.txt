@@ -124,6 +124,11 @@ add_test(NAME paper_study_farm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_fa
   $<TARGET_FILE:granshear> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/paper_study_farm)
 set_tests_properties(paper_study_farm PROPERTIES LABELS end_to_end TIMEOUT 300)
 
+# The study's estimators on synthetic data of known parameters (recovery, and their stated
+# errors covering the truth 60-76% of the time over 200 data sets).
+add_test(NAME paper_analysis COMMAND /usr/bin/python3
+  ${CMAKE_SOURCE_DIR}/validation/paper/test_analysis.py)
+set_tests_properties(paper_analysis PROPERTIES LABELS end_to_end TIMEOUT 300)
 # Every committed study reproduces: the cheapest recorded runs of each kind rerun bit for bit
 # (validation/paper/reproduce.py; a study directory without records.jsonl fails).
 file(GLOB paper_results LIST_DIRECTORIES true ${CMAKE_SOURCE_DIR}/validation/paper/results/*)

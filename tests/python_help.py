@@ -35,8 +35,14 @@ def main():
             env["MPLCONFIGDIR"] = os.path.join(cwd, ".mpl")  # matplotlib's cache: not the tree's
             before = snapshot(a.source, dirs)
             try:
-                r = subprocess.run([sys.executable, script, "--help"], cwd=cwd, env=env,
-                                   capture_output=True, text=True, timeout=60)
+                r = subprocess.run(
+                    [sys.executable, script, "--help"],
+                    cwd=cwd,
+                    env=env,
+                    capture_output=True,
+                    text=True,
+                    timeout=60,
+                )
             except subprocess.TimeoutExpired:
                 failures.append(f"{script}: --help did not return within 60 s")
                 continue
@@ -47,7 +53,8 @@ def main():
         # of helpers, such as lammps_common.py, only has to run quietly).
         has_cli = "__main__" in text or any(
             not line[:1].isspace() and ("parse_args(" in line or "sys.argv" in line)
-            for line in text.splitlines())
+            for line in text.splitlines()
+        )
         name = os.path.relpath(script, a.source)
         if r.returncode != 0:
             failures.append(f"{name}: --help exited {r.returncode}: {r.stderr.strip()[-300:]}")

@@ -36,6 +36,11 @@ for f in fig1_flow_curve.png fig2_strain_under_force.png fig5_protocols.png fig6
          flow_curve.csv constant_force.csv overshoot.csv; do
   [ -s "$work/a/report/$f" ] || fail "report wrote no $f"
 done
+[ -s "$work/a/report/fits.csv" ] || fail "report wrote no fits.csv"
+# One run directory drawn (plot_run.py): stresses, velocity profile, energies, budget.
+one_run=$(dirname "$(find "$work/a/runs" -name summary.json | head -1)")
+$py "$src/validation/paper/plot_run.py" "$one_run" -o "$work/run.png" > /dev/null \
+  && [ -s "$work/run.png" ] || fail "plot_run.py drew nothing for $one_run"
 # Per-run records (records.py): the report made from the records alone is the same report.
 recs=$work/a/report/records.jsonl
 [ "$(wc -l < "$recs")" = $((total + 1)) ] || fail "records: $(wc -l < "$recs") lines for $total runs"

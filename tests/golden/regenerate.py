@@ -44,29 +44,43 @@ TRAJ_STEPS, TRAJ_EVERY, SHEAR_STEPS = 100, 10, 200
 MADE_BY = "/usr/bin/python3 tests/golden/regenerate.py --lmp lmp --granshear build/granshear"
 NEAR = 1e-12  # distance from contact of the near-contact pairs (sigma)
 
-PERIODIC = '[packing]\nN0 = {n0}\nphi = {phi}\nseed = {seed}\nwalls = false\nminimizer = "{mini}"\n' \
-           '[shear]\nmode = "none"\n[run]\ntime = 1\n'
+PERIODIC = (
+    '[packing]\nN0 = {n0}\nphi = {phi}\nseed = {seed}\nwalls = false\nminimizer = "{mini}"\n'
+    '[shear]\nmode = "none"\n[run]\ntime = 1\n'
+)
 WALLED = "[packing]\nN0 = {n0}\nphi = {phi}\nseed = {seed}\n"
 
 # name: (description, scene, velocity seed); coincident and near_contact are edits of dilute_random.
 PREPARED = {
-    "dilute_random": ("periodic, random placement at phi = 0.3 without a quench (overlaps of any "
-                      "depth), random velocities r.m.s. 1e-2",
-                      PERIODIC.format(n0=N0, phi=0.3, seed=11, mini="none"), 101),
-    "quenched_085": ("periodic packing quenched by CG at phi = 0.85, random velocities r.m.s. 1e-2",
-                     PERIODIC.format(n0=N0, phi=0.85, seed=12, mini="cg"), 102),
-    "compressed_110": ("periodic packing quenched by CG at phi = 1.1, random velocities r.m.s. 1e-2",
-                       PERIODIC.format(n0=N0, phi=1.1, seed=13, mini="cg"), 103),
-    "walled": ("walled packing at phi = 0.85 (h = 2) with top and bottom boundary disks; bulk "
-               "velocities r.m.s. 1e-2, top moving at 0.01, bottom at rest",
-               WALLED.format(n0=N0, phi=0.85, seed=14), 104),
+    "dilute_random": (
+        "periodic, random placement at phi = 0.3 without a quench (overlaps of any "
+        "depth), random velocities r.m.s. 1e-2",
+        PERIODIC.format(n0=N0, phi=0.3, seed=11, mini="none"),
+        101,
+    ),
+    "quenched_085": (
+        "periodic packing quenched by CG at phi = 0.85, random velocities r.m.s. 1e-2",
+        PERIODIC.format(n0=N0, phi=0.85, seed=12, mini="cg"),
+        102,
+    ),
+    "compressed_110": (
+        "periodic packing quenched by CG at phi = 1.1, random velocities r.m.s. 1e-2",
+        PERIODIC.format(n0=N0, phi=1.1, seed=13, mini="cg"),
+        103,
+    ),
+    "walled": (
+        "walled packing at phi = 0.85 (h = 2) with top and bottom boundary disks; bulk "
+        "velocities r.m.s. 1e-2, top moving at 0.01, bottom at rest",
+        WALLED.format(n0=N0, phi=0.85, seed=14),
+        104,
+    ),
 }
 EDITED = {
     "coincident": "dilute_random with one isolated disk moved exactly onto another isolated disk "
-                  "(r = 0, both keep their different velocities)",
+    "(r = 0, both keep their different velocities)",
     "near_contact": f"dilute_random with two isolated pairs placed {NEAR:g} inside and {NEAR:g} "
-                    "outside contact, at an oblique angle, each pair's two disks moving with the "
-                    "same velocity (the inside pair's force, ~1e-12 eps/sigma, is the spring's)",
+    "outside contact, at an oblique angle, each pair's two disks moving with the "
+    "same velocity (the inside pair's force, ~1e-12 eps/sigma, is the spring's)",
 }
 STATES = list(PREPARED) + list(EDITED)
 
@@ -95,7 +109,7 @@ def analytic(data, eps=EPSILON, b=DAMPING):
     walls = [0.0] * 4  # top x, top y, bottom x, bottom y (force on the boundary from the bulk)
     energy, pairs = 0.0, 0
     for a, i in enumerate(ids):
-        for j in ids[a + 1:]:
+        for j in ids[a + 1 :]:
             if t[i] >= 3 and t[j] >= 3:
                 continue
             dx = x[i][0] - x[j][0]
@@ -131,8 +145,16 @@ def analytic(data, eps=EPSILON, b=DAMPING):
                     k = 0 if t[on] >= 5 else 2
                     walls[k] += sign * fx
                     walls[k + 1] += sign * fy
-    return dict(ids=ids, f=f, contacts=contacts, w_all=w_all, w_bulk=w_bulk, walls=walls,
-                energy=energy, pairs=pairs)
+    return dict(
+        ids=ids,
+        f=f,
+        contacts=contacts,
+        w_all=w_all,
+        w_bulk=w_bulk,
+        walls=walls,
+        energy=energy,
+        pairs=pairs,
+    )
 
 
 def lammps_version(lmp):
@@ -148,19 +170,32 @@ def lammps_state(lmp, data, work):
     walled, the x, y forces on top and bottom from fix setforce NULL NULL NULL (which changes
     nothing; its f_ID is the group's force sum)."""
     walled = header_box(data)[2]
-    s = ["group bulk type 1 2", "compute sa all stress/atom NULL pair",
-         "compute sb bulk reduce sum c_sa[1] c_sa[2] c_sa[4]",
-         "compute st all reduce sum c_sa[1] c_sa[2] c_sa[4]"]
+    s = [
+        "group bulk type 1 2",
+        "compute sa all stress/atom NULL pair",
+        "compute sb bulk reduce sum c_sa[1] c_sa[2] c_sa[4]",
+        "compute st all reduce sum c_sa[1] c_sa[2] c_sa[4]",
+    ]
     cols = "c_sb[1] c_sb[2] c_sb[3] c_st[1] c_st[2] c_st[3]"
     if walled:
-        s += ["group top type 5 6", "group bottom type 3 4", "fix ft top setforce NULL NULL NULL",
-              "fix fb bottom setforce NULL NULL NULL"]
+        s += [
+            "group top type 5 6",
+            "group bottom type 3 4",
+            "fix ft top setforce NULL NULL NULL",
+            "fix fb bottom setforce NULL NULL NULL",
+        ]
         cols += " f_ft[1] f_ft[2] f_fb[1] f_fb[2]"
     dump = os.path.join(work, "forces.dump")
-    s += [f"thermo_style custom step {cols}", "thermo_modify norm no format float %.17g",
-          f"dump d all custom 1 {dump} id fx fy", "dump_modify d format float %.17g sort id", "run 0"]
-    rows, _ = lc.run_thermo(lmp, lc.lammps_header(data, DAMPING, EPSILON) + "\n".join(s) + "\n",
-                            work, "in.state")
+    s += [
+        f"thermo_style custom step {cols}",
+        "thermo_modify norm no format float %.17g",
+        f"dump d all custom 1 {dump} id fx fy",
+        "dump_modify d format float %.17g sort id",
+        "run 0",
+    ]
+    rows, _ = lc.run_thermo(
+        lmp, lc.lammps_header(data, DAMPING, EPSILON) + "\n".join(s) + "\n", work, "in.state"
+    )
     frame = next(iter(lc.read_dump(dump, ["fx", "fy"]).values()))
     return frame, rows[0]
 
@@ -176,8 +211,10 @@ def tolerance(abs_value, meaning):
 def state_json(name, data, lmp, version, work):
     a = analytic(data)
     walled = header_box(data)[2]
-    law = ("analytic: V = (eps/2)(1 - r/sigma_ij)^2 summed over overlapping pairs (r < sigma_ij), "
-           "evaluated in double by tests/golden/regenerate.py")
+    law = (
+        "analytic: V = (eps/2)(1 - r/sigma_ij)^2 summed over overlapping pairs (r < sigma_ij), "
+        "evaluated in double by tests/golden/regenerate.py"
+    )
     near = name == "near_contact"
     ftol = 1e-13
     doc = {
@@ -187,91 +224,168 @@ def state_json(name, data, lmp, version, work):
         "made_by": MADE_BY,
         "interaction": {"epsilon": EPSILON, "damping": DAMPING},
         "tolerance": {
-            "forces": tolerance(ftol, "absolute, per disk and component, in units of "
-                                "eps/sigma_ij (sigma_ij >= 1 here, so in eps/sigma)"
-                                + (": absolute because near contact LAMMPS's k(sigma - r) and "
-                                   "granshear's (eps/sigma)(1 - r/sigma) differ by rounding, "
-                                   "~1e-16, a large part of the ~1e-12 force" if near else "")),
+            "forces": tolerance(
+                ftol,
+                "absolute, per disk and component, in units of "
+                "eps/sigma_ij (sigma_ij >= 1 here, so in eps/sigma)"
+                + (
+                    ": absolute because near contact LAMMPS's k(sigma - r) and "
+                    "granshear's (eps/sigma)(1 - r/sigma) differ by rounding, "
+                    "~1e-16, a large part of the ~1e-12 force"
+                    if near
+                    else ""
+                ),
+            ),
             "virial_all": tolerance(1e-12, "absolute, per component, in units of eps"),
             "virial_bulk": tolerance(1e-12, "absolute, per component, in units of eps"),
             "potential_energy": tolerance(1e-13, "absolute, in units of eps"),
-            "contacts": tolerance(0, "exact: number of overlapping pairs and of each disk's "
-                                  "overlapping partners"),
+            "contacts": tolerance(
+                0, "exact: number of overlapping pairs and of each disk's " "overlapping partners"
+            ),
         },
-        "contacts": {"source": "analytic: pairs with r < sigma_ij (r = 0 included)",
-                     "pairs": a["pairs"], "per_disk": [a["contacts"][i] for i in a["ids"]]},
+        "contacts": {
+            "source": "analytic: pairs with r < sigma_ij (r = 0 included)",
+            "pairs": a["pairs"],
+            "per_disk": [a["contacts"][i] for i in a["ids"]],
+        },
         "potential_energy": {"source": law, "unit": "epsilon", "value": a["energy"]},
     }
     if walled:
-        doc["tolerance"]["wall_forces"] = tolerance(1e-13, "absolute, per component, in units "
-                                                    "of eps/sigma")
+        doc["tolerance"]["wall_forces"] = tolerance(
+            1e-13, "absolute, per component, in units " "of eps/sigma"
+        )
     if name == "coincident":
-        src = ("analytic: F_ij = [(eps/sigma_ij)(1 - r/sigma_ij) - b v_ij.rhat] rhat for r < "
-               "sigma_ij, zero at r = 0 (LAMMPS gives NaN there: SPEC section 7)")
-        doc["forces"] = {"source": src, "unit": "epsilon/sigma", "id": a["ids"],
-                         "fx": [a["f"][i][0] for i in a["ids"]],
-                         "fy": [a["f"][i][1] for i in a["ids"]]}
+        src = (
+            "analytic: F_ij = [(eps/sigma_ij)(1 - r/sigma_ij) - b v_ij.rhat] rhat for r < "
+            "sigma_ij, zero at r = 0 (LAMMPS gives NaN there: SPEC section 7)"
+        )
+        doc["forces"] = {
+            "source": src,
+            "unit": "epsilon/sigma",
+            "id": a["ids"],
+            "fx": [a["f"][i][0] for i in a["ids"]],
+            "fy": [a["f"][i][1] for i in a["ids"]],
+        }
         doc["virial_all"] = tensor(src + "; W_ab = sum_pairs (r_ij)_a (F_ij)_b", *a["w_all"])
-        doc["virial_bulk"] = tensor(src + "; SPEC section 4 (bulk-boundary pairs half)",
-                                    *a["w_bulk"])
+        doc["virial_bulk"] = tensor(
+            src + "; SPEC section 4 (bulk-boundary pairs half)", *a["w_bulk"]
+        )
         return doc
     frame, row = lammps_state(lmp, data, work)
     pair = f"{version}, pair granular hooke k = eps/sigma_ij^2, damping velocity b"
-    doc["forces"] = {"source": f"{pair}: dump fx fy after run 0", "unit": "epsilon/sigma",
-                     "id": sorted(frame), "fx": [frame[i][0] for i in sorted(frame)],
-                     "fy": [frame[i][1] for i in sorted(frame)]}
+    doc["forces"] = {
+        "source": f"{pair}: dump fx fy after run 0",
+        "unit": "epsilon/sigma",
+        "id": sorted(frame),
+        "fx": [frame[i][0] for i in sorted(frame)],
+        "fy": [frame[i][1] for i in sorted(frame)],
+    }
     sb, st = row[0:3], row[3:6]
-    doc["virial_all"] = tensor(f"{pair}: -(compute stress/atom NULL pair summed over all); "
-                               "yx = xy (LAMMPS's tensor is symmetric)",
-                               -st[0], -st[2], -st[2], -st[1])
-    doc["virial_bulk"] = tensor(f"{pair}: -(compute stress/atom NULL pair summed over group "
-                                "bulk), S = -W; yx = xy", -sb[0], -sb[2], -sb[2], -sb[1])
+    doc["virial_all"] = tensor(
+        f"{pair}: -(compute stress/atom NULL pair summed over all); "
+        "yx = xy (LAMMPS's tensor is symmetric)",
+        -st[0],
+        -st[2],
+        -st[2],
+        -st[1],
+    )
+    doc["virial_bulk"] = tensor(
+        f"{pair}: -(compute stress/atom NULL pair summed over group " "bulk), S = -W; yx = xy",
+        -sb[0],
+        -sb[2],
+        -sb[2],
+        -sb[1],
+    )
     if walled:
         doc["wall_forces"] = {
             "source": f"{pair}: f_ID[1], f_ID[2] of fix setforce NULL NULL NULL on groups top "
-                      "(types 5 6) and bottom (types 3 4), thermo_modify norm no",
-            "unit": "epsilon/sigma", "top_x": row[6], "top_y": row[7], "bottom_x": row[8],
-            "bottom_y": row[9]}
+            "(types 5 6) and bottom (types 3 4), thermo_modify norm no",
+            "unit": "epsilon/sigma",
+            "top_x": row[6],
+            "top_y": row[7],
+            "bottom_x": row[8],
+            "bottom_y": row[9],
+        }
     # The analytic evaluator against LAMMPS: what makes it fit for the energy and r = 0.
     df = max(max(abs(a["f"][i][0] - frame[i][0]), abs(a["f"][i][1] - frame[i][1])) for i in frame)
-    dw = max(abs(a["w_all"][k] - doc["virial_all"][c]) for k, c in enumerate(("xx", "xy", "yx", "yy")))
-    dw = max(dw, max(abs(a["w_bulk"][k] - doc["virial_bulk"][c])
-                     for k, c in enumerate(("xx", "xy", "yx", "yy"))))
-    dwall = max(abs(a["walls"][k] - doc["wall_forces"][c]) for k, c in
-                enumerate(("top_x", "top_y", "bottom_x", "bottom_y"))) if walled else 0.0
+    dw = max(
+        abs(a["w_all"][k] - doc["virial_all"][c]) for k, c in enumerate(("xx", "xy", "yx", "yy"))
+    )
+    dw = max(
+        dw,
+        max(
+            abs(a["w_bulk"][k] - doc["virial_bulk"][c])
+            for k, c in enumerate(("xx", "xy", "yx", "yy"))
+        ),
+    )
+    dwall = (
+        max(
+            abs(a["walls"][k] - doc["wall_forces"][c])
+            for k, c in enumerate(("top_x", "top_y", "bottom_x", "bottom_y"))
+        )
+        if walled
+        else 0.0
+    )
     if df > ftol or dw > 1e-12 or dwall > 1e-13:
-        raise SystemExit(f"{name}: the analytic law disagrees with LAMMPS: forces {df:.3g}, "
-                         f"virials {dw:.3g}, wall forces {dwall:.3g}")
-    doc["checks"] = {"analytic_vs_lammps": {"max_force_difference": df,
-                                            "max_virial_difference": dw,
-                                            "max_wall_force_difference": dwall}}
+        raise SystemExit(
+            f"{name}: the analytic law disagrees with LAMMPS: forces {df:.3g}, "
+            f"virials {dw:.3g}, wall forces {dwall:.3g}"
+        )
+    doc["checks"] = {
+        "analytic_vs_lammps": {
+            "max_force_difference": df,
+            "max_virial_difference": dw,
+            "max_wall_force_difference": dwall,
+        }
+    }
     return doc
 
 
 def trajectory_json(data, lmp, version, work):
     dump = os.path.join(work, "trajectory.dump")
-    s = ["fix 1 all nve", "fix 2 all enforce2d", f"timestep {DT}", "thermo 0",
-         f"dump d all custom {TRAJ_EVERY} {dump} id {' '.join(DUMP_STATE)}",
-         "dump_modify d format float %.17g sort id", f"run {TRAJ_STEPS}"]
-    lc.run_thermo(lmp, lc.lammps_header(data, DAMPING, EPSILON) + "\n".join(s) + "\n", work,
-                  "in.trajectory")
+    s = [
+        "fix 1 all nve",
+        "fix 2 all enforce2d",
+        f"timestep {DT}",
+        "thermo 0",
+        f"dump d all custom {TRAJ_EVERY} {dump} id {' '.join(DUMP_STATE)}",
+        "dump_modify d format float %.17g sort id",
+        f"run {TRAJ_STEPS}",
+    ]
+    lc.run_thermo(
+        lmp, lc.lammps_header(data, DAMPING, EPSILON) + "\n".join(s) + "\n", work, "in.trajectory"
+    )
     frames = lc.read_dump(dump, DUMP_STATE)
     steps = sorted(frames)
     ids = sorted(frames[steps[0]])
     col = {c: k for k, c in enumerate(DUMP_STATE)}
-    series = {c: [[frames[st][i][col[c]] for i in ids] for st in steps] for c in ("x", "y", "vx", "vy")}
+    series = {
+        c: [[frames[st][i][col[c]] for i in ids] for st in steps] for c in ("x", "y", "vx", "vy")
+    }
     return {
         "name": "trajectory",
         "description": f"{TRAJ_STEPS} steps of dt = {DT} of the damped periodic state quenched_085 "
-                       "(velocity Verlet as LAMMPS fix nve), state every "
-                       f"{TRAJ_EVERY} steps (step 0 is the data file)",
-        "data_file": os.path.basename(data), "made_by": MADE_BY,
-        "interaction": {"epsilon": EPSILON, "damping": DAMPING}, "dt": DT, "steps": TRAJ_STEPS,
-        "tolerance": {"frames": tolerance(1e-12, "absolute, per disk and component: positions "
-                                          "in sigma (nearest image), velocities in sigma/tau")},
-        "frames": {"source": f"{version}, pair granular hooke, damping velocity; fix nve, "
-                             f"fix enforce2d, dump x y vx vy every {TRAJ_EVERY} steps",
-                   "step": steps, "id": ids, **series},
+        "(velocity Verlet as LAMMPS fix nve), state every "
+        f"{TRAJ_EVERY} steps (step 0 is the data file)",
+        "data_file": os.path.basename(data),
+        "made_by": MADE_BY,
+        "interaction": {"epsilon": EPSILON, "damping": DAMPING},
+        "dt": DT,
+        "steps": TRAJ_STEPS,
+        "tolerance": {
+            "frames": tolerance(
+                1e-12,
+                "absolute, per disk and component: positions "
+                "in sigma (nearest image), velocities in sigma/tau",
+            )
+        },
+        "frames": {
+            "source": f"{version}, pair granular hooke, damping velocity; fix nve, "
+            f"fix enforce2d, dump x y vx vy every {TRAJ_EVERY} steps",
+            "step": steps,
+            "id": ids,
+            **series,
+        },
     }
 
 
@@ -279,48 +393,84 @@ def shear_json(mode, data, lmp, version, work):
     lx, ly = lc.box_of(data)
     _, atoms, _ = lc.read_data(data)
     ntop = sum(1 for w in atoms.values() if w[1] in ("5", "6"))
-    rows, _ = lc.run_thermo(lmp, lc.shear_script(data, mode, DT, SHEAR_STEPS, SHEAR_RATE,
-                                                 SHEAR_STRESS, 1), work, f"in.shear_{mode}")
+    rows, _ = lc.run_thermo(
+        lmp,
+        lc.shear_script(data, mode, DT, SHEAR_STEPS, SHEAR_RATE, SHEAR_STRESS, 1),
+        work,
+        f"in.shear_{mode}",
+    )
     steps = sorted(rows)
-    src = (f"{version}, pair granular hooke, damping velocity; "
-           f"lammps_common.shear_script(mode {mode!r}), thermo every step")
+    src = (
+        f"{version}, pair granular hooke, damping velocity; "
+        f"lammps_common.shear_script(mode {mode!r}), thermo every step"
+    )
     doc = {
-        "name": f"shear_{mode}", "data_file": os.path.basename(data),
+        "name": f"shear_{mode}",
+        "data_file": os.path.basename(data),
         "made_by": MADE_BY,
-        "interaction": {"epsilon": EPSILON, "damping": DAMPING}, "dt": DT, "steps": SHEAR_STEPS,
-        "Lx": lx, "Ly": ly, "N_top": ntop, "step": steps,
+        "interaction": {"epsilon": EPSILON, "damping": DAMPING},
+        "dt": DT,
+        "steps": SHEAR_STEPS,
+        "Lx": lx,
+        "Ly": ly,
+        "N_top": ntop,
+        "step": steps,
     }
     if mode == "velocity":
         u = SHEAR_RATE * ly
-        doc.update({
-            "description": f"constant-velocity shear of the walled state: top at u = {SHEAR_RATE:g}"
-                           " L_y, bottom fixed, from the data file's bulk velocities; every step",
-            "rate": SHEAR_RATE, "u": u,
-            "tolerance": {
-                "top_wall_stress": tolerance(1e-13, "absolute, per step, in eps/sigma^2"),
-                "bottom_wall_stress": tolerance(1e-13, "absolute, per step, in eps/sigma^2"),
-                "bulk_pair_virial_xy": tolerance(1e-12, "absolute, per step, in eps")},
-            "top_wall_stress": {"source": src + ": -f_2[1]/L_x (fix setforce 0 0 0 on top)",
-                                "unit": "epsilon/sigma^2", "values": [-rows[s][0] / lx for s in steps]},
-            "bottom_wall_stress": {"source": src + ": +f_3[1]/L_x (fix setforce 0 0 0 on bottom)",
-                                   "unit": "epsilon/sigma^2", "values": [rows[s][1] / lx for s in steps]},
-            "bulk_pair_virial_xy": {"source": src + ": -c_sxy (stress/atom NULL pair over bulk)",
-                                    "unit": "epsilon", "values": [-rows[s][2] for s in steps]},
-        })
+        doc.update(
+            {
+                "description": f"constant-velocity shear of the walled state: top at u = {SHEAR_RATE:g}"
+                " L_y, bottom fixed, from the data file's bulk velocities; every step",
+                "rate": SHEAR_RATE,
+                "u": u,
+                "tolerance": {
+                    "top_wall_stress": tolerance(1e-13, "absolute, per step, in eps/sigma^2"),
+                    "bottom_wall_stress": tolerance(1e-13, "absolute, per step, in eps/sigma^2"),
+                    "bulk_pair_virial_xy": tolerance(1e-12, "absolute, per step, in eps"),
+                },
+                "top_wall_stress": {
+                    "source": src + ": -f_2[1]/L_x (fix setforce 0 0 0 on top)",
+                    "unit": "epsilon/sigma^2",
+                    "values": [-rows[s][0] / lx for s in steps],
+                },
+                "bottom_wall_stress": {
+                    "source": src + ": +f_3[1]/L_x (fix setforce 0 0 0 on bottom)",
+                    "unit": "epsilon/sigma^2",
+                    "values": [rows[s][1] / lx for s in steps],
+                },
+                "bulk_pair_virial_xy": {
+                    "source": src + ": -c_sxy (stress/atom NULL pair over bulk)",
+                    "unit": "epsilon",
+                    "values": [-rows[s][2] for s in steps],
+                },
+            }
+        )
     else:
-        doc.update({
-            "description": f"constant-force shear of the walled state: Sigma = F0/L_x = "
-                           f"{SHEAR_STRESS:g} on the top from rest, bottom fixed; every step",
-            "stress": SHEAR_STRESS, "F0": SHEAR_STRESS * lx,
-            "tolerance": {
-                "top_x": tolerance(1e-12, "absolute, per step, in sigma (mean unwrapped x of the "
-                                   "top disks)"),
-                "top_vx": tolerance(1e-13, "absolute, per step, in sigma/tau")},
-            "top_x": {"source": src + ": xcm(top,x) (fix aveforce F0/N_top per atom)",
-                      "unit": "sigma", "values": [rows[s][3] for s in steps]},
-            "top_vx": {"source": src + ": vcm(top,x)", "unit": "sigma/tau",
-                       "values": [rows[s][4] for s in steps]},
-        })
+        doc.update(
+            {
+                "description": f"constant-force shear of the walled state: Sigma = F0/L_x = "
+                f"{SHEAR_STRESS:g} on the top from rest, bottom fixed; every step",
+                "stress": SHEAR_STRESS,
+                "F0": SHEAR_STRESS * lx,
+                "tolerance": {
+                    "top_x": tolerance(
+                        1e-12, "absolute, per step, in sigma (mean unwrapped x of the " "top disks)"
+                    ),
+                    "top_vx": tolerance(1e-13, "absolute, per step, in sigma/tau"),
+                },
+                "top_x": {
+                    "source": src + ": xcm(top,x) (fix aveforce F0/N_top per atom)",
+                    "unit": "sigma",
+                    "values": [rows[s][3] for s in steps],
+                },
+                "top_vx": {
+                    "source": src + ": vcm(top,x)",
+                    "unit": "sigma/tau",
+                    "values": [rows[s][4] for s in steps],
+                },
+            }
+        )
     return doc
 
 
@@ -345,8 +495,10 @@ def make_states(granshear, out, work):
     a = analytic(base)
     _, atoms, vel = lc.read_data(base)
     lx, ly, _ = header_box(base)
-    frame = {i: [float(w[4]), float(w[5]), int(w[7]), int(w[8]), float(vel[i][1]),
-                 float(vel[i][2])] for i, w in atoms.items()}
+    frame = {
+        i: [float(w[4]), float(w[5]), int(w[7]), int(w[8]), float(vel[i][1]), float(vel[i][2])]
+        for i, w in atoms.items()
+    }
     lonely = [i for i in a["ids"] if isolated(a, i)]
     # coincident: the second isolated disk exactly onto the first
     i, j = lonely[0], lonely[1]
@@ -396,13 +548,17 @@ def compare(new_dir, old_dir, files):
             if a.keys() != b.keys():
                 drift.append(f"{f}: {q}: different shape ({len(a)} values, now {len(b)})")
                 continue
+
             def diff(k):  # NaN counts as the largest drift
                 d = abs(a[k] - b[k])
                 return d if d == d else math.inf
+
             worst = max(a, key=diff) if a else None
             if worst is not None and not diff(worst) <= tol["abs"]:
-                drift.append(f"{f}: {q} drifted: {worst} was {a[worst]!r}, now {b[worst]!r} "
-                             f"(|diff| {abs(a[worst] - b[worst]):.3g} > {tol['abs']:g}, {tol['meaning']})")
+                drift.append(
+                    f"{f}: {q} drifted: {worst} was {a[worst]!r}, now {b[worst]!r} "
+                    f"(|diff| {abs(a[worst] - b[worst]):.3g} > {tol['abs']:g}, {tol['meaning']})"
+                )
         src_old = json.dumps({k: v.get("source") for k, v in old.items() if isinstance(v, dict)})
         src_new = json.dumps({k: v.get("source") for k, v in new.items() if isinstance(v, dict)})
         if src_old != src_new:
@@ -411,19 +567,32 @@ def compare(new_dir, old_dir, files):
 
 
 def main():
-    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
-                                epilog="Without --states-from this runs granshear prepare "
-                                       "(seeded) for the states; with it, only LAMMPS and the "
-                                       "analytic law are redone on the given data files.")
+    p = argparse.ArgumentParser(
+        description=__doc__.split("\n\n")[0],
+        epilog="Without --states-from this runs granshear prepare "
+        "(seeded) for the states; with it, only LAMMPS and the "
+        "analytic law are redone on the given data files.",
+    )
     p.add_argument("--lmp", default="lmp", help="LAMMPS executable (default: lmp)")
-    p.add_argument("--granshear", default="build/granshear",
-                   help="granshear executable, for `prepare` (default: build/granshear)")
-    p.add_argument("-o", "--output", default=HERE, help="directory to write (default: tests/golden)")
-    p.add_argument("--states-from", metavar="DIR",
-                   help="copy the states' .data files from DIR instead of preparing them")
-    p.add_argument("--check", metavar="DIR",
-                   help="after writing, compare with DIR's JSON files at their stated tolerances; "
-                        "exit 1 naming every drifted file and quantity")
+    p.add_argument(
+        "--granshear",
+        default="build/granshear",
+        help="granshear executable, for `prepare` (default: build/granshear)",
+    )
+    p.add_argument(
+        "-o", "--output", default=HERE, help="directory to write (default: tests/golden)"
+    )
+    p.add_argument(
+        "--states-from",
+        metavar="DIR",
+        help="copy the states' .data files from DIR instead of preparing them",
+    )
+    p.add_argument(
+        "--check",
+        metavar="DIR",
+        help="after writing, compare with DIR's JSON files at their stated tolerances; "
+        "exit 1 naming every drifted file and quantity",
+    )
     args = p.parse_args()
     out = os.path.abspath(args.output)
     os.makedirs(out, exist_ok=True)
@@ -436,13 +605,18 @@ def main():
                     shutil.copyfile(src, dst)
         else:
             make_states(args.granshear, out, work)
-        docs = {name + ".json": state_json(name, os.path.join(out, name + ".data"), args.lmp,
-                                           version, work) for name in STATES}
-        docs["trajectory.json"] = trajectory_json(os.path.join(out, "quenched_085.data"),
-                                                  args.lmp, version, work)
+        docs = {
+            name
+            + ".json": state_json(name, os.path.join(out, name + ".data"), args.lmp, version, work)
+            for name in STATES
+        }
+        docs["trajectory.json"] = trajectory_json(
+            os.path.join(out, "quenched_085.data"), args.lmp, version, work
+        )
         for mode in ("velocity", "force"):
-            docs[f"shear_{mode}.json"] = shear_json(mode, os.path.join(out, "walled.data"),
-                                                    args.lmp, version, work)
+            docs[f"shear_{mode}.json"] = shear_json(
+                mode, os.path.join(out, "walled.data"), args.lmp, version, work
+            )
     for f, doc in docs.items():
         doc["lammps"] = version
         with open(os.path.join(out, f), "w") as fh:
@@ -453,8 +627,10 @@ def main():
         drift = compare(out, args.check, sorted(docs))
         for d in drift:
             print("DRIFT", d)
-        print(f"{len(docs)} files compared with {args.check}: "
-              + (f"{len(drift)} quantities drifted" if drift else "no drift"))
+        print(
+            f"{len(docs)} files compared with {args.check}: "
+            + (f"{len(drift)} quantities drifted" if drift else "no drift")
+        )
         sys.exit(1 if drift else 0)
 
 

@@ -13,27 +13,38 @@ import time
 
 
 def main():
-    p = argparse.ArgumentParser(description=__doc__,
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     p.add_argument("granshear", help="path to the granshear binary")
     p.add_argument("--strains", default="1,100", help="comma-separated run lengths (strain)")
-    p.add_argument("--checkpoint-every", type=int, default=20000,
-                   help="steps between checkpoints (so that one exists to be measured)")
+    p.add_argument(
+        "--checkpoint-every",
+        type=int,
+        default=20000,
+        help="steps between checkpoints (so that one exists to be measured)",
+    )
     p.add_argument("--keep", help="keep the run directories under this directory")
     a = p.parse_args()
     strains = [float(s) for s in a.strains.split(",")]
     base = a.keep or tempfile.mkdtemp(prefix="granshear-memory-")
     os.makedirs(base, exist_ok=True)
-    print(f"{'strain':>7} {'steps':>9} {'seconds':>8} {'peak RSS (MB)':>14} {'checkpoint (B)':>15} "
-          f"{'timeseries (B)':>15} {'RSS ratio':>9} {'ckpt ratio':>10}")
+    print(
+        f"{'strain':>7} {'steps':>9} {'seconds':>8} {'peak RSS (MB)':>14} {'checkpoint (B)':>15} "
+        f"{'timeseries (B)':>15} {'RSS ratio':>9} {'ckpt ratio':>10}"
+    )
     first = None
     for strain in strains:
         d = os.path.join(base, f"strain{strain:g}")
         scene = os.path.join(base, f"strain{strain:g}.toml")
-        open(scene, "w").write(f"[run]\nstrain = {strain!r}\nsample_every = 1\n"
-                               f"checkpoint_every = {a.checkpoint_every}\nprogress = false\n")
+        open(scene, "w").write(
+            f"[run]\nstrain = {strain!r}\nsample_every = 1\n"
+            f"checkpoint_every = {a.checkpoint_every}\nprogress = false\n"
+        )
         t0 = time.time()
-        proc = subprocess.Popen([a.granshear, "run", scene, "--overwrite", "-o", d], stdout=subprocess.DEVNULL)
+        proc = subprocess.Popen(
+            [a.granshear, "run", scene, "--overwrite", "-o", d], stdout=subprocess.DEVNULL
+        )
         _, status, usage = os.wait4(proc.pid, 0)
         seconds = time.time() - t0
         if status != 0:
@@ -43,8 +54,11 @@ def main():
         series = os.path.getsize(os.path.join(d, "timeseries.csv"))
         steps = sum(1 for _ in open(os.path.join(d, "timeseries.csv"))) - 1
         first = first or (rss, ckpt)
-        print(f"{strain:>7g} {steps:>9} {seconds:>8.1f} {rss:>14.1f} {ckpt:>15} {series:>15} "
-              f"{rss / first[0]:>9.3f} {ckpt / first[1]:>10.3f}", flush=True)
+        print(
+            f"{strain:>7g} {steps:>9} {seconds:>8.1f} {rss:>14.1f} {ckpt:>15} {series:>15} "
+            f"{rss / first[0]:>9.3f} {ckpt / first[1]:>10.3f}",
+            flush=True,
+        )
 
 
 if __name__ == "__main__":

@@ -17,8 +17,19 @@ import subprocess
 import sys
 import time
 
-from lammps_common import (BAD_ARGUMENTS, CRASHED, DISAGREED, EXIT_STATUSES, LMP_HELP, PASSED,
-                           counts, lmp_command, lmp_version, result, tail_of)
+from lammps_common import (
+    BAD_ARGUMENTS,
+    CRASHED,
+    DISAGREED,
+    EXIT_STATUSES,
+    LMP_HELP,
+    PASSED,
+    counts,
+    lmp_command,
+    lmp_version,
+    result,
+    tail_of,
+)
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 # Case key: script and its arguments after N0.
@@ -34,23 +45,45 @@ CASES = {
 
 
 def parse(argv=None):
-    p = argparse.ArgumentParser(description=__doc__, epilog=EXIT_STATUSES.replace(
-        "bad arguments", "bad arguments\n  (3 takes precedence over 1: the table is incomplete)"),
-        formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = argparse.ArgumentParser(
+        description=__doc__,
+        epilog=EXIT_STATUSES.replace(
+            "bad arguments", "bad arguments\n  (3 takes precedence over 1: the table is incomplete)"
+        ),
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     p.add_argument("granshear", metavar="GRANSHEAR", help="the granshear program")
     p.add_argument("lmp", metavar="LMP", help=LMP_HELP)
-    p.add_argument("work", metavar="WORKDIR", help="where comparison.md and table.jsonl go (created)")
-    p.add_argument("n0", metavar="N0", nargs="?", type=int, default=256, help="N0 of every packing (default 256)")
-    p.add_argument("--cases", default=",".join(CASES),
-                   help=f"comma-separated subset of {','.join(CASES)} (default all)")
+    p.add_argument(
+        "work", metavar="WORKDIR", help="where comparison.md and table.jsonl go (created)"
+    )
+    p.add_argument(
+        "n0",
+        metavar="N0",
+        nargs="?",
+        type=int,
+        default=256,
+        help="N0 of every packing (default 256)",
+    )
+    p.add_argument(
+        "--cases",
+        default=",".join(CASES),
+        help=f"comma-separated subset of {','.join(CASES)} (default all)",
+    )
     p.add_argument("--scratch", help="the cases' working files (default WORKDIR/cases)")
-    p.add_argument("--timeout", type=float, default=3600,
-                   help="seconds a case may take before it is killed (default 3600)")
+    p.add_argument(
+        "--timeout",
+        type=float,
+        default=3600,
+        help="seconds a case may take before it is killed (default 3600)",
+    )
     a = p.parse_args(argv)
     a.cases = [c.strip() for c in a.cases.split(",") if c.strip()]
     unknown = [c for c in a.cases if c not in CASES]
     if unknown or not a.cases:
-        p.error(f"--cases: unknown {', '.join(unknown) or '(none given)'}; known: {', '.join(CASES)}")
+        p.error(
+            f"--cases: unknown {', '.join(unknown) or '(none given)'}; known: {', '.join(CASES)}"
+        )
     if a.n0 <= 0 or a.timeout <= 0:
         p.error("N0 and --timeout must be positive")
     return a
@@ -58,8 +91,12 @@ def parse(argv=None):
 
 def git_describe():
     try:
-        r = subprocess.run(["git", "-C", HERE, "describe", "--always", "--dirty"],
-                           capture_output=True, text=True, timeout=60)
+        r = subprocess.run(
+            ["git", "-C", HERE, "describe", "--always", "--dirty"],
+            capture_output=True,
+            text=True,
+            timeout=60,
+        )
         return r.stdout.strip() if r.returncode == 0 else f"unknown ({r.stderr.strip()})"
     except (OSError, subprocess.TimeoutExpired) as e:
         return f"unknown ({e})"
@@ -71,12 +108,24 @@ def run_case(key, a, scratch, logs):
     table = os.path.join(logs, f"{key}.jsonl")
     if os.path.exists(table):
         os.remove(table)
-    cmd = [sys.executable, os.path.join(HERE, script), a.granshear, a.lmp,
-           os.path.join(scratch, key), str(a.n0)] + extra
+    cmd = [
+        sys.executable,
+        os.path.join(HERE, script),
+        a.granshear,
+        a.lmp,
+        os.path.join(scratch, key),
+        str(a.n0),
+    ] + extra
     t0 = time.time()
-    p = subprocess.Popen(cmd, env=dict(os.environ, GRANSHEAR_LAMMPS_TABLE=table),
-                         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                         stdin=subprocess.DEVNULL, start_new_session=True)
+    p = subprocess.Popen(
+        cmd,
+        env=dict(os.environ, GRANSHEAR_LAMMPS_TABLE=table),
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+        stdin=subprocess.DEVNULL,
+        start_new_session=True,
+    )
     try:
         out, _ = p.communicate(timeout=a.timeout)
         rc = p.returncode
@@ -106,12 +155,14 @@ def header(a, work):
     pk = "unknown (no 'Installed packages:' in lmp -h)" if packages is None else " ".join(packages)
     if packages is not None and "GRANULAR" not in packages:
         pk += " (no GRANULAR: pair granular will fail)"
-    return [f"- lmp: `{shlex.join(lmp_command(a.lmp))}`",
-            f"- LAMMPS: {version}",
-            f"- LAMMPS packages: {pk}",
-            f"- granshear: `{a.granshear}`, git {git_describe()}",
-            f"- N0: {a.n0}; cases: {', '.join(a.cases)}",
-            f"- date: {datetime.datetime.now(datetime.timezone.utc).isoformat(timespec='seconds')}"]
+    return [
+        f"- lmp: `{shlex.join(lmp_command(a.lmp))}`",
+        f"- LAMMPS: {version}",
+        f"- LAMMPS packages: {pk}",
+        f"- granshear: `{a.granshear}`, git {git_describe()}",
+        f"- N0: {a.n0}; cases: {', '.join(a.cases)}",
+        f"- date: {datetime.datetime.now(datetime.timezone.utc).isoformat(timespec='seconds')}",
+    ]
 
 
 def main():
@@ -141,22 +192,34 @@ def main():
     with open(os.path.join(work, "table.jsonl"), "w") as f:
         for r, res in zip(rows, results):
             f.write(json.dumps(dict(r, result=res)) + "\n")
-    lines = ["# LAMMPS oracle: granshear against LAMMPS", ""] + head + [
-        "", "| case | what | quantity | value | tolerance | result |", "|---|---|---|---:|---:|---|"]
+    lines = (
+        ["# LAMMPS oracle: granshear against LAMMPS", ""]
+        + head
+        + [
+            "",
+            "| case | what | quantity | value | tolerance | result |",
+            "|---|---|---|---:|---:|---|",
+        ]
+    )
     for r, res in zip(rows, results):
         v = r["value"]
         v = "—" if v is None else str(v) if isinstance(v, int) else f"{v:.2e}"
         t = "—" if r["tolerance"] is None else f"{r['tolerance']:.1e}"
-        lines.append(f"| {r['case']} | {r['what']} | {r['quantity']} | {v} | {t} | "
-                     f"{'**FAIL**' if res == 'fail' else res} |")
+        lines.append(
+            f"| {r['case']} | {r['what']} | {r['quantity']} | {v} | {t} | "
+            f"{'**FAIL**' if res == 'fail' else res} |"
+        )
     broken = [n for n, w in status.items() if w not in ("ok", "disagreed")]
     compared = results.count("pass") + results.count("fail")
-    lines += ["", counts(results) + (f"; did not finish: {', '.join(f'{n} {status[n]}' for n in broken)}"
-                                     if broken else "")]
+    lines += [
+        "",
+        counts(results)
+        + (f"; did not finish: {', '.join(f'{n} {status[n]}' for n in broken)}" if broken else ""),
+    ]
     if compared == 0:
         lines.append("nothing was compared: a failure")
     open(os.path.join(work, "comparison.md"), "w").write("\n".join(lines) + "\n")
-    print("\n".join(lines[len(head) + 3:]))
+    print("\n".join(lines[len(head) + 3 :]))
     print(f"table: {os.path.join(work, 'comparison.md')} (rows: table.jsonl)")
     if broken or compared == 0:
         return CRASHED

@@ -11,8 +11,16 @@ import os
 import random
 import subprocess
 
-from lammps_common import (arguments, box_of, compare_state, finish, guarded, read_data,
-                           with_velocities, write_state)
+from lammps_common import (
+    arguments,
+    box_of,
+    compare_state,
+    finish,
+    guarded,
+    read_data,
+    with_velocities,
+    write_state,
+)
 
 a = arguments(__doc__, [("n0", int, 256, "N0 of the packings")])
 granshear, lmp, work = a.granshear, a.lmp, a.work
@@ -26,15 +34,25 @@ def main():
         path = os.path.join(work, name + ".toml")
         open(path, "w").write(scene)
         data = os.path.join(work, name + "_quenched.data")
-        subprocess.run([granshear, "prepare", path, "-o", data], check=True, stdout=subprocess.DEVNULL)
+        subprocess.run(
+            [granshear, "prepare", path, "-o", data], check=True, stdout=subprocess.DEVNULL
+        )
         final = os.path.join(work, name + ".data")
         with_velocities(data, final, 1e-2, seed)
         return final
 
     states = {
         "dilute random": None,
-        "quenched phi 0.85": prepare("q085", f"[packing]\nN0 = {n0}\nwalls = false\n[shear]\nmode = \"none\"\n[run]\ntime = 1\n", 1),
-        "compressed phi 1.1": prepare("c110", f"[packing]\nN0 = {n0}\nphi = 1.1\nwalls = false\n[shear]\nmode = \"none\"\n[run]\ntime = 1\n", 2),
+        "quenched phi 0.85": prepare(
+            "q085",
+            f'[packing]\nN0 = {n0}\nwalls = false\n[shear]\nmode = "none"\n[run]\ntime = 1\n',
+            1,
+        ),
+        "compressed phi 1.1": prepare(
+            "c110",
+            f'[packing]\nN0 = {n0}\nphi = 1.1\nwalls = false\n[shear]\nmode = "none"\n[run]\ntime = 1\n',
+            2,
+        ),
         "walled packing": prepare("walled", f"[packing]\nN0 = {n0}\n", 3),
     }
     # Dilute random: a prepared packing's disks moved to random places (overlaps without a quench).
@@ -42,15 +60,22 @@ def main():
     _, atoms, vel = read_data(q)
     rng = random.Random(5)
     L, _ = box_of(q)
-    frame = {i: [rng.uniform(0, L), rng.uniform(0, L), 0, 0, float(vel[i][1]), float(vel[i][2])]
-             for i in atoms}
+    frame = {
+        i: [rng.uniform(0, L), rng.uniform(0, L), 0, 0, float(vel[i][1]), float(vel[i][2])]
+        for i in atoms
+    }
     dilute = os.path.join(work, "dilute.data")
     write_state(q, frame, dilute)
     states["dilute random"] = dilute
 
-    finish("1 forces", [(f"{name}, {engine}", quantity, diff, tol, diff <= tol)
-                       for name, data in states.items()
-                       for engine, quantity, diff, tol in compare_state(granshear, lmp, data)])
+    finish(
+        "1 forces",
+        [
+            (f"{name}, {engine}", quantity, diff, tol, diff <= tol)
+            for name, data in states.items()
+            for engine, quantity, diff, tol in compare_state(granshear, lmp, data)
+        ],
+    )
 
 
 guarded("1 forces", main)

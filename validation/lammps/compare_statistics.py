@@ -10,10 +10,21 @@ import os
 import subprocess
 from concurrent.futures import ThreadPoolExecutor
 
-from lammps_common import (arguments, box_of, finish, guarded, kinetic_xy, mean_se, read_dump,
-                           run_thermo, shear_script)
+from lammps_common import (
+    arguments,
+    box_of,
+    finish,
+    guarded,
+    kinetic_xy,
+    mean_se,
+    read_dump,
+    run_thermo,
+    shear_script,
+)
 
-a = arguments(__doc__, [("n0", int, 256, "N0 of the packings"), ("realizations", int, 8, "realizations")])
+a = arguments(
+    __doc__, [("n0", int, 256, "N0 of the packings"), ("realizations", int, 8, "realizations")]
+)
 granshear, lmp, work = a.granshear, a.lmp, a.work
 n0, realizations = a.n0, a.realizations
 dt, rate, strain, transient, every, width = 0.05, 1e-2, 20.0, 5.0, 100, 1.4
@@ -25,9 +36,11 @@ def main():
     os.makedirs(work, exist_ok=True)
 
     def scene(seed):
-        return (f"[packing]\nN0 = {n0}\nseed = {seed}\n[shear]\nrate = {rate}\n[run]\nstrain = {strain}\n"
-                f"average_from = {transient}\ndt = {dt}\nsample_every = {every}\nbin_width = {width}\n"
-                f"progress = false\n")
+        return (
+            f"[packing]\nN0 = {n0}\nseed = {seed}\n[shear]\nrate = {rate}\n[run]\nstrain = {strain}\n"
+            f"average_from = {transient}\ndt = {dt}\nsample_every = {every}\nbin_width = {width}\n"
+            f"progress = false\n"
+        )
 
     def realization(seed):
         d = os.path.join(work, f"r{seed}")
@@ -35,14 +48,38 @@ def main():
         path = os.path.join(d, "scene.toml")
         open(path, "w").write(scene(seed))
         start = os.path.join(d, "start.data")
-        subprocess.run([granshear, "prepare", path, "-o", start], check=True, stdout=subprocess.DEVNULL)
-        subprocess.run([granshear, "run", path, "--overwrite", "--from", start, "-o", os.path.join(d, "granshear")],
-                       check=True, stdout=subprocess.DEVNULL)
-        ours = {int(r["step"]): float(r["sigma"])
-                for r in csv.DictReader(open(os.path.join(d, "granshear", "timeseries.csv")))}
+        subprocess.run(
+            [granshear, "prepare", path, "-o", start], check=True, stdout=subprocess.DEVNULL
+        )
+        subprocess.run(
+            [
+                granshear,
+                "run",
+                path,
+                "--overwrite",
+                "--from",
+                start,
+                "-o",
+                os.path.join(d, "granshear"),
+            ],
+            check=True,
+            stdout=subprocess.DEVNULL,
+        )
+        ours = {
+            int(r["step"]): float(r["sigma"])
+            for r in csv.DictReader(open(os.path.join(d, "granshear", "timeseries.csv")))
+        }
         lx, ly = box_of(start)
-        script = shear_script(start, "velocity", dt, steps, rate, 0.0, every,
-                              [("bulk", every, "bulk.dump", ["y", "vx", "vy"])])
+        script = shear_script(
+            start,
+            "velocity",
+            dt,
+            steps,
+            rate,
+            0.0,
+            every,
+            [("bulk", every, "bulk.dump", ["y", "vx", "vy"])],
+        )
         thermo, _ = run_thermo(lmp, script, d)
         kxy = kinetic_xy(read_dump(os.path.join(d, "bulk.dump"), ["y", "vx", "vy"]), ly, width)
         window = [s for s in range(first + every, steps + 1, every)]
@@ -62,11 +99,16 @@ def main():
         print(f"{seed:4d} {g:16.6e} {lam:14.6e}")
     diff = abs(mg - ml) / math.hypot(sg, sl)
     what = f"{realizations} realizations"
-    finish("6 statistics", [(what, "granshear mean Sigma", mg, None, True),
-                            (what, "granshear SE", sg, None, True),
-                            (what, "LAMMPS mean Sigma", ml, None, True),
-                            (what, "LAMMPS SE", sl, None, True),
-                            (what, "|difference| / combined SE", diff, 2.0, diff <= 2.0)])
+    finish(
+        "6 statistics",
+        [
+            (what, "granshear mean Sigma", mg, None, True),
+            (what, "granshear SE", sg, None, True),
+            (what, "LAMMPS mean Sigma", ml, None, True),
+            (what, "LAMMPS SE", sl, None, True),
+            (what, "|difference| / combined SE", diff, 2.0, diff <= 2.0),
+        ],
+    )
 
 
 guarded("6 statistics", main)

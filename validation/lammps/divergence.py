@@ -19,12 +19,29 @@ import subprocess
 
 import numpy as np
 
-from lammps_common import (DUMP_STATE, arguments, box_of, compare_state, finish, guarded,
-                           lammps_header, read_dump, run_thermo, shear_script, with_velocities,
-                           write_state)
+from lammps_common import (
+    DUMP_STATE,
+    arguments,
+    box_of,
+    compare_state,
+    finish,
+    guarded,
+    lammps_header,
+    read_dump,
+    run_thermo,
+    shear_script,
+    with_velocities,
+    write_state,
+)
 
-a = arguments(__doc__, [("n0", int, 256, "N0 of the packings"), ("steps", int, 20000, "steps"),
-                ("every", int, 100, "steps between dumped frames")])
+a = arguments(
+    __doc__,
+    [
+        ("n0", int, 256, "N0 of the packings"),
+        ("steps", int, 20000, "steps"),
+        ("every", int, 100, "steps between dumped frames"),
+    ],
+)
 granshear, lmp, work = a.granshear, a.lmp, a.work
 n0, steps, every = a.n0, a.steps, a.every
 dt, rate, stress = 0.05, 1e-3, 4e-4
@@ -40,9 +57,11 @@ def main():
     }
 
     def scene(walls, shear, engine, dump=True):
-        return (f"[packing]\nN0 = {n0}\nwalls = {'true' if walls else 'false'}\n{shear}"
-                f"[run]\ntime = {steps * dt!r}\ndt = {dt}\nsample_every = {every}\n"
-                f"dump_every = {every if dump else 0}\nprogress = false\nengine = \"{engine}\"\n")
+        return (
+            f"[packing]\nN0 = {n0}\nwalls = {'true' if walls else 'false'}\n{shear}"
+            f"[run]\ntime = {steps * dt!r}\ndt = {dt}\nsample_every = {every}\n"
+            f'dump_every = {every if dump else 0}\nprogress = false\nengine = "{engine}"\n'
+        )
 
     def fit(t, d):
         """R^2 and slope of log d against t (exponential) and against log t (power law)."""
@@ -61,29 +80,64 @@ def main():
         prep = os.path.join(cdir, "prep.toml")
         open(prep, "w").write(scene(walls, shear, "cells"))
         start = os.path.join(cdir, "start.data")
-        subprocess.run([granshear, "prepare", prep, "-o", start], check=True, stdout=subprocess.DEVNULL)
+        subprocess.run(
+            [granshear, "prepare", prep, "-o", start], check=True, stdout=subprocess.DEVNULL
+        )
         if not walls:  # case 2's random velocities on the quenched packing
             with_velocities(start, start, 1e-3, 11)
         lx, ly = box_of(start)
         dump = [("all", every, "lammps.dump", DUMP_STATE)]
         if walls:
-            script = shear_script(start, "velocity" if "velocity" in case else "force", dt, steps,
-                                  rate, stress, steps, dump)
+            script = shear_script(
+                start,
+                "velocity" if "velocity" in case else "force",
+                dt,
+                steps,
+                rate,
+                stress,
+                steps,
+                dump,
+            )
         else:
-            script = lammps_header(start) + "\n".join(
-                ["fix 1 all nve", "fix 2 all enforce2d", f"timestep {dt}", f"thermo {steps}",
-                 f"dump d0 all custom {every} lammps.dump id {' '.join(DUMP_STATE)}",
-                 "dump_modify d0 format float %.17g sort id", f"run {steps}"]) + "\n"
+            script = (
+                lammps_header(start)
+                + "\n".join(
+                    [
+                        "fix 1 all nve",
+                        "fix 2 all enforce2d",
+                        f"timestep {dt}",
+                        f"thermo {steps}",
+                        f"dump d0 all custom {every} lammps.dump id {' '.join(DUMP_STATE)}",
+                        "dump_modify d0 format float %.17g sort id",
+                        f"run {steps}",
+                    ]
+                )
+                + "\n"
+            )
         run_thermo(lmp, script, cdir)
         theirs = read_dump(os.path.join(cdir, "lammps.dump"), DUMP_STATE)
         ours = {}
         for engine in ("cells", "reference"):
             path = os.path.join(cdir, f"{engine}.toml")
             open(path, "w").write(scene(walls, shear, engine))
-            subprocess.run([granshear, "run", path, "--overwrite", "--from", start, "-o", os.path.join(cdir, engine)],
-                           check=True, stdout=subprocess.DEVNULL)
-            ours[engine] = read_dump(os.path.join(cdir, engine, "dump.lammpstrj"),
-                                     ["type", "x", "y", "z", "vx", "vy", "radius", "ix", "iy"])
+            subprocess.run(
+                [
+                    granshear,
+                    "run",
+                    path,
+                    "--overwrite",
+                    "--from",
+                    start,
+                    "-o",
+                    os.path.join(cdir, engine),
+                ],
+                check=True,
+                stdout=subprocess.DEVNULL,
+            )
+            ours[engine] = read_dump(
+                os.path.join(cdir, engine, "dump.lammpstrj"),
+                ["type", "x", "y", "z", "vx", "vy", "radius", "ix", "iy"],
+            )
 
         def distance(a, b):
             d = 0.0
@@ -99,7 +153,9 @@ def main():
         def twin(a, b):  # both granshear dumps
             return distance(a, {i: r[1:3] for i, r in b.items()})
 
-        frames = sorted(s for s in ours["cells"] if s in theirs and s in ours["reference"] and s > 0)
+        frames = sorted(
+            s for s in ours["cells"] if s in theirs and s in ours["reference"] and s > 0
+        )
         d_lmp = np.array([distance(ours["cells"][s], theirs[s]) for s in frames])
         d_twin = np.array([twin(ours["cells"][s], ours["reference"][s]) for s in frames])
         t = np.array(frames) * dt
@@ -110,19 +166,28 @@ def main():
         first = next((s for s, d in zip(frames, d_lmp) if d > 1e-8), None)
         rows.append((case, "first step D > 1e-8", first, None, True))
         if first is None:
-            rows.append((case, f"max D over {steps} steps", float(d_lmp.max()), 1e-8, d_lmp.max() <= 1e-8))
+            rows.append(
+                (case, f"max D over {steps} steps", float(d_lmp.max()), 1e-8, d_lmp.max() <= 1e-8)
+            )
         else:
             growth = (d_lmp > 1e-12) & (d_lmp < 1e-4)
             grow_twin = (d_twin > 1e-12) & (d_twin < 1e-4)
             (r2_exp, lam), (r2_pow, p) = fit(t[growth], d_lmp[growth])
             (_, lam_twin), _ = fit(t[grow_twin], d_twin[grow_twin])
-            rows += [(case, "lambda (1/tau), vs LAMMPS", lam, None, True),
-                     (case, "lambda (1/tau), vs twin", lam_twin, None, True),
-                     (case, "lambda ratio LAMMPS/twin", lam / lam_twin, 2.0,
-                      0.5 <= lam / lam_twin <= 2.0),
-                     (case, "R^2 exponential fit", r2_exp, None, True),
-                     (case, "R^2 power-law fit", r2_pow, None, True),
-                     (case, "exponential >= power law", r2_exp - r2_pow, 0.0, r2_exp >= r2_pow)]
+            rows += [
+                (case, "lambda (1/tau), vs LAMMPS", lam, None, True),
+                (case, "lambda (1/tau), vs twin", lam_twin, None, True),
+                (
+                    case,
+                    "lambda ratio LAMMPS/twin",
+                    lam / lam_twin,
+                    2.0,
+                    0.5 <= lam / lam_twin <= 2.0,
+                ),
+                (case, "R^2 exponential fit", r2_exp, None, True),
+                (case, "R^2 power-law fit", r2_pow, None, True),
+                (case, "exponential >= power law", r2_exp - r2_pow, 0.0, r2_exp >= r2_pow),
+            ]
         # granshear's forces and stress on LAMMPS's own last state.
         last = os.path.join(cdir, "lammps_last.data")
         write_state(start, theirs[max(theirs)], last)

@@ -23,8 +23,10 @@ EXIT_STATUSES = """exit status:
   2  bad arguments
   3  crashed: LAMMPS or granshear failed or timed out, or nothing was compared (the failed
      program's last lines of output are printed)"""
-LMP_HELP = ("LAMMPS command, split as a shell would: a path, or a launcher such as "
-            "'mpirun -np 2 lmp_mpi'; '-' takes $LMP (default: lmp on PATH)")
+LMP_HELP = (
+    "LAMMPS command, split as a shell would: a path, or a launcher such as "
+    "'mpirun -np 2 lmp_mpi'; '-' takes $LMP (default: lmp on PATH)"
+)
 
 
 class LammpsError(RuntimeError):
@@ -88,16 +90,26 @@ def checked_lmp(cmd, cwd, returncode, stdout, stderr=""):
     if errors:
         raise LammpsError(f"{what} exited 0 but printed {errors[0]}", tail_of(out))
     if not any(ln.startswith("LAMMPS (") for ln in stdout.splitlines()):
-        raise LammpsError(f"{what} exited 0 without LAMMPS's banner 'LAMMPS (version)': "
-                          "not LAMMPS, or its screen output is off", tail_of(out))
+        raise LammpsError(
+            f"{what} exited 0 without LAMMPS's banner 'LAMMPS (version)': "
+            "not LAMMPS, or its screen output is off",
+            tail_of(out),
+        )
     return stdout
 
 
 def run_group(cmd, cwd=None, timeout=None):
     """subprocess.run(cmd, capture_output=True, text=True) in a process group of its own, all of
     which (an MPI launcher's ranks too) is killed if `timeout` (s) runs out."""
-    p = subprocess.Popen(cmd, cwd=cwd, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
-                         stderr=subprocess.PIPE, text=True, start_new_session=timeout is not None)
+    p = subprocess.Popen(
+        cmd,
+        cwd=cwd,
+        stdin=subprocess.DEVNULL,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=timeout is not None,
+    )
     try:
         out, err = p.communicate(timeout=timeout)
     except BaseException:
@@ -135,8 +147,9 @@ def arguments(doc, extra=(), argv=None):
     """The comparison scripts' command line: GRANSHEAR LMP WORKDIR, then `extra` positionals
     (name, type, default, help), all after WORKDIR optional, in that order. --help prints `doc`;
     bad arguments exit 2."""
-    p = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawDescriptionHelpFormatter,
-                                epilog=EXIT_STATUSES)
+    p = argparse.ArgumentParser(
+        description=doc, formatter_class=argparse.RawDescriptionHelpFormatter, epilog=EXIT_STATUSES
+    )
     p.add_argument("granshear", metavar="GRANSHEAR", help="the granshear program")
     p.add_argument("lmp", metavar="LMP", help=LMP_HELP)
     p.add_argument("work", metavar="WORKDIR", help="scratch directory (created)")
@@ -144,8 +157,14 @@ def arguments(doc, extra=(), argv=None):
         kw = dict(choices=kind) if isinstance(kind, (list, tuple)) else dict(type=kind)
         if "choices" in kw:
             text += f": {' or '.join(kind)}"
-        p.add_argument(name, nargs="?", default=default, metavar=name.upper(),
-                       help=f"{text} (default {default})", **kw)
+        p.add_argument(
+            name,
+            nargs="?",
+            default=default,
+            metavar=name.upper(),
+            help=f"{text} (default {default})",
+            **kw,
+        )
     return p.parse_args(argv)
 
 
@@ -201,7 +220,11 @@ def with_velocities(src, dst, rms, seed, top_u=0.01):
     frame = {}
     for i, w in atoms.items():  # file order, which is the Velocities section's
         t = int(w[1])
-        v = (rng.gauss(0, rms), rng.gauss(0, rms)) if t <= 2 else ((top_u, 0.0) if t >= 5 else (0.0, 0.0))
+        v = (
+            (rng.gauss(0, rms), rng.gauss(0, rms))
+            if t <= 2
+            else ((top_u, 0.0) if t >= 5 else (0.0, 0.0))
+        )
         frame[i] = [float(w[4]), float(w[5]), int(w[7]), int(w[8]), *v]
     write_state(src, frame, dst)
 
@@ -229,8 +252,10 @@ def lammps_header(data, damping=DAMPING, epsilon=1.0):
         for j in types:
             if j >= i:
                 sig = 0.5 * (diam[i] + diam[j])
-                s.append(f"pair_coeff {i} {j} hooke {epsilon / sig**2:.17g} {damping} tangential "
-                         f"linear_nohistory 0 0 damping velocity")
+                s.append(
+                    f"pair_coeff {i} {j} hooke {epsilon / sig**2:.17g} {damping} tangential "
+                    f"linear_nohistory 0 0 damping velocity"
+                )
     if walled:
         b = [t for t in types if t >= 3]
         s += [f"neigh_modify exclude type {i} {j}" for i in b for j in b if j >= i]
@@ -284,7 +309,9 @@ def box_of(data):
     return float(w[w.index("Lx") + 1]), float(w[w.index("Ly") + 1])
 
 
-def shear_script(start, mode, dt, steps, rate, stress, every=1, dumps=(), damping=DAMPING, epsilon=1.0):
+def shear_script(
+    start, mode, dt, steps, rate, stress, every=1, dumps=(), damping=DAMPING, epsilon=1.0
+):
     """The LAMMPS input of a shear run of granshear's walled packing `start` (SPEC §7): top and
     bottom held by fix setforce, the top moving at u = rate L_y (mode velocity) or driven by fix
     aveforce F0/N_top per atom from rest (mode force). Thermo every `every` steps: step, the top
@@ -297,18 +324,34 @@ def shear_script(start, mode, dt, steps, rate, stress, every=1, dumps=(), dampin
     if mode == "velocity":
         top = [f"velocity top set {rate * ly!r} 0 0 units box", "fix 2 top setforce 0 0 0"]
     else:  # F0 = Sigma L_x, given per atom; NULL leaves x alone in setforce
-        top = ["velocity top set 0 0 0 units box",
-               f"fix 2 top aveforce {stress * lx / ntop!r} NULL NULL", "fix 5 top setforce NULL 0.0 0.0"]
-    s = ["group bulk type 1 2", "group bottom type 3 4", "group top type 5 6"] + top + [
-        "velocity bottom set 0 0 0 units box",
-        "fix 1 all nve", "fix 3 bottom setforce 0 0 0", "fix 4 all enforce2d",
-        f"timestep {dt}", "compute sa bulk stress/atom NULL pair", "compute sxy bulk reduce sum c_sa[4]",
-        "variable tx equal xcm(top,x)", "variable tv equal vcm(top,x)",
-        f"thermo {every}", "thermo_style custom step f_2[1] f_3[1] c_sxy v_tx v_tv",
-        "thermo_modify norm no format float %.17g"]
+        top = [
+            "velocity top set 0 0 0 units box",
+            f"fix 2 top aveforce {stress * lx / ntop!r} NULL NULL",
+            "fix 5 top setforce NULL 0.0 0.0",
+        ]
+    s = (
+        ["group bulk type 1 2", "group bottom type 3 4", "group top type 5 6"]
+        + top
+        + [
+            "velocity bottom set 0 0 0 units box",
+            "fix 1 all nve",
+            "fix 3 bottom setforce 0 0 0",
+            "fix 4 all enforce2d",
+            f"timestep {dt}",
+            "compute sa bulk stress/atom NULL pair",
+            "compute sxy bulk reduce sum c_sa[4]",
+            "variable tx equal xcm(top,x)",
+            "variable tv equal vcm(top,x)",
+            f"thermo {every}",
+            "thermo_style custom step f_2[1] f_3[1] c_sxy v_tx v_tv",
+            "thermo_modify norm no format float %.17g",
+        ]
+    )
     for k, (group, n, path, cols) in enumerate(dumps):
-        s += [f"dump d{k} {group} custom {n} {path} id {' '.join(cols)}",
-              f"dump_modify d{k} format float %.17g sort id"]
+        s += [
+            f"dump d{k} {group} custom {n} {path} id {' '.join(cols)}",
+            f"dump_modify d{k} format float %.17g sort id",
+        ]
     return lammps_header(start, damping, epsilon) + "\n".join(s + [f"run {steps}"]) + "\n"
 
 
@@ -353,8 +396,9 @@ def kinetic_xy(frames, ly, width):
             sums[b][1] += vy
             sums[b][2] += 1
             binned.append((b, vx, vy))
-        out[step] = sum((vx - sums[b][0] / sums[b][2]) * (vy - sums[b][1] / sums[b][2])
-                        for b, vx, vy in binned)
+        out[step] = sum(
+            (vx - sums[b][0] / sums[b][2]) * (vy - sums[b][1] / sums[b][2]) for b, vx, vy in binned
+        )
     return out
 
 
@@ -362,17 +406,25 @@ def lammps_forces(lmp, data):
     """LAMMPS's forces {id: (fx, fy)} and bulk pair stress sums (S_xx, S_yy, S_xy) of one state,
     by run 0 (velocities enter through the damping term)."""
     body = ["group bulk type 1 2", "compute sa all stress/atom NULL pair"]
-    body += [f"compute s{c} bulk reduce sum c_sa[{k}]" for c, k in (("xx", 1), ("yy", 2), ("xy", 4))]
-    body += ["thermo_style custom step c_sxx c_syy c_sxy", "thermo_modify format float %.17g",
-             f"dump d all custom 1 {data}.forces id fx fy", "dump_modify d format float %.17g sort id",
-             "run 0", 'print "BULK_STRESS $(c_sxx:%.17g) $(c_syy:%.17g) $(c_sxy:%.17g)"']
+    body += [
+        f"compute s{c} bulk reduce sum c_sa[{k}]" for c, k in (("xx", 1), ("yy", 2), ("xy", 4))
+    ]
+    body += [
+        "thermo_style custom step c_sxx c_syy c_sxy",
+        "thermo_modify format float %.17g",
+        f"dump d all custom 1 {data}.forces id fx fy",
+        "dump_modify d format float %.17g sort id",
+        "run 0",
+        'print "BULK_STRESS $(c_sxx:%.17g) $(c_syy:%.17g) $(c_sxy:%.17g)"',
+    ]
     inp = data + ".in"
     open(inp, "w").write(lammps_header(data) + "\n".join(body) + "\n")
     out = run_lmp(lmp, ["-in", inp, "-log", "none"], os.path.dirname(os.path.abspath(data)))
     stress = next((ln for ln in out.splitlines() if ln.startswith("BULK_STRESS")), None)
     if stress is None or not os.path.exists(data + ".forces"):
-        raise LammpsError(f"{lmp} printed no BULK_STRESS line or wrote no dump for {inp}",
-                          tail_of(out))
+        raise LammpsError(
+            f"{lmp} printed no BULK_STRESS line or wrote no dump for {inp}", tail_of(out)
+        )
     stress = stress.split()[1:]
     frame = next(iter(read_dump(data + ".forces", ["fx", "fy"]).values()))
     return {i: tuple(f) for i, f in frame.items()}, [float(x) for x in stress]
@@ -381,7 +433,8 @@ def lammps_forces(lmp, data):
 def compare_state(granshear, lmp, data):
     """Case 1's comparison of one state: rows (engine, quantity, max difference, tolerance) for
     forces, bulk virial and bulk Sigma from both engines against LAMMPS. Tolerances: 1e-10 of the
-    largest pair force; times the largest diameter (1.4) for the virial; over the volume for Sigma."""
+    largest pair force; times the largest diameter (1.4) for the virial; over the volume for Sigma.
+    """
     lf, ls = lammps_forces(lmp, data)
     rows = []
     for engine in ("reference", "cells"):
@@ -394,9 +447,11 @@ def compare_state(granshear, lmp, data):
         # LAMMPS's per-atom stress is minus the virial: S_ab = -W_ab (pair part).
         dw = max(abs(ls[0] + wb["xx"]), abs(ls[1] + wb["yy"]), abs(ls[2] + wb["xy"]))
         dsigma = abs(ls[2] / volume + wb["xy"] / volume)
-        rows += [(engine, "forces", df, 1e-10 * fmax),
-                 (engine, "bulk virial", dw, 1e-10 * fmax * dmax),
-                 (engine, "bulk Sigma", dsigma, 1e-10 * fmax * dmax / volume)]
+        rows += [
+            (engine, "forces", df, 1e-10 * fmax),
+            (engine, "bulk virial", dw, 1e-10 * fmax * dmax),
+            (engine, "bulk Sigma", dsigma, 1e-10 * fmax * dmax / volume),
+        ]
     return rows
 
 
@@ -407,8 +462,10 @@ def result(tolerance, ok):
 
 def counts(results):
     """'N passed, M failed, K info' of a list of results."""
-    return (f"{results.count('pass')} passed, {results.count('fail')} failed, "
-            f"{results.count('info')} info")
+    return (
+        f"{results.count('pass')} passed, {results.count('fail')} failed, "
+        f"{results.count('info')} info"
+    )
 
 
 def finish(case, rows):
@@ -421,13 +478,27 @@ def finish(case, rows):
     for (what, quantity, value, tol, ok), r in zip(rows, res):
         v = "-" if value is None else str(value) if isinstance(value, int) else f"{value:.2e}"
         t = "-" if tol is None else f"{tol:.1e}"
-        print(f"{case:20} {what:24} {quantity:34} {v:>10} {t:>10}  {r.upper() if r == 'fail' else r}")
+        print(
+            f"{case:20} {what:24} {quantity:34} {v:>10} {t:>10}  {r.upper() if r == 'fail' else r}"
+        )
     path = os.environ.get("GRANSHEAR_LAMMPS_TABLE")
     if path:
         with open(path, "a") as f:
             for (what, quantity, value, tol, ok), r in zip(rows, res):
-                f.write(json.dumps(dict(case=case, what=what, quantity=quantity, value=value,
-                                        tolerance=tol, ok=bool(ok), result=r)) + "\n")
+                f.write(
+                    json.dumps(
+                        dict(
+                            case=case,
+                            what=what,
+                            quantity=quantity,
+                            value=value,
+                            tolerance=tol,
+                            ok=bool(ok),
+                            result=r,
+                        )
+                    )
+                    + "\n"
+                )
     print(counts(res))
     if res.count("fail"):
         sys.exit(DISAGREED)

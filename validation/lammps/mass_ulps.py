@@ -13,7 +13,9 @@ from collections import Counter
 
 from lammps_common import LMP_HELP, lmp_command
 
-ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+ap = argparse.ArgumentParser(
+    description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+)
 ap.add_argument("granshear", metavar="GRANSHEAR", help="the granshear program")
 ap.add_argument("lmp", metavar="LMP", help=LMP_HELP)
 ap.add_argument("work", metavar="WORKDIR", help="scratch directory (created)")
@@ -33,17 +35,27 @@ def main():
     for i, ratio in enumerate(ratios):
         for mass in masses:
             name = os.path.join(work, f"p{i}_{mass}")
-            open(name + ".toml", "w").write(f'[packing]\nN0 = 64\nminimizer = "none"\n[interaction]\n'
-                                            f"size_ratio = {ratio!r}\nmass = {mass!r}\n")
-            subprocess.run([args.granshear, "prepare", name + ".toml", "-o", name + ".data"], check=True,
-                           capture_output=True)
-            open(name + ".in", "w").write(f"units lj\ndimension 2\natom_style sphere\nread_data {name}.data\n"
-                                          f"write_dump all custom {name}.dump id diameter mass modify "
-                                          f"format float %.17g\n")
-            subprocess.run(lmp_command(args.lmp) + ["-in", name + ".in", "-log", "none", "-screen", "none"],
-                           check=True, cwd=work)
+            open(name + ".toml", "w").write(
+                f'[packing]\nN0 = 64\nminimizer = "none"\n[interaction]\n'
+                f"size_ratio = {ratio!r}\nmass = {mass!r}\n"
+            )
+            subprocess.run(
+                [args.granshear, "prepare", name + ".toml", "-o", name + ".data"],
+                check=True,
+                capture_output=True,
+            )
+            open(name + ".in", "w").write(
+                f"units lj\ndimension 2\natom_style sphere\nread_data {name}.data\n"
+                f"write_dump all custom {name}.dump id diameter mass modify "
+                f"format float %.17g\n"
+            )
+            subprocess.run(
+                lmp_command(args.lmp) + ["-in", name + ".in", "-log", "none", "-screen", "none"],
+                check=True,
+                cwd=work,
+            )
             lines = open(name + ".dump").read().split("\n")
-            for ln in lines[lines.index("ITEM: ATOMS id diameter mass") + 1:]:
+            for ln in lines[lines.index("ITEM: ATOMS id diameter mass") + 1 :]:
                 if ln.strip():
                     _, d, m = ln.split()
                     u = bits(float(m)) - bits(mass)

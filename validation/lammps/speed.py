@@ -99,7 +99,9 @@ def choices_arg(allowed):
         got = [x.strip() for x in text.split(",") if x.strip()]
         bad = [x for x in got if x not in allowed]
         if bad or not got:
-            raise argparse.ArgumentTypeError(f"{text!r}: a comma-separated list of {', '.join(allowed)}")
+            raise argparse.ArgumentTypeError(
+                f"{text!r}: a comma-separated list of {', '.join(allowed)}"
+            )
         return got
 
     return parse
@@ -117,7 +119,9 @@ def threads_arg(text):
 
 def parse_arguments(argv=None):
     p = argparse.ArgumentParser(
-        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter, epilog=EXIT_STATUSES
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog=EXIT_STATUSES,
     )
     p.add_argument("granshear", metavar="GRANSHEAR", help="the granshear program")
     p.add_argument("lmp", metavar="LMP", help=LMP_HELP)
@@ -125,15 +129,26 @@ def parse_arguments(argv=None):
         "work", metavar="WORKDIR", help="working directory (created); packings, runs and the cache"
     )
     p.add_argument(
-        "--sizes", type=sizes_arg, default=SIZES, help=f"periodic N (default {','.join(map(str, SIZES))})"
+        "--sizes",
+        type=sizes_arg,
+        default=SIZES,
+        help=f"periodic N (default {','.join(map(str, SIZES))})",
     )
-    p.add_argument("--cases", type=choices_arg(CASES), default=CASES, help=f"default {','.join(CASES)}")
-    p.add_argument("--orders", type=choices_arg(ORDERS), default=ORDERS, help=f"default {','.join(ORDERS)}")
-    p.add_argument("--temps", type=choices_arg(list(TEMPS)), default=list(TEMPS), help="default cold,hot")
+    p.add_argument(
+        "--cases", type=choices_arg(CASES), default=CASES, help=f"default {','.join(CASES)}"
+    )
+    p.add_argument(
+        "--orders", type=choices_arg(ORDERS), default=ORDERS, help=f"default {','.join(ORDERS)}"
+    )
+    p.add_argument(
+        "--temps", type=choices_arg(list(TEMPS)), default=list(TEMPS), help="default cold,hot"
+    )
     p.add_argument(
         "--threads", type=threads_arg, default=[1, 2], help="granshear thread counts (default 1,2)"
     )
-    p.add_argument("--repeats", type=int, default=3, help="runs of each row, median reported (default 3)")
+    p.add_argument(
+        "--repeats", type=int, default=3, help="runs of each row, median reported (default 3)"
+    )
     p.add_argument(
         "--only",
         action="append",
@@ -291,7 +306,9 @@ def in_child(target, *args):
     p.start()
     p.join()
     if p.exitcode != 0:
-        raise RuntimeError(f"writing the data files ({target.__name__}{args[1:3]}) failed, exit {p.exitcode}")
+        raise RuntimeError(
+            f"writing the data files ({target.__name__}{args[1:3]}) failed, exit {p.exitcode}"
+        )
 
 
 # ------------------------------------------------------------------------------- running commands
@@ -363,7 +380,11 @@ def selected_rows(everything=False):
         codes = [("lammps", 1)] + [(f"granshear{k}t", k) for k in ARGS.threads]
         for code, k in codes:
             rid = f"{stem}/{code}"
-            if everything or not ARGS.only or any(fnmatch.fnmatchcase(rid, pat) for pat in ARGS.only):
+            if (
+                everything
+                or not ARGS.only
+                or any(fnmatch.fnmatchcase(rid, pat) for pat in ARGS.only)
+            ):
                 rows.append((rid, d, code, k))
     return rows
 
@@ -384,10 +405,14 @@ def prepare(rows):
             temps = sorted({t for t, _ in variants})
             orders = sorted({o for _, o in variants})
             if all(
-                os.path.exists(os.path.join(WORK, f"periodic{n}_{t}_{o}.in")) for t in temps for o in orders
+                os.path.exists(os.path.join(WORK, f"periodic{n}_{t}_{o}.in"))
+                for t in temps
+                for o in orders
             ):
                 continue
-            quenched = quench_periodic(n) if n <= PREPARE_MAX else os.path.join(WORK, f"tiled{n}.data")
+            quenched = (
+                quench_periodic(n) if n <= PREPARE_MAX else os.path.join(WORK, f"tiled{n}.data")
+            )
             if n > PREPARE_MAX and not os.path.exists(quenched):
                 k = round((n / TILE_FROM) ** 0.5)
                 print(f"speed: tiling {k} x {k} copies of the {TILE_FROM}-disk packing", flush=True)
@@ -617,7 +642,15 @@ def report(cache, bandwidth, started):
     rows = [r for r in rows if cache["rows"][r[0]].get("fingerprint") == fingerprint(r[2], r[3])]
     k1 = ARGS.threads[0]
     k2 = ARGS.threads[1] if len(ARGS.threads) > 1 else None
-    head = ["case", "N", "order", "temp", "steps", "LAMMPS atom-steps/s (baseline)", "LAMMPS this order"]
+    head = [
+        "case",
+        "N",
+        "order",
+        "temp",
+        "steps",
+        "LAMMPS atom-steps/s (baseline)",
+        "LAMMPS this order",
+    ]
     head += [f"granshear {k1}t", f"{k1}t / LAMMPS"]
     if k2:
         head += [f"granshear {k2}t", f"{k2}t / {k1}t", f"{k2}t / LAMMPS"]
@@ -679,7 +712,11 @@ def report(cache, bandwidth, started):
         if THREADS_KEY
         else "no `[run] threads` key in its schema: K threads set by OMP_NUM_THREADS=K alone"
     )
-    rss_how = "alone, by GNU time" if GNU_TIME else "as this script's child: includes this script's own peak"
+    rss_how = (
+        "alone, by GNU time"
+        if GNU_TIME
+        else "as this script's child: includes this script's own peak"
+    )
     own = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     out = [
         "# granshear and LAMMPS, side by side (validation/lammps/speed.py, issue 13)",
@@ -694,7 +731,9 @@ def report(cache, bandwidth, started):
         out.append(f"- memory bandwidth (STREAM-like triad), OMP_NUM_THREADS={k}: {text}")
     b1, b2 = bandwidth.get(1, (None,))[0], bandwidth.get(2, (None,))[0]
     if b1 and b2:
-        out.append(f"- two-thread ceiling of a memory-bound code (triad 2 threads / 1 thread): {b2 / b1:.2f}")
+        out.append(
+            f"- two-thread ceiling of a memory-bound code (triad 2 threads / 1 thread): {b2 / b1:.2f}"
+        )
     out += [
         f"- each row: median of its runs ({ARGS.repeats} asked), interleaved (round-robin over the rows); "
         "atom-steps/s = all disks (walls included) x steps / each code's own run-loop time",
@@ -730,7 +769,11 @@ def main():
     global GRANSHEAR, LMP, GNU_TIME, TRIAD, THREADS_KEY, GRANSHEAR_SHA, GRANSHEAR_VERSION, LMP_ID, LMP_VERSION
     global DEFAULT_SCENE
     started = datetime.datetime.now().astimezone().isoformat(timespec="seconds")
-    GRANSHEAR = os.path.abspath(ARGS.granshear) if os.sep in ARGS.granshear else shutil.which(ARGS.granshear)
+    GRANSHEAR = (
+        os.path.abspath(ARGS.granshear)
+        if os.sep in ARGS.granshear
+        else shutil.which(ARGS.granshear)
+    )
     if not GRANSHEAR or not os.access(GRANSHEAR, os.X_OK):
         raise RuntimeError(f"no granshear program {ARGS.granshear}")
     LMP = ARGS.lmp
@@ -760,7 +803,9 @@ def main():
     words = lmp_command(LMP)
     program = words[0] if os.sep in words[0] else shutil.which(words[0])
     LMP_VERSION = lmp_version(LMP, cwd=WORK)[0]
-    LMP_ID = dict(command=words, sha256=file_sha256(program) if program and os.path.isfile(program) else None)
+    LMP_ID = dict(
+        command=words, sha256=file_sha256(program) if program and os.path.isfile(program) else None
+    )
     if not (program and os.access(program, os.X_OK)):
         raise LammpsError(f"no LAMMPS program {words[0]}")
 

@@ -11,7 +11,9 @@ import tomllib
 
 from lammps_common import box_of, lammps_header, shear_script
 
-ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+ap = argparse.ArgumentParser(
+    description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+)
 ap.add_argument("granshear", metavar="GRANSHEAR", help="the granshear program")
 ap.add_argument("scene_path", metavar="SCENE.toml", help="the granshear scene")
 ap.add_argument("data", metavar="PACKING.data", help="the packing it runs from")
@@ -31,12 +33,34 @@ if "time" in run:
 else:
     steps = math.ceil(run["strain"] / (sh["rate"] * dt))
 if sh["mode"] == "none":
-    text = lammps_header(data, inter["damping"], inter["epsilon"]) + "\n".join(
-        ["fix 1 all nve", "fix 2 all enforce2d", f"timestep {dt!r}", f"thermo {run['sample_every']}",
-         "thermo_modify norm no format float %.17g", f"run {steps}"]) + "\n"
+    text = (
+        lammps_header(data, inter["damping"], inter["epsilon"])
+        + "\n".join(
+            [
+                "fix 1 all nve",
+                "fix 2 all enforce2d",
+                f"timestep {dt!r}",
+                f"thermo {run['sample_every']}",
+                "thermo_modify norm no format float %.17g",
+                f"run {steps}",
+            ]
+        )
+        + "\n"
+    )
 else:
-    text = shear_script(data, sh["mode"], dt, steps, sh["rate"], sh["stress"], run["sample_every"],
-                        damping=inter["damping"], epsilon=inter["epsilon"])
+    text = shear_script(
+        data,
+        sh["mode"],
+        dt,
+        steps,
+        sh["rate"],
+        sh["stress"],
+        run["sample_every"],
+        damping=inter["damping"],
+        epsilon=inter["epsilon"],
+    )
 lx, ly = box_of(data)
-open(out, "w").write(f"# granshear scene {scene_path} on {data}: L_x {lx!r}, L_y {ly!r}, {steps} steps\n" + text)
+open(out, "w").write(
+    f"# granshear scene {scene_path} on {data}: L_x {lx!r}, L_y {ly!r}, {steps} steps\n" + text
+)
 print(f"wrote {out}: {steps} steps of dt {dt:g}, shear mode {sh['mode']}")

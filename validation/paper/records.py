@@ -142,7 +142,9 @@ def measured(study, kind, j, run_dir):
     ov = study["overshoot"]
     s = series(run_dir, ["strain", "sigma"])
     grid = np.linspace(0.0, ov["strain"], GRID_POINTS)
-    sigma = np.interp(grid, np.concatenate([[0.0], s["strain"]]), np.concatenate([[0.0], s["sigma"]]))
+    sigma = np.interp(
+        grid, np.concatenate([[0.0], s["strain"]]), np.concatenate([[0.0], s["sigma"]])
+    )
     return dict(numbers={}, curve=dict(sigma=eight(sigma)))
 
 

@@ -11,51 +11,84 @@ is then made from the records alone, REPORT_DIR defaulting to the file's directo
 usage: report.py SOURCE [REPORT_DIR (STUDY_OUT/report)]"""
 import argparse
 import csv
-import json
 import math
 import os
 import sys
 
 import matplotlib
 import numpy as np
-from scipy.optimize import brentq, curve_fit
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.ticker import LogFormatterSciNotation, LogLocator, NullFormatter  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import records  # noqa: E402
+from analysis import (  # noqa: E402
+    bootstrap,
+    fit_flow,
+    fit_force,
+    fit_size,
+    flow_model,
+    half_flowing,
+    mean_se,
+    overshoot,
+    overshoot_se,
+    size_model,
+)
 from study import tasks  # noqa: E402
 
 ap = argparse.ArgumentParser(description=__doc__.split("\nusage:")[0])
-ap.add_argument("source", metavar="SOURCE",
-                help="a study's output directory (study.py -o) or its records file (records.jsonl)")
-ap.add_argument("rep", metavar="REPORT_DIR", nargs="?",
-                help="where to write the report (default: STUDY_OUT/report, or the records' directory)")
+ap.add_argument(
+    "source",
+    metavar="SOURCE",
+    help="a study's output directory (study.py -o) or its records file (records.jsonl)",
+)
+ap.add_argument(
+    "rep",
+    metavar="REPORT_DIR",
+    nargs="?",
+    help="where to write the report (default: STUDY_OUT/report, or the records' directory)",
+)
 args = ap.parse_args()
 from_runs = os.path.isdir(args.source)
 if from_runs and not os.path.isfile(os.path.join(args.source, "study.json")):
     sys.exit(f"report.py: {args.source}: no study.json (not a study.py output directory)")
 if not from_runs and not os.path.isfile(args.source):
     sys.exit(f"report.py: {args.source}: no such directory or records file")
-rep = args.rep or (os.path.join(args.source, "report") if from_runs
-                   else os.path.dirname(os.path.abspath(args.source)))
+rep = args.rep or (
+    os.path.join(args.source, "report")
+    if from_runs
+    else os.path.dirname(os.path.abspath(args.source))
+)
 os.makedirs(rep, exist_ok=True)
 records_path = os.path.join(rep, "records.jsonl") if from_runs else args.source
 try:
     if from_runs:
         kept, added, dropped = records.collect(args.source, records_path)
-        print(f"report.py: {records_path}: {added} runs from {args.source}, {kept} kept from "
-              f"earlier slices, {dropped} dropped", file=sys.stderr)
+        print(
+            f"report.py: {records_path}: {added} runs from {args.source}, {kept} kept from "
+            f"earlier slices, {dropped} dropped",
+            file=sys.stderr,
+        )
     header, recorded = records.read_records(records_path)
 except records.RecordError as e:
     sys.exit(f"report.py: {e}")
 study = header["study"]
 out = os.path.dirname(os.path.abspath(records_path))
 rng = np.random.default_rng(12345)
-BOOT = 300
-PAPER = {"sigma_yv": 2.1e-4, "alpha": 0.63, "sigma_yf": 4.4e-4, "beta": 0.20, "sigma_yinf": 1.7e-4,
-         "eta_f": 0.75, "eta_v": 1.1, "uc_slope": -1.2, "delta_085": 0.09, "delta_110": 0.15}
+PAPER = {
+    "sigma_yv": 2.1e-4,
+    "alpha": 0.63,
+    "sigma_yf": 4.4e-4,
+    "beta": 0.20,
+    "sigma_yinf": 1.7e-4,
+    "eta_f": 0.75,
+    "eta_v": 1.1,
+    "uc_slope": -1.2,
+    "delta_085": 0.09,
+    "delta_110": 0.15,
+}
 
 
 # ---- every recorded run, by part ----
@@ -65,19 +98,22 @@ for kind, n0, phi, r, param, rel, _ in tasks(study):
     expected[kind] += 1
     x = recorded.get(rel)
     if x is not None:
-        runs[kind].append(dict(n0=n0, phi=phi, r=r, param=param, rel=rel, num=x["numbers"],
-                               curve=x["curve"], seconds=x["cpu_seconds"]))
+        runs[kind].append(
+            dict(
+                n0=n0,
+                phi=phi,
+                r=r,
+                param=param,
+                rel=rel,
+                num=x["numbers"],
+                curve=x["curve"],
+                seconds=x["cpu_seconds"],
+            )
+        )
 prep = {x["packing_key"]: x.get("packing_seconds") or 0.0 for x in recorded.values()}
 prep_seconds = sum(prep.values())
 commits = sorted({x["commit"] for x in recorded.values()})
 versions = sorted({x["results_version"] for x in recorded.values()})
-
-
-def mean_se(v):
-    v = np.asarray(v, float)
-    if len(v) == 0:
-        return math.nan, math.nan
-    return float(v.mean()), float(v.std(ddof=1) / math.sqrt(len(v))) if len(v) > 1 else math.nan
 
 
 def fmt(x, e=None, digits=2):
@@ -89,58 +125,18 @@ def fmt(x, e=None, digits=2):
     return s
 
 
-def boot_fit(fitter, groups):
-    """fitter(list of per-realization records) -> tuple of parameters; errors by resampling the
-    realizations with replacement. Returns (estimate, standard errors)."""
-    est = fitter(groups)
-    if est is None:
-        return None, None
-    keys = sorted(groups)
-    draws = []
-    for _ in range(BOOT):
-        pick = [keys[i] for i in rng.integers(0, len(keys), len(keys))]
-        sample = {k2: groups[k] for k2, k in enumerate(pick)}
-        p = fitter(sample)
-        if p is not None:
-            draws.append(p)
-    err = np.std(np.array(draws), axis=0, ddof=1) if len(draws) > 10 else np.full(len(est), np.nan)
-    return np.array(est), err
-
-
 # ---- flow curve ----
-def flow_model(x, sy, a, alpha):
-    return sy + a * x ** alpha
-
-
-def fit_flow(groups):
-    """groups: realization -> {rate: Sigma}. Least squares on the ensemble means (weights from
-    their scatter); None when fewer than 4 rates or the fit fails."""
-    rates = sorted({q for g in groups.values() for q in g})
-    means, ses = [], []
-    for q in rates:
-        v = [g[q] for g in groups.values() if q in g]
-        m, e = mean_se(v)
-        means.append(m)
-        ses.append(e if e > 0 else abs(m) * 0.05)
-    if len(rates) < 4:
-        return None
-    x, y, s = np.array(rates), np.array(means), np.array(ses)
-    try:
-        p, _ = curve_fit(flow_model, x, y, p0=(0.8 * y.min(), (y.max() - y.min()) / x.max() ** 0.6, 0.6),
-                         sigma=s, absolute_sigma=True, bounds=([-1, 0, 0.05], [1, 10, 2]), maxfev=20000)
-    except (RuntimeError, ValueError):
-        return None
-    return tuple(p)
-
-
 fc = study["flow_curve"]
 flow_rows, flow_fits = [], {}
 for n0 in fc["N0"]:
     mine = [x for x in runs["flow_curve"] if x["n0"] == n0]
     # Rates where most runs fail the momentum balance (not steady) stay out of the fit.
-    unsteady = [q for q in fc["rates"] if 2 * sum(x["num"]["steady"]
-                                                  for x in mine if x["param"] == q)
-                < sum(1 for x in mine if x["param"] == q)]
+    unsteady = [
+        q
+        for q in fc["rates"]
+        if 2 * sum(x["num"]["steady"] for x in mine if x["param"] == q)
+        < sum(1 for x in mine if x["param"] == q)
+    ]
     groups = {}
     for x in mine:
         if x["param"] not in unsteady:
@@ -151,13 +147,30 @@ for n0 in fc["N0"]:
         steady = sum(x["num"]["steady"] for x in at)
         top = mean_se([x["num"]["top_wall"] for x in at])[0]
         bot = mean_se([x["num"]["bottom_wall"] for x in at])[0]
-        flow_rows.append(dict(N0=n0, rate=rate, realizations=len(at), sigma=m, sigma_se=e,
-                              top_wall=top, bottom_wall=bot, steady=steady,
-                              cpu_seconds=sum(x["seconds"] for x in at)))
-    est, err = boot_fit(fit_flow, groups)
+        flow_rows.append(
+            dict(
+                N0=n0,
+                rate=rate,
+                realizations=len(at),
+                sigma=m,
+                sigma_se=e,
+                top_wall=top,
+                bottom_wall=bot,
+                steady=steady,
+                cpu_seconds=sum(x["seconds"] for x in at),
+            )
+        )
+    est, err = bootstrap(fit_flow, groups, rng)
     if est is not None:
-        flow_fits[n0] = dict(sigma_yv=est[0], sigma_yv_se=err[0], A_v=est[1], A_v_se=err[1],
-                             alpha=est[2], alpha_se=err[2], excluded=unsteady)
+        flow_fits[n0] = dict(
+            sigma_yv=est[0],
+            sigma_yv_se=err[0],
+            A_v=est[1],
+            A_v_se=err[1],
+            alpha=est[2],
+            alpha_se=err[2],
+            excluded=unsteady,
+        )
 
 # ---- constant force ----
 cf = study["constant_force"]
@@ -168,46 +181,6 @@ def flowing_rate(x):
     """Mean shear rate of a flowing run over its second half (strain per tau; records.py)."""
     v = x["num"].get("flowing_rate")
     return math.nan if v is None else v
-
-
-def force_model(gs, sy, a, beta):
-    return sy - a * gs ** (-beta)
-
-
-def fit_force(groups, ceiling):
-    """groups: realization -> {stress: gamma_s of a stopped run}; fit on the realization-averaged
-    gamma_s per stress (SPEC §5), Σ_yf bounded by what the runs show: above every stress where a
-    run stopped, at most `ceiling` (the smallest stress where every run flowed; 1 if none);
-    None with fewer than 3 stresses or a failed fit."""
-    stresses = sorted({q for g in groups.values() for q in g})
-    if len(stresses) < 3:
-        return None
-    gs = np.array([np.mean([g[q] for g in groups.values() if q in g]) for q in stresses])
-    y = np.array(stresses)
-    floor = y.max() * (1 + 1e-9)
-    top = max(ceiling, floor * (1 + 1e-6))
-    try:
-        p, _ = curve_fit(force_model, gs, y, p0=(0.5 * (floor + min(top, 2 * floor)), 0.5 * y.max(), 0.2),
-                         bounds=([floor, 0, 0.01], [top, 1, 5]), maxfev=20000)
-    except (RuntimeError, ValueError):
-        return None
-    return tuple(p)
-
-
-def midpoint(groups):
-    """groups: realization -> {stress: verdict}; the stress where the flowing fraction of the
-    decided runs first reaches 1/2, interpolated linearly; None if it never does or at once."""
-    stresses = sorted({q for g in groups.values() for q in g})
-    frac = []
-    for q in stresses:
-        v = [g[q] for g in groups.values() if q in g and g[q] != "undecided"]
-        frac.append(sum(x == "flowing" for x in v) / len(v) if v else math.nan)
-    for k in range(1, len(stresses)):
-        a, b = frac[k - 1], frac[k]
-        if a < 0.5 <= b:
-            return (stresses[k - 1] + (0.5 - a) / (b - a) * (stresses[k] - stresses[k - 1]),
-                    stresses[k] - stresses[k - 1])
-    return None
 
 
 for n0 in cf["N0"]:
@@ -223,63 +196,72 @@ for n0 in cf["N0"]:
             groups.setdefault(x["r"], {})[stress] = x["num"]["strain"]
         g, ge = mean_se([x["num"]["strain"] for x in stopped])
         rate, rate_se = mean_se([flowing_rate(x) for x in flowing])
-        force_rows.append(dict(N0=n0, stress=stress, realizations=len(at),
-                               stopped=len(stopped), flowing=len(flowing),
-                               undecided=verdict.count("undecided"), gamma_s=g, gamma_s_se=ge,
-                               flow_rate=rate, flow_rate_se=rate_se,
-                               cpu_seconds=sum(x["seconds"] for x in at)))
+        force_rows.append(
+            dict(
+                N0=n0,
+                stress=stress,
+                realizations=len(at),
+                stopped=len(stopped),
+                flowing=len(flowing),
+                undecided=verdict.count("undecided"),
+                gamma_s=g,
+                gamma_s_se=ge,
+                flow_rate=rate,
+                flow_rate_se=rate_se,
+                cpu_seconds=sum(x["seconds"] for x in at),
+            )
+        )
         if at and len(stopped) == len(at):
             stopped_all.append(stress)
         if at and len(flowing) == len(at):
             flowing_all.append(stress)
-    brackets[n0] = (max(stopped_all) if stopped_all else math.nan,
-                    min(flowing_all) if flowing_all else math.nan)
-    est, err = boot_fit(lambda g: fit_force(g, min(flowing_all) if flowing_all else 1.0), groups)
+    brackets[n0] = (
+        max(stopped_all) if stopped_all else math.nan,
+        min(flowing_all) if flowing_all else math.nan,
+    )
+    est, err = bootstrap(
+        lambda g: fit_force(g, min(flowing_all) if flowing_all else 1.0), groups, rng
+    )
     # The stress where half the decided runs flow (linear between stresses), a yield stress
     # that needs no γ_s fit; its error by bootstrap over realizations.
     verdicts = {}
     for x in mine:
         verdicts.setdefault(x["r"], {})[x["param"]] = x["num"]["verdict"]
-    half, half_se = boot_fit(lambda g: midpoint(g), verdicts)
+    half, half_se = bootstrap(half_flowing, verdicts, rng)
     if est is not None or half is not None:
         # Its error: the bootstrap's and the grid's (the transition lies somewhere within the
         # bracketing interval: uniform, spacing/√12), in quadrature.
-        f = dict(sigma_half=half[0] if half is not None else math.nan,
-                 sigma_half_se=math.hypot(half_se[0], half[1] / math.sqrt(12))
-                 if half is not None else math.nan,
-                 fit_sigma_yf=est[0] if est is not None else math.nan,
-                 fit_sigma_yf_se=err[0] if est is not None else math.nan,
-                 A_f=est[1] if est is not None else math.nan,
-                 beta=est[2] if est is not None else math.nan,
-                 beta_se=err[2] if est is not None else math.nan)
+        f = dict(
+            sigma_half=half[0] if half is not None else math.nan,
+            sigma_half_se=math.hypot(half_se[0], half[1] / math.sqrt(12))
+            if half is not None
+            else math.nan,
+            fit_sigma_yf=est[0] if est is not None else math.nan,
+            fit_sigma_yf_se=err[0] if est is not None else math.nan,
+            A_f=est[1] if est is not None else math.nan,
+            beta=est[2] if est is not None else math.nan,
+            beta_se=err[2] if est is not None else math.nan,
+        )
         # The fit when it determines Σ_yf to 30%, inside its bounds (not pinned to the largest
         # stopped stress or to the ceiling) and with β off its bound; else the midpoint.
         ceiling = min(flowing_all) if flowing_all else 1.0
         floor = max(q for g in groups.values() for q in g) if groups else 0.0
-        good = (est is not None and f["fit_sigma_yf_se"] < 0.3 * f["fit_sigma_yf"]
-                and f["beta"] > 0.02 and 1.01 * floor < f["fit_sigma_yf"] < 0.99 * ceiling)
-        f["sigma_yf"], f["sigma_yf_se"] = ((f["fit_sigma_yf"], f["fit_sigma_yf_se"]) if good
-                                           else (f["sigma_half"], f["sigma_half_se"]))
+        good = (
+            est is not None
+            and f["fit_sigma_yf_se"] < 0.3 * f["fit_sigma_yf"]
+            and f["beta"] > 0.02
+            and 1.01 * floor < f["fit_sigma_yf"] < 0.99 * ceiling
+        )
+        f["sigma_yf"], f["sigma_yf_se"] = (
+            (f["fit_sigma_yf"], f["fit_sigma_yf_se"])
+            if good
+            else (f["sigma_half"], f["sigma_half_se"])
+        )
         f["sigma_yf_from"] = "fit" if good else "half flowing"
         force_fits[n0] = f
 
+
 # ---- size dependence and the rate jump ----
-def size_model(n, sinf, b, eta):
-    return sinf + b * n ** (-eta)
-
-
-def fit_size(ns, ys, es):
-    if len(ns) < 4:  # three parameters need at least four sizes to say anything
-        return None, None
-    try:
-        p, c = curve_fit(size_model, np.array(ns, float), np.array(ys), p0=(min(ys) * 0.8, 0.05, 0.8),
-                         sigma=np.array(es), absolute_sigma=True, bounds=([0, 0, 0.05], [1, 100, 5]),
-                         maxfev=20000)
-        return p, np.sqrt(np.diag(c))
-    except (RuntimeError, ValueError):
-        return None, None
-
-
 sizes = sorted(set(flow_fits) & set(force_fits))
 size_rows = []
 for n0 in sorted(set(flow_fits) | set(force_fits)):
@@ -287,18 +269,32 @@ for n0 in sorted(set(flow_fits) | set(force_fits)):
     uc = math.nan
     if v and f and f["sigma_yf"] > v["sigma_yv"]:
         uc = ((f["sigma_yf"] - v["sigma_yv"]) / v["A_v"]) ** (1 / v["alpha"])
-    size_rows.append(dict(N0=n0, sigma_yv=v["sigma_yv"] if v else math.nan,
-                          sigma_yv_se=v["sigma_yv_se"] if v else math.nan,
-                          sigma_yf=f["sigma_yf"] if f else math.nan,
-                          sigma_yf_se=f["sigma_yf_se"] if f else math.nan, u_c=uc))
-fv = fit_size([r["N0"] for r in size_rows if not math.isnan(r["sigma_yv"])],
-              [r["sigma_yv"] for r in size_rows if not math.isnan(r["sigma_yv"])],
-              [max(r["sigma_yv_se"], 1e-9) for r in size_rows if not math.isnan(r["sigma_yv"])])
-ff = fit_size([r["N0"] for r in size_rows if not math.isnan(r["sigma_yf"])],
-              [r["sigma_yf"] for r in size_rows if not math.isnan(r["sigma_yf"])],
-              [max(r["sigma_yf_se"], 1e-9) for r in size_rows if not math.isnan(r["sigma_yf"])])
+    size_rows.append(
+        dict(
+            N0=n0,
+            sigma_yv=v["sigma_yv"] if v else math.nan,
+            sigma_yv_se=v["sigma_yv_se"] if v else math.nan,
+            sigma_yf=f["sigma_yf"] if f else math.nan,
+            sigma_yf_se=f["sigma_yf_se"] if f else math.nan,
+            u_c=uc,
+        )
+    )
+fv = fit_size(
+    [r["N0"] for r in size_rows if not math.isnan(r["sigma_yv"])],
+    [r["sigma_yv"] for r in size_rows if not math.isnan(r["sigma_yv"])],
+    [max(r["sigma_yv_se"], 1e-9) for r in size_rows if not math.isnan(r["sigma_yv"])],
+)
+ff = fit_size(
+    [r["N0"] for r in size_rows if not math.isnan(r["sigma_yf"])],
+    [r["sigma_yf"] for r in size_rows if not math.isnan(r["sigma_yf"])],
+    [max(r["sigma_yf_se"], 1e-9) for r in size_rows if not math.isnan(r["sigma_yf"])],
+)
 ucs = [(r["N0"], r["u_c"]) for r in size_rows if r["u_c"] > 0]
-uc_slope = float(np.polyfit(np.log([a for a, _ in ucs]), np.log([b for _, b in ucs]), 1)[0]) if len(ucs) >= 2 else math.nan
+uc_slope = (
+    float(np.polyfit(np.log([a for a, _ in ucs]), np.log([b for _, b in ucs]), 1)[0])
+    if len(ucs) >= 2
+    else math.nan
+)
 
 # ---- overshoot ----
 ov = study["overshoot"]
@@ -307,27 +303,36 @@ over_rows, curves = [], {}
 for n0 in ov["N0"]:
     for phi in ov["phi"]:
         for tag in ("free", "constrained"):
-            at = [x for x in runs["overshoot"] if x["n0"] == n0 and x["phi"] == phi and x["param"] == tag]
+            at = [
+                x
+                for x in runs["overshoot"]
+                if x["n0"] == n0 and x["phi"] == phi and x["param"] == tag
+            ]
             if not at:
                 continue
             cs = np.array([x["curve"]["sigma"] for x in at])  # on the grid (records.py)
 
-            def peak_plateau(c):
-                k = max(1, len(grid) // 20)  # running mean over strain/20 tempers the max's noise
-                mean = c.mean(axis=0)
-                plateau = mean[grid >= 0.5 * ov["strain"]].mean()
-                smooth = np.convolve(mean, np.ones(k) / k, mode="valid")  # no edge padding
-                centre = grid[k // 2: k // 2 + len(smooth)]
-                m = smooth[centre < 0.5 * ov["strain"]].max()
-                return m, plateau, (m - plateau) / plateau
-
-            sm, sp, d = peak_plateau(cs)
-            boot = np.array([peak_plateau(cs[rng.integers(0, len(cs), len(cs))]) for _ in range(BOOT)])
-            e = boot.std(axis=0, ddof=1) if len(cs) > 1 else [math.nan] * 3
-            curves[(n0, phi, tag)] = (cs.mean(axis=0), cs.std(axis=0, ddof=1) / math.sqrt(len(cs)) if len(cs) > 1 else None)
-            over_rows.append(dict(N0=n0, phi=phi, constraint=tag, realizations=len(at),
-                                  sigma_m=sm, sigma_m_se=e[0], sigma_p=sp, sigma_p_se=e[1],
-                                  delta=d, delta_se=e[2], cpu_seconds=sum(x["seconds"] for x in at)))
+            sm, sp, d = overshoot(cs, grid, ov["strain"])
+            e = overshoot_se(cs, grid, ov["strain"], rng)
+            curves[(n0, phi, tag)] = (
+                cs.mean(axis=0),
+                cs.std(axis=0, ddof=1) / math.sqrt(len(cs)) if len(cs) > 1 else None,
+            )
+            over_rows.append(
+                dict(
+                    N0=n0,
+                    phi=phi,
+                    constraint=tag,
+                    realizations=len(at),
+                    sigma_m=sm,
+                    sigma_m_se=e[0],
+                    sigma_p=sp,
+                    sigma_p_se=e[1],
+                    delta=d,
+                    delta_se=e[2],
+                    cpu_seconds=sum(x["seconds"] for x in at),
+                )
+            )
 
 
 def write_csv(name, rows):
@@ -342,18 +347,76 @@ write_csv("flow_curve.csv", flow_rows)
 write_csv("constant_force.csv", force_rows)
 write_csv("size.csv", size_rows)
 write_csv("overshoot.csv", over_rows)
+fit_rows = [
+    dict(
+        fit="flow_curve",
+        N0=n0,
+        **{k: v for k, v in f.items() if k != "excluded"},
+        excluded=" ".join(f"{q:g}" for q in f["excluded"]),
+    )
+    for n0, f in flow_fits.items()
+]
+fit_rows += [dict(fit="constant_force", N0=n0, **f) for n0, f in force_fits.items()]
+for name, fit in (("size_sigma_yf", ff), ("size_sigma_yv", fv)):
+    if fit[0] is not None:
+        fit_rows.append(
+            dict(
+                fit=name,
+                sigma_yinf=fit[0][0],
+                sigma_yinf_se=fit[1][0],
+                B=fit[0][1],
+                B_se=fit[1][1],
+                eta=fit[0][2],
+                eta_se=fit[1][2],
+            )
+        )
+if fit_rows:  # one table of every fit's parameters, columns the union of theirs
+    cols = list(dict.fromkeys(k for r in fit_rows for k in r))
+    with open(os.path.join(rep, "fits.csv"), "w") as fcsv:
+        w = csv.DictWriter(fcsv, fieldnames=cols)
+        w.writeheader()
+        w.writerows(fit_rows)
 
 # ---- plots in the style of the paper's figures ----
 cpu = {k: sum(x["seconds"] for x in v) for k, v in runs.items()}
 colors = plt.cm.viridis(np.linspace(0, 0.9, max(1, len(fc["N0"]))))
 
 
-def log_axes(ax, xlabel, ylabel, title, legend=8):
+# Axis labels carry their units: stresses in ε/σ², rates u/L_y in 1/τ, time in τ, strain in L_y.
+RATE, STRESS = "u / L_y (1/τ)", "Σ (ε/σ²)"
+
+
+def log_axes(ax, xlabel, ylabel, title, legend=8, ylog=True, xticks=None):
+    """Log axes; x labelled at the decades, or at `xticks` (the sizes N0) when given; y as
+    matplotlib labels a log axis (minor ticks too when it spans less than a decade)."""
     ax.set_xscale("log")
-    ax.set_yscale("log")
+    if ylog:
+        ax.set_yscale("log")
+    if xticks is not None:
+        ax.set_xticks(list(xticks), [f"{t:g}" for t in xticks])
+    else:
+        ax.xaxis.set_major_locator(LogLocator(base=10))
+        ax.xaxis.set_major_formatter(LogFormatterSciNotation())
+    ax.xaxis.set_minor_formatter(NullFormatter())
+    if ylog:  # a few minor ticks labelled too when y spans less than two decades
+        ax.yaxis.set_minor_formatter(LogFormatterSciNotation(minor_thresholds=(2, 0.4)))
     ax.set(xlabel=xlabel, ylabel=ylabel, title=title)
     if ax.get_legend_handles_labels()[0]:
         ax.legend(fontsize=legend)
+
+
+def empty(ax, what):
+    """A panel with nothing to draw says so instead of showing empty axes."""
+    ax.text(0.5, 0.5, what, ha="center", va="center", transform=ax.transAxes, fontsize=9, wrap=True)
+    ax.set_xticks([])
+    ax.set_yticks([])
+
+
+def resolved(value, se):
+    """A fitted value worth drawing: finite, with an error below half of it."""
+    return (
+        value is not None and math.isfinite(value) and math.isfinite(se) and se < 0.5 * abs(value)
+    )
 
 
 def save(fig, name):
@@ -363,21 +426,36 @@ def save(fig, name):
 
 
 def flow_points(ax, n0, color, label):
-    """The flow curve of one size: ensemble Σ ± SE against u/L_y."""
-    rows = [r for r in flow_rows if r["N0"] == n0 and r["realizations"]]
-    ax.errorbar([r["rate"] for r in rows], [r["sigma"] for r in rows], [r["sigma_se"] for r in rows],
-                fmt="o", color=color, label=label)
+    """The flow curve of one size: ensemble Σ ± SE against u/L_y; rates left out of the fit
+    (not steady) as open markers."""
+    left_out = flow_fits[n0]["excluded"] if n0 in flow_fits else []
+    for kept in (True, False):
+        rows = [
+            r
+            for r in flow_rows
+            if r["N0"] == n0 and r["realizations"] and (r["rate"] not in left_out) == kept
+        ]
+        if rows:
+            ax.errorbar(
+                [r["rate"] for r in rows],
+                [r["sigma"] for r in rows],
+                [r["sigma_se"] for r in rows],
+                fmt="o",
+                color=color,
+                mfc=None if kept else "none",
+                label=label if kept else f"{label}, left out of the fit",
+            )
 
 
 if flow_rows:
     fig, ax = plt.subplots(figsize=(5, 4))
     for c, n0 in zip(colors, fc["N0"]):
         flow_points(ax, n0, c, f"N0 = {n0}")
-        if n0 in flow_fits:
+        if n0 in flow_fits and resolved(flow_fits[n0]["sigma_yv"], flow_fits[n0]["sigma_yv_se"]):
             f = flow_fits[n0]
             x = np.logspace(math.log10(min(fc["rates"])) - 0.5, math.log10(max(fc["rates"])), 50)
             ax.plot(x, flow_model(x, f["sigma_yv"], f["A_v"], f["alpha"]), "-", color=c)
-    log_axes(ax, "u / L_y", "Σ", "Fig. 1: flow curve at constant velocity", legend=8)
+    log_axes(ax, RATE, STRESS, "Fig. 1: flow curve at constant velocity", legend=7)
     save(fig, "fig1_flow_curve.png")
 if runs["constant_force"]:
     n0 = max(x["n0"] for x in runs["constant_force"])
@@ -385,47 +463,87 @@ if runs["constant_force"]:
     stresses = cf["stresses"].get(str(n0), [])
     cmap = plt.cm.plasma(np.linspace(0, 0.9, max(1, len(stresses))))
     for c, stress in zip(cmap, stresses):
-        for k, x in enumerate(x for x in runs["constant_force"] if x["n0"] == n0 and x["param"] == stress):
+        for k, x in enumerate(
+            x for x in runs["constant_force"] if x["n0"] == n0 and x["param"] == stress
+        ):
             s = x["curve"]
-            ax.plot(s["time"], np.maximum(s["strain"], 1e-6), color=c, lw=0.8,
-                    label=f"Σ = {stress:g}" if k == 0 else None)
-    log_axes(ax, "t (τ)", "γ", f"Fig. 2: strain under constant force, N0 = {n0}", legend=7)
+            ax.plot(
+                s["time"],
+                np.maximum(s["strain"], 1e-6),
+                color=c,
+                lw=0.8,
+                label=f"Σ = {stress:g}" if k == 0 else None,
+            )
+    log_axes(ax, "t (τ)", "γ (strain, L_y)", f"Fig. 2: strain under constant force, N0 = {n0}", 7)
     save(fig, "fig2_strain_under_force.png")
     fig, ax = plt.subplots(figsize=(5, 4))
     for c, n0 in zip(colors, cf["N0"]):
         rows = [r for r in force_rows if r["N0"] == n0 and r["stopped"]]
-        if n0 in force_fits and rows and not math.isnan(force_fits[n0]["fit_sigma_yf"]):
+        if n0 in force_fits and rows and force_fits[n0]["sigma_yf_from"] == "fit":
             f = force_fits[n0]
-            ax.errorbar([r["gamma_s"] for r in rows], [f["fit_sigma_yf"] - r["stress"] for r in rows],
-                        xerr=[r["gamma_s_se"] for r in rows], fmt="o", color=c, label=f"N0 = {n0}")
-            g = np.logspace(math.log10(min(r["gamma_s"] for r in rows)), math.log10(max(r["gamma_s"] for r in rows)), 30)
+            ax.errorbar(
+                [r["gamma_s"] for r in rows],
+                [f["fit_sigma_yf"] - r["stress"] for r in rows],
+                xerr=[r["gamma_s_se"] for r in rows],
+                fmt="o",
+                color=c,
+                label=f"N0 = {n0}",
+            )
+            g = np.logspace(
+                math.log10(min(r["gamma_s"] for r in rows)),
+                math.log10(max(r["gamma_s"] for r in rows)),
+                30,
+            )
             ax.plot(g, f["A_f"] * g ** (-f["beta"]), "-", color=c)
-    log_axes(ax, "γ_s", "Σ_yf − Σ", "Fig. 3: stop strain against applied stress", legend=8)
+    if ax.get_legend_handles_labels()[0]:
+        log_axes(ax, "γ_s (strain, L_y)", "Σ_yf − Σ (ε/σ²)", "Fig. 3: stop strain", legend=8)
+    else:
+        empty(ax, "Fig. 3: no size has a resolved γ_s fit\n(Σ_yf from the half-flowing stress)")
     save(fig, "fig3_stop_strain.png")
 if size_rows:
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 4))
-    for key, label, fit, m in (("sigma_yv", "Σ_yv", fv, "o"), ("sigma_yf", "Σ_yf", ff, "s")):
+    for key, label, fit, m, c in (
+        ("sigma_yv", "Σ_yv", fv, "o", "C0"),
+        ("sigma_yf", "Σ_yf", ff, "s", "C1"),
+    ):
         rows = [r for r in size_rows if not math.isnan(r[key])]
-        a1.errorbar([r["N0"] for r in rows], [r[key] for r in rows], [r[key + "_se"] for r in rows],
-                    fmt=m, label=label)
-        if fit[0] is not None:
-            n = np.logspace(math.log10(min(r["N0"] for r in rows)), math.log10(max(r["N0"] for r in rows)), 30)
-            a1.plot(n, size_model(n, *fit[0]), "-")
-    a1.set_xscale("log")
-    a1.set(xlabel="N0", ylabel="yield stress", title="Fig. 4: size dependence")
-    a1.legend(fontsize=8)
+        a1.errorbar(
+            [r["N0"] for r in rows],
+            [r[key] for r in rows],
+            [r[key + "_se"] for r in rows],
+            fmt=m,
+            color=c,
+            label=label,
+        )
+        if fit[0] is not None and resolved(fit[0][0], fit[1][0]):
+            n = np.logspace(
+                math.log10(min(r["N0"] for r in rows)), math.log10(max(r["N0"] for r in rows)), 30
+            )
+            a1.plot(n, size_model(n, *fit[0]), "-", color=c, label=f"{label} fit")
+    ns = sorted(r["N0"] for r in size_rows)
+    log_axes(a1, "N0 (bulk disks)", "yield stress (ε/σ²)", "Fig. 4: size dependence", 8, False, ns)
     if ucs:
-        a2.loglog([a for a, _ in ucs], [b for _, b in ucs], "o-")
-    a2.set(xlabel="N0", ylabel="u_c / L_y", title="rate jump")
+        a2.plot([a for a, _ in ucs], [b for _, b in ucs], "o-", label="no error: Σ_yf − Σ_yv")
+        log_axes(a2, "N0 (bulk disks)", "u_c / L_y (1/τ)", "rate jump", 7, True, ns)
+    else:
+        empty(a2, "rate jump: no size with Σ_yf > Σ_yv")
     save(fig, "fig4_size_dependence.png")
 if flow_rows and force_rows:
     fig, ax = plt.subplots(figsize=(5, 4))
     for c, n0 in zip(colors, fc["N0"]):
         flow_points(ax, n0, c, f"velocity, N0 = {n0}")
         rows = [r for r in force_rows if r["N0"] == n0 and r["flowing"] and r["flow_rate"] > 0]
-        ax.plot([r["flow_rate"] for r in rows], [r["stress"] for r in rows], "^", color=c, mfc="none",
-                label=f"force (flowing), N0 = {n0}")
-    log_axes(ax, "u / L_y", "Σ", "Fig. 5: both protocols on the flow curve", legend=6)
+        if rows:
+            ax.errorbar(
+                [r["flow_rate"] for r in rows],
+                [r["stress"] for r in rows],
+                xerr=[r["flow_rate_se"] if math.isfinite(r["flow_rate_se"]) else 0 for r in rows],
+                fmt="^",
+                color=c,
+                mfc="none",
+                label=f"force (flowing), N0 = {n0}",
+            )
+    log_axes(ax, RATE, STRESS, "Fig. 5: both protocols on the flow curve", legend=6)
     save(fig, "fig5_protocols.png")
 if curves:
     fig, axes = plt.subplots(1, len(ov["phi"]), figsize=(4.5 * len(ov["phi"]), 4), squeeze=False)
@@ -435,96 +553,163 @@ if curves:
                 ax.plot(grid, m, label=f"{tag}, N0 = {n0}")
                 if e is not None:
                     ax.fill_between(grid, m - e, m + e, alpha=0.3)
-        ax.set(xlabel="γ", ylabel="Σ", title=f"Fig. 6: overshoot, φ = {phi:g}")
+        ax.set(xlabel="γ (strain, L_y)", ylabel=STRESS, title=f"Fig. 6: overshoot, φ = {phi:g}")
         ax.legend(fontsize=8)
     save(fig, "fig6_overshoot.png")
 
 # ---- report.md ----
 ref_n = 1024 if 1024 in flow_fits else (max(flow_fits) if flow_fits else None)
 ref_f = 1024 if 1024 in force_fits else (max(force_fits) if force_fits else None)
-nreal = lambda part, n0: len({x["r"] for x in runs[part] if x["n0"] == n0})
+
+
+def nreal(part, n0):
+    return len({x["r"] for x in runs[part] if x["n0"] == n0})
+
+
 title = os.path.basename(os.path.abspath(args.source if from_runs else out))
-lines = [f"# Study report: {title}", "",
-         f"Study file SHA-256 {header['study_sha256']}; runs made by granshear commit"
-         f"{'s' if len(commits) > 1 else ''} {', '.join(commits) or '—'} (results version"
-         f"{'s' if len(versions) > 1 else ''} {', '.join(map(str, versions)) or '—'}); "
-         f"records: {os.path.basename(records_path)}.", "",
-         f"Runs finished: flow curve {len(runs['flow_curve'])}/{expected['flow_curve']}, constant force "
-         f"{len(runs['constant_force'])}/{expected['constant_force']}, overshoot "
-         f"{len(runs['overshoot'])}/{expected['overshoot']}. CPU time (run loops): flow curve "
-         f"{cpu['flow_curve']:.0f} s, constant force {cpu['constant_force']:.0f} s, overshoot "
-         f"{cpu['overshoot']:.0f} s; packings {prep_seconds:.0f} s.", "",
-         f"Windows: flow curve transient strain {fc['transient']:g}, window strain {fc['window']:g}; "
-         f"constant force: stopped = strain advanced < {cf['stop_strain']:g} over {cf['stop_window']:g} τ, "
-         f"flowing = strain {cf['flow_strain']:g}, undecided at t_max = {cf['t_max']:g} τ; overshoot: "
-         f"u/L_y = {ov['rate']:g} to strain {ov['strain']:g}, Σ_m = max of the ensemble curve "
-         f"(running mean over strain {ov['strain'] / 20:g}) before strain {ov['strain'] / 2:g}, Σ_p = its mean beyond.", "",
-         "| quantity | paper | granshear (± error) | N0, realizations, strains used | CPU time |",
-         "|---|---:|---:|---|---:|"]
+lines = [
+    f"# Study report: {title}",
+    "",
+    f"Study file SHA-256 {header['study_sha256']}; runs made by granshear commit"
+    f"{'s' if len(commits) > 1 else ''} {', '.join(commits) or '—'} (results version"
+    f"{'s' if len(versions) > 1 else ''} {', '.join(map(str, versions)) or '—'}); "
+    f"records: {os.path.basename(records_path)}.",
+    "",
+    f"Runs finished: flow curve {len(runs['flow_curve'])}/{expected['flow_curve']}, constant force "
+    f"{len(runs['constant_force'])}/{expected['constant_force']}, overshoot "
+    f"{len(runs['overshoot'])}/{expected['overshoot']}. CPU time (run loops): flow curve "
+    f"{cpu['flow_curve']:.0f} s, constant force {cpu['constant_force']:.0f} s, overshoot "
+    f"{cpu['overshoot']:.0f} s; packings {prep_seconds:.0f} s.",
+    "",
+    f"Windows: flow curve transient strain {fc['transient']:g}, window strain {fc['window']:g}; "
+    f"constant force: stopped = strain advanced < {cf['stop_strain']:g} over {cf['stop_window']:g} τ, "
+    f"flowing = strain {cf['flow_strain']:g}, undecided at t_max = {cf['t_max']:g} τ; overshoot: "
+    f"u/L_y = {ov['rate']:g} to strain {ov['strain']:g}, Σ_m = max of the ensemble curve "
+    f"(running mean over strain {ov['strain'] / 20:g}) before strain {ov['strain'] / 2:g}, Σ_p = its mean beyond.",
+    "",
+    "| quantity | paper | granshear (± error) | N0, realizations, strains used | CPU time |",
+    "|---|---:|---:|---|---:|",
+]
 if ref_n is not None:
     f = flow_fits[ref_n]
-    used = f"N0 {ref_n}, {nreal('flow_curve', ref_n)} real., rates {min(fc['rates']):g}–{max(fc['rates']):g}, γ {fc['transient']:g}+{fc['window']:g}"
+    used = (
+        f"N0 {ref_n}, {nreal('flow_curve', ref_n)} real., "
+        f"rates {min(fc['rates']):g}–{max(fc['rates']):g}, γ {fc['transient']:g}+{fc['window']:g}"
+    )
     t = sum(r["cpu_seconds"] for r in flow_rows if r["N0"] == ref_n)
-    lines += [f"| Σ_yv | {PAPER['sigma_yv']:g} (N0 1024) | {fmt(f['sigma_yv'], f['sigma_yv_se'])} | {used} | {t:.0f} s |",
-              f"| α | {PAPER['alpha']:g} | {fmt(f['alpha'], f['alpha_se'])} | same | same |"]
+    lines += [
+        f"| Σ_yv | {PAPER['sigma_yv']:g} (N0 1024) | {fmt(f['sigma_yv'], f['sigma_yv_se'])} | {used} | {t:.0f} s |",
+        f"| α | {PAPER['alpha']:g} | {fmt(f['alpha'], f['alpha_se'])} | same | same |",
+    ]
 if ref_f is not None:
     f = force_fits[ref_f]
     lo, hi = brackets.get(ref_f, (math.nan, math.nan))
-    used = f"N0 {ref_f}, {nreal('constant_force', ref_f)} real., {len(cf['stresses'].get(str(ref_f), []))} stresses, t_max {cf['t_max']:g}"
+    n_stresses = len(cf["stresses"].get(str(ref_f), []))
+    used = (
+        f"N0 {ref_f}, {nreal('constant_force', ref_f)} real., {n_stresses} stresses, "
+        f"t_max {cf['t_max']:g}"
+    )
     t = sum(r["cpu_seconds"] for r in force_rows if r["N0"] == ref_f)
-    lines += [f"| Σ_yf | {PAPER['sigma_yf']:g} (N0 1024) | {fmt(f['sigma_yf'], f['sigma_yf_se'])} ({f['sigma_yf_from']}; fit "
-              f"{fmt(f['fit_sigma_yf'], f['fit_sigma_yf_se'])}, half flowing {fmt(f['sigma_half'], f['sigma_half_se'])}; "
-              f"all stopped ≤ {fmt(lo)}, all flowing ≥ {fmt(hi)}) | {used} | {t:.0f} s |",
-              f"| β | {PAPER['beta']:g} | {fmt(f['beta'], f['beta_se'])} | same | same |"]
+    lines += [
+        f"| Σ_yf | {PAPER['sigma_yf']:g} (N0 1024) | {fmt(f['sigma_yf'], f['sigma_yf_se'])} ({f['sigma_yf_from']}; fit "
+        f"{fmt(f['fit_sigma_yf'], f['fit_sigma_yf_se'])}, half flowing {fmt(f['sigma_half'], f['sigma_half_se'])}; "
+        f"all stopped ≤ {fmt(lo)}, all flowing ≥ {fmt(hi)}) | {used} | {t:.0f} s |",
+        f"| β | {PAPER['beta']:g} | {fmt(f['beta'], f['beta_se'])} | same | same |",
+    ]
 elif force_rows:
     n0 = max(r["N0"] for r in force_rows)
     lo, hi = brackets.get(n0, (math.nan, math.nan))
-    lines.append(f"| Σ_yf | {PAPER['sigma_yf']:g} (N0 1024) | fit failed; all stopped ≤ {fmt(lo)}, all flowing ≥ {fmt(hi)} | N0 {n0} | — |")
+    lines.append(
+        f"| Σ_yf | {PAPER['sigma_yf']:g} (N0 1024) | fit failed; all stopped ≤ {fmt(lo)}, "
+        f"all flowing ≥ {fmt(hi)} | N0 {n0} | — |"
+    )
 size_used = f"N0 {', '.join(str(r['N0']) for r in size_rows)}"
 size_cpu = cpu["flow_curve"] + cpu["constant_force"]
 if ff[0] is not None:
-    lines += [f"| Σ_y∞ (from Σ_yf) | {PAPER['sigma_yinf']:g} | {fmt(ff[0][0], ff[1][0])} | {size_used} | {size_cpu:.0f} s |",
-              f"| η_f | {PAPER['eta_f']:g} | {fmt(ff[0][2], ff[1][2])} | same | same |"]
+    lines += [
+        f"| Σ_y∞ (from Σ_yf) | {PAPER['sigma_yinf']:g} | {fmt(ff[0][0], ff[1][0])} | {size_used} | {size_cpu:.0f} s |",
+        f"| η_f | {PAPER['eta_f']:g} | {fmt(ff[0][2], ff[1][2])} | same | same |",
+    ]
 else:
-    lines.append(f"| Σ_y∞, η_f | {PAPER['sigma_yinf']:g}, {PAPER['eta_f']:g} | — (needs Σ_yf at ≥ 4 sizes) | {size_used} | — |")
+    lines.append(
+        f"| Σ_y∞, η_f | {PAPER['sigma_yinf']:g}, {PAPER['eta_f']:g} | — (needs Σ_yf at ≥ 4 sizes) | {size_used} | — |"
+    )
 if fv[0] is not None:
-    lines.append(f"| η_v | {PAPER['eta_v']:g} (N0 > 300) | {fmt(fv[0][2], fv[1][2])} (Σ_y∞ {fmt(fv[0][0], fv[1][0])}) | {size_used} | {size_cpu:.0f} s |")
+    lines.append(
+        f"| η_v | {PAPER['eta_v']:g} (N0 > 300) | {fmt(fv[0][2], fv[1][2])} "
+        f"(Σ_y∞ {fmt(fv[0][0], fv[1][0])}) | {size_used} | {size_cpu:.0f} s |"
+    )
 else:
-    lines.append(f"| η_v | {PAPER['eta_v']:g} (N0 > 300) | — (needs Σ_yv at ≥ 4 sizes) | {size_used} | — |")
-lines.append(f"| u_c/L_y slope against N0 | {PAPER['uc_slope']:g} | {fmt(uc_slope)} | "
-             f"{', '.join(f'N0 {a}: {b:.2e}' for a, b in ucs) or '—'} | {size_cpu:.0f} s |")
+    lines.append(
+        f"| η_v | {PAPER['eta_v']:g} (N0 > 300) | — (needs Σ_yv at ≥ 4 sizes) | {size_used} | — |"
+    )
+lines.append(
+    f"| u_c/L_y slope against N0 | {PAPER['uc_slope']:g} | {fmt(uc_slope)} | "
+    f"{', '.join(f'N0 {a}: {b:.2e}' for a, b in ucs) or '—'} | {size_cpu:.0f} s |"
+)
 for phi, key in ((0.85, "delta_085"), (1.10, "delta_110")):
     for r in over_rows:
         if abs(r["phi"] - phi) < 1e-9:
             paper = f"{PAPER[key]:g}" if r["constraint"] == "constrained" else "none (no overshoot)"
-            lines.append(f"| Δ, φ {phi:g}, {r['constraint']} | {paper} | {fmt(r['delta'], r['delta_se'])} | "
-                         f"N0 {r['N0']}, {r['realizations']} real., γ ≤ {ov['strain']:g} | {r['cpu_seconds']:.0f} s |")
-lines += ["", "## Flow curve", "", "| N0 | u/L_y | realizations | Σ (± SE) | top wall | bottom wall | steady (momentum balance) | CPU s |",
-          "|---:|---:|---:|---:|---:|---:|---:|---:|"]
+            lines.append(
+                f"| Δ, φ {phi:g}, {r['constraint']} | {paper} | {fmt(r['delta'], r['delta_se'])} | "
+                f"N0 {r['N0']}, {r['realizations']} real., γ ≤ {ov['strain']:g} | {r['cpu_seconds']:.0f} s |"
+            )
+lines += [
+    "",
+    "## Flow curve",
+    "",
+    "| N0 | u/L_y | realizations | Σ (± SE) | top wall | bottom wall | steady (momentum balance) | CPU s |",
+    "|---:|---:|---:|---:|---:|---:|---:|---:|",
+]
 for r in flow_rows:
-    lines.append(f"| {r['N0']} | {r['rate']:g} | {r['realizations']} | {fmt(r['sigma'], r['sigma_se'])} | "
-                 f"{fmt(r['top_wall'])} | {fmt(r['bottom_wall'])} | {r['steady']}/{r['realizations']} | {r['cpu_seconds']:.0f} |")
+    lines.append(
+        f"| {r['N0']} | {r['rate']:g} | {r['realizations']} | {fmt(r['sigma'], r['sigma_se'])} | "
+        f"{fmt(r['top_wall'])} | {fmt(r['bottom_wall'])} | {r['steady']}/{r['realizations']} | {r['cpu_seconds']:.0f} |"
+    )
 for n0, f in flow_fits.items():
-    lines.append(f"\nN0 {n0}: Σ_yv = {fmt(f['sigma_yv'], f['sigma_yv_se'])}, A_v = {fmt(f['A_v'], f['A_v_se'])}, "
-                 f"α = {fmt(f['alpha'], f['alpha_se'])}" +
-                 (f" (not steady, left out of the fit: u/L_y = {', '.join(f'{q:g}' for q in f['excluded'])})"
-                  if f["excluded"] else ""))
-lines += ["", "## Constant force", "", "| N0 | Σ | runs | stopped | flowing | undecided | γ_s (± SE) | flowing rate (± SE) | CPU s |",
-          "|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    lines.append(
+        f"\nN0 {n0}: Σ_yv = {fmt(f['sigma_yv'], f['sigma_yv_se'])}, A_v = {fmt(f['A_v'], f['A_v_se'])}, "
+        f"α = {fmt(f['alpha'], f['alpha_se'])}"
+        + (
+            f" (not steady, left out of the fit: u/L_y = {', '.join(f'{q:g}' for q in f['excluded'])})"
+            if f["excluded"]
+            else ""
+        )
+    )
+lines += [
+    "",
+    "## Constant force",
+    "",
+    "| N0 | Σ | runs | stopped | flowing | undecided | γ_s (± SE) | flowing rate (± SE) | CPU s |",
+    "|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+]
 for r in force_rows:
-    lines.append(f"| {r['N0']} | {r['stress']:g} | {r['realizations']} | {r['stopped']} | {r['flowing']} | "
-                 f"{r['undecided']} | {fmt(r['gamma_s'], r['gamma_s_se'])} | {fmt(r['flow_rate'], r['flow_rate_se'])} | {r['cpu_seconds']:.0f} |")
+    lines.append(
+        f"| {r['N0']} | {r['stress']:g} | {r['realizations']} | {r['stopped']} | {r['flowing']} | "
+        f"{r['undecided']} | {fmt(r['gamma_s'], r['gamma_s_se'])} | "
+        f"{fmt(r['flow_rate'], r['flow_rate_se'])} | {r['cpu_seconds']:.0f} |"
+    )
 for n0, f in force_fits.items():
-    lines.append(f"\nN0 {n0}: Σ_yf = {fmt(f['sigma_yf'], f['sigma_yf_se'])} ({f['sigma_yf_from']}); fit Σ_yf = "
-                 f"{fmt(f['fit_sigma_yf'], f['fit_sigma_yf_se'])}, β = {fmt(f['beta'], f['beta_se'])}; half flowing at "
-                 f"{fmt(f['sigma_half'], f['sigma_half_se'])}")
+    lines.append(
+        f"\nN0 {n0}: Σ_yf = {fmt(f['sigma_yf'], f['sigma_yf_se'])} ({f['sigma_yf_from']}); fit Σ_yf = "
+        f"{fmt(f['fit_sigma_yf'], f['fit_sigma_yf_se'])}, β = {fmt(f['beta'], f['beta_se'])}; half flowing at "
+        f"{fmt(f['sigma_half'], f['sigma_half_se'])}"
+    )
 if over_rows:
-    lines += ["", "## Overshoot", "", "| N0 | φ | constraint | realizations | Σ_m | Σ_p | Δ | CPU s |",
-              "|---:|---:|---|---:|---:|---:|---:|---:|"]
+    lines += [
+        "",
+        "## Overshoot",
+        "",
+        "| N0 | φ | constraint | realizations | Σ_m | Σ_p | Δ | CPU s |",
+        "|---:|---:|---|---:|---:|---:|---:|---:|",
+    ]
     for r in over_rows:
-        lines.append(f"| {r['N0']} | {r['phi']:g} | {r['constraint']} | {r['realizations']} | "
-                     f"{fmt(r['sigma_m'], r['sigma_m_se'])} | {fmt(r['sigma_p'], r['sigma_p_se'])} | "
-                     f"{fmt(r['delta'], r['delta_se'])} | {r['cpu_seconds']:.0f} |")
+        lines.append(
+            f"| {r['N0']} | {r['phi']:g} | {r['constraint']} | {r['realizations']} | "
+            f"{fmt(r['sigma_m'], r['sigma_m_se'])} | {fmt(r['sigma_p'], r['sigma_p_se'])} | "
+            f"{fmt(r['delta'], r['delta_se'])} | {r['cpu_seconds']:.0f} |"
+        )
 lines += ["", "Figures: " + ", ".join(sorted(f for f in os.listdir(rep) if f.endswith(".png")))]
 open(os.path.join(rep, "report.md"), "w").write("\n".join(lines) + "\n")
 print("\n".join(lines))

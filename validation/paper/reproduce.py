@@ -38,8 +38,10 @@ def picked(recorded, per_kind, named):
         return [recorded[t] for t in named]
     out = []
     for kind in KINDS:
-        mine = sorted((x for x in recorded.values() if x["kind"] == kind),
-                      key=lambda x: (x["cpu_seconds"], x["task"]))
+        mine = sorted(
+            (x for x in recorded.values() if x["kind"] == kind),
+            key=lambda x: (x["cpu_seconds"], x["task"]),
+        )
         out += mine[:per_kind]
     return out
 
@@ -73,9 +75,10 @@ def rerun(granshear, study, entry, rec, work):
     with open(os.path.join(d, "run.toml"), "w") as f:
         f.write(text)
     pk = os.path.join(d, "packing.data")
-    for cmd in ([granshear, "prepare", os.path.join(d, "packing.toml"), "-o", pk],
-                [granshear, "run", os.path.join(d, "run.toml"), "--from", pk, "-o",
-                 os.path.join(d, "run")]):
+    for cmd in (
+        [granshear, "prepare", os.path.join(d, "packing.toml"), "-o", pk],
+        [granshear, "run", os.path.join(d, "run.toml"), "--from", pk, "-o", os.path.join(d, "run")],
+    ):
         p = subprocess.run(cmd, capture_output=True, text=True)
         if p.returncode != 0:
             last = (p.stderr.strip().splitlines() or ["(nothing on stderr)"])[-1]
@@ -93,10 +96,20 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\nusage:")[0])
     ap.add_argument("records", metavar="RECORDS.jsonl")
     ap.add_argument("--granshear", required=True, help="the granshear binary to check")
-    ap.add_argument("--per-kind", type=int, default=2, metavar="K",
-                    help="the K cheapest recorded runs of each kind (default 2)")
-    ap.add_argument("--task", action="append", default=[], metavar="NAME",
-                    help="rerun this recorded task instead (repeatable)")
+    ap.add_argument(
+        "--per-kind",
+        type=int,
+        default=2,
+        metavar="K",
+        help="the K cheapest recorded runs of each kind (default 2)",
+    )
+    ap.add_argument(
+        "--task",
+        action="append",
+        default=[],
+        metavar="NAME",
+        help="rerun this recorded task instead (repeatable)",
+    )
     ap.add_argument("--work", help="where runs are made (default: a temporary directory)")
     ap.add_argument("--json", metavar="FILE", help="write the verdict as JSON")
     a = ap.parse_args()
@@ -117,8 +130,10 @@ def main():
     verdict = dict(records=a.records, granshear_results_version=version, runs=[])
     stale = sorted({x["results_version"] for x in chosen} - {version})
     if stale:
-        msg = (f"the records are of results version {', '.join(map(str, stale))}; this granshear "
-               f"is version {version}: rerun the study and renew the records")
+        msg = (
+            f"the records are of results version {', '.join(map(str, stale))}; this granshear "
+            f"is version {version}: rerun the study and renew the records"
+        )
         print(f"reproduce.py: FAIL: {msg}")
         verdict.update(passed=False, reason=msg)
     else:
@@ -127,13 +142,18 @@ def main():
         os.makedirs(work, exist_ok=True)
         for rec in chosen:
             diff = rerun(a.granshear, study, entries[rec["task"]], rec, work)
-            print(f"{rec['task']}: " + ("same bits" if not diff else "DIFFERS: " + "; ".join(diff[:3])),
-                  flush=True)
+            print(
+                f"{rec['task']}: "
+                + ("same bits" if not diff else "DIFFERS: " + "; ".join(diff[:3])),
+                flush=True,
+            )
             verdict["runs"].append(dict(task=rec["task"], same=not diff, differences=diff))
         bad = sum(not r["same"] for r in verdict["runs"])
         verdict["passed"] = bad == 0
-        print(f"reproduce.py: {'PASS' if not bad else 'FAIL'}: {len(chosen) - bad} of "
-              f"{len(chosen)} recorded runs reproduced bit for bit")
+        print(
+            f"reproduce.py: {'PASS' if not bad else 'FAIL'}: {len(chosen) - bad} of "
+            f"{len(chosen)} recorded runs reproduced bit for bit"
+        )
     if a.json:
         with open(a.json, "w") as f:
             json.dump(verdict, f, indent=1)

@@ -54,13 +54,25 @@ def allowed_text(row):
 
 
 def table(schema):
-    lines = ["| key | unit | default | allowed | meaning | changes results |",
-             "|---|---|---|---|---|---|"]
+    lines = [
+        "| key | unit | default | allowed | meaning | changes results |",
+        "|---|---|---|---|---|---|",
+    ]
     for row in schema:
-        lines.append("| " + " | ".join([
-            f"`[{row['table']}] {row['key']}`", row["unit"] or "—", cell(default_text(row)),
-            cell(allowed_text(row)), cell(row["meaning"]),
-            "yes" if row["changes_results"] else "no"]) + " |")
+        lines.append(
+            "| "
+            + " | ".join(
+                [
+                    f"`[{row['table']}] {row['key']}`",
+                    row["unit"] or "—",
+                    cell(default_text(row)),
+                    cell(allowed_text(row)),
+                    cell(row["meaning"]),
+                    "yes" if row["changes_results"] else "no",
+                ]
+            )
+            + " |"
+        )
     return lines
 
 
@@ -93,15 +105,23 @@ def find_table(lines, path, header):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("granshear", metavar="GRANSHEAR", help="the granshear binary (its `scene --schema`)")
+    ap.add_argument(
+        "granshear", metavar="GRANSHEAR", help="the granshear binary (its `scene --schema`)"
+    )
     mode = ap.add_mutually_exclusive_group()
-    mode.add_argument("--check", metavar="README.md",
-                      help="exit 1 naming the first row where README.md's table differs")
+    mode.add_argument(
+        "--check",
+        metavar="README.md",
+        help="exit 1 naming the first row where README.md's table differs",
+    )
     mode.add_argument("--write", metavar="README.md", help="replace README.md's table")
     a = ap.parse_args()
+
     def run(*args):
-        return json.loads(subprocess.run([a.granshear, *args], check=True, capture_output=True,
-                                         text=True).stdout)
+        return json.loads(
+            subprocess.run([a.granshear, *args], check=True, capture_output=True, text=True).stdout
+        )
+
     tables = {HEADER: table(run("scene", "--schema")), **output_tables(run("outputs"))}
     path = a.check or a.write
     if not path:
@@ -119,16 +139,21 @@ def main():
             w = want[k] if k < len(want) else "(no row)"
             h = have[k] if k < len(have) else "(no row)"
             if w != h:
-                print(f"readme_tables.py: {path}:{first + k + 1}: the table under '{header}' "
-                      f"differs from the schema:\n  README: {h}\n  schema: {w}\n"
-                      f"regenerate: /usr/bin/python3 validation/schema/readme_tables.py GRANSHEAR "
-                      f"--write {path}", file=sys.stderr)
+                print(
+                    f"readme_tables.py: {path}:{first + k + 1}: the table under '{header}' "
+                    f"differs from the schema:\n  README: {h}\n  schema: {w}\n"
+                    f"regenerate: /usr/bin/python3 validation/schema/readme_tables.py GRANSHEAR "
+                    f"--write {path}",
+                    file=sys.stderr,
+                )
                 sys.exit(1)
     if a.write:
         open(path, "w", encoding="utf-8").write("\n".join(lines))
         return
-    print(f"{path}: {len(tables)} tables match the schemas "
-          f"({sum(len(t) - 2 for t in tables.values())} rows)")
+    print(
+        f"{path}: {len(tables)} tables match the schemas "
+        f"({sum(len(t) - 2 for t in tables.values())} rows)"
+    )
 
 
 if __name__ == "__main__":

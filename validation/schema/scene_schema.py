@@ -19,8 +19,9 @@ class SchemaError(ValueError):
 
 def load_schema(granshear):
     """The schema rows of `granshear scene --schema`, keyed by (table, key)."""
-    out = subprocess.run([granshear, "scene", "--schema"], check=True, capture_output=True,
-                         text=True).stdout
+    out = subprocess.run(
+        [granshear, "scene", "--schema"], check=True, capture_output=True, text=True
+    ).stdout
     return {(row["table"], row["key"]): row for row in json.loads(out)}
 
 
@@ -35,8 +36,11 @@ def check_value(row, value):
         if "one_of" in allowed and value not in allowed["one_of"]:
             return f"= {value!r} is not allowed: {allowed['text']}"
         return None
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or (
-            t == "integer" and not isinstance(value, int)):
+    if (
+        isinstance(value, bool)
+        or not isinstance(value, (int, float))
+        or (t == "integer" and not isinstance(value, int))
+    ):
         return f"must be {'an integer' if t == 'integer' else 'a number'}"
     lo, hi = allowed["min"], allowed["max"]
     below = lo is not None and (value <= lo if allowed["min_open"] else value < lo)

@@ -1,0 +1,244 @@
+"""The paper study's estimators (issue 14 §2), pure functions of the measured numbers: no
+files, no plots, no global state (report.py draws and writes; test_analysis.py checks these on
+synthetic data of known parameters).
+
+Data come per realization: realization r is one packing shared by every rate, stress and run
+made from it, so its points are correlated. A fit takes `groups`, {realization: {parameter:
+value}}, and the bootstrap resamples whole realizations, keeping that correlation.
+Units: stresses Σ in ε/σ², rates u/L_y in 1/τ, strains in L_y."""
+import math
+
+import numpy as np
+from scipy.optimize import curve_fit
+
+BOOT = 300  # bootstrap draws of the report
+
+
+def mean_se(v):
+    """Mean and standard error of v; (nan, nan) for no values, SE nan for one."""
+    v = np.asarray(v, float)
+    if len(v) == 0:
+        return math.nan, math.nan
+    return float(v.mean()), float(v.std(ddof=1) / math.sqrt(len(v))) if len(v) > 1 else math.nan
+
+
+def bootstrap(fitter, groups, rng, draws=BOOT):
+    """(estimate, standard errors) of fitter(groups) -> tuple, errors from refitting `draws`
+    resamplings of the realizations with replacement; (None, None) when the fit fails, errors
+    nan when fewer than 10 resamplings fit."""
+    est = fitter(groups)
+    if est is None:
+        return None, None
+    keys = sorted(groups)
+    got = []
+    for _ in range(draws):
+        pick = [keys[i] for i in rng.integers(0, len(keys), len(keys))]
+        p = fitter({k2: groups[k] for k2, k in enumerate(pick)})
+        if p is not None:
+            got.append(p)
+    err = np.std(np.array(got), axis=0, ddof=1) if len(got) > 10 else np.full(len(est), np.nan)
+    return np.array(est), err
+
+
+# ---- flow curve: Σ(u) = Σ_yv + A_v (u/L_y)^α ----
+def flow_model(x, sy, a, alpha):
+    return sy + a * x**alpha
+
+
+def fit_flow(groups):
+    """(Σ_yv, A_v, α) from {realization: {rate: Σ}}: weighted least squares on the ensemble
+    mean per rate (weights from its standard error); None with fewer than 4 rates or when the
+    fit fails."""
+    rates = sorted({q for g in groups.values() for q in g})
+    if len(rates) < 4:
+        return None
+    means, ses = [], []
+    for q in rates:
+        m, e = mean_se([g[q] for g in groups.values() if q in g])
+        means.append(m)
+        ses.append(e if e > 0 else abs(m) * 0.05)
+    x, y, s = np.array(rates), np.array(means), np.array(ses)
+    p0 = (0.8 * y.min(), (y.max() - y.min()) / x.max() ** 0.6, 0.6)
+    try:
+        p, _ = curve_fit(
+            flow_model,
+            x,
+            y,
+            p0=p0,
+            sigma=s,
+            absolute_sigma=True,
+            bounds=([-1, 0, 0.05], [1, 10, 2]),
+            maxfev=20000,
+        )
+    except (RuntimeError, ValueError):
+        return None
+    return tuple(p)
+
+
+# ---- constant force: Σ = Σ_yf − A_f γ_s^(−β), i.e. γ_s(Σ) = (A_f / (Σ_yf − Σ))^(1/β) ----
+def force_model(gs, sy, a, beta):
+    return sy - a * gs ** (-beta)
+
+
+def log_stop_strain(stress, sy, a, beta):
+    """ln γ_s at applied stress Σ < Σ_yf (the model solved for γ_s)."""
+    return (np.log(a) - np.log(sy - stress)) / beta
+
+
+def fit_force(groups, ceiling):
+    """(Σ_yf, A_f, β) from {realization: {stress: γ_s of a stopped run}}: ln γ_s, the measured
+    quantity, fitted as a function of the controlled Σ, each stress weighted by the standard
+    error of its mean ln γ_s (the median one where a stress has a single run). Σ_yf is bounded
+    by what the runs show: above every stress where a run stopped, at most `ceiling` (the
+    smallest stress where every run flowed; 1 if none). None with fewer than 3 stresses or a
+    failed fit."""
+    stresses = sorted({q for g in groups.values() for q in g})
+    if len(stresses) < 3:
+        return None
+    logs = [np.log([g[q] for g in groups.values() if q in g]) for q in stresses]
+    y = np.array([v.mean() for v in logs])
+    se = np.array([v.std(ddof=1) / math.sqrt(len(v)) if len(v) > 1 else math.nan for v in logs])
+    known = se[np.isfinite(se) & (se > 0)]
+    fill = float(np.median(known)) if len(known) else 0.5
+    se = np.where(np.isfinite(se) & (se > 0), se, fill)
+    x = np.array(stresses)
+    floor = x.max() * (1 + 1e-9)
+    top = max(ceiling, floor * (1 + 1e-6))
+    p0 = (0.5 * (floor + min(top, 2 * floor)), 0.5 * x.max(), 0.2)
+    try:
+        p, _ = curve_fit(
+            log_stop_strain,
+            x,
+            y,
+            p0=p0,
+            sigma=se,
+            absolute_sigma=True,
+            bounds=([floor, 1e-12, 0.01], [top, 1, 5]),
+            maxfev=20000,
+        )
+    except (RuntimeError, ValueError):
+        return None
+    return tuple(p)
+
+
+def half_flowing(groups):
+    """(Σ, grid spacing) where the flowing fraction of the decided runs first reaches 1/2,
+    linear between stresses, from {realization: {stress: verdict}}; None if it never does or
+    at the lowest stress."""
+    stresses = sorted({q for g in groups.values() for q in g})
+    frac = []
+    for q in stresses:
+        v = [g[q] for g in groups.values() if q in g and g[q] != "undecided"]
+        frac.append(sum(x == "flowing" for x in v) / len(v) if v else math.nan)
+    for k in range(1, len(stresses)):
+        a, b = frac[k - 1], frac[k]
+        if a < 0.5 <= b:
+            spacing = stresses[k] - stresses[k - 1]
+            return (stresses[k - 1] + (0.5 - a) / (b - a) * spacing, spacing)
+    return None
+
+
+# ---- size dependence: Σ_y(N0) = Σ_y∞ + B N0^(−η) ----
+def size_model(n, sinf, b, eta):
+    return sinf + b * n ** (-eta)
+
+
+def fit_size(ns, ys, es):
+    """((Σ_y∞, B, η), standard errors) of a weighted fit (errors as absolute σ), or (None,
+    None) with fewer than 4 sizes (three parameters need four to say anything) or a failed
+    fit."""
+    if len(ns) < 4:
+        return None, None
+    try:
+        p, c = curve_fit(
+            size_model,
+            np.array(ns, float),
+            np.array(ys),
+            p0=(min(ys) * 0.8, 0.05, 0.8),
+            sigma=np.array(es),
+            absolute_sigma=True,
+            bounds=([0, 0, 0.05], [1, 100, 5]),
+            maxfev=20000,
+        )
+        return p, np.sqrt(np.diag(c))
+    except (RuntimeError, ValueError):
+        return None, None
+
+
+def chi2(model, p, ns, ys, es):
+    return float(
+        np.sum(((np.asarray(ys) - model(np.asarray(ns, float), *p)) / np.asarray(es)) ** 2)
+    )
+
+
+def compare_asymptotes(f, v):
+    """Σ_yf and Σ_yv against N0, fitted apart (6 parameters) and with one shared Σ_y∞ (5),
+    compared by AIC = χ² + 2k. f, v: (N0s, values, errors). Returns a dict with both fits'
+    parameters, χ², AIC and which model the AIC prefers; None with fewer than 4 sizes each."""
+    apart = [fit_size(*f), fit_size(*v)]
+    if any(p is None for p, _ in apart):
+        return None
+    nf = len(f[0])
+
+    def joint(n, sinf, bf, ef, bv, ev):
+        return np.where(
+            np.arange(len(n)) < nf, size_model(n, sinf, bf, ef), size_model(n, sinf, bv, ev)
+        )
+
+    ns = np.concatenate([f[0], v[0]]).astype(float)
+    ys = np.concatenate([f[1], v[1]])
+    es = np.concatenate([f[2], v[2]])
+    p0 = (
+        min(apart[0][0][0], apart[1][0][0]),
+        apart[0][0][1],
+        apart[0][0][2],
+        apart[1][0][1],
+        apart[1][0][2],
+    )
+    try:
+        ps, cs = curve_fit(
+            joint,
+            ns,
+            ys,
+            p0=p0,
+            sigma=es,
+            absolute_sigma=True,
+            bounds=([0, 0, 0.05, 0, 0.05], [1, 100, 5, 100, 5]),
+            x_scale="jac",
+            maxfev=40000,
+        )
+    except (RuntimeError, ValueError):
+        return None
+    c_apart = chi2(size_model, apart[0][0], *f) + chi2(size_model, apart[1][0], *v)
+    c_shared = float(np.sum(((ys - joint(ns, *ps)) / es) ** 2))
+    aic_apart, aic_shared = c_apart + 12, c_shared + 10
+    return dict(
+        apart=dict(f=apart[0], v=apart[1], chi2=c_apart, aic=aic_apart),
+        shared=dict(p=ps, se=np.sqrt(np.diag(cs)), chi2=c_shared, aic=aic_shared),
+        prefers="shared" if aic_shared <= aic_apart else "apart",
+        difference=(apart[0][0][0] - apart[1][0][0], math.hypot(apart[0][1][0], apart[1][1][0])),
+    )
+
+
+# ---- stress overshoot: Δ = (Σ_m − Σ_p) / Σ_p of the ensemble curve ----
+def overshoot(curves, grid, strain):
+    """(Σ_m, Σ_p, Δ) of realizations' curves (rows, on `grid` of strain 0 ... `strain`): Σ_m
+    the maximum before strain/2 of the ensemble mean smoothed by a running mean over strain/20
+    (tempering the maximum's noise), Σ_p its mean beyond strain/2. The maximum of noise is
+    biased upwards; test_analysis.py measures by how much at the realization counts used."""
+    k = max(1, len(grid) // 20)
+    mean = np.asarray(curves).mean(axis=0)
+    plateau = mean[grid >= 0.5 * strain].mean()
+    smooth = np.convolve(mean, np.ones(k) / k, mode="valid")  # no edge padding
+    centre = grid[k // 2 : k // 2 + len(smooth)]
+    m = smooth[centre < 0.5 * strain].max()
+    return m, plateau, (m - plateau) / plateau
+
+
+def overshoot_se(curves, grid, strain, rng, draws=BOOT):
+    """Bootstrap standard errors of overshoot() over the realizations."""
+    cs = np.asarray(curves)
+    if len(cs) < 2:
+        return [math.nan] * 3
+    boot = [overshoot(cs[rng.integers(0, len(cs), len(cs))], grid, strain) for _ in range(draws)]
+    return np.std(np.array(boot), axis=0, ddof=1)

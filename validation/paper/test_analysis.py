@@ -1,0 +1,180 @@
+#!/usr/bin/python3
+"""The paper study's estimators (analysis.py) on synthetic data of known parameters, with the
+real studies' structure: realization r is one packing whose offset shifts every rate and
+stress made from it (points correlated, resampled jointly), runs scatter about it, constant-
+force runs above a realization's own yield stress flow and are censored as the studies censor
+them. Each estimator must recover its parameters, and over 200 data sets (fixed seeds) its
+stated one-sigma interval must cover the truth 60-76% of the time (68% expected).
+usage: test_analysis.py [-v]  (unittest)"""
+import math
+import os
+import sys
+import unittest
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import analysis as A  # noqa: E402
+
+SETS = 200
+DRAWS = 60  # bootstrap draws per synthetic set (the report uses analysis.BOOT)
+RATES = [1e-2, 3e-3, 1e-3, 3e-4, 1e-4]
+TRUE_FLOW = (2.5e-4, 0.044, 0.7)  # Σ_yv, A_v, α: Σ(1e-2) ≈ 2e-3, as N0 = 256 measures
+
+
+def flow_set(rng, realizations=8, packing=1.5e-5, run=2e-5):
+    """{realization: {rate: Σ}}: a packing offset shared by all rates plus run noise."""
+    g = {}
+    for r in range(realizations):
+        d = rng.normal(0, packing)
+        g[r] = {q: A.flow_model(q, *TRUE_FLOW) + d + rng.normal(0, run) for q in RATES}
+    return g
+
+
+TRUE_FORCE = (4.5e-4, 2.0e-4, 0.25)  # Σ_yf, A_f, β
+STRESSES = [2e-4, 2.5e-4, 3e-4, 3.5e-4, 4e-4, 5e-4]
+
+
+def force_set(rng, realizations=8, spread=0.3):
+    """{realization: {stress: γ_s}} of stopped runs and the ceiling: ln γ_s scatters by
+    `spread` about the model (a packing part shared by the realization's stresses and a run
+    part); a run whose stress is at or above the model's Σ_yf flows (censored: no γ_s)."""
+    g, flowed = {}, set()
+    for r in range(realizations):
+        d = rng.normal(0, spread / math.sqrt(2))
+        for q in STRESSES:
+            if q >= TRUE_FORCE[0]:
+                flowed.add(q)
+                continue
+            ln = A.log_stop_strain(q, *TRUE_FORCE) + d + rng.normal(0, spread / math.sqrt(2))
+            g.setdefault(r, {})[q] = math.exp(ln)
+    return g, min(flowed) if flowed else 1.0
+
+
+def coverage(fitter, make, truth, index, seed):
+    rng = np.random.default_rng(seed)
+    hits = tried = 0
+    for _ in range(SETS):
+        est, se = A.bootstrap(fitter, make(rng), rng, DRAWS)
+        if est is None or not np.isfinite(se[index]):
+            continue
+        tried += 1
+        hits += abs(est[index] - truth) <= se[index]
+    return hits / tried, tried
+
+
+class FlowCurve(unittest.TestCase):
+    def test_recovers_the_parameters(self):
+        rng = np.random.default_rng(1)
+        est, se = A.bootstrap(A.fit_flow, flow_set(rng, 32, 3e-6, 4e-6), rng, 100)
+        for k, truth in enumerate(TRUE_FLOW):
+            self.assertLess(abs(est[k] - truth), 4 * se[k], (k, est[k], se[k], truth))
+
+    def test_fewer_than_four_rates_fit_nothing(self):
+        g = {r: {q: 1e-3 for q in RATES[:3]} for r in range(4)}
+        self.assertIsNone(A.fit_flow(g))
+
+    def test_the_stated_error_of_sigma_yv_covers_the_truth(self):
+        frac, n = coverage(A.fit_flow, flow_set, TRUE_FLOW[0], 0, 2)
+        self.assertGreaterEqual(n, 0.9 * SETS)
+        self.assertTrue(0.60 <= frac <= 0.76, f"Σ_yv covered {frac:.2f} of {n}")
+
+
+class StopStrain(unittest.TestCase):
+    def test_recovers_the_parameters(self):
+        rng = np.random.default_rng(3)
+        g, ceiling = force_set(rng, 64, 0.1)
+        est, se = A.bootstrap(lambda x: A.fit_force(x, ceiling), g, rng, 100)
+        for k, truth in enumerate(TRUE_FORCE):
+            self.assertLess(abs(est[k] - truth), 4 * se[k], (k, est[k], se[k], truth))
+
+    def test_the_stated_error_of_sigma_yf_covers_the_truth(self):
+        def make(rng):
+            g, ceiling = force_set(rng)
+            make.ceiling = ceiling
+            return g
+
+        frac, n = coverage(lambda g: A.fit_force(g, make.ceiling), make, TRUE_FORCE[0], 0, 4)
+        self.assertGreaterEqual(n, 0.9 * SETS)
+        self.assertTrue(0.60 <= frac <= 0.76, f"Σ_yf covered {frac:.2f} of {n}")
+
+
+class HalfFlowing(unittest.TestCase):
+    def test_interpolates_where_half_the_decided_runs_flow(self):
+        g = {0: {1.0: "stopped", 2.0: "flowing", 3.0: "flowing"},
+             1: {1.0: "stopped", 2.0: "stopped", 3.0: "flowing"},
+             2: {1.0: "undecided", 2.0: "flowing", 3.0: "flowing"}}  # fmt: skip
+        # fractions 0, 2/3, 1: half at 1 + (0.5 - 0) / (2/3) = 1.75
+        s, spacing = A.half_flowing(g)
+        self.assertAlmostEqual(s, 1.75)
+        self.assertEqual(spacing, 1.0)
+        self.assertIsNone(A.half_flowing({0: {1.0: "flowing", 2.0: "flowing"}}))
+
+
+class SizeFits(unittest.TestCase):
+    NS = np.array([32, 64, 128, 256, 512, 1024, 2048, 4096], float)
+
+    def sizes(self, rng, sinf, b, eta, rel=0.03):
+        ys = A.size_model(self.NS, sinf, b, eta)
+        es = rel * ys
+        return self.NS, ys + rng.normal(0, es), es
+
+    def test_the_stated_error_of_the_asymptote_covers_the_truth(self):
+        rng = np.random.default_rng(5)
+        hits = n = 0
+        for _ in range(SETS):
+            p, se = A.fit_size(*self.sizes(rng, 1.7e-4, 3e-3, 0.75))
+            if p is None:
+                continue
+            n += 1
+            hits += abs(p[0] - 1.7e-4) <= se[0]
+        self.assertGreaterEqual(n, 0.9 * SETS)
+        self.assertTrue(0.60 <= hits / n <= 0.76, f"Σ_y∞ covered {hits / n:.2f} of {n}")
+
+    def test_aic_prefers_one_asymptote_when_there_is_one_and_two_when_there_are_two(self):
+        # With one asymptote, Δχ² of the shared constraint is χ²(1): above AIC's 2 in 16% of
+        # the sets. So over 50 sets the shared model is preferred in most, not all.
+        rng = np.random.default_rng(6)
+        shared = apart = 0
+        for _ in range(50):
+            one = A.compare_asymptotes(
+                self.sizes(rng, 1.7e-4, 3e-3, 0.75, 0.01), self.sizes(rng, 1.7e-4, 1e-3, 1.1, 0.01)
+            )
+            shared += one["prefers"] == "shared"
+            two = A.compare_asymptotes(
+                self.sizes(rng, 3.0e-4, 3e-3, 0.75, 0.01), self.sizes(rng, 1.5e-4, 1e-3, 1.1, 0.01)
+            )
+            apart += two["prefers"] == "apart"
+        self.assertGreaterEqual(shared, 35)
+        self.assertGreaterEqual(apart, 48)
+
+    def test_three_sizes_fit_nothing(self):
+        self.assertEqual(A.fit_size([32, 64, 128], [1e-3, 8e-4, 6e-4], [1e-5] * 3), (None, None))
+
+
+class Overshoot(unittest.TestCase):
+    GRID = np.linspace(0.0, 1.0, 201)
+
+    def curves(self, rng, delta, n, noise=0.15):
+        """Σ rising to a peak (1 + delta) Σ_p at strain 0.1 and relaxing to Σ_p = 1e-3, each
+        realization with noise of `noise` Σ_p per point."""
+        g = self.GRID
+        base = 1e-3 * (1 - np.exp(-g / 0.02)) * (1 + delta * np.exp(-(((g - 0.1) / 0.05) ** 2)))
+        return base + rng.normal(0, noise * 1e-3, (n, len(g)))
+
+    def test_measures_a_known_overshoot_and_the_bias_of_noise(self):
+        rng = np.random.default_rng(7)
+        # The estimator on the noiseless curve (its running mean lowers the peak a little) is
+        # the reference; noise biases the maximum upwards. At the studies' 64 realizations and
+        # the noise of one run at N0 = 256 (about 15% of Σ_p per sample) the bias must stay
+        # below the 0.03 the issue asks of Δ's error.
+        for delta in (0.0, 0.2):
+            exact = A.overshoot(self.curves(rng, delta, 1, 0.0), self.GRID, 1.0)[2]
+            noisy = [A.overshoot(self.curves(rng, delta, 64), self.GRID, 1.0)[2] for _ in range(50)]
+            bias = np.mean(noisy) - exact
+            self.assertTrue(0.0 <= bias < 0.03, (delta, bias))
+            self.assertAlmostEqual(exact, delta, delta=0.02 + 0.05 * delta)
+
+
+if __name__ == "__main__":
+    unittest.main()
