@@ -50,6 +50,9 @@ mkdir -p "$work/from_records" && cp "$recs" "$work/from_records/"
 $py "$src/validation/paper/report.py" "$work/from_records/records.jsonl" > /dev/null
 diff <(sed 1d "$work/a/report/report.md") <(sed 1d "$work/from_records/report.md") \
   || fail "the report from the records alone differs"
+# Row by row within combined errors (compare_tables.py): a report against itself passes.
+$py "$src/validation/paper/compare_tables.py" "$work/a/report" "$work/from_records" \
+  | grep -q "PASS: .* largest |z| 0.0" || fail "compare_tables.py: a report differs from itself"
 # A slice's records accumulate: records of runs no longer in OUT are kept.
 mkdir -p "$work/slice" && cp "$work/a/study.json" "$work/slice/" && mkdir -p "$work/slice/runs"
 $py "$src/validation/paper/records.py" "$work/slice" "$work/from_records/records.jsonl" \

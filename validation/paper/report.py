@@ -26,6 +26,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import records  # noqa: E402
 from analysis import (  # noqa: E402
     bootstrap,
+    compare_asymptotes,
     fit_flow,
     fit_force,
     fit_size,
@@ -642,6 +643,27 @@ if fv[0] is not None:
 else:
     lines.append(
         f"| η_v | {PAPER['eta_v']:g} (N0 > 300) | — (needs Σ_yv at ≥ 4 sizes) | {size_used} | — |"
+    )
+
+
+def size_data(key):
+    rows = [r for r in size_rows if not math.isnan(r[key])]
+    return (
+        tuple(
+            np.array(v) for v in zip(*[(r["N0"], r[key], max(r[key + "_se"], 1e-9)) for r in rows])
+        )
+        or (np.array([]),) * 3
+    )
+
+
+both = compare_asymptotes(size_data("sigma_yf"), size_data("sigma_yv"))
+if both is not None:
+    d, de = both["difference"]
+    lines.append(
+        f"| Σ_yf − Σ_yv → 0 | yes (one Σ_y∞) | separate asymptotes differ by {fmt(d, de)} "
+        f"({d / de:.1f} SE); AIC prefers {both['prefers']} (shared Σ_y∞ "
+        f"{fmt(both['shared']['p'][0], both['shared']['se'][0])}, ΔAIC "
+        f"{both['apart']['aic'] - both['shared']['aic']:+.1f}) | {size_used} | {size_cpu:.0f} s |"
     )
 lines.append(
     f"| u_c/L_y slope against N0 | {PAPER['uc_slope']:g} | {fmt(uc_slope)} | "
