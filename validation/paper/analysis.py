@@ -225,7 +225,7 @@ def overshoot(curves, grid, strain):
     """(Σ_m, Σ_p, Δ) of realizations' curves (rows, on `grid` of strain 0 ... `strain`): Σ_m
     the maximum before strain/2 of the ensemble mean smoothed by a running mean over strain/20
     (tempering the maximum's noise), Σ_p its mean beyond strain/2. The maximum of noise is
-    biased upwards; test_analysis.py measures by how much at the realization counts used."""
+    biased upwards: overshoot_noise() measures by how much."""
     k = max(1, len(grid) // 20)
     mean = np.asarray(curves).mean(axis=0)
     plateau = mean[grid >= 0.5 * strain].mean()
@@ -233,6 +233,19 @@ def overshoot(curves, grid, strain):
     centre = grid[k // 2 : k // 2 + len(smooth)]
     m = smooth[centre < 0.5 * strain].max()
     return m, plateau, (m - plateau) / plateau
+
+
+def overshoot_noise(curves, grid, strain):
+    """The overshoot noise alone makes, measured where there is none: the same smoothed
+    maximum taken over the plateau (strain/2 ... strain), less the plateau, over the plateau.
+    It estimates overshoot()'s upward bias (test_analysis.py: within 30% on synthetic curves
+    at two noise levels); Δ − this is the bias-corrected overshoot."""
+    k = max(1, len(grid) // 20)
+    mean = np.asarray(curves).mean(axis=0)
+    plateau = mean[grid >= 0.5 * strain].mean()
+    smooth = np.convolve(mean, np.ones(k) / k, mode="valid")
+    centre = grid[k // 2 : k // 2 + len(smooth)]
+    return (smooth[centre >= 0.5 * strain].max() - plateau) / plateau
 
 
 def overshoot_se(curves, grid, strain, rng, draws=BOOT):

@@ -34,6 +34,7 @@ from analysis import (  # noqa: E402
     half_flowing,
     mean_se,
     overshoot,
+    overshoot_noise,
     overshoot_se,
     size_model,
 )
@@ -315,6 +316,7 @@ for n0 in ov["N0"]:
 
             sm, sp, d = overshoot(cs, grid, ov["strain"])
             e = overshoot_se(cs, grid, ov["strain"], rng)
+            noise = overshoot_noise(cs, grid, ov["strain"])
             curves[(n0, phi, tag)] = (
                 cs.mean(axis=0),
                 cs.std(axis=0, ddof=1) / math.sqrt(len(cs)) if len(cs) > 1 else None,
@@ -331,6 +333,8 @@ for n0 in ov["N0"]:
                     sigma_p_se=e[1],
                     delta=d,
                     delta_se=e[2],
+                    delta_noise=noise,
+                    delta_corrected=d - noise,
                     cpu_seconds=sum(x["seconds"] for x in at),
                 )
             )
@@ -674,7 +678,8 @@ for phi, key in ((0.85, "delta_085"), (1.10, "delta_110")):
         if abs(r["phi"] - phi) < 1e-9:
             paper = f"{PAPER[key]:g}" if r["constraint"] == "constrained" else "none (no overshoot)"
             lines.append(
-                f"| Δ, φ {phi:g}, {r['constraint']} | {paper} | {fmt(r['delta'], r['delta_se'])} | "
+                f"| Δ, φ {phi:g}, {r['constraint']} | {paper} | {fmt(r['delta'], r['delta_se'])} "
+                f"(less its noise {fmt(r['delta_noise'])}: {fmt(r['delta_corrected'])}) | "
                 f"N0 {r['N0']}, {r['realizations']} real., γ ≤ {ov['strain']:g} | {r['cpu_seconds']:.0f} s |"
             )
 lines += [
@@ -723,14 +728,19 @@ if over_rows:
         "",
         "## Overshoot",
         "",
-        "| N0 | φ | constraint | realizations | Σ_m | Σ_p | Δ | CPU s |",
-        "|---:|---:|---|---:|---:|---:|---:|---:|",
+        "Δ's noise: the same smoothed maximum taken over the plateau, where there is no "
+        "overshoot (analysis.overshoot_noise: it measures the estimator's upward bias from "
+        "noise, checked on synthetic curves); Δ − noise is the bias-corrected overshoot.",
+        "",
+        "| N0 | φ | constraint | realizations | Σ_m | Σ_p | Δ | Δ's noise | Δ − noise | CPU s |",
+        "|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for r in over_rows:
         lines.append(
             f"| {r['N0']} | {r['phi']:g} | {r['constraint']} | {r['realizations']} | "
             f"{fmt(r['sigma_m'], r['sigma_m_se'])} | {fmt(r['sigma_p'], r['sigma_p_se'])} | "
-            f"{fmt(r['delta'], r['delta_se'])} | {r['cpu_seconds']:.0f} |"
+            f"{fmt(r['delta'], r['delta_se'])} | {fmt(r['delta_noise'])} | "
+            f"{fmt(r['delta_corrected'], r['delta_se'])} | {r['cpu_seconds']:.0f} |"
         )
 lines += ["", "Figures: " + ", ".join(sorted(f for f in os.listdir(rep) if f.endswith(".png")))]
 open(os.path.join(rep, "report.md"), "w").write("\n".join(lines) + "\n")

@@ -175,6 +175,15 @@ class Overshoot(unittest.TestCase):
             self.assertTrue(0.0 <= bias < 0.03, (delta, bias))
             self.assertAlmostEqual(exact, delta, delta=0.02 + 0.05 * delta)
 
+    def test_the_noise_floor_measures_the_bias(self):
+        rng = np.random.default_rng(8)
+        exact = A.overshoot(self.curves(rng, 0.0, 1, 0.0), self.GRID, 1.0)[2]
+        for noise in (0.15, 0.5):
+            sets = [self.curves(rng, 0.0, 64, noise) for _ in range(40)]
+            bias = np.mean([A.overshoot(c, self.GRID, 1.0)[2] - exact for c in sets])
+            floor = np.mean([A.overshoot_noise(c, self.GRID, 1.0) for c in sets])
+            self.assertLess(abs(floor - bias), 0.3 * bias, (noise, bias, floor))
+
 
 if __name__ == "__main__":
     unittest.main()
