@@ -124,12 +124,14 @@ def fit_force(groups, ceiling):
 def half_flowing(groups):
     """(Σ, grid spacing) where the flowing fraction of the decided runs first reaches 1/2,
     linear between stresses, from {realization: {stress: verdict}}; None if it never does or
-    at the lowest stress."""
-    stresses = sorted({q for g in groups.values() for q in g})
-    frac = []
-    for q in stresses:
+    at the lowest stress. A stress where no run was decided is passed over (the interval then
+    spans it)."""
+    stresses, frac = [], []
+    for q in sorted({q for g in groups.values() for q in g}):
         v = [g[q] for g in groups.values() if q in g and g[q] != "undecided"]
-        frac.append(sum(x == "flowing" for x in v) / len(v) if v else math.nan)
+        if v:
+            stresses.append(q)
+            frac.append(sum(x == "flowing" for x in v) / len(v))
     for k in range(1, len(stresses)):
         a, b = frac[k - 1], frac[k]
         if a < 0.5 <= b:

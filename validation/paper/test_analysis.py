@@ -109,6 +109,9 @@ class HalfFlowing(unittest.TestCase):
         self.assertAlmostEqual(s, 1.75)
         self.assertEqual(spacing, 1.0)
         self.assertIsNone(A.half_flowing({0: {1.0: "flowing", 2.0: "flowing"}}))
+        # A stress where every run is undecided lies inside the interval, not across it.
+        g = {r: {1.0: "stopped", 2.0: "undecided", 3.0: "flowing"} for r in range(4)}
+        self.assertEqual(A.half_flowing(g), (2.0, 2.0))
 
 
 class SizeFits(unittest.TestCase):
