@@ -39,15 +39,20 @@ def main():
     if len(rows) < 4:
         sys.exit(f"combine_sizes.py: {len(rows)} sizes; the fits need at least 4")
     sizes = sorted(rows)
-    print("| N0 | Σ_yv | Σ_yf | u_c/L_y |\n|---:|---:|---:|---:|")
+    print("| N0 | Σ_yv | Σ_yf (as reported) | Σ_yf (half flowing) | u_c/L_y |")
+    print("|---:|---:|---:|---:|---:|")
     for n in sizes:
         r = rows[n]
+        half = r.get("sigma_half", math.nan), r.get("sigma_half_se", math.nan)
         print(
             f"| {n} | {r['sigma_yv']:.3e} ± {r['sigma_yv_se']:.1e} | {r['sigma_yf']:.3e} ± "
-            f"{r['sigma_yf_se']:.1e} | {r['u_c']:.2e} |"
+            f"{r['sigma_yf_se']:.1e} | {half[0]:.3e} ± {half[1]:.1e} | {r['u_c']:.2e} |"
         )
     data = {}
-    for key, name in (("sigma_yf", "f"), ("sigma_yv", "v")):
+    named = (("sigma_yf", "f"), ("sigma_half", "f,half"), ("sigma_yv", "v"))
+    for key, name in named:
+        if not all(key in rows[n] for n in sizes):
+            continue  # a size.csv written before the column existed
         use = [n for n in sizes if not math.isnan(rows[n][key])]
         data[name] = (
             np.array(use, float),
@@ -63,7 +68,18 @@ def main():
             f"η_{name} = {p[2]:.3g} ± {s[2]:.2g} (N0 {use[0]}–{use[-1]}, "
             f"χ² = {A.chi2(A.size_model, p, *data[name]):.1f} over {len(use)} sizes)"
         )
-    c = A.compare_asymptotes(data["f"], data["v"])
+    for f_name, what in (("f", "Σ_yf as reported"), ("f,half", "Σ_yf as the half-flowing stress")):
+        if f_name in data:
+            verdict(A.compare_asymptotes(data[f_name], data["v"]), what)
+    uc = [(n, rows[n]["u_c"]) for n in sizes if rows[n]["u_c"] > 0]
+    if len(uc) >= 2:
+        slope = np.polyfit(np.log([a for a, _ in uc]), np.log([b for _, b in uc]), 1)[0]
+        print(f"\nu_c/L_y ~ N0^{slope:.3g} (N0 {uc[0][0]}–{uc[-1][0]})")
+
+
+def verdict(c, what):
+    """The shared-asymptote comparison of Σ_yf (as `what`) with Σ_yv, in words."""
+    print(f"\n### {what} against Σ_yv")
     if c is None:
         print("\nShared Σ_y∞: not fitted (each yield stress needs a fit over at least 4 sizes)")
     else:
@@ -78,10 +94,6 @@ def main():
             f"asymptote{'' if c['prefers'] == 'shared' else 's'} (ΔAIC = "
             f"{ap_['aic'] - sh['aic']:+.1f}, positive favouring the shared one)."
         )
-    uc = [(n, rows[n]["u_c"]) for n in sizes if rows[n]["u_c"] > 0]
-    if len(uc) >= 2:
-        slope = np.polyfit(np.log([a for a, _ in uc]), np.log([b for _, b in uc]), 1)[0]
-        print(f"\nu_c/L_y ~ N0^{slope:.3g} (N0 {uc[0][0]}–{uc[-1][0]})")
 
 
 if __name__ == "__main__":

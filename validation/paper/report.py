@@ -279,6 +279,10 @@ for n0 in sorted(set(flow_fits) | set(force_fits)):
             sigma_yf=f["sigma_yf"] if f else math.nan,
             sigma_yf_se=f["sigma_yf_se"] if f else math.nan,
             u_c=uc,
+            # The half-flowing stress alone: one estimator at every size, for size fits that do
+            # not mix it with the γ_s fit (combine_sizes.py fits both).
+            sigma_half=f["sigma_half"] if f else math.nan,
+            sigma_half_se=f["sigma_half_se"] if f else math.nan,
         )
     )
 fv = fit_size(
