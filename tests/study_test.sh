@@ -71,24 +71,18 @@ k = next(k for k, v in n.items() if isinstance(v, float))
 n[k] = math.nextafter(n[k], math.inf)  # one ulp
 open(sys.argv[2], "w").write("".join(json.dumps(x) + "\n" for x in lines))
 PY
-rc=0
-$py "$src/validation/paper/reproduce.py" "$work/tampered.jsonl" --granshear "$gs" --task "$task" \
-  > "$work/repro.log" || rc=$?
-[ "$rc" = 1 ] && grep -q "$task: DIFFERS: numbers" "$work/repro.log" \
-  || fail "one ulp not caught (exit $rc): $(cat "$work/repro.log")"
+caught() {  # caught WHAT RECORDS GRANSHEAR PATTERN: reproduce.py exits 1 saying PATTERN
+  local rc=0
+  $py "$src/validation/paper/reproduce.py" "$2" --granshear "$3" --task "$task" \
+    > "$work/repro.log" || rc=$?
+  [ "$rc" = 1 ] && grep -q "$4" "$work/repro.log" || fail "$1 not caught (exit $rc): $(cat "$work/repro.log")"
+}
+caught "one ulp" "$work/tampered.jsonl" "$gs" "$task: DIFFERS: numbers"
 printf '#!/usr/bin/env bash\nif [ "$1" = --version ]; then echo "granshear (commit test, results version 99)"; exit 0; fi\nexec "%s" "$@"\n' "$gs" > "$work/granshear_v99"
 chmod +x "$work/granshear_v99"
-rc=0
-$py "$src/validation/paper/reproduce.py" "$recs" --granshear "$work/granshear_v99" --task "$task" \
-  > "$work/repro.log" || rc=$?
-[ "$rc" = 1 ] && grep -q "renew the records" "$work/repro.log" \
-  || fail "another results version not caught (exit $rc): $(cat "$work/repro.log")"
+caught "another results version" "$recs" "$work/granshear_v99" "renew the records"
 sed '2s/"scene_sha256": "[0-9a-f]*"/"scene_sha256": "00"/' "$recs" > "$work/scene.jsonl"
-rc=0
-$py "$src/validation/paper/reproduce.py" "$work/scene.jsonl" --granshear "$gs" --task "$task" \
-  > "$work/repro.log" || rc=$?
-[ "$rc" = 1 ] && grep -q "scene text: SHA-256 recorded 00" "$work/repro.log" \
-  || fail "a changed scene not caught (exit $rc): $(cat "$work/repro.log")"
+caught "a changed scene" "$work/scene.jsonl" "$gs" "scene text: SHA-256 recorded 00"
 # Two sizes are too few for a size fit: combine_sizes.py says so instead of fitting noise.
 if $py "$src/validation/paper/combine_sizes.py" "$work/a/report" 2> "$work/combine.err"; then
   fail "combine_sizes.py fitted 2 sizes"
