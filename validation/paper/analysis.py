@@ -140,6 +140,27 @@ def half_flowing(groups):
     return None
 
 
+# ---- the rate jump: the rate u_c where the flow curve reaches Σ_yf ----
+def rate_jump(joint, how, ceiling):
+    """(u_c,) from {realization: (flow {rate: Σ}, stopped {stress: γ_s}, {stress: verdict})}:
+    Σ_yv(u_c) = Σ_yf on the fitted flow curve, u_c = ((Σ_yf − Σ_yv)/A_v)^(1/α), with Σ_yf
+    from the γ_s fit (how = "fit") or the half-flowing stress. One realization's runs of both
+    protocols start from one packing, so resampling realizations (bootstrap) keeps them
+    together. None when a fit fails or Σ_yf ≤ Σ_yv."""
+    v = fit_flow({r: g[0] for r, g in joint.items() if g[0]})
+    if v is None:
+        return None
+    if how == "fit":
+        f = fit_force({r: g[1] for r, g in joint.items() if g[1]}, ceiling)
+        sy = f[0] if f is not None else None
+    else:
+        h = half_flowing({r: g[2] for r, g in joint.items() if g[2]})
+        sy = h[0] if h is not None else None
+    if sy is None or sy <= v[0]:
+        return None
+    return (((sy - v[0]) / v[1]) ** (1 / v[2]),)
+
+
 # ---- size dependence: Σ_y(N0) = Σ_y∞ + B N0^(−η) ----
 def size_model(n, sinf, b, eta):
     return sinf + b * n ** (-eta)

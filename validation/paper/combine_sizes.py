@@ -71,10 +71,20 @@ def main():
     for f_name, what in (("f", "Σ_yf as reported"), ("f,half", "Σ_yf as the half-flowing stress")):
         if f_name in data:
             verdict(A.compare_asymptotes(data[f_name], data["v"]), what)
-    uc = [(n, rows[n]["u_c"]) for n in sizes if rows[n]["u_c"] > 0]
+    uc = [(n, rows[n]["u_c"], rows[n].get("u_c_se", math.nan)) for n in sizes if rows[n]["u_c"] > 0]
     if len(uc) >= 2:
-        slope = np.polyfit(np.log([a for a, _ in uc]), np.log([b for _, b in uc]), 1)[0]
-        print(f"\nu_c/L_y ~ N0^{slope:.3g} (N0 {uc[0][0]}–{uc[-1][0]})")
+        x, y = np.log([a for a, _, _ in uc]), np.log([b for _, b, _ in uc])
+        rel = np.array([e / b for _, b, e in uc])
+        if len(uc) >= 3 and np.all(np.isfinite(rel) & (rel > 0)):
+            # Weighted by the bootstrap errors of ln u_c (report.py), with the fit's error.
+            p, cov = np.polyfit(x, y, 1, w=1 / rel, cov="unscaled")
+            print(
+                f"\nu_c/L_y ~ N0^({p[0]:.3g} ± {math.sqrt(cov[0][0]):.2g}) (N0 {uc[0][0]}–{uc[-1][0]}, "
+                f"weighted by the errors of ln u_c; unweighted {np.polyfit(x, y, 1)[0]:.3g})"
+            )
+        else:
+            slope = np.polyfit(x, y, 1)[0]
+            print(f"\nu_c/L_y ~ N0^{slope:.3g} (N0 {uc[0][0]}–{uc[-1][0]})")
 
 
 def verdict(c, what):

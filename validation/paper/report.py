@@ -31,6 +31,7 @@ from analysis import (  # noqa: E402
     fit_force,
     fit_size,
     flow_model,
+    rate_jump,
     half_flowing,
     mean_se,
     overshoot,
@@ -129,6 +130,7 @@ def fmt(x, e=None, digits=2):
 
 # ---- flow curve ----
 fc = study["flow_curve"]
+flow_groups, force_groups, verdict_groups, ceilings = {}, {}, {}, {}  # per N0, for u_c
 flow_rows, flow_fits = [], {}
 for n0 in fc["N0"]:
     mine = [x for x in runs["flow_curve"] if x["n0"] == n0]
@@ -162,6 +164,7 @@ for n0 in fc["N0"]:
                 cpu_seconds=sum(x["seconds"] for x in at),
             )
         )
+    flow_groups[n0] = groups
     est, err = bootstrap(fit_flow, groups, rng)
     if est is not None:
         flow_fits[n0] = dict(
@@ -230,6 +233,8 @@ for n0 in cf["N0"]:
     for x in mine:
         verdicts.setdefault(x["r"], {})[x["param"]] = x["num"]["verdict"]
     half, half_se = bootstrap(half_flowing, verdicts, rng)
+    force_groups[n0], verdict_groups[n0] = groups, verdicts
+    ceilings[n0] = min(flowing_all) if flowing_all else 1.0
     if est is not None or half is not None:
         # Its error: the bootstrap's and the grid's (the transition lies somewhere within the
         # bracketing interval: uniform, spacing/√12), in quadrature.
@@ -268,9 +273,22 @@ sizes = sorted(set(flow_fits) & set(force_fits))
 size_rows = []
 for n0 in sorted(set(flow_fits) | set(force_fits)):
     v, f = flow_fits.get(n0), force_fits.get(n0)
-    uc = math.nan
+    uc = uc_se = math.nan
     if v and f and f["sigma_yf"] > v["sigma_yv"]:
         uc = ((f["sigma_yf"] - v["sigma_yv"]) / v["A_v"]) ** (1 / v["alpha"])
+        # Its error: both protocols' realizations resampled together (one packing each).
+        keys = set(flow_groups[n0]) | set(verdict_groups[n0])
+        joint = {
+            r: (
+                flow_groups[n0].get(r, {}),
+                force_groups[n0].get(r, {}),
+                verdict_groups[n0].get(r, {}),
+            )
+            for r in keys
+        }
+        how = "fit" if f["sigma_yf_from"] == "fit" else "half"
+        _, e = bootstrap(lambda j: rate_jump(j, how, ceilings[n0]), joint, rng)
+        uc_se = float(e[0]) if e is not None else math.nan
     size_rows.append(
         dict(
             N0=n0,
@@ -279,6 +297,7 @@ for n0 in sorted(set(flow_fits) | set(force_fits)):
             sigma_yf=f["sigma_yf"] if f else math.nan,
             sigma_yf_se=f["sigma_yf_se"] if f else math.nan,
             u_c=uc,
+            u_c_se=uc_se,
             # The half-flowing stress alone: one estimator at every size, for size fits that do
             # not mix it with the γ_s fit (combine_sizes.py fits both).
             sigma_half=f["sigma_half"] if f else math.nan,
@@ -296,6 +315,7 @@ ff = fit_size(
     [max(r["sigma_yf_se"], 1e-9) for r in size_rows if not math.isnan(r["sigma_yf"])],
 )
 ucs = [(r["N0"], r["u_c"]) for r in size_rows if r["u_c"] > 0]
+uc_errors = {r["N0"]: r["u_c_se"] for r in size_rows if r["u_c"] > 0}
 uc_slope = (
     float(np.polyfit(np.log([a for a, _ in ucs]), np.log([b for _, b in ucs]), 1)[0])
     if len(ucs) >= 2
@@ -532,7 +552,13 @@ if size_rows:
     ns = sorted(r["N0"] for r in size_rows)
     log_axes(a1, "N0 (bulk disks)", "yield stress (ε/σ²)", "Fig. 4: size dependence", 8, False, ns)
     if ucs:
-        a2.plot([a for a, _ in ucs], [b for _, b in ucs], "o-", label="no error: Σ_yf − Σ_yv")
+        a2.errorbar(
+            [a for a, _ in ucs],
+            [b for _, b in ucs],
+            [uc_errors[a] if math.isfinite(uc_errors[a]) else 0 for a, _ in ucs],
+            fmt="o-",
+            label="Σ_yv(u_c) = Σ_yf (bootstrap error)",
+        )
         log_axes(a2, "N0 (bulk disks)", "u_c / L_y (1/τ)", "rate jump", 7, True, ns)
     else:
         empty(a2, "rate jump: no size with Σ_yf > Σ_yv")
@@ -675,7 +701,7 @@ if both is not None:
     )
 lines.append(
     f"| u_c/L_y slope against N0 | {PAPER['uc_slope']:g} | {fmt(uc_slope)} | "
-    f"{', '.join(f'N0 {a}: {b:.2e}' for a, b in ucs) or '—'} | {size_cpu:.0f} s |"
+    f"{', '.join(f'N0 {a}: {fmt(b, uc_errors[a])}' for a, b in ucs) or '—'} | {size_cpu:.0f} s |"
 )
 for phi, key in ((0.85, "delta_085"), (1.10, "delta_110")):
     for r in over_rows:

@@ -99,6 +99,19 @@ class StopStrain(unittest.TestCase):
         self.assertTrue(0.60 <= frac <= 0.76, f"Σ_yf covered {frac:.2f} of {n}")
 
 
+class RateJump(unittest.TestCase):
+    def test_is_where_the_flow_curve_reaches_the_yield_stress(self):
+        # Exact flow curves and verdicts that cross at Σ_yf = 1e-3 (half way, 0.9e-3 → 1.1e-3).
+        flow = {q: A.flow_model(q, *TRUE_FLOW) for q in RATES}
+        verdicts = {0.9e-3: "stopped", 1.1e-3: "flowing"}
+        joint = {r: (dict(flow), {}, dict(verdicts)) for r in range(4)}
+        (uc,) = A.rate_jump(joint, "half", 1.0)
+        want = ((1e-3 - TRUE_FLOW[0]) / TRUE_FLOW[1]) ** (1 / TRUE_FLOW[2])
+        self.assertAlmostEqual(uc / want, 1.0, places=4)
+        below = {r: (dict(flow), {}, {1e-4: "stopped", 2e-4: "flowing"}) for r in range(4)}
+        self.assertIsNone(A.rate_jump(below, "half", 1.0))  # Σ_yf below Σ_yv: no jump
+
+
 class HalfFlowing(unittest.TestCase):
     def test_interpolates_where_half_the_decided_runs_flow(self):
         g = {0: {1.0: "stopped", 2.0: "flowing", 3.0: "flowing"},
