@@ -346,7 +346,6 @@ PackingFile readPacking(TextFile& file, const TypeRoles& roles) {
             if (haveVelocities) at.fail("a second Velocities section");
             haveVelocities = true;
             indexAtoms();
-            at.line = file.line();
             count = nAtoms;
         } else if (name == "Pair" && w.size() == 2 && w[1] == "Coeffs") {
             count = nTypes;
