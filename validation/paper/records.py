@@ -189,7 +189,7 @@ def collect(out, path):
         raise RecordError(f"{out}/study.json has no cache keys: rerun study.py on it first")
     header = header_of(study)
     old = read_records(path)[1] if os.path.exists(path) else {}
-    recs, added, dropped = {}, 0, 0
+    recs, added = {}, 0
     for task in tasks(study):
         rel = task[5]
         entry = keys[rel]

@@ -99,20 +99,8 @@ runs = {"flow_curve": [], "constant_force": [], "overshoot": []}
 expected = {k: 0 for k in runs}
 for kind, n0, phi, r, param, rel, _ in tasks(study):
     expected[kind] += 1
-    x = recorded.get(rel)
-    if x is not None:
-        runs[kind].append(
-            dict(
-                n0=n0,
-                phi=phi,
-                r=r,
-                param=param,
-                rel=rel,
-                num=x["numbers"],
-                curve=x["curve"],
-                seconds=x["cpu_seconds"],
-            )
-        )
+    if rel in recorded:  # the record itself: N0, phi, r, param, numbers, curve, cpu_seconds
+        runs[kind].append(recorded[rel])
 prep = {x["packing_key"]: x.get("packing_seconds") or 0.0 for x in recorded.values()}
 prep_seconds = sum(prep.values())
 commits = sorted({x["commit"] for x in recorded.values()})
@@ -133,24 +121,24 @@ fc = study["flow_curve"]
 flow_groups, force_groups, verdict_groups, ceilings = {}, {}, {}, {}  # per N0, for u_c
 flow_rows, flow_fits = [], {}
 for n0 in fc["N0"]:
-    mine = [x for x in runs["flow_curve"] if x["n0"] == n0]
+    mine = [x for x in runs["flow_curve"] if x["N0"] == n0]
     # Rates where most runs fail the momentum balance (not steady) stay out of the fit.
     unsteady = [
         q
         for q in fc["rates"]
-        if 2 * sum(x["num"]["steady"] for x in mine if x["param"] == q)
+        if 2 * sum(x["numbers"]["steady"] for x in mine if x["param"] == q)
         < sum(1 for x in mine if x["param"] == q)
     ]
     groups = {}
     for x in mine:
         if x["param"] not in unsteady:
-            groups.setdefault(x["r"], {})[x["param"]] = x["num"]["sigma"]
+            groups.setdefault(x["r"], {})[x["param"]] = x["numbers"]["sigma"]
     for rate in fc["rates"]:
         at = [x for x in mine if x["param"] == rate]
-        m, e = mean_se([x["num"]["sigma"] for x in at])
-        steady = sum(x["num"]["steady"] for x in at)
-        top = mean_se([x["num"]["top_wall"] for x in at])[0]
-        bot = mean_se([x["num"]["bottom_wall"] for x in at])[0]
+        m, e = mean_se([x["numbers"]["sigma"] for x in at])
+        steady = sum(x["numbers"]["steady"] for x in at)
+        top = mean_se([x["numbers"]["top_wall"] for x in at])[0]
+        bot = mean_se([x["numbers"]["bottom_wall"] for x in at])[0]
         flow_rows.append(
             dict(
                 N0=n0,
@@ -161,7 +149,7 @@ for n0 in fc["N0"]:
                 top_wall=top,
                 bottom_wall=bot,
                 steady=steady,
-                cpu_seconds=sum(x["seconds"] for x in at),
+                cpu_seconds=sum(x["cpu_seconds"] for x in at),
             )
         )
     flow_groups[n0] = groups
@@ -184,22 +172,22 @@ force_rows, force_fits, brackets = [], {}, {}
 
 def flowing_rate(x):
     """Mean shear rate of a flowing run over its second half (strain per tau; records.py)."""
-    v = x["num"].get("flowing_rate")
+    v = x["numbers"].get("flowing_rate")
     return math.nan if v is None else v
 
 
 for n0 in cf["N0"]:
-    mine = [x for x in runs["constant_force"] if x["n0"] == n0]
+    mine = [x for x in runs["constant_force"] if x["N0"] == n0]
     groups = {}
     stopped_all, flowing_all = [], []
     for stress in cf["stresses"].get(str(n0), []):
         at = [x for x in mine if x["param"] == stress]
-        verdict = [x["num"]["verdict"] for x in at]
-        stopped = [x for x in at if x["num"]["verdict"] == "stopped"]
-        flowing = [x for x in at if x["num"]["verdict"] == "flowing"]
+        verdict = [x["numbers"]["verdict"] for x in at]
+        stopped = [x for x in at if x["numbers"]["verdict"] == "stopped"]
+        flowing = [x for x in at if x["numbers"]["verdict"] == "flowing"]
         for x in stopped:
-            groups.setdefault(x["r"], {})[stress] = x["num"]["strain"]
-        g, ge = mean_se([x["num"]["strain"] for x in stopped])
+            groups.setdefault(x["r"], {})[stress] = x["numbers"]["strain"]
+        g, ge = mean_se([x["numbers"]["strain"] for x in stopped])
         rate, rate_se = mean_se([flowing_rate(x) for x in flowing])
         force_rows.append(
             dict(
@@ -213,7 +201,7 @@ for n0 in cf["N0"]:
                 gamma_s_se=ge,
                 flow_rate=rate,
                 flow_rate_se=rate_se,
-                cpu_seconds=sum(x["seconds"] for x in at),
+                cpu_seconds=sum(x["cpu_seconds"] for x in at),
             )
         )
         if at and len(stopped) == len(at):
@@ -231,7 +219,7 @@ for n0 in cf["N0"]:
     # that needs no γ_s fit; its error by bootstrap over realizations.
     verdicts = {}
     for x in mine:
-        verdicts.setdefault(x["r"], {})[x["param"]] = x["num"]["verdict"]
+        verdicts.setdefault(x["r"], {})[x["param"]] = x["numbers"]["verdict"]
     half, half_se = bootstrap(half_flowing, verdicts, rng)
     force_groups[n0], verdict_groups[n0] = groups, verdicts
     ceilings[n0] = min(flowing_all) if flowing_all else 1.0
@@ -304,16 +292,21 @@ for n0 in sorted(set(flow_fits) | set(force_fits)):
             sigma_half_se=f["sigma_half_se"] if f else math.nan,
         )
     )
-fv = fit_size(
-    [r["N0"] for r in size_rows if not math.isnan(r["sigma_yv"])],
-    [r["sigma_yv"] for r in size_rows if not math.isnan(r["sigma_yv"])],
-    [max(r["sigma_yv_se"], 1e-9) for r in size_rows if not math.isnan(r["sigma_yv"])],
-)
-ff = fit_size(
-    [r["N0"] for r in size_rows if not math.isnan(r["sigma_yf"])],
-    [r["sigma_yf"] for r in size_rows if not math.isnan(r["sigma_yf"])],
-    [max(r["sigma_yf_se"], 1e-9) for r in size_rows if not math.isnan(r["sigma_yf"])],
-)
+
+
+def size_data(key):
+    """(N0s, values, errors) of the sizes where `key` was measured, errors at least 1e-9."""
+    rows = [r for r in size_rows if not math.isnan(r[key])]
+    return (
+        tuple(
+            np.array(v) for v in zip(*[(r["N0"], r[key], max(r[key + "_se"], 1e-9)) for r in rows])
+        )
+        or (np.array([]),) * 3
+    )
+
+
+fv = fit_size(*size_data("sigma_yv"))
+ff = fit_size(*size_data("sigma_yf"))
 ucs = [(r["N0"], r["u_c"]) for r in size_rows if r["u_c"] > 0]
 uc_errors = {r["N0"]: r["u_c_se"] for r in size_rows if r["u_c"] > 0}
 uc_slope = (
@@ -332,7 +325,7 @@ for n0 in ov["N0"]:
             at = [
                 x
                 for x in runs["overshoot"]
-                if x["n0"] == n0 and x["phi"] == phi and x["param"] == tag
+                if x["N0"] == n0 and x["phi"] == phi and x["param"] == tag
             ]
             if not at:
                 continue
@@ -359,7 +352,7 @@ for n0 in ov["N0"]:
                     delta_se=e[2],
                     delta_noise=noise,
                     delta_corrected=d - noise,
-                    cpu_seconds=sum(x["seconds"] for x in at),
+                    cpu_seconds=sum(x["cpu_seconds"] for x in at),
                 )
             )
 
@@ -407,7 +400,7 @@ if fit_rows:  # one table of every fit's parameters, columns the union of theirs
         w.writerows(fit_rows)
 
 # ---- plots in the style of the paper's figures ----
-cpu = {k: sum(x["seconds"] for x in v) for k, v in runs.items()}
+cpu = {k: sum(x["cpu_seconds"] for x in v) for k, v in runs.items()}
 colors = plt.cm.viridis(np.linspace(0, 0.9, max(1, len(fc["N0"]))))
 
 
@@ -487,13 +480,13 @@ if flow_rows:
     log_axes(ax, RATE, STRESS, "Fig. 1: flow curve at constant velocity", legend=7)
     save(fig, "fig1_flow_curve.png")
 if runs["constant_force"]:
-    n0 = max(x["n0"] for x in runs["constant_force"])
+    n0 = max(x["N0"] for x in runs["constant_force"])
     fig, ax = plt.subplots(figsize=(5, 4))
     stresses = cf["stresses"].get(str(n0), [])
     cmap = plt.cm.plasma(np.linspace(0, 0.9, max(1, len(stresses))))
     for c, stress in zip(cmap, stresses):
         for k, x in enumerate(
-            x for x in runs["constant_force"] if x["n0"] == n0 and x["param"] == stress
+            x for x in runs["constant_force"] if x["N0"] == n0 and x["param"] == stress
         ):
             s = x["curve"]
             ax.plot(
@@ -598,7 +591,7 @@ ref_f = 1024 if 1024 in force_fits else (max(force_fits) if force_fits else None
 
 
 def nreal(part, n0):
-    return len({x["r"] for x in runs[part] if x["n0"] == n0})
+    return len({x["r"] for x in runs[part] if x["N0"] == n0})
 
 
 title = os.path.basename(os.path.abspath(args.source if from_runs else out))
@@ -677,16 +670,6 @@ if fv[0] is not None:
 else:
     lines.append(
         f"| η_v | {PAPER['eta_v']:g} (N0 > 300) | — (needs Σ_yv at ≥ 4 sizes) | {size_used} | — |"
-    )
-
-
-def size_data(key):
-    rows = [r for r in size_rows if not math.isnan(r[key])]
-    return (
-        tuple(
-            np.array(v) for v in zip(*[(r["N0"], r[key], max(r[key + "_se"], 1e-9)) for r in rows])
-        )
-        or (np.array([]),) * 3
     )
 
 
