@@ -4,7 +4,8 @@ real studies' structure: realization r is one packing whose offset shifts every 
 stress made from it (points correlated, resampled jointly), runs scatter about it, constant-
 force runs above a realization's own yield stress flow and are censored as the studies censor
 them. Each estimator must recover its parameters, and over 200 data sets (fixed seeds) its
-stated one-sigma interval must cover the truth 60-76% of the time (68% expected).
+stated one-sigma intervals (Σ_yv and α, Σ_yf and β, Σ_y∞ and η) must cover the truth 60-76% of
+the time (68% expected).
 usage: test_analysis.py [-v]  (unittest)"""
 import math
 import os
@@ -51,15 +52,17 @@ def force_set(rng, realizations=8, spread=0.3):
     return g, min(flowed) if flowed else 1.0
 
 
-def coverage(fitter, make, truth, index, seed):
+def coverage(fitter, make, truth, seed):
+    """(fraction of the sets whose stated one-sigma interval covers each parameter's truth,
+    sets whose bootstrap gave errors) over SETS synthetic sets."""
     rng = np.random.default_rng(seed)
-    hits = tried = 0
+    hits, tried = np.zeros(len(truth)), 0
     for _ in range(SETS):
         est, se = A.bootstrap(fitter, make(rng), rng, DRAWS)
-        if est is None or not np.isfinite(se[index]):
+        if est is None or not np.all(np.isfinite(se)):
             continue
         tried += 1
-        hits += abs(est[index] - truth) <= se[index]
+        hits += np.abs(est - np.array(truth)) <= se
     return hits / tried, tried
 
 
@@ -74,10 +77,11 @@ class FlowCurve(unittest.TestCase):
         g = {r: {q: 1e-3 for q in RATES[:3]} for r in range(4)}
         self.assertIsNone(A.fit_flow(g))
 
-    def test_the_stated_error_of_sigma_yv_covers_the_truth(self):
-        frac, n = coverage(A.fit_flow, flow_set, TRUE_FLOW[0], 0, 2)
+    def test_the_stated_errors_of_sigma_yv_and_alpha_cover_the_truth(self):
+        frac, n = coverage(A.fit_flow, flow_set, TRUE_FLOW, 2)
         self.assertGreaterEqual(n, 0.9 * SETS)
-        self.assertTrue(0.60 <= frac <= 0.76, f"Σ_yv covered {frac:.2f} of {n}")
+        for k, name in ((0, "Σ_yv"), (2, "α")):
+            self.assertTrue(0.60 <= frac[k] <= 0.76, f"{name} covered {frac[k]:.2f} of {n}")
 
 
 class StopStrain(unittest.TestCase):
@@ -88,15 +92,16 @@ class StopStrain(unittest.TestCase):
         for k, truth in enumerate(TRUE_FORCE):
             self.assertLess(abs(est[k] - truth), 4 * se[k], (k, est[k], se[k], truth))
 
-    def test_the_stated_error_of_sigma_yf_covers_the_truth(self):
+    def test_the_stated_errors_of_sigma_yf_and_beta_cover_the_truth(self):
         def make(rng):
             g, ceiling = force_set(rng)
             make.ceiling = ceiling
             return g
 
-        frac, n = coverage(lambda g: A.fit_force(g, make.ceiling), make, TRUE_FORCE[0], 0, 4)
+        frac, n = coverage(lambda g: A.fit_force(g, make.ceiling), make, TRUE_FORCE, 4)
         self.assertGreaterEqual(n, 0.9 * SETS)
-        self.assertTrue(0.60 <= frac <= 0.76, f"Σ_yf covered {frac:.2f} of {n}")
+        for k, name in ((0, "Σ_yf"), (2, "β")):
+            self.assertTrue(0.60 <= frac[k] <= 0.76, f"{name} covered {frac[k]:.2f} of {n}")
 
 
 class RateJump(unittest.TestCase):
@@ -135,17 +140,19 @@ class SizeFits(unittest.TestCase):
         es = rel * ys
         return self.NS, ys + rng.normal(0, es), es
 
-    def test_the_stated_error_of_the_asymptote_covers_the_truth(self):
+    def test_the_stated_errors_of_the_asymptote_and_eta_cover_the_truth(self):
         rng = np.random.default_rng(5)
-        hits = n = 0
+        truth = np.array([1.7e-4, 3e-3, 0.75])
+        hits, n = np.zeros(3), 0
         for _ in range(SETS):
-            p, se = A.fit_size(*self.sizes(rng, 1.7e-4, 3e-3, 0.75))
+            p, se = A.fit_size(*self.sizes(rng, *truth))
             if p is None:
                 continue
             n += 1
-            hits += abs(p[0] - 1.7e-4) <= se[0]
+            hits += np.abs(p - truth) <= se
         self.assertGreaterEqual(n, 0.9 * SETS)
-        self.assertTrue(0.60 <= hits / n <= 0.76, f"Σ_y∞ covered {hits / n:.2f} of {n}")
+        for k, name in ((0, "Σ_y∞"), (2, "η")):
+            self.assertTrue(0.60 <= hits[k] / n <= 0.76, f"{name} covered {hits[k] / n:.2f} of {n}")
 
     def test_aic_prefers_one_asymptote_when_there_is_one_and_two_when_there_are_two(self):
         # With one asymptote, Δχ² of the shared constraint is χ²(1): above AIC's 2 in 16% of
