@@ -45,6 +45,22 @@ def flow_model(x, sy, a, alpha):
     return sy + a * x**alpha
 
 
+def steady_groups(points):
+    """({realization: {rate: Σ}}, rates left out) from (realization, rate, Σ, steady) points:
+    a rate where most runs fail the momentum balance (not steady) stays out of the fit (the
+    rates left out are listed fastest first)."""
+    count, good = {}, {}
+    for _, q, _, ok in points:
+        count[q] = count.get(q, 0) + 1
+        good[q] = good.get(q, 0) + bool(ok)
+    left_out = sorted((q for q in count if 2 * good[q] < count[q]), reverse=True)
+    groups = {}
+    for r, q, v, _ in points:
+        if q not in left_out:
+            groups.setdefault(r, {})[q] = v
+    return groups, left_out
+
+
 def fit_flow(groups):
     """(Σ_yv, A_v, α) from {realization: {rate: Σ}}: weighted least squares on the ensemble
     mean per rate (weights from its standard error); None with fewer than 4 rates or when the
@@ -138,6 +154,44 @@ def half_flowing(groups):
             spacing = stresses[k] - stresses[k - 1]
             return (stresses[k - 1] + (0.5 - a) / (b - a) * spacing, spacing)
     return None
+
+
+def force_yield(stopped, verdicts, ceiling, rng, draws=BOOT):
+    """Σ_yf of a constant-force scan, a dict, or None when neither estimate exists. stopped:
+    {realization: {stress: γ_s}}; verdicts: {realization: {stress: verdict}}; ceiling: the
+    smallest stress where every run flowed (1 if none). Both estimates with bootstrap errors:
+    the γ_s fit (fit_sigma_yf, A_f, beta) and the half-flowing stress (sigma_half, its error
+    the bootstrap's and the grid's in quadrature: the transition lies anywhere in the
+    bracketing interval, uniform, spacing/√12). sigma_yf is the fit when it determines Σ_yf to
+    30%, inside its bounds (not pinned to the largest stopped stress or to the ceiling) and
+    with β off its bound, else the half-flowing stress (sigma_yf_from says which)."""
+    est, err = bootstrap(lambda g: fit_force(g, ceiling), stopped, rng, draws)
+    half, half_se = bootstrap(half_flowing, verdicts, rng, draws)
+    if est is None and half is None:
+        return None
+    f = dict(
+        sigma_half=half[0] if half is not None else math.nan,
+        sigma_half_se=math.hypot(half_se[0], half[1] / math.sqrt(12))
+        if half is not None
+        else math.nan,
+        fit_sigma_yf=est[0] if est is not None else math.nan,
+        fit_sigma_yf_se=err[0] if est is not None else math.nan,
+        A_f=est[1] if est is not None else math.nan,
+        beta=est[2] if est is not None else math.nan,
+        beta_se=err[2] if est is not None else math.nan,
+    )
+    floor = max(q for g in stopped.values() for q in g) if stopped else 0.0
+    good = (
+        est is not None
+        and f["fit_sigma_yf_se"] < 0.3 * f["fit_sigma_yf"]
+        and f["beta"] > 0.02
+        and 1.01 * floor < f["fit_sigma_yf"] < 0.99 * ceiling
+    )
+    f["sigma_yf"], f["sigma_yf_se"] = (
+        (f["fit_sigma_yf"], f["fit_sigma_yf_se"]) if good else (f["sigma_half"], f["sigma_half_se"])
+    )
+    f["sigma_yf_from"] = "fit" if good else "half flowing"
+    return f
 
 
 # ---- the rate jump: the rate u_c where the flow curve reaches Σ_yf ----

@@ -16,7 +16,10 @@ task name:
   packing_seconds                      preparing its packing (shared by the runs of one packing)
   numbers                              the summary numbers the report uses, floats as 17 digits
   curve                                what the figures draw (8 digits: not compared bit for bit)
-numbers: flow_curve {sigma, top_wall, bottom_wall, steady}; constant_force {verdict, strain,
+numbers: flow_curve {sigma, top_wall, bottom_wall, steady} and curve {strain, sigma}: the mean Σ
+of the time series' samples in each of 20 equal blocks of the averaging window (strain at the
+block's end; null for a block without samples), so a shorter window's mean is the mean of its
+first blocks (protocol_cost.py); constant_force {verdict, strain,
 flowing_rate (strain per tau over the second half, flowing runs)}; overshoot {} and curve.sigma:
 Sigma on the 201-point grid of strain 0 ... study strain. constant_force curve: (time, strain)
 at up to 60 times spaced evenly in log t.
@@ -42,6 +45,7 @@ from study import tasks  # noqa: E402
 
 GRID_POINTS = 201
 CURVE_TIMES = 60
+WINDOW_BLOCKS = 20
 
 
 class RecordError(Exception):
@@ -118,6 +122,12 @@ def measured(study, kind, j, run_dir):
     """The numbers and curve of a run: what record and reproduction compare."""
     if kind == "flow_curve":
         means = j["means"]
+        fc = study["flow_curve"]
+        s = series(run_dir, ["strain", "sigma"])
+        edges = fc["transient"] + fc["window"] * np.arange(WINDOW_BLOCKS + 1) / WINDOW_BLOCKS
+        block = np.searchsorted(edges, s["strain"], side="right") - 1
+        block[s["strain"] == edges[-1]] = WINDOW_BLOCKS - 1  # the window's last sample
+        blocks = [s["sigma"][block == k] for k in range(WINDOW_BLOCKS)]
         return dict(
             numbers=dict(
                 sigma=means["sigma"]["mean"],
@@ -125,7 +135,10 @@ def measured(study, kind, j, run_dir):
                 bottom_wall=means["bottom_wall_stress"]["mean"],
                 steady=bool(j["momentum_balance"].get("steady")),
             ),
-            curve={},
+            curve=dict(
+                strain=eight(edges[1:]),
+                sigma=[float(f"{v.mean():.8g}") if len(v) else None for v in blocks],
+            ),
         )
     if kind == "constant_force":
         o = j["outcome"]

@@ -15,29 +15,26 @@ import math
 import os
 import sys
 
-import matplotlib
 import numpy as np
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-from matplotlib.ticker import LogFormatterSciNotation, LogLocator, NullFormatter  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import records  # noqa: E402
+from figures import RATE, STRESS, empty, log_axes, plt, resolved  # noqa: E402
+from figures import save as save_in  # noqa: E402
 from analysis import (  # noqa: E402
     bootstrap,
     compare_asymptotes,
     fit_flow,
-    fit_force,
     fit_size,
     flow_model,
+    force_yield,
     rate_jump,
-    half_flowing,
     mean_se,
     overshoot,
     overshoot_noise,
     overshoot_se,
     size_model,
+    steady_groups,
 )
 from study import tasks  # noqa: E402
 
@@ -122,17 +119,9 @@ flow_groups, force_groups, verdict_groups, ceilings = {}, {}, {}, {}  # per N0, 
 flow_rows, flow_fits = [], {}
 for n0 in fc["N0"]:
     mine = [x for x in runs["flow_curve"] if x["N0"] == n0]
-    # Rates where most runs fail the momentum balance (not steady) stay out of the fit.
-    unsteady = [
-        q
-        for q in fc["rates"]
-        if 2 * sum(x["numbers"]["steady"] for x in mine if x["param"] == q)
-        < sum(1 for x in mine if x["param"] == q)
-    ]
-    groups = {}
-    for x in mine:
-        if x["param"] not in unsteady:
-            groups.setdefault(x["r"], {})[x["param"]] = x["numbers"]["sigma"]
+    groups, unsteady = steady_groups(
+        [(x["r"], x["param"], x["numbers"]["sigma"], x["numbers"]["steady"]) for x in mine]
+    )
     for rate in fc["rates"]:
         at = [x for x in mine if x["param"] == rate]
         m, e = mean_se([x["numbers"]["sigma"] for x in at])
@@ -212,47 +201,13 @@ for n0 in cf["N0"]:
         max(stopped_all) if stopped_all else math.nan,
         min(flowing_all) if flowing_all else math.nan,
     )
-    est, err = bootstrap(
-        lambda g: fit_force(g, min(flowing_all) if flowing_all else 1.0), groups, rng
-    )
-    # The stress where half the decided runs flow (linear between stresses), a yield stress
-    # that needs no γ_s fit; its error by bootstrap over realizations.
     verdicts = {}
     for x in mine:
         verdicts.setdefault(x["r"], {})[x["param"]] = x["numbers"]["verdict"]
-    half, half_se = bootstrap(half_flowing, verdicts, rng)
     force_groups[n0], verdict_groups[n0] = groups, verdicts
     ceilings[n0] = min(flowing_all) if flowing_all else 1.0
-    if est is not None or half is not None:
-        # Its error: the bootstrap's and the grid's (the transition lies somewhere within the
-        # bracketing interval: uniform, spacing/√12), in quadrature.
-        f = dict(
-            sigma_half=half[0] if half is not None else math.nan,
-            sigma_half_se=math.hypot(half_se[0], half[1] / math.sqrt(12))
-            if half is not None
-            else math.nan,
-            fit_sigma_yf=est[0] if est is not None else math.nan,
-            fit_sigma_yf_se=err[0] if est is not None else math.nan,
-            A_f=est[1] if est is not None else math.nan,
-            beta=est[2] if est is not None else math.nan,
-            beta_se=err[2] if est is not None else math.nan,
-        )
-        # The fit when it determines Σ_yf to 30%, inside its bounds (not pinned to the largest
-        # stopped stress or to the ceiling) and with β off its bound; else the midpoint.
-        ceiling = min(flowing_all) if flowing_all else 1.0
-        floor = max(q for g in groups.values() for q in g) if groups else 0.0
-        good = (
-            est is not None
-            and f["fit_sigma_yf_se"] < 0.3 * f["fit_sigma_yf"]
-            and f["beta"] > 0.02
-            and 1.01 * floor < f["fit_sigma_yf"] < 0.99 * ceiling
-        )
-        f["sigma_yf"], f["sigma_yf_se"] = (
-            (f["fit_sigma_yf"], f["fit_sigma_yf_se"])
-            if good
-            else (f["sigma_half"], f["sigma_half_se"])
-        )
-        f["sigma_yf_from"] = "fit" if good else "half flowing"
+    f = force_yield(groups, verdicts, ceilings[n0], rng)
+    if f is not None:
         force_fits[n0] = f
 
 
@@ -404,47 +359,8 @@ cpu = {k: sum(x["cpu_seconds"] for x in v) for k, v in runs.items()}
 colors = plt.cm.viridis(np.linspace(0, 0.9, max(1, len(fc["N0"]))))
 
 
-# Axis labels carry their units: stresses in ε/σ², rates u/L_y in 1/τ, time in τ, strain in L_y.
-RATE, STRESS = "u / L_y (1/τ)", "Σ (ε/σ²)"
-
-
-def log_axes(ax, xlabel, ylabel, title, legend=8, ylog=True, xticks=None):
-    """Log axes; x labelled at the decades, or at `xticks` (the sizes N0) when given; y as
-    matplotlib labels a log axis (minor ticks too when it spans less than a decade)."""
-    ax.set_xscale("log")
-    if ylog:
-        ax.set_yscale("log")
-    if xticks is not None:
-        ax.set_xticks(list(xticks), [f"{t:g}" for t in xticks])
-    else:
-        ax.xaxis.set_major_locator(LogLocator(base=10))
-        ax.xaxis.set_major_formatter(LogFormatterSciNotation())
-    ax.xaxis.set_minor_formatter(NullFormatter())
-    if ylog:  # a few minor ticks labelled too when y spans less than two decades
-        ax.yaxis.set_minor_formatter(LogFormatterSciNotation(minor_thresholds=(2, 0.4)))
-    ax.set(xlabel=xlabel, ylabel=ylabel, title=title)
-    if ax.get_legend_handles_labels()[0]:
-        ax.legend(fontsize=legend)
-
-
-def empty(ax, what):
-    """A panel with nothing to draw says so instead of showing empty axes."""
-    ax.text(0.5, 0.5, what, ha="center", va="center", transform=ax.transAxes, fontsize=9, wrap=True)
-    ax.set_xticks([])
-    ax.set_yticks([])
-
-
-def resolved(value, se):
-    """A fitted value worth drawing: finite, with an error below half of it."""
-    return (
-        value is not None and math.isfinite(value) and math.isfinite(se) and se < 0.5 * abs(value)
-    )
-
-
 def save(fig, name):
-    fig.tight_layout()
-    fig.savefig(os.path.join(rep, name), dpi=120)
-    plt.close(fig)
+    save_in(fig, rep, name)
 
 
 def flow_points(ax, n0, color, label):

@@ -16,6 +16,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import analysis as A  # noqa: E402
+import protocol_cost as P  # noqa: E402
 
 SETS = 200
 DRAWS = 60  # bootstrap draws per synthetic set (the report uses analysis.BOOT)
@@ -206,6 +207,63 @@ class Overshoot(unittest.TestCase):
             bias = np.mean([A.overshoot(c, self.GRID, 1.0)[2] - exact for c in sets])
             floor = np.mean([A.overshoot_noise(c, self.GRID, 1.0) for c in sets])
             self.assertLess(abs(floor - bias), 0.3 * bias, (noise, bias, floor))
+
+
+class FlowGroups(unittest.TestCase):
+    def test_a_rate_mostly_unsteady_stays_out(self):
+        pts = [(0, 1e-2, 1.0, False), (1, 1e-2, 1.1, True), (2, 1e-2, 1.2, False)]
+        pts += [(r, 1e-3, 0.5, True) for r in range(3)] + [
+            (0, 1e-4, 0.4, False),
+            (1, 1e-4, 0.4, True),
+        ]
+        g, out = A.steady_groups(pts)
+        self.assertEqual(out, [1e-2])  # 1 of 3 steady; 1e-4 has half steady: kept
+        self.assertEqual(g, {0: {1e-3: 0.5, 1e-4: 0.4}, 1: {1e-3: 0.5, 1e-4: 0.4}, 2: {1e-3: 0.5}})
+
+
+class ProtocolCost(unittest.TestCase):
+    def force_run(self, r, stress, verdict, end, cpu):
+        return dict(kind="constant_force", N0=256, r=r, param=stress, packing_key=f"p{r}",
+                    packing_seconds=1.0, cpu_seconds=cpu, numbers=dict(verdict=verdict, strain=0.1),
+                    curve=dict(time=[1.0, end], strain=[0.0, 0.1]))  # fmt: skip
+
+    def test_a_shorter_t_max_makes_a_later_verdict_undecided_and_costs_in_proportion(self):
+        study = {"study": {"dt": 0.05}, "constant_force": {"t_max": 1e5}}
+        recs = [
+            self.force_run(0, 3e-4, "stopped", 3e4, 30.0),
+            self.force_run(0, 5e-4, "flowing", 5e3, 5.0),
+        ]
+        out, ref = P.force_settings([(study, recs)])
+        self.assertEqual(ref, ("t_max", "t_max 100000"))
+        g, cpu = out[("t_max", "t_max 20000")]
+        self.assertEqual(sorted(g[0]), [(3e-4, "undecided", 0.1), (5e-4, "flowing", 0.1)])
+        self.assertAlmostEqual(cpu, 1.0 + 30.0 * 2e4 / 3e4 + 5.0)
+        g, cpu = out[("t_max", "t_max 100000")]
+        self.assertEqual(sorted(g[0])[0][1], "stopped")
+        self.assertAlmostEqual(cpu, 36.0)
+
+    def test_the_same_runs_shift_by_nothing(self):
+        rng = np.random.default_rng(9)
+        g = flow_set(rng)
+        d, de = P.shift(lambda x: (A.fit_flow(x)[0],), g, g, rng)
+        self.assertEqual((d, de), (0.0, 0.0))
+
+    def test_a_biased_cheap_setting_is_not_recommended(self):
+        def row(knob, setting, cpu, se, shift, shift_se, ref=False, n=8):
+            return dict(quantity="sigma_yv", case="", knob=knob, setting=setting, reference=ref,
+                        realizations=n, cpu_seconds=cpu, estimate=1.0, stat_error=se, shift=shift,
+                        shift_error=shift_se)  # fmt: skip
+
+        rows = [
+            row("realizations", "8 realizations", 100.0, 2e-5, 0.0, 0.0, True),
+            row("window", "window 20", 30.0, 3e-5, 2e-4, 1e-5),  # cheap, biased by 20 errors
+            row("window", "window 50", 55.0, 2.2e-5, 1e-5, 1e-5),  # unbiased, least CPU × err²
+            row("window", "window 100", 100.0, 2e-5, 0.0, 0.0, True),
+        ]
+        rec = P.recommend(rows, "sigma_yv", "")
+        self.assertEqual(rec["choice"], {"window": "window 50"})
+        # one realization's variance 8 (2e-5)², times (2.2/2)² for the window, over 1e-5²
+        self.assertEqual(rec["realizations"], math.ceil(8 * 4 * 1.21 - 1e-9))
 
 
 if __name__ == "__main__":

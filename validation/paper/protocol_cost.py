@@ -1,0 +1,452 @@
+#!/usr/bin/python3
+"""Error against CPU time of the paper's measurements (issue 14): for Σ_yv, Σ_yf and Δ, each
+protocol knob's settings as (CPU seconds, statistical error, systematic shift against the knob's
+reference setting), so a user can pick the cheapest protocol for a target error.
+
+Made from the records of studies that differ in one knob each (studies/protocol256*.toml):
+  window        Σ_yv over the first 20, 50, 100 strains of one set of runs (the blocks of
+                records.py), CPU in proportion to the strain run; reference: the longest.
+  t_max         Σ_yf as it would be with a run stopped at t_max (a verdict reached later is
+                undecided), CPU in proportion; reference: the largest t_max run.
+  dt            the same realizations (one packing each) at each time step; reference: the
+                smallest dt.
+  realizations  the first n realizations; reference: all of them.
+Σ_yf is the half-flowing stress (the estimator of the larger sizes); Δ is the bias-corrected
+overshoot (analysis.overshoot less its noise). A shift's error is the bootstrap's of the
+difference, realizations resampled jointly (the settings share them), so a shift well inside
+its error says the knob's setting is not biased at this precision.
+
+Writes OUT/error_vs_cpu.csv, .md (with the recommended protocol per quantity) and .png.
+usage: protocol_cost.py RECORDS.jsonl... [-o OUT]"""
+import argparse
+import csv
+import math
+import os
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import analysis as A  # noqa: E402
+import records  # noqa: E402
+from figures import plt, save  # noqa: E402
+
+WINDOWS = (20.0, 50.0, 100.0)
+T_MAX = (1e4, 2e4, 5e4, 1e5)
+DRAWS = 300
+# The error a user would aim at, to size the recommended protocol's realizations: about 4% of
+# the yield stresses at N0 256, and the issue's 0.03 for Δ.
+TARGET = {"sigma_yv": 1e-5, "sigma_yf": 2e-5, "delta": 0.03}
+
+
+def load(paths, n0):
+    """[(study, its records of size n0)]."""
+    out = []
+    for p in paths:
+        try:
+            header, recs = records.read_records(p)
+        except records.RecordError as e:
+            sys.exit(f"protocol_cost.py: {e}")
+        out.append((header["study"], [x for x in recs.values() if x["N0"] == n0]))
+    return out
+
+
+def packing_cost(runs):
+    return sum({x["packing_key"]: x.get("packing_seconds") or 0.0 for x in runs}.values())
+
+
+# ---- the three quantities as functions of {realization: its runs' data} ----
+def sigma_yv(groups):
+    """groups {r: [(rate, Σ, steady)]} -> (Σ_yv,) or None."""
+    g, _ = A.steady_groups([(r, q, v, ok) for r, pts in groups.items() for q, v, ok in pts])
+    f = A.fit_flow(g)
+    return None if f is None else (f[0],)
+
+
+def verdict_groups(groups):
+    return {r: {q: v for q, v, _ in pts} for r, pts in groups.items()}
+
+
+def sigma_yf(groups):
+    """groups {r: [(stress, verdict, γ)]} -> (Σ_yf half flowing,) or None."""
+    h = A.half_flowing(verdict_groups(groups))
+    return None if h is None else (h[0],)
+
+
+def delta(groups, grid, strain):
+    cs = np.array([groups[r] for r in sorted(groups)])
+    m, p, d = A.overshoot(cs, grid, strain)
+    return (d - A.overshoot_noise(cs, grid, strain),)
+
+
+def shift(f, a, b, rng):
+    """(f(a) − f(b), its bootstrap error) over the realizations a and b share."""
+    keys = sorted(set(a) & set(b))
+    fa, fb = f({k: a[k] for k in keys}), f({k: b[k] for k in keys})
+    if fa is None or fb is None:
+        return math.nan, math.nan
+    d = []
+    for _ in range(DRAWS):
+        pick = [keys[i] for i in rng.integers(0, len(keys), len(keys))]
+        x = f({j: a[k] for j, k in enumerate(pick)})
+        y = f({j: b[k] for j, k in enumerate(pick)})
+        if x is not None and y is not None:
+            d.append(x[0] - y[0])
+    return fa[0] - fb[0], float(np.std(d, ddof=1)) if len(d) > 10 else math.nan
+
+
+def stat(f, groups, rng, extra=0.0):
+    est, se = A.bootstrap(f, groups, rng, DRAWS)
+    if est is None:
+        return math.nan, math.nan
+    return float(est[0]), math.hypot(float(se[0]), extra)
+
+
+def first(groups, n):
+    return {r: groups[r] for r in sorted(groups)[:n]}
+
+
+# ---- the settings of each knob ----
+def flow_settings(studies):
+    """({(knob, label): (groups, cpu)}, the key of all the first study's runs) of Σ_yv: the
+    window knob from the first study (the reference), dt from every study at its shortest
+    window."""
+    out, reference = {}, None
+    for study, recs in studies:
+        fc, dt = study["flow_curve"], study["study"]["dt"]
+        runs = [x for x in recs if x["kind"] == "flow_curve"]
+        if not runs:
+            continue
+        per = {}
+        for w in WINDOWS:
+            if w > fc["window"] + 1e-9:
+                continue
+            blocks = int(round(records.WINDOW_BLOCKS * w / fc["window"]))
+            share = (fc["transient"] + w) / (fc["transient"] + fc["window"])
+            g = {}
+            for x in runs:
+                b = [v for v in x["curve"]["sigma"][:blocks] if v is not None]
+                g.setdefault(x["r"], []).append(
+                    (x["param"], float(np.mean(b)), x["numbers"]["steady"])
+                )
+            per[w] = (g, share * sum(x["cpu_seconds"] for x in runs) + packing_cost(runs))
+        if study is studies[0][0]:
+            for w, v in per.items():
+                out[("window", f"window {w:g}")] = v
+            reference = ("window", f"window {max(per):g}")
+        out[("dt", f"dt {dt:g}")] = per[min(per)]
+    return out, reference
+
+
+def force_settings(studies):
+    """As flow_settings for Σ_yf: t_max from the first study, dt from every study at its t_max."""
+    out, reference = {}, None
+    for study, recs in studies:
+        dt = study["study"]["dt"]
+        runs = [x for x in recs if x["kind"] == "constant_force"]
+        if not runs:
+            continue
+        t_max = study["constant_force"]["t_max"]
+        for t in T_MAX:
+            if t > t_max * (1 + 1e-9):
+                continue
+            g, cpu = {}, packing_cost(runs)
+            for x in runs:
+                end = x["curve"]["time"][-1] if x["curve"]["time"] else 0.0
+                v = x["numbers"]["verdict"] if end <= t * (1 + 1e-9) else "undecided"
+                g.setdefault(x["r"], []).append((x["param"], v, x["numbers"]["strain"]))
+                cpu += x["cpu_seconds"] * min(1.0, t / end) if end > 0 else x["cpu_seconds"]
+            if t == t_max:
+                out[("dt", f"dt {dt:g}")] = (g, cpu)
+            if study is studies[0][0]:
+                out[("t_max", f"t_max {t:g}")] = (g, cpu)
+                reference = ("t_max", f"t_max {t:g}")
+    return out, reference
+
+
+def overshoot_settings(studies, combo):
+    """({("dt", label): (groups, cpu)}, the first study's key) of Δ in one (φ, constraint)."""
+    out, reference = {}, None
+    for study, recs in studies:
+        dt = study["study"]["dt"]
+        runs = [
+            x
+            for x in recs
+            if x["kind"] == "overshoot"
+            and abs(x["phi"] - combo[0]) < 1e-9
+            and x["param"] == combo[1]
+        ]
+        if runs:
+            g = {x["r"]: np.array(x["curve"]["sigma"]) for x in runs}
+            out[("dt", f"dt {dt:g}")] = (
+                g,
+                sum(x["cpu_seconds"] for x in runs) + packing_cost(runs),
+            )
+            reference = reference or ("dt", f"dt {dt:g}")
+    return out, reference
+
+
+def with_realizations(settings, reference, counts):
+    """Adds the realizations knob: the first n realizations of the reference setting (n ≥ 4:
+    a bootstrap over fewer says little about its own error)."""
+    g, cpu = settings[reference]
+    total = len(g)
+    for n in counts:
+        if n <= total:
+            settings[("realizations", f"{n} realizations")] = (first(g, n), cpu * n / total)
+    return settings
+
+
+def knob_rows(quantity, case, f, settings, rng, grid_error=None):
+    """Rows: each setting's estimate, statistical error, CPU and shift against its knob's
+    reference (the longest window, the largest t_max, the smallest dt, all realizations)."""
+    rows = []
+    for knob in ("realizations", "window", "t_max", "dt"):
+        mine = {label: v for (k, label), v in settings.items() if k == knob}
+        if len(mine) < 2:
+            continue
+
+        def value(label):
+            return float(label.split()[-1] if knob != "realizations" else label.split()[0])
+
+        ref = (min if knob == "dt" else max)(mine, key=value)
+        for label in sorted(mine, key=value):
+            g, cpu = mine[label]
+            extra = grid_error(g) if grid_error else 0.0
+            est, se = stat(f, g, rng, extra)
+            if knob == "realizations":
+                # Nested subsets: the difference's variance is the subset's less the whole's.
+                ref_est, ref_se = stat(f, mine[ref][0], rng, extra)
+                d, de = est - ref_est, math.sqrt(max(se**2 - ref_se**2, 0.0))
+            else:
+                d, de = shift(f, g, mine[ref][0], rng)
+            rows.append(
+                dict(
+                    quantity=quantity,
+                    case=case,
+                    knob=knob,
+                    setting=label,
+                    reference=label == ref,
+                    realizations=len(g),
+                    cpu_seconds=cpu,
+                    estimate=est,
+                    stat_error=se,
+                    shift=0.0 if label == ref else d,
+                    shift_error=0.0 if label == ref else de,
+                )
+            )
+    return rows
+
+
+def grid_error_of(groups):
+    h = A.half_flowing(verdict_groups(groups))
+    return h[1] / math.sqrt(12) if h is not None else 0.0
+
+
+def recommend(rows, quantity, case):
+    """The protocol that reaches TARGET for the least CPU, as this data predicts it: on each knob
+    the unbiased setting (the reference, or a shift within 2 of its errors) of least CPU × error²
+    (the CPU to reach a given error scales so with the realizations), and the realizations
+    count that brings the error to TARGET. Returns None without the reference's error."""
+    mine = [
+        r
+        for r in rows
+        if r["quantity"] == quantity and r["case"] == case and math.isfinite(r["stat_error"])
+    ]
+    base = [r for r in mine if r["knob"] == "realizations" and r["reference"]]
+    if not base:
+        return None
+    b = base[0]
+    cost = b["cpu_seconds"] * b["stat_error"] ** 2
+    var = b["stat_error"] ** 2 * b["realizations"]  # one realization's variance
+    choice = {}
+    for knob in ("window", "t_max", "dt"):
+        k = [r for r in mine if r["knob"] == knob]
+        if not k:
+            continue
+        ref = next(r for r in k if r["reference"])
+        ok = [
+            r
+            for r in k
+            if r["reference"]
+            or (math.isfinite(r["shift_error"]) and abs(r["shift"]) <= 2 * r["shift_error"])
+        ]
+        best = min(ok, key=lambda r: r["cpu_seconds"] * r["stat_error"] ** 2)
+        choice[knob] = best["setting"]
+        cost *= (
+            best["cpu_seconds"]
+            * best["stat_error"] ** 2
+            / (ref["cpu_seconds"] * ref["stat_error"] ** 2)
+        )
+        var *= (best["stat_error"] / ref["stat_error"]) ** 2
+    target = TARGET[quantity]
+    return dict(
+        choice=choice,
+        realizations=max(1, math.ceil(var / target**2)),
+        cpu_seconds=cost / target**2,
+        target=target,
+    )
+
+
+NAMES = {"sigma_yv": "Σ_yv", "sigma_yf": "Σ_yf (half flowing)", "delta": "Δ − noise"}
+
+
+def panels(rows):
+    return list(dict.fromkeys((r["quantity"], r["case"]) for r in rows))
+
+
+def title(q, case):
+    return f"{NAMES[q]}{', ' + case if case else ''}"
+
+
+def plot(rows, out):
+    ps = panels(rows)
+    cols = min(3, len(ps))
+    fig, axes = plt.subplots(
+        math.ceil(len(ps) / cols), cols, figsize=(4.8 * cols, 4.2 * math.ceil(len(ps) / cols))
+    )
+    axes = np.atleast_1d(axes).ravel()
+    colors = {"realizations": "C0", "window": "C1", "t_max": "C2", "dt": "C3"}
+    for ax, (q, case) in zip(axes, ps):
+        for knob, c in colors.items():
+            k = [r for r in rows if (r["quantity"], r["case"], r["knob"]) == (q, case, knob)]
+            if not k:
+                continue
+            x = [r["cpu_seconds"] for r in k]
+            ax.plot(x, [r["stat_error"] for r in k], "o-", color=c, label=f"{knob}: statistical")
+            ax.errorbar(
+                x,
+                [abs(r["shift"]) for r in k],
+                [r["shift_error"] for r in k],
+                fmt="s:",
+                color=c,
+                mfc="none",
+                label=f"{knob}: |shift| from its reference",
+            )
+            for r in k:
+                ax.annotate(r["setting"], (r["cpu_seconds"], r["stat_error"]), fontsize=6)
+            if knob == "realizations":  # the error of n realizations, 1/√n from the reference
+                ref = next(r for r in k if r["reference"])
+                n = np.geomspace(1, 4 * ref["realizations"], 20)
+                ax.plot(
+                    ref["cpu_seconds"] * n / ref["realizations"],
+                    ref["stat_error"] * np.sqrt(ref["realizations"] / n),
+                    "-",
+                    color=c,
+                    lw=0.6,
+                    alpha=0.6,
+                    label="∝ 1/√realizations",
+                )
+        ax.set_xscale("log")
+        unit = "" if q == "delta" else " (ε/σ²)"
+        ax.set(xlabel="CPU time (s)", ylabel=f"error{unit}", title=f"{title(q, case)}, N0 256")
+        ax.set_ylim(bottom=0)
+        ax.legend(fontsize=5)
+    for ax in axes[len(ps) :]:
+        ax.axis("off")
+    save(fig, out, "error_vs_cpu.png")
+
+
+def fmt(x, digits=2):
+    return "—" if x is None or not math.isfinite(x) else f"{x:.{digits}e}"
+
+
+def write_md(rows, studies, paths, out):
+    lines = [
+        "# Error against CPU time of Σ_yv, Σ_yf and Δ at N0 256",
+        "",
+        "Made by protocol_cost.py from the records "
+        + ", ".join(os.path.relpath(p, out) for p in paths)
+        + f" (granshear commit{'s' if len(commits(studies)) > 1 else ''} "
+        f"{', '.join(commits(studies))}). CPU time: the run loops and packings of the runs an "
+        "estimate uses (a shorter window or t_max: in proportion to the strain or time run).",
+        "",
+        "Each knob is varied alone from its reference (the longest window, the largest t_max, "
+        "the smallest dt, all realizations); the statistical error is the bootstrap's over "
+        "realizations, the shift the estimate's change from the reference with the bootstrap "
+        "error of that difference (realizations resampled jointly).",
+        "",
+    ]
+    for q, case in panels(rows):
+        lines += [
+            f"## {title(q, case)}",
+            "",
+            "| knob | setting | realizations | CPU s | estimate | statistical error | shift from reference |",
+            "|---|---|---:|---:|---:|---:|---:|",
+        ]
+        for r in rows:
+            if (r["quantity"], r["case"]) == (q, case):
+                sh = (
+                    "reference"
+                    if r["reference"]
+                    else f"{fmt(r['shift'])} ± {fmt(r['shift_error'], 1)}"
+                )
+                lines.append(
+                    f"| {r['knob']} | {r['setting']} | {r['realizations']} | {r['cpu_seconds']:.0f} | "
+                    f"{fmt(r['estimate'], 3)} | {fmt(r['stat_error'])} | {sh} |"
+                )
+        rec = recommend(rows, q, case)
+        if rec:
+            lines += [
+                "",
+                f"Recommended for an error of {rec['target']:g}: "
+                + "".join(f"{c}, " for c in rec["choice"].values())
+                + f"{rec['realizations']} realizations: about {rec['cpu_seconds']:.0f} CPU s at N0 256 "
+                "(on each knob the unbiased setting of least CPU × error²; unbiased: the reference, "
+                "or a shift within 2 of its errors).",
+            ]
+        lines.append("")
+    lines.append(
+        "Figure: error_vs_cpu.png (filled: statistical error; open: |shift| from the knob's reference)."
+    )
+    with open(os.path.join(out, "error_vs_cpu.md"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
+def commits(studies):
+    return sorted({x["commit"] for _, recs in studies for x in recs})
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\nusage:")[0])
+    ap.add_argument("records", nargs="+", metavar="RECORDS.jsonl")
+    ap.add_argument("-o", "--out", help="where to write (default: the first records' directory)")
+    ap.add_argument("--N0", type=int, default=256, help="the size compared (default 256)")
+    a = ap.parse_args()
+    out = a.out or os.path.dirname(os.path.abspath(a.records[0]))
+    if not os.path.isdir(out):
+        sys.exit(f"protocol_cost.py: --out {out}: not a directory")
+    studies = load(a.records, a.N0)
+    rng = np.random.default_rng(2024)
+    rows = []
+    fs, ref = flow_settings(studies)
+    if fs:
+        fs = with_realizations(fs, ref, (4, 8))
+        rows += knob_rows("sigma_yv", "", sigma_yv, fs, rng)
+    ks, ref = force_settings(studies)
+    if ks:
+        ks = with_realizations(ks, ref, (4, 8))
+        rows += knob_rows("sigma_yf", "", sigma_yf, ks, rng, grid_error_of)
+    ov = studies[0][0]["overshoot"]
+    grid = np.linspace(0.0, ov["strain"], records.GRID_POINTS)
+    combos = sorted(
+        {(x["phi"], x["param"]) for _, recs in studies for x in recs if x["kind"] == "overshoot"}
+    )
+    for phi, tag in combos:
+        os_ = with_realizations(*overshoot_settings(studies, (phi, tag)), (8, 16, 32, 64))
+        rows += knob_rows(
+            "delta", f"φ {phi:g} {tag}", lambda g: delta(g, grid, ov["strain"]), os_, rng
+        )
+    if not rows:
+        sys.exit("protocol_cost.py: the records hold no runs to compare")
+    with open(os.path.join(out, "error_vs_cpu.csv"), "w") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    plot(rows, out)
+    write_md(rows, studies, a.records, out)
+    print(open(os.path.join(out, "error_vs_cpu.md")).read())
+
+
+if __name__ == "__main__":
+    main()
