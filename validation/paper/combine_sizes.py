@@ -68,6 +68,18 @@ def main():
             f"η_{name} = {p[2]:.3g} ± {s[2]:.2g} (N0 {use[0]}–{use[-1]}, "
             f"χ² = {A.chi2(A.size_model, p, *data[name]):.1f} over {len(use)} sizes)"
         )
+        # The paper fits η over N0 > 300; with fewer than 4 such sizes, over the 4 largest.
+        large = [k for k, n in enumerate(use) if n > 300]
+        large = large if len(large) >= 4 else list(range(len(use)))[-4:]
+        if len(large) < len(use):
+            sub = tuple(v[large] for v in data[name])
+            q, e = A.fit_size(*sub)
+            if q is not None:
+                print(
+                    f"\nΣ_y{name} over the largest sizes (N0 {use[large[0]]}–{use[-1]}): Σ_y∞ = "
+                    f"{q[0]:.3e} ± {e[0]:.1e}, η_{name} = {q[2]:.3g} ± {e[2]:.2g} "
+                    f"(χ² = {A.chi2(A.size_model, q, *sub):.1f} over {len(large)} sizes)"
+                )
     for f_name, what in (("f", "Σ_yf as reported"), ("f,half", "Σ_yf as the half-flowing stress")):
         if f_name in data:
             verdict(A.compare_asymptotes(data[f_name], data["v"]), what)

@@ -30,6 +30,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import analysis as A  # noqa: E402
 import records  # noqa: E402
 from figures import plt, save  # noqa: E402
+from study import transient_of  # noqa: E402
 
 WINDOWS = (20.0, 50.0, 100.0)
 T_MAX = (1e4, 2e4, 5e4, 1e5)
@@ -122,14 +123,18 @@ def flow_settings(studies):
             if w > fc["window"] + 1e-9:
                 continue
             blocks = int(round(records.WINDOW_BLOCKS * w / fc["window"]))
-            share = (fc["transient"] + w) / (fc["transient"] + fc["window"])
+
+            def share(x):  # the part of run x's strain a window w needs
+                t = transient_of(fc, x["param"])
+                return (t + w) / (t + fc["window"])
+
             g = {}
             for x in runs:
                 b = [v for v in x["curve"]["sigma"][:blocks] if v is not None]
                 g.setdefault(x["r"], []).append(
                     (x["param"], float(np.mean(b)), x["numbers"]["steady"])
                 )
-            per[w] = (g, share * sum(x["cpu_seconds"] for x in runs) + packing_cost(runs))
+            per[w] = (g, sum(share(x) * x["cpu_seconds"] for x in runs) + packing_cost(runs))
         if study is studies[0][0]:
             for w, v in per.items():
                 out[("window", f"window {w:g}")] = v

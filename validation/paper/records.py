@@ -124,7 +124,8 @@ def measured(study, kind, j, run_dir):
         means = j["means"]
         fc = study["flow_curve"]
         s = series(run_dir, ["strain", "sigma"])
-        edges = fc["transient"] + fc["window"] * np.arange(WINDOW_BLOCKS + 1) / WINDOW_BLOCKS
+        start = j["scene"]["run"]["average_from"]  # the run's transient
+        edges = start + fc["window"] * np.arange(WINDOW_BLOCKS + 1) / WINDOW_BLOCKS
         block = np.searchsorted(edges, s["strain"], side="right") - 1
         block[s["strain"] == edges[-1]] = WINDOW_BLOCKS - 1  # the window's last sample
         blocks = [s["sigma"][block == k] for k in range(WINDOW_BLOCKS)]

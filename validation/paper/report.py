@@ -525,11 +525,32 @@ lines = [
     f"{cpu['flow_curve']:.0f} s, constant force {cpu['constant_force']:.0f} s, overshoot "
     f"{cpu['overshoot']:.0f} s; packings {prep_seconds:.0f} s.",
     "",
-    f"Windows: flow curve transient strain {fc['transient']:g}, window strain {fc['window']:g}; "
-    f"constant force: stopped = strain advanced < {cf['stop_strain']:g} over {cf['stop_window']:g} τ, "
-    f"flowing = strain {cf['flow_strain']:g}, undecided at t_max = {cf['t_max']:g} τ; overshoot: "
-    f"u/L_y = {ov['rate']:g} to strain {ov['strain']:g}, Σ_m = max of the ensemble curve "
-    f"(running mean over strain {ov['strain'] / 20:g}) before strain {ov['strain'] / 2:g}, Σ_p = its mean beyond.",
+    "Windows: "
+    + "; ".join(
+        part
+        for part, there in (
+            (
+                f"flow curve transient strain {fc['transient']:g}"
+                + "".join(f" ({v:g} at u/L_y = {k})" for k, v in fc.get("transient_at", {}).items())
+                + f", window strain {fc['window']:g}",
+                expected["flow_curve"],
+            ),
+            (
+                f"constant force: stopped = strain advanced < {cf['stop_strain']:g} over "
+                f"{cf['stop_window']:g} τ, flowing = strain {cf['flow_strain']:g}, undecided at "
+                f"t_max = {cf['t_max']:g} τ",
+                expected["constant_force"],
+            ),
+            (
+                f"overshoot: u/L_y = {ov['rate']:g} to strain {ov['strain']:g}, Σ_m = max of the "
+                f"ensemble curve (running mean over strain {ov['strain'] / 20:g}) before strain "
+                f"{ov['strain'] / 2:g}, Σ_p = its mean beyond",
+                expected["overshoot"],
+            ),
+        )
+        if there
+    )
+    + ".",
     "",
     "| quantity | paper | granshear (± error) | N0, realizations, strains used | CPU time |",
     "|---|---:|---:|---|---:|",
@@ -569,39 +590,41 @@ elif force_rows:
     )
 size_used = f"N0 {', '.join(str(r['N0']) for r in size_rows)}"
 size_cpu = cpu["flow_curve"] + cpu["constant_force"]
-if ff[0] is not None:
-    lines += [
-        f"| Σ_y∞ (from Σ_yf) | {PAPER['sigma_yinf']:g} | {fmt(ff[0][0], ff[1][0])} | {size_used} | {size_cpu:.0f} s |",
-        f"| η_f | {PAPER['eta_f']:g} | {fmt(ff[0][2], ff[1][2])} | same | same |",
-    ]
-else:
-    lines.append(
-        f"| Σ_y∞, η_f | {PAPER['sigma_yinf']:g}, {PAPER['eta_f']:g} | — (needs Σ_yf at ≥ 4 sizes) | {size_used} | — |"
-    )
-if fv[0] is not None:
-    lines.append(
-        f"| η_v | {PAPER['eta_v']:g} (N0 > 300) | {fmt(fv[0][2], fv[1][2])} "
-        f"(Σ_y∞ {fmt(fv[0][0], fv[1][0])}) | {size_used} | {size_cpu:.0f} s |"
-    )
-else:
-    lines.append(
-        f"| η_v | {PAPER['eta_v']:g} (N0 > 300) | — (needs Σ_yv at ≥ 4 sizes) | {size_used} | — |"
-    )
+if size_rows:  # no size rows for a study without flow curve or constant force
+    if ff[0] is not None:
+        lines += [
+            f"| Σ_y∞ (from Σ_yf) | {PAPER['sigma_yinf']:g} | {fmt(ff[0][0], ff[1][0])} | "
+            f"{size_used} | {size_cpu:.0f} s |",
+            f"| η_f | {PAPER['eta_f']:g} | {fmt(ff[0][2], ff[1][2])} | same | same |",
+        ]
+    else:
+        lines.append(
+            f"| Σ_y∞, η_f | {PAPER['sigma_yinf']:g}, {PAPER['eta_f']:g} | — (needs Σ_yf at ≥ 4 "
+            f"sizes) | {size_used} | — |"
+        )
+    if fv[0] is not None:
+        lines.append(
+            f"| η_v | {PAPER['eta_v']:g} (N0 > 300) | {fmt(fv[0][2], fv[1][2])} "
+            f"(Σ_y∞ {fmt(fv[0][0], fv[1][0])}) | {size_used} | {size_cpu:.0f} s |"
+        )
+    else:
+        lines.append(
+            f"| η_v | {PAPER['eta_v']:g} (N0 > 300) | — (needs Σ_yv at ≥ 4 sizes) | {size_used} | — |"
+        )
 
-
-both = compare_asymptotes(size_data("sigma_yf"), size_data("sigma_yv"))
-if both is not None:
-    d, de = both["difference"]
+    both = compare_asymptotes(size_data("sigma_yf"), size_data("sigma_yv"))
+    if both is not None:
+        d, de = both["difference"]
+        lines.append(
+            f"| Σ_yf − Σ_yv → 0 | yes (one Σ_y∞) | separate asymptotes differ by {fmt(d, de)} "
+            f"({d / de:.1f} SE); AIC prefers {both['prefers']} (shared Σ_y∞ "
+            f"{fmt(both['shared']['p'][0], both['shared']['se'][0])}, ΔAIC "
+            f"{both['apart']['aic'] - both['shared']['aic']:+.1f}) | {size_used} | {size_cpu:.0f} s |"
+        )
     lines.append(
-        f"| Σ_yf − Σ_yv → 0 | yes (one Σ_y∞) | separate asymptotes differ by {fmt(d, de)} "
-        f"({d / de:.1f} SE); AIC prefers {both['prefers']} (shared Σ_y∞ "
-        f"{fmt(both['shared']['p'][0], both['shared']['se'][0])}, ΔAIC "
-        f"{both['apart']['aic'] - both['shared']['aic']:+.1f}) | {size_used} | {size_cpu:.0f} s |"
+        f"| u_c/L_y slope against N0 | {PAPER['uc_slope']:g} | {fmt(uc_slope)} | "
+        f"{', '.join(f'N0 {a}: {fmt(b, uc_errors[a])}' for a, b in ucs) or '—'} | {size_cpu:.0f} s |"
     )
-lines.append(
-    f"| u_c/L_y slope against N0 | {PAPER['uc_slope']:g} | {fmt(uc_slope)} | "
-    f"{', '.join(f'N0 {a}: {fmt(b, uc_errors[a])}' for a, b in ucs) or '—'} | {size_cpu:.0f} s |"
-)
 for phi, key in ((0.85, "delta_085"), (1.10, "delta_110")):
     for r in over_rows:
         if abs(r["phi"] - phi) < 1e-9:
@@ -611,47 +634,50 @@ for phi, key in ((0.85, "delta_085"), (1.10, "delta_110")):
                 f"(less its noise {fmt(r['delta_noise'])}: {fmt(r['delta_corrected'])}) | "
                 f"N0 {r['N0']}, {r['realizations']} real., γ ≤ {ov['strain']:g} | {r['cpu_seconds']:.0f} s |"
             )
-lines += [
-    "",
-    "## Flow curve",
-    "",
-    "| N0 | u/L_y | realizations | Σ (± SE) | top wall | bottom wall | steady (momentum balance) | CPU s |",
-    "|---:|---:|---:|---:|---:|---:|---:|---:|",
-]
-for r in flow_rows:
-    lines.append(
-        f"| {r['N0']} | {r['rate']:g} | {r['realizations']} | {fmt(r['sigma'], r['sigma_se'])} | "
-        f"{fmt(r['top_wall'])} | {fmt(r['bottom_wall'])} | {r['steady']}/{r['realizations']} | {r['cpu_seconds']:.0f} |"
-    )
-for n0, f in flow_fits.items():
-    lines.append(
-        f"\nN0 {n0}: Σ_yv = {fmt(f['sigma_yv'], f['sigma_yv_se'])}, A_v = {fmt(f['A_v'], f['A_v_se'])}, "
-        f"α = {fmt(f['alpha'], f['alpha_se'])}"
-        + (
-            f" (not steady, left out of the fit: u/L_y = {', '.join(f'{q:g}' for q in f['excluded'])})"
-            if f["excluded"]
-            else ""
+if flow_rows:
+    lines += [
+        "",
+        "## Flow curve",
+        "",
+        "| N0 | u/L_y | realizations | Σ (± SE) | top wall | bottom wall | steady (momentum balance) | CPU s |",
+        "|---:|---:|---:|---:|---:|---:|---:|---:|",
+    ]
+    for r in flow_rows:
+        lines.append(
+            f"| {r['N0']} | {r['rate']:g} | {r['realizations']} | {fmt(r['sigma'], r['sigma_se'])} | "
+            f"{fmt(r['top_wall'])} | {fmt(r['bottom_wall'])} | {r['steady']}/{r['realizations']} | "
+            f"{r['cpu_seconds']:.0f} |"
         )
-    )
-lines += [
-    "",
-    "## Constant force",
-    "",
-    "| N0 | Σ | runs | stopped | flowing | undecided | γ_s (± SE) | flowing rate (± SE) | CPU s |",
-    "|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
-]
-for r in force_rows:
-    lines.append(
-        f"| {r['N0']} | {r['stress']:g} | {r['realizations']} | {r['stopped']} | {r['flowing']} | "
-        f"{r['undecided']} | {fmt(r['gamma_s'], r['gamma_s_se'])} | "
-        f"{fmt(r['flow_rate'], r['flow_rate_se'])} | {r['cpu_seconds']:.0f} |"
-    )
-for n0, f in force_fits.items():
-    lines.append(
-        f"\nN0 {n0}: Σ_yf = {fmt(f['sigma_yf'], f['sigma_yf_se'])} ({f['sigma_yf_from']}); fit Σ_yf = "
-        f"{fmt(f['fit_sigma_yf'], f['fit_sigma_yf_se'])}, β = {fmt(f['beta'], f['beta_se'])}; half flowing at "
-        f"{fmt(f['sigma_half'], f['sigma_half_se'])}"
-    )
+    for n0, f in flow_fits.items():
+        lines.append(
+            f"\nN0 {n0}: Σ_yv = {fmt(f['sigma_yv'], f['sigma_yv_se'])}, A_v = {fmt(f['A_v'], f['A_v_se'])}, "
+            f"α = {fmt(f['alpha'], f['alpha_se'])}"
+            + (
+                f" (not steady, left out of the fit: u/L_y = {', '.join(f'{q:g}' for q in f['excluded'])})"
+                if f["excluded"]
+                else ""
+            )
+        )
+if force_rows:
+    lines += [
+        "",
+        "## Constant force",
+        "",
+        "| N0 | Σ | runs | stopped | flowing | undecided | γ_s (± SE) | flowing rate (± SE) | CPU s |",
+        "|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+    ]
+    for r in force_rows:
+        lines.append(
+            f"| {r['N0']} | {r['stress']:g} | {r['realizations']} | {r['stopped']} | {r['flowing']} | "
+            f"{r['undecided']} | {fmt(r['gamma_s'], r['gamma_s_se'])} | "
+            f"{fmt(r['flow_rate'], r['flow_rate_se'])} | {r['cpu_seconds']:.0f} |"
+        )
+    for n0, f in force_fits.items():
+        lines.append(
+            f"\nN0 {n0}: Σ_yf = {fmt(f['sigma_yf'], f['sigma_yf_se'])} ({f['sigma_yf_from']}); fit Σ_yf = "
+            f"{fmt(f['fit_sigma_yf'], f['fit_sigma_yf_se'])}, β = {fmt(f['beta'], f['beta_se'])}; half flowing at "
+            f"{fmt(f['sigma_half'], f['sigma_half_se'])}"
+        )
 if over_rows:
     lines += [
         "",

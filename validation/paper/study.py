@@ -58,7 +58,13 @@ import scene_schema  # noqa: E402
 
 DEFAULTS = {
     "study": {"seed": 1000, "realizations": 4, "N0": [256], "phi": 0.85, "dt": 0.05},
-    "flow_curve": {"rates": [], "transient": 10.0, "window": 100.0, "sample_every": 20},
+    "flow_curve": {
+        "rates": [],
+        "transient": 10.0,
+        "transient_at": {},
+        "window": 100.0,
+        "sample_every": 20,
+    },
     "constant_force": {
         "stresses": [],
         "flow_strain": 10.0,
@@ -102,6 +108,9 @@ KEYS = {
     "flow_curve": {
         "rates": list_of(scene("shear", "rate")),
         "transient": scene("run", "average_from"),
+        # A longer transient for some rates, a table rate -> strain ("0.003" = 40.0): where a
+        # rate fails the momentum balance, lengthen its transient rather than drop it.
+        "transient_at": {"rate_table": scene("run", "average_from")},
         "window": scene("run", "strain"),
         "sample_every": scene("run", "sample_every"),
         **PART,
@@ -174,6 +183,8 @@ def resolve(schema, rule):
         return {**rule, "list": resolve(schema, rule["list"])}
     if "list_or_table" in rule:
         return {"list_or_table": resolve(schema, rule["list_or_table"])}
+    if "rate_table" in rule:
+        return {"rate_table": resolve(schema, rule["rate_table"])}
     if "scene" not in rule:
         return {"min_open": False, "max_open": False, **rule}
     table, key = rule["scene"]
@@ -202,6 +213,8 @@ def describe(r, plural=False):
     if "list_or_table" in r:
         inner = describe(r["list_or_table"])
         return f"{inner}, or a table N0 -> such a list with one for every N0 of the part"
+    if "rate_table" in r:
+        return f"a table rate -> {describe(r['rate_table'])}, its rates among flow_curve.rates"
     if "list" in r:
         least = " (at least one)" if r["nonempty"] else ""
         return f"a list{least} of distinct {describe(r['list'], plural=True)}"
@@ -279,8 +292,8 @@ def validate(raw, schema):
         values = {}
         for key, r in rules[section].items():
             if key in given:
-                if "list_or_table" in r:
-                    values[key] = given[key]  # below, once the part's N0 are known
+                if "list_or_table" in r or "rate_table" in r:
+                    values[key] = given[key]  # below, once the part's N0 or rates are known
                 else:
                     values[key] = check(f"{section}.{key}", given[key], r)
             elif key in defaults:
@@ -316,7 +329,25 @@ def validate(raw, schema):
             f"{describe(rules['constant_force']['stresses'])}"
         )
     fc = study["flow_curve"]
-    if not math.isfinite(fc["transient"] + fc["window"]):
+    where, r = "flow_curve.transient_at", rules["flow_curve"]["transient_at"]
+    if not isinstance(fc["transient_at"], dict):
+        raise BadInput(f"{where} = {shown(fc['transient_at'])}: allowed {describe(r)}")
+    rates = {f"{q:g}": q for q in fc["rates"]}
+    for k, v in fc["transient_at"].items():
+        try:
+            known = f"{float(k):g}" in rates
+        except ValueError:
+            known = False
+        if not known:
+            raise BadInput(
+                f"{where}.{name(k)} = {shown(v)}: not a rate of flow_curve.rates; allowed "
+                f"{', '.join(rates) or 'none (no rates)'}"
+            )
+    fc["transient_at"] = {
+        f"{float(k):g}": check(f"{where}.{name(k)}", v, r["rate_table"])
+        for k, v in fc["transient_at"].items()
+    }
+    if not math.isfinite(max([fc["transient"], *fc["transient_at"].values()]) + fc["window"]):
         raise BadInput(
             f"flow_curve.window = {shown(fc['window'])}: allowed "
             f"{describe(rules['flow_curve']['window'])} with transient + window finite"
@@ -349,6 +380,11 @@ def make_scene(packing, run, shear=None):
     return {"packing": packing, **({"shear": shear} if shear else {}), "run": run}
 
 
+def transient_of(fc, rate):
+    """The strain before averaging of a flow-curve run at `rate` (u/L_y)."""
+    return fc.get("transient_at", {}).get(f"{rate:g}", fc["transient"])  # (records before it)
+
+
 def tasks(study):
     """Every run of the study: (kind, N0, phi, realization, parameter, name, scene dict)."""
     s, out = study["study"], []
@@ -356,10 +392,11 @@ def tasks(study):
     for n0 in fc["N0"]:
         for rate in fc["rates"]:
             for r in range(fc["realizations"]):
+                transient = transient_of(fc, rate)
                 run = run_section(
                     study,
-                    strain=fc["transient"] + fc["window"],
-                    average_from=fc["transient"],
+                    strain=transient + fc["window"],
+                    average_from=transient,
                     sample_every=fc["sample_every"],
                 )
                 sc = make_scene(packing_section(study, n0, r, s["phi"]), run, {"rate": rate})
@@ -934,7 +971,7 @@ def run(a, study, version, source, every, mine, entries, i, n, jobs, farm=None):
     def cost(t):
         kind, n0, param = t[0], t[1], t[4]
         if kind == "flow_curve":
-            return -n0 * (fc["transient"] + fc["window"]) / param
+            return -n0 * (transient_of(fc, param) + fc["window"]) / param
         if kind == "constant_force":
             return -n0 * cf["t_max"]
         return -n0 * ov["strain"] / ov["rate"]
