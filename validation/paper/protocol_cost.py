@@ -38,6 +38,7 @@ DRAWS = 300
 # The error a user would aim at, to size the recommended protocol's realizations: about 4% of
 # the yield stresses at N0 256, and the issue's 0.03 for Δ.
 TARGET = {"sigma_yv": 1e-5, "sigma_yf": 2e-5, "delta": 0.03}
+MIN_REALIZATIONS = 4  # fewer cannot state their own error
 
 
 def load(paths, n0):
@@ -196,26 +197,24 @@ def with_realizations(settings, reference, counts):
     a bootstrap over fewer says little about its own error)."""
     g, cpu = settings[reference]
     total = len(g)
-    for n in counts:
-        if n <= total:
-            settings[("realizations", f"{n} realizations")] = (first(g, n), cpu * n / total)
+    for n in sorted({total, *(n for n in counts if n < total)}):
+        settings[("realizations", f"{n} realizations")] = (first(g, n), cpu * n / total)
     return settings
 
 
-def knob_rows(quantity, case, f, settings, rng, grid_error=None):
+def knob_rows(quantity, case, f, settings, rng, home_dt, grid_error=None):
     """Rows: each setting's estimate, statistical error, CPU and shift against its knob's
-    reference (the longest window, the largest t_max, the smallest dt, all realizations)."""
+    reference (the longest window, the largest t_max, the smallest dt, all realizations).
+    `home` marks the setting of the first study's runs (its dt, home_dt; on the other knobs the
+    reference), which the realizations knob varies."""
     rows = []
     for knob in ("realizations", "window", "t_max", "dt"):
         mine = {label: v for (k, label), v in settings.items() if k == knob}
-        if len(mine) < 2:
+        if len(mine) < (1 if knob == "realizations" else 2):  # the reference's error alone
             continue
 
-        def value(label):
-            return float(label.split()[-1] if knob != "realizations" else label.split()[0])
-
-        ref = (min if knob == "dt" else max)(mine, key=value)
-        for label in sorted(mine, key=value):
+        ref = (min if knob == "dt" else max)(mine, key=lambda label: value(knob, label))
+        for label in sorted(mine, key=lambda label: value(knob, label)):
             g, cpu = mine[label]
             extra = grid_error(g) if grid_error else 0.0
             est, se = stat(f, g, rng, extra)
@@ -232,6 +231,7 @@ def knob_rows(quantity, case, f, settings, rng, grid_error=None):
                     knob=knob,
                     setting=label,
                     reference=label == ref,
+                    home=label == (f"dt {home_dt:g}" if knob == "dt" else ref),
                     realizations=len(g),
                     cpu_seconds=cpu,
                     estimate=est,
@@ -248,11 +248,23 @@ def grid_error_of(groups):
     return h[1] / math.sqrt(12) if h is not None else 0.0
 
 
+def value(knob, setting):
+    """The number a setting's label names: '4 realizations' -> 4, 'window 20' -> 20."""
+    words = setting.split()
+    return float(words[0] if knob == "realizations" else words[-1])
+
+
+def unbiased(r):
+    return math.isfinite(r["shift_error"]) and abs(r["shift"]) <= 2 * r["shift_error"]
+
+
 def recommend(rows, quantity, case):
     """The protocol that reaches TARGET for the least CPU, as this data predicts it: on each knob
-    the unbiased setting (the reference, or a shift within 2 of its errors) of least CPU × error²
+    the trusted setting (the reference, and outwards from it the settings whose shift is within
+    2 of its errors, up to the first that is not) of least CPU × error²
     (the CPU to reach a given error scales so with the realizations), and the realizations
-    count that brings the error to TARGET. Returns None without the reference's error."""
+    count that brings the error to TARGET (at least MIN_REALIZATIONS). Returns None without
+    the reference's error."""
     mine = [
         r
         for r in rows
@@ -262,35 +274,32 @@ def recommend(rows, quantity, case):
     if not base:
         return None
     b = base[0]
-    cost = b["cpu_seconds"] * b["stat_error"] ** 2
-    var = b["stat_error"] ** 2 * b["realizations"]  # one realization's variance
+    per = b["cpu_seconds"] / b["realizations"]  # one realization's CPU ...
+    var = b["stat_error"] ** 2 * b["realizations"]  # ... and variance
     choice = {}
     for knob in ("window", "t_max", "dt"):
         k = [r for r in mine if r["knob"] == knob]
         if not k:
             continue
         ref = next(r for r in k if r["reference"])
-        ok = [
-            r
-            for r in k
-            if r["reference"]
-            or (math.isfinite(r["shift_error"]) and abs(r["shift"]) <= 2 * r["shift_error"])
-        ]
+        # Trusted: the settings from the reference outwards up to the first biased one (a
+        # setting beyond a biased one is not trusted even when its own shift happens small).
+        order = sorted(
+            k, key=lambda r: abs(math.log(value(knob, r["setting"]) / value(knob, ref["setting"])))
+        )
+        ok = []
+        for r in order:
+            if not (r["reference"] or unbiased(r)):
+                break
+            ok.append(r)
         best = min(ok, key=lambda r: r["cpu_seconds"] * r["stat_error"] ** 2)
         choice[knob] = best["setting"]
-        cost *= (
-            best["cpu_seconds"]
-            * best["stat_error"] ** 2
-            / (ref["cpu_seconds"] * ref["stat_error"] ** 2)
-        )
-        var *= (best["stat_error"] / ref["stat_error"]) ** 2
+        home = next(r for r in k if r["home"])  # where the realizations knob sits
+        per *= best["cpu_seconds"] / home["cpu_seconds"]
+        var *= (best["stat_error"] / home["stat_error"]) ** 2
     target = TARGET[quantity]
-    return dict(
-        choice=choice,
-        realizations=max(1, math.ceil(var / target**2)),
-        cpu_seconds=cost / target**2,
-        target=target,
-    )
+    n = max(MIN_REALIZATIONS, math.ceil(var / target**2))
+    return dict(choice=choice, realizations=n, cpu_seconds=n * per, target=target)
 
 
 NAMES = {"sigma_yv": "Σ_yv", "sigma_yf": "Σ_yf (half flowing)", "delta": "Δ − noise"}
@@ -397,8 +406,9 @@ def write_md(rows, studies, paths, out):
                 f"Recommended for an error of {rec['target']:g}: "
                 + "".join(f"{c}, " for c in rec["choice"].values())
                 + f"{rec['realizations']} realizations: about {rec['cpu_seconds']:.0f} CPU s at N0 256 "
-                "(on each knob the unbiased setting of least CPU × error²; unbiased: the reference, "
-                "or a shift within 2 of its errors).",
+                "(on each knob the trusted setting of least CPU × error²; trusted: the reference "
+                "and, outwards from it, settings whose shift is within 2 of its errors, up to the "
+                "first that is not).",
             ]
         lines.append("")
     lines.append(
@@ -422,16 +432,17 @@ def main():
     if not os.path.isdir(out):
         sys.exit(f"protocol_cost.py: --out {out}: not a directory")
     studies = load(a.records, a.N0)
+    home_dt = studies[0][0]["study"]["dt"]
     rng = np.random.default_rng(2024)
     rows = []
     fs, ref = flow_settings(studies)
     if fs:
         fs = with_realizations(fs, ref, (4, 8))
-        rows += knob_rows("sigma_yv", "", sigma_yv, fs, rng)
+        rows += knob_rows("sigma_yv", "", sigma_yv, fs, rng, home_dt)
     ks, ref = force_settings(studies)
     if ks:
         ks = with_realizations(ks, ref, (4, 8))
-        rows += knob_rows("sigma_yf", "", sigma_yf, ks, rng, grid_error_of)
+        rows += knob_rows("sigma_yf", "", sigma_yf, ks, rng, home_dt, grid_error_of)
     ov = studies[0][0]["overshoot"]
     grid = np.linspace(0.0, ov["strain"], records.GRID_POINTS)
     combos = sorted(
@@ -440,7 +451,7 @@ def main():
     for phi, tag in combos:
         os_ = with_realizations(*overshoot_settings(studies, (phi, tag)), (8, 16, 32, 64))
         rows += knob_rows(
-            "delta", f"φ {phi:g} {tag}", lambda g: delta(g, grid, ov["strain"]), os_, rng
+            "delta", f"φ {phi:g} {tag}", lambda g: delta(g, grid, ov["strain"]), os_, rng, home_dt
         )
     if not rows:
         sys.exit("protocol_cost.py: the records hold no runs to compare")

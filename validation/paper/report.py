@@ -510,6 +510,11 @@ def nreal(part, n0):
     return len({x["r"] for x in runs[part] if x["N0"] == n0})
 
 
+def below(u):
+    """u_c below the slowest rate run lies on the flow curve's extrapolation."""
+    return " (extrapolated below the slowest rate)" if fc["rates"] and u < min(fc["rates"]) else ""
+
+
 title = os.path.basename(os.path.abspath(args.source if from_runs else out))
 lines = [
     f"# Study report: {title}",
@@ -623,7 +628,8 @@ if size_rows:  # no size rows for a study without flow curve or constant force
         )
     lines.append(
         f"| u_c/L_y slope against N0 | {PAPER['uc_slope']:g} | {fmt(uc_slope)} | "
-        f"{', '.join(f'N0 {a}: {fmt(b, uc_errors[a])}' for a, b in ucs) or '—'} | {size_cpu:.0f} s |"
+        f"{', '.join(f'N0 {a}: {fmt(b, uc_errors[a])}' + below(b) for a, b in ucs) or '—'} | "
+        f"{size_cpu:.0f} s |"
     )
 for phi, key in ((0.85, "delta_085"), (1.10, "delta_110")):
     for r in over_rows:

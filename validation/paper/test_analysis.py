@@ -249,21 +249,28 @@ class ProtocolCost(unittest.TestCase):
         self.assertEqual((d, de), (0.0, 0.0))
 
     def test_a_biased_cheap_setting_is_not_recommended(self):
-        def row(knob, setting, cpu, se, shift, shift_se, ref=False, n=8):
+        def row(knob, setting, cpu, se, shift, shift_se, ref=False, n=8, home=None):
             return dict(quantity="sigma_yv", case="", knob=knob, setting=setting, reference=ref,
-                        realizations=n, cpu_seconds=cpu, estimate=1.0, stat_error=se, shift=shift,
-                        shift_error=shift_se)  # fmt: skip
+                        home=ref if home is None else home, realizations=n, cpu_seconds=cpu,
+                        estimate=1.0, stat_error=se, shift=shift, shift_error=shift_se)  # fmt: skip
 
         rows = [
             row("realizations", "8 realizations", 100.0, 2e-5, 0.0, 0.0, True),
             row("window", "window 20", 30.0, 3e-5, 2e-4, 1e-5),  # cheap, biased by 20 errors
             row("window", "window 50", 55.0, 2.2e-5, 1e-5, 1e-5),  # unbiased, least CPU × err²
             row("window", "window 100", 100.0, 2e-5, 0.0, 0.0, True),
+            # dt 0.1 looks unbiased, but it lies beyond the biased 0.05: not trusted
+            row("dt", "dt 0.025", 100.0, 2e-5, 0.0, 0.0, True, home=False),
+            row("dt", "dt 0.05", 50.0, 2e-5, 1e-4, 1e-5, home=True),  # the realizations' dt
+            row("dt", "dt 0.1", 25.0, 2e-5, 0.0, 1e-5),
         ]
         rec = P.recommend(rows, "sigma_yv", "")
-        self.assertEqual(rec["choice"], {"window": "window 50"})
-        # one realization's variance 8 (2e-5)², times (2.2/2)² for the window, over 1e-5²
-        self.assertEqual(rec["realizations"], math.ceil(8 * 4 * 1.21 - 1e-9))
+        self.assertEqual(rec["choice"], {"window": "window 50", "dt": "dt 0.025"})
+        # one realization's variance 8 (2e-5)², times (2.2/2)² for the window, over 1e-5²; its
+        # CPU 100/8 s, times 55/100 for the window and 100/50 for dt 0.025 against 0.05
+        n = math.ceil(8 * 4 * 1.21 - 1e-9)
+        self.assertEqual(rec["realizations"], n)
+        self.assertAlmostEqual(rec["cpu_seconds"], n * 100.0 / 8 * 0.55 * 2)
 
 
 if __name__ == "__main__":
