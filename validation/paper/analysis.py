@@ -298,16 +298,22 @@ def compare_asymptotes(f, v):
 
 
 # ---- stress overshoot: Δ = (Σ_m − Σ_p) / Σ_p of the ensemble curve ----
+def _smoothed(curves, grid, strain):
+    """(centres, smoothed ensemble mean, plateau) of realizations' curves: the mean over the
+    realizations, a running mean over strain/20 of it (no edge padding), and its mean beyond
+    strain/2."""
+    k = max(1, len(grid) // 20)
+    mean = np.asarray(curves).mean(axis=0)
+    smooth = np.convolve(mean, np.ones(k) / k, mode="valid")
+    return grid[k // 2 : k // 2 + len(smooth)], smooth, mean[grid >= 0.5 * strain].mean()
+
+
 def overshoot(curves, grid, strain):
     """(Σ_m, Σ_p, Δ) of realizations' curves (rows, on `grid` of strain 0 ... `strain`): Σ_m
     the maximum before strain/2 of the ensemble mean smoothed by a running mean over strain/20
     (tempering the maximum's noise), Σ_p its mean beyond strain/2. The maximum of noise is
     biased upwards: overshoot_noise() measures by how much."""
-    k = max(1, len(grid) // 20)
-    mean = np.asarray(curves).mean(axis=0)
-    plateau = mean[grid >= 0.5 * strain].mean()
-    smooth = np.convolve(mean, np.ones(k) / k, mode="valid")  # no edge padding
-    centre = grid[k // 2 : k // 2 + len(smooth)]
+    centre, smooth, plateau = _smoothed(curves, grid, strain)
     m = smooth[centre < 0.5 * strain].max()
     return m, plateau, (m - plateau) / plateau
 
@@ -317,12 +323,15 @@ def overshoot_noise(curves, grid, strain):
     maximum taken over the plateau (strain/2 ... strain), less the plateau, over the plateau.
     It estimates overshoot()'s upward bias (test_analysis.py: within 30% on synthetic curves
     at two noise levels); Δ − this is the bias-corrected overshoot."""
-    k = max(1, len(grid) // 20)
-    mean = np.asarray(curves).mean(axis=0)
-    plateau = mean[grid >= 0.5 * strain].mean()
-    smooth = np.convolve(mean, np.ones(k) / k, mode="valid")
-    centre = grid[k // 2 : k // 2 + len(smooth)]
+    centre, smooth, plateau = _smoothed(curves, grid, strain)
     return (smooth[centre >= 0.5 * strain].max() - plateau) / plateau
+
+
+def overshoot_corrected(curves, grid, strain):
+    """Δ − overshoot_noise(), from one smoothing of the ensemble mean."""
+    centre, smooth, plateau = _smoothed(curves, grid, strain)
+    before = centre < 0.5 * strain
+    return (smooth[before].max() - smooth[~before].max()) / plateau
 
 
 def overshoot_se(curves, grid, strain, rng, draws=BOOT):

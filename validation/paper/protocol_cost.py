@@ -77,8 +77,7 @@ def sigma_yf(groups):
 
 def delta(groups, grid, strain):
     cs = np.array([groups[r] for r in sorted(groups)])
-    m, p, d = A.overshoot(cs, grid, strain)
-    return (d - A.overshoot_noise(cs, grid, strain),)
+    return (A.overshoot_corrected(cs, grid, strain),)
 
 
 def shift(f, a, b, rng):
@@ -214,14 +213,14 @@ def knob_rows(quantity, case, f, settings, rng, home_dt, grid_error=None):
             continue
 
         ref = (min if knob == "dt" else max)(mine, key=lambda label: value(knob, label))
+        ref_stat = stat(f, mine[ref][0], rng, grid_error(mine[ref][0]) if grid_error else 0.0)
         for label in sorted(mine, key=lambda label: value(knob, label)):
             g, cpu = mine[label]
             extra = grid_error(g) if grid_error else 0.0
-            est, se = stat(f, g, rng, extra)
+            est, se = ref_stat if label == ref else stat(f, g, rng, extra)
             if knob == "realizations":
                 # Nested subsets: the difference's variance is the subset's less the whole's.
-                ref_est, ref_se = stat(f, mine[ref][0], rng, extra)
-                d, de = est - ref_est, math.sqrt(max(se**2 - ref_se**2, 0.0))
+                d, de = est - ref_stat[0], math.sqrt(max(se**2 - ref_stat[1] ** 2, 0.0))
             else:
                 d, de = shift(f, g, mine[ref][0], rng)
             rows.append(

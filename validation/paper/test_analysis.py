@@ -208,6 +208,11 @@ class Overshoot(unittest.TestCase):
             floor = np.mean([A.overshoot_noise(c, self.GRID, 1.0) for c in sets])
             self.assertLess(abs(floor - bias), 0.3 * bias, (noise, bias, floor))
 
+    def test_the_corrected_overshoot_is_delta_less_its_noise(self):
+        c = self.curves(np.random.default_rng(9), 0.2, 8)
+        d = A.overshoot(c, self.GRID, 1.0)[2] - A.overshoot_noise(c, self.GRID, 1.0)
+        self.assertAlmostEqual(A.overshoot_corrected(c, self.GRID, 1.0), d, delta=1e-12)
+
 
 class FlowGroups(unittest.TestCase):
     def test_a_rate_mostly_unsteady_stays_out(self):
