@@ -1,6 +1,7 @@
 // What a run settles before any work: its plan (checks and estimates from the inputs alone)
 // and the ownership of its directory.
 
+#include "core/StressBins.hpp"
 #include "io/RunDirectory.hpp"
 #include "protocols/Preparation.hpp"
 #include "protocols/RunPlan.hpp"
@@ -9,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -69,6 +71,13 @@ TEST(RunPlan, RefusalsNameTheKeyTheValueAndTheBound) {
                                    "(strain = 0.01): allowed [0, 0.01)"),
               std::string::npos)
         << refusalOf(late);
+    Scene fine = small(64);
+    fine.run.binWidth = 1e-12; // ⌈L_y/w⌉ would overflow an int
+    EXPECT_NE(refusalOf(fine).find("[run] bin_width = 1e-12 makes more than 1e6 stress bins"),
+              std::string::npos)
+        << refusalOf(fine);
+    EXPECT_THROW(StressBins(1.0, std::ldexp(1.0, -20)), std::invalid_argument); // 1048576 bins
+    EXPECT_EQ(StressBins(1.0, std::ldexp(1.0, -19)).count(), 524288);
     Scene dilute = small(64);
     dilute.packing.phi = 1e-7;
     EXPECT_NE(refusalOf(dilute).find("[packing] phi = 1e-7"), std::string::npos)

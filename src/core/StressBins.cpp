@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 namespace granshear {
@@ -9,6 +10,14 @@ namespace granshear {
 StressBins::StressBins(double Ly, double width) : Ly_(Ly), w_(width) {
     if (!(width > 0.0 && std::isfinite(width)))
         throw std::invalid_argument("bin_width must be finite and > 0");
+    if (width < minWidth(Ly)) {
+        char msg[160];
+        std::snprintf(msg, sizeof msg,
+                      "bin_width = %.6g makes more than 1e6 stress bins over L_y = %.6g: allowed "
+                      "bin_width >= L_y/1e6 = %.6g",
+                      width, Ly, minWidth(Ly));
+        throw std::invalid_argument(msg);
+    }
     n_ = std::max(1, static_cast<int>(std::ceil(Ly / width)));
 }
 

@@ -14,7 +14,11 @@ namespace granshear {
 /// outside [0, L_y) counts in the nearest bin.
 class StressBins {
 public:
-    StressBins(double Ly, double width);
+    /// At most this many bins: a narrower w would make profiles of empty bins (and ⌈L_y/w⌉
+    /// can overflow an int).
+    static constexpr double kMaxBins = 1e6;
+    static double minWidth(double Ly) { return Ly / kMaxBins; }
+    StressBins(double Ly, double width); // throws std::invalid_argument beyond kMaxBins
     int count() const { return n_; }
     int binOf(double y) const;
     double lower(int b) const { return b * w_; }

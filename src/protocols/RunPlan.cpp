@@ -1,5 +1,6 @@
 #include "protocols/RunPlan.hpp"
 
+#include "core/StressBins.hpp"
 #include "engine/Engine.hpp"
 #include "protocols/Preparation.hpp"
 #include "quench/Placement.hpp"
@@ -162,6 +163,10 @@ RunPlan planRun(const Scene& sc, const State* from) {
                                " with walls (or walls = false)");
         }
     }
+    if (sc.run.binWidth < StressBins::minWidth(p.Ly))
+        refuse(sc, "[run] bin_width = " + num(sc.run.binWidth) + " makes more than 1e6 stress " +
+                       "bins over L_y = " + num(p.Ly) + ": allowed bin_width >= L_y/1e6 = " +
+                       num(StressBins::minWidth(p.Ly)) + " here");
     p.dtBound = checkTimeStep(sc, dMin, mMin, false); // warned about by the run itself
     p.unstableDt = sc.run.dt > p.dtBound;
     if (walled && sc.shear.mode != ShearSpec::Mode::None) {
