@@ -33,6 +33,8 @@ TEST(StressBins, CoverTheBulkWithANarrowerLastBin) {
     EXPECT_NEAR(bins.height(7), 10.0 - 7 * 1.4, 1e-12);
     EXPECT_EQ(bins.binOf(-0.3), 0); // outside [0, L_y): nearest bin
     EXPECT_EQ(bins.binOf(10.5), 7);
+    EXPECT_EQ(bins.binOf(1e300), 7); // far beyond an int of bins
+    EXPECT_EQ(bins.binOf(-1e300), 0);
     EXPECT_EQ(bins.binOf(2.9), 2);
 }
 

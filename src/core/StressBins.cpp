@@ -22,7 +22,8 @@ StressBins::StressBins(double Ly, double width) : Ly_(Ly), w_(width) {
 }
 
 int StressBins::binOf(double y) const {
-    return std::clamp(static_cast<int>(std::floor(y / w_)), 0, n_ - 1);
+    // Clamped as a double: a disk far outside [0, L_y) must not overflow the int.
+    return static_cast<int>(std::clamp(std::floor(y / w_), 0.0, static_cast<double>(n_ - 1)));
 }
 
 BinMeans bulkBinMeans(const State& s, const StressBins& bins) {
