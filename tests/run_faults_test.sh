@@ -182,10 +182,9 @@ rc=$?
 check "demo on a non-finite trajectory fails (got $rc)" test "$rc" -eq 1
 check "demo names the non-finite trajectory" grep -q "NON-FINITE" out
 printf '[packing]\nN0 = 64\n[shear]\nmode = "force"\nstress = 1e300\n[run]\ntime = 10\n' > shove.toml
-"$bin" run shove.toml -o shoved > /dev/null 2> err
-rc=$?
-check "an applied stress of 1e300 fails the run (got $rc)" test "$rc" -eq 3
-check "the failure blames the stress, not dt ($(cat err))" grep -qF "[shear] stress = 1e300 drives" err
+refused "an applied stress of 1e300" "[shear] stress = 1e300 drives the top boundary" \
+  run shove.toml -o shoved
+check "a refused stress writes no outputs" test ! -e shoved/final.data -a ! -e shoved/summary.json
 
 echo "$passes passed, $failures failed"
 test "$failures" -eq 0

@@ -37,11 +37,23 @@ double finiteDifferenceTol(const Result& r) {
     return 1e-6 * (pairSumScale(r) + 1e-3);
 }
 
-/// Moving coordinates of size L by a rigid motion changes them by up to an ulp of L, and the
-/// forces by that times the stiffness ε/σ_min² = 1.
+/// Moving coordinates of size L by a rigid motion changes them by up to an ulp of L, so a pair's
+/// separation r by up to 2 ulps: its force by that times the stiffness ε/σ_min² = 1, and its
+/// direction by that over r, which turns the force |F| ≤ max pair force by as much. A disk sums
+/// up to 16 such contacts (φ ≤ 1.3, σ ratio 1.4). Without the 1/r term near-coincident pairs
+/// failed it (rapidcheck seed 5094198661367076072 of the reflection test: 1.04e-12, allowed
+/// 8.7e-13).
 double rigidMotionTol(const Result& r, const State& s) {
     const double L = std::max(s.box.Lx, s.box.Ly);
-    return forceTol(r) + 8.0 * (std::nextafter(L, 2 * L) - L);
+    const Separation sep(s.box);
+    double rMin = std::numeric_limits<double>::infinity(); // closest contact
+    for (std::size_t i = 0; i < s.size(); ++i)
+        for (std::size_t j = i + 1; j < s.size(); ++j) {
+            const double d = std::hypot(sep.dx(s.x[i] - s.x[j]), sep.dy(s.y[i] - s.y[j]));
+            if (d < 0.5 * (s.diameter[i] + s.diameter[j])) rMin = std::min(rMin, d);
+        }
+    const double perContact = 2.0 * (std::nextafter(L, 2 * L) - L) * (1.0 + r.maxPairForce / rMin);
+    return forceTol(r) + 16.0 * perContact;
 }
 
 template <typename Kind>

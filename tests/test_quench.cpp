@@ -117,6 +117,47 @@ TYPED_TEST(Quench, FireReachesTheTolerance) {
     EXPECT_LT(rep.maxForce, 1e-12);
 }
 
+TYPED_TEST(Quench, FireStepsInTheStiffContactsTimeUnit) {
+    // ε = 1e8: the stable step is ~6e-5 τ, below FIRE's smallest step in τ. In the time unit
+    // √(m σ²/ε) (and a tolerance scaled with the forces) it quenches as the ε = 1 packing does.
+    State soft = this->placed(64, 0.9, 2), stiff = soft;
+    Interaction hard;
+    hard.epsilon = 1e8;
+    this->engine->prepare(stiff, hard);
+    MinimizeOptions o;
+    o.forceTolerance = 1e-12 * hard.epsilon;
+    o.timeUnit = 1e-4;
+    const MinimizeReport rep = minimizeFire(*this->engine, stiff, o);
+    EXPECT_TRUE(rep.converged && rep.finite);
+    this->engine->prepare(soft, Interaction{});
+    minimizeFire(*this->engine, soft);
+    for (std::size_t i = 0; i < soft.size(); ++i)
+        ASSERT_NEAR(stiff.x[i], soft.x[i], 1e-6) << "disk " << i;
+}
+
+TYPED_TEST(Quench, ADivergenceIsNeverReadAsConverged) {
+    // Forces that overflow (ε = 1e308) used to pass max_i |F_i| < tolerance: std::max drops
+    // the NaN their squares make. Now the quench ends at once, neither finite nor converged; a
+    // NaN position (no forces on it) is caught at the end.
+    State s = this->placed(64, 0.9, 2);
+    Interaction overflowing;
+    overflowing.epsilon = 1e308;
+    State lost = s;
+    lost.x[5] = std::nan("");
+    this->engine->prepare(lost, Interaction{});
+    for (auto* minimize : {&minimizeConjugateGradient, &minimizeLbfgs, &minimizeFire}) {
+        State t = s;
+        this->engine->prepare(t, overflowing);
+        const MinimizeReport rep = (*minimize)(*this->engine, t, MinimizeOptions{});
+        EXPECT_FALSE(rep.finite || rep.converged) << rep.method;
+        EXPECT_LT(rep.iterations, 3) << rep.method << ": a NaN must end the quench at once";
+        this->engine->prepare(lost, Interaction{});
+        State u = lost;
+        const MinimizeReport at = (*minimize)(*this->engine, u, MinimizeOptions{});
+        EXPECT_FALSE(at.finite || at.converged) << at.method;
+    }
+}
+
 TYPED_TEST(Quench, EveryMinimiserReturnsToAJammedMinimumAfterASmallKick) {
     State minimum = this->placed(64, 0.95, 4);
     ASSERT_TRUE(minimizeConjugateGradient(*this->engine, minimum).converged);

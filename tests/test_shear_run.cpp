@@ -332,6 +332,89 @@ TEST(ShearRun, AnUnstableRunStopsWithADiagnosticAfterACheckpoint) {
     EXPECT_EQ(nlohmann::json::parse(js)["status"], "failed");
 }
 
+/// The failure a run from `s` under `sc` ends with ("" when it completes).
+std::string failureOf(const Scene& sc, const State& s, const fs::path& dir) {
+    fs::remove_all(dir);
+    PreparedPacking p = smallPacking();
+    p.state = s;
+    try {
+        runScene(sc, p, dir.string());
+    } catch (const RunFailure& e) {
+        return e.what();
+    }
+    return {};
+}
+
+TEST(ShearRun, ADiskThatLeavesTheSceneFailsTheRun) {
+    const Scene sc = parseScene("[run]\nstrain = 0.001\n", "t");
+    const State& packed = smallPacking().state;
+    std::size_t bulk = 0;
+    while (packed.role[bulk] != Role::Bulk) ++bulk;
+    // Through the bottom boundary layer in one step: finite, so kept for the post-mortem.
+    State through = packed;
+    through.vy[bulk] = -1e3;
+    const fs::path a = fs::temp_directory_path() / "granshear_escape";
+    const std::string msg = failureOf(sc, through, a);
+    EXPECT_NE(msg.find("left the walled box"), std::string::npos) << msg;
+    EXPECT_TRUE(fs::exists(a / "final.data"));
+    // Across ~1e10 periods of x in one step: no image count holds that, nothing is written.
+    // Without damping, whose pair force would fling its neighbours out of the box first.
+    State across = packed;
+    across.vx[bulk] = 1e12;
+    const fs::path b = fs::temp_directory_path() / "granshear_across";
+    const std::string far = failureOf(
+        parseScene("[interaction]\ndamping = 0\n[run]\nstrain = 1e-4\nsample_every = 1\n", "t"),
+        across, b);
+    EXPECT_NE(far.find("crossed more than 2^20 periods"), std::string::npos) << far;
+    EXPECT_NE(far.find("final.data and the checkpoint were not written"), std::string::npos);
+    EXPECT_FALSE(fs::exists(b / "final.data"));
+    EXPECT_FALSE(fs::exists(b / "checkpoint.txt"));
+    std::ifstream js(b / "summary.json");
+    EXPECT_EQ(nlohmann::json::parse(js)["status"], "failed");
+    fs::remove_all(a);
+    fs::remove_all(b);
+}
+
+TEST(ShearRun, AStressNoContactCanHoldIsRefusedBeforeWritingAnything) {
+    const fs::path dir = fs::temp_directory_path() / "granshear_shove";
+    fs::remove_all(dir);
+    const Scene sc =
+        parseScene("[shear]\nmode = \"force\"\nstress = 1e300\n[run]\ntime = 1\n", "t");
+    try {
+        runScene(sc, smallPacking(), dir.string());
+        ADD_FAILURE() << "ran with a stress of 1e300";
+    } catch (const SceneError& e) {
+        const std::string msg = e.what();
+        EXPECT_NE(msg.find("[shear] stress = 1e300 drives the top boundary"), std::string::npos)
+            << msg;
+        const auto at = msg.find("allowed |stress| <= ");
+        ASSERT_NE(at, std::string::npos) << msg;
+        EXPECT_FALSE(fs::exists(dir));
+        // The stated bound is the bound applied: just inside it the run is not refused.
+        Scene edge = sc;
+        edge.shear.stress = std::stod(msg.substr(at + 20)) * (1.0 - 1e-5);
+        edge.run.time = 0.05;
+        try {
+            runScene(edge, smallPacking(), dir.string());
+        } catch (const SceneError& inside) {
+            ADD_FAILURE() << "refused inside the stated bound: " << inside.what();
+        } catch (const RunFailure&) { // such a shove may still fail the run: not refused
+        }
+    }
+    fs::remove_all(dir);
+}
+
+TEST(ShearRun, ANegativeStressAveragesAlongItsDrive) {
+    // Under a negative stress the strain runs negative: the window must still fill.
+    const fs::path dir = fs::temp_directory_path() / "granshear_backwards";
+    fs::remove_all(dir);
+    const Scene sc = parseScene(
+        "[shear]\nmode = \"force\"\nstress = -4e-4\n[run]\ntime = 10\nsample_every = 1\n", "t");
+    const RunReport rep = runScene(sc, smallPacking(), dir.string());
+    EXPECT_TRUE(rep.sampled);
+    fs::remove_all(dir);
+}
+
 TEST(ShearRun, BothEnginesGiveTheSameTimeSeries) {
     std::string series[2];
     int k = 0;

@@ -13,8 +13,8 @@ int cellsAlong(double length, double width, long cap) {
     return static_cast<int>(std::clamp(c, 1.0, static_cast<double>(cap)));
 }
 int cellIndex(double coord, double width, int count) {
-    const double c = std::floor(coord / width);
-    return static_cast<int>(std::clamp(c, 0.0, static_cast<double>(count - 1)));
+    const double c = std::floor(coord / width); // compared as a double; NaN lands in cell 0
+    return c > 0.0 ? (c < count - 1 ? static_cast<int>(c) : count - 1) : 0;
 }
 double fold(double v, double L) {
     return v - L * std::floor(v / L);

@@ -82,7 +82,9 @@ inline void wrapAxis(double& pos, int& image, double L) {
     if (pos >= 0.0 && pos < L) return;
     const double k = std::floor(pos / L);
     pos -= k * L;
-    image += static_cast<int>(k);
+    // A disk flung beyond 2^30 periods (or to NaN) must not overflow the int: its image count
+    // saturates there, past the ±2^20 the run's stability check and the readers refuse.
+    image += k >= -0x1p30 && k <= 0x1p30 ? static_cast<int>(k) : (k > 0.0 ? 1 << 30 : -(1 << 30));
     // Round-off can land exactly on L (or just below 0): fold once more.
     if (pos >= L) pos -= L, image += 1;
     if (pos < 0.0) pos += L, image -= 1;

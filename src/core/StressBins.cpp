@@ -22,8 +22,10 @@ StressBins::StressBins(double Ly, double width) : Ly_(Ly), w_(width) {
 }
 
 int StressBins::binOf(double y) const {
-    // Clamped as a double: a disk far outside [0, L_y) must not overflow the int.
-    return static_cast<int>(std::clamp(std::floor(y / w_), 0.0, static_cast<double>(n_ - 1)));
+    // Compared as a double: a disk far outside [0, L_y) must not overflow the int, and a NaN
+    // (a run about to be failed) lands in bin 0.
+    const double b = std::floor(y / w_);
+    return b > 0.0 ? (b < n_ - 1 ? static_cast<int>(b) : n_ - 1) : 0;
 }
 
 BinMeans bulkBinMeans(const State& s, const StressBins& bins) {

@@ -7,8 +7,8 @@
 
 namespace granshear {
 
-RunSampler::RunSampler(double Ly, double binWidth, double averageFrom)
-    : bins_(Ly, binWidth), averageFrom_(averageFrom), profiles_(bins_) {}
+RunSampler::RunSampler(double Ly, double binWidth, double averageFrom, double direction)
+    : bins_(Ly, binWidth), averageFrom_(averageFrom), direction_(direction), profiles_(bins_) {}
 
 void RunSampler::create(const std::string& path) {
     series_.create(path);
@@ -26,7 +26,7 @@ void RunSampler::record(const StressSample& m, const Moment& at, const State& s,
                   at.step, at.time, at.strain, at.topX, at.topVx, m.sigma, m.sigmaYX, m.pressure,
                   m.topWall, m.bottomWall, m.kinetic, m.potential, m.contacts);
     series_.append(row);
-    if (at.strain < averageFrom_) return;
+    if (direction_ * at.strain < averageFrom_) return;
     sigma_.add(m.sigma);
     sigmaYX_.add(m.sigmaYX);
     pressure_.add(m.pressure);

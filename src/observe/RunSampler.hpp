@@ -19,7 +19,9 @@ namespace granshear {
 
 class RunSampler {
 public:
-    RunSampler(double Ly, double binWidth, double averageFrom);
+    /// Samples enter the means and profiles once direction·strain >= averageFrom: direction is
+    /// −1 under a negative applied stress (its strain runs negative), else +1.
+    RunSampler(double Ly, double binWidth, double averageFrom, double direction);
 
     const StressBins& bins() const { return bins_; }
     /// timeseries.csv: created with its header, or reopened and cut to its checkpoint length.
@@ -65,7 +67,7 @@ public:
 
 private:
     StressBins bins_;
-    double averageFrom_;
+    double averageFrom_, direction_;
     StreamedFile series_;
     BlockAccumulator sigma_, sigmaYX_, pressure_, top_, bottom_;
     ProfileAccumulator profiles_;

@@ -1,8 +1,10 @@
 #include "protocols/Preparation.hpp"
+#include "protocols/ShearRun.hpp"
 
 #include "quench/Placement.hpp"
 #include "registry/EngineRegistry.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -77,12 +79,18 @@ PreparedPacking preparePacking(const Scene& sc) {
     } else {
         MinimizeOptions mo;
         mo.forceTolerance = ps.forceTolerance;
+        const double dMin = std::min(1.0, sc.sizeRatio);
+        mo.timeUnit = std::sqrt(sc.mass * dMin * dMin / sc.interaction.epsilon);
         const auto t0 = std::chrono::steady_clock::now();
         p.quench = ps.minimizer == "fire"    ? minimizeFire(*engine, s, mo)
                    : ps.minimizer == "lbfgs" ? minimizeLbfgs(*engine, s, mo)
                                              : minimizeConjugateGradient(*engine, s, mo);
         p.quench.seconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (!p.quench.finite)
+            throw RunFailure(sc.source + ": the quench (" + p.quench.method + ") diverged after " +
+                             std::to_string(p.quench.iterations) +
+                             " iterations: its energy, forces or positions are not finite");
     }
     p.diagnostics = diagnosePacking(*engine, s);
     if (ps.walls) {

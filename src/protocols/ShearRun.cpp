@@ -28,6 +28,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <unistd.h>
 
@@ -78,6 +79,9 @@ private:
     /// Empty when the state is sound; else what went wrong, where, and the likely cause.
     std::string instability(const StressSample& m) const;
     std::string likelyCause() const; ///< for instability's messages
+    /// The state can be written and read back (finite, within 2^20 box lengths and periods):
+    /// a failed run keeps its final.data and checkpoint only then.
+    bool storable() const;
     /// Every field of the checkpoint, once, for saving and loading alike.
     /// The state `st` is the run's state in id order; memoryOrder_ says how it is kept.
     template <class Archive>
@@ -102,10 +106,6 @@ private:
     std::unique_ptr<RunSampler> sampler_;
     long nSteps_ = 0;
     double dtBound_ = 0.0;
-    double dMin_ = 1.0; ///< smallest diameter
-    /// The top boundary's displacement per step from the applied force alone, a·dt² with
-    /// a = Σ L_x / M_top (mode force; else 0): beyond a tenth of dMin_ no contact can hold it.
-    double topKick_ = 0.0;
     std::string failure_;
     double x0_ = 0.0, k0_ = 0.0, u0_ = 0.0, secondsBefore_ = 0.0, seconds_ = 0.0;
     StreamedFile dump_;
@@ -132,13 +132,24 @@ void ShearRunner::setUp() {
     const double dMin = *std::min_element(s_.diameter.begin(), s_.diameter.end());
     const double mMin = *std::min_element(s_.mass.begin(), s_.mass.end());
     dtBound_ = checkTimeStep(sc_, dMin, mMin);
-    dMin_ = dMin;
     double topMass = 0.0;
     for (std::size_t i = 0; i < s_.size(); ++i)
         if (s_.role[i] == Role::Top) topMass += s_.mass[i];
-    topKick_ = sc_.shear.mode == ShearSpec::Mode::Force && topMass > 0.0
-                   ? std::abs(sc_.shear.stress) * s_.box.Lx / topMass * run.dt * run.dt
-                   : 0.0;
+    // The top boundary's displacement per step from the applied force alone, a·dt² with
+    // a = Σ L_x / M_top: beyond a tenth of the smallest diameter no contact can hold it.
+    const double kickPerStress = s_.box.Lx / topMass * run.dt * run.dt;
+    if (sc_.shear.mode == ShearSpec::Mode::Force && topMass > 0.0 &&
+        !(std::abs(sc_.shear.stress) * kickPerStress <= 0.1 * dMin)) {
+        char msg[320];
+        std::snprintf(msg, sizeof msg,
+                      "[shear] stress = %s drives the top boundary %.3g diameters per step "
+                      "before any contact acts: allowed |stress| <= %.6g here (a tenth of a "
+                      "diameter per step at dt = %g)",
+                      shortestReal(sc_.shear.stress).c_str(),
+                      std::abs(sc_.shear.stress) * kickPerStress / dMin, 0.1 * dMin / kickPerStress,
+                      run.dt);
+        refuse(msg);
+    }
     const ShearSpec::Mode mode = sc_.shear.mode;
     checkShearable(sc_, s_);
     TopDrive drive;
@@ -156,7 +167,8 @@ void ShearRunner::setUp() {
     } catch (const std::invalid_argument& e) {
         refuse(std::string("packing refused by the engine: ") + e.what());
     }
-    sampler_ = std::make_unique<RunSampler>(Ly, run.binWidth, run.averageFrom);
+    const bool backwards = mode == ShearSpec::Mode::Force && sc_.shear.stress < 0.0;
+    sampler_ = std::make_unique<RunSampler>(Ly, run.binWidth, run.averageFrom, backwards ? -1 : 1);
     vv_ = std::make_unique<VelocityVerlet>(*engine_, run.dt, drive);
     vv_->trackEnergy(true);
     if (sc_.shear.linearProfile)
@@ -403,14 +415,6 @@ void ShearRunner::reorder() {
 }
 
 std::string ShearRunner::likelyCause() const {
-    if (!(topKick_ <= 0.1 * dMin_)) {
-        char msg[256];
-        std::snprintf(msg, sizeof msg,
-                      "likely cause: [shear] stress = %s drives the top boundary %.3g diameters "
-                      "per step; no contact force can hold it (lower the stress)",
-                      shortestReal(sc_.shear.stress).c_str(), topKick_ / dMin_);
-        return msg;
-    }
     return sc_.run.dt > dtBound_ ? "likely cause: dt above the stability bound"
                                  : "likely cause: the time step is too large for this scene's "
                                    "deepest overlaps or damping";
@@ -429,6 +433,24 @@ std::string ShearRunner::instability(const StressSample& m) const {
                           likelyCause().c_str());
             return msg;
         }
+    // A disk that tunnels through a boundary layer, or crosses more periods than an image count
+    // (and a data file) holds, has left the scene even if every number is finite.
+    const double lo = -info_.h, hi = s_.box.Ly + info_.h;
+    constexpr int far = 1 << 20;
+    for (std::size_t i = 0; i < s_.size(); ++i) {
+        const bool escaped =
+            !s_.box.periodicY && s_.role[i] == Role::Bulk && !(s_.y[i] >= lo && s_.y[i] <= hi);
+        if (escaped || std::abs(s_.imageX[i]) > far || std::abs(s_.imageY[i]) > far) {
+            std::snprintf(msg, sizeof msg,
+                          "unstable at step %ld: disk id %lld %s (dt = %g, stability bound %.4g); "
+                          "%s",
+                          step, static_cast<long long>(s_.id[i]),
+                          escaped ? "left the walled box (bulk y outside [-h, L_y + h])"
+                                  : "crossed more than 2^20 periods",
+                          sc_.run.dt, dtBound_, likelyCause().c_str());
+            return msg;
+        }
+    }
     // E = K + U can only grow by the work the top boundary supplies (damping removes energy).
     const double supplied = vv_->energyBudget().workSupplied();
     const double grown = m.kinetic + m.potential - (k0_ + u0_) - supplied;
@@ -449,6 +471,16 @@ std::string ShearRunner::instability(const StressSample& m) const {
         return msg;
     }
     return {};
+}
+
+bool ShearRunner::storable() const {
+    constexpr double far = 1 << 20;
+    for (std::size_t i = 0; i < s_.size(); ++i)
+        if (!(std::abs(s_.x[i]) < far * s_.box.Lx && std::abs(s_.y[i]) < far * s_.box.Ly &&
+              std::isfinite(s_.vx[i]) && std::isfinite(s_.vy[i]) && std::abs(s_.imageX[i]) <= far &&
+              std::abs(s_.imageY[i]) <= far))
+            return false;
+    return true;
 }
 
 void ShearRunner::sample() {
@@ -480,7 +512,7 @@ RunReport ShearRunner::loop(const RunControl& control) {
         if (!outcome_.empty()) break;
         if (failure_.empty() && step % kSortEvery == 0) reorder();
         if (!failure_.empty()) {
-            writeCheckpoint();
+            if (storable()) writeCheckpoint();
             break;
         }
         const auto now = std::chrono::steady_clock::now();
@@ -504,6 +536,9 @@ RunReport ShearRunner::loop(const RunControl& control) {
     }
     if (showProgress) std::fprintf(stderr, "\n");
     if (!failure_.empty()) {
+        if (!storable())
+            failure_ += "; final.data and the checkpoint were not written (the state is not "
+                        "finite or has left the box)";
         writeOutputs("failed");
         throw RunFailure(sc_.source + ": " + failure_);
     }
@@ -522,8 +557,12 @@ RunReport ShearRunner::loop(const RunControl& control) {
 }
 
 void ShearRunner::writeOutputs(const std::string& status) {
+    const bool keep = status != "failed" || storable(); // a state to write and to evaluate
     Result last;
-    engine_->evaluate(s_, Request{.energy = true}, last);
+    if (keep)
+        engine_->evaluate(s_, Request{.energy = true}, last);
+    else
+        last.potentialEnergy = std::numeric_limits<double>::quiet_NaN(); // null in the summary
     const double dK = kineticBulk(s_) - k0_, dU = last.potentialEnergy - u0_;
     const EnergyBudget& eb = vv_->energyBudget();
     const double residual = eb.workSupplied() - eb.dissipated - (dK + dU);
@@ -591,7 +630,7 @@ void ShearRunner::writeOutputs(const std::string& status) {
     if (dump_.isOpen())
         summary["streamed"]["dump.lammpstrj"] = {{"bytes", dump_.sync()}, {"complete", whole}};
     writeFileAtomically(dir_ + "/profiles.csv", sampler_->profilesCsv());
-    writeDataFile(dir_ + "/final.data", s_, info_);
+    if (keep) writeDataFile(dir_ + "/final.data", s_, info_);
     writeFileAtomically(dir_ + "/summary.json", summary.dump(2) + "\n");
 }
 

@@ -89,12 +89,17 @@ std::array<double, 2> chunked(std::size_t n, const Pass& pass) {
     return sum;
 }
 
-/// max_i |F_i| over disks, F stored as (x, y) pairs.
+/// max_i |F_i| over disks, F stored as (x, y) pairs; NaN when a force is not finite (which
+/// std::max alone would pass over), so that no test of it reads a divergence as converged.
 double maxDiskForce(const std::vector<double>& f) {
     double m2 = 0.0;
-    for (std::size_t k = 0; k + 1 < f.size(); k += 2)
-        m2 = std::max(m2, f[k] * f[k] + f[k + 1] * f[k + 1]);
-    return std::sqrt(m2);
+    bool finite = true;
+    for (std::size_t k = 0; k + 1 < f.size(); k += 2) {
+        const double v = f[k] * f[k] + f[k + 1] * f[k + 1];
+        m2 = std::max(m2, v);
+        finite = finite && std::isfinite(v);
+    }
+    return finite ? std::sqrt(m2) : std::numeric_limits<double>::quiet_NaN();
 }
 
 /// Fills in the end of a report and folds the result into the box.
@@ -103,7 +108,10 @@ MinimizeReport finish(MinimizeReport rep, const Landscape& land, double energy,
     rep.forceEvaluations = land.evaluations;
     rep.energy = energy;
     rep.maxForce = maxDiskForce(f);
-    rep.converged = rep.maxForce < options.forceTolerance;
+    rep.finite = std::isfinite(energy) && std::isfinite(rep.maxForce);
+    for (std::size_t i = 0; i < state.size(); ++i)
+        rep.finite = rep.finite && std::isfinite(state.x[i]) && std::isfinite(state.y[i]);
+    rep.converged = rep.finite && rep.maxForce < options.forceTolerance;
     wrapIntoBox(state);
     return rep;
 }
@@ -186,7 +194,7 @@ MinimizeReport minimizeConjugateGradient(Engine& engine, State& state,
     bool steepest = true;
 
     while (rep.iterations < options.maxIterations) {
-        if (maxDiskForce(f0) < options.forceTolerance) break;
+        if (!(maxDiskForce(f0) >= options.forceTolerance)) break; // converged, or NaN
         if (const int sig = interruptSignal()) throw Interrupted{sig, "the quench"};
         double g0 = -dot(f0, d); // dU/dα at α = 0
         if (!(g0 < 0.0)) {
@@ -234,7 +242,7 @@ MinimizeReport minimizeLbfgs(Engine& engine, State& state, const MinimizeOptions
     std::deque<double> rho, yy;           // 1 / s·y and y·y of each pair
     std::vector<double> a(kMemory);
     while (rep.iterations < options.maxIterations) {
-        if (maxDiskForce(f0) < options.forceTolerance) break;
+        if (!(maxDiskForce(f0) >= options.forceTolerance)) break; // converged, or NaN
         if (const int sig = interruptSignal()) throw Interrupted{sig, "the quench"};
         // d = H f0 (the gradient is −f), each pass updating d and taking the next dot product.
         const std::size_t n = f0.size(), top = S.size();
@@ -314,7 +322,8 @@ MinimizeReport minimizeLbfgs(Engine& engine, State& state, const MinimizeOptions
 
 MinimizeReport minimizeFire(Engine& engine, State& state, const MinimizeOptions& options) {
     // FIRE 2.0 (Guénolé et al., Comput. Mater. Sci. 175, 109584 (2020)), semi-implicit Euler.
-    constexpr double dt0 = 0.05, dtMax = 0.25, dtMin = 1e-3;
+    const double dt0 = 0.05 * options.timeUnit, dtMax = 0.25 * options.timeUnit,
+                 dtMin = 1e-3 * options.timeUnit;
     constexpr double fInc = 1.1, fDec = 0.5, alpha0 = 0.1, fAlpha = 0.99;
     constexpr int nDelay = 5;
 

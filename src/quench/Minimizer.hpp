@@ -16,6 +16,9 @@ struct MinimizeOptions {
     /// Converged when max_i |F_i| over bulk disks is below this (force units ε/σ).
     double forceTolerance = 1e-12;
     long maxIterations = 1000000;
+    /// FIRE's time steps are in this unit: the stiffest contact's τ = √(m_min d_min² / ε), so
+    /// that a stiff scene does not fling its disks on the first step.
+    double timeUnit = 1.0;
 };
 
 struct MinimizeReport {
@@ -25,7 +28,9 @@ struct MinimizeReport {
     long forceEvaluations = 0;
     double seconds = 0.0;  ///< wall clock (set by the preparation protocol)
     double energy = 0.0;   ///< final potential energy
-    double maxForce = 0.0; ///< final max_i |F_i| over bulk disks
+    double maxForce = 0.0; ///< final max_i |F_i| over bulk disks (NaN when one is not finite)
+    /// Energy, forces and positions finite at the end; false: the minimiser diverged.
+    bool finite = true;
     /// CG only: the energy after each accepted step (energies[0] is the start). Each is at most
     /// its predecessor plus 1e-12 of it, the allowance for round-off in a sum over pairs.
     std::vector<double> energies;

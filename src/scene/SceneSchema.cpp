@@ -228,8 +228,10 @@ std::vector<SceneKey> makeSchema() {
                      "time step; above the stability bound of SPEC §3 it is refused"));
     k.push_back(integer("run", "sample_every", at(R, &RunSpec::sampleEvery), "steps", 1, 1000000000,
                         "steps between samples (and the last step)"));
-    k.push_back(real("run", "average_from", at(R, &RunSpec::averageFrom), "strain", nonNegative,
-                     "samples from this strain on enter the means and profiles"));
+    k.push_back(
+        real("run", "average_from", at(R, &RunSpec::averageFrom), "strain", nonNegative,
+             "samples from this strain on (along the drive: −strain under a negative stress) "
+             "enter the means and profiles"));
     k.push_back(real("run", "bin_width", at(R, &RunSpec::binWidth), "σ", {0.0, 1e6, true, false},
                      "stress-bin width w (SPEC §4)"));
     k.push_back(
