@@ -22,6 +22,15 @@ def mean_se(v):
     return float(v.mean()), float(v.std(ddof=1) / math.sqrt(len(v))) if len(v) > 1 else math.nan
 
 
+def late_rate(time, strain):
+    """Mean strain rate (per τ) over the second half of a run's (time, strain) curve:
+    (γ(t_end) − γ(t_end/2)) / (t_end/2), γ(t_end/2) interpolated; nan for fewer than 2 points."""
+    t, g = np.asarray(time, float), np.asarray(strain, float)
+    if len(t) < 2 or not t[-1] > 0:
+        return math.nan
+    return float((g[-1] - np.interp(0.5 * t[-1], t, g)) / (0.5 * t[-1]))
+
+
 def bootstrap(fitter, groups, rng, draws=BOOT):
     """(estimate, standard errors) of fitter(groups) -> tuple, errors from refitting `draws`
     resamplings of the realizations with replacement; (None, None) when the fit fails, errors

@@ -28,6 +28,7 @@ from analysis import (  # noqa: E402
     fit_size,
     flow_model,
     force_yield,
+    late_rate,
     rate_jump,
     mean_se,
     overshoot,
@@ -178,6 +179,15 @@ for n0 in cf["N0"]:
             groups.setdefault(x["r"], {})[stress] = x["numbers"]["strain"]
         g, ge = mean_se([x["numbers"]["strain"] for x in stopped])
         rate, rate_se = mean_se([flowing_rate(x) for x in flowing])
+        # When the stopped runs came to rest, and how fast the undecided ones still moved.
+        t_stop, t_stop_se = mean_se([x["curve"]["time"][-1] for x in stopped])
+        late, late_se = mean_se(
+            [
+                late_rate(x["curve"]["time"], x["curve"]["strain"])
+                for x in at
+                if x["numbers"]["verdict"] == "undecided"
+            ]
+        )
         force_rows.append(
             dict(
                 N0=n0,
@@ -190,6 +200,10 @@ for n0 in cf["N0"]:
                 gamma_s_se=ge,
                 flow_rate=rate,
                 flow_rate_se=rate_se,
+                stop_time=t_stop,
+                stop_time_se=t_stop_se,
+                undecided_rate=late,
+                undecided_rate_se=late_se,
                 cpu_seconds=sum(x["cpu_seconds"] for x in at),
             )
         )
@@ -669,14 +683,21 @@ if force_rows:
         "",
         "## Constant force",
         "",
-        "| N0 | Σ | runs | stopped | flowing | undecided | γ_s (± SE) | flowing rate (± SE) | CPU s |",
-        "|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+        "Stopped at: the mean time of the stopped runs' verdict (their strain had advanced less "
+        "than stop_strain over the last stop_window). Undecided rate: the mean strain rate of the "
+        "undecided runs over the second half of their run (a run may flow at a steady rate for a "
+        "long time and then stop).",
+        "",
+        "| N0 | Σ | runs | stopped | flowing | undecided | γ_s (± SE) | stopped at (τ, ± SE) | "
+        "flowing rate (± SE) | undecided rate (± SE) | CPU s |",
+        "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for r in force_rows:
         lines.append(
             f"| {r['N0']} | {r['stress']:g} | {r['realizations']} | {r['stopped']} | {r['flowing']} | "
             f"{r['undecided']} | {fmt(r['gamma_s'], r['gamma_s_se'])} | "
-            f"{fmt(r['flow_rate'], r['flow_rate_se'])} | {r['cpu_seconds']:.0f} |"
+            f"{fmt(r['stop_time'], r['stop_time_se'])} | {fmt(r['flow_rate'], r['flow_rate_se'])} | "
+            f"{fmt(r['undecided_rate'], r['undecided_rate_se'])} | {r['cpu_seconds']:.0f} |"
         )
     for n0, f in force_fits.items():
         lines.append(

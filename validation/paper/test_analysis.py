@@ -214,6 +214,15 @@ class Overshoot(unittest.TestCase):
         self.assertAlmostEqual(A.overshoot_corrected(c, self.GRID, 1.0), d, delta=1e-12)
 
 
+class LateRate(unittest.TestCase):
+    def test_a_steady_flow_and_one_come_to_rest(self):
+        t = np.geomspace(5.0, 1e5, 60)
+        self.assertAlmostEqual(A.late_rate(t, 3e-5 * t), 3e-5, delta=1e-12)
+        stopped = np.minimum(3e-5 * t, 3e-5 * 2e4)  # at rest from t = 2e4 on
+        self.assertEqual(A.late_rate(t, stopped), 0.0)
+        self.assertTrue(math.isnan(A.late_rate([1.0], [0.0])))
+
+
 class FlowGroups(unittest.TestCase):
     def test_a_rate_mostly_unsteady_stays_out(self):
         pts = [(0, 1e-2, 1.0, False), (1, 1e-2, 1.1, True), (2, 1e-2, 1.2, False)]
