@@ -136,6 +136,16 @@ mkdir -p scenes && "$bin" prepare small.toml -o scenes/p.data > /dev/null
 printf "[packing]\nfrom = 'p.data'\n[run]\nstrain = 0.05\n" > scenes/from.toml
 "$bin" run scenes/from.toml -o fromrun > /dev/null
 check "[packing] from is read beside the scene file" grep -q "scenes/p.data" fromrun/scene.toml
+# A header's atom count is a claim: a sparse 4 GB file of NUL bytes claiming 2.8e8 atoms (27 GB
+# of reserved atoms) is refused at its first overlong line, within 1 GB of address space.
+printf 'sparse\n\n280000000 atoms\n2 atom types\n\n0 10 xlo xhi\n0 10 ylo yhi\n\nAtoms # sphere\n\n' > sparse.data
+truncate -s 4000000000 sparse.data
+bash -c "ulimit -v 1000000; exec \"$bin\" forces sparse.data -o sparse.json" > out 2> err
+rc=$?
+check "a sparse data file claiming 2.8e8 atoms is refused (got $rc: $(cat err))" test "$rc" -eq 2
+check "its refusal names the overlong line" grep -q "sparse.data:11: a line longer than" err
+check "the refused forces write nothing" test ! -e sparse.json
+rm -f sparse.data
 
 # --- Signals and limits.
 "$bin" run big.toml -o quenching > out 2> err &

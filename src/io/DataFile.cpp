@@ -296,7 +296,9 @@ PackingFile readPacking(TextFile& file, const TypeRoles& roles) {
                                       std::to_string(nTypes) + " (atom types)");
 
     std::vector<Atom> atoms;
-    atoms.reserve(static_cast<std::size_t>(nAtoms));
+    // The header's count is a claim until the lines are read: a sparse file of any apparent
+    // size costs nothing on disk, so reserve no more than a million up front.
+    atoms.reserve(static_cast<std::size_t>(std::min<std::int64_t>(nAtoms, 1 << 20)));
     // Atoms by id, built when the Atoms section ends: a sorted index, not a map (a node per
     // disk would be the largest allocation of a million-disk read).
     std::vector<std::size_t> order;

@@ -132,10 +132,12 @@ std::vector<DumpFrame> readLammpsDump(const std::string& path) {
         f.values.assign(nc, {});
         f.integers.assign(nc, {});
         f.digits.assign(nc, 0);
+        // As data files: the count is a claim until the lines are read (a sparse file costs
+        // nothing on disk), so reserve no more than a million up front.
+        const auto reserve = static_cast<std::size_t>(std::min<std::int64_t>(n, 1 << 20));
         for (std::size_t c = 0; c < nc; ++c) {
-            f.values[c].reserve(static_cast<std::size_t>(n));
-            if (DumpFrame::isInteger(f.columns[c]))
-                f.integers[c].reserve(static_cast<std::size_t>(n));
+            f.values[c].reserve(reserve);
+            if (DumpFrame::isInteger(f.columns[c])) f.integers[c].reserve(reserve);
         }
         for (std::int64_t a = 0; a < n; ++a) {
             const auto w = splitFields(next("the frame's last atom"));

@@ -94,7 +94,8 @@ void requireRegularFile(const std::string& path, std::size_t maxBytes) {
 
 namespace {
 constexpr std::size_t kPiece = std::size_t{1} << 20;
-}
+constexpr std::size_t kMaxLine = std::size_t{1} << 20; // bytes; granshear's lines are < 1 kB
+} // namespace
 
 TextFile::TextFile(std::string path, std::size_t maxBytes)
     : path_(std::move(path)), maxBytes_(maxBytes) {
@@ -136,6 +137,12 @@ bool TextFile::next(std::string_view& line) {
     while (end == std::string::npos) {
         buf_.erase(0, pos_); // the lines returned are done with: keep only the partial one
         pos_ = 0;
+        // No line of a data file, dump or checkpoint is this long: a file of NUL bytes (or no
+        // newlines) is refused here rather than read whole as one line.
+        if (buf_.size() > kMaxLine)
+            throw std::invalid_argument(path_ + ":" + std::to_string(line_ + 1) +
+                                        ": a line longer than " + std::to_string(kMaxLine) +
+                                        " bytes (not a text file of granshear's formats?)");
         const std::size_t from = buf_.size();
         if (!fill()) break;
         end = buf_.find('\n', from);
