@@ -78,6 +78,11 @@ TEST(RunPlan, RefusalsNameTheKeyTheValueAndTheBound) {
         << refusalOf(fine);
     EXPECT_THROW(StressBins(1.0, std::ldexp(1.0, -20)), std::invalid_argument); // 1048576 bins
     EXPECT_EQ(StressBins(1.0, std::ldexp(1.0, -19)).count(), 524288);
+    Scene bare = small(64);
+    bare.packing.boundaryThickness = 0.0;
+    EXPECT_NE(refusalOf(bare).find("[packing] boundary_thickness = 0 leaves no boundary layers"),
+              std::string::npos)
+        << refusalOf(bare);
     Scene dilute = small(64);
     dilute.packing.phi = 1e-7;
     EXPECT_NE(refusalOf(dilute).find("[packing] phi = 1e-7"), std::string::npos)
@@ -108,6 +113,17 @@ TEST(RunPlan, MemoryBeyondTheMachineIsRefused) {
     RunPlan modest;
     modest.memory = 1e6;
     EXPECT_NO_THROW(checkMemory(Scene{}, modest));
+    // The refusal names what makes the disks: boundary layers of 1e6 σ dwarf N0.
+    Scene thick = small(1024);
+    thick.packing.boundaryThickness = 1e6;
+    try {
+        checkMemory(thick, planRun(thick, nullptr));
+        ADD_FAILURE() << "boundary layers of 1e6 fit in memory";
+    } catch (const SceneError& e) {
+        EXPECT_NE(std::string(e.what()).find("N0 = 1024 with boundary_thickness = 1e6 ("),
+                  std::string::npos)
+            << e.what();
+    }
 }
 
 class RunDirectoryTest : public ::testing::Test {

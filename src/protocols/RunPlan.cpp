@@ -152,6 +152,9 @@ RunPlan planRun(const Scene& sc, const State* from) {
                            "\" (L >= " + num(minPeriod) +
                            " = 2 (size_ratio + skin)): N0 >= " + num(n0Min) + " here");
         }
+        if (walled && !(g.h > 0.0))
+            refuse(sc, "[packing] boundary_thickness = " + num(g.h) +
+                           " leaves no boundary layers: allowed > 0 with walls (or walls = false)");
         if (walled) {
             // Each boundary layer L × h must hold enough disks to span L: φ L h/ā ≥ L/d̄.
             const double dMean = 0.5 * (1.0 + sc.sizeRatio);
@@ -211,9 +214,13 @@ double availableMemory() {
 void checkMemory(const Scene& sc, const RunPlan& p) {
     const double avail = availableMemory();
     if (avail > 0.0 && p.memory > avail)
-        refuse(sc, (sc.packing.from.empty()
-                        ? "[packing] N0 = " + std::to_string(sc.packing.N0)
-                        : "the packing file's " + std::to_string(p.disks) + " disks") +
+        refuse(sc, (!sc.packing.from.empty()
+                        ? "the packing file's " + std::to_string(p.disks) + " disks"
+                    : sc.packing.walls
+                        ? "[packing] N0 = " + std::to_string(sc.packing.N0) +
+                              " with boundary_thickness = " + num(sc.packing.boundaryThickness) +
+                              " (" + std::to_string(p.disks) + " disks in all)"
+                        : "[packing] N0 = " + std::to_string(sc.packing.N0)) +
                        " need an estimated " + bytesText(p.memory) +
                        " of memory; this machine can give " + bytesText(avail) +
                        " (MemAvailable, cgroup limit): allowed up to " + bytesText(avail) +
