@@ -113,7 +113,7 @@ check "-o under /proc is refused before the quench" within 10 \
 long=$(printf 'x%.0s' $(seq 300))
 check "-o too long is refused before the quench" within 10 \
   refused "-o too long" "File name too long" run big.toml -o "$long"
-printf '[packing]\nN0 = 100000000\n' > huge.toml
+printf '[packing]\nN0 = 100000000\n[shear]\nrate = 1e-5\n' > huge.toml
 check "N0 = 1e8 is refused at once for memory" within 10 \
   refused "memory" "need an estimated" run huge.toml -o never
 printf '[packing]\nN0 = 4\n' > tiny.toml

@@ -49,6 +49,17 @@ TEST(RunPlan, TheSmallestN0ItAcceptsIsTheSmallestTheEngineAccepts) {
     EXPECT_NO_THROW(preparePacking(sc));
 }
 
+TEST(RunPlan, TheTimeStepBoundNeverOverflowsToZero) {
+    Interaction heavy;
+    heavy.damping = 1e200;                                            // γ² overflows a double
+    EXPECT_NEAR(stableTimeStep(heavy, 1.0, 1.0) * 6e200, 1.0, 1e-12); // → 1/γ
+    EXPECT_GT(stableTimeStep(Interaction{}, 1.0, 1e-300), 0.0);
+    Interaction stiff;
+    stiff.epsilon = 1e308; // ω² overflows
+    EXPECT_GT(stableTimeStep(stiff, 0.5, 1e-10), 0.0);
+    EXPECT_NEAR(stableTimeStep(Interaction{}, 1.0, 1.0), 0.5411, 1e-4); // SPEC §3
+}
+
 TEST(RunPlan, TheStatedTimeStepBoundIsTheBoundApplied) {
     Scene sc = small(64);
     sc.run.dt = 1.0;
@@ -78,6 +89,14 @@ TEST(RunPlan, RefusalsNameTheKeyTheValueAndTheBound) {
         << refusalOf(fine);
     EXPECT_THROW(StressBins(1.0, std::ldexp(1.0, -20)), std::invalid_argument); // 1048576 bins
     EXPECT_EQ(StressBins(1.0, std::ldexp(1.0, -19)).count(), 524288);
+    Scene fast = small(64);
+    fast.shear.rate = 10.0;
+    const std::string msg = refusalOf(fast);
+    const auto at = msg.find("allowed rate <= ");
+    ASSERT_NE(at, std::string::npos) << msg;
+    EXPECT_NE(msg.find("[shear] rate = 10 moves the top boundary"), std::string::npos) << msg;
+    fast.shear.rate = std::stod(msg.substr(at + 16)) * (1.0 - 1e-6);
+    EXPECT_EQ(refusalOf(fast), "") << "refused inside the stated bound";
     Scene bare = small(64);
     bare.packing.boundaryThickness = 0.0;
     EXPECT_NE(refusalOf(bare).find("[packing] boundary_thickness = 0 leaves no boundary layers"),

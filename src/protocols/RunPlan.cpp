@@ -20,7 +20,13 @@ double stableTimeStep(const Interaction& in, double dMin, double mMin) {
     const double kMax = in.epsilon / (dMin * dMin);
     const double omega2 = 2.0 * z * kMax / mMin;
     const double gamma = z * in.damping / mMin;
-    return 2.0 / (gamma + std::sqrt(gamma * gamma + omega2));
+    if (gamma < 1e150 && omega2 < 1e300) return 2.0 / (gamma + std::sqrt(gamma * gamma + omega2));
+    // The same, scaled by the larger of γ and ω so that no square overflows (damping 1e200 made
+    // the bound 0, a range no dt can meet).
+    const double omega = std::sqrt(2.0 * z / mMin) * std::sqrt(in.epsilon) / dMin;
+    const double big = std::max(gamma, omega);
+    const double g = gamma / big, w = omega / big;
+    return 2.0 / (big * (g + std::sqrt(g * g + w * w)));
 }
 
 namespace {
@@ -172,6 +178,15 @@ RunPlan planRun(const Scene& sc, const State* from) {
                        num(StressBins::minWidth(p.Ly)) + " here");
     p.dtBound = checkTimeStep(sc, dMin, mMin, false); // warned about by the run itself
     p.unstableDt = sc.run.dt > p.dtBound;
+    if (walled && sc.shear.mode == ShearSpec::Mode::Velocity &&
+        !(sc.shear.rate * p.Ly * sc.run.dt <= 0.5 * dMin)) {
+        // A wall that moves half a disk per step drives through the disks it meets in a step or
+        // two, faster than any contact can push them aside.
+        refuse(sc, "[shear] rate = " + num(sc.shear.rate) + " moves the top boundary " +
+                       num(sc.shear.rate * p.Ly * sc.run.dt / dMin) +
+                       " smallest diameters per step (rate L_y dt): allowed rate <= " +
+                       num(0.5 * dMin / (p.Ly * sc.run.dt)) + " here (half of one per step)");
+    }
     if (walled && sc.shear.mode != ShearSpec::Mode::None) {
         p.steps = stepCount(sc, p.Ly);
         if (sc.run.time == 0.0 && sc.run.averageFrom >= sc.run.strain)
