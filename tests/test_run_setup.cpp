@@ -132,6 +132,11 @@ TEST(RunPlan, MemoryBeyondTheMachineIsRefused) {
     RunPlan modest;
     modest.memory = 1e6;
     EXPECT_NO_THROW(checkMemory(Scene{}, modest));
+    // A large skin fills the Verlet list: ~2e4 neighbours a disk at skin 100 (the box must be
+    // 2 (σ_max + skin) wide for it, so N0 >= 3e4), 4 GB where the default skin needs 60 MB.
+    Scene wide = small(40000);
+    wide.run.skin = 100.0;
+    EXPECT_GT(planRun(wide, nullptr).memory, 20.0 * planRun(small(40000), nullptr).memory);
     // The refusal names what makes the disks: boundary layers of 1e6 σ dwarf N0.
     Scene thick = small(1024);
     thick.packing.boundaryThickness = 1e6;

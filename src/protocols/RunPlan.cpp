@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 
 namespace granshear {
@@ -200,10 +201,18 @@ RunPlan planRun(const Scene& sc, const State* from) {
     // stepping plus the checkpoint's text, 8 MB for the program; CG quench time ~ N^1.6;
     // the cell engine ~2.5e7 disk-steps/s, the reference ~2e8 pairs/s.
     const auto n = static_cast<double>(p.disks);
-    p.memory = 8e6 + 1200.0 * n;
+    // The cell engine's Verlet list holds a 4-byte id per neighbour within σ_max + skin, about
+    // (n/area) π (σ_max + skin)² of them per disk; the 1200 B above cover the default skin's
+    // ~7, a large skin multiplies them (and the pair work with them).
+    const double area =
+        p.Lx * (walled ? p.Ly + 2.0 * (from ? 0.0 : sc.packing.boundaryThickness) : p.Ly);
+    const double reach = dMax + sc.run.skin;
+    const double neighbours = n / area * std::numbers::pi * reach * reach;
+    const bool cells = sc.run.engine != "reference";
+    p.memory = 8e6 + n * (1200.0 + (cells ? 4.0 * neighbours : 0.0));
     if (!from && sc.packing.minimizer != "none") p.quench = 7.3e-6 * std::pow(n, 1.6);
     const auto steps = static_cast<double>(p.steps);
-    p.stepping = sc.run.engine == "reference" ? steps * n * n / 2e8 : steps * n / 2.5e7;
+    p.stepping = cells ? steps * n / 2.5e7 * std::max(1.0, neighbours / 7.0) : steps * n * n / 2e8;
     return p;
 }
 
