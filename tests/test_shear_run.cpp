@@ -332,6 +332,18 @@ TEST(ShearRun, AnUnstableRunStopsWithADiagnosticAfterACheckpoint) {
     EXPECT_EQ(nlohmann::json::parse(js)["status"], "failed");
 }
 
+TEST(Preparation, TheQuenchToleranceIsInUnitsOfEpsilon) {
+    // force_tolerance is in ε/σ and the unjammed pressure in ε/σ²: at ε = 1e-12 the random
+    // placement (forces ~1e-12) used to pass as converged at once, and as unjammed.
+    const PreparedPacking soft = preparePacking(
+        parseScene("[packing]\nN0 = 64\nseed = 4\n[interaction]\nepsilon = 1e-12\n", "t"));
+    const PreparedPacking unit = preparePacking(parseScene("[packing]\nN0 = 64\nseed = 4\n", "t"));
+    EXPECT_TRUE(soft.quench.converged);
+    EXPECT_GT(soft.quench.iterations, 10);
+    EXPECT_FALSE(soft.diagnostics.unjammed);
+    EXPECT_NEAR(soft.quench.energy / 1e-12, unit.quench.energy, 1e-6 * unit.quench.energy);
+}
+
 /// The failure a run from `s` under `sc` ends with ("" when it completes).
 std::string failureOf(const Scene& sc, const State& s, const fs::path& dir) {
     fs::remove_all(dir);

@@ -95,7 +95,7 @@ PreparedPacking packingFor(const Scene& sc, std::optional<PackingFile>&& file) {
     eo.skin = sc.run.skin;
     auto engine = makeEngine(sc.run.engine, eo);
     engine->prepare(s, sc.interaction);
-    p.diagnostics = diagnosePacking(*engine, s); // as read: no quench was run
+    p.diagnostics = diagnosePacking(*engine, s, sc.interaction.epsilon); // as read: no quench
     return p;
 }
 

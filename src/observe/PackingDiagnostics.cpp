@@ -6,7 +6,7 @@
 
 namespace granshear {
 
-PackingDiagnostics diagnosePacking(Engine& engine, State& state) {
+PackingDiagnostics diagnosePacking(Engine& engine, State& state, double epsilon) {
     Result r;
     {
         std::vector<double> vx(state.size(), 0.0), vy(state.size(), 0.0);
@@ -72,7 +72,7 @@ PackingDiagnostics diagnosePacking(Engine& engine, State& state) {
     }
     d.contactNumber =
         backbone > 0 ? static_cast<double>(contactSum) / static_cast<double>(backbone) : 0.0;
-    d.unjammed = d.pressure <= 1e-12 || backbone == 0;
+    d.unjammed = d.pressure <= 1e-12 * epsilon || backbone == 0; // 1e-12 ε/σ²
     return d;
 }
 

@@ -27,6 +27,7 @@ struct PackingDiagnostics {
 /// Evaluates the state once (engine already prepared) and summarises it. Velocities are
 /// ignored: the damping term is left out by evaluating with zero velocities, set for the
 /// evaluation and put back after it (not a copy of the state: a million disks are large).
-PackingDiagnostics diagnosePacking(Engine& engine, State& state);
+/// `epsilon` (ε of the interaction) scales the pressure below which the packing is unjammed.
+PackingDiagnostics diagnosePacking(Engine& engine, State& state, double epsilon = 1.0);
 
 } // namespace granshear

@@ -78,7 +78,7 @@ PreparedPacking preparePacking(const Scene& sc) {
         p.quench.method = "none";
     } else {
         MinimizeOptions mo;
-        mo.forceTolerance = ps.forceTolerance;
+        mo.forceTolerance = ps.forceTolerance * sc.interaction.epsilon; // given in ε/σ, σ = 1
         const double dMin = std::min(1.0, sc.sizeRatio);
         mo.timeUnit = std::sqrt(sc.mass * dMin * dMin / sc.interaction.epsilon);
         const auto t0 = std::chrono::steady_clock::now();
@@ -92,7 +92,7 @@ PreparedPacking preparePacking(const Scene& sc) {
                              std::to_string(p.quench.iterations) +
                              " iterations: its energy, forces or positions are not finite");
     }
-    p.diagnostics = diagnosePacking(*engine, s);
+    p.diagnostics = diagnosePacking(*engine, s, sc.interaction.epsilon);
     if (ps.walls) {
         // Quench box y ∈ [0, L + 2h) becomes [−h, L + h); then y stops being periodic.
         for (std::size_t i = 0; i < s.size(); ++i) {
