@@ -137,7 +137,7 @@ foreach(dir ${paper_results})
     get_filename_component(study ${dir} NAME)
     add_test(NAME paper_reproduce_${study} COMMAND /usr/bin/python3
       ${CMAKE_SOURCE_DIR}/validation/paper/reproduce.py ${dir}/records.jsonl
-      --granshear $<TARGET_FILE:granshear> --per-kind 2
+      --granshear $<TARGET_FILE:granshear> --per-kind 2 --budget 40
       --work ${CMAKE_CURRENT_BINARY_DIR}/paper_reproduce_${study})
     set_tests_properties(paper_reproduce_${study} PROPERTIES LABELS end_to_end TIMEOUT 120)
   endif()

@@ -4,7 +4,8 @@
 renewed with a new results version.
 
 For the K cheapest recorded runs of each kind (flow curve, constant force, overshoot; by their
-recorded CPU time, ties by task name), or the runs named by --task: the scene is made again from
+recorded CPU time, ties by task name; beyond each kind's cheapest only while the picked runs'
+recorded CPU seconds stay within --budget), or the runs named by --task: the scene is made again from
 the study in the records' header by study.py (its cache key and its text's SHA-256 must be the
 recorded ones, so study.py still writes the same scenes), the packing is prepared (its SHA-256
 must be the recorded one) and the run is made with this granshear; its numbers (17 digits) and
@@ -13,10 +14,12 @@ records' fails at once: its runs are not expected to agree, and the records must
 
 Prints one line per run and a verdict; --json FILE writes the verdict as JSON. Exit status 0
 every run agrees, 1 a run differs or failed, 2 bad input.
-usage: reproduce.py RECORDS.jsonl --granshear PATH [--per-kind K] [--task NAME ...] [--work DIR]"""
+usage: reproduce.py RECORDS.jsonl --granshear PATH [--per-kind K] [--budget S] [--task NAME ...]
+       [--work DIR]"""
 import argparse
 import hashlib
 import json
+import math
 import os
 import subprocess
 import sys
@@ -30,20 +33,31 @@ import study as studies  # noqa: E402
 KINDS = ("flow_curve", "constant_force", "overshoot")
 
 
-def picked(recorded, per_kind, named):
+def picked(recorded, per_kind, named, budget=math.inf):
+    """The runs to rerun: the named ones, or the per_kind cheapest of each kind, the second and
+    later of a kind only while the recorded CPU seconds of all picked stay within budget (the
+    cheapest of every kind is always taken: each kind is checked)."""
     if named:
         missing = [t for t in named if t not in recorded]
         if missing:
             raise ValueError(f"--task {missing[0]}: not in the records")
         return [recorded[t] for t in named]
-    out = []
-    for kind in KINDS:
-        mine = sorted(
+    by_kind = [
+        sorted(
             (x for x in recorded.values() if x["kind"] == kind),
             key=lambda x: (x["cpu_seconds"], x["task"]),
         )
-        out += mine[:per_kind]
-    return out
+        for kind in KINDS
+    ]
+    out = [mine[0] for mine in by_kind if mine]
+    spent = sum(x["cpu_seconds"] for x in out)
+    for mine in by_kind:
+        for x in mine[1:per_kind]:
+            if spent + x["cpu_seconds"] > budget:
+                break
+            out.append(x)
+            spent += x["cpu_seconds"]
+    return sorted(out, key=lambda x: (KINDS.index(x["kind"]), x["cpu_seconds"], x["task"]))
 
 
 def differences(want, got, path=""):
@@ -104,6 +118,14 @@ def main():
         help="the K cheapest recorded runs of each kind (default 2)",
     )
     ap.add_argument(
+        "--budget",
+        type=float,
+        default=math.inf,
+        metavar="SECONDS",
+        help="take runs beyond each kind's cheapest only while their recorded CPU seconds "
+        "stay within this (default: no limit)",
+    )
+    ap.add_argument(
         "--task",
         action="append",
         default=[],
@@ -117,7 +139,7 @@ def main():
         ap.error(f"--per-kind {a.per_kind}: allowed an integer >= 1")
     try:
         header, recorded = records.read_records(a.records)
-        chosen = picked(recorded, a.per_kind, a.task)
+        chosen = picked(recorded, a.per_kind, a.task, a.budget)
         version = studies.results_version(a.granshear)
         schema = studies.load_schema(a.granshear)
     except (records.RecordError, ValueError, studies.BadInput) as e:

@@ -17,6 +17,7 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import analysis as A  # noqa: E402
 import protocol_cost as P  # noqa: E402
+import reproduce  # noqa: E402
 
 SETS = 200
 DRAWS = 60  # bootstrap draws per synthetic set (the report uses analysis.BOOT)
@@ -212,6 +213,19 @@ class Overshoot(unittest.TestCase):
         c = self.curves(np.random.default_rng(9), 0.2, 8)
         d = A.overshoot(c, self.GRID, 1.0)[2] - A.overshoot_noise(c, self.GRID, 1.0)
         self.assertAlmostEqual(A.overshoot_corrected(c, self.GRID, 1.0), d, delta=1e-12)
+
+
+class ReproducePicks(unittest.TestCase):
+    def test_each_kind_once_and_more_within_the_budget(self):
+        rec = {
+            f"{k}/{c}": dict(kind=k, cpu_seconds=c, task=f"{k}/{c}")
+            for k, cs in (("flow_curve", (30, 5, 9)), ("constant_force", (60, 50)))
+            for c in cs
+        }
+        tasks = [x["task"] for x in reproduce.picked(rec, 2, [], budget=64)]
+        self.assertEqual(tasks, ["flow_curve/5", "flow_curve/9", "constant_force/50"])
+        everything = [x["task"] for x in reproduce.picked(rec, 2, [])]
+        self.assertEqual(len(everything), 4)
 
 
 class LateRate(unittest.TestCase):
