@@ -83,6 +83,11 @@ def main():
     for f_name, what in (("f", "Σ_yf as reported"), ("f,half", "Σ_yf as the half-flowing stress")):
         if f_name in data:
             verdict(A.compare_asymptotes(data[f_name], data["v"]), what)
+    # The same comparison over N0 > 300 alone (the paper's range for η), where both yield
+    # stresses have at least 4 sizes.
+    big = {k: tuple(v[d[0] > 300] for v in d) for k, d in data.items()}
+    if "f" in big and "v" in big and min(len(big["f"][0]), len(big["v"][0])) >= 4:
+        verdict(A.compare_asymptotes(big["f"], big["v"]), "Σ_yf as reported, N0 > 300,")
     uc = [(n, rows[n]["u_c"], rows[n].get("u_c_se", math.nan)) for n in sizes if rows[n]["u_c"] > 0]
     if len(uc) >= 2:
         x, y = np.log([a for a, _, _ in uc]), np.log([b for _, b, _ in uc])
