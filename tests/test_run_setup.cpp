@@ -102,6 +102,12 @@ TEST(RunPlan, RefusalsNameTheKeyTheValueAndTheBound) {
     EXPECT_NE(refusalOf(bare).find("[packing] boundary_thickness = 0 leaves no boundary layers"),
               std::string::npos)
         << refusalOf(bare);
+    Scene vast = small(64);
+    vast.packing.phi = 1e-320; // an infinite box: no disk count
+    EXPECT_NE(
+        refusalOf(vast).find("[packing] phi = 1e-320 with boundary_thickness = 2 makes a box"),
+        std::string::npos)
+        << refusalOf(vast);
     Scene dilute = small(64);
     dilute.packing.phi = 1e-7;
     EXPECT_NE(refusalOf(dilute).find("[packing] phi = 1e-7"), std::string::npos)

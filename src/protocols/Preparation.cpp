@@ -3,6 +3,7 @@
 
 #include "quench/Placement.hpp"
 #include "registry/EngineRegistry.hpp"
+#include "scene/SceneSchema.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -49,7 +50,15 @@ PackingGeometry packingGeometry(const Scene& sc) {
     PackingGeometry g;
     g.L = std::sqrt(static_cast<double>(ps.N0) * abar / ps.phi);
     g.h = ps.walls ? ps.boundaryThickness : 0.0;
-    g.disks = ps.walls ? 2 * std::llround(ps.phi * g.L * (g.L + 2.0 * g.h) / (2 * abar)) : ps.N0;
+    const double half = ps.phi * g.L * (g.L + 2.0 * g.h) / (2 * abar); // disks per half-box
+    // A box too large to count (phi near the smallest double, or boundary layers of 1e300)
+    // must not reach llround: its result would be unspecified and doubling it overflow.
+    if (ps.walls && !(half < 0x1p60))
+        throw SceneError(sc.source + ": [packing] phi = " + shortestReal(ps.phi) +
+                         " with boundary_thickness = " + shortestReal(g.h) +
+                         " makes a box of more than 2^61 disks: allowed fewer (a larger phi, a "
+                         "thinner boundary)");
+    g.disks = ps.walls ? 2 * std::llround(half) : ps.N0;
     return g;
 }
 
