@@ -183,6 +183,7 @@ def force_yield(stopped, verdicts, ceiling, rng, draws=BOOT):
         sigma_half_se=math.hypot(half_se[0], half[1] / math.sqrt(12))
         if half is not None
         else math.nan,
+        sigma_half_boot_se=half_se[0] if half is not None else math.nan,
         fit_sigma_yf=est[0] if est is not None else math.nan,
         fit_sigma_yf_se=err[0] if est is not None else math.nan,
         A_f=est[1] if est is not None else math.nan,

@@ -246,6 +246,11 @@ for n0 in sorted(set(flow_fits) | set(force_fits)):
         how = "fit" if f["sigma_yf_from"] == "fit" else "half"
         _, e = bootstrap(lambda j: rate_jump(j, how, ceilings[n0]), joint, rng)
         uc_se = float(e[0]) if e is not None else math.nan
+        if how == "half":
+            # The bootstrap keeps the stress grid: the half-flowing stress's grid error (in
+            # sigma_half_se beside its bootstrap one) enters through du_c/dΣ_yf.
+            grid = math.sqrt(max(f["sigma_half_se"] ** 2 - f["sigma_half_boot_se"] ** 2, 0.0))
+            uc_se = math.hypot(uc_se, uc / (v["alpha"] * (f["sigma_yf"] - v["sigma_yv"])) * grid)
     size_rows.append(
         dict(
             N0=n0,
