@@ -29,6 +29,12 @@ std::string refusalOf(const Scene& sc) {
     return {};
 }
 
+/// The plan refuses `sc`, saying `says`.
+void expectRefused(const Scene& sc, const std::string& says) {
+    const std::string msg = refusalOf(sc);
+    EXPECT_NE(msg.find(says), std::string::npos) << msg;
+}
+
 Scene small(long n0) {
     Scene sc;
     sc.packing.N0 = n0;
@@ -73,20 +79,14 @@ TEST(RunPlan, TheStatedTimeStepBoundIsTheBoundApplied) {
 TEST(RunPlan, RefusalsNameTheKeyTheValueAndTheBound) {
     Scene stiff = small(64);
     stiff.interaction.epsilon = 1e6;
-    EXPECT_NE(refusalOf(stiff).find("[run] dt = 0.05 exceeds the stability bound"),
-              std::string::npos)
-        << refusalOf(stiff);
+    expectRefused(stiff, "[run] dt = 0.05 exceeds the stability bound");
     Scene late = small(64);
     late.run.averageFrom = 0.5;
-    EXPECT_NE(refusalOf(late).find("[run] average_from = 0.5 is at or past the end of the run "
-                                   "(strain = 0.01): allowed [0, 0.01)"),
-              std::string::npos)
-        << refusalOf(late);
+    expectRefused(late, "[run] average_from = 0.5 is at or past the end of the run "
+                        "(strain = 0.01): allowed [0, 0.01)");
     Scene fine = small(64);
     fine.run.binWidth = 1e-12; // ⌈L_y/w⌉ would overflow an int
-    EXPECT_NE(refusalOf(fine).find("[run] bin_width = 1e-12 makes more than 1e6 stress bins"),
-              std::string::npos)
-        << refusalOf(fine);
+    expectRefused(fine, "[run] bin_width = 1e-12 makes more than 1e6 stress bins");
     EXPECT_THROW(StressBins(1.0, std::ldexp(1.0, -20)), std::invalid_argument); // 1048576 bins
     EXPECT_EQ(StressBins(1.0, std::ldexp(1.0, -19)).count(), 524288);
     Scene fast = small(64);
@@ -94,24 +94,18 @@ TEST(RunPlan, RefusalsNameTheKeyTheValueAndTheBound) {
     const std::string msg = refusalOf(fast);
     const auto at = msg.find("allowed rate <= ");
     ASSERT_NE(at, std::string::npos) << msg;
-    EXPECT_NE(msg.find("[shear] rate = 10 moves the top boundary"), std::string::npos) << msg;
+    expectRefused(fast, "[shear] rate = 10 moves the top boundary");
     fast.shear.rate = std::stod(msg.substr(at + 16)) * (1.0 - 1e-6);
     EXPECT_EQ(refusalOf(fast), "") << "refused inside the stated bound";
     Scene bare = small(64);
     bare.packing.boundaryThickness = 0.0;
-    EXPECT_NE(refusalOf(bare).find("[packing] boundary_thickness = 0 leaves no boundary layers"),
-              std::string::npos)
-        << refusalOf(bare);
+    expectRefused(bare, "[packing] boundary_thickness = 0 leaves no boundary layers");
     Scene vast = small(64);
     vast.packing.phi = 1e-320; // an infinite box: no disk count
-    EXPECT_NE(
-        refusalOf(vast).find("[packing] phi = 1e-320 with boundary_thickness = 2 makes a box"),
-        std::string::npos)
-        << refusalOf(vast);
+    expectRefused(vast, "[packing] phi = 1e-320 with boundary_thickness = 2 makes a box");
     Scene dilute = small(64);
     dilute.packing.phi = 1e-7;
-    EXPECT_NE(refusalOf(dilute).find("[packing] phi = 1e-7"), std::string::npos)
-        << refusalOf(dilute);
+    expectRefused(dilute, "[packing] phi = 1e-7");
     dilute.packing.walls = false;
     dilute.shear.mode = ShearSpec::Mode::None;
     dilute.run.time = 1.0;
