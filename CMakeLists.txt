@@ -120,6 +120,8 @@ add_library(granshear_protocols STATIC
   src/protocols/StopCriterion.cpp
   src/protocols/ShearRun.cpp
   src/check/Check.cpp
+  src/check/FramePairs.cpp
+  src/check/WrongModels.cpp
   src/check/CheckInput.cpp)
 target_link_libraries(granshear_protocols PUBLIC granshear_dynamics tomlplusplus::tomlplusplus
   nlohmann_json::nlohmann_json OpenSSL::Crypto PkgConfig::XXHASH)

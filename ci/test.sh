@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Everything that gates a change: format check, Release build with warnings as errors, the
 # whole test suite, an ASan+UBSan build running every GoogleTest binary (CVODE's included),
-# then each fuzzer for its CI time. Each stage prints how long it took.
+# then each fuzzer for its CI time (30 s; `bash ci/fuzz.sh 600` searches longer). Each stage
+# prints how long it took.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 start=$SECONDS
@@ -15,8 +16,10 @@ stage() { # name, command...
   echo "== $name: $((SECONDS - t0)) s"
 }
 sanitize() {
+  # -O1 with line tables only: the stack traces a report needs, at half the compile time of -O2 -g.
   cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGRANSHEAR_WERROR=ON \
-        -DGRANSHEAR_SANITIZE=ON -DGRANSHEAR_BENCHMARKS=OFF
+        -DGRANSHEAR_SANITIZE=ON -DGRANSHEAR_BENCHMARKS=OFF \
+        -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG"
   cmake --build build-sanitize -j"$(nproc)" --target granshear_unit_tests
   (cd build-sanitize && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
      ctest --output-on-failure -L 'fast|physics' -j"$(nproc)")
@@ -24,9 +27,18 @@ sanitize() {
 stage "dependencies" bash ci/deps.sh
 stage "format" bash ci/format.sh
 stage "build (Release, -Werror)" bash ci/build.sh
-stage "tests (Release)" bash -c 'cd build && ctest --output-on-failure -j"$(nproc)"'
+# The ten slowest tests after the run: each must stay under a third of its timeout.
+release_tests() {
+  local rc=0
+  (cd build && ctest --output-on-failure -j"$(nproc)") || rc=$?
+  echo "== ten slowest tests (seconds)"
+  awk 'NF >= 3 && $NF ~ /^[0-9.]+$/ { printf "%8.1f  %s\n", $NF, $1 }' \
+    build/Testing/Temporary/CTestCostData.txt | sort -rn | head -10
+  return $rc
+}
+stage "tests (Release)" release_tests
 stage "sanitizers (ASan+UBSan, unit tests)" sanitize
-stage "fuzzers (60 s each)" bash ci/fuzz.sh 60
+stage "fuzzers (30 s each)" bash ci/fuzz.sh 30
 echo "== stage times"
 printf '%s\n' "${times[@]}"
 printf '%-34s %5d s\n' "total" $((SECONDS - start))

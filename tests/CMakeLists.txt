@@ -26,6 +26,7 @@ granshear_test(test_shear_run fast)
 granshear_test(test_checkpoint fast)
 granshear_test(test_data_file fast)
 granshear_test(test_check fast)
+granshear_test(test_check_power fast)
 granshear_test(test_run_setup fast)
 granshear_test(test_integrators physics)
 # Both engines against the stored LAMMPS and analytic answers of tests/golden/ (no lmp needed).
@@ -129,15 +130,18 @@ set_tests_properties(paper_study_farm PROPERTIES LABELS end_to_end TIMEOUT 300)
 add_test(NAME paper_analysis COMMAND /usr/bin/python3
   ${CMAKE_SOURCE_DIR}/validation/paper/test_analysis.py)
 set_tests_properties(paper_analysis PROPERTIES LABELS end_to_end TIMEOUT 300)
-# Every committed study reproduces: the cheapest recorded runs of each kind rerun bit for bit
-# (validation/paper/reproduce.py; a study directory without records.jsonl fails).
+# Every committed study reproduces: the first steps of its pinned runs (the cheapest recorded run
+# of each kind, rerun whole and checked against its record when pinned) come out the same bits
+# (validation/paper/reproduce.py --pinned; a study directory without records.jsonl or
+# pinned.json fails). The full runs are reproduced by reproduce.py without --pinned, outside
+# ctest: at N0 4096 they cost minutes.
 file(GLOB paper_results LIST_DIRECTORIES true ${CMAKE_SOURCE_DIR}/validation/paper/results/*)
 foreach(dir ${paper_results})
   if(IS_DIRECTORY ${dir})
     get_filename_component(study ${dir} NAME)
     add_test(NAME paper_reproduce_${study} COMMAND /usr/bin/python3
       ${CMAKE_SOURCE_DIR}/validation/paper/reproduce.py ${dir}/records.jsonl
-      --granshear $<TARGET_FILE:granshear> --per-kind 2 --budget 40
+      --granshear $<TARGET_FILE:granshear> --pinned ${dir}/pinned.json
       --work ${CMAKE_CURRENT_BINARY_DIR}/paper_reproduce_${study})
     set_tests_properties(paper_reproduce_${study} PROPERTIES LABELS end_to_end TIMEOUT 120)
   endif()

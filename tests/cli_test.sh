@@ -71,6 +71,31 @@ check "no temporary files left" test $? -ne 0
 "$bin" forces "$work/p.data" -o - > "$work/stdout.json" 2> /dev/null
 check "forces -o - writes JSON to stdout" grep -q '"potential_energy"' "$work/stdout.json"
 check "forces JSON keeps atom ids and units" grep -q '"units"' "$work/stdout.json"
+# A gate that cannot be fooled (issue 22): at a prepared (force-balanced) packing, all-zero forces
+# and granshear's own forces alike are "not judged" (2), never agreed; with the virial they are.
+/usr/bin/python3 - "$work/stdout.json" "$work" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+rows = list(zip(j["id"], j["fx"], j["fy"]))
+open(sys.argv[2] + "/zero.csv", "w").write("id,fx,fy\n" + "".join(f"{i},0,0\n" for i, _, _ in rows))
+open(sys.argv[2] + "/own.csv", "w").write("id,fx,fy\n" + "".join(f"{i},{x!r},{y!r}\n" for i, x, y in rows))
+v = j["virial_all"]
+open(sys.argv[2] + "/virial.csv", "w").write(f"virial_xx,virial_xy\n{v['xx']!r},{v['xy']!r}\n")
+open(sys.argv[2] + "/zero_virial.csv", "w").write("virial_xx,virial_xy\n0,0\n")
+PY
+for f in zero own; do
+  "$bin" check "$work/p.data" --forces "$work/$f.csv" --json "$work/$f.json" > "$work/$f.out" 2>&1
+  rc=$?
+  check "check: $f forces at a quenched packing are not judged (exit $rc)" test "$rc" -eq 2
+  check "check: $f: the verdict says why" grep -q "force-balanced" "$work/$f.out"
+  check "check: $f: JSON not_judged" grep -q '"verdict": "not_judged"' "$work/$f.json"
+done
+"$bin" check "$work/p.data" --forces "$work/own.csv" --values "$work/virial.csv" > "$work/virial.out" 2>&1
+rc=$?
+check "check: own forces with the virial agree (exit $rc)" test "$rc" -eq 0
+"$bin" check "$work/p.data" --forces "$work/zero.csv" --values "$work/zero_virial.csv" > /dev/null 2>&1
+rc=$?
+check "check: a code answering zero for all disagrees on its virial (exit $rc)" test "$rc" -eq 1
 "$bin" prepare "$work/small.toml" -o - > "$work/stdout.data" 2> /dev/null
 check "prepare -o - writes the data file to stdout" grep -q "Atoms # sphere" "$work/stdout.data"
 expect_refusal "output is a directory" "is a directory" forces "$work/p.data" -o "$work"

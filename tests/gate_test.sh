@@ -43,7 +43,7 @@ awk '/^ITEM:/ { print; hdr = ($2 == "TIMESTEP" || $2 == "NUMBER" || $2 == "BOX")
 rc=$?
 check "a %g dump is not judged (exit $rc)" test "$rc" -eq 2
 check "it says too few digits" grep -q "too few digits" low.out
-check "JSON says bad_input" grep -q '"verdict": "bad_input"' low.json
+check "JSON says not_judged" grep -q '"verdict": "not_judged"' low.json
 
 # LAMMPS's write_data file (shuffled ids, no granshear comment) and the last frame's forces.
 awk '/^ITEM: TIMESTEP/ { getline s; step = s } /^ITEM: ATOMS/ { on = (step == 500); print "id,fx,fy"; next }

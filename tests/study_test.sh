@@ -62,6 +62,19 @@ $py "$src/validation/paper/records.py" "$work/slice" "$work/from_records/records
 $py "$src/validation/paper/reproduce.py" "$recs" --granshear "$gs" --per-kind 1 \
   --json "$work/repro.json" > "$work/repro.log" || fail "reproduce: $(cat "$work/repro.log")"
 grep -q "PASS: 3 of 3" "$work/repro.log" || fail "reproduce: $(cat "$work/repro.log")"
+# Pinned prefixes (what ctest's paper_reproduce_* check): pinned after a whole rerun, checked bit
+# for bit, and a changed pin is caught.
+$py "$src/validation/paper/reproduce.py" "$recs" --granshear "$gs" --per-kind 1 --pin 200 \
+  --pinned "$work/pinned.json" > "$work/pin.log" || fail "pin: $(cat "$work/pin.log")"
+$py "$src/validation/paper/reproduce.py" "$recs" --granshear "$gs" --pinned "$work/pinned.json" \
+  > "$work/pinned.log" || fail "pinned: $(cat "$work/pinned.log")"
+grep -q "PASS: 3 of 3 .* over their pinned prefix" "$work/pinned.log" || fail "pinned: $(cat "$work/pinned.log")"
+sed '0,/"final_sha256": "./s//"final_sha256": "x/' "$work/pinned.json" > "$work/pinned_bad.json"
+rc=0
+$py "$src/validation/paper/reproduce.py" "$recs" --granshear "$gs" --pinned "$work/pinned_bad.json" \
+  > "$work/pinned.log" || rc=$?
+[ "$rc" = 1 ] && grep -q "first 200 steps DIFFER: final_sha256" "$work/pinned.log" \
+  || fail "a changed pin not caught (exit $rc): $(cat "$work/pinned.log")"
 task=$(sed -n 2p "$recs" | $py -c 'import json,sys; print(json.load(sys.stdin)["task"])')
 $py - "$recs" "$work/tampered.jsonl" <<'PY'
 import json, math, sys

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <unistd.h>
 
 using namespace granshear;
@@ -29,19 +30,23 @@ std::string tempPath(const std::string& name) {
 /// fix setforce leaves them), numbers written with `fmt`. The file's ids are shuffled.
 std::string dumpFrame(const State& s, const Result& r, long step, double h, const char* fmt) {
     char b[512];
+    const bool walled = !s.box.periodicY;
     std::string o = "ITEM: TIMESTEP\n" + std::to_string(step) + "\nITEM: NUMBER OF ATOMS\n" +
-                    std::to_string(s.size()) + "\nITEM: BOX BOUNDS pp ff pp\n";
-    std::snprintf(b, sizeof b, "0 %.17g\n%.17g %.17g\n-0.5 0.5\n", s.box.Lx, -h, s.box.Ly + h);
+                    std::to_string(s.size()) + "\nITEM: BOX BOUNDS pp " + (walled ? "ff" : "pp") +
+                    " pp\n";
+    std::snprintf(b, sizeof b, "0 %.17g\n%.17g %.17g\n-0.5 0.5\n", s.box.Lx, walled ? -h : 0.0,
+                  s.box.Ly + (walled ? h : 0.0));
     o += b;
     o += "ITEM: ATOMS id type x y radius vx vy fx fy\n";
-    const std::string line = std::string("%lld %d ") + fmt + " " + fmt + " 0.5 " + fmt + " " + fmt +
-                             " " + fmt + " " + fmt + "\n";
+    const std::string line = std::string("%lld %d ") + fmt + " " + fmt + " " + fmt + " " + fmt +
+                             " " + fmt + " " + fmt + " " + fmt + "\n";
     for (std::size_t k = 0; k < s.size(); ++k) {
         const std::size_t i = (k * 7) % s.size(); // another order than the state's
         const bool bulk = s.role[i] == Role::Bulk;
         const int type = bulk ? 1 : s.role[i] == Role::Bottom ? 3 : 5;
         std::snprintf(b, sizeof b, line.c_str(), static_cast<long long>(s.id[i]), type, s.x[i],
-                      s.y[i], s.vx[i], s.vy[i], bulk ? r.fx[i] : 0.0, bulk ? r.fy[i] : 0.0);
+                      s.y[i], 0.5 * s.diameter[i], s.vx[i], s.vy[i], bulk ? r.fx[i] : 0.0,
+                      bulk ? r.fy[i] : 0.0);
         o += b;
     }
     return o;
@@ -81,8 +86,9 @@ DumpedRun shearedRun(const char* fmt = "%.17g") {
 
 CheckVerdict judge(const CheckInputSpec& spec) {
     const CheckInputs in = loadCheckInputs(spec);
-    EXPECT_TRUE(in.lowPrecision.empty());
-    return runCheck(in.frames, CheckSettings{});
+    CheckSettings settings;
+    settings.diameters = {1.0}; // shearedRun's disks
+    return runCheck(in.frames, settings);
 }
 
 const QuantityVerdict& find(const CheckVerdict& v, const std::string& q, const std::string& e) {
@@ -137,7 +143,9 @@ TEST(Check, OneForceOffByOneMillionthIsADisagreementNamingTheAtom) {
     std::size_t i = 0;
     while (f.state.role[i] != Role::Bulk) ++i;
     f.fx[i] += 1e-6;
-    const CheckVerdict v = runCheck(frames, CheckSettings{});
+    CheckSettings settings;
+    settings.diameters = {1.0};
+    const CheckVerdict v = runCheck(frames, settings);
     EXPECT_FALSE(v.agree());
     for (const char* engine : {"cells", "reference"}) {
         const QuantityVerdict& q = find(v, "force", engine);
@@ -150,20 +158,25 @@ TEST(Check, OneForceOffByOneMillionthIsADisagreementNamingTheAtom) {
     EXPECT_NE(v.junit().find("<failure"), std::string::npos);
     EXPECT_EQ(v.json()["verdict"], "disagree");
     // A looser stated tolerance accepts it.
-    CheckSettings loose;
+    CheckSettings loose = settings;
     loose.factor["force"] = 1e-2;
-    EXPECT_TRUE(runCheck(frames, loose).agree());
+    const CheckVerdict lv = runCheck(frames, loose);
+    EXPECT_TRUE(find(lv, "force", "cells").ok() && find(lv, "force", "reference").ok());
 }
 
-TEST(Check, NumbersWrittenWithPercentGAreReportedAsTooFewDigits) {
+TEST(Check, NumbersWrittenWithPercentGAreNotJudgedAtRoundOffTolerances) {
     const DumpedRun run = shearedRun("%g");
     CheckInputSpec spec;
     spec.state = run.dump;
     spec.halfStepDt = run.dt;
-    const CheckInputs in = loadCheckInputs(spec);
-    ASSERT_FALSE(in.lowPrecision.empty());
-    EXPECT_NE(in.lowPrecision[0].find("at most 6 significant digits"), std::string::npos)
-        << in.lowPrecision[0];
+    CheckSettings settings;
+    settings.diameters = {1.0};
+    settings.printed.state = run.dump;
+    const CheckVerdict v = runCheck(loadCheckInputs(spec).frames, settings);
+    EXPECT_EQ(v.verdict(), "not_judged") << v.table();
+    EXPECT_NE(v.notJudgedReason().find("too few digits"), std::string::npos) << v.notJudgedReason();
+    EXPECT_NE(v.notJudgedReason().find("dump_modify ID format float %.17g"), std::string::npos);
+    EXPECT_GT(find(v, "force", "cells").rounding, 1.0);
 }
 
 TEST(Check, RefusesInputsItCannotJudge) {
@@ -183,7 +196,9 @@ TEST(Check, RefusesInputsItCannotJudge) {
     State s = test::randomState(20, 0.5, false, 1.0, 1);
     CheckFrame bare;
     bare.state = s;
-    EXPECT_THROW(runCheck({bare}, CheckSettings{}), std::invalid_argument);
+    CheckSettings settings;
+    settings.diameters = {1.0, 1.4};
+    EXPECT_THROW(runCheck({bare}, settings), std::invalid_argument);
 }
 
 namespace {
@@ -231,6 +246,7 @@ TEST(Check, OneFastDiskDoesNotLoosenEveryOtherDisksTolerance) {
     for (std::size_t i = 0; i < f.state.size(); ++i)
         if (i != fast) f.fx[i] += 1e-6; // every other disk wrong
     EXPECT_FALSE(runCheck({f}, CheckSettings{}).agree());
+    EXPECT_EQ(runCheck({f}, CheckSettings{}).verdict(), "disagree");
 }
 
 TEST(Check, ValuesRowsMatchFramesExactly) {
@@ -278,4 +294,154 @@ TEST(Check, DumpsAreReadStrictly) {
     spec.state = writeText("bigid.dump", text);
     const CheckInputs in = loadCheckInputs(spec);
     EXPECT_EQ(in.frames[0].state.id.back(), 9007199254740993);
+}
+
+namespace {
+/// The dump with `from` replaced by `to` on every line that holds it.
+std::string replacedEverywhere(std::string text, const std::string& from, const std::string& to) {
+    for (std::size_t k = text.find(from); k != std::string::npos;
+         k = text.find(from, k + to.size()))
+        text.replace(k, from.size(), to);
+    return text;
+}
+CheckSettings unitDisks() {
+    CheckSettings s;
+    s.diameters = {1.0};
+    return s;
+}
+} // namespace
+
+TEST(Check, ADumpsWrongMassesAreADisagreementOnMassNeverAdopted) {
+    // LAMMPS `set type * density 1.0`: a radius-0.5 disk weighs (4π/3)/8 = 0.5236, not 1.
+    const DumpedRun run = shearedRun();
+    std::string text =
+        replacedEverywhere(readText(run.dump), "radius vx vy fx fy", "radius vx vy fx fy mass");
+    std::string out;
+    bool atoms = false;
+    std::istringstream in(text);
+    for (std::string l; std::getline(in, l);) {
+        if (l.rfind("ITEM:", 0) == 0)
+            atoms = l.rfind("ITEM: ATOMS", 0) == 0;
+        else if (atoms)
+            l += " 0.52359877559829882";
+        out += l + "\n";
+    }
+    CheckInputSpec spec;
+    spec.state = writeText("mass.dump", out);
+    spec.halfStepDt = run.dt;
+    const CheckInputs inputs = loadCheckInputs(spec);
+    EXPECT_EQ(inputs.frames[0].state.mass[0], 1.0); // the scene's, not the dump's
+    const CheckVerdict v = runCheck(inputs.frames, unitDisks());
+    EXPECT_EQ(v.verdict(), "disagree") << v.table();
+    const QuantityVerdict& m = find(v, "mass", "input");
+    EXPECT_FALSE(m.ok());
+    EXPECT_EQ(m.otherValue, 0.52359877559829882);
+    EXPECT_NE(v.table().find("mass: atom id"), std::string::npos) << v.table();
+    EXPECT_NE(v.table().find("(type "), std::string::npos) << v.table();
+    EXPECT_TRUE(find(v, "force", "cells").ok()); // only the mass is wrong
+}
+
+TEST(Check, DiametersMustBeTheScenes) {
+    const DumpedRun run = shearedRun();
+    CheckInputSpec spec;
+    spec.state = run.dump;
+    spec.halfStepDt = run.dt;
+    CheckSettings settings; // the scene's 1 and 1.4: the dump's 1 is one of them
+    EXPECT_TRUE(find(runCheck(loadCheckInputs(spec).frames, settings), "diameter", "input").ok());
+    settings.diameters = {1.1, 1.4};
+    const CheckVerdict v = runCheck(loadCheckInputs(spec).frames, settings);
+    EXPECT_EQ(v.verdict(), "disagree");
+    EXPECT_FALSE(find(v, "diameter", "input").ok());
+}
+
+TEST(Check, WallsGivenOneTypeAreRefusedOrTakenByHeight) {
+    const DumpedRun run = shearedRun();
+    // Every top disk (type 5) written as type 3, the bottom's type.
+    std::string text = readText(run.dump), out;
+    std::istringstream in(text);
+    for (std::string l; std::getline(in, l);) {
+        const auto sp = l.find(' ');
+        if (sp != std::string::npos && l.compare(sp, 3, " 5 ") == 0) l.replace(sp, 3, " 3 ");
+        out += l + "\n";
+    }
+    CheckInputSpec spec;
+    spec.state = writeText("merged.dump", out);
+    spec.halfStepDt = run.dt;
+    try {
+        loadCheckInputs(spec);
+        ADD_FAILURE() << "merged walls were read";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("one type for both walls"), std::string::npos)
+            << e.what();
+        EXPECT_NE(std::string(e.what()).find("--roles-by-y"), std::string::npos);
+    }
+    spec.rolesByY = true;
+    const CheckVerdict v = runCheck(loadCheckInputs(spec).frames, unitDisks());
+    EXPECT_EQ(v.verdict(), "agree") << v.table();
+}
+
+TEST(Check, SwappedRolesAreRefusedByTheirHeights) {
+    const DumpedRun run = shearedRun();
+    CheckInputSpec spec;
+    spec.state = run.dump;
+    spec.roles = TypeRoles::fromAssignments({"bulk=1", "bottom=5", "top=3"});
+    try {
+        loadCheckInputs(spec);
+        ADD_FAILURE() << "swapped roles were read";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("swapped"), std::string::npos) << e.what();
+    }
+    spec.roles = TypeRoles::fromAssignments({"bulk=1,3", "top=5"}); // no bottom wall
+    EXPECT_THROW(loadCheckInputs(spec), std::invalid_argument);
+}
+
+TEST(Check, AWallForceWithoutThatWallsDisksIsNotCompared) {
+    State s = test::randomState(40, 0.9, false, 1.0, 5);
+    auto engine = makeEngine("cells");
+    const Result r = test::evaluateAll(*engine, s);
+    CheckFrame f;
+    f.state = s;
+    f.fx = r.fx;
+    f.fy = r.fy;
+    f.values["top_force_x"] = 0.0; // a periodic frame has no top disks
+    f.values["virial_xy"] = r.virialAll.xy;
+    const CheckVerdict v = runCheck({f}, CheckSettings{});
+    ASSERT_EQ(v.notCompared.size(), 1u);
+    EXPECT_EQ(v.notCompared[0].first, "top_force_x");
+    for (const QuantityVerdict& q : v.quantities) EXPECT_NE(q.quantity, "top_force_x");
+    EXPECT_EQ(v.verdict(), "agree") << v.table();
+    EXPECT_NE(v.table().find("top_force_x: not compared (no top disks"), std::string::npos);
+    EXPECT_EQ(v.json()["not_compared"][0]["quantity"], "top_force_x");
+}
+
+TEST(Check, PrecisionFollowsTheTolerance) {
+    // A compressed frame dumped with %.8g: positions below 4 keep 8 digits (|δx| ≤ 5e-8), which
+    // the force tolerance 1e-5 F allows and the round-off tolerance 1e-10 F does not.
+    State s = test::randomState(16, 1.3, false, 1.0, 3, 0.01);
+    auto engine = makeEngine("cells");
+    const Result r = test::evaluateAll(*engine, s);
+    auto judged = [&](const Result& answer, double tol) {
+        CheckInputSpec spec;
+        spec.state = writeText("p8.dump", dumpFrame(s, answer, 0, 0.0, "%.8g"));
+        CheckSettings settings;
+        settings.printed.state = spec.state;
+        if (tol > 0.0) settings.factor["force"] = tol;
+        return runCheck(loadCheckInputs(spec).frames, settings);
+    };
+    const CheckVerdict strict = judged(r, 0.0);
+    EXPECT_EQ(strict.verdict(), "not_judged") << strict.table();
+    EXPECT_NE(strict.notJudgedReason().find("positions of"), std::string::npos)
+        << strict.notJudgedReason();
+    const CheckVerdict loose = judged(r, 1e-5);
+    EXPECT_EQ(loose.verdict(), "agree") << loose.table();
+    // A code with the geometric-mean k of small-large pairs is still caught at that tolerance.
+    Result wrong = r;
+    ModelFrame mf;
+    const auto pairs = framePairs(s, 0.0);
+    mf.state = &s;
+    mf.pairs = &pairs;
+    const Result d = modelChange(WrongModel::KGeometric, mf);
+    for (std::size_t i = 0; i < s.size(); ++i) wrong.fx[i] += d.fx[i], wrong.fy[i] += d.fy[i];
+    const CheckVerdict caught = judged(wrong, 1e-5);
+    EXPECT_EQ(caught.verdict(), "disagree") << caught.table();
 }

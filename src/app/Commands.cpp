@@ -161,19 +161,18 @@ int runCheckCommand(const CheckCommand& c) {
         spec.mass = sc.mass;
         spec.halfStepDt = c.halfStepDt;
         spec.needVelocities = sc.interaction.damping > 0.0;
+        spec.rolesByY = c.rolesByY;
         const CheckInputs in = loadCheckInputs(spec);
-        if (!in.lowPrecision.empty()) {
-            std::string what;
-            for (const std::string& l : in.lowPrecision) what += (what.empty() ? "" : "; ") + l;
-            return notJudged("input written with too few digits to compare at round-off (" + what +
-                             "): write full precision, e.g. dump_modify ID format float "
-                             "%.17g");
-        }
         CheckSettings settings;
         settings.interaction = sc.interaction;
         settings.skin = sc.run.skin;
         settings.factor = parseTolerances(c.tolerances);
         settings.referenceMaxDisks = static_cast<std::size_t>(c.referenceMaxDisks);
+        settings.diameters = {1.0, sc.sizeRatio};
+        settings.mass = sc.mass;
+        settings.sceneDt = sc.run.dt;
+        settings.printed = {c.state, c.forces, c.values, in.kind == "dump"};
+        settings.roles = (c.rolesByY ? "by height; " : "") + spec.roles.describe();
         const CheckVerdict v = runCheck(in.frames, settings);
         nlohmann::json j = v.json();
         j["inputs"] = {{"state", c.state},
@@ -181,11 +180,12 @@ int runCheckCommand(const CheckCommand& c) {
                        {"scene", c.scene.empty() ? "<default scene>" : c.scene},
                        {"forces", c.forces},
                        {"values", c.values},
-                       {"half_step_dt", c.halfStepDt}};
+                       {"half_step_dt", c.halfStepDt},
+                       {"roles_by_y", c.rolesByY}};
         std::fputs(v.table().c_str(), table);
         if (!c.json.empty()) writeOutput(c.json, j.dump(1) + "\n");
         if (!c.junit.empty()) writeOutput(c.junit, v.junit());
-        return v.agree() ? 0 : 1;
+        return v.exitCode();
     } catch (const std::exception& e) {
         return notJudged(e.what());
     }

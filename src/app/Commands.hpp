@@ -22,6 +22,7 @@ struct CheckCommand {
     std::string state, scene, forces, values;
     std::vector<std::string> valueMap, roles, tolerances;
     double halfStepDt = 0.0;
+    bool rolesByY = false;
     long referenceMaxDisks = 5000;
     std::string json, junit;
 };

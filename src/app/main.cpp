@@ -186,6 +186,9 @@ int main(int argc, char** argv) {
     checkCmd->add_option("--value", check.valueMap,
                          "QUANTITY=[-]COLUMN of the values table, e.g. top_force_x=f_2[1]");
     checkCmd->add_option("--role", check.roles, roleHelp);
+    checkCmd->add_flag("--roles-by-y", check.rolesByY,
+                       "boundary disks take their wall from their height (upper half of the box: "
+                       "top): for inputs that give both walls one type");
     checkCmd
         ->add_option("--half-step-dt", check.halfStepDt,
                      "rebuild the half-step velocities v - (dt/2m) f the damping saw "

@@ -4,6 +4,8 @@
 #include "engine/Engine.hpp"
 #include "registry/EngineRegistry.hpp"
 
+#include <Eigen/Dense>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -39,6 +41,10 @@ const std::vector<Scalar>& scalars() {
     return all;
 }
 
+/// The input checks (issue 22 §2) are quantities too, judged relatively: printing rounds a mass
+/// or a radius far less, and any physical mistake far more.
+constexpr double kInputRelTolerance = 1e-6;
+
 std::string xmlEscaped(const std::string& s) {
     std::string o;
     for (char c : s) {
@@ -60,6 +66,16 @@ std::string xmlEscaped(const std::string& s) {
         }
     }
     return o;
+}
+
+std::string fmt(const char* f, double v) {
+    char b[64];
+    std::snprintf(b, sizeof b, f, v);
+    return b;
+}
+
+bool isInputCheck(const QuantityVerdict& q) {
+    return q.engine == "input";
 }
 
 std::string describe(const QuantityVerdict& q) {
@@ -91,6 +107,7 @@ void record(QuantityVerdict& q, double mine, double other, double tolerance, dou
     q.granshearValue = mine;
     q.otherValue = other;
 }
+
 bool finiteResult(const Result& r) {
     auto finite = [](const std::vector<double>& v) {
         return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
@@ -100,6 +117,116 @@ bool finiteResult(const Result& r) {
                          r.virialAll.yy + r.virialBulk.xy + r.topForceX + r.topForceY +
                          r.bottomForceX + r.bottomForceY + r.maxPairForce);
 }
+
+/// What printing may have moved each quantity of one frame (issue 22 §3), split by the input
+/// column it comes from: granshear evaluates at the printed positions and velocities, the other
+/// code at its own, and the printed answers are rounded themselves.
+struct RoundingBound {
+    enum Source { Position, Velocity, Printed, Sources };
+    std::array<std::vector<double>, Sources> force; ///< per disk
+    std::map<std::string, std::array<double, Sources>> scalar;
+};
+
+RoundingBound roundingBound(const CheckFrame& f, const std::vector<FramePair>& pairs,
+                            const Interaction& in) {
+    const State& s = f.state;
+    const std::size_t n = s.size();
+    RoundingBound b;
+    for (auto& v : b.force) v.assign(n, 0.0);
+    for (const Scalar& q : scalars()) b.scalar[q.name] = {};
+    auto at = [](const std::vector<double>& v, std::size_t i) { return v.empty() ? 0.0 : v[i]; };
+    std::vector<double> dv(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        dv[i] = at(f.roundVelocity, i);
+        if (f.rebuiltDt > 0.0 && f.afterStep)
+            dv[i] += 0.5 * f.rebuiltDt / s.mass[i] * at(f.roundForce, i);
+        b.force[RoundingBound::Printed][i] = at(f.roundForce, i);
+    }
+    for (const FramePair& p : pairs) {
+        if (p.cls == PairClass::Boundary || p.r < 1e-12) continue;
+        const double dr = at(f.roundPosition, p.i) + at(f.roundPosition, p.j);
+        if (!(p.r < p.sigma + dr)) continue;
+        const double k = in.epsilon / (p.sigma * p.sigma);
+        const double ux = p.dx / p.r, uy = p.dy / p.r;
+        const double vx = s.vx[p.i] - s.vx[p.j], vy = s.vy[p.i] - s.vy[p.j];
+        const double spring = p.r < p.sigma ? in.epsilon / p.sigma * (1.0 - p.r / p.sigma) : 0.0;
+        const double force = std::abs(spring - in.damping * (vx * ux + vy * uy));
+        // |δ(F r̂)| ≤ (k + (|F| + b|v_ij|)/r) δr + b δv: the spring's slope, the direction's
+        // turn (of F and of v_n), and the dashpot.
+        const double pos = (k + (force + in.damping * std::hypot(vx, vy)) / p.r) * dr;
+        const double vel = in.damping * (dv[p.i] + dv[p.j]);
+        for (std::uint32_t d : {p.i, p.j}) {
+            b.force[RoundingBound::Position][d] += pos;
+            b.force[RoundingBound::Velocity][d] += vel;
+        }
+        auto add = [&](const char* q, double posPart, double velPart) {
+            auto& a = b.scalar[q];
+            a[RoundingBound::Position] += posPart;
+            a[RoundingBound::Velocity] += velPart;
+        };
+        add("energy", spring * dr, 0.0);
+        const double w = p.cls == PairClass::BulkBoundary ? 0.5 : 1.0;
+        for (const char* q : {"virial_xx", "virial_xy", "virial_yx", "virial_yy"})
+            add(q, p.r * pos + force * dr, p.r * vel);
+        for (const char* q :
+             {"bulk_virial_xx", "bulk_virial_xy", "bulk_virial_yx", "bulk_virial_yy"})
+            add(q, w * (p.r * pos + force * dr), w * p.r * vel);
+        const Role ri = s.role[p.i], rj = s.role[p.j];
+        if (ri == Role::Top || rj == Role::Top)
+            for (const char* q : {"top_force_x", "top_force_y"}) add(q, pos, vel);
+        if (ri == Role::Bottom || rj == Role::Bottom)
+            for (const char* q : {"bottom_force_x", "bottom_force_y"}) add(q, pos, vel);
+    }
+    for (const auto& [q, u] : f.roundValue) b.scalar[q][RoundingBound::Printed] = u;
+    return b;
+}
+
+/// What a frame's evaluation by one engine leaves for the power and the diagnosis.
+struct EngineFrame {
+    std::string name;
+    std::map<std::string, double> tolerance; ///< per quantity class
+    std::vector<double> resX, resY;          ///< other − granshear per compared disk (else 0)
+    std::map<std::string, double> residual;  ///< per compared scalar
+};
+
+bool comparedDisk(const State& s, std::size_t i) {
+    // Wall fixes overwrite boundary disks' forces: those are compared through the wall forces.
+    return s.box.periodicY || s.role[i] == Role::Bulk;
+}
+
+/// The quantities a wall force needs disks of: a quantity of a wall without disks is not compared.
+bool hasWall(const State& s, const std::string& quantity) {
+    const Role wall = quantity.rfind("top_", 0) == 0      ? Role::Top
+                      : quantity.rfind("bottom_", 0) == 0 ? Role::Bottom
+                                                          : Role::Bulk;
+    return wall == Role::Bulk || std::find(s.role.begin(), s.role.end(), wall) != s.role.end();
+}
+
+std::string roundingSourceName(int source, const std::string& quantity, const PrintedInputs& in) {
+    if (source == RoundingBound::Position) return "positions of " + in.state;
+    if (source == RoundingBound::Velocity) return "velocities of " + in.state;
+    if (quantity == "force") return "forces of " + (in.forces.empty() ? in.state : in.forces);
+    return "column " + quantity + " of " + in.values;
+}
+
+std::string printFix(const QuantityVerdict& q, const PrintedInputs& in) {
+    const int more = static_cast<int>(std::ceil(std::log10(std::max(q.rounding, 1.0)))) + 1;
+    std::string how;
+    if (q.roundingSource.find(" of " + in.state) != std::string::npos && in.dump)
+        how = "dump_modify ID format float %.17g";
+    else if (!in.values.empty() && q.roundingSource.find(in.values) != std::string::npos)
+        how = "fix ave/time ... format \" %.17g\", or %.17g in your writer";
+    else
+        how = "write the numbers with %.17g (Python: repr)";
+    return q.quantity + ": the " + q.roundingSource + " as printed may move it by up to " +
+           fmt("%.3g", q.rounding) + "x its tolerance " + fmt("%.3e", q.tolerance) +
+           ": print at least " + std::to_string(more) + " more significant digits (" + how +
+           ") or loosen --tol " +
+           (quantityClass(q.quantity).empty() ? q.quantity : quantityClass(q.quantity));
+}
+
+const std::array<WrongModel, 3> kEssential = {WrongModel::Zero, WrongModel::Sign,
+                                              WrongModel::Epsilon};
 } // namespace
 
 std::map<std::string, double> defaultCheckFactors() {
@@ -130,6 +257,8 @@ CheckVerdict runCheck(const std::vector<CheckFrame>& frames, const CheckSettings
     CheckVerdict verdict;
     verdict.frames = frames.size();
     verdict.referenceMaxDisks = settings.referenceMaxDisks;
+    verdict.printed = settings.printed;
+    verdict.sceneDt = settings.sceneDt;
     // One verdict per (quantity, engine), in a fixed order.
     std::map<std::pair<std::string, std::string>, QuantityVerdict> byKey;
     std::vector<std::pair<std::string, std::string>> order;
@@ -141,16 +270,40 @@ CheckVerdict runCheck(const std::vector<CheckFrame>& frames, const CheckSettings
             it = byKey.emplace(key, QuantityVerdict{}).first;
             it->second.quantity = quantity;
             it->second.engine = engine;
-            it->second.factor = factor.at(quantityClass(quantity));
+            const std::string cls = quantityClass(quantity);
+            it->second.factor = cls.empty() ? kInputRelTolerance : factor.at(cls);
         }
         return it->second;
     };
+    std::map<std::string, std::string> notCompared; // quantity -> reason
+    std::array<std::string, kWrongModels> cannot;   // a model's reason at every frame so far
+    std::array<bool, kWrongModels> couldChange{};
     bool referenceRan = false;
     for (const CheckFrame& f : frames) {
         const State& s = f.state;
+        // The input against the scene (issue 22 §2): masses and diameters are judged, never
+        // adopted.
+        for (std::size_t i = 0; i < s.size(); ++i) {
+            const std::int64_t type = f.type.empty() ? 0 : f.type[i];
+            if (!f.givenMass.empty()) {
+                QuantityVerdict& q = slot("mass", "input");
+                const double tol = q.factor * settings.mass;
+                record(q, settings.mass, f.givenMass[i], tol, settings.mass, s.id[i], f.step);
+                if (q.worstId == s.id[i] && q.worstStep == f.step)
+                    q.roundingSource = "type " + std::to_string(type);
+            }
+            QuantityVerdict& q = slot("diameter", "input");
+            double nearest = settings.diameters.front();
+            for (double d : settings.diameters)
+                if (std::abs(d - s.diameter[i]) < std::abs(nearest - s.diameter[i])) nearest = d;
+            record(q, nearest, s.diameter[i], q.factor * nearest, nearest, s.id[i], f.step);
+            if (q.worstId == s.id[i] && q.worstStep == f.step)
+                q.roundingSource = "type " + std::to_string(type);
+        }
         std::vector<std::string> engines{"cells"};
         if (s.size() <= settings.referenceMaxDisks) engines.emplace_back("reference");
         referenceRan = referenceRan || engines.size() > 1;
+        std::vector<EngineFrame> done;
         for (const std::string& name : engines) {
             EngineOptions eo;
             eo.skin = settings.skin;
@@ -168,34 +321,181 @@ CheckVerdict runCheck(const std::vector<CheckFrame>& frames, const CheckSettings
                     " is not finite (velocities or positions too large for the model)");
             const double F = std::clamp(r.maxPairForce, 1e-3 * eps / dMax, eps / dMin);
             const double rootP = std::sqrt(std::max(1.0, static_cast<double>(r.contactPairs)));
+            EngineFrame e;
+            e.name = name;
             const std::map<std::string, double> scale = {{"force", F},
                                                          {"energy", F * dMax * rootP},
                                                          {"virial", F * dMax * rootP},
                                                          {"bulk_virial", F * dMax * rootP},
                                                          {"wall_force", F * rootP}};
+            for (const auto& [cls, sc] : scale) e.tolerance[cls] = factor.at(cls) * sc;
             if (!f.fx.empty()) {
                 QuantityVerdict& q = slot("force", name);
                 const double sc = scale.at("force");
+                e.resX.assign(s.size(), 0.0);
+                e.resY.assign(s.size(), 0.0);
                 for (std::size_t i = 0; i < s.size(); ++i) {
-                    // Wall fixes overwrite boundary disks' forces: those are compared through
-                    // the wall forces.
-                    if (!s.box.periodicY && s.role[i] != Role::Bulk) continue;
+                    if (!comparedDisk(s, i)) continue;
                     record(q, r.fx[i], f.fx[i], q.factor * sc, sc, s.id[i], f.step);
                     record(q, r.fy[i], f.fy[i], q.factor * sc, sc, s.id[i], f.step);
+                    e.resX[i] = f.fx[i] - r.fx[i];
+                    e.resY[i] = f.fy[i] - r.fy[i];
                 }
             }
             for (const Scalar& sq : scalars()) {
                 const auto it = f.values.find(sq.name);
                 if (it == f.values.end()) continue;
+                if (!hasWall(s, sq.name)) { // nothing on one side is never compared with 0
+                    notCompared[sq.name] = std::string("no ") +
+                                           (sq.name[0] == 't' ? "top" : "bottom") +
+                                           " disks in the frame at step " + std::to_string(f.step);
+                    continue;
+                }
                 QuantityVerdict& q = slot(sq.name, name);
                 const double sc = scale.at(sq.cls);
                 record(q, sq.get(r), it->second, q.factor * sc, sc, -1, f.step);
+                e.residual[sq.name] = it->second - sq.get(r);
+            }
+            done.push_back(std::move(e));
+        }
+        // The frame's pairs, within reach of what printing may have moved.
+        double reach = 0.0;
+        for (double u : f.roundPosition) reach = std::max(reach, 2.0 * u);
+        const std::vector<FramePair> pairs = framePairs(s, std::min(reach, 1.0));
+        // What printing moved, against each compared value's tolerance.
+        const RoundingBound bound = roundingBound(f, pairs, settings.interaction);
+        auto noteRounding = [&](QuantityVerdict& q, const std::array<double, 3>& parts,
+                                double tol) {
+            const double total = parts[0] + parts[1] + parts[2];
+            if (!(total / tol > q.rounding)) return;
+            q.rounding = total / tol;
+            const int src =
+                static_cast<int>(std::max_element(parts.begin(), parts.end()) - parts.begin());
+            q.roundingSource = roundingSourceName(src, q.quantity, settings.printed);
+        };
+        for (const EngineFrame& e : done) {
+            if (!e.resX.empty()) {
+                QuantityVerdict& q = slot("force", e.name);
+                for (std::size_t i = 0; i < s.size(); ++i)
+                    if (comparedDisk(s, i))
+                        noteRounding(q, {bound.force[0][i], bound.force[1][i], bound.force[2][i]},
+                                     e.tolerance.at("force"));
+            }
+            for (const auto& [name, res] : e.residual)
+                noteRounding(slot(name, e.name), bound.scalar.at(name),
+                             e.tolerance.at(quantityClass(name)));
+        }
+        // The wrong models: how far each moves every compared value, and how well it explains
+        // the residual.
+        ModelFrame mf;
+        mf.state = &s;
+        mf.pairs = &pairs;
+        mf.interaction = settings.interaction;
+        mf.fx = &f.fx;
+        mf.fy = &f.fy;
+        mf.rebuildDt = f.rebuiltDt;
+        mf.sceneDt = settings.sceneDt;
+        mf.afterStep = f.afterStep;
+        std::array<Result, kSpringClasses + 1> basis; // the classes' springs, the dashpots
+        for (const WrongModelInfo& w : wrongModels()) {
+            const auto m = static_cast<std::size_t>(w.model);
+            const std::string why = cannotChange(w.model, mf);
+            if (why.empty())
+                couldChange[m] = true;
+            else if (cannot[m].empty())
+                cannot[m] = why;
+            const Result d = modelChange(w.model, mf);
+            const int k = static_cast<int>(w.model) - static_cast<int>(WrongModel::KSmallSmall);
+            if (k >= 0 && k < kSpringClasses) basis[static_cast<std::size_t>(k)] = d;
+            if (w.model == WrongModel::NoDamping) basis[kSpringClasses] = d;
+            for (const EngineFrame& e : done) {
+                auto move = [&](QuantityVerdict& q, double change, double residual, double tol) {
+                    q.power[m] = std::max(q.power[m], std::abs(change) / tol);
+                    q.diagnosis.modelDot[m] += residual * change / (tol * tol);
+                    q.diagnosis.model2[m] += change * change / (tol * tol);
+                };
+                if (!e.resX.empty()) {
+                    QuantityVerdict& q = slot("force", e.name);
+                    const double tol = e.tolerance.at("force");
+                    for (std::size_t i = 0; i < s.size(); ++i) {
+                        if (!comparedDisk(s, i)) continue;
+                        move(q, d.fx[i], e.resX[i], tol);
+                        move(q, d.fy[i], e.resY[i], tol);
+                    }
+                }
+                for (const Scalar& sq : scalars()) {
+                    const auto it = e.residual.find(sq.name);
+                    if (it == e.residual.end()) continue;
+                    move(slot(sq.name, e.name), sq.get(d), it->second, e.tolerance.at(sq.cls));
+                }
+            }
+        }
+        // The residual on the classes' springs and the dashpots (the dashpots' forces are minus
+        // what switching them off changes; a class's springs are its ×(1 + 1e-3) change over
+        // 1e-3).
+        const double unit[kSpringClasses + 1] = {1 / kWrongFactor, 1 / kWrongFactor,
+                                                 1 / kWrongFactor, 1 / kWrongFactor, -1.0};
+        for (const EngineFrame& e : done) {
+            auto fit = [&](Diagnosis& g, auto value, double residual, double tol) {
+                g.residual2 += residual * residual / (tol * tol);
+                for (int a = 0; a <= kSpringClasses; ++a) {
+                    const double va = value(a) * unit[a] / tol;
+                    g.dot[static_cast<std::size_t>(a)] += residual / tol * va;
+                    for (int c = 0; c <= kSpringClasses; ++c)
+                        g.gram[static_cast<std::size_t>(a)][static_cast<std::size_t>(c)] +=
+                            va * value(c) * unit[c] / tol;
+                }
+            };
+            if (!e.resX.empty()) {
+                QuantityVerdict& q = slot("force", e.name);
+                const double tol = e.tolerance.at("force");
+                for (std::size_t i = 0; i < s.size(); ++i) {
+                    if (!comparedDisk(s, i)) continue;
+                    fit(
+                        q.diagnosis,
+                        [&](int a) { return basis[static_cast<std::size_t>(a)].fx[i]; }, e.resX[i],
+                        tol);
+                    fit(
+                        q.diagnosis,
+                        [&](int a) { return basis[static_cast<std::size_t>(a)].fy[i]; }, e.resY[i],
+                        tol);
+                }
+                // The worst pair of each class: the largest residual along the pair, both disks.
+                for (const FramePair& p : pairs) {
+                    const int c = static_cast<int>(p.cls);
+                    if (c >= kSpringClasses || !(p.r < p.sigma) || p.r <= 0.0) continue;
+                    const double ux = p.dx / p.r, uy = p.dy / p.r;
+                    const double score = (std::abs(e.resX[p.i] * ux + e.resY[p.i] * uy) +
+                                          std::abs(e.resX[p.j] * ux + e.resY[p.j] * uy)) /
+                                         tol;
+                    Diagnosis& g = q.diagnosis;
+                    const auto cc = static_cast<std::size_t>(c);
+                    if (score > g.worstPairScore[cc]) {
+                        g.worstPairScore[cc] = score;
+                        g.worstI[cc] = s.id[p.i];
+                        g.worstJ[cc] = s.id[p.j];
+                        g.worstPairStep[cc] = f.step;
+                    }
+                }
+            }
+            for (const Scalar& sq : scalars()) {
+                const auto it = e.residual.find(sq.name);
+                if (it == e.residual.end()) continue;
+                fit(
+                    slot(sq.name, e.name).diagnosis,
+                    [&](int a) { return sq.get(basis[static_cast<std::size_t>(a)]); }, it->second,
+                    e.tolerance.at(sq.cls));
             }
         }
     }
-    if (order.empty())
-        throw std::invalid_argument("check: nothing to compare: give per-disk forces (fx fy "
-                                    "columns or --forces) or values (--values)");
+    bool physics = false;
+    for (const auto& key : order) physics = physics || key.second != "input";
+    if (!physics) {
+        std::string why = "check: nothing to compare: give per-disk forces (fx fy columns or "
+                          "--forces) or values (--values)";
+        for (const auto& [q, r] : notCompared) why += "; " + q + " not compared: " + r;
+        throw std::invalid_argument(why);
+    }
     for (const auto& key : order)
         if (byKey.at(key).compared == 0)
             throw std::invalid_argument("check: nothing to compare for " + key.first +
@@ -204,60 +504,291 @@ CheckVerdict runCheck(const std::vector<CheckFrame>& frames, const CheckSettings
     verdict.engines = {"cells"};
     if (referenceRan) verdict.engines.emplace_back("reference");
     for (const auto& key : order) verdict.quantities.push_back(byKey.at(key));
+    for (const auto& [q, r] : notCompared)
+        if (!byKey.count({q, "cells"})) verdict.notCompared.emplace_back(q, r);
+    // Each wrong model over every compared quantity.
+    for (const WrongModelInfo& w : wrongModels()) {
+        const auto m = static_cast<std::size_t>(w.model);
+        ModelPower p;
+        p.model = w.model;
+        for (const QuantityVerdict& q : verdict.quantities) {
+            if (isInputCheck(q) || !(q.power[m] > p.best)) continue;
+            p.best = q.power[m];
+            p.bestBy = q.quantity;
+        }
+        p.caught = p.best >= kCaughtFactor;
+        if (!p.caught) {
+            if (!couldChange[m])
+                p.reason = cannot[m];
+            else if (p.best == 0.0)
+                p.reason = "changes none of the compared quantities (give the energy or the "
+                           "virials with --values)";
+            else
+                p.reason = "moves " + p.bestBy + " by at most " + fmt("%.3g", p.best) +
+                           "x its tolerance (caught needs " + fmt("%g", kCaughtFactor) + "x)";
+        }
+        verdict.power.push_back(p);
+        const int k = static_cast<int>(w.model) - static_cast<int>(WrongModel::KSmallSmall);
+        if (k >= 0 && k < kSpringClasses && p.best > 0.0)
+            verdict.smallestK[static_cast<std::size_t>(k)] = kWrongFactor * kCaughtFactor / p.best;
+    }
+    verdict.model = {{"epsilon", settings.interaction.epsilon},
+                     {"damping", settings.interaction.damping},
+                     {"mass", settings.mass},
+                     {"diameters", settings.diameters},
+                     {"roles", settings.roles},
+                     {"walled", !frames.front().state.box.periodicY},
+                     {"tolerance_factors", factor},
+                     {"caught_factor", kCaughtFactor}};
     return verdict;
 }
 
-bool CheckVerdict::agree() const {
-    return !quantities.empty() && std::all_of(quantities.begin(), quantities.end(),
-                                              [](const QuantityVerdict& q) { return q.ok(); });
+std::string CheckVerdict::notJudgedReason() const {
+    std::string why;
+    for (const QuantityVerdict& q : quantities)
+        if (!q.judgeable()) why += (why.empty() ? "" : "; ") + printFix(q, printed);
+    if (!why.empty()) return "input printed with too few digits for the tolerance: " + why;
+    std::string missed;
+    for (const ModelPower& p : power)
+        if (!p.caught &&
+            std::find(kEssential.begin(), kEssential.end(), p.model) != kEssential.end())
+            for (const WrongModelInfo& w : wrongModels())
+                if (w.model == p.model) missed += std::string(missed.empty() ? "" : ", ") + w.name;
+    if (missed.empty()) return "";
+    return "the comparison would not have caught " + missed +
+           ": at this state (force-balanced, or nothing touching) per-disk forces cannot tell "
+           "these forces from zero or from a rescaled law: pass the virial or energy (--values), "
+           "or use a perturbed state";
 }
+
+std::string CheckVerdict::verdict() const {
+    // A difference printing cannot explain is a disagreement whatever else holds.
+    for (const QuantityVerdict& q : quantities)
+        if (!q.ok() && (q.judgeable() || q.maxAbs > q.tolerance * (1.0 + q.rounding)))
+            return "disagree";
+    return notJudgedReason().empty() && !quantities.empty() ? "agree" : "not_judged";
+}
+
+int CheckVerdict::exitCode() const {
+    const std::string v = verdict();
+    return v == "agree" ? 0 : v == "disagree" ? 1 : 2;
+}
+
+namespace {
+const char* modelName(WrongModel m) {
+    for (const WrongModelInfo& w : wrongModels())
+        if (w.model == m) return w.name;
+    return "?";
+}
+const WrongModelInfo& modelInfo(WrongModel m) {
+    for (const WrongModelInfo& w : wrongModels())
+        if (w.model == m) return w;
+    return wrongModels().front();
+}
+
+/// A failing quantity's diagnosis (issue 22 §4): each class's best-fitting force scale, the
+/// worst pair of each class, and the wrong models that leave the least of the residual.
+struct Explained {
+    std::array<double, kSpringClasses + 1> scale{};    ///< 1 + α per basis (NaN: no such forces)
+    double explained = 0.0;                            ///< share of the residual² the fit explains
+    std::vector<std::pair<WrongModel, double>> models; ///< (model, share of residual² left)
+};
+
+Explained explain(const Diagnosis& g) {
+    Explained x;
+    x.scale.fill(NAN);
+    if (!(g.residual2 > 0.0)) return x;
+    std::vector<int> used;
+    for (int a = 0; a <= kSpringClasses; ++a)
+        if (g.gram[static_cast<std::size_t>(a)][static_cast<std::size_t>(a)] > 0.0)
+            used.push_back(a);
+    if (!used.empty()) {
+        const auto n = static_cast<Eigen::Index>(used.size());
+        Eigen::MatrixXd G(n, n);
+        Eigen::VectorXd b(n);
+        for (Eigen::Index r = 0; r < n; ++r) {
+            const auto ur = static_cast<std::size_t>(used[static_cast<std::size_t>(r)]);
+            b(r) = g.dot[ur];
+            for (Eigen::Index c = 0; c < n; ++c)
+                G(r, c) = g.gram[ur][static_cast<std::size_t>(used[static_cast<std::size_t>(c)])];
+        }
+        const Eigen::VectorXd alpha = G.completeOrthogonalDecomposition().solve(b);
+        for (Eigen::Index r = 0; r < n; ++r)
+            x.scale[static_cast<std::size_t>(used[static_cast<std::size_t>(r)])] = 1.0 + alpha(r);
+        x.explained = std::clamp(alpha.dot(b) / g.residual2, 0.0, 1.0);
+    }
+    for (const WrongModelInfo& w : wrongModels()) {
+        const auto m = static_cast<std::size_t>(w.model);
+        if (!(g.model2[m] > 0.0)) continue;
+        const double left =
+            (g.residual2 - 2.0 * g.modelDot[m] + g.model2[m]) / g.residual2; // |res − Δ|²/|res|²
+        if (left < 0.25) x.models.emplace_back(w.model, std::max(left, 0.0));
+    }
+    std::sort(x.models.begin(), x.models.end(),
+              [](const auto& a, const auto& b) { return a.second < b.second; });
+    return x;
+}
+
+std::string diagnosisText(const QuantityVerdict& q, double sceneDt) {
+    if (isInputCheck(q))
+        return q.quantity + ": atom id " + std::to_string(q.worstId) + " (" + q.roundingSource +
+               ") has " + fmt("%.17g", q.otherValue) + ", the scene's " + q.quantity + " is " +
+               fmt("%.17g", q.granshearValue) +
+               (q.quantity == "mass" ? " (a dump's masses are judged, never adopted)" : "");
+    const Explained x = explain(q.diagnosis);
+    std::string o;
+    std::string classes;
+    for (int c = 0; c <= kSpringClasses; ++c) {
+        const double sc = x.scale[static_cast<std::size_t>(c)];
+        if (std::isnan(sc)) continue;
+        classes += std::string(classes.empty() ? "" : ", ") +
+                   (c < kSpringClasses ? pairClassName(static_cast<PairClass>(c)) : "damping") +
+                   " x" + fmt("%.6g", sc);
+        if (c < kSpringClasses && q.diagnosis.worstPairScore[static_cast<std::size_t>(c)] > 0.0)
+            classes += " (worst pair " +
+                       std::to_string(q.diagnosis.worstI[static_cast<std::size_t>(c)]) + "-" +
+                       std::to_string(q.diagnosis.worstJ[static_cast<std::size_t>(c)]) + ", step " +
+                       std::to_string(q.diagnosis.worstPairStep[static_cast<std::size_t>(c)]) + ")";
+    }
+    if (!classes.empty())
+        o += "  best-fitting force scales: " + classes + "; they explain " +
+             fmt("%.1f", 100.0 * x.explained) + "% of the residual\n";
+    for (const auto& [m, left] : x.models) {
+        o += "  explained by the wrong model " + std::string(modelName(m)) + " (" +
+             modelInfo(m).description + "): leaves " + fmt("%.2g", 100.0 * left) +
+             "% of the residual";
+        if (m == WrongModel::HalfStep || m == WrongModel::DensityMasses)
+            o += "; frames after step 0 only: masses or half-step velocities; try "
+                 "--half-step-dt " +
+                 fmt("%g", sceneDt);
+        if (m == WrongModel::KGeometric) o += "; give pair_coeff 1 2 explicitly";
+        o += "\n";
+    }
+    return o;
+}
+
+nlohmann::json finiteJson(double v) {
+    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json("inf");
+}
+} // namespace
 
 nlohmann::json CheckVerdict::json() const {
     nlohmann::json qs = nlohmann::json::array();
     for (const QuantityVerdict& q : quantities) {
-        auto finite = [](double v) {
-            return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json("inf");
-        };
-        qs.push_back({{"quantity", q.quantity},
-                      {"class", quantityClass(q.quantity)},
-                      {"engine", q.engine},
-                      {"ok", q.ok()},
-                      {"max_abs_difference", finite(q.maxAbs)},
-                      {"max_relative_difference", finite(q.maxRel)},
-                      {"tolerance", q.tolerance},
-                      {"tolerance_factor", q.factor},
-                      {"worst_atom_id",
-                       q.worstId >= 0 ? nlohmann::json(q.worstId) : nlohmann::json(nullptr)},
-                      {"worst_step", q.worstStep},
-                      {"granshear_value", finite(q.granshearValue)},
-                      {"other_value", finite(q.otherValue)},
-                      {"compared", q.compared}});
+        nlohmann::json moves = nlohmann::json::object(), caught = nlohmann::json::array();
+        if (!isInputCheck(q))
+            for (const WrongModelInfo& w : wrongModels()) {
+                const double p = q.power[static_cast<std::size_t>(w.model)];
+                moves[w.name] = finiteJson(p);
+                if (q.caught(w.model)) caught.push_back(w.name);
+            }
+        nlohmann::json entry = {
+            {"quantity", q.quantity},
+            {"class", isInputCheck(q) ? "input" : quantityClass(q.quantity)},
+            {"engine", q.engine},
+            {"ok", q.ok()},
+            {"judged", q.judgeable()},
+            {"max_abs_difference", finiteJson(q.maxAbs)},
+            {"max_relative_difference", finiteJson(q.maxRel)},
+            {"tolerance", q.tolerance},
+            {"tolerance_factor", q.factor},
+            {"worst_atom_id", q.worstId >= 0 ? nlohmann::json(q.worstId) : nlohmann::json(nullptr)},
+            {"worst_step", q.worstStep},
+            {"granshear_value", finiteJson(q.granshearValue)},
+            {"other_value", finiteJson(q.otherValue)},
+            {"compared", q.compared}};
+        if (!isInputCheck(q)) {
+            entry["rounding_over_tolerance"] = finiteJson(q.rounding);
+            entry["rounding_from"] = q.roundingSource;
+            entry["power_over_tolerance"] = moves;
+            entry["caught"] = caught;
+        }
+        if (!q.ok()) {
+            const Explained x = explain(q.diagnosis);
+            nlohmann::json scales = nlohmann::json::object(), models = nlohmann::json::array();
+            for (int c = 0; c <= kSpringClasses; ++c)
+                if (!std::isnan(x.scale[static_cast<std::size_t>(c)]))
+                    scales[c < kSpringClasses ? pairClassName(static_cast<PairClass>(c))
+                                              : "damping"] = x.scale[static_cast<std::size_t>(c)];
+            for (const auto& [m, left] : x.models)
+                models.push_back({{"model", modelName(m)}, {"residual_left", left}});
+            entry["diagnosis"] = {{"text", diagnosisText(q, sceneDt)},
+                                  {"force_scales", scales},
+                                  {"explained", x.explained},
+                                  {"wrong_models", models}};
+        }
+        qs.push_back(entry);
     }
-    return {{"verdict", agree() ? "agree" : "disagree"},
+    nlohmann::json pw = nlohmann::json::array();
+    for (const ModelPower& p : power)
+        pw.push_back({{"model", modelName(p.model)},
+                      {"description", modelInfo(p.model).description},
+                      {"caught", p.caught},
+                      {"largest_move_over_tolerance", finiteJson(p.best)},
+                      {"by", p.bestBy},
+                      {"not_covered_because",
+                       p.caught ? nlohmann::json(nullptr) : nlohmann::json(p.reason)}});
+    nlohmann::json k = nlohmann::json::object();
+    for (int c = 0; c < kSpringClasses; ++c) {
+        const double d = smallestK[static_cast<std::size_t>(c)];
+        k[pairClassName(static_cast<PairClass>(c))] = d > 0.0 ? nlohmann::json(d) : nullptr;
+    }
+    nlohmann::json nc = nlohmann::json::array();
+    for (const auto& [q, why] : notCompared) nc.push_back({{"quantity", q}, {"reason", why}});
+    const std::string v = verdict();
+    return {{"verdict", v},
+            {"not_judged_because",
+             v == "not_judged" ? nlohmann::json(notJudgedReason()) : nlohmann::json(nullptr)},
             {"granshear", {{"version", GRANSHEAR_VERSION}, {"commit", gitCommit()}}},
+            {"model", model},
             {"engines", engines},
             {"reference_max_disks", referenceMaxDisks},
             {"frames", frames},
-            {"quantities", qs}};
+            {"quantities", qs},
+            {"not_compared", nc},
+            {"power", pw},
+            {"smallest_detectable_k_factor", k}};
 }
 
 std::string CheckVerdict::junit() const {
-    long failures = 0;
+    long failures = 0, skipped = 0;
     for (const QuantityVerdict& q : quantities) failures += !q.ok();
+    for (const ModelPower& p : power) skipped += !p.caught;
+    const std::string why = notJudgedReason();
+    const bool error = verdict() == "not_judged";
+    const std::size_t tests = quantities.size() + power.size() + (error ? 1 : 0);
     std::string o = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n"
                     "  <testsuite name=\"granshear check\" tests=\"" +
-                    std::to_string(quantities.size()) + "\" failures=\"" +
-                    std::to_string(failures) + "\" errors=\"0\">\n";
+                    std::to_string(tests) + "\" failures=\"" + std::to_string(failures) +
+                    "\" errors=\"" + (error ? "1" : "0") + "\" skipped=\"" +
+                    std::to_string(skipped) + "\">\n";
     for (const QuantityVerdict& q : quantities) {
         o += "    <testcase classname=\"granshear.check." + xmlEscaped(q.engine) + "\" name=\"" +
-             xmlEscaped(q.quantity) + "\"";
-        if (q.ok()) {
-            o += "/>\n";
-        } else {
-            o += ">\n      <failure message=\"" + xmlEscaped(describe(q)) +
-                 "\"/>\n    </testcase>\n";
+             xmlEscaped(q.quantity) + "\">\n";
+        if (!isInputCheck(q)) {
+            std::string caught;
+            for (const WrongModelInfo& w : wrongModels())
+                if (q.caught(w.model)) caught += std::string(caught.empty() ? "" : " ") + w.name;
+            o += "      <properties>\n        <property name=\"caught\" value=\"" + caught +
+                 "\"/>\n        <property name=\"rounding_over_tolerance\" value=\"" +
+                 fmt("%.3g", q.rounding) + "\"/>\n      </properties>\n";
         }
+        if (!q.ok())
+            o += "      <failure message=\"" + xmlEscaped(describe(q)) + "\">" +
+                 xmlEscaped(diagnosisText(q, sceneDt)) + "</failure>\n";
+        o += "    </testcase>\n";
     }
+    for (const ModelPower& p : power) {
+        o += "    <testcase classname=\"granshear.check.power\" name=\"" +
+             xmlEscaped(modelName(p.model)) + "\"";
+        o += p.caught ? "/>\n"
+                      : ">\n      <skipped message=\"not covered: " + xmlEscaped(p.reason) +
+                            "\"/>\n    </testcase>\n";
+    }
+    if (error)
+        o += "    <testcase classname=\"granshear.check\" name=\"judged\">\n      <error "
+             "message=\"not judged: " +
+             xmlEscaped(why) + "\"/>\n    </testcase>\n";
     return o + "  </testsuite>\n</testsuites>\n";
 }
 
@@ -271,23 +802,49 @@ std::string junitForError(const std::string& why) {
 
 std::string CheckVerdict::table() const {
     std::string o;
-    char b[512];
-    std::snprintf(b, sizeof b, "%-16s %-10s %12s %12s %10s %9s  %s\n", "quantity", "engine",
-                  "max |diff|", "tolerance", "compared", "worst id", "result");
+    char b[640];
+    std::snprintf(b, sizeof b, "%-16s %-10s %12s %12s %10s %9s %9s %7s  %s\n", "quantity", "engine",
+                  "max |diff|", "tolerance", "compared", "worst id", "rounding", "caught",
+                  "result");
     o += b;
     for (const QuantityVerdict& q : quantities) {
-        std::snprintf(b, sizeof b, "%-16s %-10s %12.3e %12.3e %10ld %9s  %s\n", q.quantity.c_str(),
-                      q.engine.c_str(), q.maxAbs, q.tolerance, q.compared,
+        int caught = 0;
+        for (const WrongModelInfo& w : wrongModels()) caught += q.caught(w.model);
+        const std::string c =
+            isInputCheck(q) ? "-" : std::to_string(caught) + "/" + std::to_string(kWrongModels);
+        std::snprintf(b, sizeof b, "%-16s %-10s %12.3e %12.3e %10ld %9s %9s %7s  %s\n",
+                      q.quantity.c_str(), q.engine.c_str(), q.maxAbs, q.tolerance, q.compared,
                       q.worstId >= 0 ? std::to_string(q.worstId).c_str() : "-",
-                      q.ok() ? "agree" : "DISAGREE");
+                      isInputCheck(q) ? "-" : fmt("%.2g", q.rounding).c_str(), c.c_str(),
+                      q.ok() ? (q.judgeable() ? "agree" : "agree?") : "DISAGREE");
         o += b;
     }
+    for (const auto& [q, why] : notCompared) o += q + ": not compared (" + why + ")\n";
+    o += "power: would the comparison have caught a code with this mistake? (a move of >= " +
+         fmt("%g", kCaughtFactor) + "x the tolerance)\n";
+    for (const ModelPower& p : power) {
+        std::snprintf(b, sizeof b, "  %-18s %-50s %s\n", modelName(p.model),
+                      modelInfo(p.model).description,
+                      p.caught ? ("caught (" + p.bestBy + ", " + fmt("%.3g", p.best) + "x)").c_str()
+                               : ("NOT COVERED: " + p.reason).c_str());
+        o += b;
+    }
+    o += "smallest detectable k factor:";
+    for (int c = 0; c < kSpringClasses; ++c) {
+        const double d = smallestK[static_cast<std::size_t>(c)];
+        o += std::string(c ? "," : "") + " " + pairClassName(static_cast<PairClass>(c)) + " " +
+             (d > 0.0 ? "1 +- " + fmt("%.2g", d) : std::string("(no pairs)"));
+    }
+    o += "\n";
     for (const QuantityVerdict& q : quantities)
-        if (!q.ok()) o += "disagreement: " + describe(q) + "\n";
+        if (!q.ok()) o += "disagreement: " + describe(q) + "\n" + diagnosisText(q, sceneDt);
+    const std::string v = verdict();
     std::snprintf(b, sizeof b, "verdict: %s (%zu frames; engines: %s%s)\n",
-                  agree() ? "agree" : "disagree", frames, engines[0].c_str(),
+                  v == "not_judged" ? "not judged" : v.c_str(), frames, engines[0].c_str(),
                   engines.size() > 1 ? ", reference" : " (reference skipped: frames too large)");
-    return o + b;
+    o += b;
+    if (v == "not_judged") o += "not judged: " + notJudgedReason() + "\n";
+    return o;
 }
 
 } // namespace granshear

@@ -20,11 +20,20 @@
 /// The √P grows the scale with the round-off of a sum over P pairs; 1e-10 leaves five digits of
 /// room above double round-off and is far below any physical difference (the oracle's choice).
 /// The relative difference reported is max |difference| / scale.
+///
+/// A verdict knows what it could have missed (issue 22): every frame is also evaluated under the
+/// wrong models of WrongModels.hpp, and a model is *caught* by a quantity when it moves one of
+/// its compared values by at least kCaughtFactor × that value's tolerance. A comparison that
+/// passes is `agree` only when the zero, sign and ε models are all caught; else it is *not
+/// judged*. What printing could have moved (half a unit in each number's last printed digit,
+/// propagated through the law) must stay within the tolerance, else the quantity is not judged.
 
+#include "check/WrongModels.hpp"
 #include "core/State.hpp"
 
 #include <nlohmann/json.hpp>
 
+#include <array>
 #include <cstdint>
 #include <map>
 #include <string>
@@ -32,12 +41,32 @@
 
 namespace granshear {
 
+/// A wrong model moving a compared value by at least this many tolerances is caught.
+constexpr double kCaughtFactor = 10.0;
+
 /// One state another code evaluated, and what it answered for it.
 struct CheckFrame {
     std::int64_t step = 0;
     State state;                          ///< as evaluated (velocities the forces saw)
     std::vector<double> fx, fy;           ///< per disk, in the state's order; empty: not given
     std::map<std::string, double> values; ///< quantity name -> value (see Check.hpp's table)
+    /// Per disk, the mass the input states (dump `mass` column, data file): judged against the
+    /// scene's, never adopted. Empty: the input states none.
+    std::vector<double> givenMass;
+    std::vector<std::int64_t> type; ///< per disk, the input's atom type (for messages)
+    /// What printing may have moved (issue 22 §3): per disk, half a unit in the last printed
+    /// digit of the position (|δr|), the velocity (|δv|) and the force (|δf|) as vectors; per
+    /// value, the same. Empty: exact (a data file's state is what both codes read).
+    std::vector<double> roundPosition, roundVelocity, roundForce;
+    std::map<std::string, double> roundValue;
+    double rebuiltDt = 0.0; ///< the half-step rebuild made with this dt (0: none)
+    bool afterStep = false; ///< velocities after a step: a dump frame past step 0, a data file
+};
+
+/// How a too coarsely printed input is fixed, per input: "dump_modify ID format float %.17g".
+struct PrintedInputs {
+    std::string state, forces, values; ///< each input's file name ("" none)
+    bool dump = true;                  ///< the state is a dump (else a data file)
 };
 
 struct CheckSettings {
@@ -47,6 +76,13 @@ struct CheckSettings {
     std::map<std::string, double> factor;
     /// The reference engine (O(N²)) also runs on frames of at most this many disks.
     std::size_t referenceMaxDisks = 5000;
+    /// The scene's diameters and mass: each input disk's must be one of them.
+    std::vector<double> diameters = {1.0, 1.4};
+    double mass = 1.0;
+    /// The dt the half-step model makes its rebuild with where none was asked (the scene's).
+    double sceneDt = 0.05;
+    PrintedInputs printed;
+    std::string roles; ///< how types were mapped, for the verdict's record
 };
 
 /// The default factor of every class (1e-10), and the classes' names.
@@ -55,6 +91,20 @@ std::map<std::string, double> defaultCheckFactors();
 std::string quantityClass(const std::string& quantity);
 /// Every scalar quantity name a values file may give.
 std::vector<std::string> scalarQuantities();
+
+/// Where in the residual a disagreement lies (issue 22 §4), accumulated over the compared
+/// values, each measured in its own tolerance.
+struct Diagnosis {
+    double residual2 = 0.0; ///< Σ (residual / tolerance)²
+    /// Least squares of the residual on each spring class's forces and the damping forces.
+    std::array<std::array<double, kSpringClasses + 1>, kSpringClasses + 1> gram{};
+    std::array<double, kSpringClasses + 1> dot{};
+    /// Per wrong model: Σ residual·change and Σ change² (over tolerance²).
+    std::array<double, kWrongModels> modelDot{}, model2{};
+    /// Per spring class: the pair whose two disks carry the largest residual along it.
+    std::array<double, kSpringClasses> worstPairScore{};
+    std::array<std::int64_t, kSpringClasses> worstI{}, worstJ{}, worstPairStep{};
+};
 
 struct QuantityVerdict {
     std::string quantity, engine;
@@ -66,16 +116,48 @@ struct QuantityVerdict {
     std::int64_t worstStep = 0;
     double granshearValue = 0.0, otherValue = 0.0; ///< at the largest difference
     long compared = 0;                             ///< values compared
+    /// Per wrong model: the largest change it makes to a compared value, over its tolerance.
+    std::array<double, kWrongModels> power{};
+    /// The largest bound on what printing moved a compared value, over its tolerance, and the
+    /// input column that dominates it.
+    double rounding = 0.0;
+    std::string roundingSource;
+    Diagnosis diagnosis;
     /// Nothing compared is never a pass.
     bool ok() const { return compared > 0 && maxAbs <= tolerance; }
+    /// Printing moved no compared value beyond its tolerance.
+    bool judgeable() const { return rounding <= 1.0; }
+    bool caught(WrongModel m) const { return power[static_cast<std::size_t>(m)] >= kCaughtFactor; }
+};
+
+/// A wrong model over the whole verdict.
+struct ModelPower {
+    WrongModel model;
+    bool caught = false;
+    double best = 0.0;  ///< largest change over tolerance, over every compared quantity
+    std::string bestBy; ///< the quantity it was largest for
+    std::string reason; ///< why it is not covered ("" when caught)
 };
 
 struct CheckVerdict {
     std::vector<QuantityVerdict> quantities;
+    /// Quantities given but not compared, with the reason ("no top disks in any frame").
+    std::vector<std::pair<std::string, std::string>> notCompared;
+    std::vector<ModelPower> power; ///< in wrongModels() order
+    /// Per spring class, the smallest |k factor − 1| the comparison would detect (0: no pairs).
+    std::array<double, kSpringClasses> smallestK{};
     std::vector<std::string> engines; ///< the engines that ran
     std::size_t frames = 0;
     std::size_t referenceMaxDisks = 0;
-    bool agree() const;
+    nlohmann::json model; ///< the model it judged with (ε, b, masses, diameters, roles, ...)
+    PrintedInputs printed;
+    double sceneDt = 0.05;
+
+    /// "agree", "disagree" or "not_judged".
+    std::string verdict() const;
+    bool agree() const { return verdict() == "agree"; }
+    std::string notJudgedReason() const; ///< "" unless not judged
+    int exitCode() const;                ///< 0 agree, 1 disagree, 2 not judged
     nlohmann::json json() const;
     std::string junit() const;
     std::string table() const; ///< human-readable, one line per quantity and engine

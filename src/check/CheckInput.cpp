@@ -14,9 +14,6 @@
 namespace granshear {
 
 namespace {
-/// Fewer significant digits than this cannot carry a double to round-off (%.17g writes 17,
-/// LAMMPS's default %g writes 6).
-constexpr int kRoundOffDigits = 15;
 constexpr std::size_t kMaxTableBytes = std::size_t{4} << 30;
 
 /// A CSV or whitespace table with named columns.
@@ -97,11 +94,11 @@ std::int64_t integerValue(double v, const FieldSource& at, const std::string& wh
     return static_cast<std::int64_t>(v);
 }
 
-void notePrecision(CheckInputs& in, const std::string& what, int digits) {
-    if (digits <= 0 || digits >= kRoundOffDigits) return;
-    for (const std::string& l : in.lowPrecision)
-        if (l.rfind(what + ":", 0) == 0) return;
-    in.lowPrecision.push_back(what + ": at most " + std::to_string(digits) + " significant digits");
+/// Half a unit in the last of `digits` significant digits of v: what printing may have moved it
+/// (0 for 0, which every format prints exactly; 0 for digits 0: not printed).
+double roundingUnit(double v, int digits) {
+    if (v == 0.0 || digits <= 0 || !std::isfinite(v)) return 0.0;
+    return 0.5 * std::pow(10.0, std::floor(std::log10(std::abs(v))) - digits + 1);
 }
 
 void rebuildHalfStep(CheckFrame& f, double dt) {
@@ -112,7 +109,7 @@ void rebuildHalfStep(CheckFrame& f, double dt) {
     }
 }
 
-CheckFrame frameFromDump(const DumpFrame& d, const CheckInputSpec& spec, CheckInputs& in) {
+CheckFrame frameFromDump(const DumpFrame& d, const CheckInputSpec& spec) {
     auto fail = [&](const std::string& what, long line) {
         throw std::invalid_argument(spec.state + ":" + std::to_string(line) + ": frame at step " +
                                     std::to_string(d.step) + ": " + what);
@@ -138,8 +135,12 @@ CheckFrame frameFromDump(const DumpFrame& d, const CheckInputSpec& spec, CheckIn
                                        spec.state + ":" + std::to_string(d.line));
     CheckFrame f;
     f.step = d.step;
+    f.afterStep = d.step != 0;
     State& s = f.state;
     s.box = bb.box;
+    auto digitsOf = [&](const std::pair<int, std::string>& c) {
+        return c.first < 0 ? 0 : d.digits[static_cast<std::size_t>(c.first)];
+    };
     auto at = [&](const std::pair<int, std::string>& c, std::size_t k) {
         return d.values[static_cast<std::size_t>(c.first)][k];
     };
@@ -172,25 +173,36 @@ CheckFrame frameFromDump(const DumpFrame& d, const CheckInputSpec& spec, CheckIn
             fail(atom + ": z must be 0 (granshear is 2D)", line);
         const double diameter = (r.second == "radius" ? 2.0 : 1.0) * at(r, k);
         if (!(diameter > 0.0)) fail(atom + ": the diameter must be > 0", line);
-        const double mass = m.first >= 0 ? at(m, k) : spec.mass;
-        if (!(mass > 0.0)) fail(atom + ": the mass must be > 0", line);
-        s.addDisk(bb.x(px), bb.y(py), diameter, mass, *role);
+        if (m.first >= 0) {
+            if (!(at(m, k) > 0.0)) fail(atom + ": the mass must be > 0", line);
+            f.givenMass.push_back(at(m, k));
+        }
+        s.addDisk(bb.x(px), bb.y(py), diameter, spec.mass, *role);
         s.id.back() = ids[k];
+        f.type.push_back(types[k]);
         if (vx.first >= 0) s.vx.back() = at(vx, k), s.vy.back() = at(vy, k);
         if (fx.first >= 0) f.fx.push_back(at(fx, k)), f.fy.push_back(at(fy, k));
+        // Scaled coordinates round in units of the box.
+        const double ux =
+            roundingUnit(at(x, k), digitsOf(x)) * (x.second == "xs" ? d.hi[0] - d.lo[0] : 1.0);
+        const double uy =
+            roundingUnit(at(y, k), digitsOf(y)) * (y.second == "ys" ? d.hi[1] - d.lo[1] : 1.0);
+        f.roundPosition.push_back(std::hypot(ux, uy));
+        if (vx.first >= 0)
+            f.roundVelocity.push_back(std::hypot(roundingUnit(at(vx, k), digitsOf(vx)),
+                                                 roundingUnit(at(vy, k), digitsOf(vy))));
+        if (fx.first >= 0)
+            f.roundForce.push_back(std::hypot(roundingUnit(at(fx, k), digitsOf(fx)),
+                                              roundingUnit(at(fy, k), digitsOf(fy))));
     }
     wrapIntoBox(s);
     for (std::size_t k = 1; k < s.size(); ++k)
         if (s.id[k] == s.id[k - 1])
             fail("atom id " + std::to_string(s.id[k]) + " appears twice", d.line);
-    for (const auto& c : {x, y, vx, vy, fx, fy})
-        if (c.first >= 0)
-            notePrecision(in, spec.state + " column " + c.second,
-                          d.digits[static_cast<std::size_t>(c.first)]);
     return f;
 }
 
-void attachForces(CheckFrame& f, const std::string& path, CheckInputs& in) {
+void attachForces(CheckFrame& f, const std::string& path) {
     const Table t = readTable(path);
     const int id = t.column("id"), fx = t.column("fx"), fy = t.column("fy");
     if (id < 0 || fx < 0 || fy < 0)
@@ -199,6 +211,7 @@ void attachForces(CheckFrame& f, const std::string& path, CheckInputs& in) {
     for (std::size_t i = 0; i < f.state.size(); ++i) index[f.state.id[i]] = i;
     f.fx.assign(f.state.size(), NAN);
     f.fy.assign(f.state.size(), NAN);
+    f.roundForce.assign(f.state.size(), 0.0);
     std::vector<bool> seen(f.state.size(), false);
     for (std::size_t k = 0; k < t.rows.size(); ++k) {
         FieldSource at{path, t.lines[k]};
@@ -210,16 +223,17 @@ void attachForces(CheckFrame& f, const std::string& path, CheckInputs& in) {
         seen[it->second] = true;
         f.fx[it->second] = t.rows[k][static_cast<std::size_t>(fx)];
         f.fy[it->second] = t.rows[k][static_cast<std::size_t>(fy)];
+        f.roundForce[it->second] =
+            std::hypot(roundingUnit(f.fx[it->second], t.digits[static_cast<std::size_t>(fx)]),
+                       roundingUnit(f.fy[it->second], t.digits[static_cast<std::size_t>(fy)]));
     }
     for (std::size_t i = 0; i < f.state.size(); ++i)
         if (!seen[i] && (f.state.box.periodicY || f.state.role[i] == Role::Bulk))
             throw std::invalid_argument(path + ": no force for atom id " +
                                         std::to_string(f.state.id[i]));
-    notePrecision(in, path + " column fx", t.digits[static_cast<std::size_t>(fx)]);
-    notePrecision(in, path + " column fy", t.digits[static_cast<std::size_t>(fy)]);
 }
 
-void attachValues(std::vector<CheckFrame>& frames, const CheckInputSpec& spec, CheckInputs& in) {
+void attachValues(std::vector<CheckFrame>& frames, const CheckInputSpec& spec) {
     const Table t = readTable(spec.values);
     // quantity -> (column, sign)
     std::map<std::string, std::pair<int, double>> use;
@@ -275,17 +289,77 @@ void attachValues(std::vector<CheckFrame>& frames, const CheckInputSpec& spec, C
                 at.fail("step " + std::to_string(st) + " matches no frame of " + spec.state);
             f = it->second;
         }
-        for (const auto& [q, cs] : use)
-            f->values[q] = cs.second * t.rows[k][static_cast<std::size_t>(cs.first)];
+        for (const auto& [q, cs] : use) {
+            const double v = t.rows[k][static_cast<std::size_t>(cs.first)];
+            f->values[q] = cs.second * v;
+            f->roundValue[q] = roundingUnit(v, t.digits[static_cast<std::size_t>(cs.first)]);
+        }
     }
     // Every frame is judged on the same quantities: a frame without its row is refused.
     for (const CheckFrame& f : frames)
         if (stepCol >= 0 && !rowOfStep.count(f.step))
             throw std::invalid_argument(spec.values + ": no row for step " +
                                         std::to_string(f.step) + " of " + spec.state);
-    for (const auto& [q, cs] : use)
-        notePrecision(in, spec.values + " column " + t.columns[static_cast<std::size_t>(cs.first)],
-                      t.digits[static_cast<std::size_t>(cs.first)]);
+}
+
+/// Roles against geometry (CheckInput.hpp), with roles by height first where asked for.
+void checkRoles(CheckFrame& f, const CheckInputSpec& spec) {
+    State& s = f.state;
+    if (s.box.periodicY) return;
+    const std::string where = spec.state + ": frame at step " + std::to_string(f.step) + ": ";
+    // By type where the input names them (dumps), else by role.
+    auto typeOf = [&](std::size_t i) {
+        return f.type.empty() ? std::string(s.role[i] == Role::Top ? "top" : "bottom") + " disks"
+                              : "type " + std::to_string(f.type[i]);
+    };
+    std::map<std::string, std::pair<bool, bool>> sides; // boundary type -> (below, above)
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        if (s.role[i] == Role::Bulk) continue;
+        // Walls sit at the ends of the box: a disk's side is its half.
+        const bool above = s.y[i] >= 0.5 * s.box.Ly, below = !above;
+        if (spec.rolesByY) {
+            s.role[i] = above ? Role::Top : Role::Bottom;
+            continue;
+        }
+        auto& side = sides[typeOf(i)];
+        side.first = side.first || below;
+        side.second = side.second || above;
+    }
+    for (const auto& [type, side] : sides)
+        if (side.first && side.second)
+            throw std::invalid_argument(
+                where + type +
+                ": disks lie both below and above the bulk: one type for both walls. LAMMPS "
+                "needs one type per wall (and per size, for its fixes and pair_coeff): give each "
+                "wall its own types and map them with --role bottom=... --role top=..., or pass "
+                "--roles-by-y to take each boundary disk's wall from its height");
+    double mean[3] = {0, 0, 0};
+    long count[3] = {0, 0, 0};
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        const int r = static_cast<int>(s.role[i]);
+        mean[r] += s.y[i];
+        ++count[r];
+    }
+    const int bulk = static_cast<int>(Role::Bulk), bottom = static_cast<int>(Role::Bottom),
+              top = static_cast<int>(Role::Top);
+    for (int r : {bottom, top})
+        if (count[r] == 0)
+            throw std::invalid_argument(
+                where + "the box is walled (ff in y) but no disk is a " +
+                (r == top ? "top" : "bottom") + " boundary disk (roles: " + spec.roles.describe() +
+                "): a walled scene needs both walls; map types with --role");
+    for (int r = 0; r < 3; ++r)
+        if (count[r]) mean[r] /= static_cast<double>(count[r]);
+    char b[256];
+    if (!(mean[top] > mean[bottom]) ||
+        (count[bulk] && !(mean[top] > mean[bulk] && mean[bulk] > mean[bottom]))) {
+        std::snprintf(b, sizeof b, "mean heights: top disks %.6g, bulk %.6g, bottom disks %.6g",
+                      mean[top], count[bulk] ? mean[bulk] : NAN, mean[bottom]);
+        throw std::invalid_argument(where + "roles against geometry: " + b +
+                                    ": the top must lie above the bulk and the bulk above the "
+                                    "bottom; are --role top and --role bottom swapped? (roles: " +
+                                    spec.roles.describe() + ")");
+    }
 }
 
 /// A dump's first non-blank line is an ITEM; a data file's is its title.
@@ -303,7 +377,7 @@ CheckInputs loadCheckInputs(const CheckInputSpec& spec) {
     if (looksLikeDump(spec.state)) {
         in.kind = "dump";
         for (const DumpFrame& d : readLammpsDump(spec.state))
-            in.frames.push_back(frameFromDump(d, spec, in));
+            in.frames.push_back(frameFromDump(d, spec));
         if (!spec.forces.empty())
             throw std::invalid_argument("--forces is for data files; a dump gives its forces as "
                                         "fx fy columns");
@@ -311,17 +385,24 @@ CheckInputs loadCheckInputs(const CheckInputSpec& spec) {
         in.kind = "data file";
         CheckFrame f;
         f.state = loadDataFile(spec.state, spec.roles).state;
-        if (!spec.forces.empty()) attachForces(f, spec.forces, in);
+        f.afterStep = true; // a data file's velocities are taken as after a step
+        f.givenMass = f.state.mass;
+        f.state.mass.assign(f.state.size(), spec.mass);
+        if (!spec.forces.empty()) attachForces(f, spec.forces);
         in.frames.push_back(std::move(f));
     }
+    for (CheckFrame& f : in.frames) checkRoles(f, spec);
     if (spec.halfStepDt > 0.0)
         for (CheckFrame& f : in.frames) {
             if (f.fx.empty())
                 throw std::invalid_argument("--half-step-dt rebuilds velocities from the forces: "
                                             "the input gives none");
-            if (in.kind == "data file" || f.step != 0) rebuildHalfStep(f, spec.halfStepDt);
+            if (f.afterStep) {
+                rebuildHalfStep(f, spec.halfStepDt);
+                f.rebuiltDt = spec.halfStepDt;
+            }
         }
-    if (!spec.values.empty()) attachValues(in.frames, spec, in);
+    if (!spec.values.empty()) attachValues(in.frames, spec);
     return in;
 }
 

@@ -13,6 +13,13 @@
 ///   columns named as Check.hpp's quantities are taken as they are, others are mapped with
 ///   QUANTITY=[-]COLUMN (a leading '-' negates: LAMMPS's stress/atom is minus the virial).
 ///
+/// Roles are checked against geometry (issue 22 §2): a walled frame needs both walls, the top
+/// disks' mean height above the bulk's and the bottom's below (rough walls interleave with the
+/// bulk, so means are compared); a boundary type with disks in both halves of the box is one type
+/// for both walls, refused unless roles are taken by height. Masses the input states are kept
+/// beside the scene's (CheckFrame::givenMass) to be judged, and each number's printed precision
+/// is kept as the rounding it allows (CheckFrame::round*).
+///
 /// Velocity-Verlet dumps write v(t + dt) after the final half kick, but the damping saw the
 /// half-step v(t + dt/2) = v − (dt/2m) f: with halfStepDt > 0 those velocities are rebuilt from
 /// each frame's own forces (for every disk, boundary disks included — their dumped forces are
@@ -33,7 +40,10 @@ struct CheckInputSpec {
     std::string values;                ///< values table (optional)
     std::vector<std::string> valueMap; ///< QUANTITY=[-]COLUMN
     TypeRoles roles = TypeRoles::standard();
-    double mass = 1.0;          ///< each disk's mass when a dump has no mass column
+    /// Boundary types' disks take their wall from their height (the upper half of the box: top),
+    /// for inputs that give both walls one type (`--roles-by-y`).
+    bool rolesByY = false;
+    double mass = 1.0;          ///< the scene's mass: every disk's (a stated one is judged)
     double halfStepDt = 0.0;    ///< > 0: rebuild half-step velocities with this dt
     bool needVelocities = true; ///< the scene is damped: velocities must be given
 };
@@ -41,9 +51,6 @@ struct CheckInputSpec {
 struct CheckInputs {
     std::vector<CheckFrame> frames;
     std::string kind; ///< "dump" or "data file"
-    /// Columns written with too few digits to be compared at round-off ("fx: at most 6
-    /// significant digits"): the check is then refused, not judged.
-    std::vector<std::string> lowPrecision;
 };
 
 /// Throws std::invalid_argument naming the file, line and field for anything malformed.
