@@ -3,14 +3,16 @@
 real studies' structure: realization r is one packing whose offset shifts every rate and
 stress made from it (points correlated, resampled jointly), runs scatter about it, constant-
 force runs above a realization's own yield stress flow and are censored as the studies censor
-them. Each estimator must recover its parameters, and over 200 data sets (fixed seeds) its
-stated one-sigma intervals (Σ_yv and α, Σ_yf and β, Σ_y∞ and η) must cover the truth 60-76% of
-the time (68% expected).
+them. Each estimator must recover its parameters, and over many data sets (fixed seeds) its
+stated one-sigma intervals must cover the truth about 68% of the time: Σ_y∞ and η 60-76% of 200
+sets; the bootstrapped Σ_yv and α, Σ_yf and β 58.3-74% of 300 sets of 12 draws each (the former
+60-76% of 60 draws, mapped to fewer draws' noisier errors: see LOW).
 usage: test_analysis.py [-v]  (unittest)"""
 import math
 import os
 import sys
 import unittest
+from unittest import mock
 
 import numpy as np
 
@@ -20,7 +22,21 @@ import protocol_cost as P  # noqa: E402
 import reproduce  # noqa: E402
 
 SETS = 200
-DRAWS = 60  # bootstrap draws per synthetic set (the report uses analysis.BOOT)
+# Bootstrap coverage: BOOT_SETS synthetic sets of DRAWS bootstrap draws each (the report uses
+# analysis.BOOT draws). A coverage's own error is binomial over the sets: sqrt(.68 * .32 / n) =
+# 0.033 for the former 200 sets, 0.027 for 300. DRAWS only adds noise to each set's stated error
+# (relative 1/sqrt(2 (DRAWS - 1)): 21% at 12 draws), which turns |est - truth| / se from normal
+# to about Student's t with DRAWS - 1 degrees of freedom and lowers the coverage a little: 68.3%
+# with exact errors is 67.9% at the former 60 draws, 66.1% at 12. [LOW, HIGH] is the former band,
+# 60-76% at 60 draws, mapped through that t from 59 to 11 degrees of freedom (58.5-74.0%) and
+# rounded outwards to whole counts of 300 (175-222 sets). Against the former 200 sets x 60 draws
+# (12200 fits per test), 300 x 12 (3900 fits) is 3x faster, and whatever an estimator's coverage
+# at 60 draws it passes with a higher probability when inside the band (at 68%: 0.997, was 0.988;
+# at 64%, about what these bootstraps of 8 realizations give: 0.934, was 0.894) and a lower one
+# outside (53%, errors 20% too small: 0.013, was 0.028; 80%: 0.064, was 0.094).
+BOOT_SETS = 300
+DRAWS = 12  # A.bootstrap needs more than 10 of them to fit (0 of 1600 trial fits failed)
+LOW, HIGH = 0.583, 0.74
 RATES = [1e-2, 3e-3, 1e-3, 3e-4, 1e-4]
 TRUE_FLOW = (2.5e-4, 0.044, 0.7)  # Σ_yv, A_v, α: Σ(1e-2) ≈ 2e-3, as N0 = 256 measures
 
@@ -56,10 +72,10 @@ def force_set(rng, realizations=8, spread=0.3):
 
 def coverage(fitter, make, truth, seed):
     """(fraction of the sets whose stated one-sigma interval covers each parameter's truth,
-    sets whose bootstrap gave errors) over SETS synthetic sets."""
+    sets whose bootstrap gave errors) over BOOT_SETS synthetic sets."""
     rng = np.random.default_rng(seed)
     hits, tried = np.zeros(len(truth)), 0
-    for _ in range(SETS):
+    for _ in range(BOOT_SETS):
         est, se = A.bootstrap(fitter, make(rng), rng, DRAWS)
         if est is None or not np.all(np.isfinite(se)):
             continue
@@ -81,9 +97,9 @@ class FlowCurve(unittest.TestCase):
 
     def test_the_stated_errors_of_sigma_yv_and_alpha_cover_the_truth(self):
         frac, n = coverage(A.fit_flow, flow_set, TRUE_FLOW, 2)
-        self.assertGreaterEqual(n, 0.9 * SETS)
+        self.assertGreaterEqual(n, 0.9 * BOOT_SETS)
         for k, name in ((0, "Σ_yv"), (2, "α")):
-            self.assertTrue(0.60 <= frac[k] <= 0.76, f"{name} covered {frac[k]:.2f} of {n}")
+            self.assertTrue(LOW <= frac[k] <= HIGH, f"{name} covered {frac[k]:.3f} of {n}")
 
 
 class StopStrain(unittest.TestCase):
@@ -101,9 +117,9 @@ class StopStrain(unittest.TestCase):
             return g
 
         frac, n = coverage(lambda g: A.fit_force(g, make.ceiling), make, TRUE_FORCE, 4)
-        self.assertGreaterEqual(n, 0.9 * SETS)
+        self.assertGreaterEqual(n, 0.9 * BOOT_SETS)
         for k, name in ((0, "Σ_yf"), (2, "β")):
-            self.assertTrue(0.60 <= frac[k] <= 0.76, f"{name} covered {frac[k]:.2f} of {n}")
+            self.assertTrue(LOW <= frac[k] <= HIGH, f"{name} covered {frac[k]:.3f} of {n}")
 
 
 class RateJump(unittest.TestCase):
@@ -273,7 +289,10 @@ class ProtocolCost(unittest.TestCase):
     def test_the_same_runs_shift_by_nothing(self):
         rng = np.random.default_rng(9)
         g = flow_set(rng)
-        d, de = P.shift(lambda x: (A.fit_flow(x)[0],), g, g, rng)
+        # Any number of draws shows a resampling that differs between the two (more than 10
+        # are needed for an error): 20, not protocol_cost's 300, for speed.
+        with mock.patch.object(P, "DRAWS", 20):
+            d, de = P.shift(lambda x: (A.fit_flow(x)[0],), g, g, rng)
         self.assertEqual((d, de), (0.0, 0.0))
 
     def test_a_biased_cheap_setting_is_not_recommended(self):
