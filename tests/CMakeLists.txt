@@ -126,7 +126,7 @@ add_test(NAME paper_study_farm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_fa
 set_tests_properties(paper_study_farm PROPERTIES LABELS end_to_end TIMEOUT 300)
 
 # The study's estimators on synthetic data of known parameters (recovery, and their stated
-# errors covering the truth 60-76% of the time over 200 data sets).
+# errors covering the truth about 68% of the time: see test_analysis.py's bands).
 add_test(NAME paper_analysis COMMAND /usr/bin/python3
   ${CMAKE_SOURCE_DIR}/validation/paper/test_analysis.py)
 set_tests_properties(paper_analysis PROPERTIES LABELS end_to_end TIMEOUT 300)
