@@ -445,3 +445,121 @@ TEST(Check, PrecisionFollowsTheTolerance) {
     const CheckVerdict caught = judged(wrong, 1e-5);
     EXPECT_EQ(caught.verdict(), "disagree") << caught.table();
 }
+
+// Regressions of a hostile-input pass over the gate (issue 22).
+
+TEST(Check, DiametersOffByLessThanAMillionthAreJudgedAndNotEvaluated) {
+    // A code whose disks are 9e-7 too large must not agree with itself: granshear evaluates the
+    // scene's diameters.
+    State s = test::randomState(40, 1.0, false, 1.0, 8, 0.02);
+    for (double& d : s.diameter) d *= 1.0 + 9e-7;
+    auto engine = makeEngine("cells");
+    const Result r = test::evaluateAll(*engine, s);
+    CheckInputSpec spec;
+    spec.state = writeText("bigger.dump", dumpFrame(s, r, 0, 0.0, "%.17g"));
+    const CheckVerdict v = runCheck(loadCheckInputs(spec).frames, CheckSettings{});
+    EXPECT_EQ(v.verdict(), "disagree") << v.table();
+    EXPECT_FALSE(find(v, "diameter", "input").ok());
+    EXPECT_FALSE(find(v, "force", "cells").ok());
+}
+
+TEST(Check, AFixedPointTableIsCreditedOnlyWithItsDecimals) {
+    // "%.12f" keeps 4 digits of 4.8945e-9: its rounding, 5e-13, is not 13 digits' 5e-22.
+    State s = test::randomState(30, 0.9, false, 1.0, 2, 0.0);
+    auto engine = makeEngine("cells");
+    const Result r = test::evaluateAll(*engine, s);
+    CheckFrame f;
+    f.state = s;
+    f.fx = r.fx, f.fy = r.fy;
+    char row[128];
+    std::snprintf(row, sizeof row, "virial_xx,energy\n%.12f,%.12f\n", r.virialAll.xx, 4.8945e-9);
+    const std::string path = writeText("fixed.csv", row);
+    CheckInputSpec spec;
+    spec.state = writeText("fixed.dump", dumpFrame(s, r, 0, 0.0, "%.17g"));
+    spec.values = path;
+    CheckSettings settings;
+    settings.printed.values = path;
+    const CheckVerdict v = runCheck(loadCheckInputs(spec).frames, settings);
+    const QuantityVerdict& e = find(v, "energy", "cells");
+    EXPECT_GE(e.rounding * e.tolerance, 5e-13) << v.table(); // the value's own, and positions'
+    EXPECT_LT(e.rounding * e.tolerance, 1e-12) << v.table();
+}
+
+TEST(Check, ScaledCoordinatesCarryTheirRebuildsRounding) {
+    const DumpedRun run = shearedRun();
+    // Every x y rewritten as xs ys = (x − lo)/L at 17 digits.
+    std::string text = readText(run.dump), out;
+    std::istringstream in(text);
+    double lo[2] = {0, 0}, L[2] = {1, 1};
+    int boxLine = -1;
+    bool atoms = false;
+    for (std::string l; std::getline(in, l);) {
+        if (l.rfind("ITEM: BOX", 0) == 0)
+            boxLine = 0;
+        else if (boxLine >= 0 && boxLine < 2) {
+            std::istringstream b(l);
+            double a, c;
+            b >> a >> c;
+            lo[boxLine] = a, L[boxLine] = c - a;
+            ++boxLine;
+        }
+        if (l.rfind("ITEM:", 0) == 0) {
+            atoms = l.rfind("ITEM: ATOMS", 0) == 0;
+            if (atoms) l = replacedEverywhere(l, " x y ", " xs ys ");
+        } else if (atoms) {
+            std::istringstream a(l);
+            std::string id, type;
+            double x, y;
+            a >> id >> type >> x >> y;
+            std::string rest;
+            std::getline(a, rest);
+            char b[128];
+            std::snprintf(b, sizeof b, "%s %s %.17g %.17g", id.c_str(), type.c_str(),
+                          (x - lo[0]) / L[0], (y - lo[1]) / L[1]);
+            l = b + rest;
+        }
+        out += l + "\n";
+    }
+    CheckInputSpec spec;
+    spec.state = writeText("scaled.dump", out);
+    spec.halfStepDt = run.dt;
+    CheckSettings settings = unitDisks();
+    settings.factor["force"] = 1e-12;
+    EXPECT_NE(runCheck(loadCheckInputs(spec).frames, settings).verdict(), "disagree");
+}
+
+TEST(Check, APairCloserThanItsPrintedPositionsIsNotJudged) {
+    State s;
+    s.box = Box{5.0, 5.0, true};
+    s.addDisk(1.2345678901234567, 2.0, 1.0);
+    s.addDisk(1.2345678901234567 + 5e-13, 2.0 + 3e-13, 1.0);
+    s.addDisk(3.0, 2.5, 1.4);
+    s.addDisk(3.9, 2.5, 1.4);
+    auto engine = makeEngine("cells");
+    const Result r = test::evaluateAll(*engine, s);
+    CheckInputSpec spec;
+    spec.state = writeText("close.dump", dumpFrame(s, r, 0, 0.0, "%.15g"));
+    const CheckVerdict v = runCheck(loadCheckInputs(spec).frames, CheckSettings{});
+    EXPECT_EQ(v.verdict(), "not_judged") << v.table();
+}
+
+TEST(Check, ARoleOfTypesFromBothWallsIsRefused) {
+    const DumpedRun run = shearedRun();
+    CheckInputSpec spec;
+    spec.state = run.dump;
+    spec.roles = TypeRoles::fromAssignments({"bulk=1", "top=5,3"}); // 3 is the bottom wall
+    EXPECT_THROW(loadCheckInputs(spec), std::invalid_argument);
+    spec.roles = TypeRoles::fromAssignments({"bulk=1,2", "bottom=3,4", "top=5,6"});
+    EXPECT_NO_THROW(loadCheckInputs(spec));
+}
+
+TEST(Check, WalledAndPeriodicFramesAreNotMixed) {
+    const DumpedRun run = shearedRun();
+    State p = test::randomState(20, 0.8, false, 1.0, 4);
+    auto engine = makeEngine("cells");
+    const std::string text =
+        readText(run.dump) + dumpFrame(p, test::evaluateAll(*engine, p), 60, 0.0, "%.17g");
+    CheckInputSpec spec;
+    spec.state = writeText("mixed.dump", text);
+    EXPECT_THROW(loadCheckInputs(spec), std::invalid_argument);
+}

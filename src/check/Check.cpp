@@ -41,9 +41,9 @@ const std::vector<Scalar>& scalars() {
     return all;
 }
 
-/// The input checks (issue 22 §2) are quantities too, judged relatively: printing rounds a mass
-/// or a radius far less, and any physical mistake far more.
-constexpr double kInputRelTolerance = 1e-6;
+/// The input checks (issue 22 §2) are quantities too, judged relatively to round-off (a mass
+/// from a density, (4π/3) r³ ρ, is good to a few ulps) plus what printing moved the number.
+constexpr double kInputRelTolerance = 1e-12;
 
 std::string xmlEscaped(const std::string& s) {
     std::string o;
@@ -128,8 +128,7 @@ struct RoundingBound {
 };
 
 RoundingBound roundingBound(const CheckFrame& f, const std::vector<FramePair>& pairs,
-                            const Interaction& in) {
-    const State& s = f.state;
+                            const Interaction& in, const State& s) {
     const std::size_t n = s.size();
     RoundingBound b;
     for (auto& v : b.force) v.assign(n, 0.0);
@@ -143,9 +142,18 @@ RoundingBound roundingBound(const CheckFrame& f, const std::vector<FramePair>& p
         b.force[RoundingBound::Printed][i] = at(f.roundForce, i);
     }
     for (const FramePair& p : pairs) {
-        if (p.cls == PairClass::Boundary || p.r < 1e-12) continue;
+        if (p.cls == PairClass::Boundary) continue;
         const double dr = at(f.roundPosition, p.i) + at(f.roundPosition, p.j);
         if (!(p.r < p.sigma + dr)) continue;
+        if (p.r <= dr) { // printing may have decided the pair's direction: any force it can have
+            const double any =
+                2.0 * (in.epsilon / p.sigma +
+                       in.damping * std::hypot(s.vx[p.i] - s.vx[p.j], s.vy[p.i] - s.vy[p.j]));
+            for (std::uint32_t d : {p.i, p.j}) b.force[RoundingBound::Position][d] += any;
+            for (auto& [q, a] : b.scalar) a[RoundingBound::Position] += any * (p.sigma + dr);
+            continue;
+        }
+        if (p.r < 1e-300) continue; // exactly coincident, as printed for both: no direction
         const double k = in.epsilon / (p.sigma * p.sigma);
         const double ux = p.dx / p.r, uy = p.dy / p.r;
         const double vx = s.vx[p.i] - s.vx[p.j], vy = s.vy[p.i] - s.vy[p.j];
@@ -217,7 +225,7 @@ std::string printFix(const QuantityVerdict& q, const PrintedInputs& in) {
     else if (!in.values.empty() && q.roundingSource.find(in.values) != std::string::npos)
         how = "fix ave/time ... format \" %.17g\", or %.17g in your writer";
     else
-        how = "write the numbers with %.17g (Python: repr)";
+        how = "write the numbers with %.17g (Python: f\"{x:.17g}\")";
     return q.quantity + ": the " + q.roundingSource + " as printed may move it by up to " +
            fmt("%.3g", q.rounding) + "x its tolerance " + fmt("%.3e", q.tolerance) +
            ": print at least " + std::to_string(more) + " more significant digits (" + how +
@@ -280,25 +288,34 @@ CheckVerdict runCheck(const std::vector<CheckFrame>& frames, const CheckSettings
     std::array<bool, kWrongModels> couldChange{};
     bool referenceRan = false;
     for (const CheckFrame& f : frames) {
-        const State& s = f.state;
-        // The input against the scene (issue 22 §2): masses and diameters are judged, never
-        // adopted.
+        // granshear's model is evaluated with the scene's diameters, each disk's the nearest to
+        // its input one (which is judged): a code with other diameters never agrees with itself.
+        State s = f.state;
         for (std::size_t i = 0; i < s.size(); ++i) {
-            const std::int64_t type = f.type.empty() ? 0 : f.type[i];
+            // The input names types in dumps; a data file's disks are named by their role.
+            auto label = [&] {
+                if (!f.type.empty()) return "type " + std::to_string(f.type[i]);
+                return std::string(s.role[i] == Role::Bulk     ? "a bulk disk"
+                                   : s.role[i] == Role::Bottom ? "a bottom disk"
+                                                               : "a top disk");
+            };
+            auto printed = [](const std::vector<double>& v, std::size_t k) {
+                return v.empty() ? 0.0 : v[k];
+            };
             if (!f.givenMass.empty()) {
                 QuantityVerdict& q = slot("mass", "input");
-                const double tol = q.factor * settings.mass;
+                const double tol = q.factor * settings.mass + printed(f.roundMass, i);
                 record(q, settings.mass, f.givenMass[i], tol, settings.mass, s.id[i], f.step);
-                if (q.worstId == s.id[i] && q.worstStep == f.step)
-                    q.roundingSource = "type " + std::to_string(type);
+                if (q.worstId == s.id[i] && q.worstStep == f.step) q.roundingSource = label();
             }
             QuantityVerdict& q = slot("diameter", "input");
             double nearest = settings.diameters.front();
             for (double d : settings.diameters)
                 if (std::abs(d - s.diameter[i]) < std::abs(nearest - s.diameter[i])) nearest = d;
-            record(q, nearest, s.diameter[i], q.factor * nearest, nearest, s.id[i], f.step);
-            if (q.worstId == s.id[i] && q.worstStep == f.step)
-                q.roundingSource = "type " + std::to_string(type);
+            record(q, nearest, s.diameter[i], q.factor * nearest + printed(f.roundDiameter, i),
+                   nearest, s.id[i], f.step);
+            if (q.worstId == s.id[i] && q.worstStep == f.step) q.roundingSource = label();
+            s.diameter[i] = nearest;
         }
         std::vector<std::string> engines{"cells"};
         if (s.size() <= settings.referenceMaxDisks) engines.emplace_back("reference");
@@ -363,7 +380,7 @@ CheckVerdict runCheck(const std::vector<CheckFrame>& frames, const CheckSettings
         for (double u : f.roundPosition) reach = std::max(reach, 2.0 * u);
         const std::vector<FramePair> pairs = framePairs(s, std::min(reach, 1.0));
         // What printing moved, against each compared value's tolerance.
-        const RoundingBound bound = roundingBound(f, pairs, settings.interaction);
+        const RoundingBound bound = roundingBound(f, pairs, settings.interaction, s);
         auto noteRounding = [&](QuantityVerdict& q, const std::array<double, 3>& parts,
                                 double tol) {
             const double total = parts[0] + parts[1] + parts[2];
@@ -556,9 +573,10 @@ std::string CheckVerdict::notJudgedReason() const {
                 if (w.model == p.model) missed += std::string(missed.empty() ? "" : ", ") + w.name;
     if (missed.empty()) return "";
     return "the comparison would not have caught " + missed +
-           ": at this state (force-balanced, or nothing touching) per-disk forces cannot tell "
-           "these forces from zero or from a rescaled law: pass the virial or energy (--values), "
-           "or use a perturbed state";
+           ": at this state and these tolerances the compared quantities cannot tell these "
+           "forces from zero or from a rescaled law (a force-balanced packing, nothing touching, "
+           "or a tolerance above 1e-4 of its scale): pass the virial or energy (--values), use a "
+           "perturbed state, or tighten --tol";
 }
 
 std::string CheckVerdict::verdict() const {
@@ -634,7 +652,7 @@ std::string diagnosisText(const QuantityVerdict& q, double sceneDt) {
         return q.quantity + ": atom id " + std::to_string(q.worstId) + " (" + q.roundingSource +
                ") has " + fmt("%.17g", q.otherValue) + ", the scene's " + q.quantity + " is " +
                fmt("%.17g", q.granshearValue) +
-               (q.quantity == "mass" ? " (a dump's masses are judged, never adopted)" : "");
+               (q.quantity == "mass" ? " (a dump's masses are judged, never adopted)" : "") + "\n";
     const Explained x = explain(q.diagnosis);
     std::string o;
     std::string classes;
@@ -665,6 +683,12 @@ std::string diagnosisText(const QuantityVerdict& q, double sceneDt) {
         o += "\n";
     }
     return o;
+}
+
+/// A row's result: a difference printing may explain is not judged either way.
+const char* rowResult(const QuantityVerdict& q) {
+    if (q.ok()) return q.judgeable() ? "agree" : "unjudged";
+    return q.judgeable() || q.maxAbs > q.tolerance * (1.0 + q.rounding) ? "DISAGREE" : "unjudged";
 }
 
 nlohmann::json finiteJson(double v) {
@@ -816,7 +840,7 @@ std::string CheckVerdict::table() const {
                       q.quantity.c_str(), q.engine.c_str(), q.maxAbs, q.tolerance, q.compared,
                       q.worstId >= 0 ? std::to_string(q.worstId).c_str() : "-",
                       isInputCheck(q) ? "-" : fmt("%.2g", q.rounding).c_str(), c.c_str(),
-                      q.ok() ? (q.judgeable() ? "agree" : "agree?") : "DISAGREE");
+                      rowResult(q));
         o += b;
     }
     for (const auto& [q, why] : notCompared) o += q + ": not compared (" + why + ")\n";

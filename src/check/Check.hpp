@@ -58,6 +58,7 @@ struct CheckFrame {
     /// digit of the position (|δr|), the velocity (|δv|) and the force (|δf|) as vectors; per
     /// value, the same. Empty: exact (a data file's state is what both codes read).
     std::vector<double> roundPosition, roundVelocity, roundForce;
+    std::vector<double> roundDiameter, roundMass; ///< per disk, where the input prints them
     std::map<std::string, double> roundValue;
     double rebuiltDt = 0.0; ///< the half-step rebuild made with this dt (0: none)
     bool afterStep = false; ///< velocities after a step: a dump frame past step 0, a data file
@@ -119,7 +120,8 @@ struct QuantityVerdict {
     /// Per wrong model: the largest change it makes to a compared value, over its tolerance.
     std::array<double, kWrongModels> power{};
     /// The largest bound on what printing moved a compared value, over its tolerance, and the
-    /// input column that dominates it.
+    /// input column that dominates it (for the input checks mass and diameter: the worst disk's
+    /// type, or role where the input names no types).
     double rounding = 0.0;
     std::string roundingSource;
     Diagnosis diagnosis;

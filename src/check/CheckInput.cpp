@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <numeric>
 #include <stdexcept>
@@ -21,7 +22,11 @@ struct Table {
     std::vector<std::string> columns;
     std::vector<std::vector<double>> rows;
     std::vector<long> lines;
-    std::vector<int> digits;
+    std::vector<PrintedPrecision> printed;     ///< per column
+    std::vector<std::vector<double>> halfUnit; ///< per row and column
+    double rounding(std::size_t row, std::size_t c) const {
+        return printed[c].bound(rows[row][c], halfUnit[row][c]);
+    }
     int column(const std::string& name) const {
         const auto it = std::find(columns.begin(), columns.end(), name);
         return it == columns.end() ? -1 : static_cast<int>(it - columns.begin());
@@ -69,18 +74,20 @@ Table readTable(const std::string& path) {
             for (std::string_view c : numeric ? splitFields(lastComment) : f)
                 t.columns.emplace_back(c);
             if (t.columns.empty()) at.fail("no header naming the columns");
-            t.digits.assign(t.columns.size(), 0);
+            t.printed.assign(t.columns.size(), {});
             if (!numeric) continue;
         }
         if (f.size() != t.columns.size())
             at.fail("a row has " + std::to_string(f.size()) + " fields; the header names " +
                     std::to_string(t.columns.size()));
-        std::vector<double> row;
+        std::vector<double> row, half;
         for (std::size_t c = 0; c < f.size(); ++c) {
             row.push_back(parseReal(f[c], at, t.columns[c]));
-            if (row.back() != 0.0) t.digits[c] = std::max(t.digits[c], significantDigits(f[c]));
+            t.printed[c].add(f[c], row.back());
+            half.push_back(PrintedPrecision::halfUnitOf(f[c]));
         }
         t.rows.push_back(std::move(row));
+        t.halfUnit.push_back(std::move(half));
         t.lines.push_back(at.line);
     }
     if (t.rows.empty()) throw std::invalid_argument(path + ": no rows");
@@ -92,13 +99,6 @@ std::int64_t integerValue(double v, const FieldSource& at, const std::string& wh
     if (!(v == std::floor(v) && std::abs(v) < 9007199254740992.0))
         at.fail(what + " = " + std::to_string(v) + " is not an integer below 2^53");
     return static_cast<std::int64_t>(v);
-}
-
-/// Half a unit in the last of `digits` significant digits of v: what printing may have moved it
-/// (0 for 0, which every format prints exactly; 0 for digits 0: not printed).
-double roundingUnit(double v, int digits) {
-    if (v == 0.0 || digits <= 0 || !std::isfinite(v)) return 0.0;
-    return 0.5 * std::pow(10.0, std::floor(std::log10(std::abs(v))) - digits + 1);
 }
 
 void rebuildHalfStep(CheckFrame& f, double dt) {
@@ -138,8 +138,8 @@ CheckFrame frameFromDump(const DumpFrame& d, const CheckInputSpec& spec) {
     f.afterStep = d.step != 0;
     State& s = f.state;
     s.box = bb.box;
-    auto digitsOf = [&](const std::pair<int, std::string>& c) {
-        return c.first < 0 ? 0 : d.digits[static_cast<std::size_t>(c.first)];
+    auto roundOf = [&](const std::pair<int, std::string>& c, std::size_t k) {
+        return d.rounding(static_cast<std::size_t>(c.first), k);
     };
     auto at = [&](const std::pair<int, std::string>& c, std::size_t k) {
         return d.values[static_cast<std::size_t>(c.first)][k];
@@ -182,18 +182,22 @@ CheckFrame frameFromDump(const DumpFrame& d, const CheckInputSpec& spec) {
         f.type.push_back(types[k]);
         if (vx.first >= 0) s.vx.back() = at(vx, k), s.vy.back() = at(vy, k);
         if (fx.first >= 0) f.fx.push_back(at(fx, k)), f.fy.push_back(at(fy, k));
-        // Scaled coordinates round in units of the box.
-        const double ux =
-            roundingUnit(at(x, k), digitsOf(x)) * (x.second == "xs" ? d.hi[0] - d.lo[0] : 1.0);
-        const double uy =
-            roundingUnit(at(y, k), digitsOf(y)) * (y.second == "ys" ? d.hi[1] - d.lo[1] : 1.0);
+        // Scaled coordinates round in units of the box, and lo + xs·L rounds once more (an ulp
+        // of x); x − xlo rounds where xlo ≠ 0, and folding a disk outside the box by an ulp.
+        const double eps = std::numeric_limits<double>::epsilon();
+        auto arithmetic = [&](double p, double lo, double hi, bool scaled) {
+            return eps * ((scaled ? 2.0 * (std::abs(p) + std::abs(lo)) : std::abs(lo)) +
+                          (p < lo || p >= hi ? std::abs(p) : 0.0));
+        };
+        const double ux = roundOf(x, k) * (x.second == "xs" ? d.hi[0] - d.lo[0] : 1.0) +
+                          arithmetic(px, d.lo[0], d.hi[0], x.second == "xs");
+        const double uy = roundOf(y, k) * (y.second == "ys" ? d.hi[1] - d.lo[1] : 1.0) +
+                          arithmetic(py, d.lo[1], d.hi[1], y.second == "ys");
         f.roundPosition.push_back(std::hypot(ux, uy));
-        if (vx.first >= 0)
-            f.roundVelocity.push_back(std::hypot(roundingUnit(at(vx, k), digitsOf(vx)),
-                                                 roundingUnit(at(vy, k), digitsOf(vy))));
-        if (fx.first >= 0)
-            f.roundForce.push_back(std::hypot(roundingUnit(at(fx, k), digitsOf(fx)),
-                                              roundingUnit(at(fy, k), digitsOf(fy))));
+        f.roundDiameter.push_back((r.second == "radius" ? 2.0 : 1.0) * roundOf(r, k));
+        if (m.first >= 0) f.roundMass.push_back(roundOf(m, k));
+        if (vx.first >= 0) f.roundVelocity.push_back(std::hypot(roundOf(vx, k), roundOf(vy, k)));
+        if (fx.first >= 0) f.roundForce.push_back(std::hypot(roundOf(fx, k), roundOf(fy, k)));
     }
     wrapIntoBox(s);
     for (std::size_t k = 1; k < s.size(); ++k)
@@ -223,9 +227,8 @@ void attachForces(CheckFrame& f, const std::string& path) {
         seen[it->second] = true;
         f.fx[it->second] = t.rows[k][static_cast<std::size_t>(fx)];
         f.fy[it->second] = t.rows[k][static_cast<std::size_t>(fy)];
-        f.roundForce[it->second] =
-            std::hypot(roundingUnit(f.fx[it->second], t.digits[static_cast<std::size_t>(fx)]),
-                       roundingUnit(f.fy[it->second], t.digits[static_cast<std::size_t>(fy)]));
+        f.roundForce[it->second] = std::hypot(t.rounding(k, static_cast<std::size_t>(fx)),
+                                              t.rounding(k, static_cast<std::size_t>(fy)));
     }
     for (std::size_t i = 0; i < f.state.size(); ++i)
         if (!seen[i] && (f.state.box.periodicY || f.state.role[i] == Role::Bulk))
@@ -292,7 +295,7 @@ void attachValues(std::vector<CheckFrame>& frames, const CheckInputSpec& spec) {
         for (const auto& [q, cs] : use) {
             const double v = t.rows[k][static_cast<std::size_t>(cs.first)];
             f->values[q] = cs.second * v;
-            f->roundValue[q] = roundingUnit(v, t.digits[static_cast<std::size_t>(cs.first)]);
+            f->roundValue[q] = t.rounding(k, static_cast<std::size_t>(cs.first));
         }
     }
     // Every frame is judged on the same quantities: a frame without its row is refused.
@@ -325,6 +328,19 @@ void checkRoles(CheckFrame& f, const CheckInputSpec& spec) {
         side.first = side.first || below;
         side.second = side.second || above;
     }
+    // Each wall's disks in its own half: a role made of types from both halves is refused too.
+    for (std::size_t i = 0; i < s.size(); ++i)
+        if (s.role[i] != Role::Bulk && !sides[typeOf(i)].first != !sides[typeOf(i)].second) {
+            const bool top = s.role[i] == Role::Top, above = s.y[i] >= 0.5 * s.box.Ly;
+            if (top != above)
+                throw std::invalid_argument(
+                    where + "roles against geometry: " + typeOf(i) + " (atom id " +
+                    std::to_string(s.id[i]) + ") is a " + (top ? "top" : "bottom") +
+                    " boundary disk but lies in the " + (above ? "upper" : "lower") +
+                    " half of the box: are --role top and --role bottom swapped, or given a "
+                    "type of the other wall? (roles: " +
+                    spec.roles.describe() + ")");
+        }
     for (const auto& [type, side] : sides)
         if (side.first && side.second)
             throw std::invalid_argument(
@@ -391,12 +407,25 @@ CheckInputs loadCheckInputs(const CheckInputSpec& spec) {
         if (!spec.forces.empty()) attachForces(f, spec.forces);
         in.frames.push_back(std::move(f));
     }
-    for (CheckFrame& f : in.frames) checkRoles(f, spec);
+    for (CheckFrame& f : in.frames) {
+        if (f.state.box.periodicY != in.frames.front().state.box.periodicY)
+            throw std::invalid_argument(spec.state + ": frame at step " + std::to_string(f.step) +
+                                        " is " + (f.state.box.periodicY ? "periodic" : "walled") +
+                                        " in y and the first is not: one scene per check");
+        checkRoles(f, spec);
+    }
     if (spec.halfStepDt > 0.0)
         for (CheckFrame& f : in.frames) {
             if (f.fx.empty())
                 throw std::invalid_argument("--half-step-dt rebuilds velocities from the forces: "
                                             "the input gives none");
+            for (std::size_t i = 0; i < f.fx.size(); ++i)
+                if (!std::isfinite(f.fx[i] + f.fy[i]))
+                    throw std::invalid_argument(
+                        (spec.forces.empty() ? spec.state : spec.forces) +
+                        ": no force for atom id " + std::to_string(f.state.id[i]) +
+                        ": --half-step-dt rebuilds every disk's velocity from its force, boundary "
+                        "disks' too (the force the wall fix left them, often 0)");
             if (f.afterStep) {
                 rebuildHalfStep(f, spec.halfStepDt);
                 f.rebuiltDt = spec.halfStepDt;

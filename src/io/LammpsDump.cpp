@@ -131,12 +131,13 @@ std::vector<DumpFrame> readLammpsDump(const std::string& path) {
                     " columns cannot fit in a file of " + std::to_string(bytes) + " bytes");
         f.values.assign(nc, {});
         f.integers.assign(nc, {});
-        f.digits.assign(nc, 0);
+        f.halfUnit.assign(nc, {});
         // As data files: the count is a claim until the lines are read (a sparse file costs
         // nothing on disk), so reserve no more than a million up front.
         const auto reserve = static_cast<std::size_t>(std::min<std::int64_t>(n, 1 << 20));
         for (std::size_t c = 0; c < nc; ++c) {
             f.values[c].reserve(reserve);
+            if (!DumpFrame::isInteger(f.columns[c])) f.halfUnit[c].reserve(reserve);
             if (DumpFrame::isInteger(f.columns[c])) f.integers[c].reserve(reserve);
         }
         for (std::int64_t a = 0; a < n; ++a) {
@@ -153,7 +154,8 @@ std::vector<DumpFrame> readLammpsDump(const std::string& path) {
                 }
                 const double v = parseReal(w[c], at, f.columns[c]);
                 f.values[c].push_back(v);
-                if (v != 0.0) f.digits[c] = std::max(f.digits[c], significantDigits(w[c]));
+                f.printed.add(w[c], v);
+                f.halfUnit[c].push_back(PrintedPrecision::halfUnitOf(w[c]));
             }
         }
         frames.push_back(std::move(f));

@@ -5,6 +5,8 @@
 
 #include "core/State.hpp"
 
+#include "io/TextFields.hpp"
+
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -28,8 +30,14 @@ struct DumpFrame {
     std::vector<std::vector<double>> values;
     std::vector<std::vector<std::int64_t>> integers;
     long firstAtomLine = 0; ///< line of the frame's first atom (atom k is on firstAtomLine + k)
-    /// Per column, the most significant digits any of its numbers was written with.
-    std::vector<int> digits;
+    /// How the frame's float columns were printed (LAMMPS prints them all with one format,
+    /// `dump_modify format float`, so they are judged together), and per number the half unit
+    /// of its own last digit (TextFields.hpp): rounding(c, k) bounds what printing moved it.
+    PrintedPrecision printed;
+    std::vector<std::vector<double>> halfUnit;
+    double rounding(std::size_t c, std::size_t k) const {
+        return printed.bound(values[c][k], halfUnit[c][k]);
+    }
 
     /// Index of a column, or −1.
     int column(const std::string& name) const;

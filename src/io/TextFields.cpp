@@ -59,6 +59,43 @@ int significantDigits(std::string_view t) {
     return digits;
 }
 
+double PrintedPrecision::halfUnitOf(std::string_view t) {
+    const std::size_t e = t.find_first_of("eE");
+    const std::string_view mantissa = t.substr(0, e);
+    int exponent = 0;
+    if (e != std::string_view::npos) {
+        const std::string_view ex = t.substr(e + 1);
+        std::from_chars(ex.data() + (!ex.empty() && ex[0] == '+'), ex.data() + ex.size(), exponent);
+    }
+    const std::size_t dot = mantissa.find('.');
+    const int decimals =
+        dot == std::string_view::npos ? 0 : static_cast<int>(mantissa.size() - dot - 1);
+    return 0.5 * std::pow(10.0, exponent - decimals);
+}
+
+void PrintedPrecision::add(std::string_view text, double value) {
+    if (value != 0.0) digits_ = std::max(digits_, significantDigits(text));
+    if (text.find_first_of("eE") != std::string_view::npos) return;
+    const std::size_t dot = text.find('.');
+    const int d = dot == std::string_view::npos ? 0 : static_cast<int>(text.size() - dot - 1);
+    if (decimals_ >= 0 && d != decimals_) sameDecimals_ = false;
+    decimals_ = std::max(decimals_, d);
+    if (d > 0 && text.back() == '0') fixedEvidence_ = true;
+    if (value != 0.0) {
+        const int decade = static_cast<int>(std::floor(std::log10(std::abs(value))));
+        if (decade < -4 || (decade_ != 1000 && decade != decade_)) fixedEvidence_ = true;
+        if (decade_ == 1000) decade_ = decade;
+    }
+}
+
+double PrintedPrecision::bound(double value, double ownHalfUnit) const {
+    if (value == 0.0 || !std::isfinite(value)) return 0.0; // every format prints 0 exactly
+    if (fixedPoint()) return ownHalfUnit;
+    const double columnUnit =
+        0.5 * std::pow(10.0, std::floor(std::log10(std::abs(value))) - digits_ + 1);
+    return std::min(ownHalfUnit, columnUnit);
+}
+
 std::vector<std::string_view> splitFields(std::string_view line) {
     std::vector<std::string_view> out;
     const std::size_t hash = line.find('#');

@@ -33,6 +33,31 @@ std::int64_t parseInteger(std::string_view text, const FieldSource& at, const st
 /// "0.10000000000000001" 17): how much of a double the writer kept.
 int significantDigits(std::string_view text);
 
+/// What printing may have moved the numbers of one column (issue 22 §3). Each number's text
+/// bounds its own rounding by half the place value of its last digit, whatever the format. A
+/// writer that drops trailing zeros (%g, %.17g) printed every number to the column's most
+/// significant digits, so a short one ("2", "0.5") is exact to those digits. A fixed-point
+/// writer (%.Nf) shows the same count of decimals in every number, and a small one keeps few
+/// digits ("0.000000004895"): only its own last digit says what it kept. A column counts as
+/// fixed-point when its numbers without an exponent all show the same decimals and something
+/// only %.Nf prints says so: a trailing zero, a number below 1e-4 (%g gives it an exponent), or
+/// numbers of different decades. In doubt it is taken as %g: that never loosens a tolerance.
+class PrintedPrecision {
+public:
+    /// Half the place value of the text's last digit ("0.0125" 5e-5, "1.5e-3" 5e-5, "2" 0.5).
+    static double halfUnitOf(std::string_view text);
+    void add(std::string_view text, double value);
+    bool fixedPoint() const { return decimals_ >= 0 && sameDecimals_ && fixedEvidence_; }
+    /// The rounding bound of a number of the column, given its own halfUnitOf.
+    double bound(double value, double ownHalfUnit) const;
+
+private:
+    int digits_ = 0;    ///< most significant digits of a non-zero number
+    int decimals_ = -1; ///< decimals of the numbers without an exponent (−1: none seen)
+    int decade_ = 1000; ///< the decade of the first non-zero number without an exponent
+    bool sameDecimals_ = true, fixedEvidence_ = false;
+};
+
 /// Whitespace-separated fields of `line` before any '#' comment.
 std::vector<std::string_view> splitFields(std::string_view line);
 
