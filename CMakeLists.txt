@@ -12,6 +12,22 @@ option(GRANSHEAR_WERROR "Treat warnings as errors" OFF)
 option(GRANSHEAR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GRANSHEAR_BENCHMARKS "Build the benchmark executables" ON)
 option(GRANSHEAR_FUZZ "Build the libFuzzer targets of tests/fuzz instead of the tests (clang)" OFF)
+# The Python package (src/python/: pybind11 over the engines and check). Not in sanitizer or
+# fuzz builds, whose runtimes a Python process would have to preload.
+if(GRANSHEAR_SANITIZE OR GRANSHEAR_FUZZ)
+  set(python_default OFF)
+else()
+  set(python_default ON)
+endif()
+option(GRANSHEAR_PYTHON "Build the Python package granshear (pybind11)" ${python_default})
+if(GRANSHEAR_PYTHON)
+  # Debian's interpreter, whose numpy the package and its tests use (not another python3 on PATH).
+  set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python the package is built for")
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 CONFIG REQUIRED)
+  # The static libraries end up in a shared module.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(GTest REQUIRED)
@@ -131,8 +147,32 @@ add_library(granshear_cvode STATIC src/integrate/CvodeReference.cpp)
 target_link_libraries(granshear_cvode PUBLIC granshear_dynamics SUNDIALS::cvode_shared
   SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared)
 
-add_executable(granshear src/app/main.cpp src/app/Demo.cpp src/app/Commands.cpp)
-target_link_libraries(granshear PRIVATE granshear_protocols CLI11::CLI11)
+# The forces and check commands, shared by the command line and the Python package.
+add_library(granshear_commands STATIC src/app/Commands.cpp)
+target_link_libraries(granshear_commands PUBLIC granshear_protocols)
+
+add_executable(granshear src/app/main.cpp src/app/Demo.cpp)
+target_link_libraries(granshear PRIVATE granshear_commands CLI11::CLI11)
+
+# The Python package: the compiled core (granshear._core) and the pure-Python modules beside it,
+# laid out in build/python/granshear (PYTHONPATH=build/python) and installed by cmake --install
+# into <prefix>/${GRANSHEAR_PYTHON_DIR}.
+if(GRANSHEAR_PYTHON)
+  set(GRANSHEAR_PYTHON_DIR lib/python3/dist-packages CACHE PATH
+      "where cmake --install puts the package, under the prefix")
+  pybind11_add_module(granshear_python MODULE NO_EXTRAS src/python/core.cpp) # no LTO: the engines are built without
+  target_link_libraries(granshear_python PRIVATE granshear_commands)
+  set_target_properties(granshear_python PROPERTIES OUTPUT_NAME _core
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/granshear)
+  file(GLOB granshear_py CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/python/granshear/*.py)
+  foreach(f ${granshear_py})
+    get_filename_component(name ${f} NAME)
+    configure_file(${f} ${CMAKE_BINARY_DIR}/python/granshear/${name} COPYONLY)
+  endforeach()
+  install(TARGETS granshear_python LIBRARY DESTINATION ${GRANSHEAR_PYTHON_DIR}/granshear)
+  install(FILES ${granshear_py} DESTINATION ${GRANSHEAR_PYTHON_DIR}/granshear)
+endif()
+install(TARGETS granshear RUNTIME DESTINATION bin)
 
 if(GRANSHEAR_BENCHMARKS)
   add_executable(granshear_bench validation/benchmark/bench_engines.cpp)

@@ -146,6 +146,14 @@ foreach(dir ${paper_results})
     set_tests_properties(paper_reproduce_${study} PROPERTIES LABELS end_to_end TIMEOUT 120)
   endif()
 endforeach()
+# The Python package (issue 23): bindings against the command on the same inputs, arrays refused
+# as the reader refuses files, the pytest helper (tests/python/, with Debian's pytest).
+if(GRANSHEAR_PYTHON)
+  add_test(NAME python_package COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider
+    ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_package PROPERTIES LABELS end_to_end TIMEOUT 120
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;GRANSHEAR=$<TARGET_FILE:granshear>")
+endif()
 # The README's "Scene keys" and "Output columns" tables are exactly what the schemas give
 # (`scene --schema`, `outputs`).
 add_test(NAME readme_tables COMMAND /usr/bin/python3

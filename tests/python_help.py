@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Every Python script under validation/ and tests/ answers --help: each is run with --help from
 an empty directory and must exit 0, print a usage line (unless it is a module of helpers with no
-command line) and write no file, neither there nor in the source tree."""
+command line) and write no file, neither there nor in the source tree. The pytest suites of
+tests/python/ are not scripts (pytest runs them, with the package on PYTHONPATH)."""
 import argparse
 import os
 import subprocess
@@ -27,7 +28,10 @@ def main():
     a = ap.parse_args()
     a.source = os.path.abspath(a.source)
     dirs = ["validation", "tests"]
-    scripts = sorted(p for p in snapshot(a.source, dirs) if p.endswith(".py"))
+    pytest_suites = os.path.join(a.source, "tests", "python") + os.sep
+    scripts = sorted(
+        p for p in snapshot(a.source, dirs) if p.endswith(".py") and not p.startswith(pytest_suites)
+    )
     env = {**os.environ, "PYTHONDONTWRITEBYTECODE": "1", "MPLBACKEND": "Agg"}
     failures = []
     for script in scripts:

@@ -115,6 +115,61 @@ int runForcesCommand(const ForcesCommand& c) {
     return 0;
 }
 
+CheckSettings checkSettings(const Scene& sc, const std::vector<std::string>& tolerances,
+                            long referenceMaxDisks) {
+    CheckSettings settings;
+    settings.interaction = sc.interaction;
+    settings.skin = sc.run.skin;
+    settings.factor = parseTolerances(tolerances);
+    settings.referenceMaxDisks = static_cast<std::size_t>(referenceMaxDisks);
+    settings.diameters = {1.0, sc.sizeRatio};
+    settings.mass = sc.mass;
+    settings.sceneDt = sc.run.dt;
+    return settings;
+}
+
+CheckOutcome judgeCheck(const CheckCommand& c) {
+    CheckOutcome out;
+    try {
+        if (!(c.halfStepDt >= 0.0 && std::isfinite(c.halfStepDt)))
+            throw std::invalid_argument("--half-step-dt must be a finite time step > 0");
+        const Scene sc = sceneFrom(c.scene);
+        CheckInputSpec spec;
+        spec.state = c.state;
+        spec.forces = c.forces;
+        spec.values = c.values;
+        spec.valueMap = c.valueMap;
+        spec.roles = rolesFrom(c.roles);
+        spec.mass = sc.mass;
+        spec.halfStepDt = c.halfStepDt;
+        spec.needVelocities = sc.interaction.damping > 0.0;
+        spec.rolesByY = c.rolesByY;
+        const CheckInputs in = loadCheckInputs(spec);
+        CheckSettings settings = checkSettings(sc, c.tolerances, c.referenceMaxDisks);
+        settings.printed = {c.state, c.forces, c.values, in.kind == "dump"};
+        settings.roles = (c.rolesByY ? "by height; " : "") + spec.roles.describe();
+        const CheckVerdict v = runCheck(in.frames, settings);
+        out.json = v.json();
+        out.json["inputs"] = {{"state", c.state},
+                              {"kind", in.kind},
+                              {"scene", c.scene.empty() ? "<default scene>" : c.scene},
+                              {"forces", c.forces},
+                              {"values", c.values},
+                              {"half_step_dt", c.halfStepDt},
+                              {"roles_by_y", c.rolesByY}};
+        out.table = v.table();
+        out.junit = v.junit();
+        out.exitCode = v.exitCode();
+    } catch (const std::exception& e) {
+        out.error = e.what();
+        out.exitCode = 2;
+        out.table = "verdict: bad input (not judged; the reason is on stderr)\n";
+        out.json = {{"verdict", "bad_input"}, {"error", out.error}};
+        out.junit = junitForError(out.error);
+    }
+    return out;
+}
+
 int runCheckCommand(const CheckCommand& c) {
     auto refuse = [](const std::string& why) {
         std::fprintf(stderr, "granshear check: %s\n", why.c_str());
@@ -129,66 +184,20 @@ int runCheckCommand(const CheckCommand& c) {
         if (!c.json.empty() && !c.junit.empty() &&
             (c.json == c.junit || (c.json != "-" && sameFile(c.json, c.junit))))
             throw std::invalid_argument("--json and --junit name the same file");
-        if (!(c.halfStepDt >= 0.0 && std::isfinite(c.halfStepDt)))
-            throw std::invalid_argument("--half-step-dt must be a finite time step > 0");
     } catch (const std::exception& e) {
         return refuse(e.what());
     }
+    const CheckOutcome out = judgeCheck(c);
+    if (!out.error.empty()) refuse(out.error);
     // With the JSON verdict on stdout, the table goes to stderr.
-    std::FILE* table = c.json == "-" ? stderr : stdout;
-    auto notJudged = [&](const std::string& why) {
-        refuse(why);
-        std::fprintf(table, "verdict: bad input (not judged; the reason is on stderr)\n");
-        try { // the machine-readable outputs say so too
-            if (!c.json.empty())
-                writeOutput(c.json,
-                            nlohmann::json{{"verdict", "bad_input"}, {"error", why}}.dump(1) +
-                                "\n");
-            if (!c.junit.empty()) writeOutput(c.junit, junitForError(why));
-        } catch (const std::exception& e) {
-            std::fprintf(stderr, "granshear check: %s\n", e.what());
-        }
-        return 2;
-    };
-    try {
-        const Scene sc = sceneFrom(c.scene);
-        CheckInputSpec spec;
-        spec.state = c.state;
-        spec.forces = c.forces;
-        spec.values = c.values;
-        spec.valueMap = c.valueMap;
-        spec.roles = rolesFrom(c.roles);
-        spec.mass = sc.mass;
-        spec.halfStepDt = c.halfStepDt;
-        spec.needVelocities = sc.interaction.damping > 0.0;
-        spec.rolesByY = c.rolesByY;
-        const CheckInputs in = loadCheckInputs(spec);
-        CheckSettings settings;
-        settings.interaction = sc.interaction;
-        settings.skin = sc.run.skin;
-        settings.factor = parseTolerances(c.tolerances);
-        settings.referenceMaxDisks = static_cast<std::size_t>(c.referenceMaxDisks);
-        settings.diameters = {1.0, sc.sizeRatio};
-        settings.mass = sc.mass;
-        settings.sceneDt = sc.run.dt;
-        settings.printed = {c.state, c.forces, c.values, in.kind == "dump"};
-        settings.roles = (c.rolesByY ? "by height; " : "") + spec.roles.describe();
-        const CheckVerdict v = runCheck(in.frames, settings);
-        nlohmann::json j = v.json();
-        j["inputs"] = {{"state", c.state},
-                       {"kind", in.kind},
-                       {"scene", c.scene.empty() ? "<default scene>" : c.scene},
-                       {"forces", c.forces},
-                       {"values", c.values},
-                       {"half_step_dt", c.halfStepDt},
-                       {"roles_by_y", c.rolesByY}};
-        std::fputs(v.table().c_str(), table);
-        if (!c.json.empty()) writeOutput(c.json, j.dump(1) + "\n");
-        if (!c.junit.empty()) writeOutput(c.junit, v.junit());
-        return v.exitCode();
+    std::fputs(out.table.c_str(), c.json == "-" ? stderr : stdout);
+    try { // the machine-readable outputs say so too when the check could not judge
+        if (!c.json.empty()) writeOutput(c.json, out.json.dump(1) + "\n");
+        if (!c.junit.empty()) writeOutput(c.junit, out.junit);
     } catch (const std::exception& e) {
-        return notJudged(e.what());
+        return refuse(e.what());
     }
+    return out.exitCode;
 }
 
 } // namespace granshear

@@ -2,8 +2,11 @@
 /// \file Commands.hpp
 /// The `forces` and `check` subcommands: one evaluation of a file, and the gate for other codes.
 
+#include "check/Check.hpp"
 #include "io/TypeRoles.hpp"
 #include "scene/Scene.hpp"
+
+#include <nlohmann/json.hpp>
 
 #include <map>
 #include <string>
@@ -26,6 +29,22 @@ struct CheckCommand {
     long referenceMaxDisks = 5000;
     std::string json, junit;
 };
+/// What a check judged, for the command and the Python bindings alike.
+struct CheckOutcome {
+    int exitCode = 2;    ///< 0 agree, 1 disagree, 2 not judged
+    std::string table;   ///< the command's stdout
+    nlohmann::json json; ///< the verdict (`--json`), inputs included
+    std::string junit;   ///< `--junit`
+    std::string error;   ///< why the input could not be judged ("" when it was)
+};
+/// Reads the inputs and judges them; writes nothing, never throws.
+CheckOutcome judgeCheck(const CheckCommand& c);
+
+/// The check settings a scene gives (model, diameters, mass, dt) with `--tol` items and the
+/// reference engine's limit; throws std::invalid_argument naming a bad `--tol`.
+CheckSettings checkSettings(const Scene& scene, const std::vector<std::string>& tolerances,
+                            long referenceMaxDisks);
+
 /// Exit status: 0 agree, 1 disagree, 2 the check could not judge (bad input, too few digits,
 /// nothing to compare, an output that cannot be written). The verdict goes to stdout as a table,
 /// and as JSON / JUnit XML where asked — also for status 2, marked "bad_input" / an error.
