@@ -7,6 +7,7 @@
 #include "app/Commands.hpp"
 #include "check/Check.hpp"
 #include "engine/Engine.hpp"
+#include "io/AtomicFile.hpp"
 #include "registry/EngineRegistry.hpp"
 #include "scene/Scene.hpp"
 
@@ -159,7 +160,7 @@ py::dict outcome(const CheckOutcome& o) {
     py::dict d;
     d["exit_code"] = o.exitCode;
     d["table"] = o.table;
-    d["json"] = o.json.dump();
+    d["json"] = o.json.dump(1) + "\n"; // as the command writes --json
     d["junit"] = o.junit;
     d["error"] = o.error;
     return d;
@@ -260,6 +261,15 @@ PYBIND11_MODULE(_core, m) {
     m.def("check_files", &checkFiles, py::arg("state"), py::arg("scene"), py::arg("forces"),
           py::arg("values"), py::arg("value_map"), py::arg("roles"), py::arg("roles_by_y"),
           py::arg("half_step_dt"), py::arg("tolerances"), py::arg("reference_max"));
+    m.def(
+        "check_output_path",
+        [](const std::string& path, const std::vector<std::string>& inputs) {
+            checkOutputPath(path, inputs);
+        },
+        py::arg("path"), py::arg("inputs"),
+        "Refuses (ValueError) an output naming an input, a directory, a device or a symlink");
+    m.def("write_output", &writeOutput, py::arg("path"), py::arg("contents"),
+          "Writes a whole file as the command does: a temporary, fsync, rename ('-': stdout)");
     m.def("check_frames", &checkFrames, py::arg("frames"), py::arg("scene"), py::arg("tolerances"),
           py::arg("reference_max"));
 }

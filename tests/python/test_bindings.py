@@ -181,3 +181,62 @@ def test_assert_agrees_fails_carrying_the_table():
         assert_agrees(frames=[dict(s, fx=-f["fx"], fy=-f["fy"])])
     assert "granshear check: disagree (exit 1)" in str(e.value)
     assert "disagreement: force (cells)" in str(e.value)
+
+
+def test_python_m_granshear_check_is_the_command(packing, tmp_path):
+    d, want = packing
+    rows = zip(want["id"], want["fx"], want["fy"])
+    (tmp_path / "own.csv").write_text(
+        "id,fx,fy\n" + "".join(f"{i},{x!r},{y!r}\n" for i, x, y in rows)
+    )
+    args = [
+        "check",
+        str(d / "p.data"),
+        "--forces",
+        str(tmp_path / "own.csv"),
+        "--tol",
+        "force=1e-9",
+    ]
+    cmd = run(*args, "--json", str(tmp_path / "c.json"), "--junit", str(tmp_path / "c.xml"))
+    env = dict(os.environ)
+    py = subprocess.run(
+        [
+            "/usr/bin/python3",
+            "-m",
+            "granshear",
+            *args,
+            "--json",
+            str(tmp_path / "p.json"),
+            "--junit",
+            str(tmp_path / "p.xml"),
+        ],
+        capture_output=True,
+        text=True,
+        env=env,
+    )
+    assert (py.returncode, py.stdout) == (cmd.returncode, cmd.stdout) == (2, cmd.stdout)
+    assert (tmp_path / "p.json").read_text() == (tmp_path / "c.json").read_text()
+    assert (tmp_path / "p.xml").read_text() == (tmp_path / "c.xml").read_text()
+    # Bad input and a bad output: exit 2, as the command.
+    bad = subprocess.run(
+        [
+            "/usr/bin/python3",
+            "-m",
+            "granshear",
+            "check",
+            str(d / "p.data"),
+            "--json",
+            str(d / "p.data"),
+        ],
+        capture_output=True,
+        text=True,
+        env=env,
+    )
+    assert bad.returncode == 2 and "is the input file" in bad.stderr
+    tol = subprocess.run(
+        ["/usr/bin/python3", "-m", "granshear", "check", str(d / "p.data"), "--tol", "force=2"],
+        capture_output=True,
+        text=True,
+        env=env,
+    )
+    assert tol.returncode == 2 and "FACTOR in (0, 1)" in tol.stderr

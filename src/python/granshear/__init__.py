@@ -82,11 +82,13 @@ def forces(
 class Verdict:
     """What `granshear check` judged: verdict "agree", "disagree", "not_judged" or "bad_input";
     exit_code 0, 1 or 2 as the command's; the table it prints; its JSON (a dict, with the power
-    columns) and JUnit XML; error: why the input could not be judged ("" otherwise)."""
+    columns, and json_text: the command's --json file byte for byte) and JUnit XML; error: why
+    the input could not be judged ("" otherwise)."""
 
     exit_code: int
     table: str
     json: dict
+    json_text: str
     junit: str
     error: str
 
@@ -103,11 +105,15 @@ class Verdict:
 
 
 def _verdict(d):
-    return Verdict(d["exit_code"], d["table"], _json.loads(d["json"]), d["junit"], d["error"])
+    text = d["json"]
+    return Verdict(d["exit_code"], d["table"], _json.loads(text), text, d["junit"], d["error"])
 
 
 def _tolerances(tol):
-    return [f"{k}={v!r}" for k, v in (tol or {}).items()]
+    """{"force": 1e-5} or ["force=1e-5"] as the command's --tol items."""
+    if isinstance(tol, dict):
+        return [f"{k}={v!r}" for k, v in tol.items()]
+    return [str(t) for t in tol or ()]
 
 
 def check(
@@ -128,7 +134,7 @@ def check(
 
     Files: `state` a LAMMPS dump or data file, with the command's options (forces: the CSV of a
     data file; values: a values table; value: ["QUANTITY=[-]COLUMN", ...]; role: ["top=5,6",
-    ...]; tol: {"force": 1e-5, ...}). Or arrays: frames, a list of dicts with positions (N, 2),
+    ...]; tol: {"force": 1e-5, ...} or ["force=1e-5", ...]). Or arrays: frames, a list of dicts with positions (N, 2),
     diameters, box (Lx, Ly), and optionally walled, velocities (those the other code's damping
     saw), roles, ids, step, fx, fy and values ({quantity: number}). scene: a scene file (the
     model), default the embedded one. Returns a Verdict; never raises for bad input (the
