@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <unistd.h>
 
@@ -561,5 +562,44 @@ TEST(Check, WalledAndPeriodicFramesAreNotMixed) {
         readText(run.dump) + dumpFrame(p, test::evaluateAll(*engine, p), 60, 0.0, "%.17g");
     CheckInputSpec spec;
     spec.state = writeText("mixed.dump", text);
+    EXPECT_THROW(loadCheckInputs(spec), std::invalid_argument);
+}
+
+TEST(Check, AMultiFrameForcesCsvIsMatchedToTheDumpsFramesByStep) {
+    const DumpedRun run = shearedRun();
+    // The dump without its fx fy columns, and those forces as step,id,fx,fy rows.
+    std::string text = readText(run.dump), dump, csv = "step,id,fx,fy\n", step;
+    std::istringstream in(text);
+    bool atoms = false, stepNext = false;
+    for (std::string l; std::getline(in, l);) {
+        if (stepNext) step = l, stepNext = false;
+        if (l.rfind("ITEM:", 0) == 0) {
+            stepNext = l == "ITEM: TIMESTEP";
+            atoms = l.rfind("ITEM: ATOMS", 0) == 0;
+            if (atoms) l = "ITEM: ATOMS id type x y radius vx vy";
+        } else if (atoms) {
+            std::istringstream a(l);
+            std::vector<std::string> w{std::istream_iterator<std::string>(a), {}};
+            csv += step + "," + w[0] + "," + w[7] + "," + w[8] + "\n";
+            l.clear();
+            for (std::size_t k = 0; k < 7; ++k) l += (k ? " " : "") + w[k];
+        }
+        dump += l + "\n";
+    }
+    CheckInputSpec spec;
+    spec.state = writeText("noforces.dump", dump);
+    spec.forces = writeText("frames.csv", csv);
+    spec.halfStepDt = run.dt;
+    const CheckVerdict v = runCheck(loadCheckInputs(spec).frames, unitDisks());
+    EXPECT_EQ(v.verdict(), "agree") << v.table();
+    EXPECT_EQ(v.frames, 3u);
+    // Without the step column, with a step of no frame, or beside the dump's own fx fy: refused.
+    std::string noStep = replacedEverywhere(csv, "step,id,fx,fy", "id,fx,fy");
+    spec.forces = writeText("nostep.csv", noStep);
+    EXPECT_THROW(loadCheckInputs(spec), std::invalid_argument);
+    spec.forces = writeText("extra.csv", csv + "60,1,0,0\n");
+    EXPECT_THROW(loadCheckInputs(spec), std::invalid_argument);
+    spec.state = run.dump;
+    spec.forces = writeText("twice.csv", csv);
     EXPECT_THROW(loadCheckInputs(spec), std::invalid_argument);
 }

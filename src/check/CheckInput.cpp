@@ -206,34 +206,77 @@ CheckFrame frameFromDump(const DumpFrame& d, const CheckInputSpec& spec) {
     return f;
 }
 
-void attachForces(CheckFrame& f, const std::string& path) {
+/// The forces file: `id,fx,fy`, or multi-frame `step,id,fx,fy` matched to the frames by step
+/// (every frame gets exactly its rows; a data file's one frame takes the file's one step).
+void attachForces(std::vector<CheckFrame>& frames, const std::string& path, bool dump) {
     const Table t = readTable(path);
     const int id = t.column("id"), fx = t.column("fx"), fy = t.column("fy");
+    int stepCol = -1;
+    for (const char* name : {"step", "Step", "TimeStep", "timestep"})
+        if (t.column(name) >= 0) stepCol = t.column(name);
     if (id < 0 || fx < 0 || fy < 0)
-        throw std::invalid_argument(path + ": the forces file needs columns id, fx, fy");
-    std::map<std::int64_t, std::size_t> index;
-    for (std::size_t i = 0; i < f.state.size(); ++i) index[f.state.id[i]] = i;
-    f.fx.assign(f.state.size(), NAN);
-    f.fy.assign(f.state.size(), NAN);
-    f.roundForce.assign(f.state.size(), 0.0);
-    std::vector<bool> seen(f.state.size(), false);
+        throw std::invalid_argument(path + ": the forces file needs columns id, fx, fy (and step "
+                                           "for several frames)");
+    if (dump && stepCol < 0)
+        throw std::invalid_argument(path + ": forces for a dump's frames need a step column "
+                                           "(step,id,fx,fy) to match them");
+    std::map<std::int64_t, CheckFrame*> byStep;
+    if (!dump && stepCol >= 0) { // a data file is one state, at the file's one step
+        const auto st = integerValue(t.rows[0][static_cast<std::size_t>(stepCol)],
+                                     FieldSource{path, t.lines[0]}, "step");
+        frames[0].step = st;
+    }
+    for (CheckFrame& f : frames) {
+        if (!f.fx.empty())
+            throw std::invalid_argument(path + ": the frame at step " + std::to_string(f.step) +
+                                        " already has fx fy columns: give forces once");
+        if (!byStep.emplace(f.step, &f).second)
+            throw std::invalid_argument(path + ": two frames at step " + std::to_string(f.step) +
+                                        ": a forces file cannot tell them apart");
+        f.fx.assign(f.state.size(), NAN);
+        f.fy.assign(f.state.size(), NAN);
+        f.roundForce.assign(f.state.size(), 0.0);
+    }
+    std::map<CheckFrame*, std::map<std::int64_t, std::size_t>> index;
+    std::map<CheckFrame*, std::vector<bool>> seen;
     for (std::size_t k = 0; k < t.rows.size(); ++k) {
         FieldSource at{path, t.lines[k]};
+        CheckFrame* f = frames.data();
+        if (stepCol >= 0) {
+            const auto st = integerValue(t.rows[k][static_cast<std::size_t>(stepCol)], at, "step");
+            const auto it = byStep.find(st);
+            if (it == byStep.end())
+                at.fail("step " + std::to_string(st) + " matches no frame of the state file");
+            f = it->second;
+        }
+        auto& ix = index[f];
+        if (ix.empty())
+            for (std::size_t i = 0; i < f->state.size(); ++i) ix[f->state.id[i]] = i;
+        auto& got = seen[f];
+        got.resize(f->state.size(), false);
         const std::int64_t idv = integerValue(t.rows[k][static_cast<std::size_t>(id)], at, "id");
-        const auto it = index.find(idv);
-        if (it == index.end())
-            at.fail("id " + std::to_string(idv) + " is not an atom of the state");
-        if (seen[it->second]) at.fail("atom id " + std::to_string(it->first) + " appears twice");
-        seen[it->second] = true;
-        f.fx[it->second] = t.rows[k][static_cast<std::size_t>(fx)];
-        f.fy[it->second] = t.rows[k][static_cast<std::size_t>(fy)];
-        f.roundForce[it->second] = std::hypot(t.rounding(k, static_cast<std::size_t>(fx)),
-                                              t.rounding(k, static_cast<std::size_t>(fy)));
+        const auto it = ix.find(idv);
+        if (it == ix.end())
+            at.fail("id " + std::to_string(idv) + " is not an atom of the frame at step " +
+                    std::to_string(f->step));
+        if (got[it->second])
+            at.fail("atom id " + std::to_string(it->first) + " appears twice at step " +
+                    std::to_string(f->step));
+        got[it->second] = true;
+        f->fx[it->second] = t.rows[k][static_cast<std::size_t>(fx)];
+        f->fy[it->second] = t.rows[k][static_cast<std::size_t>(fy)];
+        f->roundForce[it->second] = std::hypot(t.rounding(k, static_cast<std::size_t>(fx)),
+                                               t.rounding(k, static_cast<std::size_t>(fy)));
     }
-    for (std::size_t i = 0; i < f.state.size(); ++i)
-        if (!seen[i] && (f.state.box.periodicY || f.state.role[i] == Role::Bulk))
-            throw std::invalid_argument(path + ": no force for atom id " +
-                                        std::to_string(f.state.id[i]));
+    for (CheckFrame& f : frames) {
+        auto& got = seen[&f];
+        got.resize(f.state.size(), false);
+        for (std::size_t i = 0; i < f.state.size(); ++i)
+            if (!got[i] && (f.state.box.periodicY || f.state.role[i] == Role::Bulk))
+                throw std::invalid_argument(path + ": no force for atom id " +
+                                            std::to_string(f.state.id[i]) + " at step " +
+                                            std::to_string(f.step));
+    }
 }
 
 void attachValues(std::vector<CheckFrame>& frames, const CheckInputSpec& spec) {
@@ -394,9 +437,7 @@ CheckInputs loadCheckInputs(const CheckInputSpec& spec) {
         in.kind = "dump";
         for (const DumpFrame& d : readLammpsDump(spec.state))
             in.frames.push_back(frameFromDump(d, spec));
-        if (!spec.forces.empty())
-            throw std::invalid_argument("--forces is for data files; a dump gives its forces as "
-                                        "fx fy columns");
+        if (!spec.forces.empty()) attachForces(in.frames, spec.forces, true);
     } else {
         in.kind = "data file";
         CheckFrame f;
@@ -404,8 +445,8 @@ CheckInputs loadCheckInputs(const CheckInputSpec& spec) {
         f.afterStep = true; // a data file's velocities are taken as after a step
         f.givenMass = f.state.mass;
         f.state.mass.assign(f.state.size(), spec.mass);
-        if (!spec.forces.empty()) attachForces(f, spec.forces);
         in.frames.push_back(std::move(f));
+        if (!spec.forces.empty()) attachForces(in.frames, spec.forces, false);
     }
     for (CheckFrame& f : in.frames) {
         if (f.state.box.periodicY != in.frames.front().state.box.periodicY)

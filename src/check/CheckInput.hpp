@@ -7,6 +7,8 @@
 ///   damped scenes), and optionally `fx fy` and `mass`. The box and its boundary flags come from
 ///   each frame (`pp ff pp`: walled, read by SPEC §2b's rule).
 /// - Or a LAMMPS data file (one frame), with the forces in a CSV file `id,fx,fy`.
+/// - A forces CSV with a `step` column (`step,id,fx,fy`) holds several frames: a dump's frames
+///   (without their own fx fy) take their rows by step; a data file takes the file's one step.
 /// - Optionally a values table (CSV or whitespace, a header naming the columns; LAMMPS's
 ///   `fix ave/time` files work as written: their last `#` line is the header) with one row per
 ///   frame (matched by a `step`/`TimeStep` column when there is one) giving scalar quantities:
@@ -35,9 +37,9 @@
 namespace granshear {
 
 struct CheckInputSpec {
-    std::string state;                 ///< a LAMMPS dump or data file
-    std::string forces;                ///< CSV id,fx,fy (with a data file)
-    std::string values;                ///< values table (optional)
+    std::string state;  ///< a LAMMPS dump or data file
+    std::string forces; ///< CSV id,fx,fy (a data file), or step,id,fx,fy (frames by step)
+    std::string values; ///< values table (optional)
     std::vector<std::string> valueMap; ///< QUANTITY=[-]COLUMN
     TypeRoles roles = TypeRoles::standard();
     /// Boundary types' disks take their wall from their height (the upper half of the box: top),
