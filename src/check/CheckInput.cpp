@@ -101,13 +101,6 @@ std::int64_t integerValue(double v, const FieldSource& at, const std::string& wh
     return static_cast<std::int64_t>(v);
 }
 
-void rebuildHalfStep(CheckFrame& f, double dt) {
-    State& s = f.state;
-    for (std::size_t i = 0; i < s.size(); ++i) {
-        s.vx[i] -= 0.5 * dt * f.fx[i] / s.mass[i];
-        s.vy[i] -= 0.5 * dt * f.fy[i] / s.mass[i];
-    }
-}
 
 CheckFrame frameFromDump(const DumpFrame& d, const CheckInputSpec& spec) {
     auto fail = [&](const std::string& what, long line) {
@@ -431,6 +424,25 @@ bool looksLikeDump(const std::string& path) {
 }
 } // namespace
 
+void rebuildHalfStep(CheckFrame& f, double dt, const std::string& where) {
+    if (f.fx.empty())
+        throw std::invalid_argument(
+            "--half-step-dt rebuilds velocities from the forces: the input gives none");
+    State& s = f.state;
+    for (std::size_t i = 0; i < s.size(); ++i)
+        if (!std::isfinite(f.fx[i] + f.fy[i]))
+            throw std::invalid_argument(
+                where + ": no force for atom id " + std::to_string(s.id[i]) +
+                ": --half-step-dt rebuilds every disk's velocity from its force, boundary disks' "
+                "too (the force the wall fix left them, often 0)");
+    if (!f.afterStep) return; // set-up forces see the velocities as given
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        s.vx[i] -= 0.5 * dt * f.fx[i] / s.mass[i];
+        s.vy[i] -= 0.5 * dt * f.fy[i] / s.mass[i];
+    }
+    f.rebuiltDt = dt;
+}
+
 CheckInputs loadCheckInputs(const CheckInputSpec& spec) {
     CheckInputs in;
     if (looksLikeDump(spec.state)) {
@@ -456,22 +468,8 @@ CheckInputs loadCheckInputs(const CheckInputSpec& spec) {
         checkRoles(f, spec);
     }
     if (spec.halfStepDt > 0.0)
-        for (CheckFrame& f : in.frames) {
-            if (f.fx.empty())
-                throw std::invalid_argument("--half-step-dt rebuilds velocities from the forces: "
-                                            "the input gives none");
-            for (std::size_t i = 0; i < f.fx.size(); ++i)
-                if (!std::isfinite(f.fx[i] + f.fy[i]))
-                    throw std::invalid_argument(
-                        (spec.forces.empty() ? spec.state : spec.forces) +
-                        ": no force for atom id " + std::to_string(f.state.id[i]) +
-                        ": --half-step-dt rebuilds every disk's velocity from its force, boundary "
-                        "disks' too (the force the wall fix left them, often 0)");
-            if (f.afterStep) {
-                rebuildHalfStep(f, spec.halfStepDt);
-                f.rebuiltDt = spec.halfStepDt;
-            }
-        }
+        for (CheckFrame& f : in.frames)
+            rebuildHalfStep(f, spec.halfStepDt, spec.forces.empty() ? spec.state : spec.forces);
     if (!spec.values.empty()) attachValues(in.frames, spec);
     return in;
 }

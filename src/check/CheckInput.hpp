@@ -55,6 +55,10 @@ struct CheckInputs {
     std::string kind; ///< "dump" or "data file"
 };
 
+/// The half-step rebuild v − (dt/2m) f of a frame after a step (CheckInput.hpp's note), made for
+/// frames given as arrays too; refuses a frame without every disk's force.
+void rebuildHalfStep(CheckFrame& f, double dt, const std::string& where);
+
 /// Throws std::invalid_argument naming the file, line and field for anything malformed.
 CheckInputs loadCheckInputs(const CheckInputSpec& spec);
 

@@ -6,6 +6,7 @@
 
 #include "app/Commands.hpp"
 #include "check/Check.hpp"
+#include "check/CheckInput.hpp"
 #include "engine/Engine.hpp"
 #include "io/AtomicFile.hpp"
 #include "registry/EngineRegistry.hpp"
@@ -181,7 +182,8 @@ py::dict checkFiles(const std::string& state, const std::string& scene,
 /// A check of frames given as dicts of arrays: each {positions, diameters, box (Lx, Ly),
 /// walled, velocities (those the other code's damping saw), roles, ids, step, fx, fy, values}.
 py::dict checkFrames(const py::list& frames, const std::string& scenePath,
-                     const std::vector<std::string>& tolerances, long referenceMax) {
+                     const std::vector<std::string>& tolerances, long referenceMax,
+                     double halfStepDt) {
     CheckOutcome o;
     try {
         const Scene sc = sceneFrom(scenePath);
@@ -218,6 +220,20 @@ py::dict checkFrames(const py::list& frames, const std::string& scenePath,
                     cf.fx = column(py::cast<Doubles>(get("fx")), n, 1, "fx");
                     cf.fy = column(py::cast<Doubles>(get("fy")), n, 1, "fy");
                 }
+                // What storage or printing moved the numbers (per disk or one for all).
+                auto rounding = [&](const char* key, std::vector<double>& to) {
+                    const py::object r = get(key);
+                    if (r.is_none()) return;
+                    const Doubles a = py::cast<Doubles>(r);
+                    to = a.ndim() == 0 ? std::vector<double>(n, *a.data())
+                                       : column(a, n, 1, key);
+                    for (double u : to)
+                        if (!(u >= 0.0)) throw std::invalid_argument(std::string(key) + ": must be >= 0");
+                };
+                rounding("round_position", cf.roundPosition);
+                rounding("round_velocity", cf.roundVelocity);
+                rounding("round_force", cf.roundForce);
+                rounding("round_diameter", cf.roundDiameter);
                 if (!get("values").is_none())
                     for (const auto& [key, v] : py::cast<py::dict>(get("values"))) {
                         const std::string q = py::cast<std::string>(key);
@@ -228,6 +244,7 @@ py::dict checkFrames(const py::list& frames, const std::string& scenePath,
             } catch (const std::invalid_argument& e) {
                 throw std::invalid_argument(at + ": " + e.what());
             }
+            if (halfStepDt > 0.0) rebuildHalfStep(cf, halfStepDt, at);
             in.push_back(std::move(cf));
         }
         CheckSettings settings = checkSettings(sc, tolerances, referenceMax);
@@ -270,6 +287,6 @@ PYBIND11_MODULE(_core, m) {
         "Refuses (ValueError) an output naming an input, a directory, a device or a symlink");
     m.def("write_output", &writeOutput, py::arg("path"), py::arg("contents"),
           "Writes a whole file as the command does: a temporary, fsync, rename ('-': stdout)");
-    m.def("check_frames", &checkFrames, py::arg("frames"), py::arg("scene"), py::arg("tolerances"),
-          py::arg("reference_max"));
+    m.def("check_frames", &checkFrames, py::arg("frames"), py::arg("scene"),
+          py::arg("tolerances"), py::arg("reference_max"), py::arg("half_step_dt"));
 }

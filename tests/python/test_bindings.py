@@ -240,3 +240,92 @@ def test_python_m_granshear_check_is_the_command(packing, tmp_path):
         env=env,
     )
     assert tol.returncode == 2 and "FACTOR in (0, 1)" in tol.stderr
+
+
+def gsd_file(path, s, fx, fy, step=0):
+    """A GSD file written by gsd's own writer: positions float32 (as HOOMD stores them), the
+    other code's forces logged as particles/net_force."""
+    import gsd.hoomd
+
+    frame = getattr(gsd.hoomd, "Frame", None) or gsd.hoomd.Snapshot
+    f = frame()
+    n = len(s["diameters"])
+    f.configuration.step = step
+    f.configuration.box = [s["box"][0], s["box"][1], 1.0, 0, 0, 0]
+    f.configuration.dimensions = 2
+    f.particles.N = n
+    f.particles.types = ["bulk"]
+    f.particles.typeid = np.zeros(n, dtype=np.uint32)
+    f.particles.position = np.c_[s["positions"] - 0.5 * np.array(s["box"]), np.zeros(n)]
+    f.particles.velocity = np.c_[s["velocities"], np.zeros(n)]
+    f.particles.diameter = s["diameters"]
+    f.log["particles/net_force"] = np.c_[fx, fy, np.zeros(n)]
+    with gsd.hoomd.open(str(path), "wb") as t:
+        t.append(f)
+
+
+def test_a_gsd_file_written_by_gsd_is_checked(tmp_path):
+    from granshear import readers
+
+    s = moving_state()
+    f = granshear.forces(s["positions"], s["diameters"], box=s["box"], velocities=s["velocities"])
+    gsd_file(tmp_path / "t.gsd", s, f["fx"], f["fy"])
+    frames = readers.read(tmp_path / "t.gsd")
+    assert frames[0]["positions"].shape == (60, 2)
+    # float32 positions move forces by ~1e-6: not judged at round-off, judged at 1e-4.
+    assert granshear.check(frames=frames).verdict == "not_judged"
+    v = granshear.check(frames=frames, tol={"force": 1e-4})
+    assert v.verdict == "agree", v.table
+    gsd_file(tmp_path / "bug.gsd", s, 1.01 * f["fx"], 1.01 * f["fy"])
+    bad = granshear.check(frames=readers.read(tmp_path / "bug.gsd"), tol={"force": 1e-4})
+    assert bad.verdict == "disagree"
+    cmd = subprocess.run(
+        [
+            "/usr/bin/python3",
+            "-m",
+            "granshear",
+            "check",
+            str(tmp_path / "bug.gsd"),
+            "--tol",
+            "force=1e-4",
+        ],
+        capture_output=True,
+        text=True,
+    )
+    assert cmd.returncode == 1 and "disagreement: force" in cmd.stdout
+
+
+def test_an_extended_xyz_file_written_by_ase_is_checked(tmp_path):
+    import ase
+    import ase.io
+    from ase.calculators.singlepoint import SinglePointCalculator
+    from granshear import readers
+
+    s = moving_state()
+    f = granshear.forces(s["positions"], s["diameters"], box=s["box"], velocities=s["velocities"])
+
+    def write(path, fx, fy):
+        n = len(s["diameters"])
+        at = ase.Atoms(
+            "X" * n,
+            positions=np.c_[s["positions"], np.zeros(n)],
+            cell=[s["box"][0], s["box"][1], 1.0],
+            pbc=[True, True, False],
+        )
+        at.set_masses(np.ones(n))
+        at.set_velocities(np.c_[s["velocities"], np.zeros(n)])
+        at.arrays["diameter"] = np.asarray(s["diameters"], dtype=float)
+        at.calc = SinglePointCalculator(at, forces=np.c_[fx, fy, np.zeros(n)])
+        ase.io.write(str(path), at, format="extxyz")
+
+    write(tmp_path / "t.xyz", f["fx"], f["fy"])
+    frames = readers.read(tmp_path / "t.xyz")
+    # ASE prints %16.8f: judged from a tolerance of 1e-6 of the force scale on.
+    assert granshear.check(frames=frames).verdict == "not_judged"
+    v = granshear.check(frames=frames, tol={"force": 1e-6})
+    assert v.verdict == "agree", v.table
+    write(tmp_path / "bug.xyz", -f["fx"], -f["fy"])
+    assert (
+        granshear.check(frames=readers.read(tmp_path / "bug.xyz"), tol={"force": 1e-6}).verdict
+        == "disagree"
+    )

@@ -136,7 +136,9 @@ def check(
     data file; values: a values table; value: ["QUANTITY=[-]COLUMN", ...]; role: ["top=5,6",
     ...]; tol: {"force": 1e-5, ...} or ["force=1e-5", ...]). Or arrays: frames, a list of dicts with positions (N, 2),
     diameters, box (Lx, Ly), and optionally walled, velocities (those the other code's damping
-    saw), roles, ids, step, fx, fy and values ({quantity: number}). scene: a scene file (the
+    saw, or with half_step_dt those after the step), roles, ids, step, fx, fy, values
+    ({quantity: number}) and round_position / round_velocity / round_force / round_diameter (what storage or
+    printing moved them: one number or one per disk; granshear.readers fills them). scene: a scene file (the
     model), default the embedded one. Returns a Verdict; never raises for bad input (the
     Verdict says bad_input, exit code 2)."""
     if (state is None) == (frames is None):
@@ -148,7 +150,15 @@ def check(
             if "roles" in g:
                 g["roles"] = _roles(g["roles"])
             prepared.append(g)
-        return _verdict(_core.check_frames(prepared, scene or "", _tolerances(tol), reference_max))
+        return _verdict(
+            _core.check_frames(
+                prepared,
+                str(scene or ""),
+                _tolerances(tol),
+                int(reference_max),
+                float(half_step_dt),
+            )
+        )
     return _verdict(
         _core.check_files(
             str(state),

@@ -1,5 +1,7 @@
 """python3 -m granshear check STATE [SCENE] [options]: `granshear check` from Python, with the
 command's options, table, JSON, JUnit and exit codes (0 agree, 1 disagree, 2 not judged).
+STATE may also be a HOOMD-blue GSD file (.gsd) or extended XYZ as ASE writes it (.xyz): then
+--role ROLE=NAME,... maps type names (or symbols) to roles and --walled opens a GSD box's y.
 usage: python3 -m granshear check STATE [SCENE] [--forces CSV] [--values FILE]
        [--value Q=[-]COL ...] [--role ROLE=T,.. ...] [--roles-by-y] [--half-step-dt DT]
        [--tol CLASS=FACTOR ...] [--reference-max N] [--json FILE] [--junit FILE]"""
@@ -7,7 +9,7 @@ usage: python3 -m granshear check STATE [SCENE] [--forces CSV] [--values FILE]
 import argparse
 import sys
 
-from . import _core, check
+from . import BadInput, _core, check, readers
 
 
 def parser():
@@ -21,6 +23,7 @@ def parser():
     c.add_argument("--value", action="append", default=[], help="QUANTITY=[-]COLUMN")
     c.add_argument("--role", action="append", default=[], help="ROLE=TYPE,... (bulk, bottom, top)")
     c.add_argument("--roles-by-y", action="store_true", help="boundary walls by height")
+    c.add_argument("--walled", action="store_true", help="a GSD box's y is open (walls)")
     c.add_argument("--half-step-dt", type=float, default=0.0, help="rebuild half-step velocities")
     c.add_argument("--tol", action="append", default=[], help="CLASS=FACTOR")
     c.add_argument("--reference-max", type=int, default=5000, help="reference engine's limit")
@@ -41,18 +44,43 @@ def main(argv=None):
     except ValueError as e:
         print(f"granshear check: {e}", file=sys.stderr)
         return 2
-    v = check(
-        a.state,
-        a.scene,
-        forces=a.forces,
-        values=a.values,
-        value=a.value,
-        role=a.role,
-        roles_by_y=a.roles_by_y,
-        half_step_dt=a.half_step_dt,
-        tol=a.tol,
-        reference_max=a.reference_max,
+    if a.state.endswith((".gsd", ".xyz", ".extxyz")):
+        try:
+            names = {
+                n: r for item in a.role for r, _, ns in [item.partition("=")] for n in ns.split(",")
+            }
+            kw = dict(walled=a.walled) if a.state.endswith(".gsd") else {}
+            frames = readers.read(a.state, roles=names or None, **kw)
+        except (BadInput, OSError, KeyError, ValueError) as e:
+            print(f"granshear check: {a.state}: {e}", file=sys.stderr)
+            return 2
+        v = check(
+            scene=a.scene,
+            frames=frames,
+            half_step_dt=a.half_step_dt,
+            tol=a.tol,
+            reference_max=a.reference_max,
+        )
+        return report(a, v)
+    return report(
+        a,
+        check(
+            a.state,
+            a.scene,
+            forces=a.forces,
+            values=a.values,
+            value=a.value,
+            role=a.role,
+            roles_by_y=a.roles_by_y,
+            half_step_dt=a.half_step_dt,
+            tol=a.tol,
+            reference_max=a.reference_max,
+        ),
     )
+
+
+def report(a, v):
+    """The verdict's table, JSON and JUnit where asked; the exit code."""
     if v.error:
         print(f"granshear check: {v.error}", file=sys.stderr)
     print(v.table, end="", file=sys.stderr if a.json == "-" else sys.stdout)
