@@ -101,7 +101,6 @@ std::int64_t integerValue(double v, const FieldSource& at, const std::string& wh
     return static_cast<std::int64_t>(v);
 }
 
-
 CheckFrame frameFromDump(const DumpFrame& d, const CheckInputSpec& spec) {
     auto fail = [&](const std::string& what, long line) {
         throw std::invalid_argument(spec.state + ":" + std::to_string(line) + ": frame at step " +

@@ -225,10 +225,10 @@ py::dict checkFrames(const py::list& frames, const std::string& scenePath,
                     const py::object r = get(key);
                     if (r.is_none()) return;
                     const Doubles a = py::cast<Doubles>(r);
-                    to = a.ndim() == 0 ? std::vector<double>(n, *a.data())
-                                       : column(a, n, 1, key);
+                    to = a.ndim() == 0 ? std::vector<double>(n, *a.data()) : column(a, n, 1, key);
                     for (double u : to)
-                        if (!(u >= 0.0)) throw std::invalid_argument(std::string(key) + ": must be >= 0");
+                        if (!(u >= 0.0))
+                            throw std::invalid_argument(std::string(key) + ": must be >= 0");
                 };
                 rounding("round_position", cf.roundPosition);
                 rounding("round_velocity", cf.roundVelocity);
@@ -287,6 +287,6 @@ PYBIND11_MODULE(_core, m) {
         "Refuses (ValueError) an output naming an input, a directory, a device or a symlink");
     m.def("write_output", &writeOutput, py::arg("path"), py::arg("contents"),
           "Writes a whole file as the command does: a temporary, fsync, rename ('-': stdout)");
-    m.def("check_frames", &checkFrames, py::arg("frames"), py::arg("scene"),
-          py::arg("tolerances"), py::arg("reference_max"), py::arg("half_step_dt"));
+    m.def("check_frames", &checkFrames, py::arg("frames"), py::arg("scene"), py::arg("tolerances"),
+          py::arg("reference_max"), py::arg("half_step_dt"));
 }
