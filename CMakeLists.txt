@@ -135,6 +135,7 @@ add_library(granshear_protocols STATIC
   src/observe/RunSampler.cpp
   src/protocols/StopCriterion.cpp
   src/protocols/ShearRun.cpp
+  src/protocols/TestState.cpp
   src/check/Check.cpp
   src/check/FramePairs.cpp
   src/check/WrongModels.cpp

@@ -71,6 +71,16 @@ check "no temporary files left" test $? -ne 0
 "$bin" forces "$work/p.data" -o - > "$work/stdout.json" 2> /dev/null
 check "forces -o - writes JSON to stdout" grep -q '"potential_energy"' "$work/stdout.json"
 check "forces JSON keeps atom ids and units" grep -q '"units"' "$work/stdout.json"
+# A periodic scene (issue 23 §2): prepare needs no shear mode or run length; run needs a time.
+printf '[packing]\nN0 = 64\nwalls = false\n' > "$work/periodic.toml"
+"$bin" prepare "$work/periodic.toml" -o "$work/periodic.data" > /dev/null 2>&1
+check "prepare of a periodic scene needs no mode or time" grep -q "Atoms # sphere" "$work/periodic.data"
+expect_refusal "run of a periodic scene without a time" "time is required" run "$work/periodic.toml" -o "$work/never"
+# A discriminating state (issue 23 §2): written, and its per-disk forces catch the force law.
+"$bin" test-state "$work/small.toml" -o "$work/state.data" > "$work/state.out" 2>&1
+check "test-state writes a data file" grep -q "Velocities" "$work/state.data"
+check "test-state reports what it catches" grep -q "k_geometric .*caught" "$work/state.out"
+expect_refusal "test-state --jitter out of range" "allowed (0, 0.5]" test-state --jitter 3 -o "$work/never"
 # A gate that cannot be fooled (issue 22): at a prepared (force-balanced) packing, all-zero forces
 # and granshear's own forces alike are "not judged" (2), never agreed; with the virial they are.
 /usr/bin/python3 - "$work/stdout.json" "$work" <<'PY'

@@ -7,7 +7,9 @@
 
 #include "Support.hpp"
 #include "check/Check.hpp"
+#include "protocols/TestState.hpp"
 #include "registry/EngineRegistry.hpp"
+#include "scene/Scene.hpp"
 
 #include <cmath>
 #include <optional>
@@ -229,4 +231,29 @@ TEST(CheckPower, ADisagreementSaysWhereToLook) {
     EXPECT_EQ(j["model"]["damping"], 0.0375);
     EXPECT_NEAR(j["quantities"][2]["diagnosis"]["force_scales"]["small-large"].get<double>(),
                 1.44 / 1.4, 1e-4);
+}
+
+TEST(CheckPower, ATestStateShowsEveryForceLawBugInItsPerDiskForces) {
+    // The scene's quenched packing cannot tell these codes apart by forces; its test state can.
+    const Scene sc = parseScene("[packing]\nN0 = 128\n", "test");
+    const TestState t = discriminatingState(sc, TestStateOptions{});
+    const State& s = t.packing.state;
+    for (WrongModel m : t.mustCatch) {
+        SCOPED_TRACE(wrongModels()[static_cast<std::size_t>(m)].name);
+        CheckFrame f;
+        f.state = s;
+        const Answers a = otherCode(s, m);
+        f.fx = a.fx, f.fy = a.fy;
+        EXPECT_EQ(runCheck({f}, settings()).verdict(), "disagree");
+    }
+    CheckFrame right;
+    right.state = s;
+    const Answers a = otherCode(s, std::nullopt);
+    right.fx = a.fx, right.fy = a.fy;
+    EXPECT_EQ(runCheck({right}, settings()).verdict(), "agree");
+    // A few pairs sit within 1e-12 of contact.
+    int near = 0;
+    for (const FramePair& p : framePairs(s, 0.0)) near += p.r < p.sigma && p.sigma - p.r < 1e-11;
+    EXPECT_GE(near, 4);
+    EXPECT_THROW(discriminatingState(sc, TestStateOptions{0.0}), std::invalid_argument);
 }

@@ -63,7 +63,7 @@ TEST(Scene, RefusesBadInputNamingKeyAndRange) {
     expectRefusal("[shear]\nmode = \"force\"\n", "time is required");
     expectRefusal("[shear]\nmode = \"sideways\"\n", "one of");
     expectRefusal("[run]\nengine = \"gpu\"\n", "engine");
-    expectRefusal("[packing]\nwalls = false\n", "needs walls");
+    expectRefusal("[packing]\nwalls = false\n[shear]\nmode = \"velocity\"\n", "needs walls");
     expectRefusal("[packing\nN0 = 3\n", "malformed TOML");
     EXPECT_THROW(loadScene("/nonexistent/scene.toml"), SceneError);
 }

@@ -6,10 +6,12 @@
 #include "io/AtomicFile.hpp"
 #include "io/DataFile.hpp"
 #include "observe/Stress.hpp"
+#include "protocols/TestState.hpp"
 #include "registry/EngineRegistry.hpp"
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -198,6 +200,36 @@ int runCheckCommand(const CheckCommand& c) {
         return refuse(e.what());
     }
     return out.exitCode;
+}
+
+int runTestStateCommand(const TestStateCommand& c) {
+    checkOutputPath(c.output, {c.scene});
+    const Scene sc = sceneFrom(c.scene);
+    const TestState t = discriminatingState(sc, {c.jitter, c.speed, c.seed, c.nearContact});
+    const PreparedPacking& p = t.packing;
+    std::FILE* info = c.output == "-" ? stderr : stdout; // stdout may be the file
+    std::fprintf(info,
+                 "test state: %zu disks (%ld bulk), positions jittered within %g small "
+                 "diameters, velocities %g r.m.s., %d pairs within 1e-12 of contact\n",
+                 p.state.size(), p.nBulk, c.jitter, c.speed, c.nearContact);
+    std::fprintf(info, "its per-disk forces catch (largest move over the tolerance):\n");
+    for (const ModelPower& m : t.power.power) {
+        const bool required =
+            std::find(t.mustCatch.begin(), t.mustCatch.end(), m.model) != t.mustCatch.end();
+        const auto& w = wrongModels()[static_cast<std::size_t>(m.model)];
+        if (required)
+            std::fprintf(info, "  %-18s caught %.3gx\n", w.name, m.best);
+        else
+            std::fprintf(info, "  %-18s %s\n", w.name,
+                         m.caught ? "caught" : ("not by forces alone: " + m.reason).c_str());
+    }
+    const PackingInfo packing{p.nBulk, p.h, p.phiQuench, p.seed};
+    if (c.output == "-")
+        writeOutput(c.output, formatDataFile(p.state, packing));
+    else
+        writeDataFile(c.output, p.state, packing);
+    std::fprintf(info, "wrote %s\n", c.output == "-" ? "the state to stdout" : c.output.c_str());
+    return 0;
 }
 
 } // namespace granshear

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
@@ -49,6 +50,16 @@ CheckSettings checkSettings(const Scene& scene, const std::vector<std::string>& 
 /// nothing to compare, an output that cannot be written). The verdict goes to stdout as a table,
 /// and as JSON / JUnit XML where asked — also for status 2, marked "bad_input" / an error.
 int runCheckCommand(const CheckCommand& c);
+
+struct TestStateCommand {
+    std::string scene, output = "state.data";
+    double jitter = 0.05, speed = 0.01;
+    std::uint64_t seed = 1;
+    int nearContact = 4;
+};
+/// `granshear test-state`: the scene's packing made discriminating (protocols/TestState.hpp),
+/// written as a data file with velocities; prints what its per-disk forces catch.
+int runTestStateCommand(const TestStateCommand& c);
 
 /// The scene file at `path`, or the embedded default scene when it is empty.
 Scene sceneFrom(const std::string& path);

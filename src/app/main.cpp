@@ -170,6 +170,20 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"cells", "reference"}));
     forcesCmd->add_option("--role", forces.roles, roleHelp);
 
+    TestStateCommand testState;
+    auto* testStateCmd = app.add_subcommand(
+        "test-state", "Make a state whose per-disk forces tell granshear's law from every "
+                      "force-law wrong model (for gating other codes); write it as a data file");
+    testStateCmd->add_option("scene", testState.scene, "scene (default: the embedded one)");
+    testStateCmd->add_option("-o,--output", testState.output, "LAMMPS data file to write");
+    testStateCmd->add_option("--jitter", testState.jitter,
+                             "positions move within this many small diameters (default 0.05)");
+    testStateCmd->add_option("--speed", testState.speed,
+                             "r.m.s. of each bulk velocity component (default 0.01)");
+    testStateCmd->add_option("--seed", testState.seed, "random seed (default 1)");
+    testStateCmd->add_option("--near-contact", testState.nearContact,
+                             "touching pairs set within 1e-12 of contact (default 4)");
+
     auto* outputsCmd = app.add_subcommand(
         "outputs", "Print the schema of a run's outputs (every column and summary key, with its "
                    "unit and meaning) as JSON");
@@ -235,6 +249,12 @@ int main(int argc, char** argv) {
         }
         if (*checkCmd) return runCheckCommand(check);
         catchInterrupts();
+        if (*testStateCmd) {
+            const Scene sc = sceneFrom(testState.scene);
+            useThreads(sc.run.threads);
+            checkedPlan(sc, std::nullopt, false);
+            return runTestStateCommand(testState);
+        }
         if (*prepareCmd) {
             checkOutputPath(prepareOut, {scenePath});
             const Scene sc = sceneFrom(scenePath);
@@ -276,6 +296,12 @@ int main(int argc, char** argv) {
                 }
             } else {
                 Scene sc = sceneFrom(scenePath);
+                // Preparing a periodic scene needs no run length; running one does (its strain
+                // never advances).
+                if (sc.shear.mode == ShearSpec::Mode::None && !(sc.run.time > 0.0))
+                    throw SceneError(sc.source + ": [run] time is required to run shear mode "
+                                                 "\"none\" (a periodic scene: its strain never "
+                                                 "advances): allowed a time > 0");
                 sc.run.allowUnstableDt = sc.run.allowUnstableDt || allowUnstable;
                 useThreads(sc.run.threads);
                 std::optional<PackingFile> file = packingFile(sc, fromFile, rolesFrom(roles));

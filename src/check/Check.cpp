@@ -143,7 +143,10 @@ RoundingBound roundingBound(const CheckFrame& f, const std::vector<FramePair>& p
     }
     for (const FramePair& p : pairs) {
         if (p.cls == PairClass::Boundary) continue;
-        const double dr = at(f.roundPosition, p.i) + at(f.roundPosition, p.j);
+        // How far printing may have moved the separation, and the contact distance (the input's
+        // diameters, which granshear replaced by the scene's).
+        const double dr = at(f.roundPosition, p.i) + at(f.roundPosition, p.j) +
+                          0.5 * (at(f.roundDiameter, p.i) + at(f.roundDiameter, p.j));
         if (!(p.r < p.sigma + dr)) continue;
         if (p.r <= dr) { // printing may have decided the pair's direction: any force it can have
             const double any =
@@ -161,7 +164,11 @@ RoundingBound roundingBound(const CheckFrame& f, const std::vector<FramePair>& p
         const double force = std::abs(spring - in.damping * (vx * ux + vy * uy));
         // |δ(F r̂)| ≤ (k + (|F| + b|v_ij|)/r) δr + b δv: the spring's slope, the direction's
         // turn (of F and of v_n), and the dashpot.
-        const double pos = (k + (force + in.damping * std::hypot(vx, vy)) / p.r) * dr;
+        // Within dr of contact the pair may touch for one code and not the other: its dashpot,
+        // b|v_n| at contact, may be there or not.
+        const double flip =
+            std::abs(p.r - p.sigma) <= dr ? in.damping * std::abs(vx * ux + vy * uy) : 0.0;
+        const double pos = (k + (force + in.damping * std::hypot(vx, vy)) / p.r) * dr + flip;
         const double vel = in.damping * (dv[p.i] + dv[p.j]);
         for (std::uint32_t d : {p.i, p.j}) {
             b.force[RoundingBound::Position][d] += pos;

@@ -9,6 +9,7 @@
 #include "check/CheckInput.hpp"
 #include "engine/Engine.hpp"
 #include "io/AtomicFile.hpp"
+#include "protocols/TestState.hpp"
 #include "registry/EngineRegistry.hpp"
 #include "scene/Scene.hpp"
 
@@ -266,6 +267,32 @@ py::dict checkFrames(const py::list& frames, const std::string& scenePath,
     }
     return outcome(o);
 }
+/// protocols/TestState.hpp's state as a frame dict (positions, diameters, velocities, roles,
+/// ids, box, walled, step) with `power`: the verdict JSON of its own per-disk forces.
+py::dict testState(const std::string& scenePath, double jitter, double speed, std::uint64_t seed,
+                   int nearContact) {
+    const Scene sc = sceneFrom(scenePath);
+    const TestState t = discriminatingState(sc, {jitter, speed, seed, nearContact});
+    const State& s = t.packing.state;
+    const auto n = static_cast<py::ssize_t>(s.size());
+    py::array_t<double> pos({n, py::ssize_t{2}}), vel({n, py::ssize_t{2}});
+    py::array_t<std::int64_t> roles(n), ids(n);
+    for (py::ssize_t i = 0; i < n; ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        pos.mutable_at(i, 0) = s.x[k], pos.mutable_at(i, 1) = s.y[k];
+        vel.mutable_at(i, 0) = s.vx[k], vel.mutable_at(i, 1) = s.vy[k];
+        roles.mutable_at(i) = static_cast<std::int64_t>(s.role[k]);
+        ids.mutable_at(i) = s.id[k];
+    }
+    py::dict d;
+    d["positions"] = pos, d["velocities"] = vel, d["diameters"] = array(s.diameter);
+    d["roles"] = roles, d["ids"] = ids;
+    d["box"] = py::make_tuple(s.box.Lx, s.box.Ly);
+    d["walled"] = !s.box.periodicY;
+    d["step"] = 0;
+    d["power"] = t.power.json().dump();
+    return d;
+}
 } // namespace
 
 PYBIND11_MODULE(_core, m) {
@@ -287,6 +314,8 @@ PYBIND11_MODULE(_core, m) {
         "Refuses (ValueError) an output naming an input, a directory, a device or a symlink");
     m.def("write_output", &writeOutput, py::arg("path"), py::arg("contents"),
           "Writes a whole file as the command does: a temporary, fsync, rename ('-': stdout)");
+    m.def("test_state", &testState, py::arg("scene"), py::arg("jitter"), py::arg("speed"),
+          py::arg("seed"), py::arg("near_contact"));
     m.def("check_frames", &checkFrames, py::arg("frames"), py::arg("scene"), py::arg("tolerances"),
           py::arg("reference_max"), py::arg("half_step_dt"));
 }

@@ -163,6 +163,9 @@ Scene parseScene(const std::string& text, const std::string& source) {
     auto given = [&](const char* table, const char* name) {
         return root.at_path(std::string(table) + "." + name).node() != nullptr;
     };
+    // A periodic scene has no walls to move: without a mode it shears nothing (so preparing its
+    // packing needs neither a mode nor a run length; running it needs a time, below and at run).
+    if (!s.packing.walls && !given("shear", "mode")) s.shear.mode = ShearSpec::Mode::None;
     const std::string mode = modeName(s.shear.mode);
     if (s.shear.mode != ShearSpec::Mode::None && !s.packing.walls)
         fail(source, keyNamed("shear", "mode"),
@@ -173,7 +176,7 @@ Scene parseScene(const std::string& text, const std::string& source) {
     const bool hasTime = given("run", "time");
     if (hasTime && given("run", "strain")) fail(source, time, "and strain are exclusive: give one");
     if (hasTime) s.run.strain = 0.0;
-    if (!hasTime && s.shear.mode != ShearSpec::Mode::Velocity)
+    if (!hasTime && s.shear.mode == ShearSpec::Mode::Force)
         fail(source, time,
              "is required for shear mode \"" + mode +
                  "\" (strain-based ends need a constant velocity): allowed " + time.allowedText());

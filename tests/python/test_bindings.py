@@ -265,19 +265,19 @@ def gsd_file(path, s, fx, fy, step=0):
 
 
 def test_a_gsd_file_written_by_gsd_is_checked(tmp_path):
-    from granshear import readers
+    from granshear import formats
 
     s = moving_state()
     f = granshear.forces(s["positions"], s["diameters"], box=s["box"], velocities=s["velocities"])
     gsd_file(tmp_path / "t.gsd", s, f["fx"], f["fy"])
-    frames = readers.read(tmp_path / "t.gsd")
+    frames = formats.read(tmp_path / "t.gsd")
     assert frames[0]["positions"].shape == (60, 2)
     # float32 positions move forces by ~1e-6: not judged at round-off, judged at 1e-4.
     assert granshear.check(frames=frames).verdict == "not_judged"
     v = granshear.check(frames=frames, tol={"force": 1e-4})
     assert v.verdict == "agree", v.table
     gsd_file(tmp_path / "bug.gsd", s, 1.01 * f["fx"], 1.01 * f["fy"])
-    bad = granshear.check(frames=readers.read(tmp_path / "bug.gsd"), tol={"force": 1e-4})
+    bad = granshear.check(frames=formats.read(tmp_path / "bug.gsd"), tol={"force": 1e-4})
     assert bad.verdict == "disagree"
     cmd = subprocess.run(
         [
@@ -299,7 +299,7 @@ def test_an_extended_xyz_file_written_by_ase_is_checked(tmp_path):
     import ase
     import ase.io
     from ase.calculators.singlepoint import SinglePointCalculator
-    from granshear import readers
+    from granshear import formats
 
     s = moving_state()
     f = granshear.forces(s["positions"], s["diameters"], box=s["box"], velocities=s["velocities"])
@@ -319,13 +319,76 @@ def test_an_extended_xyz_file_written_by_ase_is_checked(tmp_path):
         ase.io.write(str(path), at, format="extxyz")
 
     write(tmp_path / "t.xyz", f["fx"], f["fy"])
-    frames = readers.read(tmp_path / "t.xyz")
-    # ASE prints %16.8f: judged from a tolerance of 1e-6 of the force scale on.
+    frames = formats.read(tmp_path / "t.xyz")
+    # ASE prints %16.8f: judged from a tolerance of 1e-5 of the force scale on.
     assert granshear.check(frames=frames).verdict == "not_judged"
-    v = granshear.check(frames=frames, tol={"force": 1e-6})
+    v = granshear.check(frames=frames, tol={"force": 1e-5})
     assert v.verdict == "agree", v.table
     write(tmp_path / "bug.xyz", -f["fx"], -f["fy"])
     assert (
-        granshear.check(frames=readers.read(tmp_path / "bug.xyz"), tol={"force": 1e-6}).verdict
+        granshear.check(frames=formats.read(tmp_path / "bug.xyz"), tol={"force": 1e-5}).verdict
         == "disagree"
     )
+
+
+def test_a_test_state_discriminates_where_a_packing_does_not(tmp_path):
+    from granshear import formats
+    from granshear.testing import state
+
+    s = state()
+    caught = {p["model"]: p["caught"] for p in s["power"]["power"]}
+    for m in (
+        "zero",
+        "sign",
+        "epsilon",
+        "k_small_small",
+        "k_small_large",
+        "k_large_large",
+        "k_bulk_boundary",
+        "k_geometric",
+        "sigma_geometric",
+        "no_damping",
+        "half_damping",
+    ):
+        assert caught[m], m
+    frame = {
+        k: s[k] for k in ("positions", "diameters", "velocities", "roles", "ids", "box", "walled")
+    }
+    f = granshear.forces(
+        frame["positions"],
+        frame["diameters"],
+        box=frame["box"],
+        walled=True,
+        velocities=frame["velocities"],
+        roles=frame["roles"],
+        ids=frame["ids"],
+    )
+    good = granshear.check(frames=[dict(frame, fx=f["fx"], fy=f["fy"])])
+    assert good.verdict == "agree", good.table
+    zero = granshear.check(frames=[dict(frame, fx=0 * f["fx"], fy=0 * f["fy"])])
+    assert zero.verdict == "disagree"
+    # Written as GSD and extended XYZ by their own libraries, read back and judged. Pairs within
+    # 1e-12 of contact may touch or not after 8 printed decimals (a dashpot's b|v_n| either way),
+    # so such a state is not judged from extended XYZ; without them it agrees. GSD's float32
+    # positions leave every pair within 4e-6 of contact in doubt in this 35-sigma box: not judged.
+    loose = state(near_contact=0)
+    frame0 = {k: loose[k] for k in frame}
+    f0 = granshear.forces(
+        frame0["positions"],
+        frame0["diameters"],
+        box=frame0["box"],
+        walled=True,
+        velocities=frame0["velocities"],
+        roles=frame0["roles"],
+    )
+    formats.write(tmp_path / "s.xyz", dict(frame, fx=f["fx"], fy=f["fy"]))
+    v = granshear.check(frames=formats.read(tmp_path / "s.xyz"), tol={"force": 1e-5})
+    assert v.verdict == "not_judged", v.table
+    formats.write(tmp_path / "s.xyz", dict(frame0, fx=f0["fx"], fy=f0["fy"]))
+    v = granshear.check(frames=formats.read(tmp_path / "s.xyz"), tol={"force": 1e-5})
+    assert v.verdict == "agree", v.table
+    formats.write(tmp_path / "s.gsd", dict(frame0, fx=f0["fx"], fy=f0["fy"]))
+    v = granshear.check(frames=formats.read(tmp_path / "s.gsd", walled=True), tol={"force": 1e-4})
+    assert v.verdict == "not_judged" and "positions of frames" in v.json["not_judged_because"]
+    with pytest.raises(ValueError, match="--jitter"):
+        state(jitter=2.0)

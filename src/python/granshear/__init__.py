@@ -138,7 +138,7 @@ def check(
     diameters, box (Lx, Ly), and optionally walled, velocities (those the other code's damping
     saw, or with half_step_dt those after the step), roles, ids, step, fx, fy, values
     ({quantity: number}) and round_position / round_velocity / round_force / round_diameter (what storage or
-    printing moved them: one number or one per disk; granshear.readers fills them). scene: a scene file (the
+    printing moved them: one number or one per disk; granshear.formats fills them). scene: a scene file (the
     model), default the embedded one. Returns a Verdict; never raises for bad input (the
     Verdict says bad_input, exit code 2)."""
     if (state is None) == (frames is None):

@@ -9,7 +9,7 @@ usage: python3 -m granshear check STATE [SCENE] [--forces CSV] [--values FILE]
 import argparse
 import sys
 
-from . import BadInput, _core, check, readers
+from . import BadInput, _core, check, formats
 
 
 def parser():
@@ -50,7 +50,7 @@ def main(argv=None):
                 n: r for item in a.role for r, _, ns in [item.partition("=")] for n in ns.split(",")
             }
             kw = dict(walled=a.walled) if a.state.endswith(".gsd") else {}
-            frames = readers.read(a.state, roles=names or None, **kw)
+            frames = formats.read(a.state, roles=names or None, **kw)
         except (BadInput, OSError, KeyError, ValueError) as e:
             print(f"granshear check: {a.state}: {e}", file=sys.stderr)
             return 2

@@ -4,9 +4,25 @@
     assert_agrees(frames=[dict(positions=p, diameters=d, box=(L, L), fx=fx, fy=fy)])
 """
 
-from . import check
+import json
 
-__all__ = ["assert_agrees"]
+from . import _core, check
+
+__all__ = ["assert_agrees", "state"]
+
+
+def state(scene=None, *, jitter=0.05, speed=0.01, seed=1, near_contact=4):
+    """A state that discriminates (`granshear test-state`): the scene's packing with positions
+    jittered within `jitter` small diameters, bulk velocities of r.m.s. `speed`, `near_contact`
+    touching pairs within 1e-12 of contact; refused (ValueError) unless its per-disk forces catch
+    every force-law wrong model. A frame dict (positions, diameters, velocities, roles, ids, box,
+    walled, step) for granshear.check(frames=[...]) once fx, fy are added, with `power`: the
+    verdict of granshear's own forces on it (a dict)."""
+    d = _core.test_state(
+        str(scene or ""), float(jitter), float(speed), int(seed), int(near_contact)
+    )
+    d["power"] = json.loads(d["power"])
+    return d
 
 
 def assert_agrees(*args, **kwargs):

@@ -1,5 +1,5 @@
-"""Other codes' trajectories as granshear.check frames: HOOMD-blue GSD files (python3-gsd) and
-extended XYZ as ASE writes it (python3-ase). Each frame becomes a dict of arrays with what
+"""Other codes' trajectories as granshear.check frames, and frames as their files: HOOMD-blue
+GSD (python3-gsd) and extended XYZ as ASE writes it (python3-ase). Each frame becomes a dict of arrays with what
 storage or printing moved its numbers (round_position, round_velocity, round_force), so that
 check judges precision as it does for LAMMPS dumps.
 
@@ -13,7 +13,7 @@ import numpy as np
 
 from . import BadInput
 
-__all__ = ["read", "read_gsd", "read_extxyz"]
+__all__ = ["read", "read_extxyz", "read_gsd", "write", "write_extxyz", "write_gsd"]
 
 
 def _role_of(names, roles):
@@ -38,14 +38,24 @@ def _stored(a):
     return 0.5 * np.abs(np.spacing(a)).astype(float)
 
 
-def _printed(a):
-    """What printing with a fixed count of decimals (ASE writes %16.8f) moved each number: the
-    fewest decimals (at most 17) that give every value back, as half a unit of the last."""
+def _decimals(a):
+    """The fewest decimals (at most 17; None beyond) that give every value of a back: what a
+    fixed-point writer (ASE prints %16.8f) kept."""
     a = np.asarray(a, dtype=float)
     for d in range(18):
         if np.all(np.round(a, d) == a):
-            return np.full(a.shape, 0.5 * 10.0**-d)
-    return 0.5 * np.abs(np.spacing(a))
+            return d
+    return None
+
+
+def _printed(columns):
+    """Half a unit of the last decimal every column of one file was printed with: the columns of
+    a file share its writer's format, so short numbers (a diameter 1.4) are as precise as the
+    file's most precise column (positions); beyond 17 decimals, half a unit in each last place."""
+    ds = [_decimals(c) for c in columns]
+    if any(d is None for d in ds):
+        return [0.5 * np.abs(np.spacing(np.asarray(c, dtype=float))) for c in columns]
+    return [np.full(np.shape(c), 0.5 * 10.0 ** -max(ds)) for c in columns]
 
 
 def _norm(u):
@@ -120,6 +130,11 @@ def read_extxyz(path, roles=None):
             else at.get_chemical_symbols()
         )
         pos = at.get_positions()[:, :2]
+        momenta = at.get_momenta()[:, :2] if at.has("momenta") else None
+        forces = None
+        if at.calc is not None and "forces" in at.calc.results:
+            forces = at.get_forces()[:, :2]
+        rounding = _printed([pos, d] + [x for x in (momenta, forces) if x is not None])
         f = dict(
             positions=pos,
             diameters=d,
@@ -128,16 +143,16 @@ def read_extxyz(path, roles=None):
             roles=_role_of(names, roles) if ("role" in at.arrays or roles) else None,
             ids=np.arange(1, len(at) + 1),
             step=int(at.info.get("step", k)),
-            round_position=_norm(_printed(pos)),
-            round_diameter=_printed(d),
+            round_position=_norm(rounding[0]),
+            round_diameter=rounding[1],
         )
-        if at.has("momenta"):  # ASE prints momenta; velocities are momenta over masses
-            m = at.get_masses()
-            v = at.get_velocities()[:, :2]
-            f.update(velocities=v, round_velocity=_norm(_printed(at.get_momenta()[:, :2])) / m)
-        if at.calc is not None and "forces" in at.calc.results:
-            fo = at.get_forces()[:, :2]
-            f.update(fx=fo[:, 0], fy=fo[:, 1], round_force=_norm(_printed(fo)))
+        if momenta is not None:  # ASE prints momenta; velocities are momenta over masses
+            f.update(
+                velocities=at.get_velocities()[:, :2],
+                round_velocity=_norm(rounding[2]) / at.get_masses(),
+            )
+        if forces is not None:
+            f.update(fx=forces[:, 0], fy=forces[:, 1], round_force=_norm(rounding[-1]))
         frames.append(f)
     return frames
 
@@ -149,4 +164,81 @@ def read(path, **kw):
         return read_gsd(path, **kw)
     if s.endswith(".xyz") or s.endswith(".extxyz"):
         return read_extxyz(path, **kw)
+    raise BadInput(f"{path}: not a .gsd or .xyz file")
+
+
+ROLE_NAMES = ("bulk", "bottom", "top")
+
+
+def _role_names(frame):
+    r = frame.get("roles")
+    n = len(frame["diameters"])
+    if r is None:
+        return ["bulk"] * n
+    return [x if isinstance(x, str) else ROLE_NAMES[int(x)] for x in list(r)]
+
+
+def write_gsd(path, frame):
+    """One frame (granshear.testing.state's, or any check frame) as a HOOMD-blue GSD file with
+    gsd's own writer: particle types the roles, the box centred on 0 as HOOMD has it. GSD keeps
+    positions in float32: read back, they are judged from about --tol force=1e-4 on."""
+    import gsd.hoomd
+
+    snapshot = getattr(gsd.hoomd, "Frame", None) or gsd.hoomd.Snapshot
+    f = snapshot()
+    n = len(frame["diameters"])
+    Lx, Ly = frame["box"]
+    names = _role_names(frame)
+    types = sorted(set(names), key=ROLE_NAMES.index)
+    f.configuration.step = int(frame.get("step", 0))
+    f.configuration.box = [Lx, Ly, 1.0, 0, 0, 0]
+    f.configuration.dimensions = 2
+    f.particles.N = n
+    f.particles.types = types
+    f.particles.typeid = np.array([types.index(x) for x in names], dtype=np.uint32)
+    f.particles.position = np.c_[np.asarray(frame["positions"]) - [0.5 * Lx, 0.5 * Ly], np.zeros(n)]
+    v = frame.get("velocities")
+    f.particles.velocity = np.c_[np.zeros((n, 2)) if v is None else np.asarray(v), np.zeros(n)]
+    f.particles.diameter = np.asarray(frame["diameters"])
+    if frame.get("fx") is not None:
+        f.log["particles/net_force"] = np.c_[frame["fx"], frame["fy"], np.zeros(n)]
+    with gsd.hoomd.open(str(path), "wb") as t:
+        t.append(f)
+
+
+def write_extxyz(path, frame):
+    """One frame as extended XYZ with ase.io's writer: a diameter and a role column, momenta of
+    unit masses, the forces where given; pbc along y False for a walled frame. ASE prints
+    %16.8f: read back, positions are judged from about --tol force=1e-5 on."""
+    import ase
+    import ase.io
+    from ase.calculators.singlepoint import SinglePointCalculator
+
+    n = len(frame["diameters"])
+    Lx, Ly = frame["box"]
+    at = ase.Atoms(
+        "X" * n,
+        positions=np.c_[np.asarray(frame["positions"]), np.zeros(n)],
+        cell=[Lx, Ly, 1.0],
+        pbc=[True, not frame.get("walled", False), False],
+    )
+    at.set_masses(np.ones(n))
+    v = frame.get("velocities")
+    if v is not None:
+        at.set_velocities(np.c_[np.asarray(v), np.zeros(n)])
+    at.arrays["diameter"] = np.asarray(frame["diameters"], dtype=float)
+    at.arrays["role"] = np.array(_role_names(frame))
+    at.info["step"] = int(frame.get("step", 0))
+    if frame.get("fx") is not None:
+        at.calc = SinglePointCalculator(at, forces=np.c_[frame["fx"], frame["fy"], np.zeros(n)])
+    ase.io.write(str(path), at, format="extxyz")
+
+
+def write(path, frame):
+    """A frame as a .gsd or an extended-XYZ (.xyz, .extxyz) file, by its name."""
+    s = str(path)
+    if s.endswith(".gsd"):
+        return write_gsd(path, frame)
+    if s.endswith(".xyz") or s.endswith(".extxyz"):
+        return write_extxyz(path, frame)
     raise BadInput(f"{path}: not a .gsd or .xyz file")
