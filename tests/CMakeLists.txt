@@ -154,6 +154,12 @@ if(GRANSHEAR_PYTHON)
   set_tests_properties(python_package PROPERTIES LABELS end_to_end TIMEOUT 120
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;GRANSHEAR=$<TARGET_FILE:granshear>")
 endif()
+# The README's quick starts as printed, and the pytest example passing and failing as stated.
+if(GRANSHEAR_PYTHON)
+  add_test(NAME quickstart COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/quickstart_test.sh
+    ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/quickstart)
+  set_tests_properties(quickstart PROPERTIES LABELS end_to_end TIMEOUT 120)
+endif()
 # The README's "Scene keys" and "Output columns" tables are exactly what the schemas give
 # (`scene --schema`, `outputs`).
 add_test(NAME readme_tables COMMAND /usr/bin/python3

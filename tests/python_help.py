@@ -1,8 +1,8 @@
 #!/usr/bin/python3
 """Every Python script under validation/ and tests/ answers --help: each is run with --help from
 an empty directory and must exit 0, print a usage line (unless it is a module of helpers with no
-command line) and write no file, neither there nor in the source tree. The pytest suites of
-tests/python/ are not scripts (pytest runs them, with the package on PYTHONPATH)."""
+command line) and write no file, neither there nor in the source tree. Pytest suites (test_*.py
+without a __main__) are not scripts: pytest runs them, with the package on PYTHONPATH."""
 import argparse
 import os
 import subprocess
