@@ -1,7 +1,8 @@
 // Both engines against the golden reference data of tests/golden/ (made by
 // tests/golden/regenerate.py from LAMMPS and from the analytic law; no LAMMPS needed here): the
-// forces, virials, wall forces, energy and contacts of six named states — dilute random,
-// quenched φ = 0.85, compressed φ = 1.1, walled, a coincident pair, pairs 1e-12 from contact —
+// forces, virials, wall forces, energy and contacts of seven named states — dilute random,
+// quenched φ = 0.85, compressed φ = 1.1, walled, a coincident pair, pairs 1e-12 from contact,
+// granshear test-state's discriminating state —
 // a 100-step damped trajectory and 200 steps of shear at constant velocity and at constant
 // force, each compared at the tolerance its own file states.
 
@@ -152,6 +153,10 @@ TYPED_TEST(Golden, CompressedPacking110) {
 // A walled packing: bulk–boundary pairs count half in the bulk virial, wall forces from the bulk.
 TYPED_TEST(Golden, WalledPacking) {
     checkState(*this->engine, "walled");
+}
+// granshear test-state's walled state (issue 23 §2): jittered, moving, pairs at 1e-12 of contact.
+TYPED_TEST(Golden, DiscriminatingTestState) {
+    checkState(*this->engine, "test_state");
 }
 // Two disks at r = 0: zero force between them, energy ε/2 and one contact (analytic values).
 TYPED_TEST(Golden, CoincidentPair) {

@@ -82,7 +82,14 @@ EDITED = {
     "outside contact, at an oblique angle, each pair's two disks moving with the "
     "same velocity (the inside pair's force, ~1e-12 eps/sigma, is the spring's)",
 }
-STATES = list(PREPARED) + list(EDITED)
+# Made by `granshear test-state` (issue 23 §2): positions jittered, velocities its own.
+TEST_STATE = (
+    "test_state",
+    "walled packing at phi = 0.85 made discriminating by granshear test-state (positions "
+    "jittered within 0.05, bulk velocities r.m.s. 0.01, 4 pairs within 1e-12 of contact)",
+    WALLED.format(n0=N0, phi=0.85, seed=15),
+)
+STATES = list(PREPARED) + list(EDITED) + [TEST_STATE[0]]
 
 
 def header_box(data):
@@ -219,7 +226,13 @@ def state_json(name, data, lmp, version, work):
     ftol = 1e-13
     doc = {
         "state": name,
-        "description": PREPARED[name][0] if name in PREPARED else EDITED[name],
+        "description": (
+            PREPARED[name][0]
+            if name in PREPARED
+            else EDITED[name]
+            if name in EDITED
+            else TEST_STATE[1]
+        ),
         "data_file": os.path.basename(data),
         "made_by": MADE_BY,
         "interaction": {"epsilon": EPSILON, "damping": DAMPING},
@@ -491,6 +504,10 @@ def make_states(granshear, out, work):
         raw = os.path.join(work, name + "_prepared.data")
         run([granshear, "prepare", toml, "-o", raw])
         lc.with_velocities(raw, os.path.join(out, name + ".data"), 1e-2, vseed)
+    name, _, scene = TEST_STATE
+    toml = os.path.join(work, name + ".toml")
+    open(toml, "w").write(scene)
+    run([granshear, "test-state", toml, "-o", os.path.join(out, name + ".data")])
     base = os.path.join(out, "dilute_random.data")
     a = analytic(base)
     _, atoms, vel = lc.read_data(base)
