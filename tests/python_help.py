@@ -28,9 +28,13 @@ def main():
     a = ap.parse_args()
     a.source = os.path.abspath(a.source)
     dirs = ["validation", "tests"]
-    pytest_suites = os.path.join(a.source, "tests", "python") + os.sep
+
+    def pytest_suite(p):
+        with open(p) as f:
+            return os.path.basename(p).startswith("test_") and "__main__" not in f.read()
+
     scripts = sorted(
-        p for p in snapshot(a.source, dirs) if p.endswith(".py") and not p.startswith(pytest_suites)
+        p for p in snapshot(a.source, dirs) if p.endswith(".py") and not pytest_suite(p)
     )
     env = {**os.environ, "PYTHONDONTWRITEBYTECODE": "1", "MPLBACKEND": "Agg"}
     failures = []
