@@ -153,6 +153,11 @@ if(GRANSHEAR_PYTHON)
     ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(python_package PROPERTIES LABELS end_to_end TIMEOUT 120
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;GRANSHEAR=$<TARGET_FILE:granshear>")
+  # cmake --install puts the package (and the command) into a prefix, importable from there.
+  add_test(NAME python_install COMMAND bash -c
+    "rm -rf \"$1\" && cmake --install \"$2\" --prefix \"$1\" > /dev/null && cd / && PYTHONPATH=\"$1/${GRANSHEAR_PYTHON_DIR}\" /usr/bin/python3 -c 'import granshear, granshear.testing, granshear.formats, sys; assert granshear.__file__.startswith(sys.argv[1]), granshear.__file__; print(granshear.__file__)' \"$1\" && test -x \"$1/bin/granshear\""
+    _ ${CMAKE_CURRENT_BINARY_DIR}/python_install ${CMAKE_BINARY_DIR})
+  set_tests_properties(python_install PROPERTIES LABELS end_to_end TIMEOUT 60)
 endif()
 # The README's quick starts as printed, and the pytest example passing and failing as stated.
 if(GRANSHEAR_PYTHON)
