@@ -32,8 +32,9 @@ release_tests() {
   local rc=0
   (cd build && ctest --output-on-failure -j"$(nproc)") || rc=$?
   echo "== ten slowest tests (seconds)"
+  # A report, never the stage's verdict (awk reads all of sort's output: no SIGPIPE under pipefail).
   awk 'NF >= 3 && $NF ~ /^[0-9.]+$/ { printf "%8.1f  %s\n", $NF, $1 }' \
-    build/Testing/Temporary/CTestCostData.txt | sort -rn | head -10
+    build/Testing/Temporary/CTestCostData.txt | sort -rn | awk 'NR <= 10' || true
   return $rc
 }
 stage "tests (Release)" release_tests
