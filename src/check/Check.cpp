@@ -209,6 +209,39 @@ bool comparedDisk(const State& s, std::size_t i) {
     return s.box.periodicY || s.role[i] == Role::Bulk;
 }
 
+/// One value a frame compared: its quantity's verdict, tolerance and residual (other − granshear),
+/// and where it sits in a Result (a disk's x or y force, or a scalar).
+struct Compared {
+    QuantityVerdict& q;
+    double tolerance, residual;
+    std::size_t disk;     ///< per-disk force: the disk
+    int component;        ///< 0 fx, 1 fy, −1 a scalar
+    const Scalar* scalar; ///< the scalar, else null
+    double of(const Result& r) const {
+        return component == 0 ? r.fx[disk] : component == 1 ? r.fy[disk] : scalar->get(r);
+    }
+};
+
+/// Every value one engine's evaluation of a frame compared, in a fixed order: each compared
+/// disk's fx then fy, then the scalars in scalars() order.
+template <class Slot, class Visit>
+void forEachCompared(const EngineFrame& e, const State& s, Slot&& slot, Visit&& visit) {
+    if (!e.resX.empty()) {
+        QuantityVerdict& q = slot("force", e.name);
+        const double tol = e.tolerance.at("force");
+        for (std::size_t i = 0; i < s.size(); ++i) {
+            if (!comparedDisk(s, i)) continue;
+            visit(Compared{q, tol, e.resX[i], i, 0, nullptr});
+            visit(Compared{q, tol, e.resY[i], i, 1, nullptr});
+        }
+    }
+    for (const Scalar& sq : scalars()) {
+        const auto it = e.residual.find(sq.name);
+        if (it == e.residual.end()) continue;
+        visit(Compared{slot(sq.name, e.name), e.tolerance.at(sq.cls), it->second, 0, -1, &sq});
+    }
+}
+
 /// The quantities a wall force needs disks of: a quantity of a wall without disks is not compared.
 bool hasWall(const State& s, const std::string& quantity) {
     const Role wall = quantity.rfind("top_", 0) == 0      ? Role::Top
@@ -397,18 +430,15 @@ CheckVerdict runCheck(const std::vector<CheckFrame>& frames, const CheckSettings
                 static_cast<int>(std::max_element(parts.begin(), parts.end()) - parts.begin());
             q.roundingSource = roundingSourceName(src, q.quantity, settings.printed);
         };
-        for (const EngineFrame& e : done) {
-            if (!e.resX.empty()) {
-                QuantityVerdict& q = slot("force", e.name);
-                for (std::size_t i = 0; i < s.size(); ++i)
-                    if (comparedDisk(s, i))
-                        noteRounding(q, {bound.force[0][i], bound.force[1][i], bound.force[2][i]},
-                                     e.tolerance.at("force"));
-            }
-            for (const auto& [name, res] : e.residual)
-                noteRounding(slot(name, e.name), bound.scalar.at(name),
-                             e.tolerance.at(quantityClass(name)));
-        }
+        for (const EngineFrame& e : done)
+            forEachCompared(e, s, slot, [&](const Compared& c) {
+                noteRounding(c.q,
+                             c.scalar ? bound.scalar.at(c.scalar->name)
+                                      : std::array<double, 3>{bound.force[0][c.disk],
+                                                              bound.force[1][c.disk],
+                                                              bound.force[2][c.disk]},
+                             c.tolerance);
+            });
         // The wrong models: how far each moves every compared value, and how well it explains
         // the residual.
         ModelFrame mf;
@@ -432,27 +462,13 @@ CheckVerdict runCheck(const std::vector<CheckFrame>& frames, const CheckSettings
             const int k = static_cast<int>(w.model) - static_cast<int>(WrongModel::KSmallSmall);
             if (k >= 0 && k < kSpringClasses) basis[static_cast<std::size_t>(k)] = d;
             if (w.model == WrongModel::NoDamping) basis[kSpringClasses] = d;
-            for (const EngineFrame& e : done) {
-                auto move = [&](QuantityVerdict& q, double change, double residual, double tol) {
-                    q.power[m] = std::max(q.power[m], std::abs(change) / tol);
-                    q.diagnosis.modelDot[m] += residual * change / (tol * tol);
-                    q.diagnosis.model2[m] += change * change / (tol * tol);
-                };
-                if (!e.resX.empty()) {
-                    QuantityVerdict& q = slot("force", e.name);
-                    const double tol = e.tolerance.at("force");
-                    for (std::size_t i = 0; i < s.size(); ++i) {
-                        if (!comparedDisk(s, i)) continue;
-                        move(q, d.fx[i], e.resX[i], tol);
-                        move(q, d.fy[i], e.resY[i], tol);
-                    }
-                }
-                for (const Scalar& sq : scalars()) {
-                    const auto it = e.residual.find(sq.name);
-                    if (it == e.residual.end()) continue;
-                    move(slot(sq.name, e.name), sq.get(d), it->second, e.tolerance.at(sq.cls));
-                }
-            }
+            for (const EngineFrame& e : done)
+                forEachCompared(e, s, slot, [&](const Compared& c) {
+                    const double change = c.of(d), t2 = c.tolerance * c.tolerance;
+                    c.q.power[m] = std::max(c.q.power[m], std::abs(change) / c.tolerance);
+                    c.q.diagnosis.modelDot[m] += c.residual * change / t2;
+                    c.q.diagnosis.model2[m] += change * change / t2;
+                });
         }
         // The residual on the classes' springs and the dashpots (the dashpots' forces are minus
         // what switching them off changes; a class's springs are its ×(1 + 1e-3) change over
@@ -460,55 +476,36 @@ CheckVerdict runCheck(const std::vector<CheckFrame>& frames, const CheckSettings
         const double unit[kSpringClasses + 1] = {1 / kWrongFactor, 1 / kWrongFactor,
                                                  1 / kWrongFactor, 1 / kWrongFactor, -1.0};
         for (const EngineFrame& e : done) {
-            auto fit = [&](Diagnosis& g, auto value, double residual, double tol) {
-                g.residual2 += residual * residual / (tol * tol);
+            forEachCompared(e, s, slot, [&](const Compared& c) {
+                Diagnosis& g = c.q.diagnosis;
+                const double tol = c.tolerance;
+                g.residual2 += c.residual * c.residual / (tol * tol);
                 for (int a = 0; a <= kSpringClasses; ++a) {
-                    const double va = value(a) * unit[a] / tol;
-                    g.dot[static_cast<std::size_t>(a)] += residual / tol * va;
-                    for (int c = 0; c <= kSpringClasses; ++c)
-                        g.gram[static_cast<std::size_t>(a)][static_cast<std::size_t>(c)] +=
-                            va * value(c) * unit[c] / tol;
+                    const double va = c.of(basis[static_cast<std::size_t>(a)]) * unit[a] / tol;
+                    g.dot[static_cast<std::size_t>(a)] += c.residual / tol * va;
+                    for (int k = 0; k <= kSpringClasses; ++k)
+                        g.gram[static_cast<std::size_t>(a)][static_cast<std::size_t>(k)] +=
+                            va * c.of(basis[static_cast<std::size_t>(k)]) * unit[k] / tol;
                 }
-            };
-            if (!e.resX.empty()) {
-                QuantityVerdict& q = slot("force", e.name);
-                const double tol = e.tolerance.at("force");
-                for (std::size_t i = 0; i < s.size(); ++i) {
-                    if (!comparedDisk(s, i)) continue;
-                    fit(
-                        q.diagnosis,
-                        [&](int a) { return basis[static_cast<std::size_t>(a)].fx[i]; }, e.resX[i],
-                        tol);
-                    fit(
-                        q.diagnosis,
-                        [&](int a) { return basis[static_cast<std::size_t>(a)].fy[i]; }, e.resY[i],
-                        tol);
+            });
+            if (e.resX.empty()) continue;
+            // The worst pair of each class: the largest residual along the pair, both disks.
+            Diagnosis& g = slot("force", e.name).diagnosis;
+            const double tol = e.tolerance.at("force");
+            for (const FramePair& p : pairs) {
+                const int c = static_cast<int>(p.cls);
+                if (c >= kSpringClasses || !(p.r < p.sigma) || p.r <= 0.0) continue;
+                const double ux = p.dx / p.r, uy = p.dy / p.r;
+                const double score = (std::abs(e.resX[p.i] * ux + e.resY[p.i] * uy) +
+                                      std::abs(e.resX[p.j] * ux + e.resY[p.j] * uy)) /
+                                     tol;
+                const auto cc = static_cast<std::size_t>(c);
+                if (score > g.worstPairScore[cc]) {
+                    g.worstPairScore[cc] = score;
+                    g.worstI[cc] = s.id[p.i];
+                    g.worstJ[cc] = s.id[p.j];
+                    g.worstPairStep[cc] = f.step;
                 }
-                // The worst pair of each class: the largest residual along the pair, both disks.
-                for (const FramePair& p : pairs) {
-                    const int c = static_cast<int>(p.cls);
-                    if (c >= kSpringClasses || !(p.r < p.sigma) || p.r <= 0.0) continue;
-                    const double ux = p.dx / p.r, uy = p.dy / p.r;
-                    const double score = (std::abs(e.resX[p.i] * ux + e.resY[p.i] * uy) +
-                                          std::abs(e.resX[p.j] * ux + e.resY[p.j] * uy)) /
-                                         tol;
-                    Diagnosis& g = q.diagnosis;
-                    const auto cc = static_cast<std::size_t>(c);
-                    if (score > g.worstPairScore[cc]) {
-                        g.worstPairScore[cc] = score;
-                        g.worstI[cc] = s.id[p.i];
-                        g.worstJ[cc] = s.id[p.j];
-                        g.worstPairStep[cc] = f.step;
-                    }
-                }
-            }
-            for (const Scalar& sq : scalars()) {
-                const auto it = e.residual.find(sq.name);
-                if (it == e.residual.end()) continue;
-                fit(
-                    slot(sq.name, e.name).diagnosis,
-                    [&](int a) { return sq.get(basis[static_cast<std::size_t>(a)]); }, it->second,
-                    e.tolerance.at(sq.cls));
             }
         }
     }
