@@ -12,7 +12,6 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -24,27 +23,6 @@ nlohmann::json tensor(const Tensor2& w) {
     return {{"xx", w.xx}, {"xy", w.xy}, {"yx", w.yx}, {"yy", w.yy}};
 }
 
-std::map<std::string, double> parseTolerances(const std::vector<std::string>& items) {
-    std::map<std::string, double> out;
-    const auto classes = defaultCheckFactors();
-    for (const std::string& t : items) {
-        const auto eq = t.find('=');
-        std::string names;
-        for (const auto& [k, v] : classes) names += " " + k;
-        const std::string cls = t.substr(0, eq);
-        double v = 0.0;
-        const char* b = t.c_str() + (eq == std::string::npos ? t.size() : eq + 1);
-        const auto [p, ec] = std::from_chars(b, t.c_str() + t.size(), v);
-        if (eq == std::string::npos || !classes.count(cls) || ec != std::errc{} ||
-            p != t.c_str() + t.size() || !(v > 0.0 && v < 1.0))
-            throw std::invalid_argument("--tol '" + t +
-                                        "': expected CLASS=FACTOR with CLASS one "
-                                        "of" +
-                                        names + " and FACTOR in (0, 1)");
-        out[cls] = v;
-    }
-    return out;
-}
 } // namespace
 
 Scene sceneFrom(const std::string& path) {
@@ -117,21 +95,27 @@ int runForcesCommand(const ForcesCommand& c) {
     return 0;
 }
 
-CheckSettings checkSettings(const Scene& sc, const std::vector<std::string>& tolerances,
-                            long referenceMaxDisks) {
-    CheckSettings settings;
-    settings.interaction = sc.interaction;
-    settings.skin = sc.run.skin;
-    settings.factor = parseTolerances(tolerances);
-    settings.referenceMaxDisks = static_cast<std::size_t>(referenceMaxDisks);
-    settings.diameters = {1.0, sc.sizeRatio};
-    settings.mass = sc.mass;
-    settings.sceneDt = sc.run.dt;
-    return settings;
+CheckOutcome judgedOutcome(const CheckVerdict& v, nlohmann::json inputs) {
+    CheckOutcome out;
+    out.json = v.json();
+    out.json["inputs"] = std::move(inputs);
+    out.table = v.table();
+    out.junit = v.junit();
+    out.exitCode = v.exitCode();
+    return out;
+}
+
+CheckOutcome badInputOutcome(const std::string& why, const std::string& table) {
+    CheckOutcome out;
+    out.error = why;
+    out.exitCode = 2;
+    out.table = table;
+    out.json = {{"verdict", "bad_input"}, {"error", why}};
+    out.junit = junitForError(why);
+    return out;
 }
 
 CheckOutcome judgeCheck(const CheckCommand& c) {
-    CheckOutcome out;
     try {
         if (!(c.halfStepDt >= 0.0 && std::isfinite(c.halfStepDt)))
             throw std::invalid_argument("--half-step-dt must be a finite time step > 0");
@@ -150,26 +134,18 @@ CheckOutcome judgeCheck(const CheckCommand& c) {
         CheckSettings settings = checkSettings(sc, c.tolerances, c.referenceMaxDisks);
         settings.printed = {c.state, c.forces, c.values, in.kind == "dump"};
         settings.roles = (c.rolesByY ? "by height; " : "") + spec.roles.describe();
-        const CheckVerdict v = runCheck(in.frames, settings);
-        out.json = v.json();
-        out.json["inputs"] = {{"state", c.state},
+        return judgedOutcome(runCheck(in.frames, settings),
+                             {{"state", c.state},
                               {"kind", in.kind},
                               {"scene", c.scene.empty() ? "<default scene>" : c.scene},
                               {"forces", c.forces},
                               {"values", c.values},
                               {"half_step_dt", c.halfStepDt},
-                              {"roles_by_y", c.rolesByY}};
-        out.table = v.table();
-        out.junit = v.junit();
-        out.exitCode = v.exitCode();
+                              {"roles_by_y", c.rolesByY}});
     } catch (const std::exception& e) {
-        out.error = e.what();
-        out.exitCode = 2;
-        out.table = "verdict: bad input (not judged; the reason is on stderr)\n";
-        out.json = {{"verdict", "bad_input"}, {"error", out.error}};
-        out.junit = junitForError(out.error);
+        return badInputOutcome(e.what(),
+                               "verdict: bad input (not judged; the reason is on stderr)\n");
     }
-    return out;
 }
 
 int runCheckCommand(const CheckCommand& c) {

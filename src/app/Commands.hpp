@@ -40,11 +40,10 @@ struct CheckOutcome {
 };
 /// Reads the inputs and judges them; writes nothing, never throws.
 CheckOutcome judgeCheck(const CheckCommand& c);
-
-/// The check settings a scene gives (model, diameters, mass, dt) with `--tol` items and the
-/// reference engine's limit; throws std::invalid_argument naming a bad `--tol`.
-CheckSettings checkSettings(const Scene& scene, const std::vector<std::string>& tolerances,
-                            long referenceMaxDisks);
+/// The outcome of a verdict, its JSON with the inputs it judged.
+CheckOutcome judgedOutcome(const CheckVerdict& v, nlohmann::json inputs);
+/// The outcome of input that could not be judged: exit 2, JSON "bad_input", a JUnit error case.
+CheckOutcome badInputOutcome(const std::string& why, const std::string& table);
 
 /// Exit status: 0 agree, 1 disagree, 2 the check could not judge (bad input, too few digits,
 /// nothing to compare, an output that cannot be written). The verdict goes to stdout as a table,

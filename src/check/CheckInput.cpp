@@ -5,6 +5,7 @@
 #include "io/TextFields.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -421,7 +422,43 @@ bool looksLikeDump(const std::string& path) {
         if (!splitFields(l).empty()) return l.rfind("ITEM:", 0) == 0;
     return false;
 }
+
+/// --tol CLASS=FACTOR items as tolerance factors.
+std::map<std::string, double> parseTolerances(const std::vector<std::string>& items) {
+    std::map<std::string, double> out;
+    const auto classes = defaultCheckFactors();
+    for (const std::string& t : items) {
+        const auto eq = t.find('=');
+        std::string names;
+        for (const auto& [k, v] : classes) names += " " + k;
+        const std::string cls = t.substr(0, eq);
+        double v = 0.0;
+        const char* b = t.c_str() + (eq == std::string::npos ? t.size() : eq + 1);
+        const auto [p, ec] = std::from_chars(b, t.c_str() + t.size(), v);
+        if (eq == std::string::npos || !classes.count(cls) || ec != std::errc{} ||
+            p != t.c_str() + t.size() || !(v > 0.0 && v < 1.0))
+            throw std::invalid_argument("--tol '" + t +
+                                        "': expected CLASS=FACTOR with CLASS one "
+                                        "of" +
+                                        names + " and FACTOR in (0, 1)");
+        out[cls] = v;
+    }
+    return out;
+}
 } // namespace
+
+CheckSettings checkSettings(const Scene& sc, const std::vector<std::string>& tolerances,
+                            long referenceMaxDisks) {
+    CheckSettings settings;
+    settings.interaction = sc.interaction;
+    settings.skin = sc.run.skin;
+    settings.factor = parseTolerances(tolerances);
+    settings.referenceMaxDisks = static_cast<std::size_t>(referenceMaxDisks);
+    settings.diameters = {1.0, sc.sizeRatio};
+    settings.mass = sc.mass;
+    settings.sceneDt = sc.run.dt;
+    return settings;
+}
 
 void rebuildHalfStep(CheckFrame& f, double dt, const std::string& where) {
     if (f.fx.empty())

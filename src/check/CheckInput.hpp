@@ -30,6 +30,7 @@
 
 #include "check/Check.hpp"
 #include "io/TypeRoles.hpp"
+#include "scene/Scene.hpp"
 
 #include <string>
 #include <vector>
@@ -58,6 +59,11 @@ struct CheckInputs {
 /// The half-step rebuild v − (dt/2m) f of a frame after a step (CheckInput.hpp's note), made for
 /// frames given as arrays too; refuses a frame without every disk's force.
 void rebuildHalfStep(CheckFrame& f, double dt, const std::string& where);
+
+/// The check settings a scene gives (model, diameters, mass, dt) with `--tol CLASS=FACTOR` items
+/// and the reference engine's limit; throws std::invalid_argument naming a bad `--tol`.
+CheckSettings checkSettings(const Scene& scene, const std::vector<std::string>& tolerances,
+                            long referenceMaxDisks);
 
 /// Throws std::invalid_argument naming the file, line and field for anything malformed.
 CheckInputs loadCheckInputs(const CheckInputSpec& spec);

@@ -1,5 +1,6 @@
 #include "protocols/TestState.hpp"
 
+#include "check/CheckInput.hpp"
 #include "core/MinimumImage.hpp"
 #include "core/Random.hpp"
 #include "registry/EngineRegistry.hpp"
@@ -93,14 +94,8 @@ TestState discriminatingState(const Scene& scene, const TestStateOptions& o) {
     f.state = s;
     f.fx = r.fx;
     f.fy = r.fy;
-    CheckSettings settings;
-    settings.interaction = scene.interaction;
-    settings.skin = scene.run.skin;
-    settings.diameters = {1.0, scene.sizeRatio};
-    settings.mass = scene.mass;
-    settings.sceneDt = scene.run.dt;
-    settings.referenceMaxDisks = 0; // the cell engine alone: this is granshear against itself
-    t.power = runCheck({f}, settings);
+    // The cell engine alone: this is granshear against itself.
+    t.power = runCheck({f}, checkSettings(scene, {}, 0));
     t.mustCatch = forceLawModels(scene);
     for (WrongModel m : t.mustCatch) {
         const ModelPower& p = t.power.power[static_cast<std::size_t>(m)];

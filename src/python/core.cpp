@@ -185,7 +185,6 @@ py::dict checkFiles(const std::string& state, const std::string& scene,
 py::dict checkFrames(const py::list& frames, const std::string& scenePath,
                      const std::vector<std::string>& tolerances, long referenceMax,
                      double halfStepDt) {
-    CheckOutcome o;
     try {
         const Scene sc = sceneFrom(scenePath);
         std::vector<CheckFrame> in;
@@ -251,22 +250,15 @@ py::dict checkFrames(const py::list& frames, const std::string& scenePath,
         CheckSettings settings = checkSettings(sc, tolerances, referenceMax);
         settings.printed = {"frames", "", "", false};
         settings.roles = "as given";
-        const CheckVerdict v = runCheck(in, settings);
-        o.json = v.json();
-        o.json["inputs"] = {{"frames", in.size()},
-                            {"scene", scenePath.empty() ? "<default scene>" : scenePath}};
-        o.table = v.table();
-        o.junit = v.junit();
-        o.exitCode = v.exitCode();
+        return outcome(judgedOutcome(
+            runCheck(in, settings),
+            {{"frames", in.size()}, {"scene", scenePath.empty() ? "<default scene>" : scenePath}}));
     } catch (const std::exception& e) {
-        o.error = e.what();
-        o.exitCode = 2;
-        o.table = "verdict: bad input (not judged): " + o.error + "\n";
-        o.json = {{"verdict", "bad_input"}, {"error", o.error}};
-        o.junit = junitForError(o.error);
+        return outcome(badInputOutcome(e.what(), std::string("verdict: bad input (not judged): ") +
+                                                     e.what() + "\n"));
     }
-    return outcome(o);
 }
+
 /// protocols/TestState.hpp's state as a frame dict (positions, diameters, velocities, roles,
 /// ids, box, walled, step) with `power`: the verdict JSON of its own per-disk forces.
 py::dict testState(const std::string& scenePath, double jitter, double speed, std::uint64_t seed,
