@@ -305,6 +305,18 @@ std::string replacedEverywhere(std::string text, const std::string& from, const 
         text.replace(k, from.size(), to);
     return text;
 }
+/// A dump of `s` with granshear's own forces (a correct code's answer), numbers printed with fmt.
+struct OwnDump {
+    std::string path;
+    Result result;
+};
+OwnDump ownForcesDump(const std::string& name, const State& s, const char* fmt) {
+    auto engine = makeEngine("cells");
+    OwnDump d;
+    d.result = test::evaluateAll(*engine, s);
+    d.path = writeText(name, dumpFrame(s, d.result, 0, 0.0, fmt));
+    return d;
+}
 CheckSettings unitDisks() {
     CheckSettings s;
     s.diameters = {1.0};
@@ -454,10 +466,8 @@ TEST(Check, DiametersOffByLessThanAMillionthAreJudgedAndNotEvaluated) {
     // scene's diameters.
     State s = test::randomState(40, 1.0, false, 1.0, 8, 0.02);
     for (double& d : s.diameter) d *= 1.0 + 9e-7;
-    auto engine = makeEngine("cells");
-    const Result r = test::evaluateAll(*engine, s);
     CheckInputSpec spec;
-    spec.state = writeText("bigger.dump", dumpFrame(s, r, 0, 0.0, "%.17g"));
+    spec.state = ownForcesDump("bigger.dump", s, "%.17g").path;
     const CheckVerdict v = runCheck(loadCheckInputs(spec).frames, CheckSettings{});
     EXPECT_EQ(v.verdict(), "disagree") << v.table();
     EXPECT_FALSE(find(v, "diameter", "input").ok());
@@ -467,16 +477,13 @@ TEST(Check, DiametersOffByLessThanAMillionthAreJudgedAndNotEvaluated) {
 TEST(Check, AFixedPointTableIsCreditedOnlyWithItsDecimals) {
     // "%.12f" keeps 4 digits of 4.8945e-9: its rounding, 5e-13, is not 13 digits' 5e-22.
     State s = test::randomState(30, 0.9, false, 1.0, 2, 0.0);
-    auto engine = makeEngine("cells");
-    const Result r = test::evaluateAll(*engine, s);
-    CheckFrame f;
-    f.state = s;
-    f.fx = r.fx, f.fy = r.fy;
+    const OwnDump dump = ownForcesDump("fixed.dump", s, "%.17g");
     char row[128];
-    std::snprintf(row, sizeof row, "virial_xx,energy\n%.12f,%.12f\n", r.virialAll.xx, 4.8945e-9);
+    std::snprintf(row, sizeof row, "virial_xx,energy\n%.12f,%.12f\n", dump.result.virialAll.xx,
+                  4.8945e-9);
     const std::string path = writeText("fixed.csv", row);
     CheckInputSpec spec;
-    spec.state = writeText("fixed.dump", dumpFrame(s, r, 0, 0.0, "%.17g"));
+    spec.state = dump.path;
     spec.values = path;
     CheckSettings settings;
     settings.printed.values = path;
@@ -536,10 +543,8 @@ TEST(Check, APairCloserThanItsPrintedPositionsIsNotJudged) {
     s.addDisk(1.2345678901234567 + 5e-13, 2.0 + 3e-13, 1.0);
     s.addDisk(3.0, 2.5, 1.4);
     s.addDisk(3.9, 2.5, 1.4);
-    auto engine = makeEngine("cells");
-    const Result r = test::evaluateAll(*engine, s);
     CheckInputSpec spec;
-    spec.state = writeText("close.dump", dumpFrame(s, r, 0, 0.0, "%.15g"));
+    spec.state = ownForcesDump("close.dump", s, "%.15g").path;
     const CheckVerdict v = runCheck(loadCheckInputs(spec).frames, CheckSettings{});
     EXPECT_EQ(v.verdict(), "not_judged") << v.table();
 }

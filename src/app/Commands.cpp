@@ -199,13 +199,19 @@ int runTestStateCommand(const TestStateCommand& c) {
             std::fprintf(info, "  %-18s %s\n", w.name,
                          m.caught ? "caught" : ("not by forces alone: " + m.reason).c_str());
     }
-    const PackingInfo packing{p.nBulk, p.h, p.phiQuench, p.seed};
-    if (c.output == "-")
-        writeOutput(c.output, formatDataFile(p.state, packing));
-    else
-        writeDataFile(c.output, p.state, packing);
-    std::fprintf(info, "wrote %s\n", c.output == "-" ? "the state to stdout" : c.output.c_str());
+    writePacking(c.output, p, "the state", info);
     return 0;
+}
+
+void writePacking(const std::string& path, const PreparedPacking& p, const char* what,
+                  std::FILE* info) {
+    const PackingInfo packing{p.nBulk, p.h, p.phiQuench, p.seed};
+    if (path == "-")
+        writeOutput(path, formatDataFile(p.state, packing));
+    else
+        writeDataFile(path, p.state, packing); // in pieces: never all in memory
+    std::fprintf(info, "wrote %s\n",
+                 path == "-" ? (std::string(what) + " to stdout").c_str() : path.c_str());
 }
 
 } // namespace granshear

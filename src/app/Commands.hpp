@@ -4,11 +4,13 @@
 
 #include "check/Check.hpp"
 #include "io/TypeRoles.hpp"
+#include "protocols/Preparation.hpp"
 #include "scene/Scene.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
+#include <cstdio>
 #include <map>
 #include <string>
 #include <vector>
@@ -59,6 +61,11 @@ struct TestStateCommand {
 /// `granshear test-state`: the scene's packing made discriminating (protocols/TestState.hpp),
 /// written as a data file with velocities; prints what its per-disk forces catch.
 int runTestStateCommand(const TestStateCommand& c);
+
+/// A prepared packing (or test state) as a data file at `path` ('-': stdout, then `what` names
+/// it in the line written to `info`).
+void writePacking(const std::string& path, const PreparedPacking& p, const char* what,
+                  std::FILE* info);
 
 /// The scene file at `path`, or the embedded default scene when it is empty.
 Scene sceneFrom(const std::string& path);

@@ -263,13 +263,7 @@ int main(int argc, char** argv) {
             const PreparedPacking p = preparePacking(sc);
             std::FILE* info = prepareOut == "-" ? stderr : stdout; // stdout may be the file
             printPreparation(p, info);
-            const PackingInfo packing{p.nBulk, p.h, p.phiQuench, p.seed};
-            if (prepareOut == "-")
-                writeOutput(prepareOut, formatDataFile(p.state, packing));
-            else
-                writeDataFile(prepareOut, p.state, packing); // in pieces: never all in memory
-            std::fprintf(info, "wrote %s\n",
-                         prepareOut == "-" ? "the packing to stdout" : prepareOut.c_str());
+            writePacking(prepareOut, p, "the packing", info);
             return 0;
         }
         if (*runCmd) {

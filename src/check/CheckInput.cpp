@@ -32,6 +32,13 @@ struct Table {
         const auto it = std::find(columns.begin(), columns.end(), name);
         return it == columns.end() ? -1 : static_cast<int>(it - columns.begin());
     }
+    /// The column of the step a row belongs to (LAMMPS names it TimeStep), or −1.
+    int stepColumn() const {
+        int c = -1;
+        for (const char* name : {"step", "Step", "TimeStep", "timestep"})
+            if (column(name) >= 0) c = column(name);
+        return c;
+    }
 };
 
 std::vector<std::string_view> splitRow(const std::string& line) {
@@ -204,9 +211,7 @@ CheckFrame frameFromDump(const DumpFrame& d, const CheckInputSpec& spec) {
 void attachForces(std::vector<CheckFrame>& frames, const std::string& path, bool dump) {
     const Table t = readTable(path);
     const int id = t.column("id"), fx = t.column("fx"), fy = t.column("fy");
-    int stepCol = -1;
-    for (const char* name : {"step", "Step", "TimeStep", "timestep"})
-        if (t.column(name) >= 0) stepCol = t.column(name);
+    const int stepCol = t.stepColumn();
     if (id < 0 || fx < 0 || fy < 0)
         throw std::invalid_argument(path + ": the forces file needs columns id, fx, fy (and step "
                                            "for several frames)");
@@ -298,9 +303,7 @@ void attachValues(std::vector<CheckFrame>& frames, const CheckInputSpec& spec) {
     if (use.empty())
         throw std::invalid_argument(spec.values + ": no column names a quantity (map columns "
                                                   "with --value QUANTITY=COLUMN)");
-    int stepCol = -1;
-    for (const char* name : {"step", "Step", "TimeStep", "timestep"})
-        if (t.column(name) >= 0) stepCol = t.column(name);
+    const int stepCol = t.stepColumn();
     if (stepCol < 0 && (frames.size() != 1 || t.rows.size() != 1))
         throw std::invalid_argument(spec.values + ": " + std::to_string(t.rows.size()) +
                                     " rows for " + std::to_string(frames.size()) +

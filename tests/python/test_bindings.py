@@ -23,6 +23,13 @@ def run(*args, **kw):
     return subprocess.run([GRANSHEAR, *args], capture_output=True, text=True, **kw)
 
 
+def python_m(*args):
+    """python3 -m granshear ARGS."""
+    return subprocess.run(
+        ["/usr/bin/python3", "-m", "granshear", *args], capture_output=True, text=True
+    )
+
+
 @pytest.fixture(scope="module")
 def packing(tmp_path_factory):
     """A prepared (quenched, walled) packing of N0 256 and granshear's own forces for it."""
@@ -198,47 +205,14 @@ def test_python_m_granshear_check_is_the_command(packing, tmp_path):
         "force=1e-9",
     ]
     cmd = run(*args, "--json", str(tmp_path / "c.json"), "--junit", str(tmp_path / "c.xml"))
-    env = dict(os.environ)
-    py = subprocess.run(
-        [
-            "/usr/bin/python3",
-            "-m",
-            "granshear",
-            *args,
-            "--json",
-            str(tmp_path / "p.json"),
-            "--junit",
-            str(tmp_path / "p.xml"),
-        ],
-        capture_output=True,
-        text=True,
-        env=env,
-    )
+    py = python_m(*args, "--json", str(tmp_path / "p.json"), "--junit", str(tmp_path / "p.xml"))
     assert (py.returncode, py.stdout) == (cmd.returncode, cmd.stdout) == (2, cmd.stdout)
     assert (tmp_path / "p.json").read_text() == (tmp_path / "c.json").read_text()
     assert (tmp_path / "p.xml").read_text() == (tmp_path / "c.xml").read_text()
     # Bad input and a bad output: exit 2, as the command.
-    bad = subprocess.run(
-        [
-            "/usr/bin/python3",
-            "-m",
-            "granshear",
-            "check",
-            str(d / "p.data"),
-            "--json",
-            str(d / "p.data"),
-        ],
-        capture_output=True,
-        text=True,
-        env=env,
-    )
+    bad = python_m("check", str(d / "p.data"), "--json", str(d / "p.data"))
     assert bad.returncode == 2 and "is the input file" in bad.stderr
-    tol = subprocess.run(
-        ["/usr/bin/python3", "-m", "granshear", "check", str(d / "p.data"), "--tol", "force=2"],
-        capture_output=True,
-        text=True,
-        env=env,
-    )
+    tol = python_m("check", str(d / "p.data"), "--tol", "force=2")
     assert tol.returncode == 2 and "FACTOR in (0, 1)" in tol.stderr
 
 
@@ -279,19 +253,7 @@ def test_a_gsd_file_written_by_gsd_is_checked(tmp_path):
     gsd_file(tmp_path / "bug.gsd", s, 1.01 * f["fx"], 1.01 * f["fy"])
     bad = granshear.check(frames=formats.read(tmp_path / "bug.gsd"), tol={"force": 1e-4})
     assert bad.verdict == "disagree"
-    cmd = subprocess.run(
-        [
-            "/usr/bin/python3",
-            "-m",
-            "granshear",
-            "check",
-            str(tmp_path / "bug.gsd"),
-            "--tol",
-            "force=1e-4",
-        ],
-        capture_output=True,
-        text=True,
-    )
+    cmd = python_m("check", str(tmp_path / "bug.gsd"), "--tol", "force=1e-4")
     assert cmd.returncode == 1 and "disagreement: force" in cmd.stdout
 
 
