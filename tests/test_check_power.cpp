@@ -124,6 +124,12 @@ CheckSettings settings() {
 
 } // namespace
 
+TEST(CheckPower, TheWrongModelsTableIsInTheEnumsOrder) { // wrongModel(m) indexes it
+    ASSERT_EQ(wrongModels().size(), static_cast<std::size_t>(kWrongModels));
+    for (int k = 0; k < kWrongModels; ++k)
+        EXPECT_EQ(wrongModels()[static_cast<std::size_t>(k)].model, static_cast<WrongModel>(k));
+}
+
 TEST(CheckPower, ACorrectCodeAgreesAndEveryWrongModelIsCoveredOnAMovingState) {
     const CheckVerdict v = runCheck({frameOf(movingState(), std::nullopt)}, settings());
     EXPECT_EQ(v.verdict(), "agree") << v.table();
@@ -239,7 +245,7 @@ TEST(CheckPower, ATestStateShowsEveryForceLawBugInItsPerDiskForces) {
     const TestState t = discriminatingState(sc, TestStateOptions{});
     const State& s = t.packing.state;
     for (WrongModel m : t.mustCatch) {
-        SCOPED_TRACE(wrongModels()[static_cast<std::size_t>(m)].name);
+        SCOPED_TRACE(wrongModel(m).name);
         CheckFrame f;
         f.state = s;
         const Answers a = otherCode(s, m);

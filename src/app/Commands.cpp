@@ -192,7 +192,7 @@ int runTestStateCommand(const TestStateCommand& c) {
     for (const ModelPower& m : t.power.power) {
         const bool required =
             std::find(t.mustCatch.begin(), t.mustCatch.end(), m.model) != t.mustCatch.end();
-        const auto& w = wrongModels()[static_cast<std::size_t>(m.model)];
+        const auto& w = wrongModel(m.model);
         if (required)
             std::fprintf(info, "  %-18s caught %.3gx\n", w.name, m.best);
         else

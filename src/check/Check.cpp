@@ -573,8 +573,7 @@ std::string CheckVerdict::notJudgedReason() const {
     for (const ModelPower& p : power)
         if (!p.caught &&
             std::find(kEssential.begin(), kEssential.end(), p.model) != kEssential.end())
-            for (const WrongModelInfo& w : wrongModels())
-                if (w.model == p.model) missed += std::string(missed.empty() ? "" : ", ") + w.name;
+            missed += std::string(missed.empty() ? "" : ", ") + wrongModel(p.model).name;
     if (missed.empty()) return "";
     return "the comparison would not have caught " + missed +
            ": at this state and these tolerances the compared quantities cannot tell these "
@@ -597,17 +596,6 @@ int CheckVerdict::exitCode() const {
 }
 
 namespace {
-const char* modelName(WrongModel m) {
-    for (const WrongModelInfo& w : wrongModels())
-        if (w.model == m) return w.name;
-    return "?";
-}
-const WrongModelInfo& modelInfo(WrongModel m) {
-    for (const WrongModelInfo& w : wrongModels())
-        if (w.model == m) return w;
-    return wrongModels().front();
-}
-
 /// A failing quantity's diagnosis (issue 22 §4): each class's best-fitting force scale, the
 /// worst pair of each class, and the wrong models that leave the least of the residual.
 struct Explained {
@@ -676,8 +664,8 @@ std::string diagnosisText(const QuantityVerdict& q, double sceneDt) {
         o += "  best-fitting force scales: " + classes + "; they explain " +
              fmt("%.1f", 100.0 * x.explained) + "% of the residual\n";
     for (const auto& [m, left] : x.models) {
-        o += "  explained by the wrong model " + std::string(modelName(m)) + " (" +
-             modelInfo(m).description + "): leaves " + fmt("%.2g", 100.0 * left) +
+        o += "  explained by the wrong model " + std::string(wrongModel(m).name) + " (" +
+             wrongModel(m).description + "): leaves " + fmt("%.2g", 100.0 * left) +
              "% of the residual";
         if (m == WrongModel::HalfStep || m == WrongModel::DensityMasses)
             o += "; frames after step 0 only: masses or half-step velocities; try "
@@ -739,7 +727,7 @@ nlohmann::json CheckVerdict::json() const {
                     scales[c < kSpringClasses ? pairClassName(static_cast<PairClass>(c))
                                               : "damping"] = x.scale[static_cast<std::size_t>(c)];
             for (const auto& [m, left] : x.models)
-                models.push_back({{"model", modelName(m)}, {"residual_left", left}});
+                models.push_back({{"model", wrongModel(m).name}, {"residual_left", left}});
             entry["diagnosis"] = {{"text", diagnosisText(q, sceneDt)},
                                   {"force_scales", scales},
                                   {"explained", x.explained},
@@ -749,8 +737,8 @@ nlohmann::json CheckVerdict::json() const {
     }
     nlohmann::json pw = nlohmann::json::array();
     for (const ModelPower& p : power)
-        pw.push_back({{"model", modelName(p.model)},
-                      {"description", modelInfo(p.model).description},
+        pw.push_back({{"model", wrongModel(p.model).name},
+                      {"description", wrongModel(p.model).description},
                       {"caught", p.caught},
                       {"largest_move_over_tolerance", finiteJson(p.best)},
                       {"by", p.bestBy},
@@ -808,7 +796,7 @@ std::string CheckVerdict::junit() const {
     }
     for (const ModelPower& p : power) {
         o += "    <testcase classname=\"granshear.check.power\" name=\"" +
-             xmlEscaped(modelName(p.model)) + "\"";
+             xmlEscaped(wrongModel(p.model).name) + "\"";
         o += p.caught ? "/>\n"
                       : ">\n      <skipped message=\"not covered: " + xmlEscaped(p.reason) +
                             "\"/>\n    </testcase>\n";
@@ -851,8 +839,8 @@ std::string CheckVerdict::table() const {
     o += "power: would the comparison have caught a code with this mistake? (a move of >= " +
          fmt("%g", kCaughtFactor) + "x the tolerance)\n";
     for (const ModelPower& p : power) {
-        std::snprintf(b, sizeof b, "  %-18s %-50s %s\n", modelName(p.model),
-                      modelInfo(p.model).description,
+        std::snprintf(b, sizeof b, "  %-18s %-50s %s\n", wrongModel(p.model).name,
+                      wrongModel(p.model).description,
                       p.caught ? ("caught (" + p.bestBy + ", " + fmt("%.3g", p.best) + "x)").c_str()
                                : ("NOT COVERED: " + p.reason).c_str());
         o += b;

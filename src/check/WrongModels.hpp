@@ -45,7 +45,11 @@ struct WrongModelInfo {
     const char* name;        ///< JSON key: "zero", "sign", ...
     const char* description; ///< for the table
 };
-const std::vector<WrongModelInfo>& wrongModels();
+const std::vector<WrongModelInfo>& wrongModels(); ///< in the enum's order
+/// One model's entry of wrongModels().
+inline const WrongModelInfo& wrongModel(WrongModel m) {
+    return wrongModels()[static_cast<std::size_t>(m)];
+}
 
 /// The springs of class c scaled by (1 + kWrongFactor) is WrongModel KSmallSmall + c.
 constexpr double kWrongFactor = 1e-3;

@@ -101,8 +101,8 @@ TestState discriminatingState(const Scene& scene, const TestStateOptions& o) {
         const ModelPower& p = t.power.power[static_cast<std::size_t>(m)];
         if (!p.caught)
             throw std::invalid_argument(std::string("the state would not show the wrong model ") +
-                                        wrongModels()[static_cast<std::size_t>(m)].name +
-                                        " in its per-disk forces (" + p.reason +
+                                        wrongModel(m).name + " in its per-disk forces (" +
+                                        p.reason +
                                         "): raise --jitter or --speed, or use a larger N0");
     }
     return t;
