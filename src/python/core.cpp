@@ -79,14 +79,16 @@ State stateFrom(const Doubles& positions, const Doubles& diameters,
     State s;
     s.box = Box{Lx, Ly, !walled};
     s.reserve(n);
+    for (const auto& [a, name] : {std::pair{&ids, "ids"}, std::pair{&roles, "roles"}})
+        if (*a && ((*a)->ndim() != 1 || static_cast<std::size_t>((*a)->shape(0)) != n))
+            throw std::invalid_argument(std::string(name) + ": expected shape (" +
+                                        std::to_string(n) + ",)");
     std::set<std::int64_t> seen;
     for (std::size_t i = 0; i < n; ++i) {
         if (!(d[i] > 0.0))
             throw std::invalid_argument("diameters[" + std::to_string(i) + "]: must be > 0");
         std::int64_t id = static_cast<std::int64_t>(i) + 1;
         if (ids) {
-            if (ids->ndim() != 1 || static_cast<std::size_t>(ids->shape(0)) != n)
-                throw std::invalid_argument("ids: expected shape (" + std::to_string(n) + ",)");
             id = ids->data()[i];
             if (id < 1)
                 throw std::invalid_argument("ids[" + std::to_string(i) +
@@ -97,8 +99,6 @@ State stateFrom(const Doubles& positions, const Doubles& diameters,
         }
         Role role = Role::Bulk;
         if (roles) {
-            if (roles->ndim() != 1 || static_cast<std::size_t>(roles->shape(0)) != n)
-                throw std::invalid_argument("roles: expected shape (" + std::to_string(n) + ",)");
             const std::int64_t r = roles->data()[i];
             if (r < 0 || r > 2)
                 throw std::invalid_argument("roles[" + std::to_string(i) +
