@@ -165,13 +165,23 @@ if(GRANSHEAR_PYTHON)
   target_link_libraries(granshear_python PRIVATE granshear_commands)
   set_target_properties(granshear_python PROPERTIES OUTPUT_NAME _core
     LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/granshear)
-  file(GLOB granshear_py CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/python/granshear/*.py)
+  # The pure-Python modules and subpackages are linked, not copied, into build/python: an edit
+  # shows at once, and a subpackage's new files too (a new top-level module needs a configure).
+  file(GLOB granshear_py LIST_DIRECTORIES true CONFIGURE_DEPENDS
+    ${CMAKE_SOURCE_DIR}/src/python/granshear/*)
+  list(FILTER granshear_py EXCLUDE REGEX "/__pycache__$")
+  file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/python/granshear)
   foreach(f ${granshear_py})
     get_filename_component(name ${f} NAME)
-    configure_file(${f} ${CMAKE_BINARY_DIR}/python/granshear/${name} COPYONLY)
+    file(CREATE_LINK ${f} ${CMAKE_BINARY_DIR}/python/granshear/${name} SYMBOLIC)
+    if(IS_DIRECTORY ${f})
+      install(DIRECTORY ${f} DESTINATION ${GRANSHEAR_PYTHON_DIR}/granshear
+        PATTERN __pycache__ EXCLUDE)
+    else()
+      install(FILES ${f} DESTINATION ${GRANSHEAR_PYTHON_DIR}/granshear)
+    endif()
   endforeach()
   install(TARGETS granshear_python LIBRARY DESTINATION ${GRANSHEAR_PYTHON_DIR}/granshear)
-  install(FILES ${granshear_py} DESTINATION ${GRANSHEAR_PYTHON_DIR}/granshear)
 endif()
 install(TARGETS granshear RUNTIME DESTINATION bin)
 

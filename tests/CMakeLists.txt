@@ -149,10 +149,9 @@ endforeach()
 # The Python package (issue 23): bindings against the command on the same inputs, arrays refused
 # as the reader refuses files, the pytest helper (tests/python/, with Debian's pytest).
 if(GRANSHEAR_PYTHON)
-  add_test(NAME python_package COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider
-    ${CMAKE_CURRENT_SOURCE_DIR}/python)
-  set_tests_properties(python_package PROPERTIES LABELS end_to_end TIMEOUT 120
-    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;GRANSHEAR=$<TARGET_FILE:granshear>")
+  add_test(NAME python_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python_suite.sh
+    ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/python_package)
+  set_tests_properties(python_package PROPERTIES LABELS end_to_end TIMEOUT 600)
   # cmake --install puts the package (and the command) into a prefix, importable from there.
   add_test(NAME python_install COMMAND bash -c
     "rm -rf \"$1\" && cmake --install \"$2\" --prefix \"$1\" > /dev/null && cd / && PYTHONPATH=\"$1/${GRANSHEAR_PYTHON_DIR}\" /usr/bin/python3 -c 'import granshear, granshear.testing, granshear.formats, sys; assert granshear.__file__.startswith(sys.argv[1]), granshear.__file__; print(granshear.__file__)' \"$1\" && test -x \"$1/bin/granshear\""
@@ -175,3 +174,9 @@ set_tests_properties(readme_tables PROPERTIES LABELS end_to_end TIMEOUT 60)
 add_test(NAME python_help COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_help.py
   ${CMAKE_SOURCE_DIR})
 set_tests_properties(python_help PROPERTIES LABELS end_to_end TIMEOUT 300)
+
+# Every test registered here finds the package (build/python) and the command: the Python
+# commands in validation/ import granshear, and pytest's helpers run build/granshear.
+get_property(registered DIRECTORY PROPERTY TESTS)
+set_property(TEST ${registered} APPEND PROPERTY ENVIRONMENT
+  "PYTHONPATH=${CMAKE_BINARY_DIR}/python" "GRANSHEAR=$<TARGET_FILE:granshear>")

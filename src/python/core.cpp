@@ -9,6 +9,10 @@
 #include "check/CheckInput.hpp"
 #include "engine/Engine.hpp"
 #include "io/AtomicFile.hpp"
+#include "io/DataFile.hpp"
+#include "io/TypeRoles.hpp"
+#include "observe/OutputSchema.hpp"
+#include "protocols/RunPlan.hpp"
 #include "protocols/TestState.hpp"
 #include "registry/EngineRegistry.hpp"
 #include "scene/Scene.hpp"
@@ -285,6 +289,46 @@ py::dict testState(const std::string& scenePath, double jitter, double speed, st
     d["power"] = t.power.json().dump();
     return d;
 }
+/// The scene in `text` with every default filled in, as `granshear scene FILE` prints it.
+std::string fullScene(const std::string& text, const std::string& source) {
+    return sceneToToml(parseScene(text, source));
+}
+
+/// planRun of the scene in `text`, from the packing file `packing` when given (else the packing
+/// the scene prepares): what the run command checks and prints before any work.
+py::dict plan(const std::string& text, const std::string& source,
+              const std::optional<std::string>& packing) {
+    const Scene sc = parseScene(text, source);
+    std::optional<PackingFile> file;
+    if (packing) file = loadDataFile(*packing);
+    const RunPlan p = planRun(sc, file ? &file->state : nullptr);
+    py::dict d;
+    d["disks"] = p.disks, d["Lx"] = p.Lx, d["Ly"] = p.Ly, d["dt_bound"] = p.dtBound;
+    d["unstable_dt"] = p.unstableDt, d["steps"] = p.steps, d["memory"] = p.memory;
+    d["quench_seconds"] = p.quench, d["stepping_seconds"] = p.stepping;
+    return d;
+}
+
+/// The LAMMPS atom types granshear writes for each role (MODEL.md §2b): {"bulk": [small, large],
+/// ...}.
+py::dict typeRoles() {
+    py::dict d;
+    for (const auto& [role, name] :
+         {std::pair{Role::Bulk, "bulk"}, {Role::Bottom, "bottom"}, {Role::Top, "top"}})
+        d[name] = py::make_tuple(standardType(role, false), standardType(role, true));
+    return d;
+}
+
+/// Every output column and summary key (`granshear outputs`).
+py::list outputs() {
+    py::list l;
+    for (const OutputField& f : outputSchema()) {
+        py::dict d;
+        d["file"] = f.file, d["name"] = f.name, d["unit"] = f.unit, d["meaning"] = f.meaning;
+        l.append(d);
+    }
+    return l;
+}
 } // namespace
 
 PYBIND11_MODULE(_core, m) {
@@ -310,4 +354,11 @@ PYBIND11_MODULE(_core, m) {
           py::arg("seed"), py::arg("near_contact"));
     m.def("check_frames", &checkFrames, py::arg("frames"), py::arg("scene"), py::arg("tolerances"),
           py::arg("reference_max"), py::arg("half_step_dt"));
+    m.def("full_scene", &fullScene, py::arg("text"), py::arg("source"),
+          "The scene with every default filled in (TOML), or BadInput naming the key");
+    m.def("scene_schema", &sceneSchemaJson, "`granshear scene --schema` (JSON text)");
+    m.def("plan", &plan, py::arg("text"), py::arg("source"), py::arg("packing"),
+          "The run plan: disks, box, dt bound, steps, estimates; BadInput as `run` refuses");
+    m.def("type_roles", &typeRoles, "LAMMPS types granshear writes per role");
+    m.def("outputs", &outputs, "`granshear outputs`: every column and summary key");
 }
