@@ -152,10 +152,9 @@ if(GRANSHEAR_PYTHON)
   add_test(NAME python_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python_suite.sh
     ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/python_package)
   set_tests_properties(python_package PROPERTIES LABELS end_to_end TIMEOUT 600)
-  # cmake --install puts the package (and the command) into a prefix, importable from there.
-  add_test(NAME python_install COMMAND bash -c
-    "rm -rf \"$1\" && cmake --install \"$2\" --prefix \"$1\" > /dev/null && cd / && PYTHONPATH=\"$1/${GRANSHEAR_PYTHON_DIR}\" /usr/bin/python3 -c 'import granshear, granshear.testing, granshear.formats, sys; assert granshear.__file__.startswith(sys.argv[1]), granshear.__file__; print(granshear.__file__)' \"$1\" && test -x \"$1/bin/granshear\""
-    _ ${CMAKE_CURRENT_BINARY_DIR}/python_install ${CMAKE_BINARY_DIR})
+  # cmake --install puts the command and every module of the package into a prefix.
+  add_test(NAME python_install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python_install_test.sh
+    ${CMAKE_CURRENT_BINARY_DIR}/python_install ${CMAKE_BINARY_DIR} ${GRANSHEAR_PYTHON_DIR})
   set_tests_properties(python_install PROPERTIES LABELS end_to_end TIMEOUT 60)
 endif()
 # The README's quick starts as printed, and the pytest example passing and failing as stated.

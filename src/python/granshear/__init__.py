@@ -6,9 +6,15 @@
     v = granshear.check(frames=[dict(positions=..., diameters=..., box=(Lx, Ly), fx=..., fy=...)])
     v.verdict, v.exit_code, v.table, v.json                            # as `granshear check`
 
-Units and signs are the command's (README "Conventions"): lengths in small diameters σ, forces in
+Units and signs are the command's (MODEL.md §1 and §4): lengths in small diameters σ, forces in
 ε/σ, r_ij = r_i − r_j, virial W_ab = Σ_pairs r_a F_b. Roles are "bulk", "bottom", "top" (or 0, 1,
 2). Bad arrays raise ValueError (granshear.BadInput) naming the array, the index and the rule.
+
+The package's modules: `testing` (pytest helpers), `formats` (GSD and extended XYZ), `files`
+(whole-file writes, mean_se), `scenes` (scene files checked by granshear's parser, run plans),
+`facts` (type roles, output columns as the C++ states them), `lammps` (the LAMMPS oracle: inputs,
+runs, comparisons, the speed benchmark) and `paper` (the paper's studies: specs, tasks, records,
+estimators, reports). The commands in validation/ are thin main()s over them.
 """
 
 from dataclasses import dataclass
