@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 import granshear
+from granshear import facts
 from granshear.testing import assert_agrees
 
 GRANSHEAR = os.environ.get("GRANSHEAR", "granshear")
@@ -44,8 +45,8 @@ def packing(tmp_path_factory):
 
 
 def packing_arrays(path):
-    """A granshear data file's state as check's frame arrays (SPEC §2b's types: 3, 4 bottom; 5,
-    6 top)."""
+    """A granshear data file's state as check's frame arrays (roles from the types granshear
+    writes, MODEL.md §2b)."""
     with open(path) as f:
         lines = f.read().splitlines()
     k = lines.index("Atoms # sphere") + 2
@@ -61,7 +62,7 @@ def packing_arrays(path):
         diameters=np.array([float(a[2]) for a in atoms]),
         box=(float(box[0][1]) - xlo, float(box[1][1]) - h),
         walled=True,
-        roles=np.select([types >= 5, types >= 3], [2, 1], 0),
+        roles=np.array([granshear.ROLES[facts.role_of_type(t)] for t in types]),
         ids=np.array([int(a[0]) for a in atoms]),
     )
 
