@@ -163,11 +163,11 @@ if(GRANSHEAR_PYTHON)
     ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/quickstart)
   set_tests_properties(quickstart PROPERTIES LABELS end_to_end TIMEOUT 120)
 endif()
-# The README's "Scene keys" and "Output columns" tables are exactly what the schemas give
-# (`scene --schema`, `outputs`).
+# The "Scene keys" and "Output columns" tables of src/scene/README.md are exactly what the
+# schemas give (`scene --schema`, `outputs`).
 add_test(NAME readme_tables COMMAND /usr/bin/python3
   ${CMAKE_SOURCE_DIR}/validation/schema/readme_tables.py $<TARGET_FILE:granshear>
-  --check ${CMAKE_SOURCE_DIR}/README.md)
+  --check ${CMAKE_SOURCE_DIR}/src/scene/README.md)
 set_tests_properties(readme_tables PROPERTIES LABELS end_to_end TIMEOUT 60)
 # Every Python script answers --help (exit 0, a usage line) and writes nothing doing so.
 add_test(NAME python_help COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_help.py
