@@ -85,7 +85,7 @@ void ReferenceEngine::evaluate(const State& s, const Request& request, Result& o
                 out.virialAll.yx += yij * Fx;
                 out.virialAll.yy += yij * Fy;
 
-                // Bulk stress: a bulk-bulk pair once, a bulk-boundary pair half (SPEC §4).
+                // Bulk stress: a bulk-bulk pair once, a bulk-boundary pair half (MODEL.md §4).
                 const double w = (iBulk && jBulk) ? 1.0 : 0.5;
                 out.virialBulk.xx += w * xij * Fx;
                 out.virialBulk.xy += w * xij * Fy;

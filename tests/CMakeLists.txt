@@ -68,7 +68,7 @@ endfunction()
 # A scene and packing become the equivalent LAMMPS input (validation/lammps/to_lammps.py).
 granshear_lammps_test(lammps_export bash ${CMAKE_CURRENT_SOURCE_DIR}/lammps_export_test.sh
   ${gs} ${LMP_EXECUTABLE} ${CMAKE_SOURCE_DIR})
-# LAMMPS reads our packing and dump files (SPEC §2b).
+# LAMMPS reads our packing and dump files (MODEL.md §2b).
 granshear_lammps_test(lammps_read_data bash ${CMAKE_CURRENT_SOURCE_DIR}/lammps_read_test.sh
   ${gs} ${LMP_EXECUTABLE})
 # Issue 5 case 1: forces, bulk virial and Σ; case 2: a damped 1000-step trajectory.

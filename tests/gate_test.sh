@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The README's example gate (validation/gate/gate.sh) with LAMMPS: the default scene's walled,
+# The example gate of src/check/README.md (validation/gate/gate.sh) with LAMMPS: the default scene's walled,
 # damped packing sheared 500 steps, six frames judged: it passes; one bulk force moved by 1e-6
 # fails naming the atom; a %g dump is "not judged" (2), not a disagreement; LAMMPS's own
 # write_data file is read (ids shuffled, no granshear comment) and its forces agree.

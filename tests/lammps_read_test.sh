@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The packing file contract (SPEC §2b): LAMMPS read_data takes granshear's data file with every
+# The packing file contract (MODEL.md §2b): LAMMPS read_data takes granshear's data file with every
 # atom, every velocity and, from the density column, granshear's mass to within 2 ulp.
 # usage: lammps_read_test.sh path/to/granshear LMP   (LMP: a path, or a launcher and a path)
 set -euo pipefail
@@ -8,7 +8,7 @@ if [ -x "$2" ]; then lmp=("$2"); else read -r -a lmp <<< "$2"; fi
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 # LAMMPS's mass ρ (4π/3) r³ from the density column is granshear's mass to within 2 ulp (the
-# README's figure): the default sizes and mass, and σ_large the double after 1.7 with m = 0.7 (2 ulp there).
+# figure of validation/lammps/README.md): the default sizes and mass, and σ_large the double after 1.7 with m = 0.7 (2 ulp there).
 for case in "1.4 1.0" "1.7000000000000002 0.7"; do
   read -r ratio mass <<< "$case"
   printf '[packing]\nN0 = 200\nseed = 3\n[interaction]\nsize_ratio = %s\nmass = %s\n' "$ratio" "$mass" \

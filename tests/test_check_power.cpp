@@ -2,7 +2,7 @@
 /// table says a wrong model is covered, a code with that mistake must be judged `disagree`; at
 /// a force-balanced packing, codes the forces cannot tell apart are `not judged`, never agreed.
 ///
-/// The other code here is SPEC §1's law written out once more, plainly, with the bug as a
+/// The other code here is MODEL.md §1's law written out once more, plainly, with the bug as a
 /// switch: it shares nothing with the engines or with WrongModels.cpp.
 
 #include "Support.hpp"

@@ -1,4 +1,4 @@
-/// LAMMPS data files read as LAMMPS's read_data reads them (SPEC §2b): the box from its bounds,
+/// LAMMPS data files read as LAMMPS's read_data reads them (MODEL.md §2b): the box from its bounds,
 /// ids in any order, optional velocities, foreign numberings of types; and every malformed or
 /// self-contradicting file refused with its file, line and field.
 
@@ -115,7 +115,7 @@ TEST(DataFile, AcceptsCrlfCommentsBlankLinesAndNoVelocities) {
 }
 
 TEST(DataFile, WalledWithoutTheCommentWhenBoundaryTypesArePresent) {
-    // h = −ylo = 1.5, L_y = yhi − h = 8: the SPEC §2b rule for files without granshear's line.
+    // h = −ylo = 1.5, L_y = yhi − h = 8: the MODEL.md §2b rule for files without granshear's line.
     const std::string text = "title\n\n3 atoms\n6 atom types\n0 10 xlo xhi\n-1.5 9.5 ylo yhi\n\n"
                              "Atoms\n\n1 3 1 1.9 5 -1 0\n2 1 1 1.9 5 4 0\n3 6 1.4 0.7 5 9 0\n";
     PackingInfo info;

@@ -112,7 +112,7 @@ TEST(Integrators, GlobalErrorHasTheExpectedOrderForSmoothMotion) {
     const State s0 = smoothSystem(*e);
     const double T = 5.0;
     // Velocity Verlet is second order without damping and first order with it (damping sees
-    // the half-step velocity, SPEC §3); RK4 is fourth order and Gear's six-value method fifth
+    // the half-step velocity, MODEL.md §3); RK4 is fourth order and Gear's six-value method fifth
     // order (with its exact start-up) either way.
     for (const OrderCase& c :
          {OrderCase{"velocity-verlet", 0.0, 1.8, 2.2, 0.04},

@@ -1,4 +1,4 @@
-// The pair law of SPEC §1 for isolated pairs, against the formulas written out here, on every
+// The pair law of MODEL.md §1 for isolated pairs, against the formulas written out here, on every
 // engine: F = (ε/σ_ij)(1 − r/σ_ij) − b v_n along r̂_ij for r < σ_ij, nothing beyond.
 
 #include "Support.hpp"
@@ -148,7 +148,7 @@ TYPED_TEST(PairLaw, BoundaryDisksIgnoreEachOtherAndFeelTheBulk) {
     EXPECT_NEAR(res.fy[2], -0.2, 1e-14);
     EXPECT_NEAR(res.topForceY, 0.2, 1e-14);     // the bulk pushes the top up
     EXPECT_NEAR(res.bottomForceY, -0.2, 1e-14); // and the bottom down
-    // Bulk–boundary pairs count half in the bulk virial (SPEC §4).
+    // Bulk–boundary pairs count half in the bulk virial (MODEL.md §4).
     EXPECT_NEAR(res.virialBulk.yy, 0.5 * res.virialAll.yy, 1e-15);
 }
 

@@ -1,4 +1,4 @@
-// Preparation of packings (SPEC §2): seeded random placement and the two minimisers, on every
+// Preparation of packings (MODEL.md §2): seeded random placement and the two minimisers, on every
 // engine. A jammed packing is a local energy minimum; CG and FIRE must both find it again after
 // a small kick, and the same seed must give the same packing bit for bit.
 

@@ -63,7 +63,7 @@ TEST(RunPlan, TheTimeStepBoundNeverOverflowsToZero) {
     Interaction stiff;
     stiff.epsilon = 1e308; // ω² overflows
     EXPECT_GT(stableTimeStep(stiff, 0.5, 1e-10), 0.0);
-    EXPECT_NEAR(stableTimeStep(Interaction{}, 1.0, 1.0), 0.5411, 1e-4); // SPEC §3
+    EXPECT_NEAR(stableTimeStep(Interaction{}, 1.0, 1.0), 0.5411, 1e-4); // MODEL.md §3
 }
 
 TEST(RunPlan, TheStatedTimeStepBoundIsTheBoundApplied) {

@@ -1,4 +1,4 @@
-// Scene files, packing files and preparation (SPEC §2, §2b): defaults, refusals that name the
+// Scene files, packing files and preparation (MODEL.md §2, §2b): defaults, refusals that name the
 // key and its range, bit-exact round trips, and the split of the quench box into walls.
 
 #include "Support.hpp"

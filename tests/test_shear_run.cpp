@@ -1,4 +1,4 @@
-// Shear runs (SPEC §3–4): the bulk stress formula, stress bins, the linear-profile constraint,
+// Shear runs (MODEL.md §3–4): the bulk stress formula, stress bins, the linear-profile constraint,
 // the energy budget work = dissipation + ΔE, and a whole run writing its directory.
 
 #include "Support.hpp"
@@ -168,7 +168,7 @@ TEST(ShearRun, RefusesAnUnstableTimeStepBeforeWritingAnything) {
     const fs::path dir = fs::temp_directory_path() / "granshear_unstable";
     fs::remove_all(dir);
     const Scene sc = parseScene("[interaction]\ndamping = 10\n[run]\ndt = 0.05\n", "t");
-    EXPECT_NEAR(stableTimeStep(sc.interaction, 1.0, 1.0), 0.0167, 2e-4); // SPEC §3: b = 10
+    EXPECT_NEAR(stableTimeStep(sc.interaction, 1.0, 1.0), 0.0167, 2e-4); // MODEL.md §3: b = 10
     try {
         runScene(sc, smallPacking(), dir.string());
         ADD_FAILURE() << "ran with an unstable dt";
@@ -276,7 +276,7 @@ TEST(BlockAverage, TheRunningAccumulatorSurvivesACheckpoint) {
 }
 
 TEST(ShearRun, ConstantForceRunsAreStoppedFlowingOrUndecided) {
-    // SPEC §5's criterion with a 100 τ window: far below the yield stress the top creeps to
+    // MODEL.md §5's criterion with a 100 τ window: far below the yield stress the top creeps to
     // rest; far above it flows past flow_strain; a run shorter than the window stays undecided.
     struct Case {
         double stress, time;

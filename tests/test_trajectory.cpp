@@ -1,4 +1,4 @@
-// Trajectories of velocity Verlet (SPEC §3) on every engine: energy conservation of order dt²
+// Trajectories of velocity Verlet (MODEL.md §3) on every engine: energy conservation of order dt²
 // for smooth undamped motion, time reversibility, momentum conservation, the rigid top
 // boundary at constant velocity or force, and the two engines following the same trajectory.
 

@@ -44,7 +44,7 @@ int runForcesCommand(const ForcesCommand& c) {
     engine->prepare(s, sc.interaction);
     Result r;
     engine->evaluate(s, Request::all(), r);
-    // SPEC §4's Σ: the virial part always; the kinetic part, about the stress bins' mean
+    // MODEL.md §4's Σ: the virial part always; the kinetic part, about the stress bins' mean
     // velocities, only when the file gives velocities.
     const double volume = s.box.Lx * s.box.Ly;
     const StressBins bins(s.box.Ly, sc.run.binWidth);

@@ -70,7 +70,7 @@ void writePacking(const std::string& path, const PreparedPacking& p, const char*
 /// The scene file at `path`, or the embedded default scene when it is empty.
 Scene sceneFrom(const std::string& path);
 
-/// Types → roles from --role assignments (SPEC §2b's numbering when none are given).
+/// Types → roles from --role assignments (MODEL.md §2b's numbering when none are given).
 TypeRoles rolesFrom(const std::vector<std::string>& assignments);
 
 } // namespace granshear

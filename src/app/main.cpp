@@ -156,7 +156,7 @@ int main(int argc, char** argv) {
 
     std::vector<std::string> roles;
     const char* roleHelp = "map a role to atom types, e.g. bulk=1,2 (repeat for bottom, top; "
-                           "default SPEC 2b: bulk=1,2 bottom=3,4 top=5,6)";
+                           "default MODEL.md §2b: bulk=1,2 bottom=3,4 top=5,6)";
     runCmd->add_option("--role", roles, roleHelp);
 
     ForcesCommand forces;

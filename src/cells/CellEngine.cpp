@@ -210,7 +210,7 @@ CellEngine::Tallies CellEngine::block(std::size_t b, const State& s, Result& out
                 t.wAll.yx += share * dy * Fx;
                 t.wAll.yy += share * dy * Fy;
                 double w = share;
-                if constexpr (Walled) // SPEC §4: bulk–boundary pairs count half
+                if constexpr (Walled) // MODEL.md §4: bulk–boundary pairs count half
                     w = role[i] == Role::Bulk && role[j] == Role::Bulk ? share : 0.5 * share;
                 t.wBulk.xx += w * dx * Fx;
                 t.wBulk.xy += w * dx * Fy;

@@ -3,7 +3,7 @@
 /// The physics of one pair, written once for the fast engine (HOOMD-style evaluator).
 /// The neighbour loop in CellEngine.cpp owns traversal, images and tallies; this owns the law.
 ///
-/// SPEC §1, for r < σ_ij, force on i along r̂_ij = (r_i − r_j)/r:
+/// MODEL.md §1, for r < σ_ij, force on i along r̂_ij = (r_i − r_j)/r:
 ///   f(r, v_n) = (ε/σ_ij)(1 − r/σ_ij) − b v_n,   v_n = (v_i − v_j)·r̂_ij,
 ///   V(r)      = (ε/2)(1 − r/σ_ij)².
 

@@ -14,7 +14,7 @@
 /// | force       | fx, fy of each disk (bulk disks when walled) | F              | 1e-10  |
 /// | energy      | energy (Σ_pairs (ε/2)(1 − r/σ)²)             | F d √P         | 1e-10  |
 /// | virial      | virial_ab = Σ_pairs r_a F_b (all pairs)      | F d √P         | 1e-10  |
-/// | bulk_virial | bulk_virial_ab (SPEC §4: bulk–boundary half) | F d √P         | 1e-10  |
+/// | bulk_virial | bulk_virial_ab (MODEL.md §4: bulk–boundary half) | F d √P         | 1e-10  |
 /// | wall_force  | top_force_x/y, bottom_force_x/y (from bulk)  | F √P           | 1e-10  |
 ///
 /// The √P grows the scale with the round-off of a sum over P pairs; 1e-10 leaves five digits of

@@ -5,7 +5,7 @@
 /// - A LAMMPS custom dump, one frame or many: columns `id type`, `x y` (or `xu yu`, `xs ys`),
 ///   `radius` (or `diameter`), the velocities `vx vy` the forces were computed with (required in
 ///   damped scenes), and optionally `fx fy` and `mass`. The box and its boundary flags come from
-///   each frame (`pp ff pp`: walled, read by SPEC §2b's rule).
+///   each frame (`pp ff pp`: walled, read by MODEL.md §2b's rule).
 /// - Or a LAMMPS data file (one frame), with the forces in a CSV file `id,fx,fy`.
 /// - A forces CSV with a `step` column (`step,id,fx,fy`) holds several frames: a dump's frames
 ///   (without their own fx fy) take their rows by step; a data file takes the file's one step.

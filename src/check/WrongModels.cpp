@@ -35,7 +35,7 @@ struct Answer {
     double force() const { return spring + dashpot; }
 };
 
-/// SPEC §1's law at separation r < σ with spring constant ×kScale; zero force at r = 0.
+/// MODEL.md §1's law at separation r < σ with spring constant ×kScale; zero force at r = 0.
 Answer law(double r, double sigma, double kScale, const Interaction& in, double vn) {
     Answer a;
     const double overlap = 1.0 - r / sigma;

@@ -5,7 +5,7 @@
 /// same frames, the change it makes to each compared quantity says whether the comparison, at
 /// its tolerances, would have caught a code with exactly that mistake.
 ///
-/// The model (SPEC §1): force on i from j along r̂_ij, for r < σ_ij,
+/// The model (MODEL.md §1): force on i from j along r̂_ij, for r < σ_ij,
 ///   F = (ε/σ_ij)(1 − r/σ_ij) − b v_n = k_ij (σ_ij − r) − b v_n,  k_ij = ε/σ_ij²,
 ///   V = (ε/2)(1 − r/σ_ij)²,  v_n = (v_i − v_j)·r̂_ij,
 /// boundary–boundary pairs excluded, bulk–boundary pairs counted half in the bulk virial.

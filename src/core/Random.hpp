@@ -1,7 +1,7 @@
 #pragma once
 /// \file Random.hpp
 /// Seeded random numbers that are identical on every platform and standard library.
-/// std::uniform_real_distribution is implementation-defined (SPEC §2), so the conversion
+/// std::uniform_real_distribution is implementation-defined (MODEL.md §2), so the conversion
 /// from bits to doubles is written here: xoshiro256** seeded through splitmix64.
 
 #include <cstdint>

@@ -2,7 +2,7 @@
 /// \file State.hpp
 /// The simulated system: a 2D box and the disks in it, stored as structure-of-arrays.
 ///
-/// Units (SPEC §1): small diameter σ = 1, energy ε = 1, mass m = 1, time σ√(m/ε).
+/// Units (MODEL.md §1): small diameter σ = 1, energy ε = 1, mass m = 1, time σ√(m/ε).
 
 #include <cmath>
 #include <cstddef>
@@ -12,7 +12,7 @@
 namespace granshear {
 
 /// What a disk does in a scene. Bulk disks obey Newton's equations; boundary disks form the
-/// rough walls of a sheared scene and never interact with each other (SPEC §2).
+/// rough walls of a sheared scene and never interact with each other (MODEL.md §2).
 enum class Role : std::uint8_t { Bulk = 0, Bottom = 1, Top = 2 };
 
 /// Rectangular box [0, Lx) × [0, Ly). x is always periodic; y is periodic or open
@@ -23,7 +23,7 @@ struct Box {
     bool periodicY = true;
 };
 
-/// Interaction parameters of the pair law (SPEC §1):
+/// Interaction parameters of the pair law (MODEL.md §1):
 /// F_ij = [(ε/σ_ij)(1 − r/σ_ij) − b (v_i − v_j)·r̂_ij] r̂_ij for r < σ_ij.
 struct Interaction {
     double epsilon = 1.0;    ///< energy scale ε

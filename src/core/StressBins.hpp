@@ -1,6 +1,6 @@
 #pragma once
 /// \file StressBins.hpp
-/// The horizontal bins of the bulk (SPEC §4, width w = bin_width), in the layer below both of
+/// The horizontal bins of the bulk (MODEL.md §4, width w = bin_width), in the layer below both of
 /// their users: the stress (velocities relative to a bin's mean) and the linear-profile
 /// constraint (a bin's mean v_x set to the linear profile).
 

@@ -5,7 +5,8 @@
 /// Sign conventions used everywhere:
 ///  - r_ij = r_i − r_j (minimum image), F_ij is the force on i from j (on j: −F_ij).
 ///  - Virial tensor W_ab = Σ_pairs (r_ij)_a (F_ij)_b, so that the static pressure tensor is
-///    W/V and the paper's shear stress is −(W_xy)/V (SPEC §4, LAMMPS's S_ab = −m v_a v_b − W_ab).
+///    W/V and the paper's shear stress is −(W_xy)/V (MODEL.md §4; in LAMMPS's terms
+///    S_ab = −m v_a v_b − W_ab).
 
 #include "core/State.hpp"
 
@@ -52,7 +53,7 @@ struct Result {
     std::vector<double> fx, fy;   ///< total pair force on each disk (conservative + damping)
     double potentialEnergy = 0.0; ///< Σ_pairs (ε/2)(1 − r/σ_ij)²
     Tensor2 virialAll;            ///< every interacting pair counted once
-    /// SPEC §4's bulk virial: bulk–bulk pairs once, bulk–boundary pairs half; equal to
+    /// MODEL.md §4's bulk virial: bulk–bulk pairs once, bulk–boundary pairs half; equal to
     /// virialAll in a scene without boundary disks.
     Tensor2 virialBulk;
     double topForceX = 0.0, topForceY = 0.0;       ///< force on the top boundary from the bulk
@@ -86,7 +87,7 @@ struct EngineOptions {
 /// roles, interaction) and must be called again whenever any of those change; evaluate() may
 /// then be called with any positions and velocities of the same disks.
 ///
-/// Pair rules (SPEC §1–2): a pair interacts only when r_ij < σ_ij; pairs of two boundary disks
+/// Pair rules (MODEL.md §1–2): a pair interacts only when r_ij < σ_ij; pairs of two boundary disks
 /// never interact. At r_ij = 0 the direction r̂_ij is undefined: both engines then give the
 /// pair zero force (the only choice invariant under rotation, reflection and exchange of the
 /// two disks; so it adds nothing to maxPairForce) while still counting its energy ε/2 and its

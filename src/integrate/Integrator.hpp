@@ -1,7 +1,7 @@
 #pragma once
 /// \file Integrator.hpp
 /// One interface for every time integrator, each usable with any engine. Velocity Verlet is the
-/// integrator of record (SPEC §3); the others exist for the work–precision study (issue 4).
+/// integrator of record (MODEL.md §3); the others exist for the work–precision study (issue 4).
 ///
 /// Boundary disks are kinematic in every integrator: the bottom stays fixed and the top moves
 /// at the drive's velocity. The force-driven top (a dynamic rigid body) is velocity Verlet's

@@ -1,6 +1,6 @@
 #pragma once
 /// \file VelocityVerlet.hpp
-/// Velocity Verlet with LAMMPS fix nve semantics (SPEC §3): half kick, drift, forces
+/// Velocity Verlet with LAMMPS fix nve semantics (MODEL.md §3): half kick, drift, forces
 /// (velocity-dependent damping sees the half-step velocities), half kick.
 ///
 /// Walled scenes: bottom boundary disks stay fixed with zero velocity; the top boundary moves
@@ -15,7 +15,7 @@
 
 namespace granshear {
 
-/// Energy bookkeeping of a run (SPEC: work = dissipation + ΔE): with E = K_bulk + U,
+/// Energy bookkeeping of a run (MODEL.md §3: work = dissipation + ΔE): with E = K_bulk + U,
 /// dE/dt = P_damp − U F_top,x, so the top boundary does work W = −∫ U F_top,x dt on the bulk
 /// and damping removes D = −∫ P_damp dt ≥ 0. Both by the trapezoid rule over each step.
 /// A velocity constraint (the linear profile) also does work: the change of bulk kinetic

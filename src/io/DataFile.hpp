@@ -1,6 +1,6 @@
 #pragma once
 /// \file DataFile.hpp
-/// Packings as LAMMPS data files (SPEC §2b), readable by LAMMPS read_data and OVITO.
+/// Packings as LAMMPS data files (MODEL.md §2b), readable by LAMMPS read_data and OVITO.
 ///
 /// atom_style sphere: `Atoms # sphere` lines `id type diameter density x y z ix iy iz`,
 /// `Velocities` lines `id vx vy vz wx wy wz`; 17 significant digits so a file round-trips bit
@@ -47,7 +47,7 @@ struct PackingFile {
     bool hasVelocities = false;   ///< the file has a Velocities section (else all are 0)
 };
 
-/// SPEC §2b's reading of a LAMMPS box: x periodic over [xlo, xhi); a periodic y over
+/// MODEL.md §2b's reading of a LAMMPS box: x periodic over [xlo, xhi); a periodic y over
 /// [ylo, yhi); a walled y has its bulk over [0, L_y) with h = −ylo (ylo < 0 required) and
 /// L_y = yhi − h. Positions are stored relative to (xlo, ylo) in periodic directions.
 struct BoxBounds {

@@ -14,7 +14,7 @@
 namespace granshear {
 
 /// Columns of the frames granshear writes: `id type x y z vx vy radius ix iy` (types as in data
-/// files, SPEC §2b; positions wrapped into the box with image flags, so sheared positions
+/// files, MODEL.md §2b; positions wrapped into the box with image flags, so sheared positions
 /// unwrap as x + ix·L_x, in OVITO too), at full precision. Walled frames have y bounds
 /// [−h, L_y + h) and flags `pp ff pp`.
 std::string formatDumpFrame(const State& state, long step, double h);

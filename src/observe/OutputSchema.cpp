@@ -12,7 +12,7 @@ const std::vector<OutputField>& outputSchema() {
         {"timeseries.csv", "top_x", "σ", "mean unwrapped x of the top boundary's disks"},
         {"timeseries.csv", "top_vx", "σ/τ", "x velocity of the top boundary"},
         {"timeseries.csv", "sigma", "ε/σ²",
-         "bulk shear stress Σ = −(Σ_i m δv_x δv_y + W_xy)/(L_x L_y) (SPEC §4)"},
+         "bulk shear stress Σ = −(Σ_i m δv_x δv_y + W_xy)/(L_x L_y) (MODEL.md §4)"},
         {"timeseries.csv", "sigma_yx", "ε/σ²",
          "the same with W_yx: equal to sigma to round-off in every row, because central pair "
          "forces make W symmetric (a check, not a second measurement)"},
@@ -35,7 +35,8 @@ const std::vector<OutputField>& outputSchema() {
          "−(Σ_{i∈bin} m δv_x δv_y + W_i,xy)/(L_x w): the bin's share of Σ"},
         // One frame every dump_every steps and at step 0; LAMMPS custom dump.
         {"dump.lammpstrj", "id", "—", "atom id (as in the packing file)"},
-        {"dump.lammpstrj", "type", "—", "1/2 bulk, 3/4 bottom, 5/6 top (small/large; SPEC §2b)"},
+        {"dump.lammpstrj", "type", "—",
+         "1/2 bulk, 3/4 bottom, 5/6 top (small/large; MODEL.md §2b)"},
         {"dump.lammpstrj", "x", "σ", "position, wrapped into [0, L_x)"},
         {"dump.lammpstrj", "y", "σ", "position (walled: in [−h, L_y + h))"},
         {"dump.lammpstrj", "z", "σ", "0 (2D)"},

@@ -38,7 +38,7 @@ PackingDiagnostics diagnosePacking(Engine& engine, State& state, double epsilon)
     std::vector<std::size_t> partner(first[n]), next(first.begin(), first.end() - 1);
     for (const auto& [i, j] : r.contactList) partner[next[i]++] = j, partner[next[j]++] = i;
 
-    // Rattlers (SPEC §2): a bulk disk with fewer than 3 contacts is removed, which takes a
+    // Rattlers (MODEL.md §2): a bulk disk with fewer than 3 contacts is removed, which takes a
     // contact from each partner, which may make it one in turn; repeated until none is left.
     // Boundary disks are held in place, so never rattlers, and their contacts count.
     std::vector<int> z(n);

@@ -1,6 +1,6 @@
 #pragma once
 /// \file PackingDiagnostics.hpp
-/// What the quench reports about a packing (SPEC §2): energy, max force, pressure, mean
+/// What the quench reports about a packing (MODEL.md §2): energy, max force, pressure, mean
 /// contact number without rattlers, rattler count, and whether it is jammed at all.
 
 #include "engine/Engine.hpp"
@@ -10,9 +10,9 @@ namespace granshear {
 struct PackingDiagnostics {
     double energy = 0.0;   ///< potential energy U
     double maxForce = 0.0; ///< max over bulk disks of |F_i|
-    /// Static pressure P = (W_xx + W_yy)/(2 Lx Ly) from the bulk virial (SPEC §4 counting).
+    /// Static pressure P = (W_xx + W_yy)/(2 Lx Ly) from the bulk virial (MODEL.md §4 counting).
     double pressure = 0.0;
-    /// Rattlers (SPEC §2): bulk disks with fewer than 3 contacts, removed repeatedly until none
+    /// Rattlers (MODEL.md §2): bulk disks with fewer than 3 contacts, removed repeatedly until none
     /// is left (removing one takes a contact from its partners). Boundary disks are held in
     /// place: never rattlers, and contacts with them count.
     long rattlers = 0;

@@ -1,6 +1,6 @@
 #pragma once
 /// \file RunSampler.hpp
-/// What a shear run measures at each sample (SPEC §4): the stresses of the current state, a row
+/// What a shear run measures at each sample (MODEL.md §4): the stresses of the current state, a row
 /// of timeseries.csv (streamed to disk), and — from strain average_from on — the running means
 /// of Σ, σ_yx, the pressure and both wall stresses, and the stress profiles. Nothing in it
 /// grows with the run.

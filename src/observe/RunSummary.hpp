@@ -1,7 +1,7 @@
 #pragma once
 /// \file RunSummary.hpp
 /// What summary.json says of a run's averages: each mean with its block-averaged error and
-/// sample count (absent, never 0 ± 0, without samples), and SPEC §5's momentum balance — in
+/// sample count (absent, never 0 ± 0, without samples), and MODEL.md §5's momentum balance — in
 /// steady shear the top and bottom wall stresses agree with each other and with the bulk Σ.
 
 #include "observe/BlockAverage.hpp"

@@ -1,6 +1,6 @@
 #pragma once
 /// \file Stress.hpp
-/// The bulk stress of SPEC §4 and the wall stresses, from one evaluation with the virial.
+/// The bulk stress of MODEL.md §4 and the wall stresses, from one evaluation with the virial.
 ///
 /// Σ = −(1/(L_x L_y)) [ Σ_i m δv_x,i δv_y,i + W_xy ], i over bulk disks, δv_i the velocity minus
 /// its stress bin's mean, W the bulk virial (bulk–boundary pairs count half). Σ > 0 when the top
@@ -15,7 +15,7 @@
 namespace granshear {
 
 struct StressSample {
-    double sigma = 0.0;      ///< bulk shear stress Σ (SPEC §4)
+    double sigma = 0.0;      ///< bulk shear stress Σ (MODEL.md §4)
     double sigmaYX = 0.0;    ///< the same with W_yx (must equal Σ)
     double pressure = 0.0;   ///< (K_xx + K_yy + W_xx + W_yy)/(2 L_x L_y), profile-subtracted K
     double topWall = 0.0;    ///< −F_x(top from bulk)/L_x

@@ -1,8 +1,9 @@
 #pragma once
 /// \file Preparation.hpp
-/// The paper's preparation (SPEC §2): random placement in the quench box L × (L + 2h), periodic,
-/// a quench to the nearest energy minimum, then the split into bottom boundary (y < 0), bulk and
-/// top boundary (y > L) with y no longer periodic. Periodic-only scenes quench an L × L box of N0.
+/// The paper's preparation (MODEL.md §2): random placement in the quench box L × (L + 2h),
+/// periodic, a quench to the nearest energy minimum, then the split into bottom boundary (y < 0),
+/// bulk and top boundary (y > L) with y no longer periodic. Periodic-only scenes quench an L × L
+/// box of N0.
 
 #include "observe/PackingDiagnostics.hpp"
 #include "quench/Minimizer.hpp"

@@ -12,7 +12,7 @@
 
 namespace granshear {
 
-/// Largest stable dt of velocity Verlet for the stiffest collective mode (SPEC §3):
+/// Largest stable dt of velocity Verlet for the stiffest collective mode (MODEL.md §3):
 /// dt < 2/(γ + √(γ² + ω²)), ω² = 2 z k_max/m_min, γ = z b/m_min, z = 6.
 double stableTimeStep(const Interaction& interaction, double smallestDiameter, double smallestMass);
 

@@ -1,14 +1,13 @@
 #pragma once
 /// \file ShearRun.hpp
-/// One run of a scene: shear a prepared packing (SPEC §3), sample the stresses (SPEC §4) and
-/// write the run directory: scene.toml (as run, defaults filled in), packing.data,
-/// final.data, timeseries.csv, profiles.csv, summary.json, and dump.lammpstrj when asked.
-/// timeseries.csv and dump.lammpstrj are streamed (appended as the run goes, synced at each
-/// checkpoint, cut back to the checkpoint's length on resume); every other file appears whole
-/// or not at all. Checkpoints (checkpoint.txt) are written every
-/// run.checkpoint_every steps, every run.checkpoint_minutes of wall clock and on
-/// SIGINT/SIGTERM/SIGHUP (core/Interrupt.hpp); resuming from one continues the time
-/// series bit for bit as if the run had never stopped.
+/// One run of a scene: shear a prepared packing (MODEL.md §3), sample the stresses (MODEL.md §4)
+/// and write the run directory: scene.toml (as run, defaults filled in), packing.data, final.data,
+/// timeseries.csv, profiles.csv, summary.json, and dump.lammpstrj when asked. timeseries.csv and
+/// dump.lammpstrj are streamed (appended as the run goes, synced at each checkpoint, cut back to
+/// the checkpoint's length on resume); every other file appears whole or not at all. Checkpoints
+/// (checkpoint.txt) are written every run.checkpoint_every steps, every run.checkpoint_minutes of
+/// wall clock and on SIGINT/SIGTERM/SIGHUP (core/Interrupt.hpp); resuming from one continues the
+/// time series bit for bit as if the run had never stopped.
 
 #include "protocols/Preparation.hpp"
 #include "protocols/RunPlan.hpp"

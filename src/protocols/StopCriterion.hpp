@@ -1,6 +1,6 @@
 #pragma once
 /// \file StopCriterion.hpp
-/// SPEC §5's stop criterion of constant-force runs, judged at every sample: the run has
+/// MODEL.md §5's stop criterion of constant-force runs, judged at every sample: the run has
 /// *stopped* when its strain advanced less than stopStrain since the latest sample at least
 /// stopWindow earlier; it *flows* once |strain| reaches flowStrain; otherwise it is undecided.
 /// Only the samples of the last window are kept, so memory does not grow with the run.

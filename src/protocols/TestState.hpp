@@ -10,7 +10,7 @@
 /// forces, and refused if any force-law model would go uncaught on it.
 ///
 /// Masses and the half-step rebuild show only in a frame after a step, and roles only through
-/// the wall forces: those need the other code's own step (README, "States that discriminate").
+/// the wall forces: those need the other code's own step (src/check/README.md).
 
 #include "check/Check.hpp"
 #include "protocols/Preparation.hpp"

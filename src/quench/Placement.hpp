@@ -1,6 +1,6 @@
 #pragma once
 /// \file Placement.hpp
-/// Random placement of a 50:50 bidisperse packing (SPEC §1–2), before the quench.
+/// Random placement of a 50:50 bidisperse packing (MODEL.md §1–2), before the quench.
 
 #include "core/State.hpp"
 

@@ -36,7 +36,7 @@ struct ShearSpec {
     double rate = 1e-3;         ///< u/L_y (1/τ), mode velocity
     double stress = 4e-4;       ///< Σ = F0/L_x (ε/σ²), mode force
     bool linearProfile = false; ///< enforce ⟨v_x⟩(y) = u y/L_y each step (overshoot study)
-    /// Stop criterion of mode force (SPEC §5), checked at every sample: the run has stopped
+    /// Stop criterion of mode force (MODEL.md §5), checked at every sample: the run has stopped
     /// when its strain advanced less than stopStrain over the last stopWindow (τ); it flows
     /// when |strain| reaches flowStrain; otherwise it is undecided when [run] time ends.
     double stopWindow = 1000.0;

@@ -201,10 +201,10 @@ std::vector<SceneKey> makeSchema() {
     k.push_back(real("shear", "stress", at(S, &ShearSpec::stress), "ε/σ²", {-inf, inf, true, true},
                      "applied Σ = F0/L_x (force mode; starts at rest)"));
     k.push_back(boolean("shear", "linear_profile", at(S, &ShearSpec::linearProfile),
-                        "enforce ⟨v_x⟩(y) = u y/L_y each step (SPEC §3)"));
+                        "enforce ⟨v_x⟩(y) = u y/L_y each step (MODEL.md §3)"));
     k.push_back(real("shear", "stop_window", at(S, &ShearSpec::stopWindow), "τ", positive,
                      "mode force: *stopped* when the strain advanced less than `stop_strain` "
-                     "over the last `stop_window` (SPEC §5)"));
+                     "over the last `stop_window` (MODEL.md §5)"));
     k.push_back(real("shear", "stop_strain", at(S, &ShearSpec::stopStrain), "", positive,
                      "mode force: see `stop_window`"));
     k.push_back(real("shear", "flow_strain", at(S, &ShearSpec::flowStrain), "", positive,
@@ -225,7 +225,7 @@ std::vector<SceneKey> makeSchema() {
         k.push_back(std::move(time));
     }
     k.push_back(real("run", "dt", at(R, &RunSpec::dt), "τ", {0.0, 10.0, true, false},
-                     "time step; above the stability bound of SPEC §3 it is refused"));
+                     "time step; above the stability bound of MODEL.md §3 it is refused"));
     k.push_back(integer("run", "sample_every", at(R, &RunSpec::sampleEvery), "steps", 1, 1000000000,
                         "steps between samples (and the last step)"));
     k.push_back(
@@ -233,7 +233,7 @@ std::vector<SceneKey> makeSchema() {
              "samples from this strain on (along the drive: −strain under a negative stress) "
              "enter the means and profiles"));
     k.push_back(real("run", "bin_width", at(R, &RunSpec::binWidth), "σ", {0.0, 1e6, true, false},
-                     "stress-bin width w (SPEC §4)"));
+                     "stress-bin width w (MODEL.md §4)"));
     k.push_back(
         text("run", "engine", at(R, &RunSpec::engine), {"cells", "reference"}, "force engine"));
     k.push_back(real("run", "skin", at(R, &RunSpec::skin), "σ", {0.0, 100.0, true, false},

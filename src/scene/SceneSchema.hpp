@@ -3,9 +3,10 @@
 /// Every scene key, declared once: its table and name, the Scene member it sets, type, unit,
 /// allowed range or choices, meaning, and whether it changes the numbers a run produces. The
 /// default of a key is read from Scene's default member initialisers, never written here.
-/// parseScene, sceneToToml (and so `scene --default`), `scene --schema`, the README's
-/// "Scene keys" table (validation/schema/readme_tables.py) and the paper study's scene writer
-/// are all produced from this one table: a new key is one entry in sceneSchema().
+/// parseScene, sceneToToml (and so `scene --default`), `scene --schema`, the
+/// "Scene keys" table of src/scene/README.md (validation/schema/readme_tables.py) and the paper
+/// study's scene writer are all produced from this one table: a new key is one entry in
+/// sceneSchema().
 
 #include "scene/Scene.hpp"
 
@@ -26,7 +27,7 @@ struct SceneKey {
     const char* name = "";    ///< the TOML key
     Type type = Type::Real;   ///< TOML type (a Real also accepts an integer literal)
     const char* unit = "";    ///< in the paper's reduced units; "" when dimensionless
-    const char* meaning = ""; ///< one line, for the README and `scene --schema`
+    const char* meaning = ""; ///< one line, for src/scene/README.md and `scene --schema`
     /// False for keys that only change what is shown or saved, never the numbers a run
     /// produces: progress, checkpoint_every, checkpoint_minutes, dump_every (a resumed run is
     /// bit-identical), allow_unstable_dt (it lets a refused run happen; it changes no step of it)
@@ -47,12 +48,12 @@ struct SceneKey {
     std::function<bool(const Scene&)> isSet;
     const char* unsetText = ""; ///< what an unset key means, e.g. "none: prepare a packing"
 
-    /// The allowed values as the refusals, `scene --schema` and the README state them:
+    /// The allowed values as the refusals, `scene --schema` and src/scene/README.md state them:
     /// "(0, 2]", "[0, inf)", "integers in [2, 100000000]", "\"cg\", \"fire\"", "true or false".
     std::string allowedText() const;
 };
 
-/// The schema, in declaration order (the order `scene` prints and the README lists).
+/// The schema, in declaration order (the order `scene` prints and src/scene/README.md lists).
 const std::vector<SceneKey>& sceneSchema();
 
 /// The tables in order: packing, interaction, shear, run.

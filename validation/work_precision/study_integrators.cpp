@@ -5,7 +5,7 @@
 //    wall-clock time the run took. Writes work_precision.csv.
 // 2. Stability: for stiff and extreme cases, the largest dt (on a ladder of factor 2^(1/4))
 //    at which each integrator keeps the run finite and its energy from growing, beside the
-//    bound of SPEC §3 the run-time check uses. Writes stability.csv and stability.md.
+//    bound of MODEL.md §3 the run-time check uses. Writes stability.csv and stability.md.
 //
 // usage: study_integrators OUTPUT_DIR
 
@@ -196,9 +196,8 @@ int main(int argc, char** argv) {
     std::FILE* st = create(out + "/stability.csv");
     std::FILE* md = create(out + "/stability.md");
     std::fprintf(st, "case,integrator,largest_stable_dt,spec_bound\n");
-    std::fprintf(
-        md,
-        "| case | SPEC §3 bound | velocity-verlet | rk4 | gear5 |\n|---|---:|---:|---:|---:|\n");
+    std::fprintf(md, "| case | MODEL.md §3 bound | velocity-verlet | rk4 | gear5 |\n"
+                     "|---|---:|---:|---:|---:|\n");
     for (StabilityCase c : sc) {
         if (c.name.rfind("fast approach", 0) == 0) c.state.vx = {5.0, -5.0};
         const double bound = stableTimeStep(c.in, c.dMin, 1.0);
