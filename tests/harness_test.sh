@@ -17,6 +17,8 @@ fake="$src/tests/fake_lmp"
 speed="$src/validation/lammps/speed.py"
 speed_slice="--sizes 1024 --cases periodic --orders spatial --temps cold --threads 1 --repeats 1 --triad none"
 rm -rf "$work" && mkdir -p "$work"
+# The commands import the granshear package: build/python beside the granshear program.
+export PYTHONPATH="$(cd "$(dirname "$gs")" && pwd)/python${PYTHONPATH:+:$PYTHONPATH}"
 fail() { echo "FAIL ($mode): $*" >&2; [ -f "$work/out" ] && sed 's/^/  > /' "$work/out" >&2; exit 1; }
 expect() {  # expect STATUS: the last command's status
   [ "$rc" = "$1" ] || fail "exit status $rc, expected $1"
@@ -107,16 +109,16 @@ case "$mode" in
 periodic/1024/shuffled/hot/granshear2t" ] || fail "speed.py --list: not the two rows asked for"
     [ -e "$work/sp" ] && fail "speed.py --list wrote WORKDIR"
     # finish(): a row without a tolerance is info, never a pass; nothing compared is a crash.
-    cd "$src/validation/lammps" || fail "no validation/lammps"
-    GRANSHEAR_LAMMPS_TABLE="$work/t.jsonl" "$py" -c 'from lammps_common import finish
+    cd "$work" || fail "no $work"
+    GRANSHEAR_LAMMPS_TABLE="$work/t.jsonl" "$py" -c 'from granshear.lammps.compare import finish
 finish("x", [("a", "q", 1e-16, 1e-10, True), ("a", "figure", 3.0, None, True), ("a", "first", None, None, True)])' > "$work/out" 2>&1
     rc=$?; expect 0
     has "1 passed, 0 failed, 2 info"
     grep -c '"result": "info"' "$work/t.jsonl" | grep -qx 2 || fail "table.jsonl rows not marked info"
-    "$py" -c 'from lammps_common import finish
+    "$py" -c 'from granshear.lammps.compare import finish
 finish("x", [("a", "figure", 3.0, None, True)])' > "$work/out" 2>&1; rc=$?; expect 3
     has "nothing was compared"
-    "$py" -c 'from lammps_common import finish
+    "$py" -c 'from granshear.lammps.compare import finish
 finish("x", [("a", "q", 1.0, 1e-10, False), ("a", "figure", 3.0, None, True)])' > "$work/out" 2>&1; rc=$?; expect 1
     has "0 passed, 1 failed, 1 info"
     ;;

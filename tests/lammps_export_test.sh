@@ -6,6 +6,8 @@
 set -euo pipefail
 gs=$1 src=$3
 if [ -x "$2" ]; then lmp=("$2"); else read -r -a lmp <<< "$2"; fi
+# to_lammps.py imports the granshear package: build/python beside the granshear program.
+export PYTHONPATH="$(cd "$(dirname "$gs")" && pwd)/python${PYTHONPATH:+:$PYTHONPATH}"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }

@@ -11,6 +11,8 @@ import sys
 import tempfile
 import time
 
+from granshear.scenes import write_scene
+
 
 def main():
     p = argparse.ArgumentParser(
@@ -37,10 +39,8 @@ def main():
     for strain in strains:
         d = os.path.join(base, f"strain{strain:g}")
         scene = os.path.join(base, f"strain{strain:g}.toml")
-        open(scene, "w").write(
-            f"[run]\nstrain = {strain!r}\nsample_every = 1\n"
-            f"checkpoint_every = {a.checkpoint_every}\nprogress = false\n"
-        )
+        run = dict(strain=strain, sample_every=1, checkpoint_every=a.checkpoint_every)
+        write_scene(scene, {"run": dict(run, progress=False)})
         t0 = time.time()
         proc = subprocess.Popen(
             [a.granshear, "run", scene, "--overwrite", "-o", d], stdout=subprocess.DEVNULL

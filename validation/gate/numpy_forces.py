@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""A user's own force code, gated on granshear (README "Quick start"): SPEC §1's law in 40 lines
+"""A user's own force code, gated on granshear (README "Quick start"): MODEL.md §1's law in 40 lines
 of numpy, O(N²). With --bug (or bug=True) the small-large spring constant is the geometric mean
 of the like pairs', the mistake of a LAMMPS input without `pair_coeff 1 2`.
 usage: numpy_forces.py STATE.data FORCES.csv [--bug]"""
@@ -30,7 +30,7 @@ def forces(pos, diam, vel, box, walled=False, roles=None, eps=1.0, b=0.0375, bug
 
 def read_data(path):
     """A granshear (LAMMPS atom_style sphere) data file: ids, types, diameters, positions and
-    velocities in id order, the box (Lx, Ly) and whether it is walled (ylo < 0: SPEC §2b)."""
+    velocities in id order, the box (Lx, Ly) and whether it is walled (ylo < 0: MODEL.md §2b)."""
     lines = open(path).read().splitlines()
     lo = {ln.split()[2]: [float(x) for x in ln.split()[:2]] for ln in lines if ln.endswith("hi")}
     n = int(lines[2].split()[0])
@@ -61,7 +61,9 @@ def main():
     ap.add_argument("--bug", action="store_true", help="plant the geometric-mean k")
     a = ap.parse_args()
     ids, types, diam, pos, vel, box, walled = read_data(a.state)
-    roles = np.where(types >= 3, 1, 0)  # SPEC §2b: types 3-6 are boundary disks
+    # A user's own code, standalone (no granshear import): it knows the data-file convention of
+    # MODEL.md §2b, types 3-6 boundary disks, as any code reading these files must.
+    roles = np.where(types >= 3, 1, 0)
     fx, fy = forces(pos, diam, vel, box, walled, roles, bug=a.bug)
     with open(a.forces, "w") as f:
         f.write("id,fx,fy\n" + "".join(f"{i},{x:.17g},{y:.17g}\n" for i, x, y in zip(ids, fx, fy)))

@@ -70,6 +70,8 @@ if [ "$build" = 1 ]; then
 fi
 gs=${gs:-build/granshear}
 [ -x "$gs" ] || { echo "run.sh: no granshear at $gs (build it, or --granshear PATH)" >&2; exit 3; }
+# The comparisons import the granshear package, built into python/ beside the program.
+export PYTHONPATH="$(cd "$(dirname "$gs")" && pwd)/python${PYTHONPATH:+:$PYTHONPATH}"
 
 if [ -z "$lmp" ]; then
   lmp=$(command -v lmp) || { echo "run.sh: lmp not found: set LMP or --lmp, or bash ci/deps.sh installs Debian's lammps" >&2; exit 3; }
