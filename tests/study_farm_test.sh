@@ -139,7 +139,7 @@ grep -q "/r0: ran$" "$work/bad_mpi.log" || fail "failing packing: the other real
 mkdir -p "$work/no_mpi4py/mpi4py"
 echo 'raise ImportError("No module named mpi4py (hidden by the test)")' > "$work/no_mpi4py/mpi4py/__init__.py"
 rc=0
-mpirun --oversubscribe --allow-run-as-root -x PYTHONPATH="$work/no_mpi4py" -n 3 $py "$study" \
+mpirun --oversubscribe --allow-run-as-root -x PYTHONPATH="$work/no_mpi4py:${PYTHONPATH:-}" -n 3 $py "$study" \
   "$work/tiny.toml" -o "$work/none" --granshear "$gs" > /dev/null 2> "$work/none.err" || rc=$?
 [ "$rc" = 2 ] || fail "without mpi4py: exit $rc, expected 2: $(cat "$work/none.err")"
 [ "$(grep -c "^study.py: " "$work/none.err")" = 1 ] || fail "without mpi4py: not one line: $(cat "$work/none.err")"

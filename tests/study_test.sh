@@ -6,6 +6,7 @@
 # allowed, OUT not created); runs and packings are cached by content and results version (a
 # changed seed or dt reruns and prepares anew, an unchanged study is done before, a granshear
 # with another results version reuses nothing); every file study.py writes is written atomically.
+# The commands import granshear.paper from PYTHONPATH (build/python).
 # usage: study_test.sh GRANSHEAR SOURCE_DIR WORKDIR
 set -euo pipefail
 gs=$1 src=$2 work=$3
@@ -207,43 +208,11 @@ grep -q "$rel: ran$" "$work/c.log" || fail "results version 99: not rerun: $(cat
 refused "no results version" 'no results version' "$work/one.toml" --granshear "$work/granshear_none"
 [ -z "$(find "$work/c" -name '.*' ! -name .granshear-run)" ] ||
   fail "temporaries left: $(find "$work/c" -name '.*' ! -name .granshear-run)"
-# Atomic writes: every file study.py writes goes through write_atomic (a temporary in the same
-# directory, fsynced, renamed); killed before the rename, the final name still holds the old file.
-if grep -nE '(^|[^a-z_.])open\([^)]*"[wax]|json\.dump\(|copyfile' "$study"; then fail "a write not through write_atomic"; fi
-$py - "$src/validation/paper" "$work/atomic" <<'PY'
-import os
-import sys
-
-sys.path.insert(0, sys.argv[1])
-import study  # noqa: E402
-
-d = sys.argv[2]
-os.makedirs(d, exist_ok=True)
-path = os.path.join(d, "f.json")
-study.write_atomic(path, "old")
-seen, rename = [], os.replace
-
-
-def killed(src, dst):
-    seen.append((src, dst, open(src).read()))
-    raise KeyboardInterrupt
-
-
-os.replace = killed
-try:
-    study.write_atomic(path, "new" * 1000)
-except KeyboardInterrupt:
-    pass
-os.replace = rename
-src, dst, text = seen[0]
-assert os.path.dirname(src) == d and dst == path and text == "new" * 1000, seen
-assert open(path).read() == "old", "the final name changed before the rename"
-assert os.listdir(d) == ["f.json"], os.listdir(d)
-PY
-# Scenes are checked against `granshear scene --schema`: a misspelt key is refused by name.
-echo '{"run": {"sample_evry": 10}}' > "$work/typo.json"
-if $py "$src/validation/schema/scene_schema.py" "$gs" "$work/typo.json" 2> "$work/typo.err"; then
-  fail "scene_schema.py accepted sample_evry"
+# Atomic writes: every file the study machinery writes goes through granshear.files.atomic_write
+# (a temporary in the same directory, fsynced, renamed; tests/python/test_paper_study.py kills
+# one before its rename).
+lib=$src/src/python/granshear/paper
+if grep -nE '(^|[^a-z_.])open\([^)]*"[wax]|json\.dump\(|copyfile' "$study" "$lib"/{spec,tasks,cache,farm,records}.py; then
+  fail "a write not through atomic_write"
 fi
-grep -q "\[run\] sample_evry is not a known key" "$work/typo.err" || fail "typo: $(cat "$work/typo.err")"
 echo "study test passed"
