@@ -282,7 +282,8 @@ def growth_fits(t, d):
     for x in (np.asarray(t, dtype=float), np.log(np.asarray(t, dtype=float))):
         slope, icpt = np.polyfit(x, y, 1)
         resid = y - (slope * x + icpt)
-        out.append((float(1 - resid.var() / y.var()) if y.var() > 0 else 1.0, float(slope)))
+        # A constant (max = min: its variance is round-off) fits both exactly.
+        out.append((float(1 - resid.var() / y.var()) if np.ptp(y) > 0 else 1.0, float(slope)))
     return out
 
 
