@@ -11,6 +11,8 @@ import json
 import subprocess
 import sys
 
+from granshear.files import atomic_write
+
 HEADER = "## Scene keys"
 OUTPUT_HEADER = "### Output columns: "
 INT64_MAX = 2**63 - 1
@@ -148,7 +150,7 @@ def main():
                 )
                 sys.exit(1)
     if a.write:
-        open(path, "w", encoding="utf-8").write("\n".join(lines))
+        atomic_write(path, "\n".join(lines))
         return
     print(
         f"{path}: {len(tables)} tables match the schemas "
