@@ -367,7 +367,7 @@ def draw_headline(c, directory, name):
     a1.axhline(PAPER_SIGMA_YINF, color="k", lw=0.8, ls="-.", label="the paper's Σ_y∞ (1.7e-4)")
     ticks = [int(v) for v in ns]
     title = f"Fig. 4: Σ_y against N0 ({ticks[0]}–{ticks[-1]})"
-    log_axes(a1, "N0 (bulk disks)", "yield stress (ε/σ²)", title, 7, False, ticks)
+    log_axes(a1, "N0 (bulk disks)", "yield stress (ε/σ²)", title, 7, True, ticks)
     if both is not None:
         d, de = both["difference"]
         title = (
