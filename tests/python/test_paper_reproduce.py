@@ -127,7 +127,7 @@ def test_another_results_version_fails_at_once(quick, tmp_path):
         f'version 99)"; exit 0; fi\nexec "{GRANSHEAR}" "$@"\n'
     )
     fake.chmod(0o755)
-    v = R.check(str(quick / "records.jsonl"), str(fake), per_kind=1)
+    v = R.check(str(quick / "records.jsonl"), str(fake), per_kind=1, work=str(tmp_path))
     assert not v["passed"] and "renew the records" in v["reason"]
 
 
@@ -136,3 +136,121 @@ def test_bad_records_are_refused(tmp_path):
     (tmp_path / "r.jsonl").write_text("")
     with pytest.raises(RecordError, match="line 1 is not a records header"):
         R.check(str(tmp_path / "r.jsonl"), GRANSHEAR)
+
+
+# ---- with the granshear binary: a fresh study's records rerun whole and pinned ----
+FRESH = b"""[study]
+seed = 10
+realizations = 1
+N0 = [32]
+[flow_curve]
+rates = [1e-2]
+transient = 0.5
+window = 1.0
+sample_every = 10
+[constant_force]
+t_max = 300
+stop_window = 100
+flow_strain = 0.5
+stresses = [5e-3]
+sample_every = 10
+[overshoot]
+phi = [0.85]
+rate = 1e-2
+strain = 0.3
+constraint = [true]
+"""
+
+
+@pytest.fixture(scope="module")
+def fresh(tmp_path_factory):
+    """The records of a study run now: its records file."""
+    needs_granshear()
+    import tomllib
+
+    from granshear.paper import cache, farm, records, spec, tasks
+
+    d = tmp_path_factory.mktemp("fresh")
+    schema = spec.load_schema()
+    study = spec.validate(tomllib.loads(FRESH.decode()), schema)
+    every = tasks.tasks(study)
+    version = tasks.results_version(GRANSHEAR)
+    entries = tasks.entries(schema, version, study, every)
+    text = cache.record_text(study, FRESH, version, every, entries)
+    farm.run_study(GRANSHEAR, str(d), study, text, FRESH, every, every, entries, (0, 1), 2)
+    path = d / "records.jsonl"
+    records.collect(str(d), str(path))
+    return path
+
+
+def test_recorded_runs_rerun_whole_give_the_same_bits(fresh, tmp_path, capsys):
+    v = R.check(str(fresh), GRANSHEAR, per_kind=1, work=str(tmp_path))
+    assert v["passed"] and len(v["runs"]) == 3
+    assert "PASS: 3 of 3 recorded runs reproduced bit for bit" in capsys.readouterr().out
+
+
+def test_pinned_after_a_whole_rerun_then_checked(fresh, tmp_path, capsys):
+    pins = tmp_path / "pinned.json"
+    v = R.check(
+        str(fresh), GRANSHEAR, per_kind=1, pin_steps=20, pinned=str(pins), work=str(tmp_path)
+    )
+    assert v["passed"] and len(v["pinned"]) == 3
+    assert json.loads(pins.read_text())["steps"] == 20
+    v = R.check(str(fresh), GRANSHEAR, pinned=str(pins), work=str(tmp_path))
+    assert v["passed"] and "over their pinned prefix" in capsys.readouterr().out
+    with pytest.raises(ValueError, match="allowed a multiple of every pinned run's sample_every"):
+        R.check(str(fresh), GRANSHEAR, per_kind=1, pin_steps=15, pinned=str(tmp_path / "x.json"))
+
+
+def test_a_changed_number_or_scene_is_caught(fresh, tmp_path):
+    lines = [json.loads(x) for x in open(fresh)]
+    rec = lines[1]
+    k = next(k for k, v in rec["numbers"].items() if isinstance(v, float))
+    rec["numbers"][k] = math.nextafter(rec["numbers"][k], math.inf)  # one ulp
+    bad = tmp_path / "tampered.jsonl"
+    bad.write_text("".join(json.dumps(x) + "\n" for x in lines))
+    v = R.check(str(bad), GRANSHEAR, named=[rec["task"]], work=str(tmp_path))
+    assert not v["passed"] and v["runs"][0]["differences"][0].startswith(f"numbers.{k}: recorded")
+    # A pin of a run whose whole rerun differs is refused, and nothing is pinned.
+    v = R.check(
+        str(bad),
+        GRANSHEAR,
+        named=[rec["task"]],
+        pin_steps=20,
+        pinned=str(tmp_path / "p.json"),
+        work=str(tmp_path),
+    )
+    assert not v["passed"] and "the full run DIFFERS" in v["reason"][0]
+    assert not (tmp_path / "p.json").exists()
+    lines[1]["scene_sha256"] = "00"
+    lines[2]["run_key"] = "0" * 16
+    bad.write_text("".join(json.dumps(x) + "\n" for x in lines))
+    v = R.check(str(bad), GRANSHEAR, named=[lines[1]["task"], lines[2]["task"]], work=str(tmp_path))
+    assert v["runs"][0]["differences"] == [
+        "scene text: SHA-256 recorded 00, now " + v["runs"][0]["differences"][0][-16:]
+    ]
+    assert v["runs"][1]["differences"][0].startswith("run key: recorded 0000000000000000")
+
+
+def test_a_failing_granshear_is_said(fresh, tmp_path):
+    bad = tmp_path / "granshear_bad"
+    bad.write_text(
+        f'#!/usr/bin/env bash\nif [ "$1" = run ]; then echo "no" >&2; exit 5; fi\nexec "{GRANSHEAR}" "$@"\n'
+    )
+    bad.chmod(0o755)
+    v = R.check(str(fresh), str(bad), per_kind=1, work=str(tmp_path))
+    assert not v["passed"] and v["runs"][0]["differences"] == ["`run` exit 5: no"]
+    bad.write_text(
+        '#!/usr/bin/env bash\nif [ "$1" = prepare ]; then "' + GRANSHEAR + '" "$@"; r=$?; '
+        'echo >> "${@: -1}"; exit $r; fi\nexec "' + GRANSHEAR + '" "$@"\n'
+    )
+    v = R.check(str(fresh), str(bad), per_kind=1, work=str(tmp_path))
+    assert v["runs"][0]["differences"][0].startswith("packing: SHA-256 recorded")
+
+
+def test_pins_of_runs_not_in_the_records_are_refused(fresh, tmp_path):
+    p = tmp_path / "pinned.json"
+    p.write_text(json.dumps({"steps": 20, "runs": [
+        {"task": "nothing", "kind": "flow_curve", "final_sha256": "f", "timeseries_sha256": "t"}]}))  # fmt: skip
+    with pytest.raises(ValueError, match="no recorded runs to rerun"):
+        R.check(str(fresh), GRANSHEAR, pinned=str(p))

@@ -57,8 +57,10 @@ def scene(dt, seed):
 
 
 def stable(dts, seed=1):
-    """The dts granshear's plan does not call unstable for this scene (MODEL.md §3's bound)."""
-    return [dt for dt in dts if not scenes.plan(scene(dt, seed))["unstable_dt"]]
+    """The dts within the stability bound granshear's plan states for this scene (MODEL.md §3;
+    granshear refuses a scene above it)."""
+    bound = scenes.plan(scene(min(dts), seed))["dt_bound"]
+    return [dt for dt in dts if dt <= bound]
 
 
 def prepare(binary, work, seed):

@@ -77,21 +77,21 @@ def by_part(study, recorded):
     return runs, expected
 
 
-def build(study, recorded, rng=None):
+def build(study, recorded, rng=None, draws=E.BOOT):
     """The Report of a study (the records' header study) from its records {task: record};
-    rng: the bootstrap's generator (numpy's default_rng(SEED) when None). The fits draw from it
-    in a fixed order: flow curves, constant force, u_c, overshoots."""
+    rng: the bootstrap's generator (numpy's default_rng(SEED) when None), `draws` resamplings per
+    error. The fits draw from it in a fixed order: flow curves, constant force, u_c, overshoots."""
     rng = np.random.default_rng(SEED) if rng is None else rng
     runs, expected = by_part(study, recorded)
     rep = Report(study=study, runs=runs, expected=expected)
-    flow_groups = _flow(rep, rng)
-    joint, ceilings = _force(rep, rng)
-    _sizes(rep, flow_groups, joint, ceilings, rng)
-    _overshoot(rep, rng)
+    flow_groups = _flow(rep, rng, draws)
+    joint, ceilings = _force(rep, rng, draws)
+    _sizes(rep, flow_groups, joint, ceilings, rng, draws)
+    _overshoot(rep, rng, draws)
     return rep
 
 
-def _flow(rep, rng):
+def _flow(rep, rng, draws):
     """The flow curve's rows and fits; {N0: {realization: {rate: Σ}}} of the steady rates."""
     fc, groups_of = rep.study["flow_curve"], {}
     for n0 in fc["N0"]:
@@ -116,7 +116,7 @@ def _flow(rep, rng):
                 )
             )
         groups_of[n0] = groups
-        est, err = E.bootstrap(E.fit_flow, groups, rng)
+        est, err = E.bootstrap(E.fit_flow, groups, rng, draws)
         if est is not None:
             rep.flow_fits[n0] = dict(
                 sigma_yv=est[0],
@@ -170,7 +170,7 @@ def force_row(n0, stress, at):
     )
 
 
-def _force(rep, rng):
+def _force(rep, rng, draws):
     """The constant-force rows and Σ_yf; ({N0: (stopped groups, verdict groups)}, ceilings)."""
     cf, joint, ceilings = rep.study["constant_force"], {}, {}
     for n0 in cf["N0"]:
@@ -196,13 +196,13 @@ def _force(rep, rng):
             verdicts.setdefault(x["r"], {})[x["param"]] = x["numbers"]["verdict"]
         joint[n0] = (groups, verdicts)
         ceilings[n0] = min(flowing_all) if flowing_all else 1.0
-        f = E.force_yield(groups, verdicts, ceilings[n0], rng)
+        f = E.force_yield(groups, verdicts, ceilings[n0], rng, draws)
         if f is not None:
             rep.force_fits[n0] = f
     return joint, ceilings
 
 
-def uc_error(v, f, flow_groups, force_groups, verdict_groups, ceiling, rng):
+def uc_error(v, f, flow_groups, force_groups, verdict_groups, ceiling, rng, draws=E.BOOT):
     """The bootstrap error of u_c at one size (v, f: its flow and force fits): both protocols'
     realizations resampled together (one packing each); where Σ_yf is the half-flowing stress
     its grid error (which the bootstrap keeps fixed) enters through du_c/dΣ_yf."""
@@ -213,7 +213,7 @@ def uc_error(v, f, flow_groups, force_groups, verdict_groups, ceiling, rng):
         for r in keys
     }
     how = "fit" if f["sigma_yf_from"] == "fit" else "half"
-    _, e = E.bootstrap(lambda j: E.rate_jump(j, how, ceiling), joint, rng)
+    _, e = E.bootstrap(lambda j: E.rate_jump(j, how, ceiling), joint, rng, draws)
     se = float(e[0]) if e is not None else math.nan
     if how == "half":
         grid = math.sqrt(max(f["sigma_half_se"] ** 2 - f["sigma_half_boot_se"] ** 2, 0.0))
@@ -232,14 +232,14 @@ def size_data(rows, key):
     )
 
 
-def _sizes(rep, flow_groups, joint, ceilings, rng):
+def _sizes(rep, flow_groups, joint, ceilings, rng, draws):
     """The size table (Σ_yv, Σ_yf, u_c per N0), the size fits and u_c's slope."""
     for n0 in sorted(set(rep.flow_fits) | set(rep.force_fits)):
         v, f = rep.flow_fits.get(n0), rep.force_fits.get(n0)
         uc = uc_se = math.nan
         if v and f and f["sigma_yf"] > v["sigma_yv"]:
             uc = E.jump_rate(f["sigma_yf"], (v["sigma_yv"], v["A_v"], v["alpha"]))
-            uc_se = uc_error(v, f, flow_groups[n0], *joint[n0], ceilings[n0], rng)
+            uc_se = uc_error(v, f, flow_groups[n0], *joint[n0], ceilings[n0], rng, draws)
         rep.size_rows.append(
             dict(
                 N0=n0,
@@ -264,7 +264,7 @@ def _sizes(rep, flow_groups, joint, ceilings, rng):
     rep.uc_slope = E.uc_slope(*zip(*rep.ucs)) if rep.ucs else None
 
 
-def _overshoot(rep, rng):
+def _overshoot(rep, rng, draws):
     """The overshoot rows (Δ, its error and noise per N0, φ and constraint) and mean curves."""
     ov = rep.study["overshoot"]
     rep.grid = np.linspace(0.0, ov["strain"], GRID_POINTS)
@@ -280,7 +280,7 @@ def _overshoot(rep, rng):
                     continue
                 cs = np.array([x["curve"]["sigma"] for x in at])  # on the grid (records)
                 sm, sp, d = E.overshoot(cs, rep.grid, ov["strain"])
-                e = E.overshoot_se(cs, rep.grid, ov["strain"], rng)
+                e = E.overshoot_se(cs, rep.grid, ov["strain"], rng, draws)
                 noise = E.overshoot_noise(cs, rep.grid, ov["strain"])
                 stats = [mean_se(col) for col in cs.T]
                 rep.curves[(n0, phi, tag)] = (

@@ -101,6 +101,8 @@ def _fit_lines(c, name):
     """The lines of one yield stress's fits over every size and over the largest."""
     ns = c.data[name][0].astype(int)
     p, s = c.fits[name]
+    if not len(ns):
+        return [f"\nΣ_y{name}: measured at no size"]
     if p is None:
         return [f"\nΣ_y{name}: the fit failed (N0 {ns[0]}–{ns[-1]})"]
     lines = [
