@@ -22,7 +22,7 @@ import numpy as np
 
 from ..files import mean_se
 from ..scenes import full_scene, write_scene
-from .data import read_dump
+from .data import diameters_by_type, read_data, read_dump
 from .inputs import STATE_COLUMNS, WALL_COLUMNS, read_back, state_forces
 from .runner import (
     CRASHED,
@@ -194,19 +194,20 @@ def compare_state(program, lmp, data, scene=None):
     """Case 1's comparison of one state: rows (engine, quantity, max difference, tolerance) for
     forces, bulk virial and bulk Σ from both granshear engines against LAMMPS, with the
     interaction (ε, b) of `scene` (a dict; default granshear's). Tolerances: 1e-10 of the
-    largest pair force; times the largest diameter (1.4) for the virial; over the volume for
-    Σ."""
+    largest pair force; times the largest diameter (1.4 by default) for the virial; over the
+    volume for Σ."""
     inter = full_scene(scene or {})["interaction"]
     write_scene(f"{data}.scene.toml", {"interaction": scene_interaction(inter)})
     lam = lammps_state(lmp, data, inter["damping"], inter["epsilon"])
     lf, ls = lam["forces"], lam["bulk"]
+    dmax = max(diameters_by_type(read_data(data).atoms).values())
     rows = []
     for engine in ("reference", "cells"):
         fj = f"{data}.{engine}.json"
         granshear(program, "forces", data, f"{data}.scene.toml", "--engine", engine, "-o", fj)
         with open(fj) as f:
             g = json.load(f)
-        fmax, dmax, volume = g["max_pair_force"], 1.4, g["Lx"] * g["Ly"]
+        fmax, volume = g["max_pair_force"], g["Lx"] * g["Ly"]
         df = max(max(abs(g["fx"][i - 1] - lf[i][0]), abs(g["fy"][i - 1] - lf[i][1])) for i in lf)
         wb = g["virial_bulk"]
         # LAMMPS's per-atom stress is minus the virial: S_ab = -W_ab (pair part).

@@ -201,8 +201,9 @@ def capture(cmd, env=None):
 
 
 def granshear(program, *args):
-    """Runs `program` (granshear) with `args`, its standard output discarded and its errors
-    kept; subprocess.CalledProcessError (with its output) if it exits non-zero."""
+    """Runs `program` (granshear) with `args` and returns its standard output (both outputs
+    captured, not printed); subprocess.CalledProcessError, carrying them, if it exits
+    non-zero."""
     return capture([program, *map(str, args)])
 
 
