@@ -303,3 +303,17 @@ def test_status_and_last_line(tmp_path):
     assert cache.status(str(tmp_path)) == "complete"
     assert cache.last_line("a\nb\n") == "b" and cache.last_line("") == "no message"
     assert cache.read_bytes(str(tmp_path / "none")) is None
+
+
+def test_planned_checks_everything_before_anything_is_written(tmp_path):
+    if not (GRANSHEAR and os.access(GRANSHEAR, os.X_OK)):
+        pytest.skip("no granshear binary (GRANSHEAR)")
+    source, study, version, every, entries = tasks.planned(TINY, GRANSHEAR)
+    assert source.startswith(b"# The tiny study") and len(every) == len(entries) == 28
+    with pytest.raises(BadInput, match="--granshear .*: not an executable"):
+        tasks.planned(TINY, str(tmp_path / "none"))
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[study]\nrealizations = 0\n")
+    with pytest.raises(BadInput, match=r"bad.toml: study.realizations = 0: allowed an integer"):
+        tasks.planned(str(bad), GRANSHEAR)
+    assert sorted(os.listdir(tmp_path)) == ["bad.toml"]

@@ -29,11 +29,11 @@ import os
 import sys
 import time
 
-from granshear.paper import cache, farm as farming, spec, tasks
+from granshear.paper import cache, farm as farming, tasks
 from granshear.paper.spec import BadInput
 
 
-def parse_args():
+def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("study")
     ap.add_argument("-o", "--out", required=True)
@@ -42,36 +42,7 @@ def parse_args():
     here = os.path.dirname(os.path.abspath(__file__))
     ap.add_argument("--granshear", default=os.path.join(here, "..", "..", "build", "granshear"))
     ap.add_argument("--list", action="store_true", help="print the tasks of this slice and exit")
-    return ap.parse_args()
-
-
-def fail(msg, code=2):
-    cache.say(msg)
-    sys.exit(code)
-
-
-def prepared(a):
-    """(source, study, version, every task, entries) of the study file, all checked."""
-    source, raw = spec.read_study(a.study)
-    if not os.path.isfile(a.granshear) or not os.access(a.granshear, os.X_OK):
-        raise BadInput(
-            f"--granshear {a.granshear}: not an executable (build first: bash ci/build.sh)"
-        )
-    version = tasks.results_version(a.granshear)
-    try:
-        schema = spec.load_schema()
-        study = spec.validate(raw, schema)
-        every = tasks.tasks(study)
-        entries = tasks.entries(schema, version, study, every)
-    except BadInput as e:
-        raise BadInput(f"{a.study}: {e}")
-    if not a.list:
-        cache.check_out(a.out)
-    return source, study, version, every, entries
-
-
-def main():
-    a = parse_args()
+    a = ap.parse_args()
     under_mpirun = not a.task and "OMPI_COMM_WORLD_RANK" in os.environ
     try:
         if a.jobs < 0:
@@ -83,7 +54,8 @@ def main():
             # Rank 0 says why, once, and its exit ends the job (mpirun's default) before this
             # rank says it too; the line comes from here only if rank 0 went on.
             time.sleep(2)
-        fail(e)
+        cache.say(e)
+        sys.exit(2)
     # With more than one rank, rank 0 coordinates and the others work; an mpirun -n 1 is a
     # local run.
     farm = mpi if mpi and n > 1 else None
@@ -97,13 +69,14 @@ def main():
                 f"--jobs {a.jobs}: under mpirun each worker rank runs one task at a time "
                 f"(start more ranks instead)"
             )
-        source, study, version, every, entries = prepared(a)
+        source, study, version, every, entries = tasks.planned(a.study, a.granshear)
+        if not a.list:
+            cache.check_out(a.out)
     except BadInput as e:
-        if farm:  # said before the workers are let go: their exit may end the job
-            cache.say(e)
+        cache.say(e)  # in the farm, said before the workers are let go: their exit may end the job
+        if farm:
             farm[1].bcast("refused", root=0)
-            sys.exit(2)
-        fail(e)
+        sys.exit(2)
     if farm:
         farm[1].bcast("listed" if a.list else "go", root=0)
         i, n = 0, 1  # every task, handed out by this rank

@@ -14,6 +14,7 @@ or packing, and keys that change no result (progress output) do not move the key
 
 import hashlib
 import json
+import os
 import re
 import subprocess
 from typing import NamedTuple
@@ -21,7 +22,7 @@ from typing import NamedTuple
 import granshear
 from granshear import scenes
 
-from .spec import BadInput
+from .spec import BadInput, load_schema, read_study, validate
 
 
 class Task(NamedTuple):
@@ -169,3 +170,22 @@ def results_version(granshear_path):
             f"cache cannot be keyed without one"
         )
     return int(m.group(1))
+
+
+def planned(study_path, granshear_path):
+    """Everything a study run needs, all checked before anything is written: (the study file's
+    bytes, the validated study, granshear's results version, every task, tasks.entries()).
+    BadInput naming the study file, the key and what is allowed, or the granshear binary."""
+    source, raw = read_study(study_path)
+    if not os.path.isfile(granshear_path) or not os.access(granshear_path, os.X_OK):
+        raise BadInput(
+            f"--granshear {granshear_path}: not an executable (build first: bash ci/build.sh)"
+        )
+    version = results_version(granshear_path)
+    try:
+        schema = load_schema()
+        study = validate(raw, schema)
+        every = tasks(study)
+        return source, study, version, every, entries(schema, version, study, every)
+    except BadInput as e:
+        raise BadInput(f"{study_path}: {e}")
