@@ -152,6 +152,9 @@ if(GRANSHEAR_PYTHON)
   add_test(NAME python_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python_suite.sh
     ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/python_package)
   set_tests_properties(python_package PROPERTIES LABELS end_to_end TIMEOUT 600)
+  if(LMP_EXECUTABLE) # the oracle's tests use this LAMMPS (skipped without one)
+    set_tests_properties(python_package PROPERTIES ENVIRONMENT "LMP=${LMP_EXECUTABLE}")
+  endif()
   # cmake --install puts the command and every module of the package into a prefix.
   add_test(NAME python_install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python_install_test.sh
     ${CMAKE_CURRENT_BINARY_DIR}/python_install ${CMAKE_BINARY_DIR} ${GRANSHEAR_PYTHON_DIR})

@@ -3,7 +3,6 @@ LAMMPS and granshear (each passing), and compare_all's machinery (case runs, tim
 table, exit statuses) with stand-in case commands."""
 
 import os
-import shutil
 import sys
 import types
 
@@ -14,22 +13,6 @@ from granshear.lammps.runner import CRASHED, DISAGREED, PASSED
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 FAKE = os.path.join(HERE, "..", "fake_lmp")
-
-
-@pytest.fixture
-def lmp():
-    found = os.environ.get("LMP") or shutil.which("lmp")
-    if not found:
-        pytest.skip("no LAMMPS (set LMP or put lmp on PATH)")
-    return found
-
-
-@pytest.fixture
-def program():
-    found = os.environ.get("GRANSHEAR")
-    if not found or not os.access(found, os.X_OK):
-        pytest.skip("no granshear program (set GRANSHEAR)")
-    return found
 
 
 def passing(rows):

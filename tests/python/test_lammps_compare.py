@@ -19,22 +19,6 @@ from granshear.lammps.runner import CRASHED, DISAGREED, PASSED, LammpsError
 GOLDEN = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "golden")
 
 
-@pytest.fixture
-def lmp():
-    found = os.environ.get("LMP") or shutil.which("lmp")
-    if not found:
-        pytest.skip("no LAMMPS (set LMP or put lmp on PATH)")
-    return found
-
-
-@pytest.fixture
-def program():
-    found = os.environ.get("GRANSHEAR")
-    if not found or not os.access(found, os.X_OK):
-        pytest.skip("no granshear program (set GRANSHEAR)")
-    return found
-
-
 def test_arguments(capsys):
     extra = [("n0", int, 256, "N0"), ("mode", ["velocity", "force"], "velocity", "shear mode")]
     a = C.arguments("doc", extra, ["gs", "lmp", "w"])

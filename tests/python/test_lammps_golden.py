@@ -16,22 +16,6 @@ GOLDEN = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "golden"
 TITLE = "LAMMPS data file: granshear 0.1.0 N0 2 Lx 10 Ly 10 h 0 phi 0.1 seed 1 walls 0"
 
 
-@pytest.fixture
-def lmp():
-    found = os.environ.get("LMP") or shutil.which("lmp")
-    if not found:
-        pytest.skip("no LAMMPS (set LMP or put lmp on PATH)")
-    return found
-
-
-@pytest.fixture
-def program():
-    found = os.environ.get("GRANSHEAR")
-    if not found or not os.access(found, os.X_OK):
-        pytest.skip("no granshear program (set GRANSHEAR)")
-    return found
-
-
 def pair(tmp_path, x2, v2=(0.0, 0.0), types=(1, 2)):
     """Two disks (diameters 1 and 1.4: σ = 1.2) at (1, 5) and (x2, 5), the second moving."""
     atoms = [

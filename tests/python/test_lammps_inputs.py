@@ -154,14 +154,6 @@ def test_harmonic_table_is_exact():
     assert lines[7].split()[2:] == ["0", "0"]  # at contact
 
 
-@pytest.fixture
-def lmp():
-    found = os.environ.get("LMP") or shutil.which("lmp")
-    if not found:
-        pytest.skip("no LAMMPS (set LMP or put lmp on PATH)")
-    return found
-
-
 def test_the_inputs_run_in_lammps(lmp, tmp_path, monkeypatch):
     """Every input LAMMPS can run alone runs (screen banner, no ERROR)."""
     for name in ("walled.data", "quenched_085.data"):

@@ -19,22 +19,6 @@ def fake(name):
     return os.path.abspath(os.path.join(FAKE, name + ".sh"))
 
 
-@pytest.fixture
-def lmp():
-    found = os.environ.get("LMP") or shutil.which("lmp")
-    if not found:
-        pytest.skip("no LAMMPS (set LMP or put lmp on PATH)")
-    return found
-
-
-@pytest.fixture
-def program():
-    found = os.environ.get("GRANSHEAR")
-    if not found or not os.access(found, os.X_OK):
-        pytest.skip("no granshear program (set GRANSHEAR)")
-    return found
-
-
 def test_lmp_command(monkeypatch, tmp_path):
     assert R.lmp_command(["mpirun", "-np", "2", "lmp"]) == ["mpirun", "-np", "2", "lmp"]
     assert R.lmp_command("mpirun -np 2 'lmp mpi'") == ["mpirun", "-np", "2", "lmp mpi"]

@@ -5,7 +5,6 @@ slice measured end to end (16 disks), cached, and not measured again."""
 import argparse
 import json
 import os
-import shutil
 import subprocess
 
 import pytest
@@ -18,22 +17,6 @@ from granshear.scenes import plan, scene_text
 HERE = os.path.dirname(os.path.abspath(__file__))
 FAKE = os.path.join(HERE, "..", "fake_lmp")
 GOLDEN = os.path.join(HERE, "..", "golden")
-
-
-@pytest.fixture
-def lmp():
-    found = os.environ.get("LMP") or shutil.which("lmp")
-    if not found:
-        pytest.skip("no LAMMPS (set LMP or put lmp on PATH)")
-    return found
-
-
-@pytest.fixture
-def program():
-    found = os.environ.get("GRANSHEAR")
-    if not found or not os.access(found, os.X_OK):
-        pytest.skip("no granshear program (set GRANSHEAR)")
-    return found
 
 
 def args(*extra):
