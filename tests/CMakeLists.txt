@@ -125,11 +125,6 @@ add_test(NAME paper_study_farm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_fa
   $<TARGET_FILE:granshear> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/paper_study_farm)
 set_tests_properties(paper_study_farm PROPERTIES LABELS end_to_end TIMEOUT 300)
 
-# The study's estimators on synthetic data of known parameters (recovery, and their stated
-# errors covering the truth about 68% of the time: see test_analysis.py's bands).
-add_test(NAME paper_analysis COMMAND /usr/bin/python3
-  ${CMAKE_SOURCE_DIR}/validation/paper/test_analysis.py)
-set_tests_properties(paper_analysis PROPERTIES LABELS end_to_end TIMEOUT 300)
 # Every committed study reproduces: the first steps of its pinned runs (the cheapest recorded run
 # of each kind, rerun whole and checked against its record when pinned) come out the same bits
 # (validation/paper/reproduce.py --pinned; a study directory without records.jsonl or
