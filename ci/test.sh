@@ -35,6 +35,10 @@ release_tests() {
   # A report, never the stage's verdict (awk reads all of sort's output: no SIGPIPE under pipefail).
   awk 'NF >= 3 && $NF ~ /^[0-9.]+$/ { printf "%8.1f  %s\n", $NF, $1 }' \
     build/Testing/Temporary/CTestCostData.txt | sort -rn | awk 'NR <= 10' || true
+  # The Python package's line coverage as python_package measured it (that test fails below 85%).
+  echo "== line coverage of the granshear Python package (ctest python_package)"
+  COVERAGE_FILE=build/tests/python_package/.coverage /usr/bin/python3 -m coverage report \
+    --rcfile=tests/python/coveragerc || echo "(no coverage data: python_package did not run)"
   return $rc
 }
 stage "tests (Release)" release_tests
