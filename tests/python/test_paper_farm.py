@@ -12,11 +12,11 @@ import time
 import types
 
 import pytest
+from paper_helpers import GRANSHEAR, planned as plan_of, run_study, stand_in
 
-from granshear.paper import cache, farm, spec, tasks
+from granshear.paper import cache, farm
 from granshear.paper.spec import BadInput
 
-GRANSHEAR = os.environ.get("GRANSHEAR", "")
 STUDY = b"""[study]
 seed = 10
 realizations = 2
@@ -33,35 +33,24 @@ stresses = [5e-3]
 """
 
 
-def needs_granshear():
-    if not (GRANSHEAR and os.access(GRANSHEAR, os.X_OK)):
-        pytest.skip("no granshear binary (GRANSHEAR)")
-
-
 @pytest.fixture(scope="module")
-def planned():
+def planned(tmp_path_factory):
     """(source, study, version, every task, entries, record text) of STUDY."""
-    needs_granshear()
-    import tomllib
-
-    schema = spec.load_schema()
-    study = spec.validate(tomllib.loads(STUDY.decode()), schema)
-    every = tasks.tasks(study)
-    version = tasks.results_version(GRANSHEAR)
-    entries = tasks.entries(schema, version, study, every)
-    text = cache.record_text(study, STUDY, version, every, entries)
-    return STUDY, study, version, every, entries, text
+    return plan_of(STUDY, tmp_path_factory.mktemp("plan"))
 
 
-def run_local(planned, out, jobs=2, binary=None, mine=None):
-    source, study, version, every, entries, text = planned
-    return farm.run_study(binary or GRANSHEAR, str(out), study, text, source, every,
-                          every if mine is None else mine, entries, (0, 1), jobs)  # fmt: skip
+def refusing_seed_11(tmp_path):
+    """A granshear that refuses to prepare realization 1's packing (seed 11)."""
+    return stand_in(
+        tmp_path / "granshear_bad",
+        'if [ "$1" = prepare ] && grep -q "^seed = 11" "$2"; then '
+        'echo "refused by the test" >&2; exit 3; fi',
+    )
 
 
 def test_the_local_pool_runs_every_task_once_and_a_rerun_nothing(planned, tmp_path, capsys):
     every = planned[3]
-    assert run_local(planned, tmp_path) == 0
+    assert run_study(planned, tmp_path) == 0
     got = capsys.readouterr()
     ran = [x for x in got.out.splitlines() if x.endswith(": ran")]
     assert len(ran) == len(every) == 6
@@ -70,32 +59,27 @@ def test_the_local_pool_runs_every_task_once_and_a_rerun_nothing(planned, tmp_pa
     j = json.loads((tmp_path / "study.json").read_text())
     assert j["farm"]["mode"] == "local" and j["farm"]["tasks"] == 6
     assert len(os.listdir(tmp_path / "packings")) == 2 * 3  # .data, .toml, .time.json each
-    assert run_local(planned, tmp_path, jobs=1) == 0
+    assert run_study(planned, tmp_path, jobs=1) == 0
     assert capsys.readouterr().out.count(": done before") == 6
 
 
 def test_an_interrupted_run_is_resumed_and_a_broken_one_rerun(planned, tmp_path, capsys):
     entries = planned[4]
     t = planned[3][0]
-    assert run_local(planned, tmp_path, mine=[t]) == 0
+    assert run_study(planned, tmp_path, mine=[t]) == 0
     d = tmp_path / "runs" / entries[t.name]["run"]
     summary = json.loads((d / "summary.json").read_text())
     # A run left "interrupted" with its checkpoint is resumed; without one it is run anew.
     (d / "summary.json").write_text(json.dumps({**summary, "status": "broken"}))
     capsys.readouterr()
-    assert run_local(planned, tmp_path, mine=[t]) == 0
+    assert run_study(planned, tmp_path, mine=[t]) == 0
     assert ": ran" in capsys.readouterr().out
     assert cache.status(str(d)) == "complete"
 
 
 def test_a_failing_packing_fails_its_runs(planned, tmp_path, capsys):
-    bad = tmp_path / "granshear_bad"
-    bad.write_text(
-        '#!/usr/bin/env bash\nif [ "$1" = prepare ] && grep -q "^seed = 11" "$2"; then '
-        f'echo "refused by the test" >&2; exit 3; fi\nexec "{GRANSHEAR}" "$@"\n'
-    )
-    bad.chmod(0o755)
-    assert run_local(planned, tmp_path / "out", binary=str(bad)) == 1
+    bad = refusing_seed_11(tmp_path)
+    assert run_study(planned, tmp_path / "out", binary=bad) == 1
     out = capsys.readouterr().out
     failed = [x for x in out.splitlines() if "FAILED (packing" in x]
     assert len(failed) == 3 and all("/r1:" in x and "refused by the test" in x for x in failed)
@@ -104,18 +88,16 @@ def test_a_failing_packing_fails_its_runs(planned, tmp_path, capsys):
 
 
 def test_a_failing_run_says_its_last_line(planned, tmp_path):
-    bad = tmp_path / "granshear_run_fails"
-    bad.write_text(
-        '#!/usr/bin/env bash\nif [ "$1" = run ]; then echo "first"; echo "died here" >&2; '
-        f'exit 4; fi\nexec "{GRANSHEAR}" "$@"\n'
+    bad = stand_in(
+        tmp_path / "granshear_run_fails",
+        'if [ "$1" = run ]; then echo "first"; echo "died here" >&2; exit 4; fi',
     )
-    bad.chmod(0o755)
     entries, t = planned[4], planned[3][0]
     for d in ("packings", "runs"):
         (tmp_path / d).mkdir()
     usage = cache.Usage()
     with pytest.raises(cache.TaskError, match="exit 4: died here"):
-        cache.execute(str(bad), str(tmp_path), t.name, entries[t.name], {}, usage)
+        cache.execute(bad, str(tmp_path), t.name, entries[t.name], {}, usage)
     assert usage.seconds > 0  # the packing's preparation, from os.wait4
     failing = {entries[t.name]["packing"]: cache.TaskError("packing p: no")}
     with pytest.raises(cache.TaskError, match="packing p: no"):
@@ -186,7 +168,7 @@ def world(size):
 
 
 def test_the_farm_hands_out_every_task_once_with_the_local_results(planned, tmp_path, capsys):
-    source, study, version, every, entries, text = planned
+    every, entries = planned[3], planned[4]
     ranks, _ = world(3)
     out = str(tmp_path / "mpi")
     codes = {}
@@ -199,8 +181,7 @@ def test_the_farm_hands_out_every_task_once_with_the_local_results(planned, tmp_
     for w in workers:
         w.start()
     ranks[0][1].bcast("go", root=0)
-    code = farm.run_study(GRANSHEAR, out, study, text, source, every, every, entries, (0, 1), 1,
-                          ranks[0])  # fmt: skip
+    code = run_study(planned, out, jobs=1, world=ranks[0])
     for w in workers:
         w.join(60)
     assert code == 0 and codes == {1: 0, 2: 0}
@@ -213,7 +194,7 @@ def test_the_farm_hands_out_every_task_once_with_the_local_results(planned, tmp_
     assert j["farm"]["mode"] == "mpi" and j["farm"]["ranks"] == 3
     # The same bits as the local pool's runs.
     local = tmp_path / "local"
-    run_local(planned, local)
+    run_study(planned, local)
     for t in every:
         key = entries[t.name]["run"]
         a = (local / "runs" / key / "timeseries.csv").read_bytes()
@@ -228,20 +209,13 @@ def test_workers_stop_when_the_study_is_refused_or_listed():
 
 
 def test_a_failing_packing_in_the_farm(planned, tmp_path, capsys):
-    source, study, version, every, entries, text = planned
-    bad = tmp_path / "granshear_bad"
-    bad.write_text(
-        '#!/usr/bin/env bash\nif [ "$1" = prepare ] && grep -q "^seed = 11" "$2"; then '
-        f'echo "refused by the test" >&2; exit 3; fi\nexec "{GRANSHEAR}" "$@"\n'
-    )
-    bad.chmod(0o755)
+    bad = refusing_seed_11(tmp_path)
     ranks, _ = world(2)
     out = str(tmp_path / "out")
-    worker = threading.Thread(target=farm.work, args=(ranks[1], str(bad), out))
+    worker = threading.Thread(target=farm.work, args=(ranks[1], bad, out))
     worker.start()
     ranks[0][1].bcast("go", root=0)
-    code = farm.run_study(str(bad), out, study, text, source, every, every, entries, (0, 1), 1,
-                          ranks[0])  # fmt: skip
+    code = run_study(planned, out, jobs=1, binary=bad, world=ranks[0])
     worker.join(60)
     assert code == 1
     assert capsys.readouterr().out.count("FAILED (packing") == 3

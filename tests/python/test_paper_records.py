@@ -6,15 +6,14 @@ grid; only the columns granshear states it writes are read."""
 
 import json
 import os
-import tomllib
 
 import numpy as np
 import pytest
+from paper_helpers import GRANSHEAR, planned, run_study
 
-from granshear.paper import cache, farm, records, spec, tasks
+from granshear.paper import records, tasks
 from granshear.paper.estimators import second_half_rate
 
-GRANSHEAR = os.environ.get("GRANSHEAR", "")
 STUDY = b"""[study]
 seed = 10
 realizations = 2
@@ -41,18 +40,8 @@ constraint = [true]
 @pytest.fixture(scope="module")
 def out(tmp_path_factory):
     """A study run to its end: (OUT, study record)."""
-    if not (GRANSHEAR and os.access(GRANSHEAR, os.X_OK)):
-        pytest.skip("no granshear binary (GRANSHEAR)")
     d = tmp_path_factory.mktemp("study")
-    schema = spec.load_schema()
-    study = spec.validate(tomllib.loads(STUDY.decode()), schema)
-    every = tasks.tasks(study)
-    version = tasks.results_version(GRANSHEAR)
-    entries = tasks.entries(schema, version, study, every)
-    text = cache.record_text(study, STUDY, version, every, entries)
-    assert (
-        farm.run_study(GRANSHEAR, str(d), study, text, STUDY, every, every, entries, (0, 1), 2) == 0
-    )
+    assert run_study(planned(STUDY, tmp_path_factory.mktemp("plan")), d) == 0
     return d, json.loads((d / "study.json").read_text())
 
 

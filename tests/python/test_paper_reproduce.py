@@ -11,18 +11,15 @@ import shutil
 
 import pytest
 
+from paper_helpers import GRANSHEAR, needs_granshear, planned, run_study, stand_in
+
 from granshear import scenes
+from granshear.paper import records
 from granshear.paper import reproduce as R
 from granshear.paper.records import RecordError
 
-GRANSHEAR = os.environ.get("GRANSHEAR", "")
 HERE = os.path.dirname(os.path.abspath(__file__))
 RESULTS = os.path.join(HERE, "..", "..", "validation", "paper", "results")
-
-
-def needs_granshear():
-    if not (GRANSHEAR and os.access(GRANSHEAR, os.X_OK)):
-        pytest.skip("no granshear binary (GRANSHEAR)")
 
 
 def test_each_kind_once_and_more_within_the_budget():
@@ -121,13 +118,11 @@ def test_a_changed_pin_is_caught(quick, capsys):
 
 
 def test_another_results_version_fails_at_once(quick, tmp_path):
-    fake = tmp_path / "granshear_v99"
-    fake.write_text(
-        '#!/usr/bin/env bash\nif [ "$1" = --version ]; then echo "granshear (commit t, results '
-        f'version 99)"; exit 0; fi\nexec "{GRANSHEAR}" "$@"\n'
+    fake = stand_in(
+        tmp_path / "granshear_v99",
+        'if [ "$1" = --version ]; then echo "granshear (commit t, results version 99)"; exit 0; fi',
     )
-    fake.chmod(0o755)
-    v = R.check(str(quick / "records.jsonl"), str(fake), per_kind=1, work=str(tmp_path))
+    v = R.check(str(quick / "records.jsonl"), fake, per_kind=1, work=str(tmp_path))
     assert not v["passed"] and "renew the records" in v["reason"]
 
 
@@ -165,19 +160,8 @@ constraint = [true]
 @pytest.fixture(scope="module")
 def fresh(tmp_path_factory):
     """The records of a study run now: its records file."""
-    needs_granshear()
-    import tomllib
-
-    from granshear.paper import cache, farm, records, spec, tasks
-
     d = tmp_path_factory.mktemp("fresh")
-    schema = spec.load_schema()
-    study = spec.validate(tomllib.loads(FRESH.decode()), schema)
-    every = tasks.tasks(study)
-    version = tasks.results_version(GRANSHEAR)
-    entries = tasks.entries(schema, version, study, every)
-    text = cache.record_text(study, FRESH, version, every, entries)
-    farm.run_study(GRANSHEAR, str(d), study, text, FRESH, every, every, entries, (0, 1), 2)
+    run_study(planned(FRESH, tmp_path_factory.mktemp("plan")), d)
     path = d / "records.jsonl"
     records.collect(str(d), str(path))
     return path
@@ -234,16 +218,12 @@ def test_a_changed_number_or_scene_is_caught(fresh, tmp_path):
 
 def test_a_failing_granshear_is_said(fresh, tmp_path):
     bad = tmp_path / "granshear_bad"
-    bad.write_text(
-        f'#!/usr/bin/env bash\nif [ "$1" = run ]; then echo "no" >&2; exit 5; fi\nexec "{GRANSHEAR}" "$@"\n'
-    )
-    bad.chmod(0o755)
+    stand_in(bad, 'if [ "$1" = run ]; then echo "no" >&2; exit 5; fi')
     v = R.check(str(fresh), str(bad), per_kind=1, work=str(tmp_path))
     assert not v["passed"] and v["runs"][0]["differences"] == ["`run` exit 5: no"]
-    bad.write_text(
-        '#!/usr/bin/env bash\nif [ "$1" = prepare ]; then "' + GRANSHEAR + '" "$@"; r=$?; '
-        'echo >> "${@: -1}"; exit $r; fi\nexec "' + GRANSHEAR + '" "$@"\n'
-    )
+    # A packing one byte longer than granshear prepared it.
+    stand_in(bad, f'if [ "$1" = prepare ]; then "{GRANSHEAR}" "$@"; r=$?; echo >> "${{@: -1}}"; '
+             "exit $r; fi")  # fmt: skip
     v = R.check(str(fresh), str(bad), per_kind=1, work=str(tmp_path))
     assert v["runs"][0]["differences"][0].startswith("packing: SHA-256 recorded")
 
