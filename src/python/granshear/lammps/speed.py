@@ -47,6 +47,8 @@ PREPARE_MAX, TILE_FROM = 16384, 4096  # quenched by granshear up to PREPARE_MAX,
 TEMPS = {"cold": 1e-3, "hot": 0.05}  # r.m.s. velocity per component (σ/τ)
 ORDERS = ["spatial", "shuffled"]
 CASES = ["periodic", "shear", "shear65536"]
+# The periodic rows' own time step, written into their scenes and LAMMPS inputs (fixed here: the
+# rows measure the same steps whatever granshear's default dt becomes).
 DT, VELOCITY_SEED, SHUFFLE_SEED = 0.05, 7, 13
 SHEAR_RATE, SHEAR_EVERY, BIG_SHEAR_N0, BIG_SHEAR_STEPS = 1e-3, 10, 65536, 200
 CACHE_VERSION = 1
@@ -277,11 +279,11 @@ def periodic_scene(n, steps, threads):
 
 def shear_scene(case, threads):
     """The default scene, quiet, at `threads` threads; for shear65536 N0 = 65,536 quenched to
-    1e-6 and run BIG_SHEAR_STEPS steps."""
+    1e-6 and run BIG_SHEAR_STEPS steps of the default scene's dt."""
     scene = {"run": {"progress": False, "threads": threads}}
     if case == "shear65536":
         scene["packing"] = {"N0": BIG_SHEAR_N0, "force_tolerance": 1e-6}
-        scene["run"]["time"] = BIG_SHEAR_STEPS * DT
+        scene["run"]["time"] = BIG_SHEAR_STEPS * full_scene(scene)["run"]["dt"]
     return scene
 
 
