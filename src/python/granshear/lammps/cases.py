@@ -49,7 +49,9 @@ from .inputs import (
 )
 from .runner import granshear, prepare, run_input, run_scene, run_thermo
 
-DT = 0.05  # τ: every case's time step (granshear's default)
+# τ: every case's time step, written into each granshear scene and LAMMPS input (today's default
+# dt, but fixed here: a change of granshear's defaults must not change what the oracle checks).
+DT = 0.05
 RATE, STRESS, WIDTH = 1e-3, 4e-4, 1.4  # 1/τ, ε/σ², σ: the shear cases' drive and stress bins
 
 
