@@ -406,16 +406,25 @@ def _reference(fits):
     return 1024 if 1024 in fits else (max(fits) if fits else None)
 
 
+def _used(rep, part, rows, n, what):
+    """The table against the paper's "used" cell of `part` at N0 n (its realizations, then
+    `what`) and the CPU seconds of its `rows` at that N0."""
+    used = f"N0 {n}, {rep.realizations(part, n)} real., {what}"
+    return used, sum(r["cpu_seconds"] for r in rows if r["N0"] == n)
+
+
 def _flow_lines(rep):
     n, fc = _reference(rep.flow_fits), rep.study["flow_curve"]
     if n is None:
         return []
     f = rep.flow_fits[n]
-    used = (
-        f"N0 {n}, {rep.realizations('flow_curve', n)} real., "
-        f"rates {min(fc['rates']):g}–{max(fc['rates']):g}, γ {fc['transient']:g}+{fc['window']:g}"
+    used, t = _used(
+        rep,
+        "flow_curve",
+        rep.flow_rows,
+        n,
+        f"rates {min(fc['rates']):g}–{max(fc['rates']):g}, γ {fc['transient']:g}+{fc['window']:g}",
     )
-    t = sum(r["cpu_seconds"] for r in rep.flow_rows if r["N0"] == n)
     return [
         f"| Σ_yv | {PAPER['sigma_yv']:g} (N0 1024) | {fmt(f['sigma_yv'], f['sigma_yv_se'])} | "
         f"{used} | {t:.0f} s |",
@@ -436,11 +445,10 @@ def _force_lines(rep):
         ]
     f = rep.force_fits[n]
     lo, hi = rep.brackets.get(n, (math.nan, math.nan))
-    used = (
-        f"N0 {n}, {rep.realizations('constant_force', n)} real., "
-        f"{len(cf['stresses'].get(str(n), []))} stresses, t_max {cf['t_max']:g}"
+    stresses = len(cf["stresses"].get(str(n), []))
+    used, t = _used(
+        rep, "constant_force", rep.force_rows, n, f"{stresses} stresses, t_max {cf['t_max']:g}"
     )
-    t = sum(r["cpu_seconds"] for r in rep.force_rows if r["N0"] == n)
     return [
         f"| Σ_yf | {PAPER['sigma_yf']:g} (N0 1024) | {fmt(f['sigma_yf'], f['sigma_yf_se'])} "
         f"({f['sigma_yf_from']}; fit {fmt(f['fit_sigma_yf'], f['fit_sigma_yf_se'])}, half "
