@@ -6,6 +6,7 @@ bad arrays are refused naming the array; assert_agrees fails carrying the table.
 
 Run by ctest (`python_package`) with PYTHONPATH=build/python and GRANSHEAR=build/granshear."""
 
+import inspect
 import json
 import os
 import subprocess
@@ -14,7 +15,7 @@ import numpy as np
 import pytest
 
 import granshear
-from granshear import facts
+from granshear import facts, scenes
 from granshear.testing import assert_agrees
 
 GRANSHEAR = os.environ.get("GRANSHEAR", "granshear")
@@ -100,6 +101,18 @@ def test_forces_are_the_commands_for_the_same_state(packing, tmp_path):
     assert f["energy"] == pytest.approx(want["potential_energy"], rel=1e-12)
     assert f["virial_bulk"]["xy"] == pytest.approx(want["virial_bulk"]["xy"], rel=1e-12)
     assert f["top_force_x"] == pytest.approx(want["top_force_x"], rel=1e-12, abs=1e-300)
+
+
+def test_the_forces_defaults_are_the_default_scenes():
+    """granshear.forces' keyword defaults are a public signature, so they are literals: they
+    must stay the default scene's, as the C++ states it."""
+    given = {k: p.default for k, p in inspect.signature(granshear.forces).parameters.items()}
+    full = scenes.full_scene({})
+    assert (given["epsilon"], given["damping"]) == (
+        full["interaction"]["epsilon"],
+        full["interaction"]["damping"],
+    )
+    assert (given["engine"], given["skin"]) == (full["run"]["engine"], full["run"]["skin"])
 
 
 def test_check_on_files_is_the_command(packing, tmp_path):

@@ -57,6 +57,8 @@ def forces(
     velocities=None,
     roles=None,
     ids=None,
+    # The default scene's ε, b, engine and skin, as literals of a public signature (test_bindings
+    # holds them to granshear.scenes.full_scene's).
     epsilon=1.0,
     damping=0.0375,
     engine="cells",
