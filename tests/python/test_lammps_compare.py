@@ -120,9 +120,10 @@ def test_kinetic_xy():
     # Two bins of width 1 over L_y = 2: bin 0 has v = (1, 1), (3, 3): means (2, 2), product sum
     # (-1)(-1) + (1)(1) = 2; bin 1 one disk (its own mean: 0); a disk below 0 goes to bin 0.
     frames = {5: {1: [0.5, 1.0, 1.0], 2: [-0.2, 3.0, 3.0], 3: [1.5, 7.0, -4.0]}}
-    assert C.kinetic_xy(frames, 2.0, 1.0) == {5: pytest.approx(2.0)}
+    assert C.kinetic_xy(frames, 2.0, 1.0, 1.0) == {5: pytest.approx(2.0)}
+    assert C.kinetic_xy(frames, 2.0, 1.0, 2.5) == {5: pytest.approx(5.0)}  # times the mass
     # One bin when the width exceeds the box; a uniform flow has no kinetic part.
-    assert C.kinetic_xy({0: {1: [0.1, 2.0, 0.0], 2: [0.9, 2.0, 0.0]}}, 1.0, 5.0) == {0: 0.0}
+    assert C.kinetic_xy({0: {1: [0.1, 2.0, 0.0], 2: [0.9, 2.0, 0.0]}}, 1.0, 5.0, 1.0) == {0: 0.0}
 
 
 @settings(max_examples=30, deadline=None)
@@ -135,7 +136,9 @@ def test_kinetic_xy_ignores_a_uniform_drift(rows):
     """Adding one velocity to every disk leaves the profile-subtracted part unchanged."""
     a = {0: {i: list(r) for i, r in enumerate(rows)}}
     b = {0: {i: [y, vx + 0.5, vy - 0.25] for i, (y, vx, vy) in enumerate(rows)}}
-    assert C.kinetic_xy(a, 10.0, 1.4)[0] == pytest.approx(C.kinetic_xy(b, 10.0, 1.4)[0], abs=1e-9)
+    assert C.kinetic_xy(a, 10.0, 1.4, 1.0)[0] == pytest.approx(
+        C.kinetic_xy(b, 10.0, 1.4, 1.0)[0], abs=1e-9
+    )
 
 
 def test_ensembles():

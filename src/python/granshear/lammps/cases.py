@@ -197,7 +197,8 @@ def shear(program, lmp, work, n0, steps, mode):
     )
     thermo, _ = run_thermo(lmp, script, work, "in.shear")
     col = {c: k for k, c in enumerate(SHEAR_COLUMNS)}
-    kxy = kinetic_xy(read_dump(os.path.join(work, "bulk.dump"), ["y", "vx", "vy"]), ly, WIDTH)
+    mass = full_scene(sc)["interaction"]["mass"]
+    kxy = kinetic_xy(read_dump(os.path.join(work, "bulk.dump"), ["y", "vx", "vy"]), ly, WIDTH, mass)
     theirs = {  # quantity: (granshear's column, LAMMPS's value at a step)
         "bulk Sigma": ("sigma", lambda s: (thermo[s][col["bulk_stress_xy"]] - kxy[s]) / (lx * ly)),
         "top wall stress": ("top_wall_stress", lambda s: -thermo[s][col["top_force_x"]] / lx),
@@ -408,7 +409,8 @@ def realization(program, lmp, work, n0, seed):
         dumps=[("bulk", STATS_EVERY, "bulk.dump", ["y", "vx", "vy"])],
     )
     thermo, _ = run_thermo(lmp, script, d)
-    kxy = kinetic_xy(read_dump(os.path.join(d, "bulk.dump"), ["y", "vx", "vy"]), ly, WIDTH)
+    mass = full_scene(sc)["interaction"]["mass"]
+    kxy = kinetic_xy(read_dump(os.path.join(d, "bulk.dump"), ["y", "vx", "vy"]), ly, WIDTH, mass)
     window = [s for s in range(STATS_EVERY, steps + 1, STATS_EVERY) if s > first]
     missing = [s for s in window if s not in ours or s not in thermo or s not in kxy]
     if missing or not window:

@@ -147,10 +147,12 @@ def finish(case, rows):
     sys.exit(PASSED)
 
 
-def kinetic_xy(frames, ly, width):
-    """MODEL.md §4's profile-subtracted kinetic part Σ_i (v_x − <v_x>_bin)(v_y − <v_y>_bin) (unit
-    masses) per frame of a bulk dump with columns y vx vy: bins of `width` over [0, L_y), the
-    last narrower, disks outside go to the nearest bin."""
+def kinetic_xy(frames, ly, width, mass):
+    """MODEL.md §4's profile-subtracted kinetic part Σ_i m (v_x − <v_x>_bin)(v_y − <v_y>_bin)
+    (`mass` m, every disk's: the scene's [interaction] mass) per frame of a bulk dump with
+    columns y vx vy: bins of `width` over [0, L_y), the last narrower, disks outside go to the
+    nearest bin. An independent binning of LAMMPS's dump (the oracle's own, not granshear's
+    StressBins)."""
     nbins = max(1, math.ceil(ly / width))
     out = {}
     for step, rows in frames.items():
@@ -162,7 +164,7 @@ def kinetic_xy(frames, ly, width):
             sums[b][1] += vy
             sums[b][2] += 1
             binned.append((b, vx, vy))
-        out[step] = sum(
+        out[step] = mass * sum(
             (vx - sums[b][0] / sums[b][2]) * (vy - sums[b][1] / sums[b][2]) for b, vx, vy in binned
         )
     return out
