@@ -11,7 +11,9 @@ from collections import Counter
 
 from granshear.lammps.compare import lammps_read, ulps
 from granshear.lammps.runner import LMP_HELP, prepare
+from granshear.scenes import full_scene
 
+# The default scene's size ratio and mass (1.4 and 1.0 today) are among them.
 RATIOS = sorted({1.0 + 0.05 * k for k in range(21)} | {1.4, 3.0, 7.5})
 MASSES = [0.5, 0.7, 1.0, 2.5, 3.3]
 
@@ -20,6 +22,7 @@ def run(a):
     work = os.path.abspath(a.work)
     os.makedirs(work, exist_ok=True)
     counted, default = Counter(), Counter()
+    inter = full_scene({})["interaction"]
     for i, ratio in enumerate(RATIOS):
         for mass in MASSES:
             name = os.path.join(work, f"p{i}_{mass}")
@@ -31,7 +34,7 @@ def run(a):
             for d, m in lammps_read(a.lmp, data, work).values():
                 u = ulps(m, mass)
                 counted[u] += 1
-                if ratio == 1.4 and mass == 1.0:
+                if (ratio, mass) == (inter["size_ratio"], inter["mass"]):
                     default[(d, u)] += 1
     n = sum(counted.values())
     print(f"{len(RATIOS)} size ratios x {len(MASSES)} masses, {n} disks")
