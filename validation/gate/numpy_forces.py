@@ -8,6 +8,7 @@ import argparse
 import numpy as np
 
 
+# A user's own code, standalone: eps and b are the default scene's as MODEL.md §1 states them.
 def forces(pos, diam, vel, box, walled=False, roles=None, eps=1.0, b=0.0375, bug=False):
     """Per-disk forces (fx, fy) of 2D disks: F = k (σ_ij − r) − b v_n along r̂_ij for r < σ_ij,
     k = ε/σ_ij²; boundary-boundary pairs (roles != 0 on both) do not interact."""

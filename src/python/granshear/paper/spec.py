@@ -18,6 +18,9 @@ import tomllib
 
 from granshear import scenes
 
+# The study's own defaults (the paper's protocol), written into every scene it makes: those equal
+# to a scene key's default (phi, dt, stop_window, ...) are not read from granshear's, so a study
+# file names the same runs whatever granshear's defaults become.
 DEFAULTS = {
     "study": {"seed": 1000, "realizations": 4, "N0": [256], "phi": 0.85, "dt": 0.05},
     "flow_curve": {
