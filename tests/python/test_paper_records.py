@@ -123,6 +123,14 @@ def test_malformed_records_are_refused_by_name(tmp_path):
             records.read_records(str(p))
     with pytest.raises(records.RecordError, match="cannot read the records"):
         records.read_records(str(tmp_path / "none.jsonl"))
+    header = json.dumps({"record": records.HEADER, "study": {}})
+    p.write_text(json.dumps({"record": records.HEADER}) + "\n")
+    with pytest.raises(records.RecordError, match="r.jsonl: the records header has no study"):
+        records.read_records(str(p))
+    for line, lacking in (('{"task": "x"}', "kind"), ("[1]", "task")):
+        p.write_text(f"{header}\n{line}\n")
+        with pytest.raises(records.RecordError, match=f"r.jsonl: record 2 has no '{lacking}'"):
+            records.read_records(str(p))
 
 
 def test_an_unfinished_run_has_no_record(tmp_path):

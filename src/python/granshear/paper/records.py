@@ -46,6 +46,8 @@ GRID_POINTS = 201
 CURVE_TIMES = 60
 WINDOW_BLOCKS = 20
 HEADER = "granshear study records"
+# What every record must hold for the report, the cost study and reproduce.py to read it.
+RECORD_KEYS = ["task", "kind", "N0", "r", "param", "numbers", "curve", "cpu_seconds"]
 
 
 class RecordError(Exception):
@@ -175,6 +177,12 @@ def read_records(path):
         raise RecordError(f"{path}: cannot read the records: {e}")
     if not lines or not isinstance(lines[0], dict) or lines[0].get("record") != HEADER:
         raise RecordError(f"{path}: line 1 is not a records header")
+    if not isinstance(lines[0].get("study"), dict):
+        raise RecordError(f"{path}: the records header has no study")
+    for k, x in enumerate(lines[1:], start=2):
+        lacking = [key for key in RECORD_KEYS if not isinstance(x, dict) or key not in x]
+        if lacking:
+            raise RecordError(f"{path}: record {k} has no {lacking[0]!r}: expected {RECORD_KEYS}")
     return lines[0], {x["task"]: x for x in lines[1:]}
 
 
