@@ -374,3 +374,14 @@ def test_one_run_directory_drawn(tmp_path):
     assert os.path.exists(tmp_path / "bare.png")
     with pytest.raises(FileNotFoundError, match="summary.json: no such file"):
         figures.draw_run(str(tmp_path), str(tmp_path / "x.png"))
+    (d / "summary.json").write_text("{")
+    with pytest.raises(ValueError, match="run/summary.json: not JSON"):
+        figures.draw_run(str(d), str(tmp_path / "x.png"))
+    (d / "summary.json").write_text("{}")
+    (d / "timeseries.csv").write_text("step,time\n0,0\n")
+    with pytest.raises(ValueError, match="run/timeseries.csv: no column 'strain'"):
+        figures.draw_run(str(d), str(tmp_path / "x.png"))
+    (d / "timeseries.csv").write_text("step,time\n0,x\n")
+    with pytest.raises(ValueError, match="run/timeseries.csv: not a table of numbers"):
+        figures.draw_run(str(d), str(tmp_path / "x.png"))
+    assert not os.path.exists(tmp_path / "x.png")

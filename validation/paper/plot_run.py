@@ -3,6 +3,7 @@
 against strain, the time-averaged velocity profile, the energies against time and the energy
 budget of summary.json (granshear.paper.figures.draw_run). Writes DIR/run.png (or -o FILE).
 Units: stresses ε/σ², strain L_y, velocity σ/τ, y and lengths σ, energies ε.
+Exit status 0 drawn, 2 bad input (a missing or malformed run file: one line, nothing written).
 usage: plot_run.py DIR [-o FILE]"""
 import argparse
 import os
@@ -19,8 +20,9 @@ def main():
     out = a.output or os.path.join(a.dir, "run.png")
     try:
         draw_run(a.dir, out)
-    except FileNotFoundError as e:
-        sys.exit(f"plot_run.py: {e}")
+    except (OSError, ValueError) as e:  # a missing or malformed run file
+        print(f"plot_run.py: {' '.join(str(e).splitlines())}", file=sys.stderr)
+        sys.exit(2)
     print(f"plot_run.py: wrote {out}")
 
 

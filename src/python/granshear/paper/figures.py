@@ -393,14 +393,26 @@ def draw_run(run_dir, out):
     """One run directory drawn into the PNG `out`: the bulk stress Σ and the two wall stresses
     against strain, the time-averaged velocity profile, the energies against time and the
     energy budget of summary.json. Units: stresses ε/σ², strain L_y, velocity σ/τ, y σ,
-    energies ε. FileNotFoundError naming a missing summary.json or timeseries.csv."""
+    energies ε. FileNotFoundError naming a missing summary.json or timeseries.csv, ValueError
+    naming a malformed one."""
     need = [os.path.join(run_dir, f) for f in ("summary.json", "timeseries.csv")]
     missing = [p for p in need if not os.path.isfile(p)]
     if missing:
         raise FileNotFoundError(f"{missing[0]}: no such file (not a run directory?)")
-    with open(need[0]) as f:
-        summary = json.load(f)
-    ts = _table(need[1])
+    try:
+        with open(need[0]) as f:
+            summary = json.load(f)
+    except ValueError as e:
+        raise ValueError(f"{need[0]}: not JSON: {e}")
+    try:
+        ts = _table(need[1])
+    except ValueError as e:
+        raise ValueError(f"{need[1]}: not a table of numbers: {e}")
+    drawn = ("strain", "sigma", "top_wall_stress", "bottom_wall_stress", "time", "kinetic")
+    lacking = [c for c in drawn + ("potential",) if ts and c not in ts]
+    if not isinstance(summary, dict) or lacking:
+        bad = f"no column {lacking[0]!r}" if lacking else "not a JSON object"
+        raise ValueError(f"{need[1] if lacking else need[0]}: {bad} (not granshear's?)")
     plt = pyplot()
     fig, ax = plt.subplots(2, 2, figsize=(10, 7.5))
     title = f"{os.path.basename(os.path.abspath(run_dir))}: status {summary.get('status', '?')}"
