@@ -10,6 +10,7 @@ into FILE.md, with the headline figure (the paper's Fig. 4 over every size: both
 stresses, both fits and the shared asymptote) beside it as FILE.png, referenced from FILE.md.
 The committed one: combine_sizes.py results/quick results/size512 results/deep1024
 results/size2048 results/size4096 -o results/combined_sizes.md
+Exit status 0 combined, 2 bad input (one line naming the file or why the sizes do not fit).
 usage: combine_sizes.py REPORT_DIR [REPORT_DIR ...] [-o FILE.md]"""
 import argparse
 import os
@@ -32,7 +33,8 @@ def main():
     try:
         combined = sizes.combine(sizes.read_sizes(args.report_dirs))
     except sizes.SizesError as e:
-        sys.exit(f"combine_sizes.py: {e}")
+        print(f"combine_sizes.py: {e}", file=sys.stderr)
+        sys.exit(2)
     if not args.out:
         print(sizes.markdown(combined), end="")
         return

@@ -6,6 +6,7 @@ error (granshear.paper.cost), from the records of studies that differ in one kno
 (studies/protocol256*.toml).
 
 Writes OUT/error_vs_cpu.csv, .md (with the recommended protocol per quantity) and .png.
+Exit status 0 written, 2 bad input (one line naming the file; nothing written).
 usage: protocol_cost.py RECORDS.jsonl... [-o OUT]"""
 import argparse
 import os
@@ -17,6 +18,11 @@ from granshear.paper.records import RecordError
 from granshear.paper.report import csv_text
 
 
+def refuse(why):
+    print(f"protocol_cost.py: {why}", file=sys.stderr)
+    sys.exit(2)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\nusage:")[0])
     ap.add_argument("records", nargs="+", metavar="RECORDS.jsonl")
@@ -25,14 +31,14 @@ def main():
     a = ap.parse_args()
     out = a.out or os.path.dirname(os.path.abspath(a.records[0]))
     if not os.path.isdir(out):
-        sys.exit(f"protocol_cost.py: --out {out}: not a directory")
+        refuse(f"--out {out}: not a directory")
     try:
         studies = cost.load(a.records, a.N0)
     except RecordError as e:
-        sys.exit(f"protocol_cost.py: {e}")
+        refuse(e)
     rows = cost.compute(studies)
     if not rows:
-        sys.exit("protocol_cost.py: the records hold no runs to compare")
+        refuse(f"{', '.join(a.records)}: the records hold no runs of N0 {a.N0} to compare")
     atomic_write(os.path.join(out, "error_vs_cpu.csv"), csv_text(rows))
     figures.draw_cost(rows, out)
     text = cost.markdown(rows, studies, a.records, out)

@@ -8,6 +8,7 @@ were made with and the study file's SHA-256 (granshear.paper.report, .figures).
 SOURCE is a study's output directory (its finished runs are first merged into
 REPORT_DIR/records.jsonl, which keeps the runs of earlier slices) or a records file (the report
 is then made from the records alone, REPORT_DIR defaulting to the file's directory).
+Exit status 0 reported, 2 bad input (one line naming the file).
 usage: report.py SOURCE [REPORT_DIR (STUDY_OUT/report)]"""
 import argparse
 import os
@@ -15,6 +16,11 @@ import sys
 
 from granshear.files import atomic_write
 from granshear.paper import figures, records, report
+
+
+def refuse(why):
+    print(f"report.py: {why}", file=sys.stderr)
+    sys.exit(2)
 
 
 def main():
@@ -33,9 +39,9 @@ def main():
     args = ap.parse_args()
     from_runs = os.path.isdir(args.source)
     if from_runs and not os.path.isfile(os.path.join(args.source, "study.json")):
-        sys.exit(f"report.py: {args.source}: no study.json (not a study.py output directory)")
+        refuse(f"{args.source}: no study.json (not a study.py output directory)")
     if not from_runs and not os.path.isfile(args.source):
-        sys.exit(f"report.py: {args.source}: no such directory or records file")
+        refuse(f"{args.source}: no such directory or records file")
     where = os.path.dirname(os.path.abspath(args.source))
     rep_dir = args.rep or (os.path.join(args.source, "report") if from_runs else where)
     os.makedirs(rep_dir, exist_ok=True)
@@ -50,7 +56,7 @@ def main():
             )
         header, recorded = records.read_records(records_path)
     except records.RecordError as e:
-        sys.exit(f"report.py: {e}")
+        refuse(e)
     rep = report.build(header["study"], recorded)
     report.write_tables(rep, rep_dir)
     figures.draw_report(rep, rep_dir)
