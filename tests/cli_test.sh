@@ -106,6 +106,21 @@ check "check: own forces with the virial agree (exit $rc)" test "$rc" -eq 0
 "$bin" check "$work/p.data" --forces "$work/zero.csv" --values "$work/zero_virial.csv" > /dev/null 2>&1
 rc=$?
 check "check: a code answering zero for all disagrees on its virial (exit $rc)" test "$rc" -eq 1
+# Output lost to a full device is a failure naming the cause, 1 as for any file, never 0; for
+# check (whose 1 is "disagree") an agreeing verdict that could not be delivered is not judged, 2.
+full_device() { # name, expected status, args...
+  local name=$1 want=$2; shift 2
+  "$bin" "$@" > /dev/full 2> "$work/err"
+  local rc=$?
+  check "$name > /dev/full: exit $want (got $rc)" test "$rc" -eq "$want"
+  check "$name > /dev/full: names the failed write" grep -q "writing standard output failed" "$work/err"
+}
+full_device "scene --schema" 1 scene --schema
+full_device "scene --default" 1 scene --default
+full_device "scene FILE" 1 scene "$work/default.toml"
+full_device "outputs" 1 outputs
+full_device "--version" 1 --version
+full_device "check (agree, table on stdout)" 2 check "$work/p.data" --forces "$work/own.csv" --values "$work/virial.csv"
 "$bin" prepare "$work/small.toml" -o - > "$work/stdout.data" 2> /dev/null
 check "prepare -o - writes the data file to stdout" grep -q "Atoms # sphere" "$work/stdout.data"
 expect_refusal "output is a directory" "is a directory" forces "$work/p.data" -o "$work"

@@ -172,8 +172,8 @@ int runCheckCommand(const CheckCommand& c) {
     try { // the machine-readable outputs say so too when the check could not judge
         if (!c.json.empty()) writeOutput(c.json, out.json.dump(1) + "\n");
         if (!c.junit.empty()) writeOutput(c.junit, out.junit);
-    } catch (const std::exception& e) {
-        return refuse(e.what());
+    } catch (const std::exception& e) { // a verdict that was not delivered judged nothing
+        return refuse(std::string(e.what()) + ": the verdict was not delivered (not judged)");
     }
     return out.exitCode;
 }

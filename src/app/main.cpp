@@ -1,5 +1,6 @@
 /// granshear command line. Bad input prints one line naming the file, key and allowed range,
-/// exits with status 2 and writes nothing.
+/// exits with status 2 and writes nothing; output that could not be written (standard output
+/// included) is an error, never a success.
 
 #include "app/Commands.hpp"
 #include "app/Demo.hpp"
@@ -18,7 +19,9 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <optional>
 #include <stdexcept>
@@ -99,9 +102,8 @@ PreparedPacking packingFor(const Scene& sc, std::optional<PackingFile>&& file) {
     return p;
 }
 
-} // namespace
-
-int main(int argc, char** argv) {
+/// The command the arguments name, run; its exit status. `judging` tells whether it was check.
+int runCommand(int argc, char** argv, bool& judging) {
     ignoreFileSizeSignal(); // a file-size limit fails the write, reported, in every command
     CLI::App app{"granshear: boundary-driven shear of 2D frictionless granular packings"};
     app.set_version_flag("--version", std::string("granshear ") + GRANSHEAR_VERSION + " (commit " +
@@ -224,6 +226,7 @@ int main(int argc, char** argv) {
     } catch (const CLI::ParseError& e) {
         return app.exit(e) == 0 ? 0 : 2;
     }
+    judging = checkCmd->parsed();
     try {
         if (*demoCmd) return runDemo(demo);
         if (*sceneCmd) {
@@ -335,4 +338,25 @@ int main(int argc, char** argv) {
         return 1;
     }
     return 0;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    bool judging = false;
+    const int status = runCommand(argc, argv, judging);
+    // What went to standard output is flushed and closed here with its error checked: output
+    // lost to a full disk is a failure, 1 as for any file, never 0 (and for check, whose 1 means
+    // "disagree", not judged: 2).
+    const bool lost = std::fflush(stdout) != 0 || std::ferror(stdout) != 0;
+    const int err = errno;
+    if (std::fclose(stdout) != 0 || lost) {
+        std::fprintf(stderr,
+                     "granshear: writing standard output failed (%s): its output is "
+                     "incomplete\n",
+                     std::strerror(lost ? err : errno));
+        if (judging) return 2;
+        return status == 0 ? 1 : status;
+    }
+    return status;
 }
