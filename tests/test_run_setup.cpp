@@ -64,6 +64,33 @@ TEST(RunPlan, TheTimeStepBoundNeverOverflowsToZero) {
     stiff.epsilon = 1e308; // ω² overflows
     EXPECT_GT(stableTimeStep(stiff, 0.5, 1e-10), 0.0);
     EXPECT_NEAR(stableTimeStep(Interaction{}, 1.0, 1.0), 0.5411, 1e-4); // MODEL.md §3
+    // γ itself overflowing (damping 1e308, or a mass of 5e-324) made the bound NaN, which no
+    // comparison refuses: it is finite and ≥ 0, and 1/γ where γ dominates.
+    Interaction huge;
+    huge.damping = 1e308;
+    const double b = stableTimeStep(huge, 1.0, 1.0);
+    EXPECT_TRUE(std::isfinite(b) && b > 0.0) << b;
+    EXPECT_NEAR(b * 6e307, 0.1, 1e-6);
+    const double light = stableTimeStep(Interaction{}, 1.0, 5e-324);
+    EXPECT_TRUE(std::isfinite(light) && light >= 0.0) << light;
+}
+
+TEST(RunPlan, ATimeStepRefusalNamesTheKeyThatSetsTheBound) {
+    Scene damped = small(64);
+    damped.interaction.damping = 1e308;
+    const std::string d = refusalOf(damped);
+    EXPECT_NE(d.find("[interaction] damping = 1e308"), std::string::npos) << d;
+    EXPECT_EQ(d.find("nan"), std::string::npos) << d;
+    Scene stiff = small(64);
+    stiff.run.dt = 1.0;
+    const std::string k = refusalOf(stiff);
+    EXPECT_NE(k.find("[interaction] epsilon = 1"), std::string::npos) << k;
+    Scene light = small(64); // the bound underflows: no dt can meet it, and the message says so
+    light.interaction.damping = 1e308;
+    light.mass = 1e-300;
+    const std::string l = refusalOf(light);
+    EXPECT_NE(l.find("no time step is stable"), std::string::npos) << l;
+    EXPECT_NE(l.find("damping"), std::string::npos) << l;
 }
 
 TEST(RunPlan, TheStatedTimeStepBoundIsTheBoundApplied) {

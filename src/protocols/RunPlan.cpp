@@ -11,23 +11,40 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <numbers>
 #include <sstream>
+#include <utility>
 
 namespace granshear {
 
+namespace {
+constexpr double kMaxContacts = 6.0; // largest contact number of a disk in 2D
+
+/// ln γ and ln ω of the stability bound (γ = z b/m, ω = √(2 z ε/(σ² m))), finite whatever the
+/// magnitudes; ln γ = −∞ without damping.
+std::pair<double, double> logRates(const Interaction& in, double dMin, double mMin) {
+    const double z = kMaxContacts;
+    const double logGamma = in.damping > 0.0 ? std::log(z) + std::log(in.damping) - std::log(mMin)
+                                             : -std::numeric_limits<double>::infinity();
+    const double logOmega =
+        0.5 * (std::log(2.0 * z) + std::log(in.epsilon) - std::log(mMin)) - std::log(dMin);
+    return {logGamma, logOmega};
+}
+} // namespace
+
 double stableTimeStep(const Interaction& in, double dMin, double mMin) {
-    constexpr double z = 6.0; // largest contact number of a disk in 2D
+    constexpr double z = kMaxContacts;
     const double kMax = in.epsilon / (dMin * dMin);
     const double omega2 = 2.0 * z * kMax / mMin;
     const double gamma = z * in.damping / mMin;
     if (gamma < 1e150 && omega2 < 1e300) return 2.0 / (gamma + std::sqrt(gamma * gamma + omega2));
-    // The same, scaled by the larger of γ and ω so that no square overflows (damping 1e200 made
-    // the bound 0, a range no dt can meet).
-    const double omega = std::sqrt(2.0 * z / mMin) * std::sqrt(in.epsilon) / dMin;
-    const double big = std::max(gamma, omega);
-    const double g = gamma / big, w = omega / big;
-    return 2.0 / (big * (g + std::sqrt(g * g + w * w)));
+    // The same in logarithms, scaled by the larger of γ and ω, so that nothing overflows: damping
+    // 1e200 made the bound 0, damping 1e308 or a mass of 5e-324 made γ infinite and it NaN.
+    const auto [logGamma, logOmega] = logRates(in, dMin, mMin);
+    const double top = std::max(logGamma, logOmega);
+    const double g = std::exp(logGamma - top), w = std::exp(logOmega - top);
+    return 2.0 * std::exp(-top) / (g + std::sqrt(g * g + w * w));
 }
 
 namespace {
@@ -90,10 +107,21 @@ double readNumber(const std::string& path, const std::string& key) {
 double checkTimeStep(const Scene& sc, double dMin, double mMin, bool warn) {
     const double bound = stableTimeStep(sc.interaction, dMin, mMin);
     if (sc.run.dt > bound) {
-        const std::string msg = "[run] dt = " + num(sc.run.dt) +
-                                " exceeds the stability bound of the stiffest contact and "
-                                "damping: allowed (0, " +
-                                num(bound) + "]";
+        // The key to blame: the damping where its rate γ sets the bound, else the stiffest
+        // contact's frequency ω (ε over the smallest diameter and mass).
+        const auto [logGamma, logOmega] = logRates(sc.interaction, dMin, mMin);
+        const std::string cause =
+            logGamma > logOmega
+                ? "the damping: [interaction] damping = " + num(sc.interaction.damping) +
+                      " on the lightest disk's mass " + num(mMin) + " (rate 6 b/m)"
+                : "the stiffest contact: [interaction] epsilon = " + num(sc.interaction.epsilon) +
+                      " between the smallest disks (diameter " + num(dMin) + ", mass " + num(mMin) +
+                      ")";
+        const std::string msg = bound > 0.0 ? "[run] dt = " + num(sc.run.dt) +
+                                                  " exceeds the stability bound set by " + cause +
+                                                  ": allowed (0, " + num(bound) + "]"
+                                            : "no time step is stable: the bound set by " + cause +
+                                                  " is below the smallest double";
         if (!sc.run.allowUnstableDt) refuse(sc, msg + " (or set allow_unstable_dt = true)");
         if (warn)
             std::fprintf(stderr, "granshear: warning: %s; running anyway (allow_unstable_dt)\n",
