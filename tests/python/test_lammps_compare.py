@@ -13,26 +13,68 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from granshear.lammps import cases
 from granshear.lammps import compare as C
-from granshear.lammps.runner import CRASHED, DISAGREED, PASSED, LammpsError
+from granshear.lammps.runner import (
+    BAD_ARGUMENTS,
+    CRASHED,
+    DISAGREED,
+    PASSED,
+    BadArguments,
+    LammpsError,
+)
+from granshear.scenes import full_scene
 
 GOLDEN = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "golden")
 
 
-def test_arguments(capsys):
+def executable(tmp_path, name="gs"):
+    path = tmp_path / name
+    path.write_text("#!/bin/sh\n")
+    path.chmod(0o755)
+    return str(path)
+
+
+def test_arguments(capsys, tmp_path):
     extra = [("n0", int, 256, "N0"), ("mode", ["velocity", "force"], "velocity", "shear mode")]
-    a = C.arguments("doc", extra, ["gs", "lmp", "w"])
-    assert (a.granshear, a.lmp, a.work, a.n0, a.mode) == ("gs", "lmp", "w", 256, "velocity")
-    a = C.arguments("doc", extra, ["gs", "lmp", "w", "32", "force"])
+    gs = executable(tmp_path)
+    a = C.arguments("doc", extra, [gs, "lmp", "w"])
+    assert (a.granshear, a.lmp, a.work, a.n0, a.mode) == (gs, "lmp", "w", 256, "velocity")
+    a = C.arguments("doc", extra, [gs, "lmp", "w", "32", "force"])
     assert (a.n0, a.mode) == (32, "force")
     with pytest.raises(SystemExit) as e:
-        C.arguments("doc", extra, ["gs", "lmp", "w", "32", "sideways"])
+        C.arguments("doc", extra, [gs, "lmp", "w", "32", "sideways"])
     assert e.value.code == 2
     with pytest.raises(SystemExit) as e:
         C.arguments("the doc", extra, ["--help"])
     assert e.value.code == 0
     out = capsys.readouterr().out
     assert "the doc" in out and "exit status:" in out and "velocity or force" in out
+
+
+def bad_arguments(capsys, argv, extra=(("n0", int, 256, "N0"),)):
+    with pytest.raises(SystemExit) as e:
+        C.arguments("doc", list(extra), argv)
+    assert e.value.code == BAD_ARGUMENTS
+    err = capsys.readouterr().err
+    assert len(err.splitlines()) == 1 and "Traceback" not in err
+    return err
+
+
+def test_bad_arguments_are_one_line_and_exit_2(capsys, tmp_path):
+    """A missing granshear program and an N0 out of the scene schema's range are bad arguments
+    (2, one line naming them), not crashes (3)."""
+    err = bad_arguments(capsys, [str(tmp_path / "none"), "lmp", "w"])
+    assert "GRANSHEAR" in err and "none" in err and "not an executable program" in err
+    err = bad_arguments(capsys, [str(tmp_path), "lmp", "w"])  # a directory
+    assert "not an executable program" in err
+    gs = executable(tmp_path)
+    err = bad_arguments(capsys, [gs, "lmp", "w", "0"])
+    assert "N0 = 0 is out of range: allowed integers in [2, 100000000]" in err
+    err = bad_arguments(capsys, [gs, "lmp", "w", "-5"])
+    assert "N0 = -5" in err
+    assert C.arguments("doc", [], [gs, "lmp", "w"]).granshear == gs  # no N0: nothing to check
+    assert not (tmp_path / "w").exists()
 
 
 def test_result_and_counts():
@@ -114,6 +156,60 @@ def test_guarded(capsys):
 
     with pytest.raises(KeyboardInterrupt):
         C.guarded("case 9", interrupted)
+
+    def refused_by_lmp_or_check():  # exit 2 of what reads no scene is a crash still
+        raise subprocess.CalledProcessError(2, ["granshear", "check", "x"], "", "granshear: no")
+
+    assert "granshear check x exited 2" in crashed(capsys, refused_by_lmp_or_check)
+
+
+def refused(capsys, fn, work=None):
+    with pytest.raises(SystemExit) as e:
+        C.guarded("case 9", fn, work=work)
+    assert e.value.code == BAD_ARGUMENTS
+    err = capsys.readouterr().err
+    assert len(err.splitlines()) == 1 and "Traceback" not in err and "crashed" not in err
+    return err
+
+
+def test_guarded_bad_input_is_exit_2_and_leaves_no_directory(capsys, tmp_path):
+    """granshear refusing a scene the arguments give (exit 2 of prepare/run), its BadInput and
+    BadArguments are one line and exit 2; the WORKDIR the run created is removed, one that was
+    there before is kept."""
+    work = tmp_path / "new" / "work"
+
+    def refuse():
+        os.makedirs(work / "sub")
+        (work / "sub" / "scene.toml").write_text("")
+        msg = "granshear: s.toml: [packing] N0 = 2 ... too small for engine: N0 >= 9 here\n"
+        raise subprocess.CalledProcessError(2, ["/x/granshear", "prepare", "s.toml"], "", msg)
+
+    err = refused(capsys, refuse, str(work))
+    assert err == (
+        "case 9: bad input: granshear prepare refused a scene: granshear: s.toml: [packing] "
+        "N0 = 2 ... too small for engine: N0 >= 9 here\n"
+    )
+    assert not (tmp_path / "new").exists()
+
+    def schema():
+        full_scene({"packing": {"N0": 1}})
+
+    (tmp_path / "kept").mkdir()
+    assert "N0 = 1 is out of range" in refused(capsys, schema, str(tmp_path / "kept"))
+    assert (tmp_path / "kept").is_dir()
+
+    def arguments():
+        raise BadArguments("no row selected")
+
+    assert refused(capsys, arguments) == "case 9: bad input: no row selected\n"
+
+
+def test_a_small_n0_is_bad_input_end_to_end(program, capsys, tmp_path):
+    """N0 = 2 passes the schema but granshear refuses its box: exit 2, one line, no WORKDIR."""
+    a = C.arguments("doc", [("n0", int, 256, "N0")], [program, "lmp", str(tmp_path / "w"), "2"])
+    err = refused(capsys, lambda: cases.forces(a.granshear, a.lmp, a.work, a.n0), a.work)
+    assert "granshear prepare refused a scene" in err and "N0 >= 9 here" in err
+    assert not (tmp_path / "w").exists()
 
 
 def test_kinetic_xy():

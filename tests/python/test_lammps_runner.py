@@ -153,3 +153,32 @@ def test_prepare_and_run_scene(program, tmp_path):
     assert os.path.getsize(state) > 0
     with pytest.raises(subprocess.CalledProcessError):
         R.granshear(program, "prepare", d + "/absent.toml")
+
+
+def test_program_path(tmp_path, monkeypatch):
+    exe = tmp_path / "gs"
+    exe.write_text("#!/bin/sh\n")
+    exe.chmod(0o755)
+    assert R.program_path(str(exe)) == str(exe)
+    monkeypatch.chdir(tmp_path)
+    assert R.program_path(os.path.join(".", "gs")) == str(exe)  # made absolute
+    monkeypatch.setenv("PATH", str(tmp_path))
+    assert R.program_path("gs") == str(exe)
+    (tmp_path / "plain").write_text("")
+    for bad in ("missing", str(tmp_path / "missing"), str(tmp_path), str(tmp_path / "plain")):
+        with pytest.raises(R.BadArguments, match="GRANSHEAR .* is not an executable program"):
+            R.program_path(bad)
+    with pytest.raises(R.BadArguments, match="^--triad 'x' is not"):
+        R.program_path("x", "--triad")
+
+
+def test_refused_scene():
+    def err(code, cmd):
+        return subprocess.CalledProcessError(code, cmd)
+
+    assert R.refused_scene(err(2, ["gs", "prepare", "s.toml"]))
+    assert R.refused_scene(err(2, ["gs", "run", "s.toml"]))
+    assert not R.refused_scene(err(3, ["gs", "run", "s.toml"]))  # a run that failed: a crash
+    assert not R.refused_scene(err(2, ["gs", "check", "x"]))  # check's 2: not judged
+    assert not R.refused_scene(err(2, ["gs"]))
+    assert not R.refused_scene(err(2, "gs prepare"))

@@ -18,7 +18,7 @@ def main():
         __doc__,
         [("n0", int, 256, "N0 of the packings")],
     )
-    guarded(CASE, lambda: finish(CASE, cases.forces(a.granshear, a.lmp, a.work, a.n0)))
+    guarded(CASE, lambda: finish(CASE, cases.forces(a.granshear, a.lmp, a.work, a.n0)), work=a.work)
 
 
 if __name__ == "__main__":

@@ -23,7 +23,9 @@ def main():
         ],
     )
     guarded(
-        CASE, lambda: finish(CASE, cases.quench(a.granshear, a.lmp, a.work, a.n0, a.npts, a.seeds))
+        CASE,
+        lambda: finish(CASE, cases.quench(a.granshear, a.lmp, a.work, a.n0, a.npts, a.seeds)),
+        work=a.work,
     )
 
 

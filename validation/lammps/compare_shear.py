@@ -23,7 +23,9 @@ def main():
     )
     case = "3 velocity shear" if a.mode == "velocity" else "4 force shear"
     guarded(
-        case, lambda: finish(case, cases.shear(a.granshear, a.lmp, a.work, a.n0, a.steps, a.mode))
+        case,
+        lambda: finish(case, cases.shear(a.granshear, a.lmp, a.work, a.n0, a.steps, a.mode)),
+        work=a.work,
     )
 
 

@@ -19,6 +19,7 @@ def main():
     guarded(
         CASE,
         lambda: finish(CASE, cases.statistics(a.granshear, a.lmp, a.work, a.n0, a.realizations)),
+        work=a.work,
     )
 
 

@@ -14,7 +14,11 @@ def main():
         __doc__,
         [("n0", int, 256, "N0 of the packing"), ("steps", int, 1000, "steps")],
     )
-    guarded(CASE, lambda: finish(CASE, cases.trajectory(a.granshear, a.lmp, a.work, a.n0, a.steps)))
+    guarded(
+        CASE,
+        lambda: finish(CASE, cases.trajectory(a.granshear, a.lmp, a.work, a.n0, a.steps)),
+        work=a.work,
+    )
 
 
 if __name__ == "__main__":

@@ -32,6 +32,7 @@ def main():
     guarded(
         CASE,
         lambda: finish(CASE, cases.divergence(a.granshear, a.lmp, a.work, a.n0, a.steps, a.every)),
+        work=a.work,
     )
 
 

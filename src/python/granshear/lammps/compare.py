@@ -13,6 +13,7 @@ import json
 import math
 import os
 import shlex
+import shutil
 import struct
 import subprocess
 import sys
@@ -20,18 +21,23 @@ import traceback
 
 import numpy as np
 
+from .. import _core
 from ..files import mean_se
 from ..scenes import full_scene, write_scene
 from .data import diameters_by_type, read_data, read_dump
 from .inputs import STATE_COLUMNS, WALL_COLUMNS, read_back, state_forces
 from .runner import (
+    BAD_ARGUMENTS,
     CRASHED,
     DISAGREED,
     EXIT_STATUSES,
     LMP_HELP,
     PASSED,
+    BadArguments,
     LammpsError,
     granshear,
+    program_path,
+    refused_scene,
     run_input,
     run_thermo,
     tail_of,
@@ -41,7 +47,9 @@ from .runner import (
 def arguments(doc, extra=(), argv=None):
     """The comparison commands' command line: GRANSHEAR LMP WORKDIR, then `extra` positionals
     (name, type or choices, default, help), all after WORKDIR optional, in that order. --help
-    prints `doc` and the exit statuses; bad arguments exit 2."""
+    prints `doc` and the exit statuses; bad arguments exit 2: argparse's own, or one line (bad)
+    when GRANSHEAR is not an executable program or an `n0` is outside the range granshear's
+    scene schema allows. GRANSHEAR comes back as an absolute path."""
     p = argparse.ArgumentParser(
         description=doc, formatter_class=argparse.RawDescriptionHelpFormatter, epilog=EXIT_STATUSES
     )
@@ -60,7 +68,23 @@ def arguments(doc, extra=(), argv=None):
             help=f"{text} (default {default})",
             **kw,
         )
-    return p.parse_args(argv)
+    a = p.parse_args(argv)
+    try:
+        a.granshear = program_path(a.granshear)
+        if getattr(a, "n0", None) is not None:
+            full_scene({"packing": {"N0": a.n0}}, "N0")
+    except (BadArguments, _core.BadInput) as e:
+        bad(p.prog, e)
+    return a
+
+
+def bad(who, message):
+    """Reports the bad arguments or input `message` as one line, `who`: bad input: ..., and exits
+    2."""
+    sys.stdout.flush()
+    sys.stderr.write(f"{who}: bad input: {message}\n")
+    sys.stderr.flush()
+    sys.exit(BAD_ARGUMENTS)
 
 
 def crash(case, message, tail=""):
@@ -73,17 +97,49 @@ def crash(case, message, tail=""):
     sys.exit(CRASHED)
 
 
-def guarded(case, main, *args):
+def _first_missing(work):
+    """The outermost directory of the path `work` that does not exist yet (what makedirs(work)
+    creates), or None when `work` is None or exists."""
+    if work is None or os.path.exists(work):
+        return None
+    path = os.path.abspath(work)
+    while not os.path.exists(os.path.dirname(path)):
+        path = os.path.dirname(path)
+    return path
+
+
+def _forget(created):
+    """Removes the directory `created` (_first_missing's, before the run) if the run made it."""
+    if created is not None:
+        shutil.rmtree(created, ignore_errors=True)
+
+
+def _last_line(text):
+    lines = [ln for ln in (text or "").splitlines() if ln.strip()]
+    return lines[-1].strip() if lines else "(no message)"
+
+
+def guarded(case, main, *args, work=None):
     """Runs a comparison's `main(*args)`; a failure of LAMMPS, granshear or the script is
     reported as `case` crashed, with the failed program's last lines of output, and exits 3 (not
-    1, which is a comparison that ran and disagreed)."""
+    1, which is a comparison that ran and disagreed). Bad input -- BadArguments, granshear's
+    BadInput, or granshear refusing a scene (exit 2 of prepare, run, ...) -- is one line and exit
+    2; the directory `work`, if given and created by this run, is then removed, so a refused
+    command leaves nothing behind."""
+    created = _first_missing(work)
     try:
         return main(*args)
-    except LammpsError as e:
-        crash(case, f"LAMMPS failed: {e}", e.tail)
+    except (BadArguments, _core.BadInput) as e:
+        _forget(created)
+        bad(case, e)
     except subprocess.CalledProcessError as e:
+        if refused_scene(e):
+            _forget(created)
+            bad(case, f"granshear {e.cmd[1]} refused a scene: {_last_line(e.stderr or e.stdout)}")
         out = "".join(x for x in (e.stdout, e.stderr) if isinstance(x, str))
         crash(case, f"{shlex.join(map(str, e.cmd))} exited {e.returncode}", tail_of(out))
+    except LammpsError as e:
+        crash(case, f"LAMMPS failed: {e}", e.tail)
     except subprocess.TimeoutExpired as e:
         crash(case, f"{e.cmd} timed out after {e.timeout} s")
     except KeyboardInterrupt:

@@ -4,8 +4,9 @@ LAMMPS banner (not LAMMPS, or its screen output off) or runs past a timeout is a
 (or subprocess's own error for granshear) carrying the last lines of what it printed.
 
 The exit statuses of every comparison command are stated here once: 0 every comparison passed,
-1 one ran and disagreed, 2 bad arguments (argparse's own), 3 crashed (LAMMPS, granshear or the
-script failed, or nothing was compared).
+1 one ran and disagreed, 2 bad arguments or input (argparse's own; no granshear program; a scene
+the arguments give that granshear refuses, its one line printed), 3 crashed (LAMMPS, granshear or
+the script failed, or nothing was compared).
 """
 
 import os
@@ -23,13 +24,39 @@ TAIL = 20  # lines of a failed program's output shown
 EXIT_STATUSES = """exit status:
   0  every comparison passed
   1  a comparison ran and disagreed (its rows say which)
-  2  bad arguments
+  2  bad arguments or input: one line says which (no granshear program, or granshear refused
+     a scene the arguments give, such as too small an N0)
   3  crashed: LAMMPS or granshear failed or timed out, or nothing was compared (the failed
      program's last lines of output are printed)"""
 LMP_HELP = (
     "LAMMPS command, split as a shell would: a path, or a launcher such as "
     "'mpirun -np 2 lmp_mpi'; '-' takes $LMP (default: lmp on PATH)"
 )
+
+
+class BadArguments(ValueError):
+    """The command's arguments or input cannot be used (its message is the one line to print)."""
+
+
+# granshear's subcommands that read a scene: their exit 2 is a refusal of it (std::invalid_argument,
+# "bad input"), not a crash.
+SCENE_COMMANDS = ("scene", "prepare", "run", "test-state")
+
+
+def program_path(program, what="GRANSHEAR"):
+    """The absolute path of the executable `program` (a path, or a name on PATH); BadArguments
+    naming `what` if there is none."""
+    found = os.path.abspath(program) if os.sep in program else shutil.which(program)
+    if not found or not os.path.isfile(found) or not os.access(found, os.X_OK):
+        raise BadArguments(f"{what} {program!r} is not an executable program")
+    return found
+
+
+def refused_scene(e):
+    """Whether the CalledProcessError `e` is granshear refusing a scene (exit 2 of a subcommand
+    that reads one): bad input, not a crash."""
+    cmd = list(map(str, e.cmd)) if isinstance(e.cmd, (list, tuple)) else []
+    return e.returncode == BAD_ARGUMENTS and len(cmd) > 1 and cmd[1] in SCENE_COMMANDS
 
 
 class LammpsError(RuntimeError):
