@@ -6,12 +6,13 @@ import argparse
 import json
 import os
 import subprocess
+import sys
 
 import pytest
 
 from granshear.lammps import speed as S
 from granshear.lammps.data import read_data
-from granshear.lammps.runner import LammpsError
+from granshear.lammps.runner import BAD_ARGUMENTS, BadArguments, LammpsError
 from granshear.scenes import plan, scene_text
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -231,7 +232,7 @@ def test_in_child(tmp_path):
 
 
 def test_settings(tmp_path, program):
-    with pytest.raises(RuntimeError, match="no granshear program"):
+    with pytest.raises(BadArguments, match="GRANSHEAR 'gs' is not an executable program"):
         S.settings(args())
     a = S.parse(
         "doc", [program, os.path.join(FAKE, "garbage.sh"), str(tmp_path), "--triad", "none"]
@@ -246,6 +247,26 @@ def test_settings(tmp_path, program):
         S.identify(s)
     assert s.gnu_time is None
     assert s.triad == os.path.join(os.path.dirname(s.granshear), "granshear_triad")
+
+
+SPEED = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "validation", "lammps")
+
+
+@pytest.mark.parametrize("how", ["no granshear", "no row"])
+def test_bad_arguments_exit_2_in_one_line(tmp_path, program, how):
+    """speed.py with no granshear program, or a selection of no rows, is bad arguments: exit 2,
+    one line, no traceback and no WORKDIR (a missing granshear was a RuntimeError, exit 3)."""
+    work = tmp_path / "w"
+    gs, extra = (
+        (str(tmp_path / "none"), []) if how == "no granshear" else (program, ["--only", "x"])
+    )
+    cmd = [sys.executable, os.path.join(SPEED, "speed.py"), gs, "lmp", str(work), *extra]
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    assert r.returncode == BAD_ARGUMENTS, r.stderr
+    assert len(r.stderr.splitlines()) == 1 and "Traceback" not in r.stderr
+    want = "is not an executable program" if how == "no granshear" else "no row selected"
+    assert r.stderr.startswith("speed: bad input: ") and want in r.stderr
+    assert not work.exists()
 
 
 def test_start_files(tmp_path):

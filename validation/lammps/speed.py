@@ -34,6 +34,7 @@ import os
 
 from granshear.lammps import speed
 from granshear.lammps.compare import guarded
+from granshear.lammps.runner import BadArguments
 
 
 def run(a):
@@ -44,7 +45,7 @@ def run(a):
         print("\n".join(r[0] for r in rows))
         return
     if not rows:
-        raise RuntimeError("no row selected (see --list)")
+        raise BadArguments("no row selected (see --list)")
     os.makedirs(s.work, exist_ok=True)
     speed.identify(s)
     bandwidth = {}

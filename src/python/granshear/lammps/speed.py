@@ -19,7 +19,6 @@ import random
 import re
 import resource
 import shlex
-import shutil
 import statistics
 import subprocess
 import sys
@@ -38,6 +37,7 @@ from .runner import (
     lmp_command,
     lmp_program,
     lmp_version,
+    program_path,
     tail_of,
     thermo,
 )
@@ -54,7 +54,7 @@ SHEAR_RATE, SHEAR_EVERY, BIG_SHEAR_N0, BIG_SHEAR_STEPS = 1e-3, 10, 65536, 200
 CACHE_VERSION = 1
 EXIT_STATUSES = """exit status:
   0  every selected row measured
-  2  bad arguments
+  2  bad arguments: argparse's own, or one line (no granshear program, no row selected)
   3  crashed: LAMMPS, granshear or the triad failed (the failed program's last lines of output
      are printed); what was measured before stays in WORKDIR/speed-cache.json"""
 
@@ -77,11 +77,9 @@ class Settings:
 
 
 def settings(a):
-    """The Settings of the parsed command line `a`: the granshear program found (RuntimeError
-    if there is none), WORKDIR absolute; nothing run yet."""
-    program = os.path.abspath(a.granshear) if os.sep in a.granshear else shutil.which(a.granshear)
-    if not program or not os.access(program, os.X_OK):
-        raise RuntimeError(f"no granshear program {a.granshear}")
+    """The Settings of the parsed command line `a`: the granshear program found (BadArguments,
+    exit 2 through compare.guarded, if there is none), WORKDIR absolute; nothing run yet."""
+    program = program_path(a.granshear)
     return Settings(args=a, work=os.path.abspath(a.work), granshear=program, lmp=a.lmp)
 
 
