@@ -10,6 +10,8 @@ diff) by running this file with GRANSHEAR_REGENERATE_EXPECTED=1:
 
 import os
 import shutil
+import subprocess
+import sys
 
 import pytest
 
@@ -173,3 +175,40 @@ def test_the_inputs_run_in_lammps(lmp, tmp_path, monkeypatch):
     ):
         text = texts[name].replace("run 20000", "run 20").replace("run 2000", "run 20")
         assert "LAMMPS (" in run_input(lmp, text, str(tmp_path), name)
+
+
+TO_LAMMPS = os.path.join(HERE, "..", "..", "validation", "lammps", "to_lammps.py")
+
+
+def test_to_lammps_bad_input_is_one_line_and_exit_2(program, tmp_path):
+    """to_lammps.py on a missing scene or packing, a refused scene or an unwritable OUT: exit 2
+    (was 1, from sys.exit(message)), one line naming the command and the file, nothing written."""
+    scene, data = tmp_path / "s.toml", tmp_path / "p.data"
+    scene.write_text("[packing]\nN0 = 64\n")
+    subprocess.run(
+        [program, "prepare", str(scene), "-o", str(data)], check=True, capture_output=True
+    )
+    (tmp_path / "bad.toml").write_text("[packing]\nN0 = 1\n")
+    out = tmp_path / "o.in"
+    cases = [
+        ("none.toml", "p.data", "o.in", "none.toml: No such file or directory"),
+        ("s.toml", "none.data", "o.in", "none.data"),
+        ("bad.toml", "p.data", "o.in", "bad.toml: [packing] N0 = 1 is out of range"),
+        ("s.toml", "p.data", "no/o.in", "no/o.in: cannot write: No such file or directory"),
+    ]
+    for s, d, o, want in cases:
+        cmd = [sys.executable, TO_LAMMPS, program, s, d, o]
+        r = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True)
+        assert r.returncode == 2, (cmd, r.stderr)
+        assert r.stderr.startswith("to_lammps.py: ") and want in r.stderr, r.stderr
+        assert len(r.stderr.splitlines()) == 1 and "Traceback" not in r.stderr
+        assert not out.exists() and not (tmp_path / "no").exists()
+        assert not [p for p in os.listdir(tmp_path) if p.endswith(".tmp")]
+    r = subprocess.run(
+        [sys.executable, TO_LAMMPS, program, "s.toml", "p.data", "o.in"],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+    )
+    assert r.returncode == 0, r.stderr
+    assert "pair_style granular" in out.read_text()
