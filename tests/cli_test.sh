@@ -25,6 +25,11 @@ expect_refusal() { # name, pattern, args...
 check "scene --default prints the paper's N0" grep -q "N0 = 1024" "$work/default.toml"
 "$bin" scene "$work/default.toml" > "$work/full.toml"
 check "scene FILE fills in defaults" grep -q "bin_width" "$work/full.toml"
+# scene applies prepare's rules, not only each key's range: N0 = 2 is in [packing] N0's range
+# but gives a box too small for the engine at phi 0.85, and scene refuses it as run does.
+printf '[packing]\nN0 = 2\n' > "$work/n2.toml"
+expect_refusal "scene: N0 too small for the engine" "N0 >= 9" scene "$work/n2.toml"
+expect_refusal "run: the same N0" "N0 >= 9" run "$work/n2.toml" -o "$work/never"
 
 printf '[packing]\nN0 = 1\n' > "$work/bad.toml"
 expect_refusal "N0 below range" "N0" run "$work/bad.toml" -o "$work/never"

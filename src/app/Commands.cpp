@@ -6,6 +6,7 @@
 #include "io/AtomicFile.hpp"
 #include "io/DataFile.hpp"
 #include "observe/Stress.hpp"
+#include "protocols/RunPlan.hpp"
 #include "protocols/TestState.hpp"
 #include "registry/EngineRegistry.hpp"
 
@@ -27,6 +28,11 @@ nlohmann::json tensor(const Tensor2& w) {
 
 Scene sceneFrom(const std::string& path) {
     return path.empty() ? parseScene(defaultSceneText(), "<default scene>") : loadScene(path);
+}
+
+std::string checkedSceneText(const Scene& sc) {
+    if (sc.packing.from.empty()) planRun(sc, nullptr);
+    return sceneToToml(sc);
 }
 
 TypeRoles rolesFrom(const std::vector<std::string>& assignments) {

@@ -69,6 +69,11 @@ void writePacking(const std::string& path, const PreparedPacking& p, const char*
 
 /// The scene file at `path`, or the embedded default scene when it is empty.
 Scene sceneFrom(const std::string& path);
+/// The scene printed with every default filled in (`granshear scene FILE`, and granshear.scenes
+/// from Python), after the checks `prepare` applies to the packing it would make (one rule
+/// for N0 and every combination of keys); a scene reading its packing from a file is checked
+/// key by key here and as a whole by `run`, when the file exists.
+std::string checkedSceneText(const Scene& scene);
 
 /// Types → roles from --role assignments (MODEL.md §2b's numbering when none are given).
 TypeRoles rolesFrom(const std::vector<std::string>& assignments);

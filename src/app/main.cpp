@@ -238,7 +238,7 @@ int runCommand(int argc, char** argv, bool& judging) {
                 std::fputs(defaultSceneText(), stdout);
                 return 0;
             }
-            std::fputs(sceneToToml(sceneFrom(scenePath)).c_str(), stdout);
+            std::fputs(checkedSceneText(sceneFrom(scenePath)).c_str(), stdout);
             return 0;
         }
         if (*forcesCmd) return runForcesCommand(forces);

@@ -291,7 +291,7 @@ py::dict testState(const std::string& scenePath, double jitter, double speed, st
 }
 /// The scene in `text` with every default filled in, as `granshear scene FILE` prints it.
 std::string fullScene(const std::string& text, const std::string& source) {
-    return sceneToToml(parseScene(text, source));
+    return checkedSceneText(parseScene(text, source));
 }
 
 /// planRun of the scene in `text`, from the packing file `packing` when given (else the packing

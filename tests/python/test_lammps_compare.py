@@ -13,7 +13,6 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from granshear.lammps import cases
 from granshear.lammps import compare as C
 from granshear.lammps.runner import (
     BAD_ARGUMENTS,
@@ -205,10 +204,13 @@ def test_guarded_bad_input_is_exit_2_and_leaves_no_directory(capsys, tmp_path):
 
 
 def test_a_small_n0_is_bad_input_end_to_end(program, capsys, tmp_path):
-    """N0 = 2 passes the schema but granshear refuses its box: exit 2, one line, no WORKDIR."""
-    a = C.arguments("doc", [("n0", int, 256, "N0")], [program, "lmp", str(tmp_path / "w"), "2"])
-    err = refused(capsys, lambda: cases.forces(a.granshear, a.lmp, a.work, a.n0), a.work)
-    assert "granshear prepare refused a scene" in err and "N0 >= 9 here" in err
+    """N0 = 2 passes [packing] N0's range but granshear refuses its box (as the scene is written,
+    by the rules prepare applies): exit 2, one line, no WORKDIR."""
+    with pytest.raises(SystemExit) as e:  # refused with the arguments, before any work
+        C.arguments("doc", [("n0", int, 256, "N0")], [program, "lmp", str(tmp_path / "w"), "2"])
+    assert e.value.code == BAD_ARGUMENTS
+    err = capsys.readouterr().err
+    assert len(err.splitlines()) == 1 and "N0 = 2" in err and "N0 >= 9 here" in err
     assert not (tmp_path / "w").exists()
 
 

@@ -100,6 +100,10 @@ def test_scene_text_checked_by_granshears_parser(tmp_path):
         scenes.scene_text({"packing": {"bogus": 1}}, "mine.toml")
     with pytest.raises(granshear.BadInput, match=r"mine\.toml.*phi"):
         scenes.scene_text({"packing": {"phi": -1.0}}, "mine.toml")
+    # granshear's rules for the whole scene, as `scene` and `run` apply them: N0 = 2 is within
+    # [packing] N0's range but too small a box for the engine
+    with pytest.raises(granshear.BadInput, match="N0 >= 9"):
+        scenes.scene_text({"packing": {"N0": 2}})
     with pytest.raises(TypeError, match="table"):
         scenes.scene_text({"packing": 3})
     p = tmp_path / "s.toml"
