@@ -3,13 +3,15 @@ LAMMPS and granshear (each passing), and compare_all's machinery (case runs, tim
 table, exit statuses) with stand-in case commands."""
 
 import os
+import subprocess
 import sys
 import types
 
 import pytest
 
 from granshear.lammps import cases, oracle
-from granshear.lammps.runner import CRASHED, DISAGREED, PASSED
+from granshear.lammps.data import is_walled, read_data, roles_by_type
+from granshear.lammps.runner import BAD_ARGUMENTS, CRASHED, DISAGREED, PASSED, prepare
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 FAKE = os.path.join(HERE, "..", "fake_lmp")
@@ -148,3 +150,30 @@ def test_tables_and_status(tmp_path):
     lines = oracle.markdown([], [info], {"d (d.py)": "timed out after 3 s"})
     assert lines[-2] == "0 passed, 0 failed, 1 info; did not finish: d (d.py) timed out after 3 s"
     assert lines[-1] == "nothing was compared: a failure"
+
+
+MASS_ULPS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "validation")
+
+
+def test_mass_scenes_are_legal_at_every_ratio(program, tmp_path):
+    """mass_ulps' packings are periodic, so granshear prepares every one of them (walled, N0 = 64
+    at phi 0.85 was refused from size ratio 3.0 on: too few boundary disks) with MASS_N0 disks and
+    no boundary types; the two largest ratios and the default scene's checked here."""
+    for ratio in (1.4, 3.0, 7.5):
+        scene = cases.mass_scene(ratio, 0.7)
+        data = prepare(program, scene, str(tmp_path / "s.toml"), str(tmp_path / "p.data"))
+        atoms = read_data(data).atoms
+        assert len(atoms) == cases.MASS_N0 and not is_walled(data)
+        assert {roles_by_type()[int(w[1])] for w in atoms.values()} == {"bulk"}, ratio
+    assert {1.4, 3.0, 7.5} <= set(cases.MASS_RATIOS) and 1.0 in cases.MASS_MASSES
+
+
+def test_mass_ulps_without_granshear_is_one_line_and_exit_2(tmp_path):
+    r = subprocess.run(
+        [sys.executable, os.path.join(MASS_ULPS, "lammps", "mass_ulps.py"), str(tmp_path / "x"),
+         "lmp", str(tmp_path / "w")],
+        capture_output=True, text=True,
+    )  # fmt: skip
+    assert r.returncode == BAD_ARGUMENTS and len(r.stderr.splitlines()) == 1, r.stderr
+    assert "GRANSHEAR" in r.stderr and "not an executable program" in r.stderr
+    assert not (tmp_path / "w").exists()

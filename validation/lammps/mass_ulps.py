@@ -1,21 +1,24 @@
 #!/usr/bin/python3
 """How far LAMMPS's mass is from granshear's: granshear writes density = m/((4 pi/3) r^3), LAMMPS's
 read_data multiplies it back (atom_style sphere, 2D as 3D). For 23 size ratios from 1 to 7.5 and
-5 masses from 0.5 to 3.3, prepares a walled packing of N0 = 64 (random placement), lets LAMMPS read
-it and counts, per disk, the representable doubles between LAMMPS's mass and granshear's (ulps).
-Prints the histogram and the largest; the README's "within 2 ulp" is this script's figure, and
-ctest lammps_read_data checks it on two of these cases."""
+5 masses from 0.5 to 3.3, prepares a periodic packing of N0 = 64 (random placement; masses do not
+depend on walls, and a walled N0 = 64 at phi 0.85 has too few boundary disks for granshear from
+size ratio 3 on), lets LAMMPS read it and counts, per disk, the representable doubles between
+LAMMPS's mass and granshear's (ulps). Prints the histogram and the largest; the README's "within
+2 ulp" is this script's figure, and ctest lammps_read_data checks it on two of these cases.
+
+exit status: 0 measured; 2 bad arguments (one line: no granshear program, ...); 3 crashed (LAMMPS
+or granshear failed, its last lines printed)."""
 import argparse
 import os
 from collections import Counter
 
-from granshear.lammps.compare import lammps_read, ulps
-from granshear.lammps.runner import LMP_HELP, prepare
+from granshear.lammps.cases import MASS_MASSES as MASSES
+from granshear.lammps.cases import MASS_RATIOS as RATIOS
+from granshear.lammps.cases import mass_scene
+from granshear.lammps.compare import bad, guarded, lammps_read, ulps
+from granshear.lammps.runner import LMP_HELP, BadArguments, prepare, program_path
 from granshear.scenes import full_scene
-
-# The default scene's size ratio and mass (1.4 and 1.0 today) are among them.
-RATIOS = sorted({1.0 + 0.05 * k for k in range(21)} | {1.4, 3.0, 7.5})
-MASSES = [0.5, 0.7, 1.0, 2.5, 3.3]
 
 
 def run(a):
@@ -26,11 +29,7 @@ def run(a):
     for i, ratio in enumerate(RATIOS):
         for mass in MASSES:
             name = os.path.join(work, f"p{i}_{mass}")
-            scene = {
-                "packing": {"N0": 64, "minimizer": "none"},
-                "interaction": {"size_ratio": ratio, "mass": mass},
-            }
-            data = prepare(a.granshear, scene, name + ".toml", name + ".data")
+            data = prepare(a.granshear, mass_scene(ratio, mass), name + ".toml", name + ".data")
             for d, m in lammps_read(a.lmp, data, work).values():
                 u = ulps(m, mass)
                 counted[u] += 1
@@ -51,7 +50,12 @@ def main():
     ap.add_argument("granshear", metavar="GRANSHEAR", help="the granshear program")
     ap.add_argument("lmp", metavar="LMP", help=LMP_HELP)
     ap.add_argument("work", metavar="WORKDIR", help="scratch directory (created)")
-    run(ap.parse_args())
+    a = ap.parse_args()
+    try:
+        a.granshear = program_path(a.granshear)
+    except BadArguments as e:
+        bad(ap.prog, e)
+    guarded("mass_ulps", run, a, work=a.work)
 
 
 if __name__ == "__main__":

@@ -64,6 +64,22 @@ def periodic(n0, **packing):
     }
 
 
+# validation/lammps/mass_ulps.py: the size ratios and masses whose LAMMPS masses it measures (the
+# default scene's 1.4 and 1.0 among them), each on a periodic random placement of MASS_N0 disks.
+MASS_RATIOS = sorted({1.0 + 0.05 * k for k in range(21)} | {1.4, 3.0, 7.5})
+MASS_MASSES = [0.5, 0.7, 1.0, 2.5, 3.3]
+MASS_N0 = 64
+
+
+def mass_scene(ratio, mass):
+    """mass_ulps' scene of one size ratio and mass: periodic (masses do not depend on walls, and a
+    walled N0 = 64 at phi 0.85 has too few boundary disks from size ratio 3 on), placed at random
+    (`minimizer = "none"`)."""
+    return dict(
+        periodic(MASS_N0, minimizer="none"), interaction={"size_ratio": ratio, "mass": mass}
+    )
+
+
 def interaction(scene):
     """(damping b, epsilon ε) of a scene, defaults filled in by granshear."""
     inter = full_scene(scene)["interaction"]
