@@ -10,7 +10,9 @@ same lmp and granshear gives byte-identical files.
 
 --check DIR compares the regenerated JSON files with those in DIR at the tolerances stated in DIR's
 files and exits 1 naming every file and quantity that drifted (the ctest golden_drift, which also
-passes --states-from DIR so that only LAMMPS's answers, not granshear's preparation, are redone)."""
+passes --states-from DIR so that only LAMMPS's answers, not granshear's preparation, are redone).
+Bad arguments -- no granshear program (without --states-from), no such --states-from directory,
+no lmp -- are one line and exit 2, nothing written."""
 import argparse
 import os
 import shutil
@@ -19,7 +21,7 @@ import tempfile
 
 from granshear.files import atomic_write_json
 from granshear.lammps import golden
-from granshear.lammps.runner import lmp_release
+from granshear.lammps.runner import BadArguments, lmp_program, lmp_release, program_path
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -52,6 +54,16 @@ def main():
         "exit 1 naming every drifted file and quantity",
     )
     args = p.parse_args()
+    try:
+        if not args.states_from:
+            program_path(args.granshear, "--granshear")
+        elif not os.path.isdir(args.states_from):
+            raise BadArguments(f"--states-from {args.states_from!r} is not a directory")
+        if lmp_program(args.lmp) is None:
+            raise BadArguments(f"--lmp {args.lmp!r} is not an executable program")
+    except BadArguments as e:  # bad arguments: one line, exit 2, nothing written
+        sys.stderr.write(f"regenerate.py: {e}\n")
+        sys.exit(2)
     out = os.path.abspath(args.output)
     os.makedirs(out, exist_ok=True)
     version = lmp_release(args.lmp)

@@ -6,6 +6,8 @@ import json
 import math
 import os
 import shutil
+import subprocess
+import sys
 
 import pytest
 
@@ -125,3 +127,22 @@ def test_golden_data_regenerate(program, lmp, tmp_path):
         with open(os.path.join(GOLDEN, f)) as fh:
             found, _ = G.drift(json.load(fh), d, f)
         assert found == [], f
+
+
+@pytest.mark.parametrize(
+    "extra, want",
+    [
+        (["--granshear", "none/granshear"], "--granshear 'none/granshear' is not an executable"),
+        (["--states-from", "none"], "--states-from 'none' is not a directory"),
+        (["--states-from", GOLDEN, "--lmp", "none/lmp"], "--lmp 'none/lmp' is not an executable"),
+    ],
+)
+def test_regenerate_bad_arguments_are_one_line_and_exit_2(tmp_path, extra, want):
+    """regenerate.py without its programs or states: one line, exit 2, nothing written (a
+    missing granshear was a FileNotFoundError traceback after creating the output directory)."""
+    out = tmp_path / "out"
+    cmd = [sys.executable, os.path.join(GOLDEN, "regenerate.py"), "-o", str(out), *extra]
+    r = subprocess.run(cmd, capture_output=True, text=True, cwd=tmp_path)
+    assert r.returncode == 2, r.stderr
+    assert r.stderr.startswith(f"regenerate.py: {want}"), r.stderr
+    assert len(r.stderr.splitlines()) == 1 and not out.exists()

@@ -5,6 +5,8 @@ markdown, and the work-precision figure."""
 
 
 import os
+import subprocess
+import sys
 
 import pytest
 
@@ -103,3 +105,19 @@ def test_the_work_precision_figure(tmp_path):
     ]
     wp.draw_work_precision(rows, str(tmp_path / "wp.png"))
     assert os.path.getsize(tmp_path / "wp.png") > 10000
+
+
+SHEARED = os.path.join(os.path.dirname(__file__), "..", "..", "validation", "work_precision")
+
+
+def test_sheared_refuses_a_file_as_output_dir_and_no_program(program, tmp_path):
+    """sheared.py with OUTPUT_DIR an existing file (was a NotADirectoryError traceback) or no
+    granshear program: one line, exit 2, the file untouched and nothing else written."""
+    out = tmp_path / "out"
+    out.write_text("mine\n")
+    for gs, want in ((program, "OUTPUT_DIR"), (str(tmp_path / "none"), "GRANSHEAR")):
+        cmd = [sys.executable, os.path.join(SHEARED, "sheared.py"), gs, str(out), "1"]
+        r = subprocess.run(cmd, capture_output=True, text=True)
+        assert r.returncode == 2 and len(r.stderr.splitlines()) == 1, r.stderr
+        assert r.stderr.startswith(f"sheared.py: {want} ") and "Traceback" not in r.stderr
+        assert out.read_text() == "mine\n" and os.listdir(tmp_path) == ["out"]

@@ -3,7 +3,9 @@
 scene with a sample every step, run to strain 1 and to strain 100 (and any others given).
 With the time series and the dump streamed to disk and the averages accumulated in O(log n),
 neither should grow with the run. Prints one row per strain: steps, wall time, peak RSS of the
-granshear process, checkpoint bytes, timeseries.csv bytes, and the ratios to the first row."""
+granshear process, checkpoint bytes, timeseries.csv bytes, and the ratios to the first row.
+Exit status 2, one line, when the granshear program is missing or --strains is not a list of
+positive numbers; 1 when a run fails."""
 import argparse
 import os
 import subprocess
@@ -11,7 +13,19 @@ import sys
 import tempfile
 import time
 
+from granshear.lammps.runner import BadArguments, program_path
 from granshear.scenes import write_scene
+
+
+def strains_arg(text):
+    """--strains: comma-separated positive numbers."""
+    try:
+        strains = [float(s) for s in text.split(",")]
+    except ValueError:
+        strains = []
+    if not strains or not all(s > 0 for s in strains):
+        raise BadArguments(f"--strains {text!r}: expected comma-separated positive numbers")
+    return strains
 
 
 def main():
@@ -28,7 +42,12 @@ def main():
     )
     p.add_argument("--keep", help="keep the run directories under this directory")
     a = p.parse_args()
-    strains = [float(s) for s in a.strains.split(",")]
+    try:
+        program_path(a.granshear)
+        strains = strains_arg(a.strains)
+    except BadArguments as e:
+        sys.stderr.write(f"memory.py: {e}\n")
+        sys.exit(2)
     base = a.keep or tempfile.mkdtemp(prefix="granshear-memory-")
     os.makedirs(base, exist_ok=True)
     print(

@@ -2,8 +2,11 @@
 """A user's own force code, gated on granshear (README "Quick start"): MODEL.md §1's law in 40 lines
 of numpy, O(N²). With --bug (or bug=True) the small-large spring constant is the geometric mean
 of the like pairs', the mistake of a LAMMPS input without `pair_coeff 1 2`.
+A STATE that cannot be read or is not such a data file, or a FORCES it cannot write, is one line
+naming the file and exit 2.
 usage: numpy_forces.py STATE.data FORCES.csv [--bug]"""
 import argparse
+import sys
 
 import numpy as np
 
@@ -55,19 +58,34 @@ def read_data(path):
     )
 
 
+def refuse(message):
+    """One line naming the file, and exit 2 (bad input)."""
+    sys.stderr.write(f"numpy_forces.py: {message}\n")
+    sys.exit(2)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("state", help="the data file to evaluate (granshear test-state writes one)")
     ap.add_argument("forces", help="the CSV to write: id,fx,fy at 17 digits")
     ap.add_argument("--bug", action="store_true", help="plant the geometric-mean k")
     a = ap.parse_args()
-    ids, types, diam, pos, vel, box, walled = read_data(a.state)
+    try:
+        ids, types, diam, pos, vel, box, walled = read_data(a.state)
+    except OSError as e:
+        refuse(f"{a.state}: cannot read: {e.strerror or e}")
+    except (ValueError, IndexError, KeyError) as e:
+        refuse(f"{a.state}: not a granshear data file ({type(e).__name__}: {e})")
     # A user's own code, standalone (no granshear import): it knows the data-file convention of
     # MODEL.md §2b, types 3-6 boundary disks, as any code reading these files must.
     roles = np.where(types >= 3, 1, 0)
     fx, fy = forces(pos, diam, vel, box, walled, roles, bug=a.bug)
-    with open(a.forces, "w") as f:
-        f.write("id,fx,fy\n" + "".join(f"{i},{x:.17g},{y:.17g}\n" for i, x, y in zip(ids, fx, fy)))
+    text = "id,fx,fy\n" + "".join(f"{i},{x:.17g},{y:.17g}\n" for i, x, y in zip(ids, fx, fy))
+    try:
+        with open(a.forces, "w") as f:
+            f.write(text)
+    except OSError as e:
+        refuse(f"{a.forces}: cannot write: {e.strerror or e}")
 
 
 if __name__ == "__main__":

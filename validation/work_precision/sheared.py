@@ -12,12 +12,15 @@ fitted as Sigma_0 + c dt and, as a check, with a dt^2 term; uncertainties by boo
 realizations. The default dt is the largest tested dt whose bias bound |c| dt + 2 SE(c) dt stays
 below 10% of one point's statistical error.
 
-Writes sheared.csv, sheared_fit.csv and sheared.md.
+Writes sheared.csv, sheared_fit.csv and sheared.md. Exit status 2, one line and nothing written,
+when GRANSHEAR is not an executable program or OUTPUT_DIR is not a directory (an existing file).
 usage: sheared.py GRANSHEAR OUTPUT_DIR [DIRECT [FIT]]"""
 import argparse
 import os
+import sys
 
 from granshear.files import atomic_write
+from granshear.lammps.runner import BadArguments, program_path
 from granshear.paper import integrators
 from granshear.paper.report import csv_text
 
@@ -51,6 +54,13 @@ def main():
         help="realizations of the extrapolation fit (default 0: none)",
     )
     a = ap.parse_args()
+    try:
+        program_path(a.binary)
+        if os.path.exists(a.out) and not os.path.isdir(a.out):
+            raise BadArguments(f"OUTPUT_DIR {a.out!r} is not a directory")
+    except BadArguments as e:
+        sys.stderr.write(f"sheared.py: {e}\n")
+        sys.exit(2)
     fit_dts = integrators.stable(integrators.FIT_DTS)
     by = integrators.run_all(
         a.binary, os.path.join(a.out, "sheared_runs"), a.direct_n, a.fit_n, fit_dts
