@@ -16,6 +16,7 @@ import sys
 import pytest
 
 from granshear.facts import type_roles
+from granshear.lammps import golden as G
 from granshear.lammps import inputs
 from granshear.lammps.data import DUMP_STATE, box_of, read_data
 from granshear.lammps.runner import run_input
@@ -121,6 +122,14 @@ def test_force_mode_spreads_the_force_over_the_top(golden):
     top = type_roles()["top"]
     ntop = sum(1 for w in read_data("walled.data").atoms.values() if int(w[1]) in top)
     assert per_atom == pytest.approx(lx / ntop)
+    assert inputs.top_count(read_data("walled.data").atoms) == ntop > 0
+
+
+def test_golden_counts_the_top_as_walled_shear_does():
+    """The golden shear JSON's N_top is inputs.top_count, the count walled_shear divides the force
+    by (golden.py kept a copy of it)."""
+    assert G.top_count is inputs.top_count
+    assert 'type_roles()["top"]' not in open(G.__file__).read()
 
 
 def test_refusals(golden):

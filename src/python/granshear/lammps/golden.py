@@ -38,7 +38,7 @@ from .data import (
     with_velocities,
     write_state,
 )
-from .inputs import SHEAR_COLUMNS, periodic_nve, walled_shear
+from .inputs import SHEAR_COLUMNS, periodic_nve, top_count, walled_shear
 from .runner import prepare, run_thermo
 
 N0 = 64
@@ -378,9 +378,7 @@ def shear_json(mode, data, lmp, version, work):
     LAMMPS, every step."""
     eps, b, dt = defaults()
     lx, ly = box_of(data)
-    _, atoms, _ = read_data(data)
-    top = set(type_roles()["top"])
-    ntop = sum(1 for w in atoms.values() if int(w[1]) in top)
+    ntop = top_count(read_data(data).atoms)  # walled_shear's own N_top
     script = walled_shear(
         data,
         mode=mode,

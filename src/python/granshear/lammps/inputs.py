@@ -97,6 +97,12 @@ def periodic_nve(data, *, dt, steps, damping, epsilon, thermo=None, dumps=(), fi
 SHEAR_COLUMNS = ["top_force_x", "bottom_force_x", "bulk_stress_xy", "top_x", "top_vx"]
 
 
+def top_count(atoms):
+    """N_top: how many of the Atoms rows `atoms` are top-wall disks (granshear's top types)."""
+    top_types = set(type_roles()["top"])
+    return sum(1 for w in atoms.values() if int(w[1]) in top_types)
+
+
 def walled_shear(
     data,
     *,
@@ -122,9 +128,7 @@ def walled_shear(
     if mode not in ("velocity", "force"):
         raise ValueError(f"shear mode {mode!r}: allowed velocity or force")
     lx, ly = box_of(data)
-    _, atoms, _ = read_data(data)
-    top_types = set(type_roles()["top"])
-    ntop = sum(1 for w in atoms.values() if int(w[1]) in top_types)
+    ntop = top_count(read_data(data).atoms)
     if mode == "velocity":
         top = [f"velocity top set {rate * ly!r} 0 0 units box", "fix 2 top setforce 0 0 0"]
     else:  # F0 = Sigma L_x, given per atom; NULL leaves x alone in setforce
