@@ -1,5 +1,5 @@
 """Helpers shared by the tests of granshear.paper that run the granshear binary (GRANSHEAR):
-skip without it, a study's checked plan (granshear.paper.tasks.planned, as study.py makes it),
+fail without it, a study's checked plan (granshear.paper.tasks.planned, as study.py makes it),
 the study run by the local pool or a farm (granshear.paper.farm.run_study), and a stand-in
 granshear that does something of its own before handing over to the real one."""
 
@@ -13,8 +13,10 @@ GRANSHEAR = os.environ.get("GRANSHEAR", "")
 
 
 def needs_granshear():
+    """Fails (as conftest's `program` fixture does) when GRANSHEAR is not an executable: a suite
+    that could not run its checks must not pass, so this is never a skip."""
     if not (GRANSHEAR and os.access(GRANSHEAR, os.X_OK)):
-        pytest.skip("no granshear binary (GRANSHEAR)")
+        pytest.fail(f"GRANSHEAR = {GRANSHEAR!r} is not an executable granshear program")
 
 
 def planned(source, work):

@@ -11,6 +11,7 @@ import threading
 import time
 import types
 
+import paper_helpers
 import pytest
 from paper_helpers import GRANSHEAR, planned as plan_of, run_study, stand_in
 
@@ -294,3 +295,12 @@ def test_receive_waits_for_a_message():
     t0 = time.time()
     assert farm.receive(ranks[0], FakeMPI.ANY_SOURCE) == (1, ("hello",))
     assert time.time() - t0 >= 0.04
+
+
+def test_a_missing_granshear_fails_the_paper_tests_never_skips(monkeypatch, tmp_path):
+    """paper_helpers.needs_granshear, as conftest's `program` fixture: no executable GRANSHEAR
+    is a failure (a suite that could not run its checks must not pass), not a skip."""
+    for missing in ("", str(tmp_path / "none")):
+        monkeypatch.setattr(paper_helpers, "GRANSHEAR", missing)
+        with pytest.raises(pytest.fail.Exception, match="is not an executable granshear program"):
+            paper_helpers.needs_granshear()
