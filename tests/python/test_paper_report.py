@@ -9,6 +9,8 @@ import csv
 import json
 import math
 import os
+import subprocess
+import sys
 import tomllib
 
 import numpy as np
@@ -385,3 +387,22 @@ def test_one_run_directory_drawn(tmp_path):
     with pytest.raises(ValueError, match="run/timeseries.csv: not a table of numbers"):
         figures.draw_run(str(d), str(tmp_path / "x.png"))
     assert not os.path.exists(tmp_path / "x.png")
+
+
+REPORT_PY = os.path.join(
+    os.path.dirname(os.path.abspath(__file__)), "..", "..", "validation", "paper", "report.py"
+)
+
+
+@pytest.mark.parametrize("rep", [None, "new/report"])
+def test_a_refused_study_leaves_no_report_dir(tmp_path, rep):
+    """report.py on a study directory whose records it refuses (study.json without cache keys):
+    exit 2, one line, and no REPORT_DIR (it was created, empty, before the check)."""
+    study = tmp_path / "study"
+    study.mkdir()
+    (study / "study.json").write_text(json.dumps({"source": ""}))
+    cmd = [sys.executable, REPORT_PY, str(study)] + ([str(tmp_path / rep)] if rep else [])
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    assert r.returncode == 2 and len(r.stderr.splitlines()) == 1, r.stderr
+    assert "has no cache keys" in r.stderr
+    assert os.listdir(study) == ["study.json"] and sorted(os.listdir(tmp_path)) == ["study"]

@@ -44,7 +44,6 @@ def main():
         refuse(f"{args.source}: no such directory or records file")
     where = os.path.dirname(os.path.abspath(args.source))
     rep_dir = args.rep or (os.path.join(args.source, "report") if from_runs else where)
-    os.makedirs(rep_dir, exist_ok=True)
     records_path = os.path.join(rep_dir, "records.jsonl") if from_runs else args.source
     try:
         if from_runs:
@@ -56,7 +55,8 @@ def main():
             )
         header, recorded = records.read_records(records_path)
     except records.RecordError as e:
-        refuse(e)
+        refuse(e)  # before anything is created: a refusal leaves no (empty) REPORT_DIR
+    os.makedirs(rep_dir, exist_ok=True)
     rep = report.build(header["study"], recorded)
     report.write_tables(rep, rep_dir)
     figures.draw_report(rep, rep_dir)

@@ -198,7 +198,8 @@ def write_records(path, header, recs):
 
 
 def collect(out, path):
-    """Merges OUT's finished runs into the records at path; returns (kept, added, dropped)."""
+    """Merges OUT's finished runs into the records at path; returns (kept, added, dropped). The
+    records' directory is created only after every check passed (RecordError leaves none)."""
     try:
         with open(os.path.join(out, "study.json")) as f:
             study = json.load(f)
@@ -219,5 +220,6 @@ def collect(out, path):
         elif task.name in old and old[task.name]["run_key"] == entry["run"]:
             recs[task.name] = old[task.name]
     dropped = sum(1 for t in old if t not in recs)
+    os.makedirs(os.path.dirname(path) or ".", exist_ok=True)  # only once every check passed
     write_records(path, header, recs)
     return len(recs) - added, added, dropped
