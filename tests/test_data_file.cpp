@@ -3,6 +3,7 @@
 /// self-contradicting file refused with its file, line and field.
 
 #include "Support.hpp"
+#include "core/Reach.hpp"
 #include "io/DataFile.hpp"
 #include "io/Sha256.hpp"
 
@@ -334,4 +335,19 @@ TEST(DataFile, AFileOfManyPiecesReadsAsItsBytesInMemory) {
     dup = replaced(dup, "\r\n30000 ", "\r\n5 ");
     expectRefused("pieces_dup.data", dup, std::to_string(10 + 40000 - 17),
                   "atom id 17 appears twice in Atoms (line " + std::to_string(10 + 40000 - 39000));
+}
+
+TEST(Reach, OneRuleForBothCoordinatesBothBoxesAndImageCounts) {
+    // core/Reach.hpp: |x| < 2^20 L_x and |y| < 2^20 L_y whether y is periodic or walled; NaN is
+    // out of reach; image counts within ±2^20.
+    for (const bool periodicY : {true, false}) {
+        const Box box{2.0, 3.0, periodicY};
+        EXPECT_TRUE(withinReach(-2.0 * kReachPeriods + 1.0, 3.0 * kReachPeriods - 1.0, box));
+        EXPECT_FALSE(withinReach(2.0 * kReachPeriods, 0.0, box));
+        EXPECT_FALSE(withinReach(0.0, -3.0 * kReachPeriods, box));
+        EXPECT_FALSE(withinReach(std::nan(""), 0.0, box));
+        EXPECT_FALSE(withinReach(0.0, std::nan(""), box));
+    }
+    EXPECT_TRUE(imageWithinReach(kReachPeriods) && imageWithinReach(-kReachPeriods));
+    EXPECT_FALSE(imageWithinReach(kReachPeriods + 1.0) || imageWithinReach(std::nan("")));
 }

@@ -2,6 +2,7 @@
 
 #include "cells/SpatialOrder.hpp"
 #include "core/MinimumImage.hpp"
+#include "core/Reach.hpp"
 #include "core/Threads.hpp"
 
 #include <algorithm>
@@ -31,13 +32,11 @@ void CellEngine::restoreInternalState(const State& state, const std::vector<doub
                                     " values, expected 4 N = " + std::to_string(4 * state.size()));
     State at = state;
     // Read from a file: values no state has are refused before the cell index and the int image
-    // counts take them (positions within 2^20 box lengths, as data files).
-    constexpr double far = 1 << 20;
-    const auto image = [](double k) { return std::abs(k) <= far && k == std::floor(k); };
+    // counts take them (within the reach of core/Reach.hpp, as data files).
+    const auto image = [](double k) { return imageWithinReach(k) && k == std::floor(k); };
     for (std::size_t i = 0; i < state.size(); ++i) {
         const double* a = &anchor[4 * i];
-        if (!(std::abs(a[0]) < far * state.box.Lx && std::abs(a[1]) < far * state.box.Ly &&
-              image(a[2]) && image(a[3])))
+        if (!(withinReach(a[0], a[1], state.box) && image(a[2]) && image(a[3])))
             throw std::invalid_argument("engine 'cells': saved neighbour-list anchor of disk " +
                                         std::to_string(i + 1) +
                                         " is no position with whole image counts");

@@ -106,7 +106,8 @@ std::string commentWord(const std::string& line) {
 
 int imageFlag(std::string_view t, const FieldSource& at, const char* field) {
     const std::int64_t v = parseInteger(t, at, field);
-    if (v < -(1 << 20) || v > (1 << 20)) at.fail(std::string(field) + " is out of range ±2^20");
+    if (!imageWithinReach(static_cast<double>(v)))
+        at.fail(std::string(field) + " is out of range ±2^20");
     return static_cast<int>(v);
 }
 } // namespace
@@ -297,8 +298,8 @@ PackingFile readPacking(TextFile& file, const TypeRoles& roles) {
 
     std::vector<Atom> atoms;
     // The header's count is a claim until the lines are read: a sparse file of any apparent
-    // size costs nothing on disk, so reserve no more than a million up front.
-    atoms.reserve(static_cast<std::size_t>(std::min<std::int64_t>(nAtoms, 1 << 20)));
+    // size costs nothing on disk, so reserve no more than kMaxReservedLines up front.
+    atoms.reserve(static_cast<std::size_t>(std::min<std::int64_t>(nAtoms, kMaxReservedLines)));
     // Atoms by id, built when the Atoms section ends: a sorted index, not a map (a node per
     // disk would be the largest allocation of a million-disk read).
     std::vector<std::size_t> order;
@@ -511,7 +512,7 @@ PackingFile readPacking(TextFile& file, const TypeRoles& roles) {
     wrapIntoBox(s); // as LAMMPS's read_data: periodic coordinates folded, images counted
     // Folding adds the periods crossed to the image flags: they must stay in the range read.
     for (std::size_t j = 0; j < s.size(); ++j)
-        if (std::abs(s.imageX[j]) > (1 << 20) || std::abs(s.imageY[j]) > (1 << 20)) {
+        if (!imageWithinReach(s.imageX[j]) || !imageWithinReach(s.imageY[j])) {
             at.line = atoms[order[j]].line;
             at.fail("atom id " + std::to_string(s.id[j]) +
                     ": its image flags with the periods its position lies away exceed ±2^20");

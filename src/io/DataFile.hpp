@@ -18,6 +18,7 @@
 /// must lie within 4 ulp of ρ (4π/3) r³, else (files of other codes) ρ (4π/3) r³ itself. Every
 /// number must parse whole; anything else is refused with the file, line and field.
 
+#include "core/Reach.hpp"
 #include "core/State.hpp"
 #include "io/AtomicFile.hpp"
 #include "io/TypeRoles.hpp"
@@ -57,12 +58,9 @@ struct BoxBounds {
     /// A file position in the state's frame (walled y is kept as it is).
     double x(double fileX) const { return fileX - xlo; }
     double y(double fileY) const { return box.periodicY ? fileY - ylo : fileY; }
-    /// True when a state position lies within 2^20 periods of the box (image counts are ints;
-    /// farther is no packing but a corrupt number).
+    /// True when a state position lies within the reach of the box (core/Reach.hpp).
     bool withinImages(double stateX, double stateY) const {
-        constexpr double far = 1 << 20;
-        return std::abs(stateX) < far * box.Lx &&
-               (!box.periodicY || std::abs(stateY) < far * box.Ly);
+        return withinReach(stateX, stateY, box);
     }
 };
 /// Throws std::invalid_argument naming `where` when the bounds are empty or a walled box has

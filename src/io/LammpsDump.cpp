@@ -133,8 +133,8 @@ std::vector<DumpFrame> readLammpsDump(const std::string& path) {
         f.integers.assign(nc, {});
         f.halfUnit.assign(nc, {});
         // As data files: the count is a claim until the lines are read (a sparse file costs
-        // nothing on disk), so reserve no more than a million up front.
-        const auto reserve = static_cast<std::size_t>(std::min<std::int64_t>(n, 1 << 20));
+        // nothing on disk), so reserve no more than kMaxReservedLines up front.
+        const auto reserve = static_cast<std::size_t>(std::min<std::int64_t>(n, kMaxReservedLines));
         for (std::size_t c = 0; c < nc; ++c) {
             f.values[c].reserve(reserve);
             if (!DumpFrame::isInteger(f.columns[c])) f.halfUnit[c].reserve(reserve);

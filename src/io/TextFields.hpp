@@ -16,6 +16,10 @@
 
 namespace granshear {
 
+/// Lines a reader reserves room for before it has read them: a header's count is a claim until
+/// the lines are there (a sparse file of any apparent size costs nothing on disk).
+inline constexpr std::int64_t kMaxReservedLines = 1 << 20;
+
 /// Where a field came from, for messages: "path:line: <field>".
 struct FieldSource {
     const std::string& path;

@@ -1,5 +1,6 @@
 #include "protocols/ShearRun.hpp"
 #include "core/Interrupt.hpp"
+#include "core/Reach.hpp"
 #include "core/Threads.hpp"
 #include "core/Version.hpp"
 
@@ -343,15 +344,12 @@ void ShearRunner::resume(const Checkpoint& c) {
     };
     positive("state.diameter", s_.diameter);
     positive("state.mass", s_.mass);
-    // Within 2^20 box lengths (as the data-file reader): farther is a corrupt number, which the
-    // cell index and image arithmetic cannot take.
-    constexpr double far = 1 << 20;
-    for (std::size_t i = 0; i < n; ++i) {
-        if (!(std::abs(s_.x[i]) < far * s_.box.Lx))
-            c.refuse("state.x", "disk " + std::to_string(i + 1) + " lies beyond 2^20 box lengths");
-        if (!(std::abs(s_.y[i]) < far * s_.box.Ly))
-            c.refuse("state.y", "disk " + std::to_string(i + 1) + " lies beyond 2^20 box lengths");
-    }
+    // Within the reach (core/Reach.hpp, as the data-file reader): farther is a corrupt number,
+    // which the cell index and image arithmetic cannot take.
+    for (std::size_t i = 0; i < n; ++i)
+        if (!withinReach(s_.x[i], s_.y[i], s_.box))
+            c.refuse(std::abs(s_.x[i]) < kReachPeriods * s_.box.Lx ? "state.y" : "state.x",
+                     "disk " + std::to_string(i + 1) + " lies beyond 2^20 box lengths");
     if (info_.N0 < 0) c.refuse("info.N0", "is negative");
     if (c.integerArray("info.seed").size() > 1) c.refuse("info.seed", "holds more than one seed");
     if (!nlohmann::json::accept(packingJson_) || !nlohmann::json::parse(packingJson_).is_object())
@@ -436,11 +434,10 @@ std::string ShearRunner::instability(const StressSample& m) const {
     // A disk that tunnels through a boundary layer, or crosses more periods than an image count
     // (and a data file) holds, has left the scene even if every number is finite.
     const double lo = -info_.h, hi = s_.box.Ly + info_.h;
-    constexpr int far = 1 << 20;
     for (std::size_t i = 0; i < s_.size(); ++i) {
         const bool escaped =
             !s_.box.periodicY && s_.role[i] == Role::Bulk && !(s_.y[i] >= lo && s_.y[i] <= hi);
-        if (escaped || std::abs(s_.imageX[i]) > far || std::abs(s_.imageY[i]) > far) {
+        if (escaped || !imageWithinReach(s_.imageX[i]) || !imageWithinReach(s_.imageY[i])) {
             std::snprintf(msg, sizeof msg,
                           "unstable at step %ld: disk id %lld %s (dt = %g, stability bound %.4g); "
                           "%s",
@@ -474,11 +471,10 @@ std::string ShearRunner::instability(const StressSample& m) const {
 }
 
 bool ShearRunner::storable() const {
-    constexpr double far = 1 << 20;
     for (std::size_t i = 0; i < s_.size(); ++i)
-        if (!(std::abs(s_.x[i]) < far * s_.box.Lx && std::abs(s_.y[i]) < far * s_.box.Ly &&
-              std::isfinite(s_.vx[i]) && std::isfinite(s_.vy[i]) && std::abs(s_.imageX[i]) <= far &&
-              std::abs(s_.imageY[i]) <= far))
+        if (!(withinReach(s_.x[i], s_.y[i], s_.box) && std::isfinite(s_.vx[i]) &&
+              std::isfinite(s_.vy[i]) && imageWithinReach(s_.imageX[i]) &&
+              imageWithinReach(s_.imageY[i])))
             return false;
     return true;
 }
