@@ -194,7 +194,15 @@ check "demo names the non-finite trajectory" grep -q "NON-FINITE" out
 printf '[packing]\nN0 = 64\n[shear]\nmode = "force"\nstress = 1e300\n[run]\ntime = 10\n' > shove.toml
 refused "an applied stress of 1e300" "[shear] stress = 1e300 drives the top boundary" \
   run shove.toml -o shoved
-check "a refused stress writes no outputs" test ! -e shoved/final.data -a ! -e shoved/summary.json
+check "a refused stress leaves no run directory" test ! -e shoved
+check "a refused stress runs no quench (refused by the plan)" test ! -s out
+# ... and from a packing file, from its own top disks; the prepared packing's exact top mass is
+# checked again by the run, with the same message and bound.
+printf '[packing]\nN0 = 64\n' > calm.toml
+"$bin" prepare calm.toml -o shove.data > /dev/null 2>&1
+refused "an applied stress of 1e300 from a file" "[shear] stress = 1e300 drives the top boundary" \
+  run shove.toml --from shove.data -o shoved
+check "a refused stress from a file leaves no run directory" test ! -e shoved
 
 echo "$passes passed, $failures failed"
 test "$failures" -eq 0

@@ -130,6 +130,30 @@ double checkTimeStep(const Scene& sc, double dMin, double mMin, bool warn) {
     return bound;
 }
 
+double topBoundaryMass(const State& s) {
+    double m = 0.0;
+    for (std::size_t i = 0; i < s.size(); ++i)
+        if (s.role[i] == Role::Top) m += s.mass[i];
+    return m;
+}
+
+void checkTopDrive(const Scene& sc, double topMass, double Lx, double dMin) {
+    if (sc.shear.mode != ShearSpec::Mode::Force || !(topMass > 0.0)) return;
+    // The top boundary's displacement per step from the applied force alone, a·dt² with
+    // a = Σ L_x / M_top: beyond a tenth of the smallest diameter no contact can hold it.
+    const double kickPerStress = Lx / topMass * sc.run.dt * sc.run.dt;
+    if (std::abs(sc.shear.stress) * kickPerStress <= 0.1 * dMin) return;
+    char msg[320];
+    std::snprintf(msg, sizeof msg,
+                  "[shear] stress = %s drives the top boundary %.3g diameters per step before "
+                  "any contact acts: allowed |stress| <= %.6g here (a tenth of a diameter per "
+                  "step at dt = %g)",
+                  shortestReal(sc.shear.stress).c_str(),
+                  std::abs(sc.shear.stress) * kickPerStress / dMin, 0.1 * dMin / kickPerStress,
+                  sc.run.dt);
+    refuse(sc, msg);
+}
+
 void checkShearable(const Scene& sc, const State& s) {
     const long nTop = std::count(s.role.begin(), s.role.end(), Role::Top);
     if (sc.shear.mode != ShearSpec::Mode::None && (s.box.periodicY || nTop == 0))
@@ -215,6 +239,14 @@ RunPlan planRun(const Scene& sc, const State* from) {
                        num(sc.shear.rate * p.Ly * sc.run.dt / dMin) +
                        " smallest diameters per step (rate L_y dt): allowed rate <= " +
                        num(0.5 * dMin / (p.Ly * sc.run.dt)) + " here (half of one per step)");
+    }
+    if (walled && sc.shear.mode == ShearSpec::Mode::Force) {
+        // Before the run directory is claimed and the quench run: from the file's top disks, or
+        // the top layer the scene prepares (L × h at phi, disks of one mass); the run checks
+        // the exact mass again with the same message.
+        const double expected = sc.packing.phi * p.Lx * sc.packing.boundaryThickness /
+                                meanDiskArea(sc.sizeRatio) * sc.mass;
+        checkTopDrive(sc, from ? topBoundaryMass(*from) : expected, p.Lx, dMin);
     }
     if (walled && sc.shear.mode != ShearSpec::Mode::None) {
         p.steps = stepCount(sc, p.Ly);

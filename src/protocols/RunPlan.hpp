@@ -25,6 +25,14 @@ double checkTimeStep(const Scene& scene, double smallestDiameter, double smalles
 /// strain · Ly / (u dt) with u = rate · Ly.
 long stepCount(const Scene& scene, double Ly);
 
+/// Total mass of the state's top boundary disks.
+double topBoundaryMass(const State& state);
+
+/// Refuses (SceneError) a force-mode stress that would move a top boundary of mass `topMass`
+/// more than a tenth of the smallest diameter `dMin` per step before any contact acts, naming
+/// the largest stress allowed; nothing to check in other modes.
+void checkTopDrive(const Scene& scene, double topMass, double Lx, double dMin);
+
 /// Refuses a shear mode other than "none" on a packing without walls or top boundary disks.
 void checkShearable(const Scene& scene, const State& packing);
 

@@ -133,24 +133,7 @@ void ShearRunner::setUp() {
     const double dMin = *std::min_element(s_.diameter.begin(), s_.diameter.end());
     const double mMin = *std::min_element(s_.mass.begin(), s_.mass.end());
     dtBound_ = checkTimeStep(sc_, dMin, mMin);
-    double topMass = 0.0;
-    for (std::size_t i = 0; i < s_.size(); ++i)
-        if (s_.role[i] == Role::Top) topMass += s_.mass[i];
-    // The top boundary's displacement per step from the applied force alone, a·dt² with
-    // a = Σ L_x / M_top: beyond a tenth of the smallest diameter no contact can hold it.
-    const double kickPerStress = s_.box.Lx / topMass * run.dt * run.dt;
-    if (sc_.shear.mode == ShearSpec::Mode::Force && topMass > 0.0 &&
-        !(std::abs(sc_.shear.stress) * kickPerStress <= 0.1 * dMin)) {
-        char msg[320];
-        std::snprintf(msg, sizeof msg,
-                      "[shear] stress = %s drives the top boundary %.3g diameters per step "
-                      "before any contact acts: allowed |stress| <= %.6g here (a tenth of a "
-                      "diameter per step at dt = %g)",
-                      shortestReal(sc_.shear.stress).c_str(),
-                      std::abs(sc_.shear.stress) * kickPerStress / dMin, 0.1 * dMin / kickPerStress,
-                      run.dt);
-        refuse(msg);
-    }
+    checkTopDrive(sc_, topBoundaryMass(s_), s_.box.Lx, dMin); // exact: planRun expected it
     const ShearSpec::Mode mode = sc_.shear.mode;
     checkShearable(sc_, s_);
     TopDrive drive;
