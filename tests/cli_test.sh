@@ -86,6 +86,13 @@ expect_refusal "run of a periodic scene without a time" "time is required" run "
 check "test-state writes a data file" grep -q "Velocities" "$work/state.data"
 check "test-state reports what it catches" grep -q "k_geometric .*caught" "$work/state.out"
 expect_refusal "test-state --jitter out of range" "allowed (0, 0.5]" test-state --jitter 3 -o "$work/never"
+# Integers are read exactly from their text: CLI11 alone read 2^64 as the seed 2^64 − 1.
+expect_refusal "demo --seed 2^64" "18446744073709551615\], got 18446744073709551616" demo --seed 18446744073709551616
+expect_refusal "demo --seed -1" "got -1" demo --seed -1
+expect_refusal "demo --n 1e3 (not an integer)" "--n: must be an integer in .2, 100000000., got 1e3" demo --n 1e3
+expect_refusal "test-state --near-contact beyond int" "got 99999999999" test-state --near-contact 99999999999 -o "$work/never"
+expect_refusal "check --reference-max beyond long" "--reference-max" check "$work/default.toml" --reference-max 99999999999999999999
+check "nothing written for refused integers" test ! -e "$work/never"
 # A gate that cannot be fooled (issue 22): at a prepared (force-balanced) packing, all-zero forces
 # and granshear's own forces alike are "not judged" (2), never agreed; with the virial they are.
 /usr/bin/python3 - "$work/stdout.json" "$work" <<'PY'

@@ -20,9 +20,12 @@
 #include <nlohmann/json.hpp>
 
 #include <cerrno>
+#include <charconv>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 
@@ -102,6 +105,22 @@ PreparedPacking packingFor(const Scene& sc, std::optional<PackingFile>&& file) {
     return p;
 }
 
+/// An integer option read exactly from its text: CLI11 reads a number beyond its type as the
+/// type's limit (a seed of 2^64 ran seed 2^64 − 1), so the text itself is held to [lo, hi].
+template <class T>
+CLI::Validator integerIn(T lo, T hi) {
+    const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+    return CLI::Validator(
+        [lo, hi, range](std::string& text) -> std::string {
+            T v{};
+            const char* end = text.data() + text.size();
+            const auto [at, ec] = std::from_chars(text.data(), end, v);
+            if (ec == std::errc() && at == end && v >= lo && v <= hi) return {};
+            return "must be an integer in " + range + ", got " + text;
+        },
+        "INT in " + range);
+}
+
 /// The command the arguments name, run; its exit status. `judging` tells whether it was check.
 int runCommand(int argc, char** argv, bool& judging) {
     ignoreFileSizeSignal(); // a file-size limit fails the write, reported, in every command
@@ -110,15 +129,20 @@ int runCommand(int argc, char** argv, bool& judging) {
                                           gitCommit() + ", results version " +
                                           std::to_string(kResultsVersion) + ")");
     app.require_subcommand(1);
+    // A bad argument is one line, as every other bad input (CLI11 adds a second line).
+    app.failure_message([](const CLI::App*, const CLI::Error& e) {
+        return std::string("granshear: ") + e.what() + " (--help for usage)\n";
+    });
 
     DemoOptions demo;
     auto* demoCmd = app.add_subcommand(
         "demo", "Quench a periodic packing, run it on both engines, compare and time them");
-    demoCmd->add_option("--n", demo.n, "number of disks")->check(CLI::Range(2, 100000000));
+    demoCmd->add_option("--n", demo.n, "number of disks")->check(integerIn(2L, 100000000L));
     demoCmd->add_option("--phi", demo.phi, "packing fraction")->check(CLI::Range(0.01, 2.0));
-    demoCmd->add_option("--seed", demo.seed, "random seed");
+    const auto seeds = integerIn<std::uint64_t>(0, std::numeric_limits<std::uint64_t>::max());
+    demoCmd->add_option("--seed", demo.seed, "random seed")->check(seeds);
     demoCmd->add_option("--steps", demo.steps, "steps per engine")
-        ->check(CLI::Range(1L, 1000000000L));
+        ->check(integerIn(1L, 1000000000L));
     demoCmd->add_option("--dt", demo.dt, "time step")->check(CLI::PositiveNumber);
 
     bool printDefault = false;
@@ -182,9 +206,11 @@ int runCommand(int argc, char** argv, bool& judging) {
                              "positions move within this many small diameters (default 0.05)");
     testStateCmd->add_option("--speed", testState.speed,
                              "r.m.s. of each bulk velocity component (default 0.01)");
-    testStateCmd->add_option("--seed", testState.seed, "random seed (default 1)");
-    testStateCmd->add_option("--near-contact", testState.nearContact,
-                             "touching pairs set within 1e-12 of contact (default 4)");
+    testStateCmd->add_option("--seed", testState.seed, "random seed (default 1)")->check(seeds);
+    testStateCmd
+        ->add_option("--near-contact", testState.nearContact,
+                     "touching pairs set within 1e-12 of contact (default 4)")
+        ->check(integerIn(0, 1000));
 
     auto* outputsCmd = app.add_subcommand(
         "outputs", "Print the schema of a run's outputs (every column and summary key, with its "
@@ -217,7 +243,7 @@ int runCommand(int argc, char** argv, bool& judging) {
         ->add_option("--reference-max", check.referenceMaxDisks,
                      "also run the O(N^2) reference engine on frames of at most this many "
                      "disks")
-        ->check(CLI::Range(0L, 1000000000L));
+        ->check(integerIn(0L, 1000000000L));
     checkCmd->add_option("--json", check.json, "write the verdict as JSON ('-': stdout)");
     checkCmd->add_option("--junit", check.junit, "write the verdict as JUnit XML");
 
