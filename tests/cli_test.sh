@@ -93,6 +93,17 @@ expect_refusal "demo --n 1e3 (not an integer)" "--n: must be an integer in .2, 1
 expect_refusal "test-state --near-contact beyond int" "got 99999999999" test-state --near-contact 99999999999 -o "$work/never"
 expect_refusal "check --reference-max beyond long" "--reference-max" check "$work/default.toml" --reference-max 99999999999999999999
 check "nothing written for refused integers" test ! -e "$work/never"
+# OMP_NUM_THREADS is validated: OpenMP alone ran 99999999999 as 1215752191 threads.
+OMP_NUM_THREADS=99999999999 expect_refusal "OMP_NUM_THREADS too large" 'OMP_NUM_THREADS = "99999999999": allowed a whole number in .1, 1024.' demo --n 16 --steps 1
+# (libgomp itself warns about text on stderr before granshear starts: not one line here)
+OMP_NUM_THREADS=two "$bin" run "$work/small.toml" -o "$work/never" > /dev/null 2> "$work/err"
+rc=$?
+check "OMP_NUM_THREADS not a number: exit 2 (got $rc)" test "$rc" -eq 2
+check "OMP_NUM_THREADS not a number: named" grep -q 'OMP_NUM_THREADS = "two"' "$work/err"
+check "nothing written for a refused thread count" test ! -e "$work/never"
+OMP_NUM_THREADS=2,1 "$bin" demo --n 16 --steps 1 > /dev/null 2>&1
+rc=$?
+check "OMP_NUM_THREADS as a list is judged by its first count (exit $rc)" test "$rc" -eq 0
 # A gate that cannot be fooled (issue 22): at a prepared (force-balanced) packing, all-zero forces
 # and granshear's own forces alike are "not judged" (2), never agreed; with the virial they are.
 /usr/bin/python3 - "$work/stdout.json" "$work" <<'PY'

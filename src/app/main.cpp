@@ -254,6 +254,7 @@ int runCommand(int argc, char** argv, bool& judging) {
     }
     judging = checkCmd->parsed();
     try {
+        checkThreadEnvironment();
         if (*demoCmd) return runDemo(demo);
         if (*sceneCmd) {
             if (printSchema) {

@@ -2,6 +2,12 @@
 
 #include <omp.h>
 
+#include <charconv>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
 namespace granshear {
 
 int useThreads(long requested) {
@@ -11,6 +17,21 @@ int useThreads(long requested) {
 
 int threadCount() {
     return omp_get_max_threads();
+}
+
+void checkThreadEnvironment() {
+    const char* env = std::getenv("OMP_NUM_THREADS");
+    if (env == nullptr) return;
+    std::string_view text(env);
+    text = text.substr(0, text.find(','));
+    while (!text.empty() && text.front() == ' ') text.remove_prefix(1);
+    while (!text.empty() && text.back() == ' ') text.remove_suffix(1);
+    long n = 0;
+    const auto [at, ec] = std::from_chars(text.data(), text.data() + text.size(), n);
+    if (ec != std::errc() || at != text.data() + text.size() || n < 1 || n > kMaxThreads)
+        throw std::invalid_argument("OMP_NUM_THREADS = \"" + std::string(env) +
+                                    "\": allowed a whole number in [1, " +
+                                    std::to_string(kMaxThreads) + "] (or unset)");
 }
 
 } // namespace granshear

@@ -17,6 +17,14 @@ int useThreads(long requested);
 /// The thread count the next parallel loop will use.
 int threadCount();
 
+/// Most threads a run may ask for ([run] threads, OMP_NUM_THREADS).
+inline constexpr long kMaxThreads = 1024;
+
+/// Refuses (std::invalid_argument) an OMP_NUM_THREADS that is set but is no whole number in
+/// [1, kMaxThreads] (a list "4,2" is judged by its first entry, the count of the loops here):
+/// OpenMP reads 99999999999 as 1215752191 threads, or ignores text, without a word.
+void checkThreadEnvironment();
+
 /// Calls body(lo, hi) on consecutive ranges covering [0, n). With one thread, or fewer than
 /// 2·grain items, that is one call on this thread and OpenMP is not entered at all (waking a
 /// team costs more than a small loop). For element-wise work only: the split follows the

@@ -1,4 +1,5 @@
 #include "scene/SceneSchema.hpp"
+#include "core/Threads.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -253,7 +254,7 @@ std::vector<SceneKey> makeSchema() {
     k.push_back(resultNeutral(boolean("run", "progress", at(R, &RunSpec::progress),
                                       "progress line on stderr when it is a terminal")));
     k.push_back(resultNeutral(integer(
-        "run", "threads", at(R, &RunSpec::threads), "", 0, 1024,
+        "run", "threads", at(R, &RunSpec::threads), "", 0, kMaxThreads,
         "threads (0: OMP_NUM_THREADS, else the cores allowed); the same bits for any count")));
     return k;
 }
