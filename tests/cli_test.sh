@@ -144,6 +144,11 @@ full_device "scene FILE" 1 scene "$work/default.toml"
 full_device "outputs" 1 outputs
 full_device "--version" 1 --version
 full_device "check (agree, table on stdout)" 2 check "$work/p.data" --forces "$work/own.csv" --values "$work/virial.csv"
+# A values table naming a column twice is refused: which one would count is no one's guess.
+{ head -1 "$work/virial.csv" | sed 's/$/,virial_xx/'; tail -1 "$work/virial.csv" | sed 's/$/,0/'; } > "$work/twice.csv"
+expect_refusal "check: a values column twice" "column 'virial_xx' appears twice" check "$work/p.data" --forces "$work/own.csv" --values "$work/twice.csv"
+sed '1s/fy$/fx/' "$work/own.csv" > "$work/twice_forces.csv"
+expect_refusal "check: a forces column twice" "column 'fx' appears twice" check "$work/p.data" --forces "$work/twice_forces.csv"
 "$bin" prepare "$work/small.toml" -o - > "$work/stdout.data" 2> /dev/null
 check "prepare -o - writes the data file to stdout" grep -q "Atoms # sphere" "$work/stdout.data"
 expect_refusal "output is a directory" "is a directory" forces "$work/p.data" -o "$work"

@@ -82,6 +82,9 @@ Table readTable(const std::string& path) {
             for (std::string_view c : numeric ? splitFields(lastComment) : f)
                 t.columns.emplace_back(c);
             if (t.columns.empty()) at.fail("no header naming the columns");
+            for (const std::string& c : t.columns) // which one would count is no one's guess
+                if (std::count(t.columns.begin(), t.columns.end(), c) > 1)
+                    at.fail("column '" + c + "' appears twice");
             t.printed.assign(t.columns.size(), {});
             if (!numeric) continue;
         }
