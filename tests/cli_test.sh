@@ -48,6 +48,16 @@ check "nothing written for refused runs" test ! -e "$work/never"
 check "prepare writes a data file" grep -q "Atoms # sphere" "$work/p.data"
 "$bin" run "$work/small.toml" --from "$work/p.data" -o "$work/r1" > /dev/null
 check "run --from completes" grep -q '"status": "complete"' "$work/r1/summary.json"
+# A relative --from is recorded one way in both files: the absolute path scene.toml holds.
+abs_bin=$(realpath "$bin")
+(cd "$work" && "$abs_bin" run small.toml --from p.data -o rrel > /dev/null 2>&1)
+/usr/bin/python3 - "$work/rrel" "$work/p.data" <<'PY' > "$work/rrel.check"
+import json, sys, tomllib
+summary = json.load(open(sys.argv[1] + "/summary.json"))
+scene = tomllib.load(open(sys.argv[1] + "/scene.toml", "rb"))
+print(summary["provenance"]["from"] == scene["packing"]["from"] == sys.argv[2])
+PY
+check "run --from rel: summary.json and scene.toml record one absolute path" grep -qx True "$work/rrel.check"
 
 # A long run stopped by SIGINT leaves a checkpoint and an interrupted summary; --resume finishes.
 printf '[packing]\nN0 = 256\n[run]\nstrain = 20.0\ncheckpoint_every = 1000\n' > "$work/long.toml"

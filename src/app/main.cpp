@@ -25,6 +25,7 @@
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <filesystem>
 #include <limits>
 #include <optional>
 #include <stdexcept>
@@ -67,7 +68,9 @@ void printPreparation(const PreparedPacking& p, std::FILE* out = stdout) {
 /// before any work; none when the scene prepares its packing.
 std::optional<PackingFile> packingFile(Scene& sc, const std::string& fromFlag,
                                        const TypeRoles& roles) {
-    if (!fromFlag.empty()) sc.packing.from = fromFlag;
+    // Absolute, as a scene's own `from` is made: the path is recorded one way everywhere.
+    if (!fromFlag.empty())
+        sc.packing.from = std::filesystem::absolute(fromFlag).lexically_normal().string();
     if (sc.packing.from.empty()) return std::nullopt;
     PackingFile file = loadDataFile(sc.packing.from, roles);
     if (!sc.packing.fromSha256.empty() && sc.packing.fromSha256 != file.sha256)
