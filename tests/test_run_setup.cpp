@@ -75,6 +75,20 @@ TEST(RunPlan, TheTimeStepBoundNeverOverflowsToZero) {
     EXPECT_TRUE(std::isfinite(light) && light >= 0.0) << light;
 }
 
+TEST(RunPlan, BoundaryLayersTooThinForAnyPhiBlameTheThickness) {
+    // size_ratio 100 needs phi >= 38.9 for a 2-diameter layer to span the box: no phi in (0, 2]
+    // helps, so the refusal names boundary_thickness and the thickness that would do.
+    Scene sc = small(64);
+    sc.sizeRatio = 100.0;
+    const std::string msg = refusalOf(sc);
+    EXPECT_NE(msg.find("[packing] boundary_thickness = 2 is too thin"), std::string::npos) << msg;
+    EXPECT_EQ(msg.find("allowed phi >="), std::string::npos) << msg;
+    const auto at = msg.find("allowed boundary_thickness >= ");
+    ASSERT_NE(at, std::string::npos) << msg;
+    sc.packing.boundaryThickness = std::stod(msg.substr(at + 30)) * 1.001;
+    EXPECT_EQ(refusalOf(sc).find("boundary"), std::string::npos) << refusalOf(sc);
+}
+
 TEST(RunPlan, ATimeStepRefusalNamesTheKeyThatSetsTheBound) {
     Scene damped = small(64);
     damped.interaction.damping = 1e308;

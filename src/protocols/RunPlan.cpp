@@ -218,6 +218,15 @@ RunPlan planRun(const Scene& sc, const State* from) {
             // Each boundary layer L × h must hold enough disks to span L: φ L h/ā ≥ L/d̄.
             const double dMean = 0.5 * (1.0 + sc.sizeRatio);
             const double phiMin = abar / (dMean * g.h);
+            // Beyond phi's own range no phi helps: the layers are too thin for these disks.
+            if (phiMin > kLargestPhi)
+                refuse(sc, "[packing] boundary_thickness = " + num(g.h) +
+                               " is too thin for disks of size_ratio = " + num(sc.sizeRatio) +
+                               ": a boundary layer would need phi >= " + approx(phiMin) +
+                               " to span the box, beyond phi's range (0, " + num(kLargestPhi) +
+                               "]: allowed boundary_thickness >= " +
+                               approx(abar / (dMean * sc.packing.phi)) +
+                               " at phi = " + num(sc.packing.phi));
             if (sc.packing.phi < phiMin)
                 refuse(sc, "[packing] phi = " + num(sc.packing.phi) +
                                " leaves the boundary layers (boundary_thickness = " + num(g.h) +

@@ -17,6 +17,9 @@ struct SceneError : std::invalid_argument {
     using std::invalid_argument::invalid_argument;
 };
 
+/// [packing] phi's upper bound: the disks' area may be up to twice the box's (overlapping).
+inline constexpr double kLargestPhi = 2.0;
+
 struct PackingSpec {
     std::string from;               ///< LAMMPS data file to start from; empty: prepare one
     std::string fromSha256;         ///< when set, the SHA-256 the `from` file must have

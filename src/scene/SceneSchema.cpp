@@ -152,8 +152,8 @@ std::vector<SceneKey> makeSchema() {
                        "hex", "none: not checked")));
     k.push_back(integer("packing", "N0", at(P, &PackingSpec::N0), "disks", 2, 100000000,
                         "target number of bulk disks"));
-    k.push_back(real("packing", "phi", at(P, &PackingSpec::phi), "", {0.0, 2.0, true, false},
-                     "packing fraction of the quench box"));
+    k.push_back(real("packing", "phi", at(P, &PackingSpec::phi), "",
+                     {0.0, kLargestPhi, true, false}, "packing fraction of the quench box"));
     {
         SceneKey seed = integer("packing", "seed", at(P, &PackingSpec::seed), "", 0, longMax,
                                 "placement seed (fixes every bit)");
