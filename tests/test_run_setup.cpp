@@ -89,6 +89,24 @@ TEST(RunPlan, BoundaryLayersTooThinForAnyPhiBlameTheThickness) {
     EXPECT_EQ(refusalOf(sc).find("boundary"), std::string::npos) << refusalOf(sc);
 }
 
+TEST(RunPlan, TooManyStressBinsBlameTheKeyThatMadeThem) {
+    // phi = 1e-300 makes a box of 1e151: the default bin width is not to blame, phi is, with
+    // the bound that works; a bin width the scene sets is blamed itself.
+    Scene sparse = small(64);
+    sparse.packing.walls = false;
+    sparse.shear.mode = ShearSpec::Mode::None;
+    sparse.run.time = 1.0;
+    sparse.packing.phi = 1e-300;
+    const std::string msg = refusalOf(sparse);
+    EXPECT_NE(msg.find("[packing] phi = 1e-300 with N0 = 64 makes a box"), std::string::npos)
+        << msg;
+    EXPECT_EQ(msg.find("bin_width = 1.4 makes"), std::string::npos) << msg;
+    const auto at = msg.find("allowed phi >= ");
+    ASSERT_NE(at, std::string::npos) << msg;
+    sparse.packing.phi = std::stod(msg.substr(at + 15)) * 1.01;
+    EXPECT_EQ(refusalOf(sparse).find("stress bins"), std::string::npos) << refusalOf(sparse);
+}
+
 TEST(RunPlan, ATimeStepRefusalNamesTheKeyThatSetsTheBound) {
     Scene damped = small(64);
     damped.interaction.damping = 1e308;

@@ -234,10 +234,24 @@ RunPlan planRun(const Scene& sc, const State* from) {
                                " with walls (or walls = false)");
         }
     }
-    if (sc.run.binWidth < StressBins::minWidth(p.Ly))
-        refuse(sc, "[run] bin_width = " + num(sc.run.binWidth) + " makes more than 1e6 stress " +
-                       "bins over L_y = " + num(p.Ly) + ": allowed bin_width >= L_y/1e6 = " +
-                       num(StressBins::minWidth(p.Ly)) + " here");
+    if (sc.run.binWidth < StressBins::minWidth(p.Ly)) {
+        const std::string widen =
+            "bin_width >= L_y/1e6 = " + approx(StressBins::minWidth(p.Ly)) + " here";
+        // A bin width of its default blames the box (phi = 1e-300 made L_y 1e151): a prepared
+        // box is the scene's doing, L² = N0 ā/φ.
+        if (sc.run.binWidth != RunSpec{}.binWidth || from)
+            refuse(sc, "[run] bin_width = " + num(sc.run.binWidth) +
+                           " makes more than 1e6 stress bins over L_y = " + approx(p.Ly) +
+                           ": allowed " + widen);
+        const double side = StressBins::kMaxBins * sc.run.binWidth;
+        refuse(sc, "[packing] phi = " + num(sc.packing.phi) + " with N0 = " +
+                       std::to_string(sc.packing.N0) + " makes a box L_y = " + approx(p.Ly) +
+                       ", more than 1e6 stress bins of [run] bin_width = " + num(sc.run.binWidth) +
+                       ": allowed phi >= " +
+                       approx(static_cast<double>(sc.packing.N0) * meanDiskArea(sc.sizeRatio) /
+                              (side * side)) +
+                       " here (or " + widen + ")");
+    }
     p.dtBound = checkTimeStep(sc, dMin, mMin, false); // warned about by the run itself
     p.unstableDt = sc.run.dt > p.dtBound;
     if (walled && sc.shear.mode == ShearSpec::Mode::Velocity &&
