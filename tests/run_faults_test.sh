@@ -185,6 +185,14 @@ rc=$?
 check "a file-size limit in forces is an error, not SIGXFSZ (got $rc)" test "$rc" -eq 1
 
 # --- No zeros that look like measurements; diagnoses that name the cause.
+# A force-mode window that never opens (the top barely moves: strain 0.5 never reached) has
+# no means: profiles.csv leaves them empty, never zeros.
+printf '[packing]\nN0 = 64\n[shear]\nmode = "force"\nstress = 1e-6\n[run]\ntime = 20\naverage_from = 0.5\n' > idle.toml
+"$bin" run idle.toml -o idle > out 2>&1
+check "an empty force-mode window: the run says so" grep -q "no samples in the averaging window" out
+check "an empty force-mode window: profiles.csv means are empty cells" \
+  test "$(awk -F, 'NR > 1 && ($5 != "" || $6 != "" || $7 != "")' idle/profiles.csv | wc -l)" -eq 0
+check "an empty force-mode window: profiles.csv has its bins" test "$(wc -l < idle/profiles.csv)" -gt 2
 printf '[packing]\nN0 = 64\n[run]\nstrain = 0.05\naverage_from = 0.5\n' > late.toml
 refused "average_from past the end" "average_from = 0.5 is at or past the end" run late.toml -o never
 "$bin" demo --n 64 --steps 10 --dt 1e300 > out

@@ -29,7 +29,9 @@ const std::vector<OutputField>& outputSchema() {
         {"profiles.csv", "y_lower", "σ", "lower edge of the bin (the bulk spans [0, L_y))"},
         {"profiles.csv", "y_center", "σ", "middle of the bin"},
         {"profiles.csv", "height", "σ", "bin height w (the last bin narrower)"},
-        {"profiles.csv", "vx_mean", "σ/τ", "mean x velocity of the bin's bulk disks"},
+        {"profiles.csv", "vx_mean", "σ/τ",
+         "mean x velocity of the bin's bulk disks (the three means are empty cells when the "
+         "averaging window holds no sample)"},
         {"profiles.csv", "phi", "—", "area fraction of the bin (disk areas counted by centre)"},
         {"profiles.csv", "sigma_xy", "ε/σ²",
          "−(Σ_{i∈bin} m δv_x δv_y + W_i,xy)/(L_x w): the bin's share of Σ"},

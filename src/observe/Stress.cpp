@@ -64,13 +64,18 @@ void ProfileAccumulator::add(const State& s, const Result& r) {
 
 std::string ProfileAccumulator::csv() const {
     std::string out = csvHeader("profiles.csv");
-    const double n = samples_ > 0 ? static_cast<double>(samples_) : 1.0;
+    const auto n = static_cast<double>(samples_);
     char buf[256];
     for (std::size_t b = 0; b < vx.size(); ++b) {
         const int k = static_cast<int>(b);
-        std::snprintf(buf, sizeof buf, "%zu,%.10g,%.10g,%.10g,%.10e,%.10e,%.10e\n", b,
-                      bins_.lower(k), bins_.lower(k) + 0.5 * bins_.height(k), bins_.height(k),
-                      vx[b] / n, phi[b] / n, sigmaXY[b] / n);
+        const int used = std::snprintf(buf, sizeof buf, "%zu,%.10g,%.10g,%.10g", b, bins_.lower(k),
+                                       bins_.lower(k) + 0.5 * bins_.height(k), bins_.height(k));
+        // A window with no samples has no means: empty cells, never zeros that look measured.
+        if (samples_ > 0)
+            std::snprintf(buf + used, sizeof buf - static_cast<std::size_t>(used),
+                          ",%.10e,%.10e,%.10e\n", vx[b] / n, phi[b] / n, sigmaXY[b] / n);
+        else
+            std::snprintf(buf + used, sizeof buf - static_cast<std::size_t>(used), ",,,\n");
         out += buf;
     }
     return out;

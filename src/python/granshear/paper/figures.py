@@ -383,10 +383,11 @@ def draw_headline(c, directory, name):
 
 # ---- one run directory (plot_run.py) ----
 def _table(path):
-    """{column: [floats]} of a CSV file granshear wrote."""
+    """{column: [floats]} of a CSV file granshear wrote; an empty cell (a mean of no samples)
+    is NaN."""
     with open(path) as f:
         rows = list(csv.DictReader(f))
-    return {k: [float(r[k]) for r in rows] for k in (rows[0] if rows else {})}
+    return {k: [float(r[k]) if r[k] else math.nan for r in rows] for k in (rows[0] if rows else {})}
 
 
 def draw_run(run_dir, out):
@@ -432,11 +433,11 @@ def draw_run(run_dir, out):
     p = ax[0][1]
     prof = os.path.join(run_dir, "profiles.csv")
     pr = _table(prof) if os.path.isfile(prof) else {}
-    if pr:
+    if pr and any(math.isfinite(v) for v in pr["vx_mean"]):
         p.plot(pr["vx_mean"], pr["y_center"], "o-", ms=3)
         p.set(xlabel="⟨v_x⟩ (σ/τ)", ylabel="y (σ)", title="velocity profile (time average)")
     else:
-        empty(p, "no profiles.csv in this run")
+        empty(p, "no profiles.csv in this run" if not pr else "no sample in the averaging window")
         p.set(title="velocity profile")
 
     p = ax[1][0]
