@@ -111,6 +111,10 @@ rc=$?
 check "OMP_NUM_THREADS not a number: exit 2 (got $rc)" test "$rc" -eq 2
 check "OMP_NUM_THREADS not a number: named" grep -q 'OMP_NUM_THREADS = "two"' "$work/err"
 check "nothing written for a refused thread count" test ! -e "$work/never"
+# A dangling -o link is named as such (creating the directory failed with "File exists").
+ln -s "$work/nowhere/at/all" "$work/dangling"
+expect_refusal "run -o a dangling link" "is a symbolic link to a path that does not exist" run "$work/small.toml" -o "$work/dangling"
+check "nothing made through the dangling link" test ! -e "$work/nowhere"
 OMP_NUM_THREADS=2,1 "$bin" demo --n 16 --steps 1 > /dev/null 2>&1
 rc=$?
 check "OMP_NUM_THREADS as a list is judged by its first count (exit $rc)" test "$rc" -eq 0

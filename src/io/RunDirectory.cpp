@@ -58,6 +58,10 @@ RunDirectory::RunDirectory(const std::string& path, Claim claim,
     struct stat st {};
     const bool exists = ::stat(path.c_str(), &st) == 0;
     if (exists && !S_ISDIR(st.st_mode)) refuse("exists and is not a directory");
+    // A link to nothing stats as absent, and creating it fails with "File exists".
+    if (struct stat ls{}; !exists && ::lstat(path.c_str(), &ls) == 0 && S_ISLNK(ls.st_mode))
+        refuse("is a symbolic link to a path that does not exist: give a directory, or a link "
+               "to one");
     const std::string marker = (fs::path(path) / kMarker).string();
     struct stat ms {};
     const bool marked = exists && ::lstat(marker.c_str(), &ms) == 0;
