@@ -185,6 +185,13 @@ rc=$?
 check "a file-size limit in forces is an error, not SIGXFSZ (got $rc)" test "$rc" -eq 1
 
 # --- No zeros that look like measurements; diagnoses that name the cause.
+# An unquenched packing (minimizer = "none", legal) fails blaming the missing quench, not dt.
+printf '[packing]\nN0 = 64\nminimizer = "none"\n[run]\nstrain = 0.01\n' > raw.toml
+"$bin" run raw.toml -o raw > out 2> err
+rc=$?
+check "an unquenched packing's run fails (exit 3, got $rc)" test "$rc" -eq 3
+check "its diagnosis names the missing quench" grep -q 'the packing was not quenched (\[packing\] minimizer = "none")' err
+check "its diagnosis does not blame the time step" test "$(grep -c 'time step is too large' err)" -eq 0
 # A force-mode window that never opens (the top barely moves: strain 0.5 never reached) has
 # no means: profiles.csv leaves them empty, never zeros.
 printf '[packing]\nN0 = 64\n[shear]\nmode = "force"\nstress = 1e-6\n[run]\ntime = 20\naverage_from = 0.5\n' > idle.toml

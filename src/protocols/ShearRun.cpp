@@ -396,9 +396,16 @@ void ShearRunner::reorder() {
 }
 
 std::string ShearRunner::likelyCause() const {
-    return sc_.run.dt > dtBound_ ? "likely cause: dt above the stability bound"
-                                 : "likely cause: the time step is too large for this scene's "
-                                   "deepest overlaps or damping";
+    if (sc_.run.dt > dtBound_) return "likely cause: dt above the stability bound";
+    // Random placement's overlaps are up to a diameter deep: their forces throw disks out of the
+    // box at the same simulated time for any dt, so the time step is not to blame.
+    if (sc_.packing.from.empty() && sc_.packing.minimizer == "none")
+        return "likely cause: the packing was not quenched ([packing] minimizer = \"none\"): "
+               "random placement's overlaps push disks apart faster than any wall holds them, "
+               "whatever the time step; quench it (minimizer = \"cg\") or start from a quenched "
+               "packing file";
+    return "likely cause: the time step is too large for this scene's deepest overlaps or "
+           "damping";
 }
 
 std::string ShearRunner::instability(const StressSample& m) const {
