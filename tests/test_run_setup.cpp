@@ -107,6 +107,23 @@ TEST(RunPlan, TooManyStressBinsBlameTheKeyThatMadeThem) {
     EXPECT_EQ(refusalOf(sparse).find("stress bins"), std::string::npos) << refusalOf(sparse);
 }
 
+TEST(RunPlan, AForceGoalBelowTheSmallestDoubleBlamesEpsilon) {
+    // epsilon = 5e-324 made the quench's goal 0: 1e6 CG iterations, then "diverged".
+    Scene weak = small(64);
+    weak.interaction.epsilon = 5e-324;
+    const std::string msg = refusalOf(weak);
+    EXPECT_NE(msg.find("[interaction] epsilon = 5e-324 makes the quench's force goal"),
+              std::string::npos)
+        << msg;
+    const auto at = msg.find("allowed epsilon >= ");
+    ASSERT_NE(at, std::string::npos) << msg;
+    weak.interaction.epsilon = std::stod(msg.substr(at + 19)) * 1.01;
+    EXPECT_EQ(refusalOf(weak).find("force goal"), std::string::npos) << refusalOf(weak);
+    weak.packing.minimizer = "none"; // no quench, no goal
+    weak.interaction.epsilon = 5e-324;
+    EXPECT_EQ(refusalOf(weak).find("force goal"), std::string::npos) << refusalOf(weak);
+}
+
 TEST(RunPlan, ATimeStepRefusalNamesTheKeyThatSetsTheBound) {
     Scene damped = small(64);
     damped.interaction.damping = 1e308;

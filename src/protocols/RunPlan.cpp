@@ -293,6 +293,17 @@ RunPlan planRun(const Scene& sc, const State* from) {
     const double neighbours = n / area * std::numbers::pi * reach * reach;
     const bool cells = sc.run.engine != "reference";
     p.memory = 8e6 + n * (1200.0 + (cells ? 4.0 * neighbours : 0.0));
+    // The quench stops at max |F| < force_tolerance ε: below the smallest normal double that
+    // goal is 0 or denormal, never met, and the minimiser ran 1e6 iterations to "diverged".
+    const double smallest = std::numeric_limits<double>::min();
+    if (!from && sc.packing.minimizer != "none" &&
+        !(sc.packing.forceTolerance * sc.interaction.epsilon >= smallest))
+        refuse(sc, "[interaction] epsilon = " + num(sc.interaction.epsilon) +
+                       " makes the quench's force goal (force_tolerance x epsilon = " +
+                       num(sc.packing.forceTolerance * sc.interaction.epsilon) +
+                       ") smaller than the smallest normal double: allowed epsilon >= " +
+                       approx(smallest / sc.packing.forceTolerance) +
+                       " with force_tolerance = " + num(sc.packing.forceTolerance));
     if (!from && sc.packing.minimizer != "none") p.quench = 7.3e-6 * std::pow(n, 1.6);
     const auto steps = static_cast<double>(p.steps);
     p.stepping = cells ? steps * n / 2.5e7 * std::max(1.0, neighbours / 7.0) : steps * n * n / 2e8;
