@@ -44,7 +44,9 @@ check "the refused run changed nothing" test "$(digest d1)" = "$before"
 "$bin" run small.toml -o d1 --overwrite > /dev/null
 check "--overwrite replaces the run" grep -q '^dump_every = 0' d1/scene.toml
 check "--overwrite leaves no old dump" test ! -e d1/dump.lammpstrj
-check "--overwrite leaves no old checkpoint" test ! -e d1/checkpoint.txt
+check "--overwrite's checkpoint is the new run's final one" \
+  grep -A1 -x 'text run.status 8' d1/checkpoint.txt | grep -qx complete
+check "--overwrite's checkpoint holds the new scene" grep -q '^dump_every = 0' d1/checkpoint.txt
 mkdir foreign && echo keep > foreign/notes.txt
 refused "--overwrite of a directory granshear did not make" "not a granshear run directory" \
   run small.toml -o foreign --overwrite
@@ -79,6 +81,30 @@ rc=$?
 check "--resume of a finished run exits 0 (got $rc)" test "$rc" -eq 0
 check "--resume of a finished run says so" grep -q "already complete" out
 check "--resume of a finished run rewrites nothing" test "$(digest busy)" = "$before"
+# --- A run directory verified as a whole: what a run is comes from its checkpoint (the final
+# one records every output's length and checksum), not from files it does not vouch for.
+tampered() { # name, pattern, directory to copy, edit (run in the copy)...
+  local name=$1 pattern=$2 from=$3; shift 3
+  rm -rf t && cp -a "$from" t && (cd t && eval "$@")
+  refused "$name" "$pattern" run --resume t
+}
+tampered "--resume: a finished run's summary.json edited" "summary.json is not the file the run finished with" busy "sed -i 's/\"steps\"/\"steps\" /' summary.json"
+tampered "--resume: a finished run's packing.data deleted" "packing.data: cannot be read" busy "rm packing.data"
+tampered "--resume: a finished run's checkpoint deleted" "summary.json says complete, but no checkpoint vouches for it" busy "rm checkpoint.txt"
+"$bin" run long.toml -o part > /dev/null 2>&1 &
+pid=$!
+sleep 1
+kill -INT "$pid"; wait "$pid"
+check "an interrupted run to tamper with" grep -q '"interrupted"' part/summary.json
+tampered "--resume: an unfinished run's summary.json edited to complete" "summary.json says complete, but checkpoint.txt says step" part "sed -i 's/\"status\": \"interrupted\"/\"status\": \"complete\"/' summary.json"
+tampered "--resume: timeseries.csv hard-linked outside the directory" "hard links: appending would change a file outside the run" part "ln timeseries.csv ../outside.csv"
+check "the file outside was not appended to" test "$(wc -c < outside.csv)" -eq "$(wc -c < part/timeseries.csv)"
+rm -f outside.csv
+tampered "--resume: timeseries.csv changed within its recorded length" "are not those the checkpoint recorded" part "sed -i '1s/^step/stap/' timeseries.csv"
+tampered "--resume: timeseries.csv replaced by a link" "cannot reopen" part "mv timeseries.csv ../ts.csv && ln -s ../ts.csv timeseries.csv"
+rm -rf t ts.csv
+"$bin" run --resume part > /dev/null 2>&1
+check "the untouched interrupted run resumes to complete" grep -q '"complete"' part/summary.json
 refused "--resume of a directory granshear did not make" "not a granshear run directory" \
   run --resume foreign
 refused "--resume with an empty name" "an empty directory name" run small.toml --resume ''

@@ -62,7 +62,10 @@ def files(top):
     out = set()
     for d, _, names in os.walk(top):
         out |= {os.path.relpath(os.path.join(d, n), top) for n in names}
-    return {f for f in out if not f.endswith((".time.json", ".granshear-run"))}
+    # A run's final checkpoint records its CPU seconds and its summary's checksum (timings): the
+    # same run on another rank is the same in every other file.
+    skip = (".time.json", ".granshear-run", "checkpoint.txt")
+    return {f for f in out if not f.endswith(skip)}
 
 
 def content(top, f):

@@ -15,8 +15,8 @@ void RunSampler::create(const std::string& path) {
     series_.append(csvHeader("timeseries.csv"));
 }
 
-void RunSampler::resumeAt(const std::string& path, std::uint64_t bytes) {
-    series_.resumeAt(path, bytes);
+void RunSampler::resumeAt(const std::string& path, std::uint64_t bytes, std::uint64_t checksum) {
+    series_.resumeAt(path, bytes, checksum);
 }
 
 void RunSampler::record(const StressSample& m, const Moment& at, const State& s, const Result& r) {

@@ -26,7 +26,8 @@ public:
     const StressBins& bins() const { return bins_; }
     /// timeseries.csv: created with its header, or reopened and cut to its checkpoint length.
     void create(const std::string& path);
-    void resumeAt(const std::string& path, std::uint64_t bytes);
+    /// (`checksum`: the XXH3-64 of those bytes the checkpoint recorded, StreamedFile::resumeAt.)
+    void resumeAt(const std::string& path, std::uint64_t bytes, std::uint64_t checksum);
 
     /// `r` must come from an evaluation of `s` with the virial, energy, contacts, disk virials.
     StressSample measure(const State& s, const Result& r) const {
@@ -41,6 +42,8 @@ public:
     void record(const StressSample& m, const Moment& at, const State& s, const Result& r);
     /// Writes out and fsyncs timeseries.csv; returns its length.
     std::uint64_t sync() { return series_.sync(); }
+    /// XXH3-64 of timeseries.csv's bytes as of the last sync().
+    std::uint64_t checksum() const { return series_.checksum(); }
 
     /// summary.json's "means" (each with error and samples; absent without samples).
     nlohmann::json means() const;

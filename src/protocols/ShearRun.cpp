@@ -91,6 +91,8 @@ private:
     /// kSortEvery steps.
     void reorder();
     void writeCheckpoint();
+    /// The checkpoint of a finished run: status complete, every output's length and checksum.
+    void writeFinalCheckpoint();
     void writeOutputs(const std::string& status);
     [[noreturn]] void refuse(const std::string& what) const {
         throw SceneError(sc_.source + ": " + what);
@@ -119,6 +121,9 @@ private:
     std::vector<std::int64_t> memoryOrder_;
     VelocityVerlet::Memory vvMemory_;
     std::int64_t seriesBytes_ = 0, dumpBytes_ = 0;
+    std::int64_t seriesHash_ = 0, dumpHash_ = 0; ///< XXH3-64 of those bytes (bit for bit)
+    std::string status_ = "running";             ///< "running" or "complete"
+    std::string outputsRecord_ = "{}";           ///< complete: {file: {bytes, xxh3}} (JSON)
 };
 
 /// Every this many steps the disks go back into the engine's memory order (as LAMMPS's
@@ -288,13 +293,21 @@ void ShearRunner::visit(Archive& a, State& st) {
         "stop", [&] { return stop_.save(); },
         [&](const std::vector<double>& v) { stop_.restore(v); });
     a.field("timeseries.bytes", seriesBytes_);
+    a.field("timeseries.xxh3", seriesHash_);
     a.field("dump.bytes", dumpBytes_);
+    a.field("dump.xxh3", dumpHash_);
+    // What the run is, from the checkpoint alone: "running", or "complete" with every output's
+    // length and checksum (a summary.json says what it likes; resume believes this).
+    a.field("run.status", status_);
+    a.field("run.outputs", outputsRecord_);
 }
 
 void ShearRunner::writeCheckpoint() {
     // The streamed files first: the checkpoint records how long they were when it was taken.
     seriesBytes_ = static_cast<std::int64_t>(sampler_->sync());
+    seriesHash_ = static_cast<std::int64_t>(sampler_->checksum());
     dumpBytes_ = dump_.isOpen() ? static_cast<std::int64_t>(dump_.sync()) : 0;
+    dumpHash_ = dump_.isOpen() ? static_cast<std::int64_t>(dump_.checksum()) : 0;
     engineState_ = engine_->internalState();
     vvMemory_ = vv_->memory();
     const Permutation byId = idOrder(s_);
@@ -305,6 +318,19 @@ void ShearRunner::writeCheckpoint() {
     CheckpointSaver saver{c};
     visit(saver, stored);
     c.write(dir_ + "/checkpoint.txt");
+}
+
+void ShearRunner::writeFinalCheckpoint() {
+    nlohmann::json record = nlohmann::json::object();
+    for (const std::string& name : runOutputs()) {
+        const std::string path = dir_ + "/" + name;
+        if (name == "checkpoint.txt" || !std::filesystem::exists(path)) continue;
+        const FileDigest d = digestOfFile(path);
+        record[name] = {{"bytes", d.bytes}, {"xxh3", d.xxh3}};
+    }
+    status_ = "complete";
+    outputsRecord_ = record.dump();
+    writeCheckpoint();
 }
 
 void ShearRunner::resume(const Checkpoint& c) {
@@ -380,11 +406,19 @@ void ShearRunner::resume(const Checkpoint& c) {
                             " bytes of " + path + " (cut since the checkpoint?)");
         return static_cast<std::uint64_t>(bytes);
     };
-    sampler_->resumeAt(dir_ + "/timeseries.csv",
-                       streamed("timeseries.bytes", seriesBytes_, dir_ + "/timeseries.csv"));
-    if (sc_.run.dumpEvery > 0)
-        dump_.resumeAt(dir_ + "/dump.lammpstrj",
-                       streamed("dump.bytes", dumpBytes_, dir_ + "/dump.lammpstrj"));
+    if (status_ != "running") c.refuse("run.status", "\"" + status_ + "\" is not a run to resume");
+    try { // a streamed file that is not the one written is bad input, named: exit 2
+        sampler_->resumeAt(dir_ + "/timeseries.csv",
+                           streamed("timeseries.bytes", seriesBytes_, dir_ + "/timeseries.csv"),
+                           static_cast<std::uint64_t>(seriesHash_));
+        if (sc_.run.dumpEvery > 0)
+            dump_.resumeAt(dir_ + "/dump.lammpstrj",
+                           streamed("dump.bytes", dumpBytes_, dir_ + "/dump.lammpstrj"),
+                           static_cast<std::uint64_t>(dumpHash_));
+    } catch (const std::runtime_error& e) {
+        throw std::invalid_argument(std::string(e.what()) + " (--resume appends only to the files "
+                                                            "its checkpoint vouches for)");
+    }
 }
 
 void ShearRunner::reorder() {
@@ -531,6 +565,7 @@ RunReport ShearRunner::loop(const RunControl& control) {
     if (sc_.shear.mode == ShearSpec::Mode::Force && outcome_.empty() && !interrupted)
         outcome_ = "undecided";
     writeOutputs(interrupted ? "interrupted" : "complete");
+    if (!interrupted) writeFinalCheckpoint();
     RunReport rep;
     rep.steps = vv_->steps();
     rep.seconds = seconds_;
@@ -630,27 +665,68 @@ RunReport runScene(const Scene& sc, PreparedPacking pk, const std::string& dir,
 }
 
 RunReport resumeRun(const std::string& dir, const RunControl& control) {
+    // What the run is comes from its checkpoint (checksummed, and checked field by field);
+    // summary.json is believed only when it refuses (a run that failed).
+    std::string said;
     if (std::filesystem::exists(dir + "/summary.json")) {
         const nlohmann::json j = nlohmann::json::parse(
             readTextFile(dir + "/summary.json", std::size_t{64} << 20), nullptr, false);
         const nlohmann::json status = j.is_object() ? j.value("status", nlohmann::json()) : j;
         if (!status.is_string())
             throw std::invalid_argument(dir + "/summary.json: not a granshear summary (no status)");
-        if (status == "complete") {
-            RunReport r;
-            r.alreadyComplete = true;
-            const nlohmann::json perf = j.value("performance", nlohmann::json::object());
-            if (perf.is_object() && perf.value("steps", nlohmann::json()).is_number_integer())
-                r.steps = perf["steps"].get<long>();
-            return r;
-        }
-        if (status == "failed")
+        said = status.get<std::string>();
+        if (said == "failed")
             throw std::invalid_argument(dir + ": the run failed (" +
                                         j.value("failure", std::string("see summary.json")) +
                                         "); there is nothing to resume");
     }
+    const std::string ck = dir + "/checkpoint.txt";
+    if (!std::filesystem::exists(ck))
+        throw std::invalid_argument(
+            dir + ": no checkpoint.txt" +
+            (said == "complete" ? ": summary.json says complete, but no checkpoint vouches for it"
+                                : ": nothing to resume from"));
+    const Checkpoint c = Checkpoint::read(ck);
+    const std::string& status = c.text("run.status");
+    const std::vector<std::int64_t>& steps = c.integerArray("vv.steps");
+    if (steps.size() != 1) c.refuse("vv.steps", "is not one step count");
+    if (status == "complete") {
+        // Every output must be the one the run finished with.
+        const nlohmann::json record = nlohmann::json::parse(c.text("run.outputs"), nullptr, false);
+        if (!record.is_object() || record.empty())
+            c.refuse("run.outputs", "is not a record of the run's outputs");
+        for (const auto& [name, want] : record.items()) {
+            if (std::find(runOutputs().begin(), runOutputs().end(), name) == runOutputs().end() ||
+                !want.is_object() || !want.value("bytes", nlohmann::json()).is_number_unsigned() ||
+                !want.value("xxh3", nlohmann::json()).is_number_unsigned())
+                c.refuse("run.outputs", "holds " + name + ", which is no output of a run");
+            const std::string path = dir + "/" + name;
+            FileDigest have;
+            try {
+                have = digestOfFile(path);
+            } catch (const std::runtime_error& e) {
+                throw std::invalid_argument(std::string(e.what()) +
+                                            " (the finished run recorded it: restore it, or run "
+                                            "again)");
+            }
+            if (have.bytes != want["bytes"].get<std::uint64_t>() ||
+                have.xxh3 != want["xxh3"].get<std::uint64_t>())
+                throw std::invalid_argument(path + " is not the file the run finished with (" +
+                                            std::to_string(have.bytes) + " bytes, recorded " +
+                                            std::to_string(want["bytes"].get<std::uint64_t>()) +
+                                            "): it was changed since");
+        }
+        RunReport r;
+        r.alreadyComplete = true;
+        r.steps = static_cast<long>(steps[0]);
+        return r;
+    }
+    if (said == "complete")
+        throw std::invalid_argument(dir + "/summary.json says complete, but checkpoint.txt says " +
+                                    "step " + std::to_string(steps[0]) +
+                                    " of an unfinished run: "
+                                    "summary.json was changed or is not this run's");
     const Scene sc = loadScene(dir + "/scene.toml");
-    const Checkpoint c = Checkpoint::read(dir + "/checkpoint.txt");
     ShearRunner runner(sc, dir);
     runner.resume(c);
     return runner.loop(control);
