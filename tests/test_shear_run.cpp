@@ -5,6 +5,7 @@
 
 #include "constraints/LinearProfile.hpp"
 #include "integrate/VelocityVerlet.hpp"
+#include "io/Checkpoint.hpp"
 #include "observe/BlockAverage.hpp"
 #include "observe/Stress.hpp"
 #include "protocols/Preparation.hpp"
@@ -16,6 +17,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 #include "core/Random.hpp"
@@ -220,6 +222,50 @@ TEST(ShearRun, AResumedRunContinuesBitForBit) {
         std::ifstream js(parts / "summary.json");
         EXPECT_EQ(nlohmann::json::parse(js)["status"], "complete");
     }
+}
+
+TEST(ShearRun, AResumedCheckpointMustDescribeItsRunEvenWithAFreshChecksum) {
+    // A checkpoint edited and sealed again (its checksum made anew) passes the file's own check:
+    // its state must still pass a data file's checks and agree with the packing record and the
+    // files beside it, or --resume refuses naming the field (it ran to "complete" with a
+    // duplicate id, blamed a box of 20 on dt, cut timeseries.csv inside its header).
+    const Scene sc = parseScene(
+        "[packing]\nN0 = 150\nseed = 9\n[run]\nstrain = 0.05\ncheckpoint_every = 100\n", "t");
+    const fs::path dir = fs::temp_directory_path() / "granshear_tamper";
+    fs::remove_all(dir);
+    ASSERT_TRUE(runScene(sc, smallPacking(), dir.string(), RunControl{250}).interrupted);
+    const std::string path = (dir / "checkpoint.txt").string();
+    const Checkpoint original = Checkpoint::read(path);
+    const auto refusedAfter = [&](const std::function<void(Checkpoint&)>& edit,
+                                  const std::string& says) {
+        Checkpoint c = original;
+        edit(c);
+        c.write(path);
+        try {
+            resumeRun(dir.string());
+            ADD_FAILURE() << "resumed a checkpoint that should say: " << says;
+        } catch (const std::invalid_argument& e) {
+            EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+        }
+        original.write(path);
+    };
+    refusedAfter([](Checkpoint& c) { c.integers["state.id"][1] = c.integers["state.id"][0]; },
+                 "twice");
+    refusedAfter([](Checkpoint& c) { c.integers["state.id"][0] = 0; }, "ids are >= 1");
+    refusedAfter([](Checkpoint& c) { c.numbers["box"][0] = 20.0; }, "the packing's");
+    refusedAfter([](Checkpoint& c) { c.integers["info.seed"] = {999}; }, "info.seed");
+    refusedAfter([](Checkpoint& c) { c.integers["timeseries.bytes"] = {100}; },
+                 "bytes are not those the checkpoint recorded");
+    refusedAfter(
+        [](Checkpoint& c) {
+            std::string& p = c.texts["packing"];
+            p.replace(p.find("\"Lx\""), 4, "\"L_x\"");
+        },
+        "has no number geometry.Lx");
+    refusedAfter([](Checkpoint& c) { c.texts["run.status"] = "done"; }, "is not a run to resume");
+    // Untouched, it resumes to the end.
+    EXPECT_FALSE(resumeRun(dir.string()).interrupted);
+    fs::remove_all(dir);
 }
 
 TEST(ShearRun, StreamedFilesAreWrittenAsTheRunGoesAndTheSummarySaysSo) {

@@ -363,6 +363,42 @@ void ShearRunner::resume(const Checkpoint& c) {
     if (c.integerArray("info.seed").size() > 1) c.refuse("info.seed", "holds more than one seed");
     if (!nlohmann::json::accept(packingJson_) || !nlohmann::json::parse(packingJson_).is_object())
         c.refuse("packing", "is not a JSON object");
+    // The state passes what a data file must (ids, finite velocities), and agrees with the
+    // packing record beside it: a checkpoint whose checksum was made again after an edit is
+    // caught here, not by a run that fails later blaming dt, or a summary that contradicts.
+    {
+        std::vector<std::int64_t> ids(s_.id.begin(), s_.id.end());
+        std::sort(ids.begin(), ids.end());
+        if (ids.front() < 1)
+            c.refuse("state.id", "holds " + std::to_string(ids.front()) + ": ids are >= 1");
+        if (const auto d = std::adjacent_find(ids.begin(), ids.end()); d != ids.end())
+            c.refuse("state.id", "holds id " + std::to_string(*d) + " twice");
+        for (std::size_t i = 0; i < n; ++i)
+            if (!(std::isfinite(s_.vx[i]) && std::isfinite(s_.vy[i])))
+                c.refuse("state.vx",
+                         "disk " + std::to_string(i + 1) + " has a non-finite velocity");
+        const nlohmann::json pj = nlohmann::json::parse(packingJson_);
+        const auto number = [&](const char* section, const char* key) {
+            const auto s = pj.find(section);
+            if (s == pj.end() || !s->is_object() || !s->contains(key) || !(*s)[key].is_number())
+                c.refuse("packing", std::string("has no number ") + section + "." + key);
+            return (*s)[key].get<double>();
+        };
+        if (number("geometry", "Lx") != s_.box.Lx || number("geometry", "Ly") != s_.box.Ly)
+            c.refuse("box", "is " + shortestReal(s_.box.Lx) + " x " + shortestReal(s_.box.Ly) +
+                                ", the packing's " + shortestReal(number("geometry", "Lx")) +
+                                " x " + shortestReal(number("geometry", "Ly")));
+        if (number("geometry", "h") != info_.h) c.refuse("info.h", "differs from the packing's h");
+        const long bulk = std::count(s_.role.begin(), s_.role.end(), Role::Bulk);
+        if (number("geometry", "N_bulk") != static_cast<double>(bulk))
+            c.refuse("state.role", std::to_string(bulk) + " bulk disks, the packing's N_bulk " +
+                                       shortestReal(number("geometry", "N_bulk")));
+        const nlohmann::json seed =
+            pj.value("provenance", nlohmann::json::object()).value("seed", nlohmann::json());
+        if (seed.is_number_unsigned() != info_.seed.has_value() ||
+            (info_.seed && seed.get<std::uint64_t>() != *info_.seed))
+            c.refuse("info.seed", "differs from the packing's provenance seed " + seed.dump());
+    }
     // scene.toml may differ from the run's scene only in keys that change no result.
     const std::string changed =
         firstResultDifference(parseScene(sceneText_, dir_ + "/checkpoint.txt"), sc_);
