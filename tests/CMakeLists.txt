@@ -33,6 +33,8 @@ granshear_test(test_integrators physics)
 granshear_test(test_golden fast)
 granshear_test(test_memory_order fast)
 granshear_test(test_determinism fast)
+granshear_test(test_stop_criterion fast)
+granshear_test(test_run_summary fast)
 target_compile_definitions(test_golden PRIVATE GRANSHEAR_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
 
 # The command line end to end (exit statuses, refusals, signals, resume).
