@@ -35,6 +35,9 @@ granshear_test(test_memory_order fast)
 granshear_test(test_determinism fast)
 granshear_test(test_stop_criterion fast)
 granshear_test(test_run_summary fast)
+granshear_test(test_type_roles fast)
+granshear_test(test_streamed_file fast)
+granshear_test(test_atomic_file fast)
 target_compile_definitions(test_golden PRIVATE GRANSHEAR_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
 
 # The command line end to end (exit statuses, refusals, signals, resume).
