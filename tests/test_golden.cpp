@@ -4,7 +4,8 @@
 // quenched φ = 0.85, compressed φ = 1.1, walled, a coincident pair, pairs 1e-12 from contact,
 // granshear test-state's discriminating state —
 // a 100-step damped trajectory and 200 steps of shear at constant velocity and at constant
-// force, each compared at the tolerance its own file states.
+// force, each compared at the tolerance its own file states. The directory is enumerated: every
+// state file in it is checked on every engine, and a file no test reads fails.
 
 #include "Support.hpp"
 
@@ -13,11 +14,17 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
 #include <stdexcept>
+#include <tuple>
 #include <utility>
+#include <vector>
 
 namespace granshear::test {
 namespace {
@@ -30,6 +37,43 @@ json load(const std::string& file) {
     std::ifstream in(kDir + "/" + file);
     if (!in) throw std::runtime_error(kDir + "/" + file + ": cannot read the golden file");
     return json::parse(in);
+}
+
+/// Every *.json of the golden directory, sorted (empty when it cannot be read: then
+/// GoldenFiles.EveryFileIsReadByATest fails).
+std::vector<std::string> goldenFiles(const std::string& extension = ".json") {
+    std::vector<std::string> names;
+    std::error_code ec;
+    for (const auto& e : std::filesystem::directory_iterator(kDir, ec))
+        if (e.path().extension() == extension) names.push_back(e.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+/// A state file: one evaluation of a granshear data file against per-disk forces, virials,
+/// energy and contacts (and wall forces when walled). Each is checked by Golden/State, whatever
+/// its name, as it appears in the directory.
+bool isStateFile(const json& g) {
+    return g.contains("state") && g.contains("forces");
+}
+
+/// The golden files that are no states, each read by the test named here.
+const std::map<std::string, std::string> kRunFiles = {
+    {"trajectory.json", "DampedTrajectory"},
+    {"shear_velocity.json", "ConstantVelocityShear"},
+    {"shear_force.json", "ConstantForceShear"},
+};
+
+/// The state files of the directory, without ".json" (the names of their Golden/State cases).
+std::vector<std::string> stateNames() {
+    std::vector<std::string> names;
+    for (const std::string& file : goldenFiles()) {
+        std::ifstream in(kDir + "/" + file);
+        const json g = json::parse(in, nullptr, false);
+        if (!g.is_discarded() && isStateFile(g))
+            names.push_back(file.substr(0, file.size() - std::string(".json").size()));
+    }
+    return names;
 }
 
 State stateOf(const json& g) {
@@ -138,34 +182,30 @@ protected:
 };
 TYPED_TEST_SUITE(Golden, EngineKinds, EngineKindNames);
 
-// Random placement at φ = 0.3, no quench: overlaps of every depth, damped by random velocities.
-TYPED_TEST(Golden, DiluteRandomState) {
-    checkState(*this->engine, "dilute_random");
+// Each state file of the directory on each engine (its "description" says what it holds: e.g.
+// dilute_random, a random placement at φ = 0.3, no quench; coincident, two disks at r = 0, zero
+// force, energy ε/2 and one contact; near_contact, one pair 1e-12 inside contact and one 1e-12
+// outside; test_state, granshear test-state's discriminating walled state).
+class GoldenState : public ::testing::TestWithParam<std::tuple<std::string, std::string>> {};
+
+std::unique_ptr<Engine> makeKind(const std::string& kind) {
+    if (kind == EngineKindNames::GetName<ReferenceKind>(0)) return ReferenceKind::make();
+    if (kind == EngineKindNames::GetName<CellsKind>(0)) return CellsKind::make();
+    if (kind == EngineKindNames::GetName<CellsBlockedKind>(0)) return CellsBlockedKind::make();
+    throw std::invalid_argument("no engine kind " + kind);
 }
-// A CG-quenched periodic packing at φ = 0.85: small overlaps, many contacts.
-TYPED_TEST(Golden, QuenchedPacking085) {
-    checkState(*this->engine, "quenched_085");
+
+TEST_P(GoldenState, MatchesEveryQuantity) {
+    const auto& [kind, name] = GetParam();
+    checkState(*makeKind(kind), name);
 }
-// A CG-quenched periodic packing at φ = 1.1: deep overlaps everywhere.
-TYPED_TEST(Golden, CompressedPacking110) {
-    checkState(*this->engine, "compressed_110");
-}
-// A walled packing: bulk–boundary pairs count half in the bulk virial, wall forces from the bulk.
-TYPED_TEST(Golden, WalledPacking) {
-    checkState(*this->engine, "walled");
-}
-// granshear test-state's walled state (issue 23 §2): jittered, moving, pairs at 1e-12 of contact.
-TYPED_TEST(Golden, DiscriminatingTestState) {
-    checkState(*this->engine, "test_state");
-}
-// Two disks at r = 0: zero force between them, energy ε/2 and one contact (analytic values).
-TYPED_TEST(Golden, CoincidentPair) {
-    checkState(*this->engine, "coincident");
-}
-// One pair 1e-12 inside contact (a force of ~1e-12 ε/σ and a contact), one 1e-12 outside (none).
-TYPED_TEST(Golden, PairsWithin1e12OfContact) {
-    checkState(*this->engine, "near_contact");
-}
+INSTANTIATE_TEST_SUITE_P(
+    Golden, GoldenState,
+    ::testing::Combine(::testing::Values(EngineKindNames::GetName<ReferenceKind>(0),
+                                         EngineKindNames::GetName<CellsKind>(0),
+                                         EngineKindNames::GetName<CellsBlockedKind>(0)),
+                       ::testing::ValuesIn(stateNames())),
+    [](const auto& p) { return std::get<0>(p.param) + "_" + std::get<1>(p.param); });
 
 // The quenched packing with random velocities, damped, run by velocity Verlet as LAMMPS's fix nve:
 // positions (nearest image) and velocities every 10 steps.
@@ -270,16 +310,67 @@ TYPED_TEST(Golden, ConstantForceShear) {
 
 // Every quantity a golden file holds a tolerance for says where its values came from.
 TEST(GoldenFiles, EveryQuantityNamesItsSourceAndTolerance) {
-    for (const char* file : {"dilute_random.json", "quenched_085.json", "compressed_110.json",
-                             "walled.json", "coincident.json", "near_contact.json",
-                             "trajectory.json", "shear_velocity.json", "shear_force.json"}) {
+    const std::vector<std::string> files = goldenFiles();
+    ASSERT_FALSE(files.empty()) << "no golden files in " << kDir;
+    for (const std::string& file : files) {
         const json g = load(file);
         ASSERT_TRUE(g.contains("lammps")) << file;
+        ASSERT_TRUE(g.contains("tolerance")) << file;
         for (const auto& [q, tol] : g.at("tolerance").items()) {
             EXPECT_TRUE(g.contains(q) && g.at(q).contains("source")) << file << ": " << q;
             EXPECT_TRUE(tol.contains("abs") && tol.contains("meaning")) << file << ": " << q;
         }
     }
+}
+
+/// Whether this binary registered a test `suite`.`name` (a typed or parameterized suite's
+/// name is matched up to its first '/' from the end: "Golden/reference" is "Golden").
+bool registered(const std::string& suite, const std::string& name) {
+    const ::testing::UnitTest& u = *::testing::UnitTest::GetInstance();
+    for (int i = 0; i < u.total_test_suite_count(); ++i) {
+        const ::testing::TestSuite& ts = *u.GetTestSuite(i);
+        const std::string s = ts.name();
+        if (s != suite && s.rfind(suite + "/", 0) != 0) continue;
+        for (int j = 0; j < ts.total_test_count(); ++j)
+            if (ts.GetTestInfo(j)->name() == name) return true;
+    }
+    return false;
+}
+
+// A golden file nobody reads is a check nobody makes: every *.json of tests/golden/ is a state
+// (read by Golden/GoldenState on every engine) or a run file read by its named test, and every
+// *.data there is some file's data_file.
+TEST(GoldenFiles, EveryFileIsReadByATest) {
+    const std::vector<std::string> files = goldenFiles();
+    ASSERT_FALSE(files.empty()) << "no golden files in " << kDir;
+    const std::vector<std::string> states = stateNames();
+    std::set<std::string> dataFiles;
+    for (const std::string& file : files) {
+        SCOPED_TRACE(file);
+        const json g = load(file);
+        if (g.contains("data_file")) dataFiles.insert(g.at("data_file").get<std::string>());
+        const std::string stem = file.substr(0, file.size() - 5);
+        if (isStateFile(g)) {
+            EXPECT_FALSE(kRunFiles.count(file)) << file << " is a state and a run file";
+            EXPECT_NE(std::find(states.begin(), states.end(), stem), states.end());
+            for (const char* kind : {"reference", "cells", "cells_blocks7"})
+                EXPECT_TRUE(registered("Golden/GoldenState",
+                                       "MatchesEveryQuantity/" + std::string(kind) + "_" + stem))
+                    << file << " is not checked on " << kind;
+        } else if (const auto run = kRunFiles.find(file); run != kRunFiles.end()) {
+            EXPECT_TRUE(registered("Golden", run->second))
+                << file << ": no test Golden." << run->second << " reads it";
+        } else {
+            ADD_FAILURE() << file << " in " << kDir
+                          << " is read by no test: no state (\"state\" and \"forces\") and not "
+                             "in kRunFiles of tests/test_golden.cpp";
+        }
+    }
+    for (const auto& [file, test] : kRunFiles)
+        EXPECT_NE(std::find(files.begin(), files.end(), file), files.end())
+            << file << " (read by Golden." << test << ") is not in " << kDir;
+    for (const std::string& data : goldenFiles(".data"))
+        EXPECT_TRUE(dataFiles.count(data)) << data << " in " << kDir << " is no file's data_file";
 }
 
 } // namespace
