@@ -27,9 +27,23 @@ struct Trajectory {
 };
 
 /// `steps` velocity-Verlet steps on `threads` threads, everything tallied every 7th step.
+/// The team the engine's loops ran with on `threads` threads, as observed inside its parallel
+/// regions (not omp_get_max_threads(), which is only the request): one thread never enters
+/// OpenMP (0), two must have been two, else the test below compared one thread with itself.
+void expectTeamOf(int threads) {
+    if (threads == 1) {
+        EXPECT_EQ(largestTeam(), 0) << "one thread entered an OpenMP region";
+    } else {
+        EXPECT_EQ(largestTeam(), threads)
+            << "asked for " << threads << " threads, the engine's loops ran with " << largestTeam()
+            << ": the run did not test threads";
+    }
+}
+
 Trajectory run(State s, int threads, std::size_t disksPerBlock, long steps, TopDrive drive = {}) {
     const int before = threadCount();
     useThreads(threads);
+    resetLargestTeam();
     EngineOptions o;
     o.disksPerBlock = disksPerBlock;
     auto e = makeEngine("cells", o);
@@ -44,6 +58,7 @@ Trajectory run(State s, int threads, std::size_t disksPerBlock, long steps, TopD
     }
     t.state = s;
     t.builds = e->rebuildCount();
+    expectTeamOf(threads);
     useThreads(before);
     return t;
 }
@@ -112,11 +127,13 @@ TEST(Determinism, AnLbfgsQuenchIsTheSameBitsOnOneAndTwoThreads) {
     const int before = threadCount();
     for (int t = 0; t < 2; ++t) {
         useThreads(t + 1);
+        resetLargestTeam();
         auto e = makeEngine("cells");
         e->prepare(out[t], Interaction{});
         MinimizeOptions o;
         o.maxIterations = 150;
         rep[t] = minimizeLbfgs(*e, out[t], o);
+        expectTeamOf(t + 1);
     }
     useThreads(before);
     EXPECT_EQ(rep[0].iterations, 150);

@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <atomic>
 #include <charconv>
 #include <cstdlib>
 #include <stdexcept>
@@ -17,6 +18,25 @@ int useThreads(long requested) {
 
 int threadCount() {
     return omp_get_max_threads();
+}
+
+namespace {
+std::atomic<int> largest{0};
+}
+
+int largestTeam() {
+    return largest.load(std::memory_order_relaxed);
+}
+
+void resetLargestTeam() {
+    largest.store(0, std::memory_order_relaxed);
+}
+
+void detail::noteTeam() {
+    const int team = omp_get_num_threads();
+    int seen = largest.load(std::memory_order_relaxed);
+    while (team > seen && !largest.compare_exchange_weak(seen, team, std::memory_order_relaxed)) {
+    }
 }
 
 void checkThreadEnvironment() {

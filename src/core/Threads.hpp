@@ -25,6 +25,15 @@ inline constexpr long kMaxThreads = 1024;
 /// OpenMP reads 99999999999 as 1215752191 threads, or ignores text, without a word.
 void checkThreadEnvironment();
 
+/// The largest OpenMP team a loop of forRanges or forBlocks ran with since the last
+/// resetLargestTeam() (0: none entered OpenMP) — what the loops got, not what was asked for
+/// (tests/test_determinism.cpp). Noted once per parallel loop, by the thread given item 0.
+int largestTeam();
+void resetLargestTeam();
+namespace detail {
+void noteTeam(); ///< inside a parallel region: records omp_get_num_threads()
+}
+
 /// Calls body(lo, hi) on consecutive ranges covering [0, n). With one thread, or fewer than
 /// 2·grain items, that is one call on this thread and OpenMP is not entered at all (waking a
 /// team costs more than a small loop). For element-wise work only: the split follows the
@@ -38,7 +47,10 @@ void forRanges(std::size_t n, std::size_t grain, const Body& body) {
     }
     const std::size_t parts = std::min(threads, n / grain);
 #pragma omp parallel for schedule(static) num_threads(static_cast <int>(parts))
-    for (std::size_t p = 0; p < parts; ++p) body(p * n / parts, (p + 1) * n / parts);
+    for (std::size_t p = 0; p < parts; ++p) {
+        if (p == 0) detail::noteTeam();
+        body(p * n / parts, (p + 1) * n / parts);
+    }
 }
 
 /// Calls body(b) for every b in [0, count), handed out to the threads one at a time (blocks
@@ -50,7 +62,10 @@ void forBlocks(std::size_t count, const Body& body) {
         return;
     }
 #pragma omp parallel for schedule(dynamic, 1)
-    for (std::size_t b = 0; b < count; ++b) body(b);
+    for (std::size_t b = 0; b < count; ++b) {
+        if (b == 0) detail::noteTeam();
+        body(b);
+    }
 }
 
 /// Disks per range of the element-wise loops: below twice this a loop stays on one thread.
