@@ -36,6 +36,8 @@ TEST(RunSummary, MomentumBalanceNeedsTwoWallSamples) {
     EXPECT_TRUE(momentumBalance(me(1, 0), me(1, 0, 1), me(1, 0, 1)).is_null());
     EXPECT_TRUE(momentumBalance(me(1, 0), me(1, 0, 0), me(1, 0, 0)).is_null());
     EXPECT_FALSE(momentumBalance(me(1, 0), me(1, 0, 2), me(1, 0, 2)).is_null());
+    // Both walls need their two samples (the bottom's error is otherwise no error).
+    EXPECT_TRUE(momentumBalance(me(1, 0), me(1, 0, 2), me(1, 0, 1)).is_null());
 }
 
 TEST(RunSummary, MomentumBalanceSteadyWhenWallsAndBulkAgree) {

@@ -124,5 +124,23 @@ TEST(StopCriterion, ANonFiniteStrainIsNeverStopped) {
     EXPECT_EQ(c.judge(6.0, -kInf), "flowing");
 }
 
+TEST(StopCriterion, ANonFiniteTimeIsUndecidedAndNoReference) {
+    // A NaN time compared against the oldest sample and could say "stopped".
+    StopCriterion c(2.0, 0.5, 10.0);
+    c.judge(0.0, 1.0);
+    c.judge(1.0, 1.0);
+    EXPECT_EQ(c.judge(kNaN, 1.0), "");
+    EXPECT_EQ(c.judge(kInf, 1.0), "");
+    EXPECT_EQ(c.save(), (std::vector<double>{0.0, 1.0, 1.0, 1.0})) << "kept no NaN sample";
+    EXPECT_EQ(c.judge(2.0, 1.0), "stopped"); // the finite ones still judge
+}
+
+TEST(StopCriterion, RestoreRefusesNonFiniteOrUnorderedTimes) {
+    StopCriterion c(2.0, 0.5, 10.0);
+    EXPECT_THROW(c.restore({0.0, 1.0, kNaN, 1.0}), std::invalid_argument);
+    EXPECT_THROW(c.restore({3.0, 1.0, 1.0, 1.0}), std::invalid_argument);
+    EXPECT_NO_THROW(c.restore({0.0, 1.0, 1.0, kNaN})); // a strain may be anything judge saw
+}
+
 } // namespace
 } // namespace granshear

@@ -11,7 +11,7 @@ nlohmann::json meanJson(const MeanError& m) {
 
 nlohmann::json momentumBalance(const MeanError& sigma, const MeanError& top,
                                const MeanError& bottom) {
-    if (top.samples < 2) return nullptr;
+    if (top.samples < 2 || bottom.samples < 2) return nullptr; // no error to judge either by
     const double walls = 2.0 * std::hypot(top.error, bottom.error);
     const double bulk = 2.0 * std::hypot(sigma.error, 0.5 * std::hypot(top.error, bottom.error));
     const bool wallsAgree = std::abs(top.mean - bottom.mean) <= walls;

@@ -6,6 +6,8 @@
 namespace granshear {
 
 std::string StopCriterion::judge(double time, double strain) {
+    // A time that is no time dates nothing: undecided, and not kept as a reference.
+    if (!std::isfinite(time)) return "";
     samples_.emplace_back(time, strain);
     if (std::abs(strain) >= flowStrain_) return "flowing";
     // Keep one sample at or before time − window (the reference) and every later one.
@@ -23,6 +25,11 @@ std::vector<double> StopCriterion::save() const {
 
 void StopCriterion::restore(const std::vector<double>& v) {
     if (v.size() % 2 != 0) throw std::invalid_argument("stop criterion: odd number of values");
+    // Saved samples are finite times in order (judge keeps no other), with a strain each.
+    for (std::size_t k = 0; k < v.size(); k += 2)
+        if (!std::isfinite(v[k]) || (k > 0 && v[k] < v[k - 2]))
+            throw std::invalid_argument("stop criterion: saved time " + std::to_string(v[k]) +
+                                        " is not a finite time after the one before");
     samples_.clear();
     for (std::size_t k = 0; k < v.size(); k += 2) samples_.emplace_back(v[k], v[k + 1]);
 }
