@@ -9,6 +9,7 @@
 #include <rapidcheck.h>
 
 #include <cstdint>
+#include <filesystem>
 #include <memory>
 #include <string>
 
@@ -40,6 +41,13 @@ struct EngineKindNames {
                                                 : "cells_blocks7";
     }
 };
+
+/// The bytes of the file at `p` ("" when it cannot be read).
+std::string readFile(const std::filesystem::path& p);
+/// `bytes` as the whole file at `p`.
+void writeFile(const std::filesystem::path& p, const std::string& bytes);
+/// An empty directory of the running test's own: <temp>/<group>/<test name>.
+std::filesystem::path freshTestDirectory(const std::string& group);
 
 /// Smallest periodic length any engine accepts for disks up to diameter dMax.
 inline double minimumPeriod(double dMax) {

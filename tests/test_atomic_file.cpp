@@ -3,6 +3,7 @@
 // work (a directory, a symlink, a device, the input itself, a missing directory); "-" is
 // standard output; write failures say disk full or file-size limit.
 
+#include "Support.hpp"
 #include "io/AtomicFile.hpp"
 
 #include <gtest/gtest.h>
@@ -14,8 +15,6 @@
 #include <cstring>
 #include <fcntl.h>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <sys/resource.h>
@@ -28,25 +27,6 @@ namespace granshear {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path freshDirectory() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    const fs::path dir = fs::temp_directory_path() / "atomic" / info->name();
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
-
-std::string contents(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-void writeText(const fs::path& p, const std::string& text) {
-    std::ofstream(p, std::ios::binary) << text;
-}
 
 /// The names in dir (temporaries are hidden: ".name.XXXXXX").
 std::vector<std::string> namesIn(const fs::path& dir) {
@@ -74,12 +54,12 @@ void expectRefusedOutput(const std::string& path, const std::vector<std::string>
 }
 
 TEST(AtomicFile, WritesANewFileAndReplacesAnOldOne) {
-    const fs::path dir = freshDirectory();
+    const fs::path dir = test::freshTestDirectory("atomic");
     const fs::path p = dir / "summary.json";
     writeFileAtomically(p.string(), "first\n");
-    EXPECT_EQ(contents(p), "first\n");
+    EXPECT_EQ(test::readFile(p), "first\n");
     writeFileAtomically(p.string(), "second\n");
-    EXPECT_EQ(contents(p), "second\n");
+    EXPECT_EQ(test::readFile(p), "second\n");
     struct stat st {};
     ASSERT_EQ(::stat(p.c_str(), &st), 0);
     EXPECT_EQ(st.st_mode & 0777, 0644u);
@@ -87,35 +67,35 @@ TEST(AtomicFile, WritesANewFileAndReplacesAnOldOne) {
 }
 
 TEST(AtomicFile, PiecesAreWrittenInOrder) {
-    const fs::path dir = freshDirectory();
+    const fs::path dir = test::freshTestDirectory("atomic");
     const fs::path p = dir / "dump.data";
     writeFileAtomically(p.string(), [](const TextSink& put) {
         for (int k = 0; k < 1000; ++k) put(std::to_string(k) + "\n");
     });
     std::string want;
     for (int k = 0; k < 1000; ++k) want += std::to_string(k) + "\n";
-    EXPECT_EQ(contents(p), want);
+    EXPECT_EQ(test::readFile(p), want);
     EXPECT_EQ(namesIn(dir), std::vector<std::string>{"dump.data"});
 }
 
 TEST(AtomicFile, AProducerThatThrowsLeavesTheOldFile) {
-    const fs::path dir = freshDirectory();
+    const fs::path dir = test::freshTestDirectory("atomic");
     const fs::path p = dir / "summary.json";
-    writeText(p, "old\n");
+    test::writeFile(p, "old\n");
     EXPECT_THROW(writeFileAtomically(p.string(),
                                      [](const TextSink& put) {
                                          put("half of the new");
                                          throw std::logic_error("the producer failed");
                                      }),
                  std::logic_error);
-    EXPECT_EQ(contents(p), "old\n");
+    EXPECT_EQ(test::readFile(p), "old\n");
     EXPECT_EQ(namesIn(dir), std::vector<std::string>{"summary.json"});
 }
 
 TEST(AtomicFile, ADiskFullFailureIsNamedAndLeavesTheOldFile) {
-    const fs::path dir = freshDirectory();
+    const fs::path dir = test::freshTestDirectory("atomic");
     const fs::path p = dir / "summary.json";
-    writeText(p, "old\n");
+    test::writeFile(p, "old\n");
     expectError<std::runtime_error>(
         [&] {
             writeFileAtomically(p.string(), [](const TextSink& put) {
@@ -124,15 +104,15 @@ TEST(AtomicFile, ADiskFullFailureIsNamedAndLeavesTheOldFile) {
             });
         },
         {"cannot write " + p.string(), "disk full: free space and --resume"});
-    EXPECT_EQ(contents(p), "old\n");
+    EXPECT_EQ(test::readFile(p), "old\n");
     EXPECT_EQ(namesIn(dir), std::vector<std::string>{"summary.json"});
 }
 
 TEST(AtomicFile, TheFileSizeLimitIsNamedAndLeavesTheOldFile) {
     // A real failing write(2): past RLIMIT_FSIZE it fails with EFBIG (SIGXFSZ ignored).
-    const fs::path dir = freshDirectory();
+    const fs::path dir = test::freshTestDirectory("atomic");
     const fs::path p = dir / "summary.json";
-    writeText(p, "old\n");
+    test::writeFile(p, "old\n");
     rlimit before{};
     ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &before), 0);
     rlimit small = before;
@@ -150,51 +130,51 @@ TEST(AtomicFile, TheFileSizeLimitIsNamedAndLeavesTheOldFile) {
     EXPECT_NE(message.find("cannot write " + p.string()), std::string::npos) << message;
     EXPECT_NE(message.find("the file-size limit, ulimit -f, was reached"), std::string::npos)
         << message;
-    EXPECT_EQ(contents(p), "old\n");
+    EXPECT_EQ(test::readFile(p), "old\n");
     EXPECT_EQ(namesIn(dir), std::vector<std::string>{"summary.json"});
 }
 
 TEST(AtomicFile, NeverReplacesADirectoryOrASymlink) {
-    const fs::path dir = freshDirectory();
+    const fs::path dir = test::freshTestDirectory("atomic");
     fs::create_directory(dir / "out");
     expectError<std::runtime_error>(
         [&] { writeFileAtomically((dir / "out").string(), "x"); },
         {"cannot write " + (dir / "out").string(), "no longer a regular file"});
     EXPECT_TRUE(fs::is_directory(dir / "out"));
-    writeText(dir / "victim", "untouched\n");
+    test::writeFile(dir / "victim", "untouched\n");
     fs::create_symlink(dir / "victim", dir / "link");
     expectError<std::runtime_error>([&] { writeFileAtomically((dir / "link").string(), "x"); },
                                     {"no longer a regular file"});
     EXPECT_TRUE(fs::is_symlink(dir / "link"));
-    EXPECT_EQ(contents(dir / "victim"), "untouched\n");
+    EXPECT_EQ(test::readFile(dir / "victim"), "untouched\n");
     EXPECT_EQ(namesIn(dir), (std::vector<std::string>{"link", "out", "victim"}));
 }
 
 TEST(AtomicFile, AMissingDirectoryIsNamed) {
-    const fs::path p = freshDirectory() / "no" / "summary.json";
+    const fs::path p = test::freshTestDirectory("atomic") / "no" / "summary.json";
     expectError<std::runtime_error>([&] { writeFileAtomically(p.string(), "x"); },
                                     {"cannot create a temporary file beside " + p.string()});
 }
 
 TEST(AtomicFile, CheckOutputPathAcceptsNewAndRegularFilesAndStandardOutput) {
-    const fs::path dir = freshDirectory();
+    const fs::path dir = test::freshTestDirectory("atomic");
     EXPECT_NO_THROW(checkOutputPath("-"));
     EXPECT_NO_THROW(checkOutputPath("-", {"-"}));
     EXPECT_NO_THROW(checkOutputPath((dir / "new.json").string()));
-    writeText(dir / "old.json", "old\n");
+    test::writeFile(dir / "old.json", "old\n");
     EXPECT_NO_THROW(checkOutputPath((dir / "old.json").string(), {(dir / "in.data").string()}));
     // A bare name is in the working directory.
     EXPECT_NO_THROW(checkOutputPath("granshear-test-new-file.json"));
 }
 
 TEST(AtomicFile, CheckOutputPathRefusesADirectory) {
-    const fs::path dir = freshDirectory();
+    const fs::path dir = test::freshTestDirectory("atomic");
     expectRefusedOutput(dir.string(), {}, "is a directory");
 }
 
 TEST(AtomicFile, CheckOutputPathRefusesASymlink) {
-    const fs::path dir = freshDirectory();
-    writeText(dir / "victim", "x");
+    const fs::path dir = test::freshTestDirectory("atomic");
+    test::writeFile(dir / "victim", "x");
     fs::create_symlink(dir / "victim", dir / "link");
     expectRefusedOutput((dir / "link").string(), {}, "is a symbolic link");
     fs::create_symlink(dir / "nowhere", dir / "dangling");
@@ -206,9 +186,9 @@ TEST(AtomicFile, CheckOutputPathRefusesADevice) {
 }
 
 TEST(AtomicFile, CheckOutputPathRefusesTheInputItself) {
-    const fs::path dir = freshDirectory();
+    const fs::path dir = test::freshTestDirectory("atomic");
     const fs::path in = dir / "packing.data";
-    writeText(in, "input\n");
+    test::writeFile(in, "input\n");
     expectRefusedOutput(in.string(), {in.string()}, "is the input file " + in.string());
     // Spelt otherwise, or through a hard link: the same file.
     const std::string other = (dir / "." / "packing.data").string();
@@ -218,23 +198,23 @@ TEST(AtomicFile, CheckOutputPathRefusesTheInputItself) {
     // A symlink to the input is refused as the input, first.
     fs::create_symlink(in, dir / "soft.data");
     expectRefusedOutput((dir / "soft.data").string(), {in.string()}, "is the input file");
-    EXPECT_EQ(contents(in), "input\n");
+    EXPECT_EQ(test::readFile(in), "input\n");
 }
 
 TEST(AtomicFile, CheckOutputPathRefusesAnEmptyPathAndAMissingDirectory) {
     expectRefusedOutput("", {}, "an empty path");
-    const fs::path p = freshDirectory() / "no" / "out.json";
+    const fs::path p = test::freshTestDirectory("atomic") / "no" / "out.json";
     expectRefusedOutput(p.string(), {},
                         "its directory " + p.parent_path().string() + " does not exist");
     // A file where the directory should be.
-    const fs::path f = freshDirectory() / "file";
-    writeText(f, "x");
+    const fs::path f = test::freshTestDirectory("atomic") / "file";
+    test::writeFile(f, "x");
     expectRefusedOutput((f / "out.json").string(), {}, "does not exist");
 }
 
 TEST(AtomicFile, CheckOutputPathRefusesAnUnwritableDirectory) {
     if (::geteuid() == 0) GTEST_SKIP() << "root may write anywhere: access(2) cannot refuse";
-    const fs::path dir = freshDirectory() / "ro";
+    const fs::path dir = test::freshTestDirectory("atomic") / "ro";
     fs::create_directory(dir);
     fs::permissions(dir, fs::perms::owner_read | fs::perms::owner_exec);
     expectRefusedOutput((dir / "out.json").string(), {}, "is not writable");
@@ -242,9 +222,9 @@ TEST(AtomicFile, CheckOutputPathRefusesAnUnwritableDirectory) {
 }
 
 TEST(AtomicFile, SameFile) {
-    const fs::path dir = freshDirectory();
-    writeText(dir / "a", "a");
-    writeText(dir / "b", "b");
+    const fs::path dir = test::freshTestDirectory("atomic");
+    test::writeFile(dir / "a", "a");
+    test::writeFile(dir / "b", "b");
     EXPECT_TRUE(sameFile((dir / "a").string(), (dir / "a").string()));
     EXPECT_TRUE(sameFile((dir / "a").string(), (dir / "." / "a").string()));
     EXPECT_FALSE(sameFile((dir / "a").string(), (dir / "b").string()));
@@ -254,7 +234,7 @@ TEST(AtomicFile, SameFile) {
 }
 
 TEST(AtomicFile, WriteOutputToADashIsStandardOutput) {
-    const fs::path dir = freshDirectory();
+    const fs::path dir = test::freshTestDirectory("atomic");
     const fs::path cwd = fs::current_path();
     fs::current_path(dir); // a file "-" would land here
     ::testing::internal::CaptureStdout();
@@ -263,7 +243,7 @@ TEST(AtomicFile, WriteOutputToADashIsStandardOutput) {
     fs::current_path(cwd);
     EXPECT_FALSE(fs::exists(dir / "-"));
     writeOutput((dir / "out.txt").string(), "to a file\n");
-    EXPECT_EQ(contents(dir / "out.txt"), "to a file\n");
+    EXPECT_EQ(test::readFile(dir / "out.txt"), "to a file\n");
 }
 
 TEST(AtomicFile, WriteOutputToAFullStandardOutputFails) {

@@ -12,26 +12,13 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <numbers>
-#include <sstream>
 
 namespace granshear::test {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream b;
-    b << in.rdbuf();
-    return b.str();
-}
-
-void spit(const fs::path& p, const std::string& bytes) {
-    std::ofstream(p, std::ios::binary | std::ios::trunc) << bytes;
-}
 
 /// A run of 24 disks (12 bulk, walled) stopped after 30 steps: a small real checkpoint.
 const fs::path& stoppedRun() {
@@ -50,7 +37,7 @@ const fs::path& stoppedRun() {
 
 /// The checkpoint's bytes without their checksum line.
 std::string body() {
-    const std::string bytes = slurp(stoppedRun() / "checkpoint.txt");
+    const std::string bytes = readFile(stoppedRun() / "checkpoint.txt");
     return bytes.substr(0, bytes.rfind("checksum xxh3-64 "));
 }
 
@@ -73,7 +60,7 @@ std::string resumeRefusal(const std::string& bytes) {
     const fs::path dir = fs::temp_directory_path() / "granshear_checkpoint_case";
     fs::remove_all(dir);
     fs::copy(stoppedRun(), dir);
-    spit(dir / "checkpoint.txt", bytes);
+    writeFile(dir / "checkpoint.txt", bytes);
     try {
         resumeRun(dir.string());
     } catch (const std::invalid_argument& e) {
@@ -84,7 +71,7 @@ std::string resumeRefusal(const std::string& bytes) {
 }
 
 TEST(Checkpoint, EverySingleByteChangeIsRefusedOnReadNamingTheFile) {
-    const std::string good = slurp(stoppedRun() / "checkpoint.txt");
+    const std::string good = readFile(stoppedRun() / "checkpoint.txt");
     ASSERT_GT(good.size(), 4000u);
     const fs::path path = fs::temp_directory_path() / "granshear_flipped_checkpoint.txt";
     EXPECT_NO_THROW(Checkpoint::read((stoppedRun() / "checkpoint.txt").string()));
@@ -96,7 +83,7 @@ TEST(Checkpoint, EverySingleByteChangeIsRefusedOnReadNamingTheFile) {
         bad[k] = static_cast<char>(bad[k] ^ (1 << (k % 7)));
         // Every position parsed from memory, every 23rd also written and read from a file.
         const bool onDisk = k % 23 == 0;
-        if (onDisk) spit(path, bad);
+        if (onDisk) writeFile(path, bad);
         try {
             onDisk ? Checkpoint::read(path.string()) : Checkpoint::parse(bad, path.string());
             ADD_FAILURE() << "byte " << k << " changed and read";
@@ -108,7 +95,7 @@ TEST(Checkpoint, EverySingleByteChangeIsRefusedOnReadNamingTheFile) {
     }
     EXPECT_EQ(refused, static_cast<long>(good.size()));
     for (std::size_t cut : {std::size_t{0}, std::size_t{1}, good.size() / 2, good.size() - 1}) {
-        spit(path, good.substr(0, cut));
+        writeFile(path, good.substr(0, cut));
         EXPECT_THROW(Checkpoint::read(path.string()), std::invalid_argument) << cut;
     }
     // Resuming refuses it before anything is touched.
@@ -260,9 +247,9 @@ TEST(Checkpoint, ARoundTripIsBitExact) {
     ASSERT_TRUE(runScene(sc, preparePacking(sc), dir.string(), RunControl{5}).interrupted);
     const Checkpoint saved = Checkpoint::read((dir / "checkpoint.txt").string());
     EXPECT_EQ(static_cast<std::uint64_t>(saved.integerArray("info.seed").at(0)), seed);
-    EXPECT_EQ(saved.format(), slurp(dir / "checkpoint.txt"));
+    EXPECT_EQ(saved.format(), readFile(dir / "checkpoint.txt"));
     EXPECT_FALSE(resumeRun(dir.string()).interrupted);
-    EXPECT_NE(slurp(dir / "summary.json").find("\"seed\": " + std::to_string(seed)),
+    EXPECT_NE(readFile(dir / "summary.json").find("\"seed\": " + std::to_string(seed)),
               std::string::npos);
 }
 

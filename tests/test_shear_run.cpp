@@ -181,13 +181,6 @@ TEST(ShearRun, RefusesAnUnstableTimeStepBeforeWritingAnything) {
     EXPECT_NEAR(stableTimeStep(Interaction{}, 1.0, 1.0), 0.54, 0.01);
 }
 
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream b;
-    b << in.rdbuf();
-    return b.str();
-}
-
 TEST(ShearRun, AResumedRunContinuesBitForBit) {
     // Stopped twice at steps unrelated to the checkpoint interval (as a signal would), once
     // between the sorts into memory order (every 1000 steps) and once right after one, each time
@@ -217,7 +210,7 @@ TEST(ShearRun, AResumedRunContinuesBitForBit) {
         ASSERT_FALSE(b3.interrupted);
         EXPECT_EQ(a.steps, b3.steps);
         for (const char* f : {"timeseries.csv", "final.data", "profiles.csv", "dump.lammpstrj"})
-            EXPECT_EQ(slurp(whole / f), slurp(parts / f)) << engine << ": " << f;
+            EXPECT_EQ(readFile(whole / f), readFile(parts / f)) << engine << ": " << f;
         EXPECT_EQ(a.meanSigma, b3.meanSigma);
         std::ifstream js(parts / "summary.json");
         EXPECT_EQ(nlohmann::json::parse(js)["status"], "complete");
@@ -277,10 +270,10 @@ TEST(ShearRun, StreamedFilesAreWrittenAsTheRunGoesAndTheSummarySaysSo) {
                                 "t");
     const RunReport r = runScene(sc, smallPacking(), dir.string(), RunControl{300});
     ASSERT_TRUE(r.interrupted);
-    const std::string series = slurp(dir / "timeseries.csv");
+    const std::string series = readFile(dir / "timeseries.csv");
     EXPECT_EQ(std::count(series.begin(), series.end(), '\n'), 1 + 300 / 5); // header + rows
     EXPECT_EQ(series.back(), '\n');
-    const std::string dump = slurp(dir / "dump.lammpstrj");
+    const std::string dump = readFile(dir / "dump.lammpstrj");
     EXPECT_EQ(dump.rfind("ITEM: TIMESTEP\n0\n", 0), 0u) << "the dump starts with step 0";
     EXPECT_NE(dump.find("radius ix iy\n"), std::string::npos);
     std::ifstream js(dir / "summary.json");

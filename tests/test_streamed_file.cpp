@@ -3,13 +3,12 @@
 // checkpoint records it; a resume cuts the file back to that length and refuses one cut shorter;
 // symlinks are never followed and a full device is named as such.
 
+#include "Support.hpp"
 #include "io/StreamedFile.hpp"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -17,26 +16,6 @@ namespace granshear {
 namespace {
 
 namespace fs = std::filesystem;
-
-/// A fresh directory of this test's own under the test process's scratch TMPDIR.
-fs::path freshDirectory() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    const fs::path dir = fs::temp_directory_path() / "streamed" / info->name();
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
-
-std::string contents(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-void writeText(const fs::path& p, const std::string& text) {
-    std::ofstream(p, std::ios::binary) << text;
-}
 
 /// Runs f, which must throw std::runtime_error mentioning every one of `parts`.
 template <class F>
@@ -51,7 +30,7 @@ void expectRuntimeError(F f, std::initializer_list<std::string> parts) {
 }
 
 TEST(StreamedFile, AppendsAreBufferedUntilSync) {
-    const fs::path p = freshDirectory() / "timeseries.csv";
+    const fs::path p = test::freshTestDirectory("streamed") / "timeseries.csv";
     StreamedFile f;
     EXPECT_FALSE(f.isOpen());
     f.create(p.string());
@@ -62,15 +41,15 @@ TEST(StreamedFile, AppendsAreBufferedUntilSync) {
     EXPECT_EQ(f.length(), 8u);
     EXPECT_EQ(fs::file_size(p), 0u); // still in the buffer
     EXPECT_EQ(f.sync(), 8u);
-    EXPECT_EQ(contents(p), "a,b\n1,2\n");
+    EXPECT_EQ(test::readFile(p), "a,b\n1,2\n");
     EXPECT_EQ(f.length(), 8u);
     f.append("3,4\n");
     EXPECT_EQ(f.sync(), 12u);
-    EXPECT_EQ(contents(p), "a,b\n1,2\n3,4\n");
+    EXPECT_EQ(test::readFile(p), "a,b\n1,2\n3,4\n");
 }
 
 TEST(StreamedFile, TheBufferIsWrittenOutPastOneMebibyte) {
-    const fs::path p = freshDirectory() / "dump.lammpstrj";
+    const fs::path p = test::freshTestDirectory("streamed") / "dump.lammpstrj";
     StreamedFile f;
     f.create(p.string());
     const std::string record(1000, 'x');
@@ -87,34 +66,34 @@ TEST(StreamedFile, TheBufferIsWrittenOutPastOneMebibyte) {
 }
 
 TEST(StreamedFile, TheDestructorWritesWhatIsBuffered) {
-    const fs::path p = freshDirectory() / "timeseries.csv";
+    const fs::path p = test::freshTestDirectory("streamed") / "timeseries.csv";
     {
         StreamedFile f;
         f.create(p.string());
         f.append("kept\n");
     }
-    EXPECT_EQ(contents(p), "kept\n");
+    EXPECT_EQ(test::readFile(p), "kept\n");
 }
 
 TEST(StreamedFile, CreateEmptiesAnExistingFile) {
-    const fs::path p = freshDirectory() / "timeseries.csv";
-    writeText(p, "an older run's rows\n");
+    const fs::path p = test::freshTestDirectory("streamed") / "timeseries.csv";
+    test::writeFile(p, "an older run's rows\n");
     StreamedFile f;
     f.create(p.string());
     EXPECT_EQ(fs::file_size(p), 0u);
     f.append("new\n");
     f.sync();
-    EXPECT_EQ(contents(p), "new\n");
+    EXPECT_EQ(test::readFile(p), "new\n");
 }
 
 TEST(StreamedFile, CreateRefusesASymlinkAndAMissingDirectory) {
-    const fs::path dir = freshDirectory();
-    writeText(dir / "victim", "untouched\n");
+    const fs::path dir = test::freshTestDirectory("streamed");
+    test::writeFile(dir / "victim", "untouched\n");
     fs::create_symlink(dir / "victim", dir / "link");
     StreamedFile f;
     expectRuntimeError([&] { f.create((dir / "link").string()); },
                        {"cannot create", (dir / "link").string()});
-    EXPECT_EQ(contents(dir / "victim"), "untouched\n");
+    EXPECT_EQ(test::readFile(dir / "victim"), "untouched\n");
     StreamedFile g;
     expectRuntimeError([&] { g.create((dir / "no" / "such.csv").string()); },
                        {"cannot create", (dir / "no" / "such.csv").string()});
@@ -122,7 +101,7 @@ TEST(StreamedFile, CreateRefusesASymlinkAndAMissingDirectory) {
 }
 
 TEST(StreamedFile, ResumeCutsBackToTheCheckpointLength) {
-    const fs::path p = freshDirectory() / "timeseries.csv";
+    const fs::path p = test::freshTestDirectory("streamed") / "timeseries.csv";
     std::uint64_t checkpoint = 0;
     {
         StreamedFile f;
@@ -138,21 +117,21 @@ TEST(StreamedFile, ResumeCutsBackToTheCheckpointLength) {
     StreamedFile resumed;
     resumed.resumeAt(p.string(), checkpoint);
     EXPECT_EQ(resumed.length(), checkpoint);
-    EXPECT_EQ(contents(p), "row 1\nrow 2\n");
+    EXPECT_EQ(test::readFile(p), "row 1\nrow 2\n");
     resumed.append("row 3\n");
     EXPECT_EQ(resumed.sync(), 18u);
-    EXPECT_EQ(contents(p), "row 1\nrow 2\nrow 3\n");
+    EXPECT_EQ(test::readFile(p), "row 1\nrow 2\nrow 3\n");
 }
 
 TEST(StreamedFile, ResumeAtTheWholeLengthOrZeroKeepsOrEmpties) {
-    const fs::path p = freshDirectory() / "timeseries.csv";
-    writeText(p, "abc\n");
+    const fs::path p = test::freshTestDirectory("streamed") / "timeseries.csv";
+    test::writeFile(p, "abc\n");
     {
         StreamedFile f;
         f.resumeAt(p.string(), 4);
         f.append("def\n");
     }
-    EXPECT_EQ(contents(p), "abc\ndef\n");
+    EXPECT_EQ(test::readFile(p), "abc\ndef\n");
     StreamedFile g;
     g.resumeAt(p.string(), 0);
     EXPECT_EQ(fs::file_size(p), 0u);
@@ -160,28 +139,28 @@ TEST(StreamedFile, ResumeAtTheWholeLengthOrZeroKeepsOrEmpties) {
 }
 
 TEST(StreamedFile, ResumeRefusesAFileCutShorterThanTheCheckpoint) {
-    const fs::path p = freshDirectory() / "timeseries.csv";
-    writeText(p, "row 1\n");
+    const fs::path p = test::freshTestDirectory("streamed") / "timeseries.csv";
+    test::writeFile(p, "row 1\n");
     StreamedFile f;
     expectRuntimeError([&] { f.resumeAt(p.string(), 7); },
                        {p.string(), "shorter than at the checkpoint (7 bytes)"});
-    EXPECT_EQ(contents(p), "row 1\n"); // refused, not cut or extended
+    EXPECT_EQ(test::readFile(p), "row 1\n"); // refused, not cut or extended
 }
 
 TEST(StreamedFile, ResumeRefusesAMissingFileAndASymlink) {
-    const fs::path dir = freshDirectory();
+    const fs::path dir = test::freshTestDirectory("streamed");
     StreamedFile f;
     expectRuntimeError([&] { f.resumeAt((dir / "gone.csv").string(), 0); },
                        {"cannot reopen", (dir / "gone.csv").string()});
-    writeText(dir / "victim", "untouched\n");
+    test::writeFile(dir / "victim", "untouched\n");
     fs::create_symlink(dir / "victim", dir / "link");
     StreamedFile g;
     expectRuntimeError([&] { g.resumeAt((dir / "link").string(), 0); }, {(dir / "link").string()});
-    EXPECT_EQ(contents(dir / "victim"), "untouched\n");
+    EXPECT_EQ(test::readFile(dir / "victim"), "untouched\n");
 }
 
 TEST(StreamedFile, AResumeWithTheRecordedChecksumContinuesIt) {
-    const fs::path dir = freshDirectory();
+    const fs::path dir = test::freshTestDirectory("streamed");
     StreamedFile whole;
     whole.create((dir / "whole.csv").string());
     whole.append("row 1\nrow 2\n");
@@ -201,13 +180,13 @@ TEST(StreamedFile, AResumeWithTheRecordedChecksumContinuesIt) {
     EXPECT_EQ(resumed.checksum(), sum);
     resumed.append("row 3\n");
     resumed.sync();
-    EXPECT_EQ(contents(dir / "resumed.csv"), contents(dir / "whole.csv"));
+    EXPECT_EQ(test::readFile(dir / "resumed.csv"), test::readFile(dir / "whole.csv"));
     EXPECT_EQ(resumed.checksum(), whole.checksum());
     EXPECT_NE(sum, whole.checksum());
 }
 
 TEST(StreamedFile, ResumeRefusesBytesChangedAtTheSameLength) {
-    const fs::path p = freshDirectory() / "timeseries.csv";
+    const fs::path p = test::freshTestDirectory("streamed") / "timeseries.csv";
     std::uint64_t length = 0, sum = 0;
     {
         StreamedFile f;
@@ -216,26 +195,26 @@ TEST(StreamedFile, ResumeRefusesBytesChangedAtTheSameLength) {
         length = f.sync();
         sum = f.checksum();
     }
-    writeText(p, "1,2\n3,5\nlater\n"); // one digit changed before the checkpoint length
+    test::writeFile(p, "1,2\n3,5\nlater\n"); // one digit changed before the checkpoint length
     StreamedFile g;
     expectRuntimeError([&] { g.resumeAt(p.string(), length, sum); },
                        {p.string(), "are not those the checkpoint recorded"});
     EXPECT_FALSE(g.isOpen());
-    EXPECT_EQ(contents(p), "1,2\n3,5\nlater\n"); // refused before cutting
+    EXPECT_EQ(test::readFile(p), "1,2\n3,5\nlater\n"); // refused before cutting
     // Without a checksum the same file is only cut back.
     StreamedFile h;
     h.resumeAt(p.string(), length);
-    EXPECT_EQ(contents(p), "1,2\n3,5\n");
+    EXPECT_EQ(test::readFile(p), "1,2\n3,5\n");
 }
 
 TEST(StreamedFile, ResumeRefusesAHardLinkedFileAndADirectory) {
-    const fs::path dir = freshDirectory();
-    writeText(dir / "timeseries.csv", "row\n");
+    const fs::path dir = test::freshTestDirectory("streamed");
+    test::writeFile(dir / "timeseries.csv", "row\n");
     fs::create_hard_link(dir / "timeseries.csv", dir / "elsewhere.csv");
     StreamedFile f;
     expectRuntimeError([&] { f.resumeAt((dir / "timeseries.csv").string(), 4); },
                        {(dir / "timeseries.csv").string(), "2 hard links"});
-    EXPECT_EQ(contents(dir / "elsewhere.csv"), "row\n");
+    EXPECT_EQ(test::readFile(dir / "elsewhere.csv"), "row\n");
     fs::create_directory(dir / "sub");
     StreamedFile g;
     expectRuntimeError([&] { g.resumeAt((dir / "sub").string(), 0); }, {(dir / "sub").string()});
