@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cstring>
 #include <fcntl.h>
+#include <limits>
 #include <new>
 #include <stdexcept>
 #include <sys/stat.h>
@@ -18,9 +19,36 @@ namespace {
 constexpr std::size_t kBufferBytes = std::size_t{1} << 20;
 }
 
-void StreamedFile::HashDeleter::operator()(XXH3_state_s* s) const {
+void Xxh3StateDeleter::operator()(XXH3_state_s* s) const {
     XXH3_freeState(s);
 }
+
+namespace {
+using Hash = std::unique_ptr<XXH3_state_s, Xxh3StateDeleter>;
+
+Hash freshHash() {
+    Hash h(XXH3_createState());
+    if (!h || XXH3_64bits_reset(h.get()) != XXH_OK) throw std::bad_alloc();
+    return h;
+}
+
+/// Feeds the first `length` bytes of `fd` (fewer where the file ends) to `h`; returns how many
+/// it read, or −1 with errno set when a read fails.
+std::int64_t hashFrom(int fd, XXH3_state_s* h, std::uint64_t length) {
+    std::string block(kBufferBytes, '\0');
+    std::uint64_t done = 0;
+    while (done < length) {
+        const auto want =
+            static_cast<std::size_t>(std::min<std::uint64_t>(kBufferBytes, length - done));
+        const ssize_t got = ::pread(fd, block.data(), want, static_cast<off_t>(done));
+        if (got < 0) return -1;
+        if (got == 0) break;
+        XXH3_64bits_update(h, block.data(), static_cast<std::size_t>(got));
+        done += static_cast<std::uint64_t>(got);
+    }
+    return static_cast<std::int64_t>(done);
+}
+} // namespace
 
 StreamedFile::~StreamedFile() {
     if (fd_ >= 0) {
@@ -38,14 +66,14 @@ void StreamedFile::create(const std::string& path) {
     if (fd_ < 0) throw std::runtime_error("cannot create " + path + ": " + std::strerror(errno));
     written_ = 0;
     buffer_.clear();
-    hash_.reset(XXH3_createState());
-    if (!hash_ || XXH3_64bits_reset(hash_.get()) != XXH_OK) throw std::bad_alloc();
+    hash_ = freshHash();
 }
 
 void StreamedFile::resumeAt(const std::string& path, std::uint64_t length,
                             std::optional<std::uint64_t> checksum) {
     // Checked on a descriptor of its own: nothing is kept (or flushed at destruction) unless
     // the file is the one the checkpoint vouches for.
+    Hash hash = freshHash();
     const int fd = ::open(path.c_str(), O_RDWR | O_CLOEXEC | O_NOFOLLOW);
     if (fd < 0) throw std::runtime_error("cannot reopen " + path + ": " + std::strerror(errno));
     const auto fail = [&](const std::string& why) {
@@ -62,19 +90,9 @@ void StreamedFile::resumeAt(const std::string& path, std::uint64_t length,
         fail(path + " is shorter than at the checkpoint (" + std::to_string(length) +
              " bytes): it was changed or cut");
     // The bytes the checkpoint vouches for, read back through the running checksum.
-    std::unique_ptr<XXH3_state_s, HashDeleter> hash(XXH3_createState());
-    if (!hash || XXH3_64bits_reset(hash.get()) != XXH_OK) fail("out of memory");
-    std::string block(kBufferBytes, '\0');
-    for (std::uint64_t done = 0; done < length;) {
-        const auto want =
-            static_cast<std::size_t>(std::min<std::uint64_t>(kBufferBytes, length - done));
-        const ssize_t got = ::pread(fd, block.data(), want, static_cast<off_t>(done));
-        if (got <= 0)
-            fail("cannot read " + path + ": " +
-                 (got < 0 ? std::string(std::strerror(errno)) : "it ended early"));
-        XXH3_64bits_update(hash.get(), block.data(), static_cast<std::size_t>(got));
-        done += static_cast<std::uint64_t>(got);
-    }
+    const std::int64_t read = hashFrom(fd, hash.get(), length);
+    if (read < 0) fail("cannot read " + path + ": " + std::strerror(errno));
+    if (static_cast<std::uint64_t>(read) < length) fail("cannot read " + path + ": it ended early");
     if (checksum && XXH3_64bits_digest(hash.get()) != *checksum)
         fail(path + ": its first " + std::to_string(length) +
              " bytes are not those the checkpoint recorded: it was changed");
@@ -102,25 +120,16 @@ void StreamedFile::flush() {
 }
 
 FileDigest digestOfFile(const std::string& path) {
+    const Hash h = freshHash();
     const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
     if (fd < 0) throw std::runtime_error(path + ": cannot be read: " + std::strerror(errno));
     struct stat st {};
-    std::unique_ptr<XXH3_state_s, decltype(&XXH3_freeState)> h(XXH3_createState(), &XXH3_freeState);
-    FileDigest d;
-    std::string block(kBufferBytes, '\0');
-    bool ok =
-        ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && h && XXH3_64bits_reset(h.get()) == XXH_OK;
-    while (ok) {
-        const ssize_t got = ::read(fd, block.data(), block.size());
-        if (got < 0) ok = false;
-        if (got <= 0) break;
-        XXH3_64bits_update(h.get(), block.data(), static_cast<std::size_t>(got));
-        d.bytes += static_cast<std::uint64_t>(got);
-    }
+    const bool regular = ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode);
+    const std::int64_t read =
+        regular ? hashFrom(fd, h.get(), std::numeric_limits<std::uint64_t>::max()) : -1;
     ::close(fd);
-    if (!ok) throw std::runtime_error(path + ": not a readable regular file");
-    d.xxh3 = XXH3_64bits_digest(h.get());
-    return d;
+    if (read < 0) throw std::runtime_error(path + ": not a readable regular file");
+    return {static_cast<std::uint64_t>(read), XXH3_64bits_digest(h.get())};
 }
 
 std::uint64_t StreamedFile::checksum() const {

@@ -17,6 +17,13 @@
 struct XXH3_state_s;
 
 namespace granshear {
+/// Frees an XXH3 streaming state (xxhash.h stays out of this header).
+struct Xxh3StateDeleter {
+    void operator()(XXH3_state_s* s) const;
+};
+} // namespace granshear
+
+namespace granshear {
 
 class StreamedFile {
 public:
@@ -44,13 +51,10 @@ public:
 
 private:
     void flush();
-    struct HashDeleter {
-        void operator()(XXH3_state_s* s) const;
-    };
     std::string path_, buffer_;
     int fd_ = -1;
     std::uint64_t written_ = 0;
-    std::unique_ptr<XXH3_state_s, HashDeleter> hash_;
+    std::unique_ptr<XXH3_state_s, Xxh3StateDeleter> hash_;
 };
 
 /// A whole output's length and XXH3-64, as a final checkpoint records them.
