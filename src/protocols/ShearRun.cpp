@@ -325,7 +325,13 @@ void ShearRunner::writeFinalCheckpoint() {
     for (const std::string& name : runOutputs()) {
         const std::string path = dir_ + "/" + name;
         if (name == "checkpoint.txt" || !std::filesystem::exists(path)) continue;
-        const FileDigest d = digestOfFile(path);
+        // The streamed files' checksums ran as they were written: not read again (a dump can be
+        // gigabytes); the whole files are read once.
+        const FileDigest d = name == "timeseries.csv"
+                                 ? FileDigest{sampler_->sync(), sampler_->checksum()}
+                             : name == "dump.lammpstrj" && dump_.isOpen()
+                                 ? FileDigest{dump_.sync(), dump_.checksum()}
+                                 : digestOfFile(path);
         record[name] = {{"bytes", d.bytes}, {"xxh3", d.xxh3}};
     }
     status_ = "complete";
