@@ -379,8 +379,7 @@ def quench_periodic(s, n):
         print(f"speed: quenching N = {n} (granshear prepare)", flush=True)
         prep = os.path.join(s.work, f"prep{n}.toml")
         write_scene(prep, periodic_scene(n, 1, 1))
-        granshear(s.granshear, "prepare", prep, "-o", quenched + ".tmp")
-        os.replace(quenched + ".tmp", quenched)
+        granshear(s.granshear, "prepare", prep, "-o", quenched)  # prepare writes atomically
     return quenched
 
 
@@ -392,8 +391,7 @@ def prepare_shear(s, case):
     scene = os.path.join(s.work, case + "_prepare.toml")
     write_scene(scene, shear_scene(case, 1))
     print(f"speed: preparing the {case} scene's packing (granshear prepare)", flush=True)
-    granshear(s.granshear, "prepare", scene, "-o", data + ".tmp")
-    os.replace(data + ".tmp", data)
+    granshear(s.granshear, "prepare", scene, "-o", data)  # prepare writes atomically
     in_child(write_shear_input, s.work, data, case)
 
 
