@@ -76,8 +76,10 @@ endif()
 target_include_directories(granshear_flags INTERFACE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR})
 target_link_libraries(granshear_flags INTERFACE OpenMP::OpenMP_CXX)
 
-# Shared core: types, random numbers, the engine interface and its checks.
-add_library(granshear_core STATIC
+# One static library per folder of src/ (and reference/), linked in the folders' one direction:
+# core ← engines (reference, cells) ← registry; integrate, quench, constraints, io ← observe,
+# scene ← check ← protocols ← commands. A run links only what it uses.
+add_library(granshear_core STATIC # core/ and the engine interface's checks (engine/)
   ${GRANSHEAR_COMMIT_CPP}
   src/core/State.cpp
   src/core/Random.cpp
@@ -89,64 +91,75 @@ target_link_libraries(granshear_core PUBLIC granshear_flags)
 add_dependencies(granshear_core granshear_git_commit)
 target_compile_definitions(granshear_core PUBLIC GRANSHEAR_VERSION="${PROJECT_VERSION}")
 
-# The two engines behind the one interface.
+# The two engines behind the one interface, and the registry that names them.
 add_library(granshear_reference STATIC reference/ReferenceEngine.cpp)
 target_link_libraries(granshear_reference PUBLIC granshear_core)
-
 add_library(granshear_cells STATIC
   src/cells/CellGrid.cpp
   src/cells/NeighborList.cpp
   src/cells/SpatialOrder.cpp
   src/cells/CellEngine.cpp)
 target_link_libraries(granshear_cells PUBLIC granshear_core)
+add_library(granshear_registry STATIC src/registry/EngineRegistry.cpp)
+target_link_libraries(granshear_registry PUBLIC granshear_reference granshear_cells)
 
-# Everything that drives an engine: registry, integrator, quench, observables.
-add_library(granshear_dynamics STATIC
-  src/registry/EngineRegistry.cpp
+add_library(granshear_integrate STATIC
   src/integrate/VelocityVerlet.cpp
   src/integrate/RungeKutta4.cpp
   src/integrate/Gear5.cpp
-  src/integrate/IntegratorRegistry.cpp
-  src/quench/Placement.cpp
-  src/quench/Minimizer.cpp
-  src/observe/PackingDiagnostics.cpp
-  src/observe/Stress.cpp
-  src/observe/BlockAverage.cpp
-  src/observe/OutputSchema.cpp
-  src/constraints/LinearProfile.cpp)
-target_link_libraries(granshear_dynamics PUBLIC granshear_reference granshear_cells Eigen3::Eigen)
+  src/integrate/IntegratorRegistry.cpp)
+target_link_libraries(granshear_integrate PUBLIC granshear_core)
+# CVODE ground truth for the integrators (tests and the work–precision study only).
+add_library(granshear_cvode STATIC src/integrate/CvodeReference.cpp)
+target_link_libraries(granshear_cvode PUBLIC granshear_integrate SUNDIALS::cvode_shared
+  SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared)
 
-# Scenes, files and the run protocols built on them.
-add_library(granshear_protocols STATIC
-  src/scene/Scene.cpp
-  src/scene/SceneSchema.cpp
+add_library(granshear_quench STATIC src/quench/Placement.cpp src/quench/Minimizer.cpp)
+target_link_libraries(granshear_quench PUBLIC granshear_core Eigen3::Eigen)
+add_library(granshear_constraints STATIC src/constraints/LinearProfile.cpp)
+target_link_libraries(granshear_constraints PUBLIC granshear_core)
+
+add_library(granshear_io STATIC
   src/io/AtomicFile.cpp
   src/io/TextFields.cpp
   src/io/TypeRoles.cpp
   src/io/Sha256.cpp
+  src/io/OutputSchema.cpp
   src/io/DataFile.cpp
   src/io/LammpsDump.cpp
   src/io/StreamedFile.cpp
   src/io/Checkpoint.cpp
-  src/io/RunDirectory.cpp
-  src/protocols/Preparation.cpp
-  src/protocols/RunPlan.cpp
+  src/io/RunDirectory.cpp)
+target_link_libraries(granshear_io PUBLIC granshear_core OpenSSL::Crypto PkgConfig::XXHASH)
+
+add_library(granshear_observe STATIC
+  src/observe/PackingDiagnostics.cpp
+  src/observe/Stress.cpp
+  src/observe/BlockAverage.cpp
   src/observe/RunSummary.cpp
-  src/observe/RunSampler.cpp
-  src/protocols/StopCriterion.cpp
-  src/protocols/ShearRun.cpp
-  src/protocols/TestState.cpp
+  src/observe/RunSampler.cpp)
+target_link_libraries(granshear_observe PUBLIC granshear_io nlohmann_json::nlohmann_json)
+
+add_library(granshear_scene STATIC src/scene/Scene.cpp src/scene/SceneSchema.cpp)
+target_link_libraries(granshear_scene PUBLIC granshear_io tomlplusplus::tomlplusplus)
+
+add_library(granshear_check STATIC
   src/check/Check.cpp
   src/check/FramePairs.cpp
   src/check/WrongModels.cpp
   src/check/CheckInput.cpp)
-target_link_libraries(granshear_protocols PUBLIC granshear_dynamics tomlplusplus::tomlplusplus
-  nlohmann_json::nlohmann_json OpenSSL::Crypto PkgConfig::XXHASH)
+target_link_libraries(granshear_check PUBLIC granshear_registry granshear_scene Eigen3::Eigen
+  nlohmann_json::nlohmann_json)
 
-# CVODE ground truth for the integrators (tests and the work–precision study only).
-add_library(granshear_cvode STATIC src/integrate/CvodeReference.cpp)
-target_link_libraries(granshear_cvode PUBLIC granshear_dynamics SUNDIALS::cvode_shared
-  SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared)
+# The run protocols: prepare a packing, plan and shear a run, the check command's test states.
+add_library(granshear_protocols STATIC
+  src/protocols/Preparation.cpp
+  src/protocols/RunPlan.cpp
+  src/protocols/StopCriterion.cpp
+  src/protocols/ShearRun.cpp
+  src/protocols/TestState.cpp)
+target_link_libraries(granshear_protocols PUBLIC granshear_check granshear_integrate
+  granshear_quench granshear_constraints granshear_observe)
 
 # The forces and check commands, shared by the command line and the Python package.
 add_library(granshear_commands STATIC src/app/Commands.cpp)
@@ -187,7 +200,7 @@ install(TARGETS granshear RUNTIME DESTINATION bin)
 
 if(GRANSHEAR_BENCHMARKS)
   add_executable(granshear_bench validation/benchmark/bench_engines.cpp)
-  target_link_libraries(granshear_bench PRIVATE granshear_dynamics)
+  target_link_libraries(granshear_bench PRIVATE granshear_registry granshear_integrate granshear_quench)
   # STREAM-like triad: the memory bandwidth at 1 and 2 threads beside validation/lammps/speed.py's
   # table (built only where the compiler has OpenMP).
   find_package(OpenMP COMPONENTS CXX)

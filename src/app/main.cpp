@@ -10,7 +10,7 @@
 #include "io/AtomicFile.hpp"
 #include "io/DataFile.hpp"
 #include "io/RunDirectory.hpp"
-#include "observe/OutputSchema.hpp"
+#include "io/OutputSchema.hpp"
 #include "protocols/Preparation.hpp"
 #include "protocols/ShearRun.hpp"
 #include "registry/EngineRegistry.hpp"

@@ -3,7 +3,7 @@
 #include "io/DataFile.hpp"
 #include "io/TextFields.hpp"
 #include "io/TypeRoles.hpp"
-#include "observe/OutputSchema.hpp"
+#include "io/OutputSchema.hpp"
 
 #include <cstdio>
 

@@ -1,6 +1,6 @@
 #include "observe/RunSampler.hpp"
 
-#include "observe/OutputSchema.hpp"
+#include "io/OutputSchema.hpp"
 #include "observe/RunSummary.hpp"
 
 #include <cstdio>

@@ -1,6 +1,6 @@
 #include "observe/Stress.hpp"
 
-#include "observe/OutputSchema.hpp"
+#include "io/OutputSchema.hpp"
 
 #include <algorithm>
 #include <cmath>

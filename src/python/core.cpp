@@ -11,7 +11,7 @@
 #include "io/AtomicFile.hpp"
 #include "io/DataFile.hpp"
 #include "io/TypeRoles.hpp"
-#include "observe/OutputSchema.hpp"
+#include "io/OutputSchema.hpp"
 #include "protocols/RunPlan.hpp"
 #include "protocols/TestState.hpp"
 #include "registry/EngineRegistry.hpp"

@@ -1,4 +1,4 @@
-#include "observe/OutputSchema.hpp"
+#include "io/OutputSchema.hpp"
 
 namespace granshear {
 
