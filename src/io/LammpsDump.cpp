@@ -1,9 +1,9 @@
 #include "io/LammpsDump.hpp"
 
 #include "io/DataFile.hpp"
+#include "io/OutputSchema.hpp"
 #include "io/TextFields.hpp"
 #include "io/TypeRoles.hpp"
-#include "io/OutputSchema.hpp"
 
 #include <cstdio>
 
