@@ -156,6 +156,8 @@ add_library(granshear_protocols STATIC
   src/protocols/Preparation.cpp
   src/protocols/RunPlan.cpp
   src/protocols/StopCriterion.cpp
+  src/protocols/RunCheckpoint.cpp
+  src/protocols/RunHealth.cpp
   src/protocols/ShearRun.cpp
   src/protocols/TestState.cpp)
 target_link_libraries(granshear_protocols PUBLIC granshear_check granshear_integrate

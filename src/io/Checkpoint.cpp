@@ -7,9 +7,11 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <set>
+#include <type_traits>
 
 namespace granshear {
 
@@ -95,14 +97,6 @@ void Checkpoint::refuse(const std::string& name, const std::string& what) const 
     throw std::invalid_argument(where + ": " + name + ": " + what);
 }
 
-void Checkpoint::requireSize(const std::string& name, std::size_t n) const {
-    const auto it = numbers.find(name);
-    const std::size_t size = it != numbers.end() ? it->second.size() : integerArray(name).size();
-    if (size != n)
-        refuse(name, std::to_string(size) + " values where " + std::to_string(n) +
-                         " are needed (one per disk)");
-}
-
 double Checkpoint::get(const std::string& name) const {
     const auto& a = array(name);
     if (a.size() != 1) refuse(name, "not a scalar (" + std::to_string(a.size()) + " values)");
@@ -127,20 +121,62 @@ const std::string& Checkpoint::text(const std::string& name) const {
     return it->second;
 }
 
-void CheckpointLoader::field(const std::string& n, std::vector<int>& v) {
+void CheckpointLoader::field(const std::string& n, std::vector<int>& v, FieldRule r) {
     v.clear();
     for (std::int64_t x : c.integerArray(n)) {
         if (x < INT32_MIN || x > INT32_MAX)
             c.refuse(n, "holds " + std::to_string(x) + ", out of the range of an int");
         v.push_back(static_cast<int>(x));
     }
+    check(n, v, r);
 }
 
-void CheckpointLoader::field(const std::string& n, std::int64_t& v) {
+void CheckpointLoader::field(const std::string& n, std::int64_t& v, FieldRule r) {
     const auto& a = c.integerArray(n);
     if (a.size() != 1) c.refuse(n, "not a scalar (" + std::to_string(a.size()) + " values)");
     v = a[0];
+    check(n, a, r);
 }
+
+namespace {
+
+/// "> 0", ">= 1", "within [-1048576, 1048576]": what rule `r` allows (its numbers exact).
+std::string allowed(const FieldRule& r) {
+    const bool low = std::isfinite(r.min), high = std::isfinite(r.max);
+    if (low && high)
+        return std::string("within ") + (r.above ? "(" : "[") + shortest(r.min) + ", " +
+               shortest(r.max) + "]";
+    if (low) return (r.above ? "> " : ">= ") + shortest(r.min);
+    if (high) return "<= " + shortest(r.max);
+    return "finite";
+}
+
+} // namespace
+
+template <class T>
+void CheckpointLoader::check(const std::string& n, const std::vector<T>& v, FieldRule r) {
+    if (r.perDisk) {
+        if (disks == 0) {
+            if (v.empty()) c.refuse(n, "no disks");
+            disks = v.size();
+        }
+        if (v.size() != disks)
+            c.refuse(n, std::to_string(v.size()) + " values where " + std::to_string(disks) +
+                            " are needed (one per disk)");
+    }
+    for (std::size_t i = 0; i < v.size(); ++i) {
+        const double x = static_cast<double>(v[i]);
+        if (x < r.min || x > r.max || (r.above && x == r.min))
+            c.refuse(n, (r.perDisk ? "disk " : "value ") + std::to_string(i + 1) + " is " +
+                            (std::is_integral_v<T> ? std::to_string(v[i]) : shortest(x)) +
+                            ", not " + allowed(r));
+    }
+}
+
+template void CheckpointLoader::check(const std::string&, const std::vector<double>&, FieldRule);
+template void CheckpointLoader::check(const std::string&, const std::vector<std::int64_t>&,
+                                      FieldRule);
+template void CheckpointLoader::check(const std::string&, const std::vector<int>&, FieldRule);
 
 std::string Checkpoint::sealed(std::string body) {
     body += std::string(kChecksumPrefix) + checksumHex(body) + "\n";

@@ -19,6 +19,7 @@
 /// after `end`. Whether the values describe a run is the loader's business (ShearRun.cpp).
 
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -43,8 +44,6 @@ public:
 
     /// Throws std::invalid_argument "<source>:<line>: <name>: <what>".
     [[noreturn]] void refuse(const std::string& name, const std::string& what) const;
-    /// Refuses unless the numbers or integers entry `name` holds n values.
-    void requireSize(const std::string& name, std::size_t n) const;
 
     /// The file's bytes, checksum line included.
     std::string format() const;
@@ -58,43 +57,77 @@ public:
     static std::string sealed(std::string body);
 };
 
-/// visit(archive) calls archive.field(name, member) for every member and
-/// archive.custom(name, get, set) for state kept elsewhere (get() → numbers, set(numbers)).
+/// What a loaded field must hold (CheckpointLoader checks it; CheckpointSaver ignores it): one
+/// value per disk (as many as the first per-disk field loaded, and at least one) or any count,
+/// and every value within [min, max], min itself excluded when `above`. (Every number the file
+/// holds is finite already.)
+struct FieldRule {
+    bool perDisk = false;
+    double min = -std::numeric_limits<double>::infinity();
+    double max = std::numeric_limits<double>::infinity();
+    bool above = false;
+};
+
+/// visit(archive) calls archive.field(name, member[, rule]) for every member and
+/// archive.custom(name, get, set[, rule]) for state kept elsewhere (get() → numbers,
+/// set(numbers)).
 struct CheckpointSaver {
     Checkpoint& c;
-    void field(const std::string& n, const std::vector<double>& v) { c.numbers[n] = v; }
-    void field(const std::string& n, const double& v) { c.numbers[n] = {v}; }
-    void field(const std::string& n, const std::vector<std::int64_t>& v) { c.integers[n] = v; }
-    void field(const std::string& n, const std::vector<int>& v) {
+    void field(const std::string& n, const std::vector<double>& v, FieldRule = {}) {
+        c.numbers[n] = v;
+    }
+    void field(const std::string& n, const double& v, FieldRule = {}) { c.numbers[n] = {v}; }
+    void field(const std::string& n, const std::vector<std::int64_t>& v, FieldRule = {}) {
+        c.integers[n] = v;
+    }
+    void field(const std::string& n, const std::vector<int>& v, FieldRule = {}) {
         c.integers[n].assign(v.begin(), v.end());
     }
-    void field(const std::string& n, const std::int64_t& v) { c.integers[n] = {v}; }
+    void field(const std::string& n, const std::int64_t& v, FieldRule = {}) { c.integers[n] = {v}; }
     void field(const std::string& n, const std::string& t) { c.texts[n] = t; }
     template <class Get, class Set>
-    void custom(const std::string& n, Get get, Set) {
+    void custom(const std::string& n, Get get, Set, FieldRule = {}) {
         c.numbers[n] = get();
     }
 };
 
-/// Throws std::invalid_argument naming the file and the field when it is missing, of the wrong
-/// size, or refused by a custom setter (whose std::invalid_argument is given the file and field).
+/// Throws std::invalid_argument naming the file, line and field when a field is missing, of the
+/// wrong count or outside its rule, or refused by a custom setter (whose std::invalid_argument
+/// is given the file and field).
 struct CheckpointLoader {
     const Checkpoint& c;
-    void field(const std::string& n, std::vector<double>& v) { v = c.array(n); }
-    void field(const std::string& n, double& v) { v = c.get(n); }
-    void field(const std::string& n, std::vector<std::int64_t>& v) { v = c.integerArray(n); }
-    void field(const std::string& n, std::vector<int>& v);
-    void field(const std::string& n, std::int64_t& v);
+    std::size_t disks = 0; ///< the count of the first per-disk field loaded (0: none yet)
+
+    void field(const std::string& n, std::vector<double>& v, FieldRule r = {}) {
+        v = c.array(n);
+        check(n, v, r);
+    }
+    void field(const std::string& n, double& v, FieldRule r = {}) {
+        v = c.get(n);
+        check(n, std::vector<double>{v}, r);
+    }
+    void field(const std::string& n, std::vector<std::int64_t>& v, FieldRule r = {}) {
+        v = c.integerArray(n);
+        check(n, v, r);
+    }
+    void field(const std::string& n, std::vector<int>& v, FieldRule r = {});
+    void field(const std::string& n, std::int64_t& v, FieldRule r = {});
     void field(const std::string& n, std::string& t) { t = c.text(n); }
     template <class Get, class Set>
-    void custom(const std::string& n, Get, Set set) {
+    void custom(const std::string& n, Get, Set set, FieldRule r = {}) {
         const std::vector<double>& v = c.array(n);
+        check(n, v, r);
         try {
             set(v);
         } catch (const std::invalid_argument& e) {
             c.refuse(n, e.what());
         }
     }
+
+private:
+    /// Refuses `n` unless `v` keeps rule `r`.
+    template <class T>
+    void check(const std::string& n, const std::vector<T>& v, FieldRule r);
 };
 
 } // namespace granshear

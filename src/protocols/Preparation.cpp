@@ -5,6 +5,8 @@
 #include "registry/EngineRegistry.hpp"
 #include "scene/SceneSchema.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -116,6 +118,41 @@ PreparedPacking preparePacking(const Scene& sc) {
     d.diagnostics = p.diagnostics;
     d.seed = ps.seed;
     return d;
+}
+
+std::string packingRecord(const PreparedPacking& pk, long N0target) {
+    const auto orNull = [](const std::string& t) {
+        return t.empty() ? nlohmann::json(nullptr) : nlohmann::json(t);
+    };
+    const PackingDiagnostics& d = pk.diagnostics;
+    return nlohmann::json{
+        {"provenance",
+         {{"from", orNull(pk.from)},
+          {"sha256", orNull(pk.sha256)},
+          {"seed", pk.seed ? nlohmann::json(*pk.seed) : nlohmann::json(nullptr)}}},
+        {"geometry",
+         {{"N0_target", N0target},
+          {"N_bulk", pk.nBulk},
+          {"N_top", pk.nTop},
+          {"N_bottom", pk.nBottom},
+          {"Lx", pk.state.box.Lx},
+          {"Ly", pk.state.box.Ly},
+          {"h", pk.h},
+          {"phi_quench_box", pk.phiQuench},
+          {"phi_bulk", pk.phiBulk}}},
+        {"quench",
+         {{"method", pk.quench.method},
+          {"converged", pk.quench.converged},
+          {"iterations", pk.quench.iterations},
+          {"force_evaluations", pk.quench.forceEvaluations},
+          {"seconds", pk.quench.seconds},
+          {"energy", d.energy},
+          {"max_force", d.maxForce},
+          {"pressure", d.pressure},
+          {"contact_number", d.contactNumber},
+          {"rattlers", d.rattlers},
+          {"unjammed", d.unjammed}}}}
+        .dump();
 }
 
 } // namespace granshear

@@ -44,4 +44,8 @@ PreparedPacking preparePacking(const Scene& scene);
 /// by value: move it in, and its disks are not copied.
 PreparedPacking describePacking(State state, double h);
 
+/// summary.json's provenance, geometry and quench sections of `packing` (JSON text, kept in the
+/// run's checkpoint); `N0target` is the scene's N0.
+std::string packingRecord(const PreparedPacking& packing, long N0target);
+
 } // namespace granshear

@@ -1,6 +1,5 @@
 #include "protocols/ShearRun.hpp"
 #include "core/Interrupt.hpp"
-#include "core/Reach.hpp"
 #include "core/Threads.hpp"
 #include "core/Version.hpp"
 
@@ -16,6 +15,8 @@
 #include "observe/RunSampler.hpp"
 #include "observe/RunSummary.hpp"
 #include "observe/Stress.hpp"
+#include "protocols/RunCheckpoint.hpp"
+#include "protocols/RunHealth.hpp"
 #include "protocols/StopCriterion.hpp"
 #include "registry/EngineRegistry.hpp"
 #include "scene/SceneSchema.hpp"
@@ -62,7 +63,8 @@ double kineticBulk(const State& s) {
 
 /// The state of one run between steps, so that it can be checkpointed and resumed. Its parts:
 /// the integrator and engine, the sampler (StressSample → timeseries.csv, running averages,
-/// profiles), the dump, the stop criterion, and the checkpoint's one field list (visit).
+/// profiles), the dump, the stop criterion, the health check (RunHealth.hpp) and the record
+/// its checkpoint carries (RunCheckpoint.hpp).
 class ShearRunner {
 public:
     ShearRunner(const Scene& sc, std::string dir)
@@ -77,16 +79,6 @@ public:
 private:
     void setUp(); // engine, integrator, bins, step count: shared by begin and resume
     void sample();
-    /// Empty when the state is sound; else what went wrong, where, and the likely cause.
-    std::string instability(const StressSample& m) const;
-    std::string likelyCause() const; ///< for instability's messages
-    /// The state can be written and read back (finite, within 2^20 box lengths and periods):
-    /// a failed run keeps its final.data and checkpoint only then.
-    bool storable() const;
-    /// Every field of the checkpoint, once, for saving and loading alike.
-    /// The state `st` is the run's state in id order; memoryOrder_ says how it is kept.
-    template <class Archive>
-    void visit(Archive& a, State& st);
     /// Puts the disks in the engine's memory order (preferredOrder), at the start and every
     /// kSortEvery steps.
     void reorder();
@@ -101,29 +93,18 @@ private:
     Scene sc_;
     std::string dir_;
     State s_;
-    PackingInfo info_;
-    std::string packingJson_; ///< provenance, geometry and quench of the packing (JSON text)
-    std::string sceneText_;   ///< the scene as run (sceneToToml), kept in the checkpoint
+    RunRecord rec_;
     std::unique_ptr<Engine> engine_;
     std::unique_ptr<VelocityVerlet> vv_;
     std::unique_ptr<RunSampler> sampler_;
+    std::unique_ptr<RunHealth> health_;
     long nSteps_ = 0;
-    double dtBound_ = 0.0;
     std::string failure_;
-    double x0_ = 0.0, k0_ = 0.0, u0_ = 0.0, secondsBefore_ = 0.0, seconds_ = 0.0;
+    double secondsBefore_ = 0.0;
     StreamedFile dump_;
     StopCriterion stop_;
     std::string outcome_; ///< mode force: "stopped" | "flowing" | "undecided" once decided
     std::string verdict_; ///< the outcome, or the momentum balance's verdict
-    // What the checkpoint carries of the engine and integrator, between visit() and use.
-    std::vector<double> engineState_;
-    /// For each memory position, the rank by id of the disk kept there.
-    std::vector<std::int64_t> memoryOrder_;
-    VelocityVerlet::Memory vvMemory_;
-    std::int64_t seriesBytes_ = 0, dumpBytes_ = 0;
-    std::int64_t seriesHash_ = 0, dumpHash_ = 0; ///< XXH3-64 of those bytes (bit for bit)
-    std::string status_ = "running";             ///< "running" or "complete"
-    std::string outputsRecord_ = "{}";           ///< complete: {file: {bytes, xxh3}} (JSON)
 };
 
 /// Every this many steps the disks go back into the engine's memory order (as LAMMPS's
@@ -137,7 +118,7 @@ void ShearRunner::setUp() {
     useThreads(run.threads);
     const double dMin = *std::min_element(s_.diameter.begin(), s_.diameter.end());
     const double mMin = *std::min_element(s_.mass.begin(), s_.mass.end());
-    dtBound_ = checkTimeStep(sc_, dMin, mMin);
+    health_ = std::make_unique<RunHealth>(sc_, checkTimeStep(sc_, dMin, mMin), rec_.info.h);
     checkTopDrive(sc_, topBoundaryMass(s_), s_.box.Lx, dMin); // exact: planRun expected it
     const ShearSpec::Mode mode = sc_.shear.mode;
     checkShearable(sc_, s_);
@@ -167,8 +148,9 @@ void ShearRunner::setUp() {
 }
 
 void ShearRunner::begin(PreparedPacking&& pk) {
+    rec_.packingJson = packingRecord(pk, sc_.packing.N0);
     s_ = std::move(pk.state);
-    info_ = PackingInfo{pk.nBulk, pk.h, pk.phiQuench, pk.seed};
+    rec_.info = PackingInfo{pk.nBulk, pk.h, pk.phiQuench, pk.seed};
     // A run from a file records the file's provenance, not the scene's placement seed.
     if (!pk.from.empty()) {
         sc_.packing.from = std::filesystem::absolute(pk.from).lexically_normal().string();
@@ -176,147 +158,41 @@ void ShearRunner::begin(PreparedPacking&& pk) {
         sc_.packing.seedKnown = pk.seed.has_value();
         if (pk.seed) sc_.packing.seed = *pk.seed;
     }
-    const PackingDiagnostics& d = pk.diagnostics;
-    packingJson_ =
-        nlohmann::json{
-            {"provenance",
-             {{"from", pk.from.empty() ? nlohmann::json(nullptr) : nlohmann::json(pk.from)},
-              {"sha256", pk.sha256.empty() ? nlohmann::json(nullptr) : nlohmann::json(pk.sha256)},
-              {"seed", pk.seed ? nlohmann::json(*pk.seed) : nlohmann::json(nullptr)}}},
-            {"geometry",
-             {{"N0_target", sc_.packing.N0},
-              {"N_bulk", pk.nBulk},
-              {"N_top", pk.nTop},
-              {"N_bottom", pk.nBottom},
-              {"Lx", s_.box.Lx},
-              {"Ly", s_.box.Ly},
-              {"h", pk.h},
-              {"phi_quench_box", pk.phiQuench},
-              {"phi_bulk", pk.phiBulk}}},
-            {"quench",
-             {{"method", pk.quench.method},
-              {"converged", pk.quench.converged},
-              {"iterations", pk.quench.iterations},
-              {"force_evaluations", pk.quench.forceEvaluations},
-              {"seconds", pk.quench.seconds},
-              {"energy", d.energy},
-              {"max_force", d.maxForce},
-              {"pressure", d.pressure},
-              {"contact_number", d.contactNumber},
-              {"rattlers", d.rattlers},
-              {"unjammed", d.unjammed}}}}
-            .dump();
     setUp(); // every check before anything is written
     std::filesystem::create_directories(dir_);
-    sceneText_ = sceneToToml(sc_);
-    writeFileAtomically(dir_ + "/scene.toml", sceneText_);
-    writeDataFile(dir_ + "/packing.data", s_, info_);
+    rec_.sceneText = sceneToToml(sc_);
+    writeFileAtomically(dir_ + "/scene.toml", rec_.sceneText);
+    writeDataFile(dir_ + "/packing.data", s_, rec_.info);
     reorder();
     vv_->start(s_, kSample);
-    x0_ = topX(s_);
-    k0_ = kineticBulk(s_);
-    u0_ = vv_->result().potentialEnergy;
+    rec_.x0 = topX(s_);
+    rec_.k0 = kineticBulk(s_);
+    rec_.u0 = vv_->result().potentialEnergy;
     sampler_->create(dir_ + "/timeseries.csv");
     if (sc_.run.dumpEvery > 0) {
         dump_.create(dir_ + "/dump.lammpstrj");
-        dump_.append(formatDumpFrame(s_, 0, info_.h));
+        dump_.append(formatDumpFrame(s_, 0, rec_.info.h));
     }
     if (sc_.shear.mode == ShearSpec::Mode::Force) stop_.judge(0.0, 0.0);
 }
 
-template <class Archive>
-void ShearRunner::visit(Archive& a, State& st) {
-    a.field("state.x", st.x);
-    a.field("state.y", st.y);
-    a.field("state.vx", st.vx);
-    a.field("state.vy", st.vy);
-    a.field("state.imageX", st.imageX);
-    a.field("state.imageY", st.imageY);
-    a.field("state.diameter", st.diameter);
-    a.field("state.mass", st.mass);
-    a.field("state.id", st.id);
-    a.field("state.memory_order", memoryOrder_);
-    a.custom(
-        "state.role",
-        [&] {
-            std::vector<double> v;
-            for (Role r : st.role) v.push_back(static_cast<double>(r));
-            return v;
-        },
-        [&](const std::vector<double>& v) {
-            st.role.clear();
-            for (double r : v) {
-                if (r != 0.0 && r != 1.0 && r != 2.0)
-                    throw std::invalid_argument("holds " + std::to_string(r) +
-                                                "; roles are 0, 1, 2 (bulk, bottom, top)");
-                st.role.push_back(static_cast<Role>(static_cast<int>(r)));
-            }
-        });
-    a.custom(
-        "box",
-        [&] {
-            return std::vector<double>{st.box.Lx, st.box.Ly, st.box.periodicY ? 1.0 : 0.0};
-        },
-        [&](const std::vector<double>& b) {
-            const auto length = [](double L) { return std::isfinite(L) && L > 0.0; };
-            if (b.size() != 3 || !length(b[0]) || !length(b[1]) || (b[2] != 0.0 && b[2] != 1.0))
-                throw std::invalid_argument("not Lx Ly periodicY (finite lengths > 0, 0 or 1)");
-            st.box = Box{b[0], b[1], b[2] != 0.0};
-        });
-    a.field("engine", engineState_);
-    a.field("vv.fx", vvMemory_.result.fx);
-    a.field("vv.fy", vvMemory_.result.fy);
-    a.field("vv.power", vvMemory_.result.dampingPower);
-    a.field("vv.topVelocity", vvMemory_.topVelocity);
-    a.field("vv.steps", vvMemory_.steps);
-    a.field("vv.work", vvMemory_.budget.workByTop);
-    a.field("vv.dissipated", vvMemory_.budget.dissipated);
-    a.field("vv.constraintWork", vvMemory_.budget.workByConstraint);
-    a.field("x0", x0_);
-    a.field("k0", k0_);
-    a.field("u0", u0_);
-    a.field("seconds", seconds_);
-    std::int64_t N0 = info_.N0;
-    a.field("info.N0", N0);
-    info_.N0 = N0;
-    a.field("info.h", info_.h);
-    a.field("info.phi", info_.phi);
-    std::vector<std::int64_t> seed;
-    if (info_.seed) seed = {static_cast<std::int64_t>(*info_.seed)};
-    a.field("info.seed", seed); // empty: the packing records none
-    info_.seed = seed.empty() ? std::nullopt
-                              : std::optional<std::uint64_t>(static_cast<std::uint64_t>(seed[0]));
-    a.field("packing", packingJson_);
-    a.field("scene", sceneText_);
-    if (sampler_) sampler_->visit(a); // the means and profiles
-    a.custom(
-        "stop", [&] { return stop_.save(); },
-        [&](const std::vector<double>& v) { stop_.restore(v); });
-    a.field("timeseries.bytes", seriesBytes_);
-    a.field("timeseries.xxh3", seriesHash_);
-    a.field("dump.bytes", dumpBytes_);
-    a.field("dump.xxh3", dumpHash_);
-    // What the run is, from the checkpoint alone: "running", or "complete" with every output's
-    // length and checksum (a summary.json says what it likes; resume believes this).
-    a.field("run.status", status_);
-    a.field("run.outputs", outputsRecord_);
-}
-
 void ShearRunner::writeCheckpoint() {
     // The streamed files first: the checkpoint records how long they were when it was taken.
-    seriesBytes_ = static_cast<std::int64_t>(sampler_->sync());
-    seriesHash_ = static_cast<std::int64_t>(sampler_->checksum());
-    dumpBytes_ = dump_.isOpen() ? static_cast<std::int64_t>(dump_.sync()) : 0;
-    dumpHash_ = dump_.isOpen() ? static_cast<std::int64_t>(dump_.checksum()) : 0;
-    engineState_ = engine_->internalState();
-    vvMemory_ = vv_->memory();
+    rec_.seriesBytes = static_cast<std::int64_t>(sampler_->sync());
+    rec_.seriesHash = static_cast<std::int64_t>(sampler_->checksum());
+    rec_.dumpBytes = dump_.isOpen() ? static_cast<std::int64_t>(dump_.sync()) : 0;
+    rec_.dumpHash = dump_.isOpen() ? static_cast<std::int64_t>(dump_.checksum()) : 0;
     const Permutation byId = idOrder(s_);
     const Permutation rank = inverse(byId);
-    memoryOrder_.assign(rank.begin(), rank.end());
-    State stored = permuted(s_, byId);
-    Checkpoint c;
+    RunCheckpoint rc{.state = permuted(s_, byId),
+                     .memoryOrder = {rank.begin(), rank.end()},
+                     .engine = engine_->internalState(),
+                     .vv = vv_->memory(),
+                     .stop = stop_.save(),
+                     .record = rec_};
+    Checkpoint c = rc.save();
     CheckpointSaver saver{c};
-    visit(saver, stored);
+    sampler_->visit(saver);
     c.write(dir_ + "/checkpoint.txt");
 }
 
@@ -334,129 +210,47 @@ void ShearRunner::writeFinalCheckpoint() {
                                  : digestOfFile(path);
         record[name] = {{"bytes", d.bytes}, {"xxh3", d.xxh3}};
     }
-    status_ = "complete";
-    outputsRecord_ = record.dump();
+    rec_.status = "complete";
+    rec_.outputs = record.dump();
     writeCheckpoint();
 }
 
 void ShearRunner::resume(const Checkpoint& c) {
-    // The state and geometry first (the sampler, built on them by setUp(), does not exist yet
-    // and visit() skips it), then the sampler's part.
-    CheckpointLoader loader{c};
-    visit(loader, s_);
-    // A checkpoint that parses must still describe this run before anything uses it.
-    const std::size_t n = s_.x.size();
-    if (n == 0) c.refuse("state.x", "no disks");
-    for (const char* f :
-         {"state.y", "state.vx", "state.vy", "state.imageX", "state.imageY", "state.diameter",
-          "state.mass", "state.id", "state.role", "state.memory_order", "vv.fx", "vv.fy"})
-        c.requireSize(f, n);
-    const auto positive = [&](const char* f, const std::vector<double>& v) {
-        for (std::size_t i = 0; i < n; ++i)
-            if (!(std::isfinite(v[i]) && v[i] > 0.0))
-                c.refuse(f, "disk " + std::to_string(i + 1) + " has " + std::to_string(v[i]) +
-                                ", not finite and > 0");
-    };
-    positive("state.diameter", s_.diameter);
-    positive("state.mass", s_.mass);
-    // Within the reach (core/Reach.hpp, as the data-file reader): farther is a corrupt number,
-    // which the cell index and image arithmetic cannot take.
-    for (std::size_t i = 0; i < n; ++i)
-        if (!withinReach(s_.x[i], s_.y[i], s_.box))
-            c.refuse(std::abs(s_.x[i]) < kReachPeriods * s_.box.Lx ? "state.y" : "state.x",
-                     "disk " + std::to_string(i + 1) + " lies beyond 2^20 box lengths");
-    if (info_.N0 < 0) c.refuse("info.N0", "is negative");
-    if (c.integerArray("info.seed").size() > 1) c.refuse("info.seed", "holds more than one seed");
-    if (!nlohmann::json::accept(packingJson_) || !nlohmann::json::parse(packingJson_).is_object())
-        c.refuse("packing", "is not a JSON object");
-    // The state passes what a data file must (ids, finite velocities), and agrees with the
-    // packing record beside it: a checkpoint whose checksum was made again after an edit is
-    // caught here, not by a run that fails later blaming dt, or a summary that contradicts.
-    {
-        std::vector<std::int64_t> ids(s_.id.begin(), s_.id.end());
-        std::sort(ids.begin(), ids.end());
-        if (ids.front() < 1)
-            c.refuse("state.id", "holds " + std::to_string(ids.front()) + ": ids are >= 1");
-        if (const auto d = std::adjacent_find(ids.begin(), ids.end()); d != ids.end())
-            c.refuse("state.id", "holds id " + std::to_string(*d) + " twice");
-        for (std::size_t i = 0; i < n; ++i)
-            if (!(std::isfinite(s_.vx[i]) && std::isfinite(s_.vy[i])))
-                c.refuse("state.vx",
-                         "disk " + std::to_string(i + 1) + " has a non-finite velocity");
-        const nlohmann::json pj = nlohmann::json::parse(packingJson_);
-        const auto number = [&](const char* section, const char* key) {
-            const auto s = pj.find(section);
-            if (s == pj.end() || !s->is_object() || !s->contains(key) || !(*s)[key].is_number())
-                c.refuse("packing", std::string("has no number ") + section + "." + key);
-            return (*s)[key].get<double>();
-        };
-        if (number("geometry", "Lx") != s_.box.Lx || number("geometry", "Ly") != s_.box.Ly)
-            c.refuse("box", "is " + shortestReal(s_.box.Lx) + " x " + shortestReal(s_.box.Ly) +
-                                ", the packing's " + shortestReal(number("geometry", "Lx")) +
-                                " x " + shortestReal(number("geometry", "Ly")));
-        if (number("geometry", "h") != info_.h) c.refuse("info.h", "differs from the packing's h");
-        const long bulk = std::count(s_.role.begin(), s_.role.end(), Role::Bulk);
-        if (number("geometry", "N_bulk") != static_cast<double>(bulk))
-            c.refuse("state.role", std::to_string(bulk) + " bulk disks, the packing's N_bulk " +
-                                       shortestReal(number("geometry", "N_bulk")));
-        const nlohmann::json seed =
-            pj.value("provenance", nlohmann::json::object()).value("seed", nlohmann::json());
-        if (seed.is_number_unsigned() != info_.seed.has_value() ||
-            (info_.seed && seed.get<std::uint64_t>() != *info_.seed))
-            c.refuse("info.seed", "differs from the packing's provenance seed " + seed.dump());
-    }
+    RunCheckpoint rc = RunCheckpoint::load(c);
+    rec_ = rc.record;
+    if (rec_.status != "running")
+        c.refuse("run.status", "\"" + rec_.status + "\" is not a run to resume");
     // scene.toml may differ from the run's scene only in keys that change no result.
-    const std::string changed =
-        firstResultDifference(parseScene(sceneText_, dir_ + "/checkpoint.txt"), sc_);
+    const std::string changed = firstResultDifference(parseScene(rec_.sceneText, c.source), sc_);
     if (!changed.empty())
         refuse(changed + ": a resumed run keeps every key that changes results, and dump_every "
                          "(`granshear scene --schema`: changes_results)");
-    {
-        Permutation rank(n);
-        for (std::size_t k = 0; k < n; ++k) {
-            if (memoryOrder_[k] < 0 || memoryOrder_[k] >= static_cast<std::int64_t>(n))
-                c.refuse("state.memory_order", "entry " + std::to_string(k) + " is " +
-                                                   std::to_string(memoryOrder_[k]) +
-                                                   ", outside 0.." + std::to_string(n - 1));
-            rank[k] = static_cast<std::uint32_t>(memoryOrder_[k]);
-        }
-        try {
-            permute(s_, rank); // back into the order the run kept them in
-        } catch (const std::invalid_argument& e) {
-            c.refuse("state.memory_order", e.what());
-        }
-    }
+    s_ = rc.takeStateInMemoryOrder(c);
     setUp();
-    if (vvMemory_.steps < 0 || vvMemory_.steps > nSteps_)
-        c.refuse("vv.steps", std::to_string(vvMemory_.steps) + " is outside this run's 0.." +
+    if (rc.vv.steps > nSteps_)
+        c.refuse("vv.steps", std::to_string(rc.vv.steps) + " is outside this run's 0.." +
                                  std::to_string(nSteps_) + " steps");
-    sampler_->visit(loader);
+    CheckpointLoader loader{c};
+    sampler_->visit(loader); // the means and profiles, on the bins setUp() made
     try {
-        engine_->restoreInternalState(s_, engineState_);
+        engine_->restoreInternalState(s_, rc.engine);
     } catch (const std::invalid_argument& e) {
         c.refuse("engine", e.what());
     }
-    vv_->resume(s_, vvMemory_);
-    secondsBefore_ = seconds_;
-    const auto streamed = [&](const char* f, std::int64_t bytes, const std::string& path) {
-        std::error_code ec;
-        const std::uintmax_t size = std::filesystem::file_size(path, ec);
-        if (bytes < 0) c.refuse(f, std::to_string(bytes) + " is negative");
-        if (ec) c.refuse(f, path + " cannot be read: " + ec.message());
-        if (static_cast<std::uintmax_t>(bytes) > size)
-            c.refuse(f, std::to_string(bytes) + " is beyond the " + std::to_string(size) +
-                            " bytes of " + path + " (cut since the checkpoint?)");
-        return static_cast<std::uint64_t>(bytes);
-    };
-    if (status_ != "running") c.refuse("run.status", "\"" + status_ + "\" is not a run to resume");
+    try {
+        stop_.restore(rc.stop);
+    } catch (const std::invalid_argument& e) {
+        c.refuse("stop", e.what());
+    }
+    vv_->resume(s_, rc.vv);
+    secondsBefore_ = rec_.seconds;
+    const std::string series = dir_ + "/timeseries.csv", dump = dir_ + "/dump.lammpstrj";
     try { // a streamed file that is not the one written is bad input, named: exit 2
-        sampler_->resumeAt(dir_ + "/timeseries.csv",
-                           streamed("timeseries.bytes", seriesBytes_, dir_ + "/timeseries.csv"),
-                           static_cast<std::uint64_t>(seriesHash_));
+        sampler_->resumeAt(series, streamedLength(c, "timeseries.bytes", rec_.seriesBytes, series),
+                           static_cast<std::uint64_t>(rec_.seriesHash));
         if (sc_.run.dumpEvery > 0)
-            dump_.resumeAt(dir_ + "/dump.lammpstrj",
-                           streamed("dump.bytes", dumpBytes_, dir_ + "/dump.lammpstrj"),
-                           static_cast<std::uint64_t>(dumpHash_));
+            dump_.resumeAt(dump, streamedLength(c, "dump.bytes", rec_.dumpBytes, dump),
+                           static_cast<std::uint64_t>(rec_.dumpHash));
     } catch (const std::runtime_error& e) {
         throw std::invalid_argument(std::string(e.what()) + " (--resume appends only to the files "
                                                             "its checkpoint vouches for)");
@@ -471,85 +265,13 @@ void ShearRunner::reorder() {
     vv_->reordered(s_, order);
 }
 
-std::string ShearRunner::likelyCause() const {
-    if (sc_.run.dt > dtBound_) return "likely cause: dt above the stability bound";
-    // Random placement's overlaps are up to a diameter deep: their forces throw disks out of the
-    // box at the same simulated time for any dt, so the time step is not to blame.
-    if (sc_.packing.from.empty() && sc_.packing.minimizer == "none")
-        return "likely cause: the packing was not quenched ([packing] minimizer = \"none\"): "
-               "random placement's overlaps push disks apart faster than any wall holds them, "
-               "whatever the time step; quench it (minimizer = \"cg\") or start from a quenched "
-               "packing file";
-    return "likely cause: the time step is too large for this scene's deepest overlaps or "
-           "damping";
-}
-
-std::string ShearRunner::instability(const StressSample& m) const {
-    char msg[512];
-    const long step = vv_->steps();
-    for (std::size_t i = 0; i < s_.size(); ++i)
-        if (!std::isfinite(s_.x[i]) || !std::isfinite(s_.y[i]) || !std::isfinite(s_.vx[i]) ||
-            !std::isfinite(s_.vy[i])) {
-            std::snprintf(msg, sizeof msg,
-                          "unstable at step %ld: disk id %lld has a non-finite position or "
-                          "velocity (dt = %g, stability bound %.4g); %s",
-                          step, static_cast<long long>(s_.id[i]), sc_.run.dt, dtBound_,
-                          likelyCause().c_str());
-            return msg;
-        }
-    // A disk that tunnels through a boundary layer, or crosses more periods than an image count
-    // (and a data file) holds, has left the scene even if every number is finite.
-    const double lo = -info_.h, hi = s_.box.Ly + info_.h;
-    for (std::size_t i = 0; i < s_.size(); ++i) {
-        const bool escaped =
-            !s_.box.periodicY && s_.role[i] == Role::Bulk && !(s_.y[i] >= lo && s_.y[i] <= hi);
-        if (escaped || !imageWithinReach(s_.imageX[i]) || !imageWithinReach(s_.imageY[i])) {
-            std::snprintf(msg, sizeof msg,
-                          "unstable at step %ld: disk id %lld %s (dt = %g, stability bound %.4g); "
-                          "%s",
-                          step, static_cast<long long>(s_.id[i]),
-                          escaped ? "left the walled box (bulk y outside [-h, L_y + h])"
-                                  : "crossed more than 2^20 periods",
-                          sc_.run.dt, dtBound_, likelyCause().c_str());
-            return msg;
-        }
-    }
-    // E = K + U can only grow by the work the top boundary supplies (damping removes energy).
-    const double supplied = vv_->energyBudget().workSupplied();
-    const double grown = m.kinetic + m.potential - (k0_ + u0_) - supplied;
-    const double scale = std::abs(k0_ + u0_) + std::abs(supplied) + 1e-12;
-    if (grown > 0.1 * scale || !std::isfinite(grown)) {
-        std::size_t fastest = 0;
-        double v2 = -1.0;
-        for (std::size_t i = 0; i < s_.size(); ++i) {
-            const double w = s_.vx[i] * s_.vx[i] + s_.vy[i] * s_.vy[i];
-            if (w > v2) v2 = w, fastest = i;
-        }
-        std::snprintf(
-            msg, sizeof msg,
-            "unstable at step %ld: total energy grew by %.3e beyond the work supplied "
-            "(%.3e); fastest disk id %lld at speed %.3e (dt = %g, stability bound %.4g); %s",
-            step, grown, supplied, static_cast<long long>(s_.id[fastest]), std::sqrt(v2),
-            sc_.run.dt, dtBound_, likelyCause().c_str());
-        return msg;
-    }
-    return {};
-}
-
-bool ShearRunner::storable() const {
-    for (std::size_t i = 0; i < s_.size(); ++i)
-        if (!(withinReach(s_.x[i], s_.y[i], s_.box) && std::isfinite(s_.vx[i]) &&
-              std::isfinite(s_.vy[i]) && imageWithinReach(s_.imageX[i]) &&
-              imageWithinReach(s_.imageY[i])))
-            return false;
-    return true;
-}
-
 void ShearRunner::sample() {
     const StressSample m = sampler_->measure(s_, vv_->result());
-    failure_ = instability(m);
+    failure_ = health_->failure(
+        s_, vv_->steps(),
+        {m.kinetic + m.potential, rec_.k0 + rec_.u0, vv_->energyBudget().workSupplied()});
     if (!failure_.empty()) return;
-    const double gamma = (topX(s_) - x0_) / s_.box.Ly;
+    const double gamma = (topX(s_) - rec_.x0) / s_.box.Ly;
     sampler_->record(m, {vv_->steps(), vv_->time(), gamma, topX(s_), vv_->topVelocity()}, s_,
                      vv_->result());
     if (sc_.shear.mode == ShearSpec::Mode::Force) outcome_ = stop_.judge(vv_->time(), gamma);
@@ -569,16 +291,16 @@ RunReport ShearRunner::loop(const RunControl& control) {
         const bool sampling = step % run.sampleEvery == 0 || step == nSteps_;
         vv_->step(s_, sampling ? kSample : Request{});
         if (run.dumpEvery > 0 && step % run.dumpEvery == 0)
-            dump_.append(formatDumpFrame(s_, step, info_.h));
+            dump_.append(formatDumpFrame(s_, step, rec_.info.h));
         if (sampling) sample();
         if (!outcome_.empty()) break;
         if (failure_.empty() && step % kSortEvery == 0) reorder();
         if (!failure_.empty()) {
-            if (storable()) writeCheckpoint();
+            if (storable(s_)) writeCheckpoint();
             break;
         }
         const auto now = std::chrono::steady_clock::now();
-        seconds_ = secondsBefore_ + std::chrono::duration<double>(now - t0).count();
+        rec_.seconds = secondsBefore_ + std::chrono::duration<double>(now - t0).count();
         interrupted =
             interruptSignal() != 0 || (control.stopAfterStep > 0 && step >= control.stopAfterStep);
         const bool due = (run.checkpointEvery > 0 && step % run.checkpointEvery == 0) ||
@@ -590,15 +312,15 @@ RunReport ShearRunner::loop(const RunControl& control) {
         if (interrupted) break;
         if (showProgress && now - lastProgress > std::chrono::milliseconds(500)) {
             lastProgress = now;
-            const double rate = static_cast<double>(step - first) / (seconds_ - secondsBefore_);
+            const double rate = static_cast<double>(step - first) / (rec_.seconds - secondsBefore_);
             std::fprintf(stderr, "\r  step %ld/%ld  strain %.4f  %.0f steps/s  %.0f s left   ",
-                         step, nSteps_, (topX(s_) - x0_) / s_.box.Ly, rate,
+                         step, nSteps_, (topX(s_) - rec_.x0) / s_.box.Ly, rate,
                          static_cast<double>(nSteps_ - step) / rate);
         }
     }
     if (showProgress) std::fprintf(stderr, "\n");
     if (!failure_.empty()) {
-        if (!storable())
+        if (!storable(s_))
             failure_ += "; final.data and the checkpoint were not written (the state is not "
                         "finite or has left the box)";
         writeOutputs("failed");
@@ -610,7 +332,7 @@ RunReport ShearRunner::loop(const RunControl& control) {
     if (!interrupted) writeFinalCheckpoint();
     RunReport rep;
     rep.steps = vv_->steps();
-    rep.seconds = seconds_;
+    rep.seconds = rec_.seconds;
     rep.interrupted = interrupted;
     rep.signal = interrupted ? interruptSignal() : 0;
     rep.meanSigma = sampler_->sigma().mean;
@@ -620,13 +342,13 @@ RunReport ShearRunner::loop(const RunControl& control) {
 }
 
 void ShearRunner::writeOutputs(const std::string& status) {
-    const bool keep = status != "failed" || storable(); // a state to write and to evaluate
+    const bool keep = status != "failed" || storable(s_); // a state to write and to evaluate
     Result last;
     if (keep)
         engine_->evaluate(s_, Request{.energy = true}, last);
     else
         last.potentialEnergy = std::numeric_limits<double>::quiet_NaN(); // null in the summary
-    const double dK = kineticBulk(s_) - k0_, dU = last.potentialEnergy - u0_;
+    const double dK = kineticBulk(s_) - rec_.k0, dU = last.potentialEnergy - rec_.u0;
     const EnergyBudget& eb = vv_->energyBudget();
     const double residual = eb.workSupplied() - eb.dissipated - (dK + dU);
 
@@ -639,7 +361,7 @@ void ShearRunner::writeOutputs(const std::string& status) {
                : balance.is_object() ? balance["verdict"].get<std::string>()
                : mSigma.samples == 0 ? "no samples in the averaging window"
                                      : "";
-    const nlohmann::json packing = nlohmann::json::parse(packingJson_);
+    const nlohmann::json packing = nlohmann::json::parse(rec_.packingJson);
     nlohmann::json sceneJson;
     {
         std::ostringstream js;
@@ -656,7 +378,7 @@ void ShearRunner::writeOutputs(const std::string& status) {
           {"git_commit", gitCommit()},
           {"results_version", kResultsVersion}}},
         {"scene", sceneJson},
-        {"seed", info_.seed ? nlohmann::json(*info_.seed) : nlohmann::json(nullptr)},
+        {"seed", rec_.info.seed ? nlohmann::json(*rec_.info.seed) : nlohmann::json(nullptr)},
         {"provenance", packing["provenance"]},
         {"geometry", packing["geometry"]},
         {"quench", packing["quench"]},
@@ -679,10 +401,10 @@ void ShearRunner::writeOutputs(const std::string& status) {
           {"residual", residual}}},
         {"performance",
          {{"steps", steps},
-          {"seconds", seconds_},
-          {"steps_per_second", static_cast<double>(steps) / seconds_},
+          {"seconds", rec_.seconds},
+          {"steps_per_second", static_cast<double>(steps) / rec_.seconds},
           {"atom_steps_per_second",
-           static_cast<double>(steps) * static_cast<double>(s_.size()) / seconds_},
+           static_cast<double>(steps) * static_cast<double>(s_.size()) / rec_.seconds},
           {"list_builds", engine_->rebuildCount()},
           {"threads", threadCount()},
           {"engine", sc_.run.engine}}}};
@@ -693,7 +415,7 @@ void ShearRunner::writeOutputs(const std::string& status) {
     if (dump_.isOpen())
         summary["streamed"]["dump.lammpstrj"] = {{"bytes", dump_.sync()}, {"complete", whole}};
     writeFileAtomically(dir_ + "/profiles.csv", sampler_->profilesCsv());
-    if (keep) writeDataFile(dir_ + "/final.data", s_, info_);
+    if (keep) writeDataFile(dir_ + "/final.data", s_, rec_.info);
     writeFileAtomically(dir_ + "/summary.json", summary.dump(2) + "\n");
 }
 
@@ -733,31 +455,7 @@ RunReport resumeRun(const std::string& dir, const RunControl& control) {
     const std::vector<std::int64_t>& steps = c.integerArray("vv.steps");
     if (steps.size() != 1) c.refuse("vv.steps", "is not one step count");
     if (status == "complete") {
-        // Every output must be the one the run finished with.
-        const nlohmann::json record = nlohmann::json::parse(c.text("run.outputs"), nullptr, false);
-        if (!record.is_object() || record.empty())
-            c.refuse("run.outputs", "is not a record of the run's outputs");
-        for (const auto& [name, want] : record.items()) {
-            if (std::find(runOutputs().begin(), runOutputs().end(), name) == runOutputs().end() ||
-                !want.is_object() || !want.value("bytes", nlohmann::json()).is_number_unsigned() ||
-                !want.value("xxh3", nlohmann::json()).is_number_unsigned())
-                c.refuse("run.outputs", "holds " + name + ", which is no output of a run");
-            const std::string path = dir + "/" + name;
-            FileDigest have;
-            try {
-                have = digestOfFile(path);
-            } catch (const std::runtime_error& e) {
-                throw std::invalid_argument(std::string(e.what()) +
-                                            " (the finished run recorded it: restore it, or run "
-                                            "again)");
-            }
-            if (have.bytes != want["bytes"].get<std::uint64_t>() ||
-                have.xxh3 != want["xxh3"].get<std::uint64_t>())
-                throw std::invalid_argument(path + " is not the file the run finished with (" +
-                                            std::to_string(have.bytes) + " bytes, recorded " +
-                                            std::to_string(want["bytes"].get<std::uint64_t>()) +
-                                            "): it was changed since");
-        }
+        verifyFinishedOutputs(c, dir, runOutputs());
         RunReport r;
         r.alreadyComplete = true;
         r.steps = static_cast<long>(steps[0]);

@@ -1,0 +1,82 @@
+#include "protocols/RunHealth.hpp"
+
+#include "core/Reach.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+namespace granshear {
+
+std::string RunHealth::likelyCause() const {
+    if (scene_.run.dt > dtBound_) return "likely cause: dt above the stability bound";
+    // Random placement's overlaps are up to a diameter deep: their forces throw disks out of the
+    // box at the same simulated time for any dt, so the time step is not to blame.
+    if (scene_.packing.from.empty() && scene_.packing.minimizer == "none")
+        return "likely cause: the packing was not quenched ([packing] minimizer = \"none\"): "
+               "random placement's overlaps push disks apart faster than any wall holds them, "
+               "whatever the time step; quench it (minimizer = \"cg\") or start from a quenched "
+               "packing file";
+    return "likely cause: the time step is too large for this scene's deepest overlaps or "
+           "damping";
+}
+
+std::string RunHealth::failure(const State& s, long step, const EnergyAccount& energy) const {
+    char msg[512];
+    const double dt = scene_.run.dt;
+    for (std::size_t i = 0; i < s.size(); ++i)
+        if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i]) || !std::isfinite(s.vx[i]) ||
+            !std::isfinite(s.vy[i])) {
+            std::snprintf(msg, sizeof msg,
+                          "unstable at step %ld: disk id %lld has a non-finite position or "
+                          "velocity (dt = %g, stability bound %.4g); %s",
+                          step, static_cast<long long>(s.id[i]), dt, dtBound_,
+                          likelyCause().c_str());
+            return msg;
+        }
+    // A disk that tunnels through a boundary layer, or crosses more periods than an image count
+    // (and a data file) holds, has left the scene even if every number is finite.
+    const double lo = -h_, hi = s.box.Ly + h_;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        const bool escaped =
+            !s.box.periodicY && s.role[i] == Role::Bulk && !(s.y[i] >= lo && s.y[i] <= hi);
+        if (escaped || !imageWithinReach(s.imageX[i]) || !imageWithinReach(s.imageY[i])) {
+            std::snprintf(msg, sizeof msg,
+                          "unstable at step %ld: disk id %lld %s (dt = %g, stability bound %.4g); "
+                          "%s",
+                          step, static_cast<long long>(s.id[i]),
+                          escaped ? "left the walled box (bulk y outside [-h, L_y + h])"
+                                  : "crossed more than 2^20 periods",
+                          dt, dtBound_, likelyCause().c_str());
+            return msg;
+        }
+    }
+    const double grown = energy.now - energy.start - energy.supplied;
+    const double scale = std::abs(energy.start) + std::abs(energy.supplied) + 1e-12;
+    if (grown > 0.1 * scale || !std::isfinite(grown)) {
+        std::size_t fastest = 0;
+        double v2 = -1.0;
+        for (std::size_t i = 0; i < s.size(); ++i) {
+            const double w = s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i];
+            if (w > v2) v2 = w, fastest = i;
+        }
+        std::snprintf(
+            msg, sizeof msg,
+            "unstable at step %ld: total energy grew by %.3e beyond the work supplied "
+            "(%.3e); fastest disk id %lld at speed %.3e (dt = %g, stability bound %.4g); %s",
+            step, grown, energy.supplied, static_cast<long long>(s.id[fastest]), std::sqrt(v2), dt,
+            dtBound_, likelyCause().c_str());
+        return msg;
+    }
+    return {};
+}
+
+bool storable(const State& s) {
+    for (std::size_t i = 0; i < s.size(); ++i)
+        if (!(withinReach(s.x[i], s.y[i], s.box) && std::isfinite(s.vx[i]) &&
+              std::isfinite(s.vy[i]) && imageWithinReach(s.imageX[i]) &&
+              imageWithinReach(s.imageY[i])))
+            return false;
+    return true;
+}
+
+} // namespace granshear
