@@ -1,17 +1,29 @@
-// What summary.json says of a run's averages (observe/RunSummary): means with their errors and
-// sample counts, and MODEL.md §5's momentum balance — steady when the top and bottom wall
-// stresses agree within two combined standard errors and the bulk Σ agrees with their mean.
+// What summary.json says of a run (observe/RunSummary): means with their errors and sample
+// counts, MODEL.md §5's momentum balance — steady when the top and bottom wall stresses agree
+// within two combined standard errors and the bulk Σ agrees with their mean — and every key
+// path held to io/OutputSchema's declaration.
 
 #include "observe/RunSummary.hpp"
 
+#include "Support.hpp"
+#include "io/OutputSchema.hpp"
+#include "protocols/Preparation.hpp"
+#include "protocols/ShearRun.hpp"
+#include "scene/SceneSchema.hpp"
+
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
+#include <set>
 #include <string>
 
 namespace granshear {
 namespace {
+
+namespace fs = std::filesystem;
 
 MeanError me(double mean, double error, long samples = 50) {
     return {mean, error, samples};
@@ -84,6 +96,62 @@ TEST(RunSummary, MomentumBalanceOfNonFiniteMeansIsNotSteady) {
     EXPECT_EQ(momentumBalance(me(nan, 0.1), me(1.0, 0.1), me(1.0, 0.1)).at("steady"), false);
     EXPECT_EQ(momentumBalance(me(1.0, 0.1), me(nan, 0.1), me(1.0, 0.1)).at("steady"), false);
     EXPECT_EQ(momentumBalance(me(1.0, nan), me(1.0, 0.1), me(1.0, 0.1)).at("steady"), false);
+}
+
+/// Every key path of a summary: objects descended into, but the scene (whose keys the scene
+/// schema declares) kept whole, and a null section left as one path.
+void keyPaths(const nlohmann::json& j, const std::string& path, std::set<std::string>& out) {
+    if (!j.is_object() || path == "scene") {
+        out.insert(path);
+        return;
+    }
+    for (const auto& [key, value] : j.items())
+        keyPaths(value, path.empty() ? key : path + "." + key, out);
+}
+
+TEST(RunSummary, EverySummaryKeyIsDeclaredAndEveryDeclaredKeyIsWritten) {
+    // Two runs between them write every section: velocity mode with a dump (momentum balance)
+    // and force mode without one (outcome; a null dump).
+    const fs::path dir = test::freshTestDirectory("summary_schema");
+    std::set<std::string> seen;
+    nlohmann::json summary;
+    for (const char* shear : {"[run]\nstrain = 0.01\ndump_every = 20\nsample_every = 5\n",
+                              "[shear]\nmode = \"force\"\nstress = 1e-3\n[run]\ntime = 5\n"}) {
+        const Scene sc = parseScene(std::string("[packing]\nN0 = 32\nseed = 4\n") + shear, "t");
+        const std::string out = (dir / std::to_string(seen.size())).string();
+        runScene(sc, preparePacking(sc), out);
+        summary = nlohmann::json::parse(test::readFile(out + "/summary.json"));
+        keyPaths(summary, "", seen);
+        // The scene's keys are the scene schema's, table by table.
+        std::set<std::string> sceneKeys, declaredScene;
+        for (const auto& [table, keys] : summary["scene"].items())
+            for (const auto& [key, value] : keys.items()) sceneKeys.insert(table + "." + key);
+        for (const SceneKey& k : sceneSchema())
+            if (sceneKeys.count(std::string(k.table) + "." + k.name))
+                declaredScene.insert(std::string(k.table) + "." + k.name);
+        EXPECT_EQ(sceneKeys, declaredScene) << "a scene key summary.json writes is undeclared";
+    }
+    std::set<std::string> declared;
+    for (const OutputField& f : outputSchema())
+        if (std::string(f.file) == "summary.json") declared.insert(f.name);
+    for (const std::string& s : seen) EXPECT_TRUE(declared.count(s)) << s << " is undeclared";
+    for (const std::string& d : declared) {
+        const bool written = std::any_of(seen.begin(), seen.end(), [&](const std::string& s) {
+            return s == d || s.rfind(d + ".", 0) == 0;
+        });
+        EXPECT_TRUE(written) << d << " is declared but no run wrote it";
+    }
+    // The writer holds a summary to the schema: an extra key, or one missing, is refused.
+    EXPECT_NO_THROW(summaryText(summary));
+    nlohmann::json extra = summary;
+    extra["geometry"]["L_z"] = 1.0;
+    EXPECT_THROW(summaryText(extra), std::logic_error);
+    nlohmann::json lacking = summary;
+    lacking["performance"].erase("threads");
+    EXPECT_THROW(summaryText(lacking), std::logic_error);
+    nlohmann::json nulled = summary;
+    nulled["outcome"] = nullptr; // a null section stands for all its keys
+    EXPECT_NO_THROW(summaryText(nulled));
 }
 
 } // namespace

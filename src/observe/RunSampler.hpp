@@ -17,6 +17,8 @@
 
 namespace granshear {
 
+struct SeriesColumn; ///< where one timeseries.csv column comes from (RunSampler.cpp)
+
 class RunSampler {
 public:
     /// Samples enter the means and profiles once direction·strain >= averageFrom: direction is
@@ -74,6 +76,7 @@ private:
     StreamedFile series_;
     BlockAccumulator sigma_, sigmaYX_, pressure_, top_, bottom_;
     ProfileAccumulator profiles_;
+    std::vector<const SeriesColumn*> row_; ///< timeseries.csv's columns, schema order
 };
 
 } // namespace granshear

@@ -1,6 +1,11 @@
 #include "observe/RunSummary.hpp"
 
+#include "io/OutputSchema.hpp"
+
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <vector>
 
 namespace granshear {
 
@@ -24,6 +29,49 @@ nlohmann::json momentumBalance(const MeanError& sigma, const MeanError& top,
             {"verdict", wallsAgree && bulkAgrees
                             ? "steady: wall stresses agree with each other and the bulk"
                             : "NOT steady: wall stresses disagree beyond two standard errors"}};
+}
+
+namespace {
+
+bool startsWith(const std::string& s, const std::string& prefix) {
+    return s.size() > prefix.size() && s.compare(0, prefix.size(), prefix) == 0;
+}
+
+/// The key paths of `j` at `path`: an object is descended into where the schema declares keys
+/// inside it ("scene" is one key: the scene schema declares its keys); anything else is a leaf.
+void keyPaths(const nlohmann::json& j, const std::string& path,
+              const std::vector<std::string>& declared, std::vector<std::string>& out) {
+    const bool section =
+        path.empty() || std::any_of(declared.begin(), declared.end(), [&](const std::string& d) {
+            return startsWith(d, path + ".");
+        });
+    if (!j.is_object() || !section) {
+        out.push_back(path);
+        return;
+    }
+    for (const auto& [key, value] : j.items())
+        keyPaths(value, path.empty() ? key : path + "." + key, declared, out);
+}
+
+} // namespace
+
+std::string summaryText(const nlohmann::json& summary) {
+    std::vector<std::string> declared, have;
+    for (const OutputField& f : outputSchema())
+        if (std::string(f.file) == "summary.json") declared.emplace_back(f.name);
+    keyPaths(summary, "", declared, have);
+    for (const std::string& h : have)
+        if (std::find(declared.begin(), declared.end(), h) == declared.end())
+            throw std::logic_error("summary.json key '" + h + "' is not declared in OutputSchema");
+    for (const std::string& d : declared) {
+        // Present itself, as a section with keys, or inside a section that is null.
+        const bool present = std::any_of(have.begin(), have.end(), [&](const std::string& h) {
+            return h == d || startsWith(h, d + ".") || startsWith(d, h + ".");
+        });
+        if (!present)
+            throw std::logic_error("summary.json lacks '" + d + "', which OutputSchema declares");
+    }
+    return summary.dump(2) + "\n";
 }
 
 } // namespace granshear

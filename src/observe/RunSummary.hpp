@@ -8,6 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <string>
+
 namespace granshear {
 
 /// {"mean", "error", "samples"}; mean and error are null when there are no samples.
@@ -18,5 +20,10 @@ nlohmann::json meanJson(const MeanError& m);
 /// samples of the wall stresses.
 nlohmann::json momentumBalance(const MeanError& sigma, const MeanError& top,
                                const MeanError& bottom);
+
+/// summary.json's text (indented, ending in a newline), once every key path of `summary` is held
+/// to io/OutputSchema's summary.json entries: a key path it does not declare, or a declared one
+/// the summary lacks (outside a section that is null), is a std::logic_error naming it.
+std::string summaryText(const nlohmann::json& summary);
 
 } // namespace granshear

@@ -411,12 +411,14 @@ void ShearRunner::writeOutputs(const std::string& status) {
 
     // The streamed files are synced before the summary that vouches for them is written.
     const bool whole = status == "complete";
-    summary["streamed"] = {{"timeseries.csv", {{"bytes", sampler_->sync()}, {"complete", whole}}}};
-    if (dump_.isOpen())
-        summary["streamed"]["dump.lammpstrj"] = {{"bytes", dump_.sync()}, {"complete", whole}};
+    summary["streamed"] = {
+        {"timeseries.csv", {{"bytes", sampler_->sync()}, {"complete", whole}}},
+        {"dump.lammpstrj", dump_.isOpen()
+                               ? nlohmann::json{{"bytes", dump_.sync()}, {"complete", whole}}
+                               : nlohmann::json()}};
     writeFileAtomically(dir_ + "/profiles.csv", sampler_->profilesCsv());
     if (keep) writeDataFile(dir_ + "/final.data", s_, rec_.info);
-    writeFileAtomically(dir_ + "/summary.json", summary.dump(2) + "\n");
+    writeFileAtomically(dir_ + "/summary.json", summaryText(summary));
 }
 
 } // namespace
