@@ -159,6 +159,7 @@ add_library(granshear_protocols STATIC
   src/protocols/RunCheckpoint.cpp
   src/protocols/RunHealth.cpp
   src/protocols/ShearRun.cpp
+  src/protocols/SummaryWriter.cpp
   src/protocols/TestState.cpp)
 target_link_libraries(granshear_protocols PUBLIC granshear_check granshear_integrate
   granshear_quench granshear_constraints granshear_observe)

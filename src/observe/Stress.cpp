@@ -22,8 +22,8 @@ StressSample measureStress(const State& s, const Result& r, const StressBins& bi
         kxx += s.mass[i] * dvx * dvx;
         kxy += s.mass[i] * dvx * dvy;
         kyy += s.mass[i] * dvy * dvy;
-        out.kinetic += 0.5 * s.mass[i] * (s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i]);
     }
+    out.kinetic = bulkKinetic(s); // the same sum, in the same order
     const double V = s.box.Lx * s.box.Ly;
     const Tensor2& w = r.virialBulk;
     out.sigma = -(kxy + w.xy) / V;
@@ -96,6 +96,21 @@ void ProfileAccumulator::restore(const std::vector<double>& v) {
     std::size_t k = 1;
     for (auto* a : {&vx, &phi, &sigmaXY})
         for (double& x : *a) x = v[k++];
+}
+
+double topBoundaryX(const State& s) {
+    double sum = 0.0;
+    long n = 0;
+    for (std::size_t i = 0; i < s.size(); ++i)
+        if (s.role[i] == Role::Top) sum += s.unwrappedX(i), ++n;
+    return n > 0 ? sum / static_cast<double>(n) : 0.0;
+}
+
+double bulkKinetic(const State& s) {
+    double k = 0.0;
+    for (std::size_t i = 0; i < s.size(); ++i)
+        if (s.role[i] == Role::Bulk) k += 0.5 * s.mass[i] * (s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i]);
+    return k;
 }
 
 } // namespace granshear

@@ -28,6 +28,11 @@ struct StressSample {
 /// `r` must come from an evaluation of `s` that requested the virial and energy.
 StressSample measureStress(const State& s, const Result& r, const StressBins& bins);
 
+/// Mean unwrapped x of the top boundary's disks (σ): its displacement / L_y is the strain.
+double topBoundaryX(const State& s);
+/// Σ_bulk ½ m v² (ε), not profile-subtracted.
+double bulkKinetic(const State& s);
+
 /// Time averages per stress bin over the sampled window: ⟨v_x⟩(y), φ(y) (disk areas by centre)
 /// and σ_xy(y) = −(Σ_{i∈b} m δv_x δv_y + W_i,xy)/(L_x w_b).
 class ProfileAccumulator {

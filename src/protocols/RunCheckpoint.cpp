@@ -2,6 +2,7 @@
 
 #include "core/Reach.hpp"
 #include "io/StreamedFile.hpp"
+#include "io/TextFields.hpp"
 #include "scene/SceneSchema.hpp"
 
 #include <nlohmann/json.hpp>
@@ -173,6 +174,8 @@ State RunCheckpoint::takeStateInMemoryOrder(const Checkpoint& c) {
     return s;
 }
 
+namespace {
+
 void verifyFinishedOutputs(const Checkpoint& c, const std::string& dir,
                            const std::vector<std::string>& outputs) {
     const nlohmann::json record = nlohmann::json::parse(c.text("run.outputs"), nullptr, false);
@@ -198,6 +201,57 @@ void verifyFinishedOutputs(const Checkpoint& c, const std::string& dir,
                                         std::to_string(have.bytes) + " bytes, recorded " +
                                         std::to_string(bytes) + "): it was changed since");
     }
+}
+
+} // namespace
+
+RunStanding readRunStanding(const std::string& dir, const std::vector<std::string>& outputs) {
+    std::string said; // what summary.json says, if there is one
+    if (std::filesystem::exists(dir + "/summary.json")) {
+        const nlohmann::json j = nlohmann::json::parse(
+            readTextFile(dir + "/summary.json", std::size_t{64} << 20), nullptr, false);
+        const nlohmann::json status = j.is_object() ? j.value("status", nlohmann::json()) : j;
+        if (!status.is_string())
+            throw std::invalid_argument(dir + "/summary.json: not a granshear summary (no status)");
+        said = status.get<std::string>();
+        if (said == "failed")
+            throw std::invalid_argument(dir + ": the run failed (" +
+                                        j.value("failure", std::string("see summary.json")) +
+                                        "); there is nothing to resume");
+    }
+    const std::string ck = dir + "/checkpoint.txt";
+    if (!std::filesystem::exists(ck))
+        throw std::invalid_argument(
+            dir + ": no checkpoint.txt" +
+            (said == "complete" ? ": summary.json says complete, but no checkpoint vouches for it"
+                                : ": nothing to resume from"));
+    RunStanding st{Checkpoint::read(ck)};
+    const Checkpoint& c = st.checkpoint;
+    const std::vector<std::int64_t>& steps = c.integerArray("vv.steps");
+    if (steps.size() != 1) c.refuse("vv.steps", "is not one step count");
+    st.steps = static_cast<long>(steps[0]);
+    st.complete = c.text("run.status") == "complete";
+    if (st.complete)
+        verifyFinishedOutputs(c, dir, outputs);
+    else if (said == "complete")
+        throw std::invalid_argument(dir + "/summary.json says complete, but checkpoint.txt says " +
+                                    "step " + std::to_string(st.steps) +
+                                    " of an unfinished run: summary.json was changed or is not "
+                                    "this run's");
+    return st;
+}
+
+std::string outputsRecord(const std::string& dir, const std::vector<std::string>& outputs,
+                          const std::map<std::string, FileDigest>& known) {
+    nlohmann::json record = nlohmann::json::object();
+    for (const std::string& name : outputs) {
+        const std::string path = dir + "/" + name;
+        if (name == "checkpoint.txt" || !std::filesystem::exists(path)) continue;
+        const auto k = known.find(name);
+        const FileDigest d = k != known.end() ? k->second : digestOfFile(path);
+        record[name] = {{"bytes", d.bytes}, {"xxh3", d.xxh3}};
+    }
+    return record.dump();
 }
 
 std::uint64_t streamedLength(const Checkpoint& c, const char* field, std::int64_t bytes,

@@ -10,8 +10,10 @@
 #include "integrate/VelocityVerlet.hpp"
 #include "io/Checkpoint.hpp"
 #include "io/DataFile.hpp"
+#include "io/StreamedFile.hpp"
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -50,11 +52,24 @@ struct RunCheckpoint {
     State takeStateInMemoryOrder(const Checkpoint& c);
 };
 
-/// Checks that every output a finished run's checkpoint `c` records (run.outputs, each one of
-/// `outputs`) is, in `dir`, the regular file it wrote: its length and XXH3-64 over that length.
-/// Throws std::invalid_argument naming a missing or changed file.
-void verifyFinishedOutputs(const Checkpoint& c, const std::string& dir,
-                           const std::vector<std::string>& outputs);
+/// What a run directory holds, from its checkpoint alone.
+struct RunStanding {
+    Checkpoint checkpoint;
+    bool complete = false; ///< finished, every output verified
+    long steps = 0;        ///< steps done
+};
+
+/// Reads `dir`'s checkpoint.txt and says what the run is. A finished run's outputs (each one of
+/// `outputs`) must be the regular files it recorded: their length and XXH3-64 over that length.
+/// summary.json is believed only when it refuses (a run that failed), and refused when it
+/// contradicts the checkpoint. Throws std::invalid_argument naming a missing or changed file.
+RunStanding readRunStanding(const std::string& dir, const std::vector<std::string>& outputs);
+
+/// A finished run's run.outputs: {file: {bytes, xxh3}} of each of `outputs` present in `dir`
+/// but checkpoint.txt, the digests in `known` taken as given (the streamed files', which ran as
+/// they were written: a dump can be gigabytes), every other file read once.
+std::string outputsRecord(const std::string& dir, const std::vector<std::string>& outputs,
+                          const std::map<std::string, FileDigest>& known);
 
 /// The length checkpoint field `field` recorded (`bytes`, >= 0 as load() checked) for the
 /// streamed file `path`, refused when beyond the file's present length (cut since).

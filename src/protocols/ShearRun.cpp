@@ -1,7 +1,6 @@
 #include "protocols/ShearRun.hpp"
 #include "core/Interrupt.hpp"
 #include "core/Threads.hpp"
-#include "core/Version.hpp"
 
 #include "constraints/LinearProfile.hpp"
 #include "integrate/VelocityVerlet.hpp"
@@ -10,28 +9,21 @@
 #include "io/DataFile.hpp"
 #include "io/LammpsDump.hpp"
 #include "io/StreamedFile.hpp"
-#include "io/TextFields.hpp"
-#include "observe/BlockAverage.hpp"
 #include "observe/RunSampler.hpp"
-#include "observe/RunSummary.hpp"
 #include "observe/Stress.hpp"
 #include "protocols/RunCheckpoint.hpp"
 #include "protocols/RunHealth.hpp"
 #include "protocols/StopCriterion.hpp"
+#include "protocols/SummaryWriter.hpp"
 #include "registry/EngineRegistry.hpp"
 #include "scene/SceneSchema.hpp"
 
-#include <nlohmann/json.hpp>
-#include <toml++/toml.h>
-
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <limits>
-#include <sstream>
+#include <map>
 #include <unistd.h>
 
 namespace granshear {
@@ -44,22 +36,6 @@ const std::vector<std::string>& runOutputs() {
 }
 
 namespace {
-
-/// Mean unwrapped x of the top boundary (its rigid displacement defines the strain).
-double topX(const State& s) {
-    double sum = 0.0;
-    long n = 0;
-    for (std::size_t i = 0; i < s.size(); ++i)
-        if (s.role[i] == Role::Top) sum += s.unwrappedX(i), ++n;
-    return n > 0 ? sum / static_cast<double>(n) : 0.0;
-}
-
-double kineticBulk(const State& s) {
-    double k = 0.0;
-    for (std::size_t i = 0; i < s.size(); ++i)
-        if (s.role[i] == Role::Bulk) k += 0.5 * s.mass[i] * (s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i]);
-    return k;
-}
 
 /// The state of one run between steps, so that it can be checkpointed and resumed. Its parts:
 /// the integrator and engine, the sampler (StressSample → timeseries.csv, running averages,
@@ -165,8 +141,8 @@ void ShearRunner::begin(PreparedPacking&& pk) {
     writeDataFile(dir_ + "/packing.data", s_, rec_.info);
     reorder();
     vv_->start(s_, kSample);
-    rec_.x0 = topX(s_);
-    rec_.k0 = kineticBulk(s_);
+    rec_.x0 = topBoundaryX(s_);
+    rec_.k0 = bulkKinetic(s_);
     rec_.u0 = vv_->result().potentialEnergy;
     sampler_->create(dir_ + "/timeseries.csv");
     if (sc_.run.dumpEvery > 0) {
@@ -197,21 +173,12 @@ void ShearRunner::writeCheckpoint() {
 }
 
 void ShearRunner::writeFinalCheckpoint() {
-    nlohmann::json record = nlohmann::json::object();
-    for (const std::string& name : runOutputs()) {
-        const std::string path = dir_ + "/" + name;
-        if (name == "checkpoint.txt" || !std::filesystem::exists(path)) continue;
-        // The streamed files' checksums ran as they were written: not read again (a dump can be
-        // gigabytes); the whole files are read once.
-        const FileDigest d = name == "timeseries.csv"
-                                 ? FileDigest{sampler_->sync(), sampler_->checksum()}
-                             : name == "dump.lammpstrj" && dump_.isOpen()
-                                 ? FileDigest{dump_.sync(), dump_.checksum()}
-                                 : digestOfFile(path);
-        record[name] = {{"bytes", d.bytes}, {"xxh3", d.xxh3}};
-    }
+    // The streamed files' checksums ran as they were written: not read again.
+    std::map<std::string, FileDigest> streamed{
+        {"timeseries.csv", {sampler_->sync(), sampler_->checksum()}}};
+    if (dump_.isOpen()) streamed["dump.lammpstrj"] = {dump_.sync(), dump_.checksum()};
     rec_.status = "complete";
-    rec_.outputs = record.dump();
+    rec_.outputs = outputsRecord(dir_, runOutputs(), streamed);
     writeCheckpoint();
 }
 
@@ -271,9 +238,9 @@ void ShearRunner::sample() {
         s_, vv_->steps(),
         {m.kinetic + m.potential, rec_.k0 + rec_.u0, vv_->energyBudget().workSupplied()});
     if (!failure_.empty()) return;
-    const double gamma = (topX(s_) - rec_.x0) / s_.box.Ly;
-    sampler_->record(m, {vv_->steps(), vv_->time(), gamma, topX(s_), vv_->topVelocity()}, s_,
-                     vv_->result());
+    const double gamma = (topBoundaryX(s_) - rec_.x0) / s_.box.Ly;
+    sampler_->record(m, {vv_->steps(), vv_->time(), gamma, topBoundaryX(s_), vv_->topVelocity()},
+                     s_, vv_->result());
     if (sc_.shear.mode == ShearSpec::Mode::Force) outcome_ = stop_.judge(vv_->time(), gamma);
 }
 
@@ -314,7 +281,7 @@ RunReport ShearRunner::loop(const RunControl& control) {
             lastProgress = now;
             const double rate = static_cast<double>(step - first) / (rec_.seconds - secondsBefore_);
             std::fprintf(stderr, "\r  step %ld/%ld  strain %.4f  %.0f steps/s  %.0f s left   ",
-                         step, nSteps_, (topX(s_) - rec_.x0) / s_.box.Ly, rate,
+                         step, nSteps_, (topBoundaryX(s_) - rec_.x0) / s_.box.Ly, rate,
                          static_cast<double>(nSteps_ - step) / rate);
         }
     }
@@ -348,77 +315,29 @@ void ShearRunner::writeOutputs(const std::string& status) {
         engine_->evaluate(s_, Request{.energy = true}, last);
     else
         last.potentialEnergy = std::numeric_limits<double>::quiet_NaN(); // null in the summary
-    const double dK = kineticBulk(s_) - rec_.k0, dU = last.potentialEnergy - rec_.u0;
-    const EnergyBudget& eb = vv_->energyBudget();
-    const double residual = eb.workSupplied() - eb.dissipated - (dK + dU);
-
-    const MeanError mSigma = sampler_->sigma(), mTop = sampler_->topWall(),
-                    mBottom = sampler_->bottomWall();
-    const nlohmann::json balance = !s_.box.periodicY && sc_.shear.mode != ShearSpec::Mode::None
-                                       ? momentumBalance(mSigma, mTop, mBottom)
-                                       : nlohmann::json();
-    verdict_ = !outcome_.empty()     ? outcome_
-               : balance.is_object() ? balance["verdict"].get<std::string>()
-               : mSigma.samples == 0 ? "no samples in the averaging window"
-                                     : "";
-    const nlohmann::json packing = nlohmann::json::parse(rec_.packingJson);
-    nlohmann::json sceneJson;
-    {
-        std::ostringstream js;
-        js << toml::json_formatter{toml::parse(sceneToToml(sc_))};
-        sceneJson = nlohmann::json::parse(js.str());
-    }
-    const long steps = vv_->steps();
-    nlohmann::json summary = nlohmann::json{
-        {"status", status},
-        {"failure", failure_},
-        {"program",
-         {{"name", "granshear"},
-          {"version", GRANSHEAR_VERSION},
-          {"git_commit", gitCommit()},
-          {"results_version", kResultsVersion}}},
-        {"scene", sceneJson},
-        {"seed", rec_.info.seed ? nlohmann::json(*rec_.info.seed) : nlohmann::json(nullptr)},
-        {"provenance", packing["provenance"]},
-        {"geometry", packing["geometry"]},
-        {"quench", packing["quench"]},
-        {"window", {{"from_strain", sc_.run.averageFrom}, {"samples", mSigma.samples}}},
-        {"means", sampler_->means()},
-        {"momentum_balance", balance},
-        {"outcome", outcome_.empty() ? nlohmann::json()
-                                     : nlohmann::json{{"verdict", outcome_},
-                                                      {"strain", stop_.lastStrain()},
-                                                      {"time", stop_.lastTime()},
-                                                      {"stop_window", sc_.shear.stopWindow},
-                                                      {"stop_strain", sc_.shear.stopStrain},
-                                                      {"flow_strain", sc_.shear.flowStrain}}},
-        {"energy_budget",
-         {{"work_by_top", eb.workByTop},
-          {"work_by_constraint", eb.workByConstraint},
-          {"dissipated", eb.dissipated},
-          {"delta_kinetic", dK},
-          {"delta_potential", dU},
-          {"residual", residual}}},
-        {"performance",
-         {{"steps", steps},
-          {"seconds", rec_.seconds},
-          {"steps_per_second", static_cast<double>(steps) / rec_.seconds},
-          {"atom_steps_per_second",
-           static_cast<double>(steps) * static_cast<double>(s_.size()) / rec_.seconds},
-          {"list_builds", engine_->rebuildCount()},
-          {"threads", threadCount()},
-          {"engine", sc_.run.engine}}}};
-
     // The streamed files are synced before the summary that vouches for them is written.
-    const bool whole = status == "complete";
-    summary["streamed"] = {
-        {"timeseries.csv", {{"bytes", sampler_->sync()}, {"complete", whole}}},
-        {"dump.lammpstrj", dump_.isOpen()
-                               ? nlohmann::json{{"bytes", dump_.sync()}, {"complete", whole}}
-                               : nlohmann::json()}};
+    const std::uint64_t seriesBytes = sampler_->sync();
+    const std::optional<std::uint64_t> dumpBytes =
+        dump_.isOpen() ? std::optional(dump_.sync()) : std::nullopt;
     writeFileAtomically(dir_ + "/profiles.csv", sampler_->profilesCsv());
     if (keep) writeDataFile(dir_ + "/final.data", s_, rec_.info);
-    writeFileAtomically(dir_ + "/summary.json", summaryText(summary));
+    verdict_ =
+        writeSummary(dir_ + "/summary.json", {.scene = sc_,
+                                              .record = rec_,
+                                              .sampler = *sampler_,
+                                              .stop = stop_,
+                                              .status = status,
+                                              .failure = failure_,
+                                              .outcome = outcome_,
+                                              .walled = !s_.box.periodicY,
+                                              .budget = vv_->energyBudget(),
+                                              .deltaKinetic = bulkKinetic(s_) - rec_.k0,
+                                              .deltaPotential = last.potentialEnergy - rec_.u0,
+                                              .steps = vv_->steps(),
+                                              .disks = s_.size(),
+                                              .listBuilds = engine_->rebuildCount(),
+                                              .seriesBytes = seriesBytes,
+                                              .dumpBytes = dumpBytes});
 }
 
 } // namespace
@@ -431,46 +350,15 @@ RunReport runScene(const Scene& sc, PreparedPacking pk, const std::string& dir,
 }
 
 RunReport resumeRun(const std::string& dir, const RunControl& control) {
-    // What the run is comes from its checkpoint (checksummed, and checked field by field);
-    // summary.json is believed only when it refuses (a run that failed).
-    std::string said;
-    if (std::filesystem::exists(dir + "/summary.json")) {
-        const nlohmann::json j = nlohmann::json::parse(
-            readTextFile(dir + "/summary.json", std::size_t{64} << 20), nullptr, false);
-        const nlohmann::json status = j.is_object() ? j.value("status", nlohmann::json()) : j;
-        if (!status.is_string())
-            throw std::invalid_argument(dir + "/summary.json: not a granshear summary (no status)");
-        said = status.get<std::string>();
-        if (said == "failed")
-            throw std::invalid_argument(dir + ": the run failed (" +
-                                        j.value("failure", std::string("see summary.json")) +
-                                        "); there is nothing to resume");
-    }
-    const std::string ck = dir + "/checkpoint.txt";
-    if (!std::filesystem::exists(ck))
-        throw std::invalid_argument(
-            dir + ": no checkpoint.txt" +
-            (said == "complete" ? ": summary.json says complete, but no checkpoint vouches for it"
-                                : ": nothing to resume from"));
-    const Checkpoint c = Checkpoint::read(ck);
-    const std::string& status = c.text("run.status");
-    const std::vector<std::int64_t>& steps = c.integerArray("vv.steps");
-    if (steps.size() != 1) c.refuse("vv.steps", "is not one step count");
-    if (status == "complete") {
-        verifyFinishedOutputs(c, dir, runOutputs());
+    const RunStanding standing = readRunStanding(dir, runOutputs());
+    if (standing.complete) {
         RunReport r;
         r.alreadyComplete = true;
-        r.steps = static_cast<long>(steps[0]);
+        r.steps = standing.steps;
         return r;
     }
-    if (said == "complete")
-        throw std::invalid_argument(dir + "/summary.json says complete, but checkpoint.txt says " +
-                                    "step " + std::to_string(steps[0]) +
-                                    " of an unfinished run: "
-                                    "summary.json was changed or is not this run's");
-    const Scene sc = loadScene(dir + "/scene.toml");
-    ShearRunner runner(sc, dir);
-    runner.resume(c);
+    ShearRunner runner(loadScene(dir + "/scene.toml"), dir);
+    runner.resume(standing.checkpoint);
     return runner.loop(control);
 }
 
