@@ -244,6 +244,16 @@ printf '[packing]\nN0 = 64\n' > calm.toml
 refused "an applied stress of 1e300 from a file" "[shear] stress = 1e300 drives the top boundary" \
   run shove.toml --from shove.data -o shoved
 check "a refused stress from a file leaves no run directory" test ! -e shoved
+# A path the run would record but could not be re-run from: scene.toml and summary.json are UTF-8.
+cp shove.data "$(printf 'bad\377name.data')"
+refused "a --from path that is not UTF-8" "--from: the path is not UTF-8 text" \
+  run calm.toml --from "$(printf 'bad\377name.data')" -o badname
+check "a path refused as not UTF-8 leaves no run directory" test ! -e badname
+refused "forces on a path that is not UTF-8" "data: the path is not UTF-8 text" \
+  forces "$(printf 'bad\377name.data')" -o badname.json
+refused "check on a path that is not UTF-8" "state: the path is not UTF-8 text" \
+  check "$(printf 'bad\377name.data')" --json badname.json
+check "no verdict is written for a path that is not UTF-8" test ! -e badname.json
 
 echo "$passes passed, $failures failed"
 test "$failures" -eq 0

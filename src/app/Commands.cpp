@@ -5,6 +5,7 @@
 #include "engine/Engine.hpp"
 #include "io/AtomicFile.hpp"
 #include "io/DataFile.hpp"
+#include "io/TextFields.hpp"
 #include "observe/Stress.hpp"
 #include "protocols/RunPlan.hpp"
 #include "protocols/TestState.hpp"
@@ -40,6 +41,7 @@ TypeRoles rolesFrom(const std::vector<std::string>& assignments) {
 }
 
 int runForcesCommand(const ForcesCommand& c) {
+    requireUtf8Path("data", c.data); // the JSON records it
     checkOutputPath(c.output, {c.data, c.scene});
     const Scene sc = sceneFrom(c.scene);
     const PackingFile file = loadDataFile(c.data, rolesFrom(c.roles));
@@ -163,6 +165,11 @@ int runCheckCommand(const CheckCommand& c) {
     // never written, not even with the error.
     try {
         const std::vector<std::string> inputs{c.state, c.scene, c.forces, c.values};
+        for (const auto& [option, path] : {std::pair{"state", c.state},
+                                           {"scene", c.scene},
+                                           {"--forces", c.forces},
+                                           {"--values", c.values}})
+            requireUtf8Path(option, path); // the JSON verdict records each
         if (!c.json.empty()) checkOutputPath(c.json, inputs);
         if (!c.junit.empty()) checkOutputPath(c.junit, inputs);
         if (!c.json.empty() && !c.junit.empty() &&

@@ -11,6 +11,7 @@
 #include "io/DataFile.hpp"
 #include "io/OutputSchema.hpp"
 #include "io/RunDirectory.hpp"
+#include "io/TextFields.hpp"
 #include "protocols/Preparation.hpp"
 #include "protocols/ShearRun.hpp"
 #include "registry/EngineRegistry.hpp"
@@ -71,6 +72,7 @@ std::optional<PackingFile> packingFile(Scene& sc, const std::string& fromFlag,
     // Absolute, as a scene's own `from` is made: the path is recorded one way everywhere.
     if (!fromFlag.empty())
         sc.packing.from = std::filesystem::absolute(fromFlag).lexically_normal().string();
+    requireUtf8Path("--from", sc.packing.from); // scene.toml and summary.json record it
     if (sc.packing.from.empty()) return std::nullopt;
     PackingFile file = loadDataFile(sc.packing.from, roles);
     if (!sc.packing.fromSha256.empty() && sc.packing.fromSha256 != file.sha256)

@@ -208,4 +208,33 @@ std::string readTextFile(const std::string& path, std::size_t maxBytes) {
     return std::move(file.buf_);
 }
 
+bool isUtf8(std::string_view text) {
+    for (std::size_t i = 0; i < text.size();) {
+        const auto b = static_cast<unsigned char>(text[i]);
+        // The sequence length a lead byte announces, and the smallest code point it may carry.
+        const std::size_t n = b < 0x80           ? 1
+                              : (b >> 5) == 0x6  ? 2
+                              : (b >> 4) == 0xE  ? 3
+                              : (b >> 3) == 0x1E ? 4
+                                                 : 0;
+        if (n == 0 || i + n > text.size()) return false;
+        std::uint32_t cp = n == 1 ? b : b & (0x7Fu >> n);
+        for (std::size_t k = 1; k < n; ++k) {
+            const auto c = static_cast<unsigned char>(text[i + k]);
+            if ((c >> 6) != 0x2) return false;
+            cp = (cp << 6) | (c & 0x3Fu);
+        }
+        constexpr std::uint32_t least[] = {0, 0, 0x80, 0x800, 0x10000};
+        if (cp < least[n] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return false;
+        i += n;
+    }
+    return true;
+}
+
+void requireUtf8Path(const std::string& option, const std::string& path) {
+    if (!isUtf8(path))
+        throw std::invalid_argument(option + ": the path is not UTF-8 text, which the files "
+                                             "recording it are: rename it");
+}
+
 } // namespace granshear

@@ -33,6 +33,13 @@ struct FieldSource {
 double parseReal(std::string_view text, const FieldSource& at, const std::string& field);
 std::int64_t parseInteger(std::string_view text, const FieldSource& at, const std::string& field);
 
+/// True when `text` is well-formed UTF-8 (no overlong forms, surrogates or code points beyond
+/// U+10FFFF): what a path must be before scene.toml and summary.json, which are UTF-8, record it.
+bool isUtf8(std::string_view text);
+/// Refuses (std::invalid_argument naming `option`) a path that is not UTF-8: the TOML and JSON
+/// files that record it are UTF-8 text, and a path they cannot hold could not be run again.
+void requireUtf8Path(const std::string& option, const std::string& path);
+
 /// Significant decimal digits written in a number's text ("0.000123" has 3, "1.5e-3" 2,
 /// "0.10000000000000001" 17): how much of a double the writer kept.
 int significantDigits(std::string_view text);

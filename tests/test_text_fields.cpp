@@ -1,0 +1,50 @@
+// io/TextFields: whole-field number parses, and the UTF-8 check a recorded path passes.
+
+#include "io/TextFields.hpp"
+
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+#include <string>
+
+namespace granshear {
+namespace {
+
+TEST(TextFields, IsUtf8AcceptsWellFormedTextOnly) {
+    EXPECT_TRUE(isUtf8(""));
+    EXPECT_TRUE(isUtf8("/tmp/packing.data"));
+    EXPECT_TRUE(isUtf8("/tmp/σ-φ 0.85/ß.data"));    // two-byte sequences
+    EXPECT_TRUE(isUtf8("/tmp/\xe2\x82\xac.data"));  // € (three bytes)
+    EXPECT_TRUE(isUtf8("\xf0\x9f\x98\x80"));        // U+1F600 (four bytes)
+    EXPECT_TRUE(isUtf8("\xf4\x8f\xbf\xbf"));        // U+10FFFF, the last code point
+    EXPECT_TRUE(isUtf8(std::string("a\nb\0c", 5))); // control bytes are text
+    EXPECT_FALSE(isUtf8("\xff\xfe.data"));          // no lead byte
+    EXPECT_FALSE(isUtf8("\x80"));                   // a lone continuation byte
+    EXPECT_FALSE(isUtf8("\xc3"));                   // cut short
+    EXPECT_FALSE(isUtf8("\xe2\x82"));               // cut short
+    EXPECT_FALSE(isUtf8("\xc3\x28"));               // continuation byte missing
+    EXPECT_FALSE(isUtf8("\xc0\xaf"));               // overlong '/'
+    EXPECT_FALSE(isUtf8("\xe0\x80\xaf"));           // overlong '/'
+    EXPECT_FALSE(isUtf8("\xed\xa0\x80"));           // a UTF-16 surrogate
+    EXPECT_FALSE(isUtf8("\xf4\x90\x80\x80"));       // beyond U+10FFFF
+    EXPECT_FALSE(isUtf8("\xf8\x88\x80\x80\x80"));   // five-byte form
+}
+
+TEST(TextFields, NumbersParseWholeOrAreRefusedNamingTheField) {
+    const std::string path = "f.data";
+    const FieldSource at{path, 7};
+    EXPECT_EQ(parseReal("1.5e-3", at, "x"), 1.5e-3);
+    EXPECT_EQ(parseInteger("-42", at, "id"), -42);
+    for (const char* bad : {"1,5", "9.35abc", "inf", "nan", ""})
+        EXPECT_THROW(parseReal(bad, at, "x"), std::invalid_argument) << bad;
+    try {
+        parseInteger("92.5", at, "id");
+        ADD_FAILURE() << "92.5 read as an integer";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("f.data:7"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("id"), std::string::npos) << e.what();
+    }
+}
+
+} // namespace
+} // namespace granshear
