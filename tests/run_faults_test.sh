@@ -138,7 +138,7 @@ check "-o under /proc is refused before the quench" within 10 \
   refused "-o /proc" "cannot be created" run big.toml -o /proc/granshear-run
 long=$(printf 'x%.0s' $(seq 300))
 check "-o too long is refused before the quench" within 10 \
-  refused "-o too long" "File name too long" run big.toml -o "$long"
+  refused "-o too long" "is 300 characters long: allowed at most 255 (NAME_MAX)" run big.toml -o "$long"
 printf '[packing]\nN0 = 100000000\n[shear]\nrate = 1e-5\n' > huge.toml
 check "N0 = 1e8 is refused at once for memory" within 10 \
   refused "memory" "need an estimated" run huge.toml -o never
@@ -254,6 +254,24 @@ refused "forces on a path that is not UTF-8" "data: the path is not UTF-8 text" 
 refused "check on a path that is not UTF-8" "state: the path is not UTF-8 text" \
   check "$(printf 'bad\377name.data')" --json badname.json
 check "no verdict is written for a path that is not UTF-8" test ! -e badname.json
+
+# --- An output path too long for its files (issue 25 §4): refused before the quench and before
+# the directory is claimed, naming the length and the limit (it failed at the first write, after
+# the quench, or left a directory without its marker).
+part=$(printf 'x%.0s' $(seq 200))
+deep=$part; while [ ${#deep} -lt 4090 ]; do deep=$deep/$part; done; deep=${deep:0:4090}
+check "the long path is 4090 characters" test ${#deep} -eq 4090
+check "a 4090-character run directory is refused at once" \
+  within 5 refused "a 4090-character run directory" "allowed at most 4095 (PATH_MAX)" \
+  run small.toml -o "$deep"
+check "the refusal names its length" grep -qF "(4090 of the directory" err
+check "a too-long run directory is not created" test ! -e "${deep%%/*}"
+check "a too-long run directory runs no quench" bash -c "! grep -q 'quench (' out"
+refused "a run directory of a 300-character name" "is 300 characters long: allowed at most 255" \
+  run small.toml -o "sub/$(printf 'y%.0s' $(seq 300))"
+check "nothing of a refused long name is created" test ! -e sub
+refused "prepare -o a 250-character name" "allowed at most 247 (NAME_MAX 255, less its temporary" \
+  prepare small.toml -o "$(printf 'z%.0s' $(seq 250))"
 
 echo "$passes passed, $failures failed"
 test "$failures" -eq 0

@@ -1,6 +1,10 @@
 #include "io/AtomicFile.hpp"
 
+#include "io/TextFields.hpp"
+
+#include <algorithm>
 #include <cerrno>
+#include <climits>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -19,6 +23,39 @@ std::string directoryOf(const std::string& path) {
     return p.has_parent_path() ? p.parent_path().string() : ".";
 }
 } // namespace
+
+std::string temporaryName(const std::string& name) {
+    std::string hidden(1, '.'); // appended: GCC 12 warns falsely (-Wrestrict) on "." + s
+    return hidden.append(name).append(".XXXXXX");
+}
+
+std::string pathTooLong(const std::string& dir, const std::vector<std::string>& names) {
+    const std::size_t extra = temporaryName("").size();
+    const auto tooLong = [](const std::string& name, std::size_t allowed, const std::string& why) {
+        return "the name " + granshear::quoted(name) + " is " + std::to_string(name.size()) +
+               " characters long: allowed at most " + std::to_string(allowed) + " (NAME_MAX" + why +
+               ")";
+    };
+    for (const auto& part : std::filesystem::path(dir))
+        if (part.string().size() > NAME_MAX) return tooLong(part.string(), NAME_MAX, "");
+    std::string longest;
+    for (const std::string& n : names) {
+        if (n.size() + extra > NAME_MAX)
+            return tooLong(n, NAME_MAX - extra,
+                           std::to_string(NAME_MAX).insert(0, 1, ' ') +
+                               ", less its temporary's .NAME.XXXXXX"); // GCC 12 -Wrestrict
+        longest = std::max(longest, temporaryName(n),
+                           [](auto& x, auto& y) { return x.size() < y.size(); });
+    }
+    constexpr std::size_t limit = PATH_MAX - 1; // PATH_MAX counts the terminating NUL
+    const std::size_t length = dir.size() + 1 + longest.size();
+    if (length <= limit) return {};
+    return "its files' paths would be up to " + std::to_string(length) + " characters (" +
+           std::to_string(dir.size()) + " of the directory, " + std::to_string(1 + longest.size()) +
+           " of /" + longest + "): allowed at most " + std::to_string(limit) +
+           " (PATH_MAX), a directory path of at most " +
+           std::to_string(limit - 1 - longest.size()) + " characters";
+}
 
 bool sameFile(const std::string& a, const std::string& b) {
     struct stat sa {
@@ -44,6 +81,9 @@ void checkOutputPath(const std::string& path, const std::vector<std::string>& in
         if (!S_ISREG(st.st_mode)) refuse("is a device or special file, not a regular file");
     }
     const std::string dir = directoryOf(path);
+    if (const std::string why = pathTooLong(dir, {std::filesystem::path(path).filename().string()});
+        !why.empty())
+        refuse(why);
     struct stat ds {};
     if (::stat(dir.c_str(), &ds) != 0 || !S_ISDIR(ds.st_mode))
         refuse("its directory " + dir + " does not exist");
@@ -74,9 +114,9 @@ void writeFileAtomically(const std::string& path, const std::string& contents) {
 
 void writeFileAtomically(const std::string& path,
                          const std::function<void(const TextSink&)>& produce) {
-    std::string hidden(1, '.'); // appended: GCC 12 warns falsely (-Wrestrict) on "." + s
-    hidden.append(std::filesystem::path(path).filename().string()).append(".XXXXXX");
-    std::string name = (std::filesystem::path(directoryOf(path)) / hidden).string();
+    std::string name = (std::filesystem::path(directoryOf(path)) /
+                        temporaryName(std::filesystem::path(path).filename().string()))
+                           .string();
     const int fd = ::mkostemp(name.data(), O_CLOEXEC); // O_CREAT | O_EXCL: never an old file
     if (fd < 0)
         throw std::runtime_error("cannot create a temporary file beside " + path + ": " +

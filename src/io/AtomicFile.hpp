@@ -18,6 +18,15 @@ namespace granshear {
 /// not writable. "-" (standard output) is accepted. Call it before any work.
 void checkOutputPath(const std::string& path, const std::vector<std::string>& inputs = {});
 
+/// The name writeFileAtomically's temporary of a file named `name` starts from, beside it
+/// (mkostemp fills in the X's): ".NAME.XXXXXX".
+std::string temporaryName(const std::string& name);
+
+/// Why files `names` in directory `dir`, or their temporaries, cannot be opened: a component
+/// longer than NAME_MAX, or a path longer than PATH_MAX allows, with the length and the limit;
+/// empty when they fit. The kernel refuses such a name only when it is opened, after the work.
+std::string pathTooLong(const std::string& dir, const std::vector<std::string>& names);
+
 /// Whether two paths name one file (same device and inode, or the same canonical path).
 bool sameFile(const std::string& a, const std::string& b);
 

@@ -1,5 +1,7 @@
 #include "io/RunDirectory.hpp"
 
+#include "io/AtomicFile.hpp"
+
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
@@ -21,8 +23,8 @@ namespace {
 bool isOwnFile(const std::string& name, const std::vector<std::string>& outputs) {
     for (const std::string& o : outputs) {
         if (name == o) return true;
-        const std::string stem = "." + o + ".";
-        if (name.size() == stem.size() + 6 && name.compare(0, stem.size(), stem) == 0) return true;
+        const std::string t = temporaryName(o), stem = t.substr(0, t.find_last_of('.') + 1);
+        if (name.size() == t.size() && name.compare(0, stem.size(), stem) == 0) return true;
     }
     return false;
 }
@@ -55,6 +57,11 @@ RunDirectory::RunDirectory(const std::string& path, Claim claim,
         throw std::invalid_argument("run directory " + path + ": " + why);
     };
     if (path.empty()) refuse("an empty path");
+    // Before anything is created: a name too long is refused by the kernel only when a file is
+    // opened in the directory, after the quench.
+    std::vector<std::string> files = outputs;
+    files.emplace_back(kMarker);
+    if (const std::string why = pathTooLong(path, files); !why.empty()) refuse(why);
     struct stat st {};
     const bool exists = ::stat(path.c_str(), &st) == 0;
     if (exists && !S_ISDIR(st.st_mode)) refuse("exists and is not a directory");
