@@ -97,12 +97,36 @@ check "test-state writes a data file" grep -q "Velocities" "$work/state.data"
 check "test-state reports what it catches" grep -q "k_geometric .*caught" "$work/state.out"
 expect_refusal "test-state --jitter out of range" "allowed (0, 0.5]" test-state --jitter 3 -o "$work/never"
 # Integers are read exactly from their text: CLI11 alone read 2^64 as the seed 2^64 − 1.
-expect_refusal "demo --seed 2^64" "18446744073709551615\], got 18446744073709551616" demo --seed 18446744073709551616
+expect_refusal "demo --seed 2^64" "2^64 - 1\], got 18446744073709551616" demo --seed 18446744073709551616
 expect_refusal "demo --seed -1" "got -1" demo --seed -1
 expect_refusal "demo --n 1e3 (not an integer)" "--n: must be an integer in .2, 100000000., got 1e3" demo --n 1e3
 expect_refusal "test-state --near-contact beyond int" "got 99999999999" test-state --near-contact 99999999999 -o "$work/never"
 expect_refusal "check --reference-max beyond long" "--reference-max" check "$work/default.toml" --reference-max 99999999999999999999
 check "nothing written for refused integers" test ! -e "$work/never"
+# Bounds are printed the short way (issue 25 §4): an end without bound is none, never DBL_MAX's
+# 309 digits (CLI11's own validators printed "0.000000 to 179769313486231570814527...").
+short_numbers() { # name: the last refusal holds no run of 20 digits and no "inf"
+  check "$1: short numbers ($(cat "$work/err"))" bash -c "! grep -qE '[0-9]{20}|\binf\b' '$work/err'"
+}
+expect_refusal "demo --dt -1" "--dt: -1 is out of range: allowed > 0" demo --dt -1
+short_numbers "demo --dt -1"
+expect_refusal "demo --phi 5" "--phi: 5 is out of range: allowed \[0.01, 2\]" demo --phi 5
+short_numbers "demo --phi 5"
+expect_refusal "check --half-step-dt 0" "--half-step-dt: 0 is out of range: allowed > 0" check "$work/default.toml" --half-step-dt 0
+short_numbers "check --half-step-dt 0"
+expect_refusal "test-state --speed 2" "--speed 2: allowed \[0, 1\]" test-state --speed 2 -o "$work/never"
+short_numbers "test-state --speed 2"
+expect_refusal "demo --seed -1 (range)" "--seed: must be an integer in \[0, 2^64 - 1\]" demo --seed -1
+short_numbers "demo --seed -1"
+for kv in "interaction epsilon -1" "interaction damping -1e308" "run average_from -5e-324" \
+  "packing seed -1" "run time -0.0" "run strain 1e308" \
+  "packing force_tolerance 5e-324" "interaction mass 5e-324" "run dt 5e-324"; do
+  set -- $kv
+  printf '[%s]\n%s = %s\n' "$1" "$2" "$3" > "$work/extreme.toml"
+  expect_refusal "[$1] $2 = $3" "\[$1\] $2 = " run "$work/extreme.toml" -o "$work/never"
+  short_numbers "[$1] $2 = $3"
+done
+check "nothing written for refused extremes" test ! -e "$work/never"
 # OMP_NUM_THREADS is validated: OpenMP alone ran 99999999999 as 1215752191 threads.
 OMP_NUM_THREADS=99999999999 expect_refusal "OMP_NUM_THREADS too large" 'OMP_NUM_THREADS = "99999999999": allowed a whole number in .1, 1024.' demo --n 16 --steps 1
 # (libgomp itself warns about text on stderr before granshear starts: not one line here)

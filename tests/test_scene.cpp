@@ -5,6 +5,7 @@
 
 #include "io/DataFile.hpp"
 #include "protocols/Preparation.hpp"
+#include "protocols/RunPlan.hpp"
 #include "quench/Minimizer.hpp"
 #include "quench/Placement.hpp"
 #include "registry/EngineRegistry.hpp"
@@ -17,6 +18,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <regex>
 #include <sstream>
 
 namespace granshear::test {
@@ -192,6 +195,62 @@ TEST(SceneSchema, EveryKeyRefusesWrongTypesAndValuesOutsideItsRange) {
                           std::to_string(k.intLo - 1) + " is out of range: allowed integers in [");
         if (!k.choices.empty())
             expectRefusal(head + "\"nope\"\n", "\"nope\" is not allowed: one of");
+    }
+}
+
+/// A message states its numbers the short way: no bound as DBL_MAX's 309 digits (or a type's
+/// largest integer's 19), and an end without bound is no bound at all, never "inf". `given`,
+/// the value quoted as it was written, is left out.
+void expectShortNumbers(std::string msg, const std::string& given = "") {
+    if (!given.empty())
+        for (auto at = msg.find(given); at != std::string::npos; at = msg.find(given))
+            msg.erase(at, given.size());
+    EXPECT_FALSE(std::regex_search(msg, std::regex("[0-9]{18}"))) << msg;
+    EXPECT_FALSE(std::regex_search(msg, std::regex("\\binf\\b|1\\.79769"))) << msg;
+}
+
+TEST(SceneSchema, RangesOpenAtOneEndStateNoBoundThere) {
+    for (const auto& k : sceneSchema()) expectShortNumbers(k.allowedText());
+    EXPECT_EQ(rangeText(0.0, std::numeric_limits<double>::infinity(), true, true), "> 0");
+    EXPECT_EQ(rangeText(0.0, std::numeric_limits<double>::infinity(), false, true), ">= 0");
+    EXPECT_EQ(rangeText(-std::numeric_limits<double>::infinity(), 1.0, true, false), "<= 1");
+    EXPECT_EQ(rangeText(0.0, 2.0, true, false), "(0, 2]");
+    expectRefusal("[interaction]\nepsilon = -1\n", "epsilon = -1 is out of range: allowed > 0");
+    expectRefusal("[run]\naverage_from = -0.5\n", "allowed >= 0");
+    expectRefusal("[shear]\nstress = inf\n", "stress = inf is out of range: allowed any finite");
+    expectRefusal("[packing]\nseed = -1\n", "allowed integers in [0, 2^63 - 1]");
+}
+
+/// Every key at the extremes of its type, alone: accepted, or refused by the scene or by the
+/// plan (before any work) with a message that names the key given and keeps its numbers short.
+TEST(SceneSchema, ExtremeValuesOfEveryKeyAreRefusedNamingTheKeyAndShortNumbers) {
+    const std::vector<std::string> reals = {
+        "1e308", "-1e308", "5e-324", "-5e-324", "-0.0", "1e-300", "2.2250738585072014e-308", "0.0"};
+    const std::vector<std::string> integers = {"9223372036854775807", "-9223372036854775808", "0",
+                                               "-1", "9007199254740993"};
+    for (const auto& k : sceneSchema()) {
+        if (k.type != SceneKey::Type::Real && k.type != SceneKey::Type::Integer) continue;
+        const std::string name = std::string("[") + k.table + "] " + k.name;
+        for (const std::string& v : k.type == SceneKey::Type::Real ? reals : integers) {
+            // Force mode for the keys only it reads; a run time unless the key is the length.
+            const bool force =
+                std::string_view(k.table) == "shear" && std::string_view(k.name) != "rate";
+            const bool length =
+                std::string_view(k.name) == "time" || std::string_view(k.name) == "strain";
+            std::string text = std::string("[") + k.table + "]\n" + k.name + " = " + v + "\n";
+            if (force) text += "mode = \"force\"\n";
+            if (!length) text += "[run]\ntime = 10\n";
+            if (std::string_view(k.table) == "run" && !length)
+                text = "[run]\ntime = 10\n" + std::string(k.name) + " = " + v + "\n";
+            try {
+                planRun(parseScene(text, "extreme.toml"), nullptr);
+            } catch (const SceneError& e) {
+                const std::string msg = e.what();
+                SCOPED_TRACE(text);
+                expectShortNumbers(msg, v);
+                EXPECT_NE(msg.find(name), std::string::npos) << msg;
+            }
+        }
     }
 }
 

@@ -16,12 +16,14 @@
 #include "protocols/ShearRun.hpp"
 #include "registry/EngineRegistry.hpp"
 #include "scene/Scene.hpp"
+#include "scene/SceneSchema.hpp"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <cerrno>
 #include <charconv>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -114,7 +116,7 @@ PreparedPacking packingFor(const Scene& sc, std::optional<PackingFile>&& file) {
 /// type's limit (a seed of 2^64 ran seed 2^64 − 1), so the text itself is held to [lo, hi].
 template <class T>
 CLI::Validator integerIn(T lo, T hi) {
-    const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+    const std::string range = "[" + integerText(lo) + ", " + integerText(hi) + "]";
     return CLI::Validator(
         [lo, hi, range](std::string& text) -> std::string {
             T v{};
@@ -124,6 +126,26 @@ CLI::Validator integerIn(T lo, T hi) {
             return "must be an integer in " + range + ", got " + text;
         },
         "INT in " + range);
+}
+
+constexpr double kNoBound = std::numeric_limits<double>::infinity();
+
+/// A real option held to a range stated the short way: CLI11's own validators print their
+/// bounds with std::to_string, DBL_MAX as 309 digits.
+CLI::Validator realIn(double lo, double hi, bool loOpen, bool hiOpen) {
+    const std::string range = rangeText(lo, hi, loOpen, hiOpen);
+    return CLI::Validator(
+        [=](std::string& text) -> std::string {
+            double v = 0.0;
+            const char* begin = text.data() + (text.rfind('+', 0) == 0 ? 1 : 0);
+            const char* end = text.data() + text.size();
+            const auto [at, ec] = std::from_chars(begin, end, v);
+            const bool inside = (loOpen ? v > lo : v >= lo) && (hiOpen ? v < hi : v <= hi);
+            if (ec != std::errc() || at != end) return text + " is not a number: allowed " + range;
+            if (std::isfinite(v) && inside) return {};
+            return text + " is out of range: allowed " + range;
+        },
+        "NUMBER " + range);
 }
 
 /// The command the arguments name, run; its exit status. `judging` tells whether it was check.
@@ -143,12 +165,13 @@ int runCommand(int argc, char** argv, bool& judging) {
     auto* demoCmd = app.add_subcommand(
         "demo", "Quench a periodic packing, run it on both engines, compare and time them");
     demoCmd->add_option("--n", demo.n, "number of disks")->check(integerIn(2L, 100000000L));
-    demoCmd->add_option("--phi", demo.phi, "packing fraction")->check(CLI::Range(0.01, 2.0));
+    demoCmd->add_option("--phi", demo.phi, "packing fraction")
+        ->check(realIn(0.01, 2.0, false, false));
     const auto seeds = integerIn<std::uint64_t>(0, std::numeric_limits<std::uint64_t>::max());
     demoCmd->add_option("--seed", demo.seed, "random seed")->check(seeds);
     demoCmd->add_option("--steps", demo.steps, "steps per engine")
         ->check(integerIn(1L, 1000000000L));
-    demoCmd->add_option("--dt", demo.dt, "time step")->check(CLI::PositiveNumber);
+    demoCmd->add_option("--dt", demo.dt, "time step")->check(realIn(0.0, kNoBound, true, true));
 
     bool printDefault = false;
     std::string scenePath;
@@ -240,7 +263,7 @@ int runCommand(int argc, char** argv, bool& judging) {
         ->add_option("--half-step-dt", check.halfStepDt,
                      "rebuild the half-step velocities v - (dt/2m) f the damping saw "
                      "(velocity-Verlet dumps)")
-        ->check(CLI::PositiveNumber);
+        ->check(realIn(0.0, kNoBound, true, true));
     checkCmd->add_option("--tol", check.tolerances,
                          "CLASS=FACTOR: tolerance factor of a class (force, energy, virial, "
                          "bulk_virial, wall_force; default 1e-10 of its scale)");

@@ -14,6 +14,7 @@
 #include <limits>
 #include <numbers>
 #include <sstream>
+#include <string_view>
 #include <utility>
 
 namespace granshear {
@@ -110,13 +111,15 @@ double checkTimeStep(const Scene& sc, double dMin, double mMin, bool warn) {
         // The key to blame: the damping where its rate γ sets the bound, else the stiffest
         // contact's frequency ω (ε over the smallest diameter and mass).
         const auto [logGamma, logOmega] = logRates(sc.interaction, dMin, mMin);
+        // The scene's own mass is named as its key (mass = 5e-324 is the cause, not the damping).
+        const std::string mass = mMin == sc.mass ? "[interaction] mass = " + num(mMin)
+                                                 : "the lightest disk's mass " + num(mMin);
         const std::string cause =
             logGamma > logOmega
-                ? "the damping: [interaction] damping = " + num(sc.interaction.damping) +
-                      " on the lightest disk's mass " + num(mMin) + " (rate 6 b/m)"
+                ? "the damping: [interaction] damping = " + num(sc.interaction.damping) + " on " +
+                      mass + " (rate 6 b/m)"
                 : "the stiffest contact: [interaction] epsilon = " + num(sc.interaction.epsilon) +
-                      " between the smallest disks (diameter " + num(dMin) + ", mass " + num(mMin) +
-                      ")";
+                      " between the smallest disks (diameter " + num(dMin) + ", " + mass + ")";
         const std::string msg = bound > 0.0 ? "[run] dt = " + num(sc.run.dt) +
                                                   " exceeds the stability bound set by " + cause +
                                                   ": allowed (0, " + num(bound) + "]"
@@ -167,10 +170,31 @@ long stepCount(const Scene& sc, double Ly) {
                              ? std::ceil(run.time / run.dt)
                              : std::ceil(run.strain * Ly / (sc.shear.rate * Ly * run.dt));
     if (!(total >= 1.0 && total <= 1e15)) {
-        const std::string what =
-            run.time > 0.0 ? "[run] time = " + num(run.time) : "[run] strain = " + num(run.strain);
-        refuse(sc, what + " at dt = " + num(run.dt) + " gives " + approx(total) +
-                       " steps: allowed 1 to 1e15 steps");
+        // Every key of the count is named, with what each would need alone: a dt of 5e-324 is
+        // as much the cause as the time it divides.
+        const bool byTime = run.time > 0.0;
+        const double length = byTime ? run.time : run.strain;
+        const double perStep = byTime ? run.dt : sc.shear.rate * run.dt; // length per step
+        std::string what = (byTime ? "[run] time = " : "[run] strain = ") + num(length) +
+                           (byTime ? "" : " at [shear] rate = " + num(sc.shear.rate)) +
+                           " with [run] dt = " + num(run.dt) + " gives " +
+                           (std::isfinite(total) ? approx(total) : std::string("over 1e308")) +
+                           " steps: allowed 1 to 1e15 steps";
+        if (total > 1e15) {
+            std::string alone;
+            auto either = [&](const char* table, const char* key, const char* op, double bound) {
+                for (const SceneKey& k : sceneSchema()) // only a bound the key's range allows
+                    if (k.table == std::string_view(table) && k.name == std::string_view(key) &&
+                        bound > k.lo && bound < k.hi)
+                        alone += (alone.empty() ? " (" : ", or ") + std::string(key) + " " + op +
+                                 " " + approx(bound);
+            };
+            either("run", byTime ? "time" : "strain", "<=", 1e15 * perStep);
+            if (!byTime) either("shear", "rate", ">=", length / (1e15 * run.dt));
+            either("run", "dt", ">=", length / (1e15 * (byTime ? 1.0 : sc.shear.rate)));
+            what += alone.empty() ? "" : alone + ")";
+        }
+        refuse(sc, what);
     }
     return static_cast<long>(total);
 }
@@ -222,7 +246,9 @@ RunPlan planRun(const Scene& sc, const State* from) {
             if (phiMin > kLargestPhi)
                 refuse(sc, "[packing] boundary_thickness = " + num(g.h) +
                                " is too thin for disks of size_ratio = " + num(sc.sizeRatio) +
-                               ": a boundary layer would need phi >= " + approx(phiMin) +
+                               ": a boundary layer would need " +
+                               (std::isfinite(phiMin) ? "phi >= " + approx(phiMin)
+                                                      : std::string("an infinite phi")) +
                                " to span the box, beyond phi's range (0, " + num(kLargestPhi) +
                                "]: allowed boundary_thickness >= " +
                                approx(abar / (dMean * sc.packing.phi)) +
@@ -297,13 +323,19 @@ RunPlan planRun(const Scene& sc, const State* from) {
     // goal is 0 or denormal, never met, and the minimiser ran 1e6 iterations to "diverged".
     const double smallest = std::numeric_limits<double>::min();
     if (!from && sc.packing.minimizer != "none" &&
-        !(sc.packing.forceTolerance * sc.interaction.epsilon >= smallest))
-        refuse(sc, "[interaction] epsilon = " + num(sc.interaction.epsilon) +
+        !(sc.packing.forceTolerance * sc.interaction.epsilon >= smallest)) {
+        // The key given is blamed: a force_tolerance of 5e-324 is not epsilon's doing.
+        const double eps = sc.interaction.epsilon, tol = sc.packing.forceTolerance;
+        const bool byTolerance = tol != PackingSpec{}.forceTolerance;
+        const std::string key = byTolerance ? "force_tolerance" : "epsilon",
+                          other = byTolerance ? "epsilon" : "force_tolerance";
+        refuse(sc, (byTolerance ? "[packing] " : "[interaction] ") + key + " = " +
+                       num(byTolerance ? tol : eps) +
                        " makes the quench's force goal (force_tolerance x epsilon = " +
-                       num(sc.packing.forceTolerance * sc.interaction.epsilon) +
-                       ") smaller than the smallest normal double: allowed epsilon >= " +
-                       approx(smallest / sc.packing.forceTolerance) +
-                       " with force_tolerance = " + num(sc.packing.forceTolerance));
+                       num(tol * eps) + ") smaller than the smallest normal double: allowed " +
+                       key + " >= " + approx(smallest / (byTolerance ? eps : tol)) + " with " +
+                       other + " = " + num(byTolerance ? eps : tol));
+    }
     if (!from && sc.packing.minimizer != "none") p.quench = 7.3e-6 * std::pow(n, 1.6);
     const auto steps = static_cast<double>(p.steps);
     p.stepping = cells ? steps * n / 2.5e7 * std::max(1.0, neighbours / 7.0) : steps * n * n / 2e8;

@@ -4,6 +4,7 @@
 #include "core/MinimumImage.hpp"
 #include "core/Random.hpp"
 #include "registry/EngineRegistry.hpp"
+#include "scene/SceneSchema.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -26,10 +27,10 @@ std::vector<WrongModel> forceLawModels(const Scene& scene) {
 
 TestState discriminatingState(const Scene& scene, const TestStateOptions& o) {
     if (!(o.jitter > 0.0 && o.jitter <= 0.5))
-        throw std::invalid_argument("--jitter " + std::to_string(o.jitter) +
+        throw std::invalid_argument("--jitter " + shortestReal(o.jitter) +
                                     ": allowed (0, 0.5] small diameters");
     if (!(o.speed >= 0.0 && o.speed <= 1.0))
-        throw std::invalid_argument("--speed " + std::to_string(o.speed) +
+        throw std::invalid_argument("--speed " + shortestReal(o.speed) +
                                     ": allowed [0, 1] (r.m.s. velocity, sigma/tau)");
     if (o.nearContact < 0 || o.nearContact > 1000)
         throw std::invalid_argument("--near-contact " + std::to_string(o.nearContact) +

@@ -28,13 +28,21 @@ std::string shortestReal(double v) {
     return mant + "e" + (negative ? "-" : "") + exp;
 }
 
+std::string rangeText(double lo, double hi, bool loOpen, bool hiOpen) {
+    const bool below = std::isinf(lo), above = std::isinf(hi);
+    if (below && above) return "any finite number";
+    if (above) return (loOpen ? "> " : ">= ") + shortestReal(lo);
+    if (below) return (hiOpen ? "< " : "<= ") + shortestReal(hi);
+    return std::string(loOpen ? "(" : "[") + shortestReal(lo) + ", " + shortestReal(hi) +
+           (hiOpen ? ")" : "]");
+}
+
 std::string SceneKey::allowedText() const {
     switch (type) {
     case Type::Real:
-        return std::string(loOpen ? "(" : "[") + shortestReal(lo) + ", " + shortestReal(hi) +
-               (hiOpen ? ")" : "]");
+        return rangeText(lo, hi, loOpen, hiOpen);
     case Type::Integer:
-        return "integers in [" + std::to_string(intLo) + ", " + std::to_string(intHi) + "]";
+        return "integers in [" + integerText(intLo) + ", " + integerText(intHi) + "]";
     case Type::Boolean:
         return "true or false";
     case Type::String: {

@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <string>
 #include <variant>
 #include <vector>
@@ -49,7 +50,7 @@ struct SceneKey {
     const char* unsetText = ""; ///< what an unset key means, e.g. "none: prepare a packing"
 
     /// The allowed values as the refusals, `scene --schema` and src/scene/README.md state them:
-    /// "(0, 2]", "[0, inf)", "integers in [2, 100000000]", "\"cg\", \"fire\"", "true or false".
+    /// "(0, 2]", ">= 0", "integers in [2, 100000000]", "\"cg\", \"fire\"", "true or false".
     std::string allowedText() const;
 };
 
@@ -66,5 +67,18 @@ std::string firstResultDifference(const Scene& run, const Scene& now);
 
 /// A number as the shortest text that reads back to the same double ("0.85", "1e-12").
 std::string shortestReal(double v);
+
+/// A range of reals as messages state it: "(0, 2]"; an infinite end is no bound at all, "> 0",
+/// "<= 1", "any finite number" (never "1.797e308" or its 309 digits).
+std::string rangeText(double lo, double hi, bool loOpen, bool hiOpen);
+
+/// An integer bound as messages state it: a type's largest value reads "2^63 - 1", not its
+/// 19 or 20 digits.
+template <class T>
+std::string integerText(T v) {
+    if (v == std::numeric_limits<T>::max())
+        return "2^" + std::to_string(std::numeric_limits<T>::digits) + " - 1";
+    return std::to_string(v);
+}
 
 } // namespace granshear
