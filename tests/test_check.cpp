@@ -122,6 +122,44 @@ TEST(Check, AgreesWithItsOwnVelocityVerletDumpAfterTheHalfStepRebuild) {
     EXPECT_NE(v.junit().find("failures=\"0\""), std::string::npos);
 }
 
+TEST(Check, ADiskWiderThanTheBoxIsRefusedNamingTheFileLineAtomAndRadius) {
+    // A radius of 1e6 failed as "engine 'cells': box.Lx = ... is too small", naming no file,
+    // line or atom.
+    const DumpedRun run = shearedRun();
+    std::ifstream in(run.dump);
+    std::string text, line;
+    long lineNo = 0, hugeLine = 0;
+    std::string id;
+    while (std::getline(in, line)) {
+        ++lineNo;
+        if (!hugeLine && lineNo > 9) { // the first frame's first atom: id type x y radius ...
+            std::istringstream f(line);
+            std::string type, x, y, radius, rest;
+            f >> id >> type >> x >> y >> radius;
+            std::getline(f, rest);
+            line = id + " " + type + " " + x + " " + y + " 1e6" + rest;
+            hugeLine = lineNo;
+        }
+        text += line + "\n";
+    }
+    std::ofstream(run.dump) << text;
+    CheckInputSpec spec;
+    spec.state = run.dump;
+    try {
+        loadCheckInputs(spec);
+        ADD_FAILURE() << "a radius of 1e6 was accepted";
+    } catch (const std::invalid_argument& e) {
+        const std::string msg = e.what();
+        EXPECT_NE(msg.find(run.dump + ":" + std::to_string(hugeLine) + ":"), std::string::npos)
+            << msg;
+        EXPECT_NE(msg.find("atom id " + id +
+                           ": radius 1e6: its diameter 2e6 is wider than the "
+                           "box allows: at most L_x/2 = "),
+                  std::string::npos)
+            << msg;
+    }
+}
+
 TEST(Check, FullStepVelocitiesAreNotWhatTheDampingSaw) {
     const DumpedRun run = shearedRun();
     CheckInputSpec spec;

@@ -21,6 +21,7 @@
 #include <limits>
 #include <regex>
 #include <sstream>
+#include <unistd.h>
 
 namespace granshear::test {
 namespace {
@@ -327,6 +328,43 @@ TEST(DataFile, RefusesMalformedFilesWithFileAndLine) {
         EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
     }
     EXPECT_THROW(readDataFile("/nonexistent.data"), std::invalid_argument);
+}
+
+TEST(DataFile, RefusesADiskWiderThanTheBoxNamingTheLineAndAtom) {
+    // `forces` on such a file said only "engine 'cells': box.Lx = ... is too small".
+    const auto path = (std::filesystem::temp_directory_path() /
+                       ("granshear_wide_" + std::to_string(::getpid()) + ".data"))
+                          .string();
+    State s = randomState(10, 0.5, false, 1.0, 1);
+    s.diameter[3] = 2e6;
+    writeDataFile(path, s, PackingInfo{10, 0.0, 0.5, 1});
+    try {
+        readDataFile(path);
+        ADD_FAILURE() << "accepted a disk of diameter 2e6";
+    } catch (const std::invalid_argument& e) {
+        const std::string msg = e.what();
+        EXPECT_NE(msg.find(path + ":"), std::string::npos) << msg;
+        EXPECT_NE(msg.find("atom id " + std::to_string(s.id[3]) +
+                           ": its diameter 2e6 is wider than the box allows: at most L_"),
+                  std::string::npos)
+            << msg;
+    }
+    std::filesystem::remove(path);
+}
+
+TEST(DataFile, ABoxTooSmallForTheEngineNamesTheWidestDisk) {
+    // Within half the box but not within its skin: the engine's refusal names the disk.
+    State s = randomState(10, 0.5, false, 1.0, 1);
+    s.diameter[3] = 0.49 * std::min(s.box.Lx, s.box.Ly);
+    try {
+        makeEngine("cells")->prepare(s, Interaction{});
+        ADD_FAILURE() << "accepted a disk of diameter " << s.diameter[3];
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("the widest disk is atom id " +
+                                             std::to_string(s.id[3]) + ", diameter "),
+                  std::string::npos)
+            << e.what();
+    }
 }
 
 TEST(Preparation, SplitsTheQuenchBoxIntoWallsAndBulk) {

@@ -49,7 +49,11 @@ int runForcesCommand(const ForcesCommand& c) {
     EngineOptions eo;
     eo.skin = sc.run.skin;
     auto engine = makeEngine(c.engine, eo);
-    engine->prepare(s, sc.interaction);
+    try {
+        engine->prepare(s, sc.interaction);
+    } catch (const std::invalid_argument& e) { // the file is the cause: named with it
+        throw std::invalid_argument(c.data + ": " + e.what());
+    }
     Result r;
     engine->evaluate(s, Request::all(), r);
     // MODEL.md §4's Σ: the virial part always; the kinetic part, about the stress bins' mean

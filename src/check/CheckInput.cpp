@@ -3,6 +3,7 @@
 #include "io/DataFile.hpp"
 #include "io/LammpsDump.hpp"
 #include "io/TextFields.hpp"
+#include "scene/SceneSchema.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -176,6 +177,8 @@ CheckFrame frameFromDump(const DumpFrame& d, const CheckInputSpec& spec) {
             fail(atom + ": z must be 0 (granshear is 2D)", line);
         const double diameter = (r.second == "radius" ? 2.0 : 1.0) * at(r, k);
         if (!(diameter > 0.0)) fail(atom + ": the diameter must be > 0", line);
+        if (const std::string why = tooWideForBox(diameter, s.box); !why.empty())
+            fail(atom + ": " + r.second + " " + shortestReal(at(r, k)) + ": " + why, line);
         if (m.first >= 0) {
             if (!(at(m, k) > 0.0)) fail(atom + ": the mass must be > 0", line);
             f.givenMass.push_back(at(m, k));

@@ -1,5 +1,6 @@
 #include "engine/Engine.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -47,10 +48,20 @@ void validateForEngine(const State& s, const Interaction& in, double minPeriod,
     const auto checkLength = [&](const char* field, double L, bool periodic) {
         if (!(std::isfinite(L) && L > 0.0))
             fail(engine, std::string("box.") + field + " = " + num(L) + " must be finite and > 0");
-        if (periodic && L < minPeriod)
+        if (periodic && L < minPeriod) {
+            // The disk that sets the bound, by its id: a file's one huge disk is the cause.
+            const auto widest = std::max_element(s.diameter.begin(), s.diameter.end());
+            const std::string disk =
+                widest == s.diameter.end()
+                    ? ""
+                    : "; the widest disk is atom id " +
+                          std::to_string(
+                              s.id[static_cast<std::size_t>(widest - s.diameter.begin())]) +
+                          ", diameter " + num(*widest);
             fail(engine, std::string("box.") + field + " = " + num(L) +
                              " is too small: periodic lengths must be >= " + num(minPeriod) +
-                             " (2 x (largest sigma_ij + skin)) for a unique minimum image");
+                             " (2 x (largest sigma_ij + skin)) for a unique minimum image" + disk);
+        }
     };
     checkLength("Lx", s.box.Lx, true);
     checkLength("Ly", s.box.Ly, s.box.periodicY);

@@ -4,6 +4,7 @@
 #include "io/AtomicFile.hpp"
 #include "io/Sha256.hpp"
 #include "io/TextFields.hpp"
+#include "scene/SceneSchema.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -136,6 +137,19 @@ BoxBounds boxFromBounds(double xlo, double xhi, double ylo, double yhi, bool wal
         while (b.box.Ly + b.h < yhi) b.box.Ly = std::nextafter(b.box.Ly, yhi);
     }
     return b;
+}
+
+std::string tooWideForBox(double diameter, const Box& box) {
+    const bool byX = !box.periodicY || box.Lx <= box.Ly;
+    const double L = byX ? box.Lx : box.Ly;
+    if (diameter <= 0.5 * L) return {};
+    char bound[32];
+    std::snprintf(bound, sizeof bound, "%.6g", 0.5 * L);
+    const std::string side = byX ? "L_x" : "L_y";
+    return "its diameter " + shortestReal(diameter) + " is wider than the box allows: at most " +
+           side + "/2 = " + bound + " (" + side + " = " + shortestReal(L) +
+           "; periodic lengths must be >= 2 x (largest sigma_ij + skin) for a unique minimum "
+           "image)";
 }
 
 std::pair<double, double> writtenYBounds(const Box& box, double h) {
@@ -501,6 +515,8 @@ PackingFile readPacking(TextFile& file, const TypeRoles& roles) {
         s.vx[j] = a.vx;
         s.vy[j] = a.vy;
         at.line = a.line;
+        if (const std::string why = tooWideForBox(a.diameter, box); !why.empty())
+            at.fail("atom id " + std::to_string(a.id) + ": " + why);
         if (!bb.withinImages(s.x[j], s.y[j]))
             at.fail("atom id " + std::to_string(a.id) + " lies more than 2^20 box lengths away");
         if (walled && a.iy != 0) at.fail("iy must be 0 in a walled file (y is not periodic)");

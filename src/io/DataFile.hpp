@@ -68,6 +68,11 @@ struct BoxBounds {
 BoxBounds boxFromBounds(double xlo, double xhi, double ylo, double yhi, bool walled,
                         const std::string& where);
 
+/// Why a disk of `diameter` cannot be in `box`, or empty: the minimum image needs every
+/// periodic length >= 2 (largest sigma_ij + skin) (engine/Engine.hpp), so no engine takes a
+/// diameter over half of one, whatever the skin.
+std::string tooWideForBox(double diameter, const Box& box);
+
 /// The y bounds granshear writes for a box, data files and dumps alike (boxFromBounds reads
 /// them back): [−h, L_y + h) walled, [0, L_y) periodic.
 std::pair<double, double> writtenYBounds(const Box& box, double h);
