@@ -188,6 +188,44 @@ TEST(RunPlan, RefusalsNameTheKeyTheValueAndTheBound) {
     EXPECT_EQ(refusalOf(dilute), ""); // a periodic gas needs no boundary layers
 }
 
+TEST(RunPlan, ARefusalNamesTheKeyThatCausedItAndNoInfiniteNumber) {
+    // The default rate was blamed for the box N0 = 1e8 makes: N0 is named with it.
+    Scene many = small(100000000);
+    expectRefused(many, "[shear] rate = 0.001 moves the top boundary");
+    expectRefused(many, "from [packing] N0 = 100000000, phi = 0.85");
+    // A periodic box past the largest double: "L_y = inf" and "bin_width >= ... = inf".
+    Scene gas = small(1024);
+    gas.packing.walls = false;
+    gas.shear.mode = ShearSpec::Mode::None;
+    gas.run.time = 1.0;
+    gas.packing.phi = 5e-324;
+    const std::string msg = refusalOf(gas);
+    EXPECT_NE(msg.find("[packing] phi = 5e-324 with N0 = 1024 makes a box L_y = over 1e308"),
+              std::string::npos)
+        << msg;
+    EXPECT_EQ(msg.find("inf"), std::string::npos) << msg;
+    EXPECT_EQ(msg.find("bin_width >="), std::string::npos) << msg; // beyond its range (0, 1e6]
+    // A force goal below the smallest double is blamed on the force_tolerance given.
+    Scene fussy = small(64);
+    fussy.packing.forceTolerance = 5e-324;
+    expectRefused(fussy, "[packing] force_tolerance = 5e-324 makes the quench's force goal");
+    expectRefused(fussy, "allowed force_tolerance >= 2.225e-308 with epsilon = 1");
+    // Steps past the doubles name dt, the key given, and what each key would need alone.
+    Scene fine = small(64);
+    fine.run.strain = 0.0;
+    fine.run.time = 10.0;
+    fine.run.dt = 5e-324;
+    expectRefused(fine, "[run] time = 10 with [run] dt = 5e-324 gives over 1e308 steps: allowed "
+                        "1 to 1e15 steps (time <= 4.941e-309, or dt >= 1e-14)");
+    // Beyond a key's own range no bound is offered for it (rate <= 10, dt <= 10).
+    Scene longRun = small(64);
+    longRun.run.strain = 1e308;
+    const std::string far = refusalOf(longRun);
+    EXPECT_NE(far.find("(strain <= "), std::string::npos) << far;
+    EXPECT_EQ(far.find("rate >="), std::string::npos) << far;
+    EXPECT_EQ(far.find("dt >="), std::string::npos) << far;
+}
+
 TEST(RunPlan, PredictsTheDisksAndStepsTheRunTakes) {
     const Scene sc = small(64);
     const RunPlan plan = planRun(sc, nullptr);

@@ -58,7 +58,9 @@ std::string num(double v) {
     return shortestReal(v);
 }
 
+/// Four digits; a count or length beyond the doubles is said so, never "inf".
 std::string approx(double v) {
+    if (std::isinf(v)) return v > 0 ? "over 1e308" : "below -1e308";
     char b[32];
     std::snprintf(b, sizeof b, "%.4g", v);
     return b;
@@ -84,6 +86,15 @@ std::string secondsText(double s) {
     else
         std::snprintf(t, sizeof t, "%.1f days", s / 86400.0);
     return t;
+}
+
+/// Whether `v` lies strictly inside the range of the scene key [table] name: a bound offered
+/// in a refusal must be one the key can take.
+bool insideRange(const char* table, const char* name, double v) {
+    for (const SceneKey& k : sceneSchema())
+        if (k.table == std::string_view(table) && k.name == std::string_view(name))
+            return v > k.lo && v < k.hi;
+    return false;
 }
 
 /// A number from a file of the form "KEY value" or a lone value; -1 when absent.
@@ -177,17 +188,14 @@ long stepCount(const Scene& sc, double Ly) {
         const double perStep = byTime ? run.dt : sc.shear.rate * run.dt; // length per step
         std::string what = (byTime ? "[run] time = " : "[run] strain = ") + num(length) +
                            (byTime ? "" : " at [shear] rate = " + num(sc.shear.rate)) +
-                           " with [run] dt = " + num(run.dt) + " gives " +
-                           (std::isfinite(total) ? approx(total) : std::string("over 1e308")) +
+                           " with [run] dt = " + num(run.dt) + " gives " + approx(total) +
                            " steps: allowed 1 to 1e15 steps";
         if (total > 1e15) {
             std::string alone;
             auto either = [&](const char* table, const char* key, const char* op, double bound) {
-                for (const SceneKey& k : sceneSchema()) // only a bound the key's range allows
-                    if (k.table == std::string_view(table) && k.name == std::string_view(key) &&
-                        bound > k.lo && bound < k.hi)
-                        alone += (alone.empty() ? " (" : ", or ") + std::string(key) + " " + op +
-                                 " " + approx(bound);
+                if (insideRange(table, key, bound))
+                    alone += (alone.empty() ? " (" : ", or ") + std::string(key) + " " + op + " " +
+                             approx(bound);
             };
             either("run", byTime ? "time" : "strain", "<=", 1e15 * perStep);
             if (!byTime) either("shear", "rate", ">=", length / (1e15 * run.dt));
@@ -261,14 +269,16 @@ RunPlan planRun(const Scene& sc, const State* from) {
         }
     }
     if (sc.run.binWidth < StressBins::minWidth(p.Ly)) {
-        const std::string widen =
-            "bin_width >= L_y/1e6 = " + approx(StressBins::minWidth(p.Ly)) + " here";
+        // Wider bins are offered only where bin_width's range allows them.
+        const double minWidth = StressBins::minWidth(p.Ly);
+        const std::string widen = "bin_width >= L_y/1e6 = " + approx(minWidth) + " here";
+        const bool widens = insideRange("run", "bin_width", minWidth);
         // A bin width of its default blames the box (phi = 1e-300 made L_y 1e151): a prepared
         // box is the scene's doing, L² = N0 ā/φ.
         if (sc.run.binWidth != RunSpec{}.binWidth || from)
             refuse(sc, "[run] bin_width = " + num(sc.run.binWidth) +
                            " makes more than 1e6 stress bins over L_y = " + approx(p.Ly) +
-                           ": allowed " + widen);
+                           (widens ? ": allowed " + widen : ": no bin_width allowed spans it"));
         const double side = StressBins::kMaxBins * sc.run.binWidth;
         refuse(sc, "[packing] phi = " + num(sc.packing.phi) + " with N0 = " +
                        std::to_string(sc.packing.N0) + " makes a box L_y = " + approx(p.Ly) +
@@ -276,7 +286,7 @@ RunPlan planRun(const Scene& sc, const State* from) {
                        ": allowed phi >= " +
                        approx(static_cast<double>(sc.packing.N0) * meanDiskArea(sc.sizeRatio) /
                               (side * side)) +
-                       " here (or " + widen + ")");
+                       " here" + (widens ? " (or " + widen + ")" : ""));
     }
     p.dtBound = checkTimeStep(sc, dMin, mMin, false); // warned about by the run itself
     p.unstableDt = sc.run.dt > p.dtBound;
@@ -284,9 +294,15 @@ RunPlan planRun(const Scene& sc, const State* from) {
         !(sc.shear.rate * p.Ly * sc.run.dt <= 0.5 * dMin)) {
         // A wall that moves half a disk per step drives through the disks it meets in a step or
         // two, faster than any contact can push them aside.
+        // The box is named with its cause: N0 = 1e8 makes the default rate too fast.
+        const std::string box = from ? "the packing file's L_y = " + approx(p.Ly)
+                                     : "L_y = " + approx(p.Ly) +
+                                           " from [packing] N0 = " + std::to_string(sc.packing.N0) +
+                                           ", phi = " + num(sc.packing.phi);
         refuse(sc, "[shear] rate = " + num(sc.shear.rate) + " moves the top boundary " +
-                       num(sc.shear.rate * p.Ly * sc.run.dt / dMin) +
-                       " smallest diameters per step (rate L_y dt): allowed rate <= " +
+                       approx(sc.shear.rate * p.Ly * sc.run.dt / dMin) +
+                       " smallest diameters per step (rate L_y dt, " + box +
+                       ", [run] dt = " + num(sc.run.dt) + "): allowed rate <= " +
                        num(0.5 * dMin / (p.Ly * sc.run.dt)) + " here (half of one per step)");
     }
     if (walled && sc.shear.mode == ShearSpec::Mode::Force) {
