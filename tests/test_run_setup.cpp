@@ -226,6 +226,21 @@ TEST(RunPlan, ARefusalNamesTheKeyThatCausedItAndNoInfiniteNumber) {
     EXPECT_EQ(far.find("dt >="), std::string::npos) << far;
 }
 
+TEST(RunPlan, APackingFileTooSmallForTheEngineNamesTheWidestDisk) {
+    const Scene sc = small(64);
+    PreparedPacking p = preparePacking(sc);
+    p.state.diameter[5] = 0.49 * p.state.box.Lx; // within half the box, not within the skin
+    try {
+        planRun(sc, &p.state);
+        ADD_FAILURE() << "accepted a disk of diameter " << p.state.diameter[5];
+    } catch (const SceneError& e) {
+        EXPECT_NE(std::string(e.what()).find("the widest disk is atom id " +
+                                             std::to_string(p.state.id[5]) + ", diameter "),
+                  std::string::npos)
+            << e.what();
+    }
+}
+
 TEST(RunPlan, PredictsTheDisksAndStepsTheRunTakes) {
     const Scene sc = small(64);
     const RunPlan plan = planRun(sc, nullptr);

@@ -224,11 +224,18 @@ RunPlan planRun(const Scene& sc, const State* from) {
         mMin = *std::min_element(from->mass.begin(), from->mass.end());
         checkShearable(sc, *from);
         const double need = engine->minimumPeriod(dMax);
-        if (p.Lx < need || (!walled && p.Ly < need))
+        if (p.Lx < need || (!walled && p.Ly < need)) {
+            // The disk that sets the bound, by its id: the file's one wide disk is the cause.
+            const auto widest = static_cast<std::size_t>(
+                std::max_element(from->diameter.begin(), from->diameter.end()) -
+                from->diameter.begin());
             refuse(sc, "the packing file's box (" + num(p.Lx) + " x " + num(p.Ly) +
                            ") is too small for engine \"" + sc.run.engine +
                            "\": periodic lengths " + "must be >= " + num(need) +
-                           " (2 (largest sigma + skin))");
+                           " (2 (largest sigma + [run] skin = " + num(sc.run.skin) +
+                           ")); the widest disk is atom id " + std::to_string(from->id[widest]) +
+                           ", diameter " + num(dMax));
+        }
     } else {
         const PackingGeometry g = packingGeometry(sc);
         p.disks = g.disks;
