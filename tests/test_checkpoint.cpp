@@ -142,7 +142,7 @@ TEST(Checkpoint, ACorrectChecksumOverBadFieldsIsStillRefusedNamingTheField) {
         {"numbers x0", "numbers x[0] 1\n0\n", "entry name 'x[0]'"},
         {"numbers x0", "floats x0 1\n0\n", "unknown entry kind 'floats'"},
         // The values: what the run loads must describe its disks.
-        {"integers vv.steps", "integers vv.steps 1\n-5\n", "vv.steps: value 1 is -5, not >= 0"},
+        {"integers vv.steps", "integers vv.steps 1\n-5\n", "vv.steps: value 1 is -5, allowed >= 0"},
         {"integers vv.steps", "integers vv.steps 1\n9223372036854775807\n", "vv.steps: 92233"},
         {"numbers state.mass", "numbers state.mass 2\n1\n1\n", "state.mass: 2 values where 24"},
         {"integers state.id", "integers state.id 0\n", "state.id: 0 values where 24"},
@@ -151,7 +151,7 @@ TEST(Checkpoint, ACorrectChecksumOverBadFieldsIsStillRefusedNamingTheField) {
         {"numbers x0", "", "x0: missing (as numbers)"},
         {"numbers x0", "integers x0 1\n0\n", "x0: missing (as numbers)"},
         {"integers timeseries.bytes", "integers timeseries.bytes 1\n-1\n",
-         "timeseries.bytes: value 1 is -1, not >= 0"},
+         "timeseries.bytes: value 1 is -1, allowed >= 0"},
         {"integers timeseries.bytes", "integers timeseries.bytes 1\n99999999\n",
          "timeseries.bytes: 99999999 is beyond the"},
         {"integers dump.bytes", "integers dump.bytes 1\n99999999\n", "dump.bytes: 99999999 is"},
@@ -183,7 +183,7 @@ TEST(Checkpoint, ACorrectChecksumOverBadFieldsIsStillRefusedNamingTheField) {
         EXPECT_NE(oneValue("numbers state.diameter", d).find("state.diameter: disk 1 is"),
                   std::string::npos)
             << d;
-    EXPECT_NE(oneValue("numbers state.mass", "0").find("state.mass: disk 1 is 0, not > 0"),
+    EXPECT_NE(oneValue("numbers state.mass", "0").find("state.mass: disk 1 is 0, allowed > 0"),
               std::string::npos);
     EXPECT_NE(oneValue("numbers state.role", "3").find("state.role: holds 3"), std::string::npos);
     EXPECT_NE(oneValue("numbers state.x", "1e300").find("state.x: disk 1 lies beyond"),

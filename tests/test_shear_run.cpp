@@ -244,9 +244,9 @@ TEST(ShearRun, AResumedCheckpointMustDescribeItsRunEvenWithAFreshChecksum) {
     };
     refusedAfter([](Checkpoint& c) { c.integers["state.id"][1] = c.integers["state.id"][0]; },
                  "twice");
-    refusedAfter([](Checkpoint& c) { c.integers["state.id"][0] = 0; }, "is 0, not >= 1");
+    refusedAfter([](Checkpoint& c) { c.integers["state.id"][0] = 0; }, "is 0, allowed >= 1");
     refusedAfter([](Checkpoint& c) { c.integers["state.imageX"][3] = (1 << 20) + 1; },
-                 "state.imageX: disk 4 is 1048577, not within [-1048576, 1048576]");
+                 "state.imageX: disk 4 is 1048577, allowed [-1048576, 1048576]");
     refusedAfter([](Checkpoint& c) { c.numbers["box"][0] = 20.0; }, "the packing's");
     refusedAfter([](Checkpoint& c) { c.integers["info.seed"] = {999}; }, "info.seed");
     refusedAfter([](Checkpoint& c) { c.integers["timeseries.bytes"] = {100}; },

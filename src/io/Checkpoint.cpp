@@ -138,21 +138,6 @@ void CheckpointLoader::field(const std::string& n, std::int64_t& v, FieldRule r)
     check(n, a, r);
 }
 
-namespace {
-
-/// "> 0", ">= 1", "within [-1048576, 1048576]": what rule `r` allows (its numbers exact).
-std::string allowed(const FieldRule& r) {
-    const bool low = std::isfinite(r.min), high = std::isfinite(r.max);
-    if (low && high)
-        return std::string("within ") + (r.above ? "(" : "[") + shortest(r.min) + ", " +
-               shortest(r.max) + "]";
-    if (low) return (r.above ? "> " : ">= ") + shortest(r.min);
-    if (high) return "<= " + shortest(r.max);
-    return "finite";
-}
-
-} // namespace
-
 template <class T>
 void CheckpointLoader::check(const std::string& n, const std::vector<T>& v, FieldRule r) {
     if (r.perDisk) {
@@ -168,8 +153,8 @@ void CheckpointLoader::check(const std::string& n, const std::vector<T>& v, Fiel
         const double x = static_cast<double>(v[i]);
         if (x < r.min || x > r.max || (r.above && x == r.min))
             c.refuse(n, (r.perDisk ? "disk " : "value ") + std::to_string(i + 1) + " is " +
-                            (std::is_integral_v<T> ? std::to_string(v[i]) : shortest(x)) +
-                            ", not " + allowed(r));
+                            (std::is_integral_v<T> ? std::to_string(v[i]) : shortestReal(x)) +
+                            ", allowed " + rangeText(r.min, r.max, r.above, false));
     }
 }
 

@@ -4,7 +4,6 @@
 #include "io/AtomicFile.hpp"
 #include "io/Sha256.hpp"
 #include "io/TextFields.hpp"
-#include "scene/SceneSchema.hpp"
 
 #include <algorithm>
 #include <cmath>

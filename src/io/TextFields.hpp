@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -32,6 +33,24 @@ struct FieldSource {
 /// `1,5`, `9.35abc`, `92.5` as an integer are refused, as are inf and nan for reals.
 double parseReal(std::string_view text, const FieldSource& at, const std::string& field);
 std::int64_t parseInteger(std::string_view text, const FieldSource& at, const std::string& field);
+
+/// Numbers and bounds in messages and files people read (the scene's, the readers', the
+/// checkpoint's refusals).
+/// A number as the shortest text that reads back to the same double ("0.85", "1e-12").
+std::string shortestReal(double v);
+
+/// A range of reals as messages state it: "(0, 2]"; an infinite end is no bound at all, "> 0",
+/// "<= 1", "any finite number" (never "1.797e308" or its 309 digits).
+std::string rangeText(double lo, double hi, bool loOpen, bool hiOpen);
+
+/// An integer bound as messages state it: a type's largest value reads "2^63 - 1", not its
+/// 19 or 20 digits.
+template <class T>
+std::string integerText(T v) {
+    if (v == std::numeric_limits<T>::max())
+        return "2^" + std::to_string(std::numeric_limits<T>::digits) + " - 1";
+    return std::to_string(v);
+}
 
 /// True when `text` is well-formed UTF-8 (no overlong forms, surrogates or code points beyond
 /// U+10FFFF): what a path must be before scene.toml and summary.json, which are UTF-8, record it.

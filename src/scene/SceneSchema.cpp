@@ -12,31 +12,6 @@
 
 namespace granshear {
 
-std::string shortestReal(double v) {
-    if (std::isnan(v)) return "nan";
-    if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-    char buf[64];
-    const auto r = std::to_chars(buf, buf + sizeof buf, v);
-    std::string t(buf, r.ptr);
-    // "1e+06" -> "1e6", "4e-04" -> "4e-4": the same double, as people write it (valid TOML).
-    const auto e = t.find('e');
-    if (e == std::string::npos) return t;
-    std::string mant = t.substr(0, e), exp = t.substr(e + 1);
-    const bool negative = exp[0] == '-';
-    if (exp[0] == '+' || exp[0] == '-') exp.erase(0, 1);
-    exp.erase(0, std::min(exp.find_first_not_of('0'), exp.size() - 1));
-    return mant + "e" + (negative ? "-" : "") + exp;
-}
-
-std::string rangeText(double lo, double hi, bool loOpen, bool hiOpen) {
-    const bool below = std::isinf(lo), above = std::isinf(hi);
-    if (below && above) return "any finite number";
-    if (above) return (loOpen ? "> " : ">= ") + shortestReal(lo);
-    if (below) return (hiOpen ? "< " : "<= ") + shortestReal(hi);
-    return std::string(loOpen ? "(" : "[") + shortestReal(lo) + ", " + shortestReal(hi) +
-           (hiOpen ? ")" : "]");
-}
-
 std::string SceneKey::allowedText() const {
     switch (type) {
     case Type::Real:

@@ -8,6 +8,7 @@
 /// study's scene writer are all produced from this one table: a new key is one entry in
 /// sceneSchema().
 
+#include "io/TextFields.hpp"
 #include "scene/Scene.hpp"
 
 #include <cstdint>
@@ -64,21 +65,5 @@ const std::vector<std::string>& sceneTables();
 /// value differs between `run` and `now`, as "[run] dt was 0.05 when the run began, is 0.04
 /// now"; empty when none.
 std::string firstResultDifference(const Scene& run, const Scene& now);
-
-/// A number as the shortest text that reads back to the same double ("0.85", "1e-12").
-std::string shortestReal(double v);
-
-/// A range of reals as messages state it: "(0, 2]"; an infinite end is no bound at all, "> 0",
-/// "<= 1", "any finite number" (never "1.797e308" or its 309 digits).
-std::string rangeText(double lo, double hi, bool loOpen, bool hiOpen);
-
-/// An integer bound as messages state it: a type's largest value reads "2^63 - 1", not its
-/// 19 or 20 digits.
-template <class T>
-std::string integerText(T v) {
-    if (v == std::numeric_limits<T>::max())
-        return "2^" + std::to_string(std::numeric_limits<T>::digits) + " - 1";
-    return std::to_string(v);
-}
 
 } // namespace granshear
