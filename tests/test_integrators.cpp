@@ -11,8 +11,10 @@
 #include "quench/Placement.hpp"
 #include "registry/EngineRegistry.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 namespace granshear::test {
 namespace {
@@ -60,10 +62,9 @@ State smoothSystem(Engine& e) {
     return packed;
 }
 
-/// A dilute gas whose disks collide often: contacts open and close.
-State collidingSystem() {
-    State s = randomState(8, 0.5, false, 1.0, 43, 0.3);
-    return s;
+/// A dilute gas of 8 disks that collide often: contacts open and close.
+State collidingSystem(std::uint64_t seed = 43) {
+    return randomState(8, 0.5, false, 1.0, seed, 0.3);
 }
 
 State reference(Engine& e, State s, double T, const Interaction& in, double rtol = 1e-12) {
@@ -74,13 +75,36 @@ State reference(Engine& e, State s, double T, const Interaction& in, double rtol
     return s;
 }
 
-State integrate(Engine& e, const std::string& name, State s, double dt, double T,
+/// An integrator's steps: the end state and the contacts that began and ended between steps.
+struct Steps {
+    State end;
+    long onsets = 0, releases = 0;
+};
+
+Steps integrate(Engine& e, const std::string& name, State s, double dt, double T,
                 const Interaction& in) {
     e.prepare(s, in);
     auto integ = makeIntegrator(name, e, dt);
-    integ->start(s);
-    for (long k = 0; k < std::lround(T / dt); ++k) integ->step(s);
-    return s;
+    Request contacts;
+    contacts.contactList = true;
+    integ->start(s, contacts);
+    auto before = integ->result().contactList;
+    // Pairs of `a` (sorted) that `b` (sorted) lacks.
+    const auto missing = [](const auto& a, const auto& b) {
+        return std::count_if(a.begin(), a.end(), [&](const auto& pair) {
+            return !std::binary_search(b.begin(), b.end(), pair);
+        });
+    };
+    Steps run;
+    for (long k = 0; k < std::lround(T / dt); ++k) {
+        integ->step(s, contacts);
+        const auto& after = integ->result().contactList;
+        run.onsets += missing(after, before);
+        run.releases += missing(before, after);
+        before = after;
+    }
+    run.end = std::move(s);
+    return run;
 }
 
 TEST(Cvode, IsConvergedFarBelowTheIntegratorErrors) {
@@ -91,7 +115,7 @@ TEST(Cvode, IsConvergedFarBelowTheIntegratorErrors) {
         const State loose = reference(*e, s0, 10.0, in, 1e-10);
         const double refError = maxDisplacement(tight, loose);
         const double vvError =
-            maxDisplacement(tight, integrate(*e, "velocity-verlet", s0, 0.01, 10.0, in));
+            maxDisplacement(tight, integrate(*e, "velocity-verlet", s0, 0.01, 10.0, in).end);
         std::printf("CVODE rtol 1e-10 vs 1e-12: %.2e; velocity Verlet dt 0.01: %.2e\n", refError,
                     vvError);
         EXPECT_LT(refError, 1e-7);
@@ -127,7 +151,7 @@ TEST(Integrators, GlobalErrorHasTheExpectedOrderForSmoothMotion) {
         double errors[3];
         const double dts[3] = {c.dt, c.dt / 2, c.dt / 4};
         for (int k = 0; k < 3; ++k)
-            errors[k] = maxDisplacement(ref, integrate(*e, c.integrator, s0, dts[k], T, in));
+            errors[k] = maxDisplacement(ref, integrate(*e, c.integrator, s0, dts[k], T, in).end);
         const double order = std::log2(errors[1] / errors[2]);
         std::printf("%-16s b = %.4f: errors %.2e %.2e %.2e, order %.2f (then %.2f)\n",
                     c.integrator.c_str(), c.damping, errors[0], errors[1], errors[2],
@@ -137,24 +161,66 @@ TEST(Integrators, GlobalErrorHasTheExpectedOrderForSmoothMotion) {
     }
 }
 
-TEST(Integrators, OrderThatSurvivesContactEventsIsReported) {
-    auto e = makeEngine("reference");
-    const State s0 = collidingSystem();
-    const Interaction in{1.0, 0.0375};
+/// Least-squares slope of log(error) against log(dt).
+double fittedOrder(const std::vector<double>& dts, const std::vector<double>& logErrors) {
+    const double n = static_cast<double>(dts.size());
+    double mx = 0, my = 0;
+    for (std::size_t k = 0; k < dts.size(); ++k) mx += std::log(dts[k]) / n, my += logErrors[k] / n;
+    double sxy = 0, sxx = 0;
+    for (std::size_t k = 0; k < dts.size(); ++k) {
+        const double dx = std::log(dts[k]) - mx;
+        sxy += dx * (logErrors[k] - my);
+        sxx += dx * dx;
+    }
+    return sxy / sxx;
+}
+
+TEST(Integrators, GlobalErrorIsSecondOrderWithContactEvents) {
+    // The expected order and its band were fixed from this argument before any slope was
+    // measured. A fixed step straddles each contact onset and release at a phase within the
+    // step that the method cannot see. Without damping the force is continuous at contact but
+    // its derivative jumps (V'' does): the straddling step errs by O(dt²) in velocity whatever
+    // the method's smooth order, and a number of events independent of dt carries that to a
+    // global O(dt²). Velocity Verlet stays second order; RK4 and Gear 5 fall to second. The
+    // per-event error depends on the straddling phase, which changes with dt, so one system's
+    // slope scatters (1.1 to 2.5 over eight): the slope is that of the mean log error over
+    // eight systems (the mean of their slopes), band 2 ± 0.35. With damping the force itself
+    // jumps, O(dt) per event of either sign: one system's slope ranged 0.6 to 1.4, and the
+    // damped case is not asserted here.
+    const Interaction in{1.0, 0.0};
     const double T = 10.0;
-    State ref = s0;
-    e->prepare(ref, in);
-    const CvodeReport rep = integrateWithCvode(*e, ref, T);
-    ASSERT_GT(rep.contactEvents, 4);
+    const std::vector<double> dts = {0.04, 0.02, 0.01, 0.005};
+    auto e = makeEngine("reference");
     for (const std::string& name : integratorNames()) {
-        double errors[3];
-        const double dts[3] = {0.02, 0.01, 0.005};
-        for (int k = 0; k < 3; ++k)
-            errors[k] = maxDisplacement(ref, integrate(*e, name, s0, dts[k], T, in));
-        std::printf("%-16s with %ld contact events: errors %.2e %.2e %.2e, orders %.2f %.2f\n",
-                    name.c_str(), rep.contactEvents, errors[0], errors[1], errors[2],
-                    std::log2(errors[0] / errors[1]), std::log2(errors[1] / errors[2]));
-        EXPECT_LT(errors[2], errors[0]) << name;
+        std::vector<double> meanLogError(dts.size(), 0.0);
+        long onsets = 0, releases = 0;
+        for (std::uint64_t seed = 51; seed < 59; ++seed) {
+            const State s0 = collidingSystem(seed);
+            State ref = s0;
+            e->prepare(ref, in);
+            const long events = integrateWithCvode(*e, ref, T).contactEvents;
+            for (std::size_t k = 0; k < dts.size(); ++k) {
+                const Steps run = integrate(*e, name, s0, dts[k], T, in);
+                meanLogError[k] += std::log(maxDisplacement(ref, run.end)) / 8.0;
+                // Contacts begin and end in the interval (so the run is not contact-free),
+                // and the finest runs meet CVODE's events (at larger dt a grazing contact may
+                // come or go).
+                EXPECT_GT(run.onsets, 0) << name << " seed " << seed << " dt " << dts[k];
+                EXPECT_GT(run.releases, 0) << name << " seed " << seed << " dt " << dts[k];
+                if (k + 1 == dts.size()) {
+                    EXPECT_EQ(run.onsets + run.releases, events) << name << " seed " << seed;
+                    onsets += run.onsets, releases += run.releases;
+                }
+            }
+        }
+        const double p = fittedOrder(dts, meanLogError);
+        std::printf("%-16s %ld onsets, %ld releases: geometric mean errors %.2e %.2e %.2e %.2e, "
+                    "order %.2f\n",
+                    name.c_str(), onsets, releases, std::exp(meanLogError[0]),
+                    std::exp(meanLogError[1]), std::exp(meanLogError[2]), std::exp(meanLogError[3]),
+                    p);
+        EXPECT_GE(p, 2.0 - 0.35) << name;
+        EXPECT_LE(p, 2.0 + 0.35) << name;
     }
 }
 
