@@ -27,7 +27,7 @@ void checkThreadEnvironment();
 
 /// The largest OpenMP team a loop of forRanges or forBlocks ran with since the last
 /// resetLargestTeam() (0: none entered OpenMP) — what the loops got, not what was asked for
-/// (tests/test_determinism.cpp). Noted once per parallel loop, by the thread given item 0.
+/// (tests/test_engine_determinism.cpp). Noted once per parallel loop, by the thread given item 0.
 int largestTeam();
 void resetLargestTeam();
 namespace detail {

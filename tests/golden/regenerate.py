@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Regenerates granshear's golden reference data (tests/golden/): named states as granshear data
-files, and per state a JSON of reference answers that tests/test_golden.cpp checks both engines
-against without LAMMPS. What each answer is and where it comes from (LAMMPS, set up by
+files, and per state a JSON of reference answers that tests/test_engine_golden.cpp checks both
+engines against without LAMMPS. What each answer is and where it comes from (LAMMPS, set up by
 granshear.lammps.inputs, or the analytic law) is granshear.lammps.golden's; each quantity in the
 JSON names its own source.
 

@@ -363,7 +363,7 @@ TEST(GoldenFiles, EveryFileIsReadByATest) {
         } else {
             ADD_FAILURE() << file << " in " << kDir
                           << " is read by no test: no state (\"state\" and \"forces\") and not "
-                             "in kRunFiles of tests/test_golden.cpp";
+                             "in kRunFiles of tests/test_engine_golden.cpp";
         }
     }
     for (const auto& [file, test] : kRunFiles)
