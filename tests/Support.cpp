@@ -1,12 +1,16 @@
 #include "Support.hpp"
 
 #include "core/Random.hpp"
+#include "protocols/Preparation.hpp"
 #include "quench/Minimizer.hpp"
 #include "quench/Placement.hpp"
+#include "scene/Scene.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
+#include <numeric>
 #include <sstream>
 
 namespace granshear::test {
@@ -87,6 +91,47 @@ double maxForceDifference(const Result& a, const Result& b) {
     for (std::size_t i = 0; i < a.fx.size(); ++i)
         d = std::max({d, std::abs(a.fx[i] - b.fx[i]), std::abs(a.fy[i] - b.fy[i])});
     return d;
+}
+
+void expectRefusal(const std::string& text, const std::string& mustMention) {
+    try {
+        parseScene(text, "bad.toml");
+        ADD_FAILURE() << "accepted: " << text;
+    } catch (const SceneError& e) {
+        const std::string msg = e.what();
+        EXPECT_NE(msg.find("bad.toml"), std::string::npos) << msg;
+        EXPECT_NE(msg.find(mustMention), std::string::npos) << msg;
+    }
+}
+
+const PreparedPacking& smallPacking() {
+    static const PreparedPacking p =
+        preparePacking(parseScene("[packing]\nN0 = 150\nseed = 9\n", "t"));
+    return p;
+}
+
+Permutation shuffled(std::size_t n, std::uint64_t seed) {
+    Permutation p(n);
+    std::iota(p.begin(), p.end(), std::uint32_t{0});
+    Random rng(seed);
+    for (std::size_t k = n; k > 1; --k)
+        std::swap(p[k - 1], p[static_cast<std::size_t>(rng.uniform() * static_cast<double>(k))]);
+    return p;
+}
+
+double uniform(double lo, double hi) {
+    return lo + (hi - lo) * *rc::gen::inRange(0, 1 << 30) / double(1 << 30);
+}
+
+double nearestOfTheImages(double dx, double dy, const Box& b) {
+    double best = std::numeric_limits<double>::infinity();
+    for (int kx = -1; kx <= 1; ++kx)
+        for (int ky = -1; ky <= 1; ++ky) {
+            if (!b.periodicY && ky != 0) continue;
+            const double ex = dx + kx * b.Lx, ey = dy + ky * b.Ly;
+            best = std::min(best, std::sqrt(ex * ex + ey * ey));
+        }
+    return best;
 }
 
 } // namespace granshear::test

@@ -13,6 +13,10 @@
 #include <memory>
 #include <string>
 
+namespace granshear {
+struct PreparedPacking;
+}
+
 namespace granshear::test {
 
 /// Engine kinds for typed tests: each engine test body is written once and runs on both.
@@ -66,6 +70,23 @@ rc::Gen<State> genState();
 
 /// A periodic packing of n disks quenched by CG to the default tolerance with engine e.
 State quenchedPacking(std::size_t n, double phi, std::uint64_t seed, Engine& e);
+
+/// Expects the scene `text` (read as bad.toml) refused with a message naming the file and
+/// `mustMention`.
+void expectRefusal(const std::string& text, const std::string& mustMention);
+
+/// A small walled packing (the default scene at N0 = 150, seed 9), prepared once.
+const PreparedPacking& smallPacking();
+
+/// A permutation of 0 … n−1, shuffled from the seed.
+Permutation shuffled(std::size_t n, std::uint64_t seed);
+
+/// A uniform double in [lo, hi) from rapidcheck (it generates integers in a range).
+double uniform(double lo, double hi);
+
+/// Distance of r_i − r_j to its nearest image by brute force: every one of the 9 images (3
+/// with walls, x only), positions in the primary box.
+double nearestOfTheImages(double dx, double dy, const Box& b);
 
 /// Evaluate everything for a state on a freshly prepared engine.
 Result evaluateAll(Engine& e, const State& s, const Interaction& in = {});

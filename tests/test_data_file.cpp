@@ -3,7 +3,6 @@
 /// self-contradicting file refused with its file, line and field.
 
 #include "Support.hpp"
-#include "core/Reach.hpp"
 #include "io/DataFile.hpp"
 #include "io/Sha256.hpp"
 
@@ -337,17 +336,74 @@ TEST(DataFile, AFileOfManyPiecesReadsAsItsBytesInMemory) {
                   "atom id 17 appears twice in Atoms (line " + std::to_string(10 + 40000 - 39000));
 }
 
-TEST(Reach, OneRuleForBothCoordinatesBothBoxesAndImageCounts) {
-    // core/Reach.hpp: |x| < 2^20 L_x and |y| < 2^20 L_y whether y is periodic or walled; NaN is
-    // out of reach; image counts within ±2^20.
-    for (const bool periodicY : {true, false}) {
-        const Box box{2.0, 3.0, periodicY};
-        EXPECT_TRUE(withinReach(-2.0 * kReachPeriods + 1.0, 3.0 * kReachPeriods - 1.0, box));
-        EXPECT_FALSE(withinReach(2.0 * kReachPeriods, 0.0, box));
-        EXPECT_FALSE(withinReach(0.0, -3.0 * kReachPeriods, box));
-        EXPECT_FALSE(withinReach(std::nan(""), 0.0, box));
-        EXPECT_FALSE(withinReach(0.0, std::nan(""), box));
+TEST(DataFile, RoundTripsBitForBit) {
+    State s = test::randomState(60, 0.9, true, 1.0, 3, 0.1, 0.02);
+    s.imageX[5] = -3;
+    for (double& m : s.mass) m = 1.7;
+    const auto path = std::filesystem::temp_directory_path() / "granshear_roundtrip.data";
+    writeDataFile(path.string(), s, PackingInfo{50, 2.0, 0.85, 42});
+    PackingInfo info;
+    const State t = readDataFile(path.string(), &info);
+    EXPECT_EQ(t.x, s.x);
+    EXPECT_EQ(t.y, s.y);
+    EXPECT_EQ(t.vx, s.vx);
+    EXPECT_EQ(t.vy, s.vy);
+    EXPECT_EQ(t.diameter, s.diameter);
+    EXPECT_EQ(t.role, s.role);
+    EXPECT_EQ(t.imageX, s.imageX);
+    for (std::size_t i = 0; i < s.size(); ++i) EXPECT_NEAR(t.mass[i], 1.7, 1e-15);
+    EXPECT_EQ(t.box.Lx, s.box.Lx);
+    EXPECT_EQ(t.box.Ly, s.box.Ly); // not yhi − h, which can differ by an ulp
+    EXPECT_FALSE(t.box.periodicY);
+    EXPECT_EQ(info.N0, 50);
+    EXPECT_EQ(info.seed, 42u);
+    for (const auto& e : std::filesystem::directory_iterator(path.parent_path()))
+        EXPECT_NE(e.path().filename().string().rfind(".granshear_roundtrip.data.", 0), 0u)
+            << "temporary left: " << e.path();
+}
+
+TEST(DataFile, RefusesMalformedFilesWithFileAndLine) {
+    const auto path = (std::filesystem::temp_directory_path() / "granshear_bad.data").string();
+    writeDataFile(path, test::randomState(10, 0.5, false, 1.0, 1), PackingInfo{10, 0.0, 0.5, 1});
+    std::string text;
+    {
+        std::ifstream in(path);
+        std::stringstream b;
+        b << in.rdbuf();
+        text = b.str();
     }
-    EXPECT_TRUE(imageWithinReach(kReachPeriods) && imageWithinReach(-kReachPeriods));
-    EXPECT_FALSE(imageWithinReach(kReachPeriods + 1.0) || imageWithinReach(std::nan("")));
+    const std::string broken = text.substr(0, text.find("Velocities") - 40); // cut mid-Atoms
+    {
+        std::ofstream out(path);
+        out << broken;
+    }
+    try {
+        readDataFile(path);
+        ADD_FAILURE() << "accepted a truncated file";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(readDataFile("/nonexistent.data"), std::invalid_argument);
+}
+
+TEST(DataFile, RefusesADiskWiderThanTheBoxNamingTheLineAndAtom) {
+    // `forces` on such a file said only "engine 'cells': box.Lx = ... is too small".
+    const auto path = (std::filesystem::temp_directory_path() /
+                       ("granshear_wide_" + std::to_string(::getpid()) + ".data"))
+                          .string();
+    State s = test::randomState(10, 0.5, false, 1.0, 1);
+    s.diameter[3] = 2e6;
+    writeDataFile(path, s, PackingInfo{10, 0.0, 0.5, 1});
+    try {
+        readDataFile(path);
+        ADD_FAILURE() << "accepted a disk of diameter 2e6";
+    } catch (const std::invalid_argument& e) {
+        const std::string msg = e.what();
+        EXPECT_NE(msg.find(path + ":"), std::string::npos) << msg;
+        EXPECT_NE(msg.find("atom id " + std::to_string(s.id[3]) +
+                           ": its diameter 2e6 is wider than the box allows: at most L_"),
+                  std::string::npos)
+            << msg;
+    }
+    std::filesystem::remove(path);
 }

@@ -1,12 +1,15 @@
 // Invariants of the force field on rapidcheck-generated states (N 2…300, φ 0.05…1.3, periodic
-// and walled boxes, random velocities), each checked on every engine; and the cell-list engine
-// checked against the reference on the same states.
+// and walled boxes, random velocities), each checked on every engine; the cell-list engine
+// checked against the reference on the same states and along a trajectory; each engine's
+// smallest box.
 
 #include "Support.hpp"
 
 #include "core/MinimumImage.hpp"
 #include "core/Random.hpp"
 #include "core/State.hpp"
+#include "integrate/VelocityVerlet.hpp"
+#include "quench/Placement.hpp"
 #include "registry/EngineRegistry.hpp"
 
 #include <algorithm>
@@ -433,37 +436,6 @@ TEST(CellsAgainstReference, AgreesAfterDisksMoveAndCrossTheEdges) {
     EXPECT_LT(cells->rebuildCount(), 40);
 }
 
-/// A uniform double in [lo, hi) from rapidcheck (it generates integers in a range).
-double uniform(double lo, double hi) {
-    return lo + (hi - lo) * *rc::gen::inRange(0, 1 << 30) / double(1 << 30);
-}
-
-/// Distance of r_i − r_j to its nearest image by brute force: every one of the 9 images (3
-/// with walls, x only), positions in the primary box.
-double nearestOfTheImages(double dx, double dy, const Box& b) {
-    double best = std::numeric_limits<double>::infinity();
-    for (int kx = -1; kx <= 1; ++kx)
-        for (int ky = -1; ky <= 1; ++ky) {
-            if (!b.periodicY && ky != 0) continue;
-            const double ex = dx + kx * b.Lx, ey = dy + ky * b.Ly;
-            best = std::min(best, std::sqrt(ex * ex + ey * ey));
-        }
-    return best;
-}
-
-TEST(Separation, IsTheNearestOfTheNineImages) {
-    EXPECT_TRUE(rc::check([] {
-        const Box b{uniform(3.4, 40.0), uniform(3.4, 40.0), *rc::gen::arbitrary<bool>()};
-        const double xi = uniform(0.0, b.Lx), xj = uniform(0.0, b.Lx);
-        const double yi = uniform(0.0, b.Ly), yj = uniform(0.0, b.Ly);
-        const Separation sep(b);
-        const double dx = sep.dx(xi - xj), dy = sep.dy(yi - yj);
-        RC_ASSERT(std::abs(dx) <= 0.5 * b.Lx);
-        if (b.periodicY) RC_ASSERT(std::abs(dy) <= 0.5 * b.Ly);
-        RC_ASSERT(std::sqrt(dx * dx + dy * dy) == nearestOfTheImages(xi - xj, yi - yj, b));
-    }));
-}
-
 TYPED_TEST(EngineProperties, TwoDisksInteractThroughTheNearestOfTheNineImages) {
     // Each engine's own minimum image (the reference writes its own) against the brute force:
     // the pair's energy is ε/2 (1 − r/σ)² at the nearest image's r, and zero beyond contact.
@@ -479,6 +451,58 @@ TYPED_TEST(EngineProperties, TwoDisksInteractThroughTheNearestOfTheNineImages) {
         RC_ASSERT(std::abs(res.potentialEnergy - expected) <= 1e-14 + 1e-12 * expected);
         RC_ASSERT(res.contactPairs == (r < sigma ? 1 : 0));
     }));
+}
+
+TEST(CellsEngine, RefusesBoxesShorterThanTwiceCutoffPlusSkin) {
+    // 2 × (1.4 + 0.3) = 3.4: the cell engine needs it, the reference only 2 × 1.4 = 2.8.
+    State s;
+    s.box = Box{3.3, 10.0, true};
+    s.addDisk(1.0, 1.0, 1.4);
+    s.addDisk(2.0, 1.0, 1.4);
+    EXPECT_THROW(makeEngine("cells")->prepare(s, {}), std::invalid_argument);
+    EXPECT_NO_THROW(makeEngine("reference")->prepare(s, {}));
+    s.box.Lx = 3.4;
+    EXPECT_NO_THROW(makeEngine("cells")->prepare(s, {}));
+    EXPECT_THROW(makeEngine("no-such-engine"), std::invalid_argument);
+}
+
+TEST(TrajectoryAgreement, EnginesFollowTheSameTrajectoryFor1000Steps) {
+    auto cells = makeEngine("cells");
+    auto reference = makeEngine("reference");
+    State a = quenchedPacking(256, 0.85, 31, *cells);
+    randomVelocities(a, 1e-3, 32);
+    State b = a;
+    cells->prepare(a, Interaction{});
+    reference->prepare(b, Interaction{});
+    VelocityVerlet va(*cells, 0.05), vb(*reference, 0.05);
+    va.start(a);
+    vb.start(b);
+    double worst = 0.0;
+    for (int k = 0; k < 1000; ++k) {
+        va.step(a);
+        vb.step(b);
+        for (std::size_t i = 0; i < a.size(); ++i)
+            worst = std::max({worst, std::abs(a.unwrappedX(i) - b.unwrappedX(i)),
+                              std::abs(a.unwrappedY(i) - b.unwrappedY(i)),
+                              std::abs(a.vx[i] - b.vx[i]), std::abs(a.vy[i] - b.vy[i])});
+    }
+    std::printf("max position/velocity difference over 1000 steps: %.3e\n", worst);
+    EXPECT_LT(worst, 1e-10);
+}
+
+TEST(CellsEngine, ABoxTooSmallForItNamesTheWidestDisk) {
+    // Within half the box but not within its skin: the engine's refusal names the disk.
+    State s = randomState(10, 0.5, false, 1.0, 1);
+    s.diameter[3] = 0.49 * std::min(s.box.Lx, s.box.Ly);
+    try {
+        makeEngine("cells")->prepare(s, Interaction{});
+        ADD_FAILURE() << "accepted a disk of diameter " << s.diameter[3];
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("the widest disk is atom id " +
+                                             std::to_string(s.id[3]) + ", diameter "),
+                  std::string::npos)
+            << e.what();
+    }
 }
 
 } // namespace

@@ -1,6 +1,6 @@
-// Preparation of packings (MODEL.md §2): seeded random placement and the two minimisers, on every
-// engine. A jammed packing is a local energy minimum; CG and FIRE must both find it again after
-// a small kick, and the same seed must give the same packing bit for bit.
+// The minimisers (quench/Minimizer, MODEL.md §2) on every engine: CG, L-BFGS and FIRE reach the
+// tolerance without raising the energy, find a jammed minimum again after a small kick, never
+// read a divergence as converged, and the same seed gives the same packing bit for bit.
 
 #include "Support.hpp"
 
@@ -10,48 +10,8 @@
 #include "quench/Minimizer.hpp"
 #include "quench/Placement.hpp"
 
-#include <cmath>
-#include <tuple>
-
 namespace granshear::test {
 namespace {
-
-TEST(Random, UniformConversionIsOursAndReproducible) {
-    // The first outputs of seed 1 are fixed forever: packings must not depend on the library.
-    Random a(1), b(1);
-    for (int k = 0; k < 1000; ++k) {
-        const double u = a.uniform();
-        ASSERT_EQ(u, b.uniform());
-        ASSERT_GE(u, 0.0);
-        ASSERT_LT(u, 1.0);
-    }
-    Random c(1);
-    EXPECT_EQ(c.nextU64(), 0xb3f2af6d0fc710c5ULL);
-    EXPECT_EQ(Random(1).uniform(), static_cast<double>(0xb3f2af6d0fc710c5ULL >> 11) * 0x1.0p-53);
-    EXPECT_NE(Random(2).uniform(), Random(1).uniform());
-}
-
-TEST(Placement, HalfSmallHalfLargeInsideTheBox) {
-    const double L = squareSideFor(1000, 0.85, 1.4);
-    const State s = randomPlacement(1000, Box{L, L, true}, 3);
-    EXPECT_NEAR(packingFraction(s), 0.85, 1e-12);
-    int small = 0;
-    for (std::size_t i = 0; i < s.size(); ++i) {
-        small += s.diameter[i] == 1.0;
-        EXPECT_TRUE(s.x[i] >= 0.0 && s.x[i] < L && s.y[i] >= 0.0 && s.y[i] < L);
-    }
-    EXPECT_EQ(small, 500);
-    // Memory order follows space: strips 16 wide in x, bands 2 high within a strip, x within a
-    // band.
-    for (std::size_t i = 1; i < s.size(); ++i) {
-        const auto key = [&](std::size_t k) {
-            return std::tuple{std::floor(s.x[k] / 16.0), std::floor(s.y[k] / 2.0), s.x[k]};
-        };
-        EXPECT_LE(key(i - 1), key(i)) << "disk " << i;
-    }
-    EXPECT_THROW(randomPlacement(1, Box{L, L, true}, 3), std::invalid_argument);
-    EXPECT_THROW(squareSideFor(10, -0.1, 1.4), std::invalid_argument);
-}
 
 template <typename Kind>
 class Quench : public ::testing::Test {
@@ -198,38 +158,6 @@ TYPED_TEST(Quench, EveryMinimiserReturnsToAJammedMinimumAfterASmallKick) {
         EXPECT_LT(worst, 1e-8) << rep.method << ": " << backbone << " non-rattlers";
         EXPECT_NEAR(rep.energy, d.energy, 1e-12 * d.energy) << rep.method;
     }
-}
-
-TYPED_TEST(Quench, RattlersAreRemovedUntilNoneIsLeft) {
-    // Small disks (σ = 1): a square A B C D of side 0.5, all six pairs touching (3 contacts
-    // each); E below A and B touching both; F below E touching E only. F (1 contact) is a
-    // rattler; without it E keeps 2, so E is one too (one pass would miss it); without E, A B C D
-    // keep 3 contacts each. A lone disk G touches nothing.
-    State s;
-    s.box = Box{12.0, 12.0, true};
-    for (auto [x, y] : {std::pair{5.0, 5.0},
-                        {5.5, 5.0},
-                        {5.0, 5.5},
-                        {5.5, 5.5},
-                        {5.25, 4.2},
-                        {5.25, 3.3},
-                        {10.0, 10.0}})
-        s.addDisk(x, y, 1.0);
-    const Result r = evaluateAll(*this->engine, s); // prepares the engine for s
-    ASSERT_EQ(r.contacts, (std::vector<int>{4, 4, 3, 3, 3, 1, 0}));
-    const PackingDiagnostics d = diagnosePacking(*this->engine, s);
-    EXPECT_EQ(d.rattlers, 3);                                  // F, E, G
-    EXPECT_EQ(d.contactNumber, (3.0 + 3.0 + 3.0 + 3.0) / 4.0); // E's contacts with A, B dropped
-    EXPECT_FALSE(d.unjammed);
-
-    // The same with F a bottom boundary disk: held in place, it is no rattler and E keeps its
-    // 3 contacts (A, B, F).
-    s.box.periodicY = false;
-    s.role[5] = Role::Bottom;
-    this->engine->prepare(s, Interaction{});
-    const PackingDiagnostics w = diagnosePacking(*this->engine, s);
-    EXPECT_EQ(w.rattlers, 1); // G
-    EXPECT_EQ(w.contactNumber, (4.0 + 4.0 + 3.0 + 3.0 + 3.0) / 5.0);
 }
 
 TYPED_TEST(Quench, BoundaryDisksStayPut) {

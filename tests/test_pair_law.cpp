@@ -179,18 +179,5 @@ TYPED_TEST(PairLaw, RefusesBadInputWithTheFieldAndItsRange) {
     expectRefused(boundaryInPeriodic, {}, "walled");
 }
 
-TEST(CellsEngine, RefusesBoxesShorterThanTwiceCutoffPlusSkin) {
-    // 2 × (1.4 + 0.3) = 3.4: the cell engine needs it, the reference only 2 × 1.4 = 2.8.
-    State s;
-    s.box = Box{3.3, 10.0, true};
-    s.addDisk(1.0, 1.0, 1.4);
-    s.addDisk(2.0, 1.0, 1.4);
-    EXPECT_THROW(makeEngine("cells")->prepare(s, {}), std::invalid_argument);
-    EXPECT_NO_THROW(makeEngine("reference")->prepare(s, {}));
-    s.box.Lx = 3.4;
-    EXPECT_NO_THROW(makeEngine("cells")->prepare(s, {}));
-    EXPECT_THROW(makeEngine("no-such-engine"), std::invalid_argument);
-}
-
 } // namespace
 } // namespace granshear::test

@@ -1,15 +1,13 @@
-// Shear runs (MODEL.md §3–4): the bulk stress formula, stress bins, the linear-profile constraint,
-// the energy budget work = dissipation + ΔE, and a whole run writing its directory.
+// Shear runs (protocols/ShearRun, MODEL.md §3–5): a whole run writing its directory, bit-exact
+// resume, stop verdicts, refusals before any work, unstable and escaping runs failing with a
+// diagnosis, and both engines giving the same time series.
 
 #include "Support.hpp"
 
-#include "constraints/LinearProfile.hpp"
-#include "integrate/VelocityVerlet.hpp"
 #include "io/Checkpoint.hpp"
-#include "observe/BlockAverage.hpp"
-#include "observe/Stress.hpp"
 #include "protocols/Preparation.hpp"
 #include "protocols/ShearRun.hpp"
+#include "scene/Scene.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -20,121 +18,10 @@
 #include <functional>
 #include <sstream>
 
-#include "core/Random.hpp"
-#include "registry/EngineRegistry.hpp"
-
 namespace granshear::test {
 namespace {
 
 namespace fs = std::filesystem;
-
-TEST(StressBins, CoverTheBulkWithANarrowerLastBin) {
-    const StressBins bins(10.0, 1.4);
-    EXPECT_EQ(bins.count(), 8); // ⌈10/1.4⌉
-    EXPECT_DOUBLE_EQ(bins.height(0), 1.4);
-    EXPECT_NEAR(bins.height(7), 10.0 - 7 * 1.4, 1e-12);
-    EXPECT_EQ(bins.binOf(-0.3), 0); // outside [0, L_y): nearest bin
-    EXPECT_EQ(bins.binOf(10.5), 7);
-    EXPECT_EQ(bins.binOf(1e300), 7); // far beyond an int of bins
-    EXPECT_EQ(bins.binOf(-1e300), 0);
-    EXPECT_EQ(bins.binOf(2.9), 2);
-}
-
-TEST(Stress, BulkShearStressIsVirialPlusProfileSubtractedKinetic) {
-    // Two bulk disks in one bin with a bulk–top pair: Σ = −(Σ m δv_x δv_y + W_xy)/V.
-    State s;
-    s.box = Box{10.0, 10.0, false};
-    s.addDisk(5.0, 8.5, 1.0);
-    s.addDisk(6.0, 8.6, 1.0);
-    s.addDisk(5.3, 9.3, 1.0, 1.0, Role::Top);
-    s.vx = {0.1, -0.3, 0.05};
-    s.vy = {0.2, 0.1, 0.0};
-    const Result r = evaluateAll(*makeEngine("reference"), s);
-    const StressBins bins(10.0, 10.0); // one bin
-    const StressSample m = measureStress(s, r, bins);
-    const double mvx = -0.1, mvy = 0.15;
-    const double kxy = (0.1 - mvx) * (0.2 - mvy) + (-0.3 - mvx) * (0.1 - mvy);
-    EXPECT_NEAR(m.sigma, -(kxy + r.virialBulk.xy) / 100.0, 1e-16);
-    EXPECT_NEAR(m.sigmaYX, -(kxy + r.virialBulk.yx) / 100.0, 1e-16);
-    EXPECT_NEAR(m.topWall, -r.topForceX / 10.0, 1e-16);
-}
-
-TEST(LinearProfile, EveryBinsMeanVelocityBecomesTheLinearProfile) {
-    EXPECT_TRUE(rc::check([] {
-        State s = randomState(*rc::gen::inRange(20, 300), 0.85, true, 1.0,
-                              *rc::gen::arbitrary<std::uint64_t>());
-        const double u = *rc::gen::inRange(-100, 100) / 1000.0;
-        const StressBins bins(s.box.Ly, 1.4);
-        const std::vector<double> vy = s.vy;
-        enforceLinearProfile(s, bins, u);
-        std::vector<double> sv(bins.count(), 0.0), sy(bins.count(), 0.0);
-        std::vector<int> n(bins.count(), 0);
-        for (std::size_t i = 0; i < s.size(); ++i) {
-            if (s.role[i] != Role::Bulk) continue;
-            const int b = bins.binOf(s.y[i]);
-            sv[b] += s.vx[i], sy[b] += s.y[i], ++n[b];
-        }
-        for (int b = 0; b < bins.count(); ++b)
-            if (n[b] > 0)
-                RC_ASSERT(std::abs(sv[b] / n[b] - u * (sy[b] / n[b]) / s.box.Ly) <= 1e-15);
-        RC_ASSERT(s.vy == vy);
-    }));
-}
-
-TEST(BlockAverage, ErrorOfIndependentSamplesIsSigmaOverRootN) {
-    Random rng(5);
-    std::vector<double> v(4096);
-    for (double& x : v) x = rng.normal();
-    const MeanError m = blockAverage(v);
-    EXPECT_NEAR(m.mean, 0.0, 4.0 / 64.0);
-    EXPECT_NEAR(m.error, 1.0 / 64.0, 0.3 / 64.0);
-}
-
-/// A small walled packing, prepared once.
-const PreparedPacking& smallPacking() {
-    static const PreparedPacking p =
-        preparePacking(parseScene("[packing]\nN0 = 150\nseed = 9\n", "t"));
-    return p;
-}
-
-/// |work − dissipation − ΔE| after shearing for time T at time step dt, and the work.
-std::pair<double, double> budgetResidual(double dt, TopDrive drive, double T) {
-    State s = smallPacking().state;
-    auto e = makeEngine("cells");
-    e->prepare(s, Interaction{});
-    VelocityVerlet vv(*e, dt, drive);
-    vv.trackEnergy(true);
-    const Request energy{.energy = true};
-    vv.start(s, energy);
-    auto total = [&](double u) {
-        double k = 0.0;
-        for (std::size_t i = 0; i < s.size(); ++i)
-            if (s.role[i] == Role::Bulk) k += 0.5 * (s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i]);
-        return k + u;
-    };
-    const double e0 = total(vv.result().potentialEnergy);
-    const long n = std::lround(T / dt);
-    for (long k = 0; k < n; ++k) vv.step(s, k + 1 == n ? energy : Request{});
-    Result r;
-    e->evaluate(s, energy, r);
-    const EnergyBudget& b = vv.energyBudget();
-    return {std::abs(b.workByTop - b.dissipated - (total(r.potentialEnergy) - e0)), b.workByTop};
-}
-
-TEST(EnergyBudget, WorkEqualsDissipationPlusEnergyChangeToIntegratorAccuracy) {
-    const TopDrive velocity{TopDrive::Mode::Velocity, 0.02, 0.0};
-    const TopDrive force{TopDrive::Mode::Force, 0.0, 0.01};
-    for (const TopDrive& d : {velocity, force}) {
-        const auto [r1, w1] = budgetResidual(0.05, d, 50.0);
-        const auto [r2, w2] = budgetResidual(0.025, d, 50.0);
-        const auto [r3, w3] = budgetResidual(0.0125, d, 50.0);
-        std::printf("residual/work: %.3e (dt 0.05), %.3e (0.025), %.3e (0.0125)\n", r1 / w1,
-                    r2 / w2, r3 / w3);
-        EXPECT_GT(w1, 0.0);
-        EXPECT_LT(r1 / w1, 1e-2);
-        EXPECT_LT(r3, r1); // shrinks with dt: the budget is exact up to the integrator's error
-    }
-}
 
 TEST(ShearRun, WritesACompleteRunDirectory) {
     const fs::path dir = fs::temp_directory_path() / "granshear_run_test";
@@ -296,26 +183,6 @@ TEST(ShearRun, StreamedFilesAreWrittenAsTheRunGoesAndTheSummarySaysSo) {
     EXPECT_EQ(k["means"]["sigma"]["samples"], 0);
 }
 
-TEST(BlockAverage, TheRunningAccumulatorSurvivesACheckpoint) {
-    Random rng(7);
-    BlockAccumulator whole, first;
-    for (int k = 0; k < 1000; ++k) {
-        const double x = rng.normal();
-        whole.add(x);
-        if (k < 613) first.add(x);
-    }
-    BlockAccumulator resumed;
-    resumed.restore(first.save());
-    Random again(7);
-    for (int k = 0; k < 1000; ++k) {
-        const double x = again.normal();
-        if (k >= 613) resumed.add(x);
-    }
-    EXPECT_EQ(whole.result().mean, resumed.result().mean);
-    EXPECT_EQ(whole.result().error, resumed.result().error);
-    EXPECT_EQ(whole.save(), resumed.save());
-}
-
 TEST(ShearRun, ConstantForceRunsAreStoppedFlowingOrUndecided) {
     // MODEL.md §5's criterion with a 100 τ window: far below the yield stress the top creeps to
     // rest; far above it flows past flow_strain; a run shorter than the window stays undecided.
@@ -371,18 +238,6 @@ TEST(ShearRun, AnUnstableRunStopsWithADiagnosticAfterACheckpoint) {
     EXPECT_TRUE(fs::exists(dir / "checkpoint.txt"));
     std::ifstream js(dir / "summary.json");
     EXPECT_EQ(nlohmann::json::parse(js)["status"], "failed");
-}
-
-TEST(Preparation, TheQuenchToleranceIsInUnitsOfEpsilon) {
-    // force_tolerance is in ε/σ and the unjammed pressure in ε/σ²: at ε = 1e-12 the random
-    // placement (forces ~1e-12) used to pass as converged at once, and as unjammed.
-    const PreparedPacking soft = preparePacking(
-        parseScene("[packing]\nN0 = 64\nseed = 4\n[interaction]\nepsilon = 1e-12\n", "t"));
-    const PreparedPacking unit = preparePacking(parseScene("[packing]\nN0 = 64\nseed = 4\n", "t"));
-    EXPECT_TRUE(soft.quench.converged);
-    EXPECT_GT(soft.quench.iterations, 10);
-    EXPECT_FALSE(soft.diagnostics.unjammed);
-    EXPECT_NEAR(soft.quench.energy / 1e-12, unit.quench.energy, 1e-6 * unit.quench.energy);
 }
 
 /// The failure a run from `s` under `sc` ends with ("" when it completes).

@@ -1,0 +1,44 @@
+// Block averages (observe/BlockAverage): the error of independent samples is σ/√n, and the
+// running accumulator continues across a checkpoint bit for bit.
+
+#include "core/Random.hpp"
+#include "observe/BlockAverage.hpp"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+namespace granshear {
+namespace {
+
+TEST(BlockAverage, ErrorOfIndependentSamplesIsSigmaOverRootN) {
+    Random rng(5);
+    std::vector<double> v(4096);
+    for (double& x : v) x = rng.normal();
+    const MeanError m = blockAverage(v);
+    EXPECT_NEAR(m.mean, 0.0, 4.0 / 64.0);
+    EXPECT_NEAR(m.error, 1.0 / 64.0, 0.3 / 64.0);
+}
+
+TEST(BlockAverage, TheRunningAccumulatorSurvivesACheckpoint) {
+    Random rng(7);
+    BlockAccumulator whole, first;
+    for (int k = 0; k < 1000; ++k) {
+        const double x = rng.normal();
+        whole.add(x);
+        if (k < 613) first.add(x);
+    }
+    BlockAccumulator resumed;
+    resumed.restore(first.save());
+    Random again(7);
+    for (int k = 0; k < 1000; ++k) {
+        const double x = again.normal();
+        if (k >= 613) resumed.add(x);
+    }
+    EXPECT_EQ(whole.result().mean, resumed.result().mean);
+    EXPECT_EQ(whole.result().error, resumed.result().error);
+    EXPECT_EQ(whole.save(), resumed.save());
+}
+
+} // namespace
+} // namespace granshear
