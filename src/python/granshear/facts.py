@@ -37,5 +37,6 @@ def columns(file):
 
 
 def summary_keys():
-    """The key paths of summary.json ("means.sigma", ...), as granshear writes them."""
+    """Every key path of summary.json ("geometry.Lx", "means.sigma.error", ...) as granshear
+    declares them; a section that may be null ("outcome") is listed beside its keys."""
     return columns("summary.json")
