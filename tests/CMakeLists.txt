@@ -55,6 +55,7 @@ granshear_test(test_type_roles fast)
 granshear_test(test_streamed_file fast)
 granshear_test(test_atomic_file fast)
 granshear_test(test_text_fields fast)
+granshear_test(test_run_health fast)
 target_compile_definitions(test_engine_golden PRIVATE GRANSHEAR_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
 
 # The command line end to end (exit statuses, refusals, signals, resume).

@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -234,6 +235,28 @@ TEST(RunPlan, APackingFileTooSmallForTheEngineNamesTheWidestDisk) {
     } catch (const SceneError& e) {
         EXPECT_NE(std::string(e.what()).find("the widest disk is atom id " +
                                              std::to_string(p.state.id[5]) + ", diameter "),
+                  std::string::npos)
+            << e.what();
+    }
+}
+
+TEST(RunPlan, AStateWhoseVelocitiesThrowADiskOutIsRefusedNamingTheDisk) {
+    // A bulk vx of 1e200 in a packing file ran, then failed "unstable ... likely cause: the time
+    // step is too large", whatever dt; the file's velocity is the cause.
+    const Scene sc = small(64);
+    PreparedPacking p = preparePacking(sc);
+    std::size_t bulk = 0;
+    while (p.state.role[bulk] != Role::Bulk) ++bulk;
+    const double dMin = *std::min_element(p.state.diameter.begin(), p.state.diameter.end());
+    p.state.vx[bulk] = 0.49 * dMin / sc.run.dt; // under half a diameter per step: runs
+    EXPECT_NO_THROW(planRun(sc, &p.state));
+    p.state.vx[bulk] = 1e200;
+    try {
+        planRun(sc, &p.state);
+        ADD_FAILURE() << "accepted a disk at speed 1e200";
+    } catch (const SceneError& e) {
+        EXPECT_NE(std::string(e.what()).find("disk id " + std::to_string(p.state.id[bulk]) +
+                                             " starts at speed 1e+200"),
                   std::string::npos)
             << e.what();
     }

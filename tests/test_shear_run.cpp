@@ -135,6 +135,13 @@ TEST(ShearRun, AResumedCheckpointMustDescribeItsRunEvenWithAFreshChecksum) {
     refusedAfter([](Checkpoint& c) { c.integers["state.imageX"][3] = (1 << 20) + 1; },
                  "state.imageX: disk 4 is 1048577, allowed [-1048576, 1048576]");
     refusedAfter([](Checkpoint& c) { c.numbers["box"][0] = 20.0; }, "the packing's");
+    refusedAfter(
+        [](Checkpoint& c) {
+            const auto& role = c.numbers["state.role"];
+            const auto bulk = std::find(role.begin(), role.end(), 0.0) - role.begin();
+            c.numbers["state.vx"][static_cast<std::size_t>(bulk)] = 1e200;
+        },
+        "(state.vx, state.vy): disk id");
     refusedAfter([](Checkpoint& c) { c.integers["info.seed"] = {999}; }, "info.seed");
     refusedAfter([](Checkpoint& c) { c.integers["timeseries.bytes"] = {100}; },
                  "bytes are not those the checkpoint recorded");
@@ -254,27 +261,35 @@ std::string failureOf(const Scene& sc, const State& s, const fs::path& dir) {
 }
 
 TEST(ShearRun, ADiskThatLeavesTheSceneFailsTheRun) {
+    // (A state whose own velocities throw a disk out is refused before the run starts:
+    // test_run_plan; RunHealth's every verdict: test_run_health.)
     const Scene sc = parseScene("[run]\nstrain = 0.001\n", "t");
     const State& packed = smallPacking().state;
     std::size_t bulk = 0;
     while (packed.role[bulk] != Role::Bulk) ++bulk;
-    // Through the bottom boundary layer in one step: finite, so kept for the post-mortem.
+    // Through the bottom boundary layer in a few steps, at just under the half diameter per step
+    // a starting state may move: finite, so kept for the post-mortem.
     State through = packed;
-    through.vy[bulk] = -1e3;
+    through.vy[bulk] = -9.0;
     const fs::path a = fs::temp_directory_path() / "granshear_escape";
     const std::string msg = failureOf(sc, through, a);
     EXPECT_NE(msg.find("left the walled box"), std::string::npos) << msg;
     EXPECT_TRUE(fs::exists(a / "final.data"));
-    // Across ~1e10 periods of x in one step: no image count holds that, nothing is written.
-    // Without damping, whose pair force would fling its neighbours out of the box first.
-    State across = packed;
-    across.vx[bulk] = 1e12;
+    // A stiff law at a dt far above its bound (allowed: allow_unstable_dt) flings the overlapping
+    // disks of a random placement beyond the reach in a step: no data file or checkpoint holds
+    // that, so nothing is written.
+    const State unquenched =
+        preparePacking(parseScene("[packing]\nN0 = 150\nseed = 9\nminimizer = \"none\"\n", "t"))
+            .state;
     const fs::path b = fs::temp_directory_path() / "granshear_across";
-    const std::string far = failureOf(
-        parseScene("[interaction]\ndamping = 0\n[run]\nstrain = 1e-4\nsample_every = 1\n", "t"),
-        across, b);
-    EXPECT_NE(far.find("crossed more than 2^20 periods"), std::string::npos) << far;
-    EXPECT_NE(far.find("final.data and the checkpoint were not written"), std::string::npos);
+    const std::string far = failureOf(parseScene("[interaction]\ndamping = 0\nepsilon = 1e6\n"
+                                                 "[run]\nstrain = 1e-4\nsample_every = 1\n"
+                                                 "dt = 10\nallow_unstable_dt = true\n",
+                                                 "t"),
+                                      unquenched, b);
+    EXPECT_NE(far.find("unstable at step 1"), std::string::npos) << far;
+    EXPECT_NE(far.find("likely cause: dt above the stability bound"), std::string::npos) << far;
+    EXPECT_NE(far.find("final.data and the checkpoint were not written"), std::string::npos) << far;
     EXPECT_FALSE(fs::exists(b / "final.data"));
     EXPECT_FALSE(fs::exists(b / "checkpoint.txt"));
     std::ifstream js(b / "summary.json");

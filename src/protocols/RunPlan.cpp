@@ -168,6 +168,22 @@ void checkTopDrive(const Scene& sc, double topMass, double Lx, double dMin) {
     refuse(sc, msg);
 }
 
+void checkStartingSpeeds(const Scene& sc, const State& s, double dMin, const std::string& from) {
+    // As for the top wall (planRun): a disk that moves half a diameter in a step has gone
+    // through the disks it meets before any contact can push it aside, whatever the law.
+    const double limit = 0.5 * dMin / sc.run.dt;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        const double speed = std::hypot(s.vx[i], s.vy[i]);
+        if (s.role[i] != Role::Bulk || speed <= limit) continue;
+        refuse(sc, from + ": disk id " + std::to_string(s.id[i]) + " starts at speed " +
+                       approx(speed) + ", " + approx(speed * sc.run.dt) +
+                       " per step at [run] dt = " + num(sc.run.dt) +
+                       ": allowed speeds <= " + approx(limit) +
+                       " (half the smallest diameter per step); the state's velocities, not the "
+                       "force law, would throw it out of the scene");
+    }
+}
+
 void checkShearable(const Scene& sc, const State& s) {
     const long nTop = std::count(s.role.begin(), s.role.end(), Role::Top);
     if (sc.shear.mode != ShearSpec::Mode::None && (s.box.periodicY || nTop == 0))
@@ -223,6 +239,8 @@ RunPlan planRun(const Scene& sc, const State* from) {
         dMax = *std::max_element(from->diameter.begin(), from->diameter.end());
         mMin = *std::min_element(from->mass.begin(), from->mass.end());
         checkShearable(sc, *from);
+        checkStartingSpeeds(sc, *from, dMin,
+                            sc.packing.from.empty() ? "the packing file" : sc.packing.from);
         const double need = engine->minimumPeriod(dMax);
         if (p.Lx < need || (!walled && p.Ly < need)) {
             // The disk that sets the bound, by its id: the file's one wide disk is the cause.

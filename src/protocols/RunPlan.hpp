@@ -33,6 +33,12 @@ double topBoundaryMass(const State& state);
 /// the largest stress allowed; nothing to check in other modes.
 void checkTopDrive(const Scene& scene, double topMass, double Lx, double dMin);
 
+/// Refuses (SceneError) a state whose bulk disk would move more than half the smallest diameter
+/// `dMin` in its first step at [run] dt from its velocity alone, naming the disk, its speed, the
+/// largest allowed and `from` (where the state came from: its file and field).
+void checkStartingSpeeds(const Scene& scene, const State& state, double dMin,
+                         const std::string& from);
+
 /// Refuses a shear mode other than "none" on a packing without walls or top boundary disks.
 void checkShearable(const Scene& scene, const State& packing);
 

@@ -69,6 +69,7 @@ private:
     Scene sc_;
     std::string dir_;
     State s_;
+    std::string stateSource_; ///< where s_ came from, for messages: a packing, or a checkpoint
     RunRecord rec_;
     std::unique_ptr<Engine> engine_;
     std::unique_ptr<VelocityVerlet> vv_;
@@ -96,6 +97,7 @@ void ShearRunner::setUp() {
     const double mMin = *std::min_element(s_.mass.begin(), s_.mass.end());
     health_ = std::make_unique<RunHealth>(sc_, checkTimeStep(sc_, dMin, mMin), rec_.info.h);
     checkTopDrive(sc_, topBoundaryMass(s_), s_.box.Lx, dMin); // exact: planRun expected it
+    checkStartingSpeeds(sc_, s_, dMin, stateSource_);
     const ShearSpec::Mode mode = sc_.shear.mode;
     checkShearable(sc_, s_);
     TopDrive drive;
@@ -134,6 +136,7 @@ void ShearRunner::begin(PreparedPacking&& pk) {
         sc_.packing.seedKnown = pk.seed.has_value();
         if (pk.seed) sc_.packing.seed = *pk.seed;
     }
+    stateSource_ = sc_.packing.from.empty() ? "the prepared packing" : sc_.packing.from;
     setUp(); // every check before anything is written
     std::filesystem::create_directories(dir_);
     rec_.sceneText = sceneToToml(sc_);
@@ -193,6 +196,7 @@ void ShearRunner::resume(const Checkpoint& c) {
         refuse(changed + ": a resumed run keeps every key that changes results, and dump_every "
                          "(`granshear scene --schema`: changes_results)");
     s_ = rc.takeStateInMemoryOrder(c);
+    stateSource_ = c.source + " (state.vx, state.vy)";
     setUp();
     if (rc.vv.steps > nSteps_)
         c.refuse("vv.steps", std::to_string(rc.vv.steps) + " is outside this run's 0.." +
