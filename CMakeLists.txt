@@ -40,6 +40,7 @@ find_package(OpenSSL REQUIRED)
 find_package(PkgConfig REQUIRED)
 find_package(OpenMP REQUIRED) # threads of the cell engine and the integrator (GCC's libgomp)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash) # checkpoint checksums
+pkg_check_modules(HWY REQUIRED IMPORTED_TARGET libhwy) # Highway: the cluster kernel's SIMD targets
 
 # The commit recorded in outputs, taken at every build (not at configure time).
 set(GRANSHEAR_COMMIT_CPP ${CMAKE_BINARY_DIR}/generated/GitCommit.cpp)
@@ -98,8 +99,9 @@ add_library(granshear_cells STATIC
   src/cells/CellGrid.cpp
   src/cells/NeighborList.cpp
   src/cells/SpatialOrder.cpp
-  src/cells/CellEngine.cpp)
-target_link_libraries(granshear_cells PUBLIC granshear_core)
+  src/cells/CellEngine.cpp
+  src/cells/ClusterPairs.cpp)
+target_link_libraries(granshear_cells PUBLIC granshear_core PRIVATE PkgConfig::HWY)
 add_library(granshear_registry STATIC src/registry/EngineRegistry.cpp)
 target_link_libraries(granshear_registry PUBLIC granshear_reference granshear_cells)
 
