@@ -56,6 +56,9 @@ granshear_test(test_streamed_file fast)
 granshear_test(test_atomic_file fast)
 granshear_test(test_text_fields fast)
 granshear_test(test_run_health fast)
+granshear_test(test_cluster_pairs fast)
+# It holds Highway's dispatch on each target in turn.
+target_link_libraries(test_cluster_pairs PRIVATE PkgConfig::HWY)
 target_compile_definitions(test_engine_golden PRIVATE GRANSHEAR_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
 
 # The command line end to end (exit statuses, refusals, signals, resume).

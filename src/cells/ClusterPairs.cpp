@@ -1,0 +1,320 @@
+// The kernel below is compiled once per Highway target (foreach_target re-includes this file);
+// the list build and the dispatch are compiled once (HWY_ONCE).
+
+// Every attainable target, the baseline scalar one among them: the fallback, and its tests.
+#define HWY_COMPILE_ALL_ATTAINABLE
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "cells/ClusterPairs.cpp"
+#include <hwy/foreach_target.h> // IWYU pragma: keep
+#include <hwy/highway.h>
+
+#include "cells/ClusterPairs.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+HWY_BEFORE_NAMESPACE();
+namespace granshear::cells::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+/// Up to a cluster's width of doubles: 4 on AVX2 and AVX3, 2 on SSE4, 1 on SCALAR.
+using D = hn::CappedTag<double, kClusterSize>;
+using V = hn::Vec<D>;
+
+/// SpringDashpot (cells/PairLaw.hpp) on vectors of pairs, the same operations in the same
+/// order (no fused multiply-add), so a pair's force has the scalar law's bits.
+struct VectorLaw {
+    V epsilon, negDamping, one;
+    explicit VectorLaw(const SpringDashpot& law)
+        : epsilon(hn::Set(D(), law.epsilon)), negDamping(hn::Set(D(), -law.damping)),
+          one(hn::Set(D(), 1.0)) {}
+    V spring(V r, V invSigma) const {
+        return hn::Mul(hn::Mul(epsilon, invSigma), hn::Sub(one, hn::Mul(r, invSigma)));
+    }
+    V dashpot(V vn) const { return hn::Mul(negDamping, vn); }
+};
+
+/// core/MinimumImage.hpp's nearestImage on vectors (the same 1.5·2^52 rounding, same bits).
+HWY_INLINE V nearestImage(V d, V L, V invL) {
+    const V magic = hn::Set(D(), 6755399441055744.0);
+    const V k = hn::Sub(hn::Add(hn::Mul(d, invL), magic), magic);
+    return hn::Sub(d, hn::Mul(L, k));
+}
+
+template <bool Damped, bool Walled>
+void clusterForces(const detail::ClusterKernelArgs& a) {
+    const D d;
+    const hn::RebindToUnsigned<D> du;
+    const std::size_t lanes = hn::Lanes(d);
+    const std::size_t chunks = kClusterSize / lanes; // vectors per j-cluster
+    const std::uint64_t laneMask = (std::uint64_t{1} << lanes) - 1;
+    static constexpr std::uint64_t laneBitsOf[kClusterSize] = {1, 2, 4, 8};
+    const auto laneBits = hn::LoadU(du, laneBitsOf);
+    const VectorLaw law(a.law);
+    const V Lx = hn::Set(d, a.Lx), invLx = hn::Set(d, a.invLx);
+    const V Ly = hn::Set(d, a.Ly), invLy = hn::Set(d, a.invLy);
+    const V zero = hn::Zero(d), one = hn::Set(d, 1.0);
+    constexpr std::size_t C = kClusterSize;
+
+    for (std::size_t ci = 0; ci < a.clusters; ++ci) {
+        V xi[C], yi[C], ri[C], vxi[C], vyi[C], fxi[C], fyi[C];
+        for (std::size_t k = 0; k < C; ++k) {
+            const std::size_t s = C * ci + k;
+            xi[k] = hn::Set(d, a.x[s]);
+            yi[k] = hn::Set(d, a.y[s]);
+            ri[k] = hn::Set(d, a.radius[s]);
+            if constexpr (Damped) {
+                vxi[k] = hn::Set(d, a.vx[s]);
+                vyi[k] = hn::Set(d, a.vy[s]);
+            }
+            fxi[k] = fyi[k] = zero;
+        }
+        for (std::uint32_t e = a.first[ci]; e < a.first[ci + 1]; ++e) {
+            const std::size_t cj = a.partner[e];
+            const std::uint64_t bits = a.mask[e];
+            for (std::size_t h = 0; h < chunks; ++h) {
+                const std::size_t sj = C * cj + h * lanes;
+                const V xj = hn::LoadU(d, a.x + sj), yj = hn::LoadU(d, a.y + sj);
+                const V rj = hn::LoadU(d, a.radius + sj);
+                V vxj = zero, vyj = zero;
+                if constexpr (Damped) {
+                    vxj = hn::LoadU(d, a.vx + sj);
+                    vyj = hn::LoadU(d, a.vy + sj);
+                }
+                V fxj = zero, fyj = zero;
+                for (std::size_t k = 0; k < C; ++k) {
+                    const std::uint64_t row = (bits >> (C * k + h * lanes)) & laneMask;
+                    const auto listed = hn::RebindMask(d, hn::TestBit(hn::Set(du, row), laneBits));
+                    const V dx = nearestImage(hn::Sub(xi[k], xj), Lx, invLx);
+                    const V dyRaw = hn::Sub(yi[k], yj);
+                    const V dy = Walled ? dyRaw : nearestImage(dyRaw, Ly, invLy);
+                    const V sigma = hn::Add(ri[k], rj);
+                    const V r2 = hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy));
+                    const auto touching = hn::And(listed, hn::Lt(r2, hn::Mul(sigma, sigma)));
+                    const V r = hn::Sqrt(r2);
+                    // r = 0: no direction, no force (Engine.hpp's pair rules).
+                    const V invR = hn::IfThenElseZero(hn::Gt(r, zero), hn::Div(one, r));
+                    const V nx = hn::Mul(dx, invR), ny = hn::Mul(dy, invR);
+                    const V invSigma = hn::Div(one, sigma);
+                    V f = law.spring(r, invSigma);
+                    if constexpr (Damped) {
+                        const V vn = hn::Add(hn::Mul(hn::Sub(vxi[k], vxj), nx),
+                                             hn::Mul(hn::Sub(vyi[k], vyj), ny));
+                        f = hn::Add(f, law.dashpot(vn));
+                    }
+                    // Masked lanes (padding, r ≥ σ) may hold inf or NaN: selected away here.
+                    f = hn::IfThenElseZero(touching, f);
+                    const V Fx = hn::Mul(f, nx), Fy = hn::Mul(f, ny);
+                    fxi[k] = hn::Add(fxi[k], Fx);
+                    fyi[k] = hn::Add(fyi[k], Fy);
+                    fxj = hn::Sub(fxj, Fx);
+                    fyj = hn::Sub(fyj, Fy);
+                }
+                hn::StoreU(hn::Add(hn::LoadU(d, a.fx + sj), fxj), d, a.fx + sj);
+                hn::StoreU(hn::Add(hn::LoadU(d, a.fy + sj), fyj), d, a.fy + sj);
+            }
+        }
+        for (std::size_t k = 0; k < C; ++k) {
+            a.fx[C * ci + k] += hn::GetLane(hn::SumOfLanes(d, fxi[k]));
+            a.fy[C * ci + k] += hn::GetLane(hn::SumOfLanes(d, fyi[k]));
+        }
+    }
+}
+
+void ClusterForces(const detail::ClusterKernelArgs& a) {
+    if (a.damped)
+        a.walled ? clusterForces<true, true>(a) : clusterForces<true, false>(a);
+    else
+        a.walled ? clusterForces<false, true>(a) : clusterForces<false, false>(a);
+}
+
+const char* TargetName() {
+    return hwy::TargetName(HWY_TARGET);
+}
+
+} // namespace granshear::cells::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace granshear::cells {
+
+HWY_EXPORT(ClusterForces);
+HWY_EXPORT(TargetName);
+
+const char* ClusterPairs::target() {
+    return HWY_DYNAMIC_DISPATCH(TargetName)();
+}
+
+namespace {
+
+/// A cluster's bounding box and its largest radius.
+struct Bounds {
+    double xlo, xhi, ylo, yhi, rmax;
+};
+
+/// The gap between [alo, ahi] and [blo, bhi], the nearest of the images of [blo, bhi] one period
+/// L either way when periodic (0 when they overlap).
+double gap(double alo, double ahi, double blo, double bhi, double L, bool periodic) {
+    double g = std::numeric_limits<double>::infinity();
+    for (double shift : {-L, 0.0, L}) {
+        if (!periodic && shift != 0.0) continue;
+        g = std::min(g, std::max({0.0, blo + shift - ahi, alo - bhi - shift}));
+    }
+    return g;
+}
+
+} // namespace
+
+void ClusterPairs::build(const State& s, double skin) {
+    constexpr std::size_t C = kClusterSize;
+    const std::size_t n = s.size(), nc = (n + C - 1) / C;
+    box_ = s.box;
+    radius_.assign(C * nc, 0.0); // padding: radius 0 at the origin, never listed
+    for (std::size_t i = 0; i < n; ++i) radius_[i] = 0.5 * s.diameter[i];
+    // Boxes of positions folded into the box along periodic axes (the kernel takes the nearest
+    // image of any position; the boxes need them within one period of each other).
+    const auto fold = [](double p, double L, bool periodic) {
+        return periodic ? p - L * std::floor(p / L) : p;
+    };
+    const bool py = s.box.periodicY;
+    std::vector<double> xf(n), yf(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        xf[i] = fold(s.x[i], s.box.Lx, true);
+        yf[i] = fold(s.y[i], s.box.Ly, py);
+    }
+    std::vector<Bounds> bounds(nc);
+    double widthX = 0.0, widthY = 0.0, rmax = 0.0, ylo = 0.0, yhi = 0.0;
+    for (std::size_t c = 0; c < nc; ++c) {
+        Bounds& b = bounds[c];
+        b = {xf[C * c], xf[C * c], yf[C * c], yf[C * c], 0.0};
+        for (std::size_t i = C * c; i < std::min(n, C * c + C); ++i) {
+            b.xlo = std::min(b.xlo, xf[i]), b.xhi = std::max(b.xhi, xf[i]);
+            b.ylo = std::min(b.ylo, yf[i]), b.yhi = std::max(b.yhi, yf[i]);
+            b.rmax = std::max(b.rmax, radius_[i]);
+        }
+        widthX = std::max(widthX, b.xhi - b.xlo), widthY = std::max(widthY, b.yhi - b.ylo);
+        rmax = std::max(rmax, b.rmax);
+        ylo = c == 0 ? b.ylo : std::min(ylo, b.ylo), yhi = c == 0 ? b.yhi : std::max(yhi, b.yhi);
+    }
+    // Clusters binned by the centre of their box, in bins at least as wide as the farthest two
+    // centres of listed clusters can be apart: partners are in the 3 × 3 bins around. Fewer than
+    // 3 bins along a periodic axis would meet themselves: one bin then.
+    const auto binsAlong = [](double length, double reach, bool periodic) {
+        const auto k = static_cast<long>(std::floor(length / reach));
+        return std::max(1L, periodic && k < 3 ? 1L : k);
+    };
+    const double spanY = py ? s.box.Ly : yhi - ylo, originY = py ? 0.0 : ylo;
+    const long bx = binsAlong(s.box.Lx, widthX + 2.0 * rmax + skin, true);
+    const long by = binsAlong(spanY, widthY + 2.0 * rmax + skin, py);
+    const auto binOf = [&](const Bounds& b) {
+        const auto along = [](double centre, double origin, double length, long bins) {
+            if (bins == 1) return 0L; // (a walled span may be 0)
+            const auto k = static_cast<long>(
+                std::floor((centre - origin) / length * static_cast<double>(bins)));
+            return std::clamp(k, 0L, bins - 1);
+        };
+        return along(0.5 * (b.ylo + b.yhi), originY, spanY, by) * bx +
+               along(0.5 * (b.xlo + b.xhi), 0.0, s.box.Lx, bx);
+    };
+    std::vector<std::uint32_t> binStart(static_cast<std::size_t>(bx * by) + 1, 0), byBin(nc);
+    std::vector<long> binOfCluster(nc);
+    for (std::size_t c = 0; c < nc; ++c)
+        ++binStart[static_cast<std::size_t>(binOfCluster[c] = binOf(bounds[c])) + 1];
+    for (std::size_t k = 1; k < binStart.size(); ++k) binStart[k] += binStart[k - 1];
+    {
+        std::vector<std::uint32_t> fill(binStart.begin(), binStart.end() - 1);
+        for (std::size_t c = 0; c < nc; ++c)
+            byBin[fill[static_cast<std::size_t>(binOfCluster[c])]++] =
+                static_cast<std::uint32_t>(c);
+    }
+
+    first_.assign(nc + 1, 0);
+    partner_.clear();
+    mask_.clear();
+    std::vector<std::uint32_t> candidates;
+    for (std::size_t ci = 0; ci < nc; ++ci) {
+        const long cx = binOfCluster[ci] % bx, cy = binOfCluster[ci] / bx;
+        candidates.clear();
+        for (long oy = by == 1 ? 0 : -1; oy <= (by == 1 ? 0 : 1); ++oy)
+            for (long ox = bx == 1 ? 0 : -1; ox <= (bx == 1 ? 0 : 1); ++ox) {
+                long y = cy + oy;
+                if (y < 0 || y >= by) {
+                    if (!py) continue;
+                    y = (y + by) % by;
+                }
+                const long bin = y * bx + (cx + ox + bx) % bx;
+                for (std::uint32_t k = binStart[static_cast<std::size_t>(bin)];
+                     k < binStart[static_cast<std::size_t>(bin) + 1]; ++k)
+                    if (byBin[k] >= ci) candidates.push_back(byBin[k]);
+            }
+        std::sort(candidates.begin(), candidates.end()); // a fixed order: the same sums each time
+        const Bounds& bi = bounds[ci];
+        for (std::uint32_t cj : candidates) {
+            const Bounds& bj = bounds[cj];
+            const double gx = gap(bi.xlo, bi.xhi, bj.xlo, bj.xhi, s.box.Lx, true);
+            const double gy = gap(bi.ylo, bi.yhi, bj.ylo, bj.yhi, s.box.Ly, py);
+            const double reach = bi.rmax + bj.rmax + skin;
+            if (gx * gx + gy * gy >= reach * reach) continue;
+            std::uint16_t bits = 0;
+            for (std::size_t k = 0; k < C; ++k)
+                for (std::size_t l = 0; l < C; ++l) {
+                    const std::size_t i = C * ci + k, j = C * cj + l;
+                    const bool boundaryPair =
+                        i < n && j < n && s.role[i] != Role::Bulk && s.role[j] != Role::Bulk;
+                    if (i < n && j < n && i < j && !boundaryPair)
+                        bits = static_cast<std::uint16_t>(bits | (1u << (C * k + l)));
+                }
+            if (bits == 0) continue;
+            partner_.push_back(cj);
+            mask_.push_back(bits);
+        }
+        first_[ci + 1] = static_cast<std::uint32_t>(partner_.size());
+    }
+}
+
+std::size_t ClusterPairs::diskPairs() const {
+    std::size_t pairs = 0;
+    for (std::uint16_t m : mask_) pairs += static_cast<std::size_t>(__builtin_popcount(m));
+    return pairs;
+}
+
+void ClusterPairs::forces(const State& s, const SpringDashpot& law, std::vector<double>& fx,
+                          std::vector<double>& fy) {
+    const std::size_t n = s.size(), slots = kClusterSize * clusters();
+    const bool damped = law.damping > 0.0;
+    // Positions (and velocities) copied into the padded slots: whole vectors load from each.
+    const auto pad = [&](std::vector<double>& to, const std::vector<double>& from) {
+        to.assign(slots, 0.0);
+        std::copy(from.begin(), from.end(), to.begin());
+    };
+    pad(x_, s.x);
+    pad(y_, s.y);
+    if (damped) pad(vx_, s.vx), pad(vy_, s.vy);
+    fx_.assign(slots, 0.0);
+    fy_.assign(slots, 0.0);
+    const detail::ClusterKernelArgs args{x_.data(),
+                                         y_.data(),
+                                         damped ? vx_.data() : nullptr,
+                                         damped ? vy_.data() : nullptr,
+                                         radius_.data(),
+                                         first_.data(),
+                                         partner_.data(),
+                                         mask_.data(),
+                                         clusters(),
+                                         box_.Lx,
+                                         box_.Ly,
+                                         1.0 / box_.Lx,
+                                         1.0 / box_.Ly,
+                                         !box_.periodicY,
+                                         damped,
+                                         law,
+                                         fx_.data(),
+                                         fy_.data()};
+    if (slots > 0) HWY_DYNAMIC_DISPATCH(ClusterForces)(args);
+    fx.assign(fx_.begin(), fx_.begin() + static_cast<std::ptrdiff_t>(n));
+    fy.assign(fy_.begin(), fy_.begin() + static_cast<std::ptrdiff_t>(n));
+}
+
+} // namespace granshear::cells
+#endif // HWY_ONCE
