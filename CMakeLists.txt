@@ -78,7 +78,7 @@ target_include_directories(granshear_flags INTERFACE ${CMAKE_SOURCE_DIR}/src ${C
 target_link_libraries(granshear_flags INTERFACE OpenMP::OpenMP_CXX)
 
 # One static library per folder of src/ (and reference/), linked in the folders' one direction:
-# core ← engines (reference, cells) ← registry; integrate, quench, constraints, io ← observe,
+# core ← engines (reference, cells) ← registry, cells ← clusters; integrate, quench, constraints, io ← observe,
 # scene ← check ← protocols ← commands. A run links only what it uses.
 add_library(granshear_core STATIC # core/ and the engine interface's checks (engine/)
   ${GRANSHEAR_COMMIT_CPP}
@@ -99,9 +99,12 @@ add_library(granshear_cells STATIC
   src/cells/CellGrid.cpp
   src/cells/NeighborList.cpp
   src/cells/SpatialOrder.cpp
-  src/cells/CellEngine.cpp
-  src/cells/ClusterPairs.cpp)
-target_link_libraries(granshear_cells PUBLIC granshear_core PRIVATE PkgConfig::HWY)
+  src/cells/CellEngine.cpp)
+target_link_libraries(granshear_cells PUBLIC granshear_core)
+# The cluster-pair kernel (issue 26), not yet behind the Engine interface: the one library that
+# links Highway (clusters/ClusterPairs.hpp says why no other should yet).
+add_library(granshear_clusters STATIC src/clusters/ClusterPairs.cpp)
+target_link_libraries(granshear_clusters PUBLIC granshear_cells PRIVATE PkgConfig::HWY)
 add_library(granshear_registry STATIC src/registry/EngineRegistry.cpp)
 target_link_libraries(granshear_registry PUBLIC granshear_reference granshear_cells)
 

@@ -58,7 +58,7 @@ granshear_test(test_text_fields fast)
 granshear_test(test_run_health fast)
 granshear_test(test_cluster_pairs fast)
 # It holds Highway's dispatch on each target in turn.
-target_link_libraries(test_cluster_pairs PRIVATE PkgConfig::HWY)
+target_link_libraries(test_cluster_pairs PRIVATE granshear_clusters PkgConfig::HWY)
 target_compile_definitions(test_engine_golden PRIVATE GRANSHEAR_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
 
 # The command line end to end (exit statuses, refusals, signals, resume).

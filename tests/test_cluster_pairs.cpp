@@ -1,7 +1,7 @@
-// The cluster-pair kernel (cells/ClusterPairs.hpp) on every Highway target this CPU supports, the
-// scalar fallback among them: forces agree with the reference engine at the typed engine
-// tests' tolerance, periodic and walled, damped or not, N a multiple of the cluster size or not;
-// and one target gives the same bits every time.
+// The cluster-pair kernel (clusters/ClusterPairs.hpp) on every Highway target this CPU supports,
+// the scalar fallback among them: forces agree with the reference engine at the typed engine tests'
+// tolerance, periodic and walled, damped or not, N a multiple of the cluster size or not; and one
+// target gives the same bits every time.
 
 // The same set of targets as the kernel's translation unit compiles.
 #define HWY_COMPILE_ALL_ATTAINABLE
@@ -9,8 +9,8 @@
 
 #include "Support.hpp"
 
-#include "cells/ClusterPairs.hpp"
 #include "cells/SpatialOrder.hpp"
+#include "clusters/ClusterPairs.hpp"
 
 #include <cstring>
 #include <iostream>
@@ -18,7 +18,7 @@
 namespace granshear::test {
 namespace {
 
-using cells::ClusterPairs;
+using clusters::ClusterPairs;
 
 constexpr double kSkin = 0.3;
 

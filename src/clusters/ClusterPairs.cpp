@@ -4,18 +4,18 @@
 // Every attainable target, the baseline scalar one among them: the fallback, and its tests.
 #define HWY_COMPILE_ALL_ATTAINABLE
 #undef HWY_TARGET_INCLUDE
-#define HWY_TARGET_INCLUDE "cells/ClusterPairs.cpp"
+#define HWY_TARGET_INCLUDE "clusters/ClusterPairs.cpp"
 #include <hwy/foreach_target.h> // IWYU pragma: keep
 #include <hwy/highway.h>
 
-#include "cells/ClusterPairs.hpp"
+#include "clusters/ClusterPairs.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
 HWY_BEFORE_NAMESPACE();
-namespace granshear::cells::HWY_NAMESPACE {
+namespace granshear::clusters::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
 /// Up to a cluster's width of doubles: 4 on AVX2 and AVX3, 2 on SSE4, 1 on SCALAR.
@@ -133,11 +133,11 @@ const char* TargetName() {
     return hwy::TargetName(HWY_TARGET);
 }
 
-} // namespace granshear::cells::HWY_NAMESPACE
+} // namespace granshear::clusters::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
-namespace granshear::cells {
+namespace granshear::clusters {
 
 HWY_EXPORT(ClusterForces);
 HWY_EXPORT(TargetName);
@@ -316,5 +316,5 @@ void ClusterPairs::forces(const State& s, const SpringDashpot& law, std::vector<
     fy.assign(fy_.begin(), fy_.begin() + static_cast<std::ptrdiff_t>(n));
 }
 
-} // namespace granshear::cells
+} // namespace granshear::clusters
 #endif // HWY_ONCE

@@ -19,6 +19,10 @@
 ///
 /// Not yet an engine: forces only (no energy, virial, contacts, wall forces), one thread, and the
 /// caller rebuilds the list (the forces are right while no disk has moved skin/2 since).
+///
+/// A library of its own (granshear_clusters), the only one linking libhwy: Debian's libhwy.so
+/// 1.0.3 runs RDTSCP in a static initializer, which valgrind 3.19 refuses on this machine's CPU
+/// (cpuinfo lists no rdtscp), so a binary linking it cannot run under callgrind.
 
 #include "cells/PairLaw.hpp"
 #include "core/State.hpp"
@@ -27,7 +31,9 @@
 #include <cstdint>
 #include <vector>
 
-namespace granshear::cells {
+namespace granshear::clusters {
+
+using cells::SpringDashpot;
 
 /// Disks per cluster: the AVX2 width in doubles. One size on every target (a narrower target
 /// takes a j-cluster in several vectors), so the list and its masks do not depend on the CPU.
@@ -75,4 +81,4 @@ private:
     std::vector<std::uint16_t> mask_;
 };
 
-} // namespace granshear::cells
+} // namespace granshear::clusters
