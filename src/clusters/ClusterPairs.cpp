@@ -10,6 +10,8 @@
 
 #include "clusters/ClusterPairs.hpp"
 
+#include "core/MinimumImage.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -229,6 +231,7 @@ void ClusterPairs::build(const State& s, double skin) {
                 static_cast<std::uint32_t>(c);
     }
 
+    const Separation sep(s.box);
     first_.assign(nc + 1, 0);
     partner_.clear();
     mask_.clear();
@@ -256,13 +259,17 @@ void ClusterPairs::build(const State& s, double skin) {
             const double gy = gap(bi.ylo, bi.yhi, bj.ylo, bj.yhi, s.box.Ly, py);
             const double reach = bi.rmax + bj.rmax + skin;
             if (gx * gx + gy * gy >= reach * reach) continue;
+            // The disk pairs within σ_ij + skin (as NeighborList lists them): a cluster pair
+            // whose boxes are near but whose disks are not is left out.
             std::uint16_t bits = 0;
             for (std::size_t k = 0; k < C; ++k)
                 for (std::size_t l = 0; l < C; ++l) {
                     const std::size_t i = C * ci + k, j = C * cj + l;
-                    const bool boundaryPair =
-                        i < n && j < n && s.role[i] != Role::Bulk && s.role[j] != Role::Bulk;
-                    if (i < n && j < n && i < j && !boundaryPair)
+                    if (!(i < n && j < n && i < j)) continue;
+                    if (s.role[i] != Role::Bulk && s.role[j] != Role::Bulk) continue;
+                    const double dx = sep.dx(s.x[i] - s.x[j]), dy = sep.dy(s.y[i] - s.y[j]);
+                    const double within = radius_[i] + radius_[j] + skin;
+                    if (dx * dx + dy * dy < within * within)
                         bits = static_cast<std::uint16_t>(bits | (1u << (C * k + l)));
                 }
             if (bits == 0) continue;

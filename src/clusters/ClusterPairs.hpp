@@ -5,11 +5,12 @@
 ///
 /// The disks, in the order given (the engine's spatial order), are cut into clusters of
 /// kClusterSize consecutive disks, the last one padded. The list holds pairs of clusters
-/// (ci ≤ cj) whose bounding boxes are closer than the largest σ_ij of the two plus the skin,
-/// each with a mask of the disk pairs it stands for: not padding, not a disk with itself, not
-/// counted twice (ci = cj: j after i), not two boundary disks (MODEL.md §2). The kernel takes the
-/// four disks of an i-cluster one at a time against the j-cluster in a vector, masks the pairs
-/// with r ≥ σ_ij, accumulates the forces in registers and writes each cluster's once.
+/// (ci ≤ cj) with a disk pair closer than σ_ij + skin (sought among clusters whose bounding boxes
+/// are that close), each with a mask of those disk pairs: within σ_ij + skin, not padding, not a
+/// disk with itself, not counted twice (ci = cj: j after i), not two boundary disks (MODEL.md §2).
+/// The kernel takes the four disks of an i-cluster one at a time against the j-cluster in a vector,
+/// masks the pairs with r ≥ σ_ij, accumulates the forces in registers and writes each cluster's
+/// once.
 ///
 /// Highway compiles the kernel for every x86 target and chooses the best the CPU has at run
 /// time; its baseline scalar target (SCALAR in Debian's Highway 1.0.3: one lane, plain C++) is
@@ -57,9 +58,8 @@ struct ClusterKernelArgs {
 
 class ClusterPairs {
 public:
-    /// Clusters the disks of `s` in their order and lists the cluster pairs within reach:
-    /// bounding boxes closer than (largest radius of each) summed + skin, nearest image in x
-    /// (and in y when periodic).
+    /// Clusters the disks of `s` in their order and lists the cluster pairs with a disk pair
+    /// within σ_ij + skin (nearest image in x, and in y when periodic).
     void build(const State& s, double skin);
     /// The pair forces on every disk at the positions (and, damped, the velocities) of `s`, the
     /// same disks in the same order as the build, none moved more than skin/2 since:
@@ -68,7 +68,7 @@ public:
                 std::vector<double>& fy);
     std::size_t clusters() const { return first_.empty() ? 0 : first_.size() - 1; }
     std::size_t clusterPairs() const { return partner_.size(); }
-    /// Disk pairs the listed cluster pairs stand for (the masks' bits): the kernel's work.
+    /// Disk pairs the listed cluster pairs stand for (the masks' bits): the cell engine's list.
     std::size_t diskPairs() const;
     /// Name of the Highway target forces() runs on ("AVX3", "AVX2", "SSE4", "SCALAR", ...): the
     /// best one the CPU supports, chosen at run time.
