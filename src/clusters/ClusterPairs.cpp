@@ -24,17 +24,18 @@ namespace hn = hwy::HWY_NAMESPACE;
 using D = hn::CappedTag<double, kClusterSize>;
 using V = hn::Vec<D>;
 
-/// SpringDashpot (cells/PairLaw.hpp) on vectors of pairs, the same operations in the same
-/// order (no fused multiply-add), so a pair's force has the scalar law's bits.
+/// SpringDashpot's law (cells/PairLaw.hpp, MODEL.md §1) on vectors of pairs, arranged for one
+/// division per pair where the scalar law takes two (1/σ and 1/r): the force on i is q·r_ij with
+///   q = ε(σ − r)/(σ² r) − b (v_ij·r_ij)/r²,   from w = 1/(σ² r) (so 1/r = σ² w).
+/// The same force to round-off (not to the bit).
 struct VectorLaw {
-    V epsilon, negDamping, one;
+    V epsilon, negDamping;
     explicit VectorLaw(const SpringDashpot& law)
-        : epsilon(hn::Set(D(), law.epsilon)), negDamping(hn::Set(D(), -law.damping)),
-          one(hn::Set(D(), 1.0)) {}
-    V spring(V r, V invSigma) const {
-        return hn::Mul(hn::Mul(epsilon, invSigma), hn::Sub(one, hn::Mul(r, invSigma)));
-    }
-    V dashpot(V vn) const { return hn::Mul(negDamping, vn); }
+        : epsilon(hn::Set(D(), law.epsilon)), negDamping(hn::Set(D(), -law.damping)) {}
+    /// The spring's q: its force along r̂ over r (> 0 pushes the disks apart).
+    V spring(V sigma, V r, V w) const { return hn::Mul(hn::Mul(epsilon, hn::Sub(sigma, r)), w); }
+    /// The dashpot's q, for vr = v_ij·r_ij.
+    V dashpot(V vr, V invR) const { return hn::Mul(hn::Mul(negDamping, vr), hn::Mul(invR, invR)); }
 };
 
 /// core/MinimumImage.hpp's nearestImage on vectors (the same 1.5·2^52 rounding, same bits).
@@ -93,21 +94,21 @@ void clusterForces(const detail::ClusterKernelArgs& a) {
                     const V dy = Walled ? dyRaw : nearestImage(dyRaw, Ly, invLy);
                     const V sigma = hn::Add(ri[k], rj);
                     const V r2 = hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy));
-                    const auto touching = hn::And(listed, hn::Lt(r2, hn::Mul(sigma, sigma)));
-                    const V r = hn::Sqrt(r2);
+                    const V sigma2 = hn::Mul(sigma, sigma);
                     // r = 0: no direction, no force (Engine.hpp's pair rules).
-                    const V invR = hn::IfThenElseZero(hn::Gt(r, zero), hn::Div(one, r));
-                    const V nx = hn::Mul(dx, invR), ny = hn::Mul(dy, invR);
-                    const V invSigma = hn::Div(one, sigma);
-                    V f = law.spring(r, invSigma);
+                    const auto pushing =
+                        hn::And(hn::And(listed, hn::Lt(r2, sigma2)), hn::Gt(r2, zero));
+                    const V r = hn::Sqrt(r2);
+                    const V w = hn::Div(one, hn::Mul(sigma2, r));
+                    V q = law.spring(sigma, r, w);
                     if constexpr (Damped) {
-                        const V vn = hn::Add(hn::Mul(hn::Sub(vxi[k], vxj), nx),
-                                             hn::Mul(hn::Sub(vyi[k], vyj), ny));
-                        f = hn::Add(f, law.dashpot(vn));
+                        const V vr = hn::Add(hn::Mul(hn::Sub(vxi[k], vxj), dx),
+                                             hn::Mul(hn::Sub(vyi[k], vyj), dy));
+                        q = hn::Add(q, law.dashpot(vr, hn::Mul(sigma2, w)));
                     }
-                    // Masked lanes (padding, r ≥ σ) may hold inf or NaN: selected away here.
-                    f = hn::IfThenElseZero(touching, f);
-                    const V Fx = hn::Mul(f, nx), Fy = hn::Mul(f, ny);
+                    // Masked lanes (padding, r ≥ σ, r = 0) may hold inf or NaN: selected away.
+                    q = hn::IfThenElseZero(pushing, q);
+                    const V Fx = hn::Mul(q, dx), Fy = hn::Mul(q, dy);
                     fxi[k] = hn::Add(fxi[k], Fx);
                     fyi[k] = hn::Add(fyi[k], Fy);
                     fxj = hn::Sub(fxj, Fx);
@@ -290,16 +291,18 @@ void ClusterPairs::forces(const State& s, const SpringDashpot& law, std::vector<
                           std::vector<double>& fy) {
     const std::size_t n = s.size(), slots = kClusterSize * clusters();
     const bool damped = law.damping > 0.0;
-    // Positions (and velocities) copied into the padded slots: whole vectors load from each.
+    // Positions (and velocities) copied into the padded slots: whole vectors load from each. The
+    // padding lanes are masked, whatever they hold.
     const auto pad = [&](std::vector<double>& to, const std::vector<double>& from) {
-        to.assign(slots, 0.0);
+        to.resize(slots);
         std::copy(from.begin(), from.end(), to.begin());
     };
     pad(x_, s.x);
     pad(y_, s.y);
     if (damped) pad(vx_, s.vx), pad(vy_, s.vy);
-    fx_.assign(slots, 0.0);
-    fy_.assign(slots, 0.0);
+    // The forces accumulate in the caller's vectors, padded while the kernel runs.
+    fx.assign(slots, 0.0);
+    fy.assign(slots, 0.0);
     const detail::ClusterKernelArgs args{x_.data(),
                                          y_.data(),
                                          damped ? vx_.data() : nullptr,
@@ -316,11 +319,11 @@ void ClusterPairs::forces(const State& s, const SpringDashpot& law, std::vector<
                                          !box_.periodicY,
                                          damped,
                                          law,
-                                         fx_.data(),
-                                         fy_.data()};
+                                         fx.data(),
+                                         fy.data()};
     if (slots > 0) HWY_DYNAMIC_DISPATCH(ClusterForces)(args);
-    fx.assign(fx_.begin(), fx_.begin() + static_cast<std::ptrdiff_t>(n));
-    fy.assign(fy_.begin(), fy_.begin() + static_cast<std::ptrdiff_t>(n));
+    fx.resize(n);
+    fy.resize(n);
 }
 
 } // namespace granshear::clusters

@@ -76,7 +76,7 @@ public:
 
 private:
     Box box_;
-    std::vector<double> x_, y_, vx_, vy_, radius_, fx_, fy_; ///< per slot, padded
+    std::vector<double> x_, y_, vx_, vy_, radius_; ///< per slot, padded
     std::vector<std::uint32_t> first_, partner_;
     std::vector<std::uint16_t> mask_;
 };
