@@ -73,9 +73,9 @@ void clusterForces(const detail::ClusterKernelArgs& a) {
             }
             fxi[k] = fyi[k] = zero;
         }
-        for (std::uint32_t e = a.first[ci]; e < a.first[ci + 1]; ++e) {
-            const std::size_t cj = a.partner[e];
-            const std::uint64_t bits = a.mask[e];
+        // j-cluster cj against the i-cluster; Masked: only the pairs of `bits`.
+        const auto withCluster = [&](std::size_t cj, std::uint64_t bits, auto masked) {
+            constexpr bool Masked = decltype(masked)::value;
             for (std::size_t h = 0; h < chunks; ++h) {
                 const std::size_t sj = C * cj + h * lanes;
                 const V xj = hn::LoadU(d, a.x + sj), yj = hn::LoadU(d, a.y + sj);
@@ -87,8 +87,6 @@ void clusterForces(const detail::ClusterKernelArgs& a) {
                 }
                 V fxj = zero, fyj = zero;
                 for (std::size_t k = 0; k < C; ++k) {
-                    const std::uint64_t row = (bits >> (C * k + h * lanes)) & laneMask;
-                    const auto listed = hn::RebindMask(d, hn::TestBit(hn::Set(du, row), laneBits));
                     const V dx = nearestImage(hn::Sub(xi[k], xj), Lx, invLx);
                     const V dyRaw = hn::Sub(yi[k], yj);
                     const V dy = Walled ? dyRaw : nearestImage(dyRaw, Ly, invLy);
@@ -96,8 +94,12 @@ void clusterForces(const detail::ClusterKernelArgs& a) {
                     const V r2 = hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy));
                     const V sigma2 = hn::Mul(sigma, sigma);
                     // r = 0: no direction, no force (Engine.hpp's pair rules).
-                    const auto pushing =
-                        hn::And(hn::And(listed, hn::Lt(r2, sigma2)), hn::Gt(r2, zero));
+                    auto pushing = hn::And(hn::Lt(r2, sigma2), hn::Gt(r2, zero));
+                    if constexpr (Masked) {
+                        const std::uint64_t row = (bits >> (C * k + h * lanes)) & laneMask;
+                        pushing = hn::And(
+                            pushing, hn::RebindMask(d, hn::TestBit(hn::Set(du, row), laneBits)));
+                    }
                     const V r = hn::Sqrt(r2);
                     const V w = hn::Div(one, hn::Mul(sigma2, r));
                     V q = law.spring(sigma, r, w);
@@ -117,7 +119,14 @@ void clusterForces(const detail::ClusterKernelArgs& a) {
                 hn::StoreU(hn::Add(hn::LoadU(d, a.fx + sj), fxj), d, a.fx + sj);
                 hn::StoreU(hn::Add(hn::LoadU(d, a.fy + sj), fyj), d, a.fy + sj);
             }
-        }
+        };
+        // The masked pairs first (ci with itself among them), then the whole ones: two loops,
+        // no branch on the mask.
+        const std::uint32_t whole = a.whole[ci];
+        for (std::uint32_t e = a.first[ci]; e < whole; ++e)
+            withCluster(a.partner[e], a.mask[e], std::true_type{});
+        for (std::uint32_t e = whole; e < a.first[ci + 1]; ++e)
+            withCluster(a.partner[e], 0, std::false_type{});
         for (std::size_t k = 0; k < C; ++k) {
             a.fx[C * ci + k] += hn::GetLane(hn::SumOfLanes(d, fxi[k]));
             a.fy[C * ci + k] += hn::GetLane(hn::SumOfLanes(d, fyi[k]));
@@ -234,9 +243,11 @@ void ClusterPairs::build(const State& s, double skin) {
 
     const Separation sep(s.box);
     first_.assign(nc + 1, 0);
+    whole_.assign(nc, 0);
     partner_.clear();
     mask_.clear();
     std::vector<std::uint32_t> candidates;
+    std::vector<std::pair<std::uint32_t, std::uint16_t>> masked, whole; // of one i-cluster
     for (std::size_t ci = 0; ci < nc; ++ci) {
         const long cx = binOfCluster[ci] % bx, cy = binOfCluster[ci] / bx;
         candidates.clear();
@@ -253,6 +264,8 @@ void ClusterPairs::build(const State& s, double skin) {
                     if (byBin[k] >= ci) candidates.push_back(byBin[k]);
             }
         std::sort(candidates.begin(), candidates.end()); // a fixed order: the same sums each time
+        masked.clear();
+        whole.clear();
         const Bounds& bi = bounds[ci];
         for (std::uint32_t cj : candidates) {
             const Bounds& bj = bounds[cj];
@@ -260,23 +273,28 @@ void ClusterPairs::build(const State& s, double skin) {
             const double gy = gap(bi.ylo, bi.yhi, bj.ylo, bj.yhi, s.box.Ly, py);
             const double reach = bi.rmax + bj.rmax + skin;
             if (gx * gx + gy * gy >= reach * reach) continue;
-            // The disk pairs within σ_ij + skin (as NeighborList lists them): a cluster pair
-            // whose boxes are near but whose disks are not is left out.
+            // Listed when one of its disk pairs is within σ_ij + skin (as NeighborList lists
+            // them): boxes near each other are not enough.
             std::uint16_t bits = 0;
+            bool near = false;
             for (std::size_t k = 0; k < C; ++k)
                 for (std::size_t l = 0; l < C; ++l) {
                     const std::size_t i = C * ci + k, j = C * cj + l;
                     if (!(i < n && j < n && i < j)) continue;
                     if (s.role[i] != Role::Bulk && s.role[j] != Role::Bulk) continue;
+                    bits = static_cast<std::uint16_t>(bits | (1u << (C * k + l)));
                     const double dx = sep.dx(s.x[i] - s.x[j]), dy = sep.dy(s.y[i] - s.y[j]);
                     const double within = radius_[i] + radius_[j] + skin;
-                    if (dx * dx + dy * dy < within * within)
-                        bits = static_cast<std::uint16_t>(bits | (1u << (C * k + l)));
+                    near = near || dx * dx + dy * dy < within * within;
                 }
-            if (bits == 0) continue;
-            partner_.push_back(cj);
-            mask_.push_back(bits);
+            if (near) (bits == kWhole ? whole : masked).emplace_back(cj, bits);
         }
+        for (const auto& to : {masked, whole})
+            for (auto [cj, bits] : to) {
+                partner_.push_back(cj);
+                mask_.push_back(bits);
+            }
+        whole_[ci] = first_[ci] + static_cast<std::uint32_t>(masked.size());
         first_[ci + 1] = static_cast<std::uint32_t>(partner_.size());
     }
 }
@@ -309,6 +327,7 @@ void ClusterPairs::forces(const State& s, const SpringDashpot& law, std::vector<
                                          damped ? vy_.data() : nullptr,
                                          radius_.data(),
                                          first_.data(),
+                                         whole_.data(),
                                          partner_.data(),
                                          mask_.data(),
                                          clusters(),

@@ -6,8 +6,10 @@
 /// The disks, in the order given (the engine's spatial order), are cut into clusters of
 /// kClusterSize consecutive disks, the last one padded. The list holds pairs of clusters
 /// (ci ≤ cj) with a disk pair closer than σ_ij + skin (sought among clusters whose bounding boxes
-/// are that close), each with a mask of those disk pairs: within σ_ij + skin, not padding, not a
-/// disk with itself, not counted twice (ci = cj: j after i), not two boundary disks (MODEL.md §2).
+/// are that close), each with a mask of the disk pairs it stands for: not padding, not a disk
+/// with itself, not counted twice (ci = cj: j after i), not two boundary disks (MODEL.md §2).
+/// Most masks are whole; those that are not come first in each i-cluster's list, and only they
+/// pay for the mask.
 /// The kernel takes the four disks of an i-cluster one at a time against the j-cluster in a vector,
 /// masks the pairs with r ≥ σ_ij, accumulates the forces in registers and writes each cluster's
 /// once.
@@ -39,13 +41,16 @@ using cells::SpringDashpot;
 /// Disks per cluster: the AVX2 width in doubles. One size on every target (a narrower target
 /// takes a j-cluster in several vectors), so the list and its masks do not depend on the CPU.
 inline constexpr std::size_t kClusterSize = 4;
+/// The mask of a cluster pair all of whose kClusterSize² disk pairs are computed.
+inline constexpr std::uint16_t kWhole = 0xFFFF;
 
 namespace detail {
 /// What one kernel call reads and writes; arrays in cluster slots (disk 4c + k at slot 4c + k).
 struct ClusterKernelArgs {
     const double *x, *y, *vx, *vy, *radius; ///< padded to whole clusters
-    const std::uint32_t* first;             ///< cluster ci's pairs are [first[ci], first[ci + 1])
-    const std::uint32_t* partner;           ///< cj of each pair
+    const std::uint32_t* first;             ///< cluster ci's pairs are [first[ci], first[ci + 1]),
+    const std::uint32_t* whole;   ///< those from whole[ci] on with every bit of their mask set
+    const std::uint32_t* partner; ///< cj of each pair
     /// Bit kClusterSize·k + l: slot k of ci and slot l of cj are a pair to compute.
     const std::uint16_t* mask;
     std::size_t clusters;
@@ -68,7 +73,7 @@ public:
                 std::vector<double>& fy);
     std::size_t clusters() const { return first_.empty() ? 0 : first_.size() - 1; }
     std::size_t clusterPairs() const { return partner_.size(); }
-    /// Disk pairs the listed cluster pairs stand for (the masks' bits): the cell engine's list.
+    /// Disk pairs the listed cluster pairs stand for (the masks' bits): the kernel's work.
     std::size_t diskPairs() const;
     /// Name of the Highway target forces() runs on ("AVX3", "AVX2", "SSE4", "SCALAR", ...): the
     /// best one the CPU supports, chosen at run time.
@@ -77,7 +82,7 @@ public:
 private:
     Box box_;
     std::vector<double> x_, y_, vx_, vy_, radius_; ///< per slot, padded
-    std::vector<std::uint32_t> first_, partner_;
+    std::vector<std::uint32_t> first_, whole_, partner_;
     std::vector<std::uint16_t> mask_;
 };
 
