@@ -165,11 +165,12 @@ struct Bounds {
     double xlo, xhi, ylo, yhi, rmax;
 };
 
-/// The gap between [alo, ahi] and [blo, bhi], the nearest of the images of [blo, bhi] one period
-/// L either way when periodic (0 when they overlap).
+/// The gap between [alo, ahi] and [blo, bhi], the nearest of the images of [blo, bhi] up to two
+/// periods L either way when periodic (boxes may reach past the box by their width); 0 when they
+/// overlap.
 double gap(double alo, double ahi, double blo, double bhi, double L, bool periodic) {
     double g = std::numeric_limits<double>::infinity();
-    for (double shift : {-L, 0.0, L}) {
+    for (double shift : {-2.0 * L, -L, 0.0, L, 2.0 * L}) {
         if (!periodic && shift != 0.0) continue;
         g = std::min(g, std::max({0.0, blo + shift - ahi, alo - bhi - shift}));
     }
@@ -184,25 +185,25 @@ void ClusterPairs::build(const State& s, double skin) {
     box_ = s.box;
     radius_.assign(C * nc, 0.0); // padding: radius 0 at the origin, never listed
     for (std::size_t i = 0; i < n; ++i) radius_[i] = 0.5 * s.diameter[i];
-    // Boxes of positions folded into the box along periodic axes (the kernel takes the nearest
-    // image of any position; the boxes need them within one period of each other).
+    // A cluster's box holds its disks at their nearest images to its first disk's (folded into the
+    // box), so that a cluster across a periodic edge has a small box (the kernel takes the nearest
+    // image of every pair whatever the positions).
     const auto fold = [](double p, double L, bool periodic) {
         return periodic ? p - L * std::floor(p / L) : p;
     };
     const bool py = s.box.periodicY;
-    std::vector<double> xf(n), yf(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        xf[i] = fold(s.x[i], s.box.Lx, true);
-        yf[i] = fold(s.y[i], s.box.Ly, py);
-    }
+    const Separation sep(s.box);
     std::vector<Bounds> bounds(nc);
     double widthX = 0.0, widthY = 0.0, rmax = 0.0, ylo = 0.0, yhi = 0.0;
     for (std::size_t c = 0; c < nc; ++c) {
+        const double x0 = fold(s.x[C * c], s.box.Lx, true), y0 = fold(s.y[C * c], s.box.Ly, py);
         Bounds& b = bounds[c];
-        b = {xf[C * c], xf[C * c], yf[C * c], yf[C * c], 0.0};
+        b = {x0, x0, y0, y0, 0.0};
         for (std::size_t i = C * c; i < std::min(n, C * c + C); ++i) {
-            b.xlo = std::min(b.xlo, xf[i]), b.xhi = std::max(b.xhi, xf[i]);
-            b.ylo = std::min(b.ylo, yf[i]), b.yhi = std::max(b.yhi, yf[i]);
+            const double x = x0 + sep.dx(s.x[i] - s.x[C * c]);
+            const double y = y0 + sep.dy(s.y[i] - s.y[C * c]);
+            b.xlo = std::min(b.xlo, x), b.xhi = std::max(b.xhi, x);
+            b.ylo = std::min(b.ylo, y), b.yhi = std::max(b.yhi, y);
             b.rmax = std::max(b.rmax, radius_[i]);
         }
         widthX = std::max(widthX, b.xhi - b.xlo), widthY = std::max(widthY, b.yhi - b.ylo);
@@ -226,8 +227,8 @@ void ClusterPairs::build(const State& s, double skin) {
                 std::floor((centre - origin) / length * static_cast<double>(bins)));
             return std::clamp(k, 0L, bins - 1);
         };
-        return along(0.5 * (b.ylo + b.yhi), originY, spanY, by) * bx +
-               along(0.5 * (b.xlo + b.xhi), 0.0, s.box.Lx, bx);
+        return along(fold(0.5 * (b.ylo + b.yhi), s.box.Ly, py), originY, spanY, by) * bx +
+               along(fold(0.5 * (b.xlo + b.xhi), s.box.Lx, true), 0.0, s.box.Lx, bx);
     };
     std::vector<std::uint32_t> binStart(static_cast<std::size_t>(bx * by) + 1, 0), byBin(nc);
     std::vector<long> binOfCluster(nc);
@@ -241,7 +242,6 @@ void ClusterPairs::build(const State& s, double skin) {
                 static_cast<std::uint32_t>(c);
     }
 
-    const Separation sep(s.box);
     first_.assign(nc + 1, 0);
     whole_.assign(nc, 0);
     partner_.clear();
@@ -289,8 +289,8 @@ void ClusterPairs::build(const State& s, double skin) {
                 }
             if (near) (bits == kWhole ? whole : masked).emplace_back(cj, bits);
         }
-        for (const auto& to : {masked, whole})
-            for (auto [cj, bits] : to) {
+        for (const auto* group : {&masked, &whole})
+            for (auto [cj, bits] : *group) {
                 partner_.push_back(cj);
                 mask_.push_back(bits);
             }

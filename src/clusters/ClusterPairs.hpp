@@ -9,16 +9,14 @@
 /// are that close), each with a mask of the disk pairs it stands for: not padding, not a disk
 /// with itself, not counted twice (ci = cj: j after i), not two boundary disks (MODEL.md §2).
 /// Most masks are whole; those that are not come first in each i-cluster's list, and only they
-/// pay for the mask.
-/// The kernel takes the four disks of an i-cluster one at a time against the j-cluster in a vector,
-/// masks the pairs with r ≥ σ_ij, accumulates the forces in registers and writes each cluster's
-/// once.
+/// pay for the mask. The kernel takes the disks of an i-cluster one at a time against the
+/// j-cluster in a vector, masks the pairs with r ≥ σ_ij, accumulates the forces in registers and
+/// writes each cluster's once.
 ///
 /// Highway compiles the kernel for every x86 target and chooses the best the CPU has at run
 /// time; its baseline scalar target (SCALAR in Debian's Highway 1.0.3: one lane, plain C++) is
-/// the fallback. The physics is
-/// SpringDashpot's (cells/PairLaw.hpp), operation for operation, so each pair's force has the
-/// cell engine's bits; the sums run in another order (within round-off of it).
+/// the fallback. The law is SpringDashpot's (cells/PairLaw.hpp), arranged for one division per
+/// pair (ClusterPairs.cpp, VectorLaw): the cell engine's forces to round-off, not to the bit.
 ///
 /// Not yet an engine: forces only (no energy, virial, contacts, wall forces), one thread, and the
 /// caller rebuilds the list (the forces are right while no disk has moved skin/2 since).
