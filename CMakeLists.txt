@@ -212,7 +212,7 @@ if(GRANSHEAR_BENCHMARKS)
   # The cluster-pair kernel against the cell engine's forces (issue 26 §1).
   add_executable(granshear_bench_clusters validation/benchmark/bench_cluster_pairs.cpp)
   target_link_libraries(granshear_bench_clusters PRIVATE granshear_clusters granshear_registry
-    granshear_quench)
+    granshear_quench PkgConfig::HWY)
   # STREAM-like triad: the memory bandwidth at 1 and 2 threads beside validation/lammps/speed.py's
   # table (built only where the compiler has OpenMP).
   find_package(OpenMP COMPONENTS CXX)

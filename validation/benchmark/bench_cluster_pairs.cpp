@@ -2,13 +2,17 @@
 // (forces only, the kernel of a step that samples nothing) on the same frozen state: periodic,
 // φ = 0.85, N = 4096 and 65,536, random placement relaxed by 200 CG iterations, in the cell
 // engine's memory order, undamped and damped. Lists are built once, outside the timing; the
-// cluster kernel's time includes copying positions into its padded slots and forces out.
+// cluster kernel's time includes copying positions into its padded slots. The cluster kernel
+// runs on every Highway target the CPU supports.
 //
 // usage: granshear_bench_clusters [seconds per case (1.0)]
 //        granshear_bench_clusters <N> <cells|clusters> <evaluations>
-// The second form runs one kernel alone, undamped, for callgrind:
-//   valgrind --tool=callgrind --toggle-collect='*CellEngine::kernel*' ... 4096 cells 50
-//   valgrind --tool=callgrind --toggle-collect='*clusterForces*' ... 4096 clusters 50
+// The second form runs one kernel alone, undamped, after the same set-up: what
+// callgrind_clusters.sh counts.
+
+// The same set of targets as the kernel's translation unit compiles.
+#define HWY_COMPILE_ALL_ATTAINABLE
+#include <hwy/highway.h>
 
 #include "clusters/ClusterPairs.hpp"
 #include "engine/Engine.hpp"
@@ -20,6 +24,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 using namespace granshear;
 using Clock = std::chrono::steady_clock;
@@ -78,9 +83,18 @@ int main(int argc, char** argv) {
         return 0;
     }
     const double seconds = argc > 1 ? std::strtod(argv[1], nullptr) : 1.0;
-    std::printf("# cluster kernel on target %s\n", clusters::ClusterPairs::target());
-    std::printf("%8s %9s %12s %14s %14s %14s %12s %12s\n", "N", "damping", "contacts/N",
-                "clusterpairs/N", "diskpairs/N", "cells ns/atom", "clusters ns", "speedup");
+    // The cluster kernel on every target the CPU supports, Highway's dispatch held on each in
+    // turn (a static build, as callgrind_clusters.sh makes, has its one target).
+#ifdef HWY_COMPILE_ONLY_STATIC
+    const std::vector<std::int64_t> targets{HWY_STATIC_TARGET};
+#else
+    const std::vector<std::int64_t> targets = hwy::SupportedAndGeneratedTargets();
+#endif
+    std::printf("# ns per disk and force evaluation; speedup: cells / the first target's\n");
+    std::printf("%6s %7s %10s %9s %8s %8s", "N", "damping", "contacts/N", "cpairs/N", "slots/N",
+                "cells");
+    for (std::int64_t t : targets) std::printf(" %8s", hwy::TargetName(t));
+    std::printf(" %8s\n", "speedup");
     for (std::size_t n : {std::size_t{4096}, std::size_t{65536}}) {
         const State s = benchState(n);
         for (double b : {0.0, 0.0375}) {
@@ -93,13 +107,21 @@ int main(int argc, char** argv) {
             const double cellsNs = nsPerAtom(n, seconds, [&] { cells->evaluate(s, Request{}, r); });
             clusters::ClusterPairs pairs;
             pairs.build(s, kSkin);
+            std::printf("%6zu %7.4f %10.3f %9.3f %8.3f %8.2f", n, b, contacts,
+                        static_cast<double>(pairs.clusterPairs()) * perAtom,
+                        static_cast<double>(pairs.diskPairs()) * perAtom, cellsNs);
             std::vector<double> fx, fy;
             const cells::SpringDashpot law{1.0, b};
-            const double clusterNs = nsPerAtom(n, seconds, [&] { pairs.forces(s, law, fx, fy); });
-            std::printf("%8zu %9.4f %12.3f %14.3f %14.3f %14.2f %12.2f %12.2f\n", n, b, contacts,
-                        static_cast<double>(pairs.clusterPairs()) * perAtom,
-                        static_cast<double>(pairs.diskPairs()) * perAtom, cellsNs, clusterNs,
-                        cellsNs / clusterNs);
+            double firstNs = 0.0;
+            for (std::int64_t t : targets) {
+#ifndef HWY_COMPILE_ONLY_STATIC
+                hwy::SetSupportedTargetsForTest(t);
+#endif
+                const double ns = nsPerAtom(n, seconds, [&] { pairs.forces(s, law, fx, fy); });
+                if (t == targets.front()) firstNs = ns;
+                std::printf(" %8.2f", ns);
+            }
+            std::printf(" %8.2f\n", cellsNs / firstNs);
             std::fflush(stdout);
         }
     }

@@ -22,7 +22,8 @@ flags=(-std=c++20 -O3 -DNDEBUG -ffp-contract=off -fno-math-errno -fopenmp -I"$ro
 # -ffp-contract=off, and the kernel calls no fused operation).
 g++ "${flags[@]}" -DHWY_COMPILE_ONLY_STATIC -march=haswell -maes \
     -c "$root/src/clusters/ClusterPairs.cpp" -o "$work/kernel.o"
-g++ "${flags[@]}" -c "$root/validation/benchmark/bench_cluster_pairs.cpp" -o "$work/bench.o"
+g++ "${flags[@]}" -DHWY_COMPILE_ONLY_STATIC -march=haswell -maes \
+    -c "$root/validation/benchmark/bench_cluster_pairs.cpp" -o "$work/bench.o"
 g++ -fopenmp "$work/bench.o" "$work/kernel.o" "$build"/libgranshear_{registry,quench,reference,cells,core}.a \
     -o "$work/bench"
 for kernel in cells clusters; do
