@@ -13,6 +13,7 @@
 #include "core/MinimumImage.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 
@@ -301,7 +302,7 @@ void ClusterPairs::build(const State& s, double skin) {
 
 std::size_t ClusterPairs::diskPairs() const {
     std::size_t pairs = 0;
-    for (std::uint16_t m : mask_) pairs += static_cast<std::size_t>(__builtin_popcount(m));
+    for (std::uint16_t m : mask_) pairs += static_cast<std::size_t>(std::popcount(m));
     return pairs;
 }
 
