@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <stdexcept>
 #include <vector>
 
 namespace granshear {
@@ -18,6 +19,21 @@ TEST(BlockAverage, ErrorOfIndependentSamplesIsSigmaOverRootN) {
     const MeanError m = blockAverage(v);
     EXPECT_NEAR(m.mean, 0.0, 4.0 / 64.0);
     EXPECT_NEAR(m.error, 1.0 / 64.0, 0.3 / 64.0);
+}
+
+TEST(BlockAverage, ARestoredCountMustBeLevelZerosCount) {
+    // {3, 0, 0}: three values and no level; result() read levels_[0] of an empty vector.
+    BlockAccumulator a;
+    EXPECT_THROW(a.restore({3.0, 0.0, 0.0}), std::invalid_argument);
+    BlockAccumulator b;
+    b.add(1.0);
+    b.add(2.0);
+    std::vector<double> saved = b.save();
+    saved[3] = 5.0; // level 0 counts 5 of 2 values
+    EXPECT_THROW(b.restore(saved), std::invalid_argument);
+    BlockAccumulator empty;
+    empty.restore({0.0, 0.0, 0.0}); // no values, no levels: as a fresh accumulator
+    EXPECT_EQ(empty.result().samples, 0);
 }
 
 TEST(BlockAverage, TheRunningAccumulatorSurvivesACheckpoint) {

@@ -503,6 +503,16 @@ TEST(CellsEngine, ABoxTooSmallForItNamesTheWidestDisk) {
                   std::string::npos)
             << e.what();
     }
+    // A diameter of 1e308 overflows the bound: it said "periodic lengths must be >= inf".
+    s.diameter[3] = 1e308;
+    try {
+        makeEngine("cells")->prepare(s, Interaction{});
+        ADD_FAILURE() << "accepted a disk of diameter 1e308";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find(">= a length beyond any double"), std::string::npos)
+            << e.what();
+        EXPECT_EQ(std::string(e.what()).find("inf"), std::string::npos) << e.what();
+    }
 }
 
 } // namespace

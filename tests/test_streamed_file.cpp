@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <sys/stat.h>
 
 namespace granshear {
 namespace {
@@ -218,6 +219,15 @@ TEST(StreamedFile, ResumeRefusesAHardLinkedFileAndADirectory) {
     fs::create_directory(dir / "sub");
     StreamedFile g;
     expectRuntimeError([&] { g.resumeAt((dir / "sub").string(), 0); }, {(dir / "sub").string()});
+}
+
+TEST(StreamedFile, ADigestOfAFifoIsRefusedNotWaitedOn) {
+    // A FIFO in an output's place: open() without O_NONBLOCK waited forever for a writer (a
+    // --resume of a finished run hung).
+    const fs::path dir = test::freshTestDirectory("streamed");
+    const std::string fifo = (dir / "timeseries.csv").string();
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
+    expectRuntimeError([&] { digestOfFile(fifo); }, {fifo, "not a readable regular file"});
 }
 
 TEST(StreamedFile, AFullDeviceIsNamedAtSync) {

@@ -58,9 +58,12 @@ void validateForEngine(const State& s, const Interaction& in, double minPeriod,
                           std::to_string(
                               s.id[static_cast<std::size_t>(widest - s.diameter.begin())]) +
                           ", diameter " + num(*widest);
-            fail(engine, std::string("box.") + field + " = " + num(L) +
-                             " is too small: periodic lengths must be >= " + num(minPeriod) +
-                             " (2 x (largest sigma_ij + skin)) for a unique minimum image" + disk);
+            fail(engine,
+                 std::string("box.") + field + " = " + num(L) +
+                     " is too small: periodic lengths must be >= " +
+                     // A diameter near DBL_MAX makes the bound overflow: no "inf" bound.
+                     (std::isfinite(minPeriod) ? num(minPeriod) : "a length beyond any double") +
+                     " (2 x (largest sigma_ij + skin)) for a unique minimum image" + disk);
         }
     };
     checkLength("Lx", s.box.Lx, true);

@@ -121,7 +121,8 @@ void StreamedFile::flush() {
 
 FileDigest digestOfFile(const std::string& path) {
     const Hash h = freshHash();
-    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
+    // O_NONBLOCK: a FIFO put in an output's place is refused below, not waited on forever.
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK);
     if (fd < 0) throw std::runtime_error(path + ": cannot be read: " + std::strerror(errno));
     struct stat st {};
     const bool regular = ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode);

@@ -63,6 +63,11 @@ void BlockAccumulator::restore(const std::vector<double>& v) {
     levels_.clear();
     for (std::size_t k = 3; k < v.size(); k += 5)
         levels_.push_back({v[k], v[k + 1], v[k + 2], v[k + 3] != 0.0, v[k + 4]});
+    // Every value enters level 0 (add()): its count is n. A count of 3 with no levels made
+    // result() read levels_[0] of an empty vector.
+    if (n_ > 0 && (levels_.empty() || levels_[0].count != v[0]))
+        throw std::invalid_argument("not a saved block accumulator (level 0 does not count its " +
+                                    std::to_string(n_) + " values)");
 }
 
 MeanError blockAverage(const std::vector<double>& series) {
