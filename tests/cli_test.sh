@@ -182,6 +182,11 @@ full_device "scene FILE" 1 scene "$work/default.toml"
 full_device "outputs" 1 outputs
 full_device "--version" 1 --version
 full_device "check (agree, table on stdout)" 2 check "$work/p.data" --forces "$work/own.csv" --values "$work/virial.csv"
+# The hostile-input pass: the other writers to standard output (each already failed, kept).
+full_device "check --json -" 2 check "$work/p.data" --forces "$work/own.csv" --values "$work/virial.csv" --json -
+full_device "forces -o -" 1 forces "$work/p.data" -o -
+full_device "--help" 1 --help
+full_device "run -o DIR (its plan and done lines)" 1 run "$work/small.toml" -o "$work/full_run"
 # A values table naming a column twice is refused: which one would count is no one's guess.
 { head -1 "$work/virial.csv" | sed 's/$/,virial_xx/'; tail -1 "$work/virial.csv" | sed 's/$/,0/'; } > "$work/twice.csv"
 expect_refusal "check: a values column twice" "column 'virial_xx' appears twice" check "$work/p.data" --forces "$work/own.csv" --values "$work/twice.csv"

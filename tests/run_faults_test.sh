@@ -90,6 +90,12 @@ tampered() { # name, pattern, directory to copy, edit (run in the copy)...
 }
 tampered "--resume: a finished run's summary.json edited" "summary.json is not the file the run finished with" busy "sed -i 's/\"steps\"/\"steps\" /' summary.json"
 tampered "--resume: a finished run's packing.data deleted" "packing.data: cannot be read" busy "rm packing.data"
+# The hostile-input pass: a FIFO in an output's place hung the check of a finished run (open
+# waited for a writer); a record without profiles.csv is tested in test_shear_run.
+check "--resume: a finished run's timeseries.csv replaced by a FIFO is refused at once" within 5 \
+  tampered "--resume: timeseries.csv a FIFO" "timeseries.csv: not a readable regular file" busy "rm timeseries.csv && mkfifo timeseries.csv"
+tampered "--resume: a finished run's profiles.csv changed" "profiles.csv is not the file the run finished with" busy "sed -i '2s/^0,/9,/' profiles.csv"
+tampered "--resume: a finished run's summary.json says failed" "the run failed (see summary.json)" busy "sed -i 's/\"status\": \"complete\"/\"status\": \"failed\"/' summary.json"
 tampered "--resume: a finished run's checkpoint deleted" "summary.json says complete, but no checkpoint vouches for it" busy "rm checkpoint.txt"
 "$bin" run long.toml -o part > /dev/null 2>&1 &
 pid=$!
@@ -102,6 +108,12 @@ check "the file outside was not appended to" test "$(wc -c < outside.csv)" -eq "
 rm -f outside.csv
 tampered "--resume: timeseries.csv changed within its recorded length" "are not those the checkpoint recorded" part "sed -i '1s/^step/stap/' timeseries.csv"
 tampered "--resume: timeseries.csv replaced by a link" "cannot reopen" part "mv timeseries.csv ../ts.csv && ln -s ../ts.csv timeseries.csv"
+# The hostile-input pass: a checkpoint read through a symlink ran (to fail writing it, exit 1);
+# a run that lost packing.data resumed and finished recording no packing.
+tampered "--resume: checkpoint.txt a symlink" "checkpoint.txt is a symbolic link" part "mv checkpoint.txt ../ck.txt && ln -s ../ck.txt checkpoint.txt"
+tampered "--resume: packing.data deleted" "packing.data: missing or not a regular file" part "rm packing.data"
+tampered "--resume: timeseries.csv a directory" "timeseries.csv cannot be read" part "rm timeseries.csv && mkdir timeseries.csv"
+rm -f ck.txt
 rm -rf t ts.csv
 "$bin" run --resume part > /dev/null 2>&1
 check "the untouched interrupted run resumes to complete" grep -q '"complete"' part/summary.json

@@ -12,7 +12,9 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -155,6 +157,146 @@ TEST(ShearRun, AResumedCheckpointMustDescribeItsRunEvenWithAFreshChecksum) {
     // Untouched, it resumes to the end.
     EXPECT_FALSE(resumeRun(dir.string()).interrupted);
     fs::remove_all(dir);
+}
+
+/// Edits a copy of the checkpoint in `dir`, seals it again, and expects --resume to refuse it
+/// with a message holding `says`; the original is put back after.
+void expectResumeRefused(const fs::path& dir, const std::function<void(Checkpoint&)>& edit,
+                         const std::string& says) {
+    const std::string path = (dir / "checkpoint.txt").string();
+    const Checkpoint original = Checkpoint::read(path);
+    Checkpoint c = original;
+    edit(c);
+    c.write(path);
+    try {
+        const RunReport r = resumeRun(dir.string());
+        ADD_FAILURE() << "resumed (" << r.steps << " steps, complete " << r.alreadyComplete
+                      << ") a checkpoint that should say: " << says;
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+        EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+        // Numbers short: no 309-digit DBL_MAX (a 64-bit integer has at most 20 digits).
+        const std::string w = e.what();
+        std::size_t run = 0, longest = 0;
+        for (char ch : w) longest = std::max(longest, run = std::isdigit(ch) ? run + 1 : 0);
+        EXPECT_LE(longest, 20u) << w;
+    }
+    original.write(path);
+}
+
+TEST(ShearRun, AResealedCheckpointIsHeldToItsRunAtTheExtremes) {
+    // The hostile-input pass: each field of visitFields at an extreme, sealed again. The first
+    // group resumed, or was refused blaming another field or scene.toml, or crashed, before
+    // the checks it names; the second group was refused already and is kept as a record.
+    const Scene sc = parseScene(
+        "[packing]\nN0 = 150\nseed = 9\n[run]\nstrain = 0.05\ncheckpoint_every = 100\n", "t");
+    const fs::path dir = freshTestDirectory("shear_run");
+    ASSERT_TRUE(runScene(sc, smallPacking(), dir.string(), RunControl{250}).interrupted);
+    const auto refused = [&](const std::function<void(Checkpoint&)>& edit,
+                             const std::string& says) { expectResumeRefused(dir, edit, says); };
+    // Defects found (each resumed or misnamed before its fix).
+    refused([](Checkpoint& c) { c.numbers["state.x"].pop_back(); }, "as many as state.x holds");
+    refused([](Checkpoint& c) { c.integers["state.imageY"][0] = 1; }, "1 in a walled box");
+    refused([](Checkpoint& c) { c.numbers["box"][0] = 1e-300; }, "box: is 1e-300 x");
+    refused([](Checkpoint& c) { c.numbers["box"][2] = 1.0; }, "box: periodicY is 1");
+    refused([](Checkpoint& c) { c.numbers["vv.topVelocity"] = {1e308}; },
+            "does not move with its boundary");
+    refused(
+        [](Checkpoint& c) {
+            auto& role = c.numbers["state.role"];
+            const auto top = std::find(role.begin(), role.end(), 2.0);
+            const auto bottom = std::find(role.begin(), role.end(), 1.0);
+            std::iter_swap(top, bottom); // the counts kept, two disks in the wrong boundary
+        },
+        "does not move with its boundary");
+    refused([](Checkpoint& c) { c.integers["vv.steps"] = {1000}; },
+            "last row is step 250, not step 1000");
+    refused([](Checkpoint& c) { c.integers["vv.steps"] = {0}; }, "not the header alone");
+    refused([](Checkpoint& c) { c.numbers["seconds"] = {1e308}; }, "allowed [0, 1e10]");
+    refused([](Checkpoint& c) { c.integers["info.N0"] = {INT64_MAX}; }, "the packing's N_bulk");
+    refused([](Checkpoint& c) { c.numbers["info.phi"] = {1e308}; }, "phi_quench_box");
+    refused(
+        [](Checkpoint& c) {
+            c.numbers["mean.sigma"] = {3.0, 0.0, 0.0};
+        },
+        "level 0 does not count its 3 values");
+    refused(
+        [](Checkpoint& c) {
+            c.numbers["stop"] = {0.0, 0.0, -1e308, 0.0};
+        },
+        "saved time -1e308 is not");
+    refused([](Checkpoint& c) { c.texts["run.status"] = "running\n"; }, "'running?'");
+    refused([](Checkpoint& c) { c.texts["scene"] = "[[["; }, "scene: the scene text:1:3");
+    refused([](Checkpoint& c) { c.numbers["state.diameter"][0] = 5e-324; },
+            "the state it holds cannot run");
+    const auto firstBulk = [](const Checkpoint& c) {
+        const auto& role = c.numbers.at("state.role");
+        return static_cast<std::size_t>(std::find(role.begin(), role.end(), 0.0) - role.begin());
+    };
+    // These ran a step and failed, exit 3, blaming dt ("grew by -inf ... (inf)").
+    refused([&](Checkpoint& c) { c.numbers["state.vx"][firstBulk(c)] = 1e200; },
+            "fails the run's check before any step (unstable at step 250: total energy grew "
+            "beyond any finite value; fastest disk id");
+    refused([](Checkpoint& c) { c.numbers["k0"] = {-1e308}; },
+            "fails the run's check before any step");
+    // Refused already: kept so that what was tried stays tried.
+    refused([](Checkpoint& c) { c.numbers["state.x"][0] = 1e308; }, "beyond 2^20 box lengths");
+    refused([](Checkpoint& c) { c.numbers["state.diameter"][0] = -0.0; }, "is -0, allowed > 0");
+    refused([](Checkpoint& c) { c.integers["state.id"][0] = INT64_MIN; }, "allowed >= 1");
+    refused([](Checkpoint& c) { c.integers["state.memory_order"][1] = 0; }, "not a permutation");
+    refused([](Checkpoint& c) { c.integers["state.memory_order"][1] = INT64_MAX; }, "outside 0..");
+    refused([](Checkpoint& c) { c.integers["vv.steps"] = {INT64_MAX}; }, "outside this run's");
+    refused([](Checkpoint& c) { c.integers["vv.steps"] = {1, 2}; }, "vv.steps: is not one");
+    refused([](Checkpoint& c) { c.integers["timeseries.bytes"] = {INT64_MAX}; }, "is beyond the");
+    refused([](Checkpoint& c) { c.numbers["engine"].clear(); }, "engine: engine");
+    refused([](Checkpoint& c) { c.numbers["profiles"].pop_back(); }, "stress bins");
+    refused([](Checkpoint& c) { c.numbers["stop"] = {0.0}; }, "odd number of values");
+    refused([](Checkpoint& c) { c.numbers["state.role"][0] = 0.5; }, "holds 0.5; roles are");
+    refused([](Checkpoint& c) { c.integers["info.seed"] = {1, 1}; }, "more than one seed");
+    refused([](Checkpoint& c) { c.texts["packing"] = "{"; }, "is not a JSON object");
+    refused([](Checkpoint& c) { c.texts.erase("run.outputs"); }, "missing (as text)");
+    refused([](Checkpoint& c) { c.texts["run.status"] = "complete"; }, "run.outputs");
+    EXPECT_TRUE(resumeRun(dir.string(), RunControl{300}).interrupted); // untouched: it resumes
+}
+
+TEST(ShearRun, AFinishedRunIsVouchedForWhole) {
+    const Scene sc = parseScene("[packing]\nN0 = 150\nseed = 9\n[run]\nstrain = 0.02\n", "t");
+    const fs::path dir = freshTestDirectory("shear_run");
+    ASSERT_FALSE(runScene(sc, smallPacking(), dir.string()).interrupted);
+    const auto outputs = [](const std::function<void(nlohmann::json&)>& edit) {
+        return [edit](Checkpoint& c) {
+            nlohmann::json j = nlohmann::json::parse(c.texts["run.outputs"]);
+            edit(j);
+            c.texts["run.outputs"] = j.dump();
+        };
+    };
+    // Defects found: a record without profiles.csv left it unverified ("already complete"
+    // over a changed file); a step count cut to 5 was reported as the run's.
+    expectResumeRefused(dir, outputs([](nlohmann::json& j) { j.erase("profiles.csv"); }),
+                        "does not record profiles.csv");
+    expectResumeRefused(
+        dir, [](Checkpoint& c) { c.integers["vv.steps"] = {5}; }, "not step 5");
+    // Refused already.
+    expectResumeRefused(dir, outputs([](nlohmann::json& j) {
+                            j["../x"] = {{"bytes", 0}, {"xxh3", 0}};
+                        }),
+                        "holds ../x, which is no output");
+    expectResumeRefused(dir, outputs([](nlohmann::json& j) {
+                            j["/etc/passwd"] = {{"bytes", 0}, {"xxh3", 0}};
+                        }),
+                        "holds /etc/passwd, which is no output");
+    expectResumeRefused(dir, outputs([](nlohmann::json& j) { j["profiles.csv"]["bytes"] = -1; }),
+                        "holds profiles.csv, which is no output");
+    expectResumeRefused(
+        dir, [](Checkpoint& c) { c.texts["run.outputs"] = "{\"a\":"; }, "is not a record");
+    EXPECT_TRUE(resumeRun(dir.string()).alreadyComplete); // untouched
+    // A checkpoint through a symlink was read and run from (and failed writing, exit 1).
+    fs::rename(dir / "checkpoint.txt", dir.parent_path() / "elsewhere.txt");
+    fs::create_symlink(dir.parent_path() / "elsewhere.txt", dir / "checkpoint.txt");
+    EXPECT_THROW(resumeRun(dir.string()), std::invalid_argument);
+    fs::remove(dir / "checkpoint.txt");
+    fs::rename(dir.parent_path() / "elsewhere.txt", dir / "checkpoint.txt");
+    EXPECT_TRUE(resumeRun(dir.string()).alreadyComplete);
 }
 
 TEST(ShearRun, StreamedFilesAreWrittenAsTheRunGoesAndTheSummarySaysSo) {

@@ -144,10 +144,11 @@ void CheckpointLoader::check(const std::string& n, const std::vector<T>& v, Fiel
         if (disks == 0) {
             if (v.empty()) c.refuse(n, "no disks");
             disks = v.size();
+            countedBy = n;
         }
         if (v.size() != disks)
             c.refuse(n, std::to_string(v.size()) + " values where " + std::to_string(disks) +
-                            " are needed (one per disk)");
+                            " are needed (one per disk, as many as " + countedBy + " holds)");
     }
     for (std::size_t i = 0; i < v.size(); ++i) {
         const double x = static_cast<double>(v[i]);

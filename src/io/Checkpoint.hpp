@@ -96,7 +96,8 @@ struct CheckpointSaver {
 /// is given the file and field).
 struct CheckpointLoader {
     const Checkpoint& c;
-    std::size_t disks = 0; ///< the count of the first per-disk field loaded (0: none yet)
+    std::size_t disks = 0;   ///< the count of the first per-disk field loaded (0: none yet)
+    std::string countedBy{}; ///< that field, named when another disagrees (it may be the one cut)
 
     void field(const std::string& n, std::vector<double>& v, FieldRule r = {}) {
         v = c.array(n);

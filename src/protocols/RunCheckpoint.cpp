@@ -8,7 +8,9 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <charconv>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 
 namespace granshear {
@@ -74,7 +76,9 @@ void visitFields(Archive& a, RunCheckpoint& rc) {
     a.field("x0", r.x0);
     a.field("k0", r.k0);
     a.field("u0", r.u0);
-    a.field("seconds", r.seconds, kNotNegative);
+    // At most 1e10 s (three centuries): a wall clock beyond it is no run's (printed whole, 1e308
+    // was a 309-digit "done" line).
+    a.field("seconds", r.seconds, FieldRule{.min = 0.0, .max = 1e10});
     std::int64_t N0 = r.info.N0;
     a.field("info.N0", N0, kNotNegative);
     r.info.N0 = static_cast<long>(N0);
@@ -104,10 +108,6 @@ void checkState(const Checkpoint& c, const RunCheckpoint& rc) {
     const State& s = rc.state;
     const RunRecord& r = rc.record;
     const std::size_t n = s.size();
-    for (std::size_t i = 0; i < n; ++i)
-        if (!withinReach(s.x[i], s.y[i], s.box))
-            c.refuse(std::abs(s.x[i]) < kReachPeriods * s.box.Lx ? "state.y" : "state.x",
-                     "disk " + std::to_string(i + 1) + " lies beyond 2^20 box lengths");
     std::vector<std::int64_t> ids(s.id.begin(), s.id.end());
     std::sort(ids.begin(), ids.end());
     if (const auto d = std::adjacent_find(ids.begin(), ids.end()); d != ids.end())
@@ -136,6 +136,39 @@ void checkState(const Checkpoint& c, const RunCheckpoint& rc) {
     if (seed.is_number_unsigned() != r.info.seed.has_value() ||
         (r.info.seed && seed.get<std::uint64_t>() != *r.info.seed))
         c.refuse("info.seed", "differs from the packing's provenance seed " + seed.dump());
+    // Checked after the box agrees with the packing's: a box of 1e-300 was blamed on state.x.
+    for (std::size_t i = 0; i < n; ++i)
+        if (!withinReach(s.x[i], s.y[i], s.box))
+            c.refuse(std::abs(s.x[i]) < kReachPeriods * s.box.Lx ? "state.y" : "state.x",
+                     "disk " + std::to_string(i + 1) + " lies beyond 2^20 box lengths");
+    // A walled box (h > 0) is not periodic in y, and its disks carry no y image counts; the
+    // boundaries move as one (top disks at the top's velocity, bottom disks at rest). Each was
+    // resumed unchecked, or blamed on scene.toml ("needs a walled packing").
+    if (s.box.periodicY != (r.info.h == 0.0))
+        c.refuse("box", std::string("periodicY is ") + (s.box.periodicY ? "1" : "0") +
+                            ", but the packing's h is " + shortestReal(r.info.h));
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!s.box.periodicY && s.imageY[i] != 0)
+            c.refuse("state.imageY", "disk " + std::to_string(i + 1) + " is " +
+                                         std::to_string(s.imageY[i]) + " in a walled box");
+        const bool moving = s.role[i] == Role::Top;
+        if (s.role[i] != Role::Bulk &&
+            (s.vx[i] != (moving ? rc.vv.topVelocity : 0.0) || s.vy[i] != 0.0))
+            c.refuse("state.vx", "boundary disk " + std::to_string(i + 1) +
+                                     " does not move with its boundary (vx " +
+                                     shortestReal(s.vx[i]) + ", vy " + shortestReal(s.vy[i]) +
+                                     ", vv.topVelocity " + shortestReal(rc.vv.topVelocity) + ")");
+    }
+    // The packing's counts: info.N0 is its bulk count (PackingInfo), and the boundaries' sizes.
+    if (r.info.N0 != bulk)
+        c.refuse("info.N0",
+                 std::to_string(r.info.N0) + ", the packing's N_bulk " + std::to_string(bulk));
+    for (const auto& [role, key] : {std::pair{Role::Top, "N_top"}, {Role::Bottom, "N_bottom"}})
+        if (number("geometry", key) !=
+            static_cast<double>(std::count(s.role.begin(), s.role.end(), role)))
+            c.refuse("state.role", std::string("disagrees with the packing's ") + key);
+    if (number("geometry", "phi_quench_box") != r.info.phi)
+        c.refuse("info.phi", "differs from the packing's phi_quench_box");
 }
 
 } // namespace
@@ -181,6 +214,13 @@ void verifyFinishedOutputs(const Checkpoint& c, const std::string& dir,
     const nlohmann::json record = nlohmann::json::parse(c.text("run.outputs"), nullptr, false);
     if (!record.is_object() || record.empty())
         c.refuse("run.outputs", "is not a record of the run's outputs");
+    // Every file a finished run writes is recorded (the dump when it ran one): a record without
+    // profiles.csv left that file unverified.
+    const std::vector<std::int64_t>& dumpBytes = c.integerArray("dump.bytes");
+    for (const std::string& name : outputs)
+        if (name != "checkpoint.txt" && !record.contains(name) &&
+            (name != "dump.lammpstrj" || (!dumpBytes.empty() && dumpBytes[0] != 0)))
+            c.refuse("run.outputs", "does not record " + name + ", which the run wrote");
     for (const auto& [name, want] : record.items()) {
         if (std::find(outputs.begin(), outputs.end(), name) == outputs.end() || !want.is_object() ||
             !want.value("bytes", nlohmann::json()).is_number_unsigned() ||
@@ -214,10 +254,12 @@ RunStanding readRunStanding(const std::string& dir, const std::vector<std::strin
         if (!status.is_string())
             throw std::invalid_argument(dir + "/summary.json: not a granshear summary (no status)");
         said = status.get<std::string>();
-        if (said == "failed")
-            throw std::invalid_argument(dir + ": the run failed (" +
-                                        j.value("failure", std::string("see summary.json")) +
+        if (said == "failed") {
+            std::string why = j.value("failure", std::string());
+            if (why.empty()) why = "see summary.json"; // not "()"
+            throw std::invalid_argument(dir + ": the run failed (" + excerpt(why) +
                                         "); there is nothing to resume");
+        }
     }
     const std::string ck = dir + "/checkpoint.txt";
     if (!std::filesystem::exists(ck))
@@ -225,15 +267,22 @@ RunStanding readRunStanding(const std::string& dir, const std::vector<std::strin
             dir + ": no checkpoint.txt" +
             (said == "complete" ? ": summary.json says complete, but no checkpoint vouches for it"
                                 : ": nothing to resume from"));
+    // Read through a symlink, a checkpoint from elsewhere ran, to fail writing it (exit 1).
+    if (std::filesystem::is_symlink(ck))
+        throw std::invalid_argument(ck + " is a symbolic link: not the checkpoint the run wrote");
     RunStanding st{Checkpoint::read(ck)};
     const Checkpoint& c = st.checkpoint;
     const std::vector<std::int64_t>& steps = c.integerArray("vv.steps");
     if (steps.size() != 1) c.refuse("vv.steps", "is not one step count");
     st.steps = static_cast<long>(steps[0]);
     st.complete = c.text("run.status") == "complete";
-    if (st.complete)
+    if (st.complete) {
         verifyFinishedOutputs(c, dir, outputs);
-    else if (said == "complete")
+        // The last step is always sampled.
+        const std::vector<std::int64_t>& bytes = c.integerArray("timeseries.bytes");
+        if (bytes.size() != 1 || bytes[0] < 0) c.refuse("timeseries.bytes", "is not one length");
+        checkSeriesEnd(c, dir + "/timeseries.csv", static_cast<std::uint64_t>(bytes[0]), st.steps);
+    } else if (said == "complete")
         throw std::invalid_argument(dir + "/summary.json says complete, but checkpoint.txt says " +
                                     "step " + std::to_string(st.steps) +
                                     " of an unfinished run: summary.json was changed or is not "
@@ -252,6 +301,32 @@ std::string outputsRecord(const std::string& dir, const std::vector<std::string>
         record[name] = {{"bytes", d.bytes}, {"xxh3", d.xxh3}};
     }
     return record.dump();
+}
+
+void checkSeriesEnd(const Checkpoint& c, const std::string& path, std::uint64_t bytes,
+                    long lastSample) {
+    // A step count edited to the run's end made --resume write "complete" over rows it never
+    // had; edited to 0, it appended a second series after the first.
+    const std::uint64_t from = bytes > 4096 ? bytes - 4096 : 0; // a row is < 1 kB
+    std::string tail(static_cast<std::size_t>(bytes - from), '\0');
+    std::ifstream in(path, std::ios::binary);
+    in.seekg(static_cast<std::streamoff>(from));
+    in.read(tail.data(), static_cast<std::streamsize>(tail.size()));
+    if (!in) c.refuse("timeseries.bytes", "cannot read the last row of " + path);
+    if (!tail.empty() && tail.back() == '\n') tail.pop_back();
+    const std::string row = tail.substr(tail.rfind('\n') + 1);
+    long step = 0;
+    if (row.rfind("step,", 0) != 0) {
+        const auto [at, ec] = std::from_chars(row.data(), row.data() + row.size(), step);
+        if (ec != std::errc() || at == row.data() + row.size() || *at != ',')
+            c.refuse("timeseries.bytes", path + " does not end in a row of the series");
+    }
+    if (step != lastSample)
+        c.refuse("vv.steps", std::to_string(c.integerArray("vv.steps").at(0)) + " steps, but " +
+                                 path + "'s last row is " +
+                                 (step == 0 ? "its header" : "step " + std::to_string(step)) +
+                                 (lastSample == 0 ? ", not the header alone"
+                                                  : ", not step " + std::to_string(lastSample)));
 }
 
 std::uint64_t streamedLength(const Checkpoint& c, const char* field, std::int64_t bytes,

@@ -71,6 +71,11 @@ RunStanding readRunStanding(const std::string& dir, const std::vector<std::strin
 std::string outputsRecord(const std::string& dir, const std::vector<std::string>& outputs,
                           const std::map<std::string, FileDigest>& known);
 
+/// Refuses vv.steps unless the last row among the first `bytes` of timeseries.csv at `path` is
+/// step `lastSample` (0: the header alone): the rows vouched for are those of the steps done.
+void checkSeriesEnd(const Checkpoint& c, const std::string& path, std::uint64_t bytes,
+                    long lastSample);
+
 /// The length checkpoint field `field` recorded (`bytes`, >= 0 as load() checked) for the
 /// streamed file `path`, refused when beyond the file's present length (cut since).
 std::uint64_t streamedLength(const Checkpoint& c, const char* field, std::int64_t bytes,

@@ -59,12 +59,18 @@ std::string RunHealth::failure(const State& s, long step, const EnergyAccount& e
             const double w = s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i];
             if (w > v2) v2 = w, fastest = i;
         }
-        std::snprintf(
-            msg, sizeof msg,
-            "unstable at step %ld: total energy grew by %.3e beyond the work supplied "
-            "(%.3e); fastest disk id %lld at speed %.3e (dt = %g, stability bound %.4g); %s",
-            step, grown, energy.supplied, static_cast<long long>(s.id[fastest]), std::sqrt(v2), dt,
-            dtBound_, likelyCause().c_str());
+        // Not "grew by -inf ... (inf)": an energy beyond any double is said so.
+        char by[64] = "beyond any finite value";
+        if (std::isfinite(grown) && std::isfinite(energy.supplied))
+            std::snprintf(by, sizeof by, "by %.3e beyond the work supplied (%.3e)", grown,
+                          energy.supplied);
+        char speed[32] = "beyond any finite value";
+        if (std::isfinite(v2)) std::snprintf(speed, sizeof speed, "%.3e", std::sqrt(v2));
+        std::snprintf(msg, sizeof msg,
+                      "unstable at step %ld: total energy grew %s; fastest disk id %lld at speed "
+                      "%s (dt = %g, stability bound %.4g); %s",
+                      step, by, static_cast<long long>(s.id[fastest]), speed, dt, dtBound_,
+                      likelyCause().c_str());
         return msg;
     }
     return {};

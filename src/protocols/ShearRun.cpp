@@ -9,6 +9,7 @@
 #include "io/DataFile.hpp"
 #include "io/LammpsDump.hpp"
 #include "io/StreamedFile.hpp"
+#include "io/TextFields.hpp"
 #include "observe/RunSampler.hpp"
 #include "observe/Stress.hpp"
 #include "protocols/RunCheckpoint.hpp"
@@ -189,15 +190,38 @@ void ShearRunner::resume(const Checkpoint& c) {
     RunCheckpoint rc = RunCheckpoint::load(c);
     rec_ = rc.record;
     if (rec_.status != "running")
-        c.refuse("run.status", "\"" + rec_.status + "\" is not a run to resume");
+        c.refuse("run.status",
+                 granshear::quoted(rec_.status) + " is not a run to resume"); // one line
     // scene.toml may differ from the run's scene only in keys that change no result.
-    const std::string changed = firstResultDifference(parseScene(rec_.sceneText, c.source), sc_);
+    Scene ran;
+    try { // the text's own line:column, not taken for the checkpoint's
+        ran = parseScene(rec_.sceneText, "the scene text");
+    } catch (const std::invalid_argument& e) {
+        c.refuse("scene", e.what());
+    }
+    const std::string changed = firstResultDifference(ran, sc_);
     if (!changed.empty())
         refuse(changed + ": a resumed run keeps every key that changes results, and dump_every "
                          "(`granshear scene --schema`: changes_results)");
     s_ = rc.takeStateInMemoryOrder(c);
-    stateSource_ = c.source + " (state.vx, state.vy)";
-    setUp();
+    stateSource_ = "its state.vx, state.vy";
+    // The scene's result-changing keys are the run's: what setUp() refuses now (a dt bound, a
+    // box too small for the engine) comes from the checkpoint's state, not from scene.toml.
+    try {
+        setUp();
+    } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(c.source + ": the state it holds cannot run: " + e.what());
+    }
+    if (sc_.shear.mode == ShearSpec::Mode::Velocity &&
+        rc.vv.topVelocity != sc_.shear.rate * s_.box.Ly)
+        c.refuse("vv.topVelocity", shortestReal(rc.vv.topVelocity) +
+                                       ", not the drive's u = rate L_y = " +
+                                       shortestReal(sc_.shear.rate * s_.box.Ly));
+    // packing.data is no streamed file, but a run directory holds it: a finished run that lost
+    // it recorded no packing.
+    if (!std::filesystem::is_regular_file(dir_ + "/packing.data"))
+        throw std::invalid_argument(dir_ + "/packing.data: missing or not a regular file (the run "
+                                           "wrote it: restore it, or run again)");
     if (rc.vv.steps > nSteps_)
         c.refuse("vv.steps", std::to_string(rc.vv.steps) + " is outside this run's 0.." +
                                  std::to_string(nSteps_) + " steps");
@@ -214,6 +238,27 @@ void ShearRunner::resume(const Checkpoint& c) {
         c.refuse("stop", e.what());
     }
     vv_->resume(s_, rc.vv);
+    // A state past the run's own health check before any step (a bulk speed of 1e308, k0
+    // edited) was stepped and failed at the next sample, exit 3 blaming dt: the checkpoint is
+    // what is wrong. The energy is evaluated on an engine of its own, so that the run's neighbour
+    // lists (and its bits) stay as the checkpoint left them.
+    {
+        EngineOptions eo;
+        eo.skin = sc_.run.skin;
+        const std::unique_ptr<Engine> probe = makeEngine(sc_.run.engine, eo);
+        probe->prepare(s_, sc_.interaction);
+        Result now;
+        probe->evaluate(s_, Request{.energy = true}, now);
+        const std::string sick =
+            health_->failure(s_, rc.vv.steps,
+                             {bulkKinetic(s_) + now.potentialEnergy, rec_.k0 + rec_.u0,
+                              vv_->energyBudget().workSupplied()});
+        if (!sick.empty())
+            throw std::invalid_argument(
+                c.source + ": its state fails the run's check before " + "any step (" +
+                sick.substr(0, sick.find(" (dt =")) +
+                "): the checkpoint was changed, or the run was failing when it was taken");
+    }
     secondsBefore_ = rec_.seconds;
     const std::string series = dir_ + "/timeseries.csv", dump = dir_ + "/dump.lammpstrj";
     try { // a streamed file that is not the one written is bad input, named: exit 2
@@ -226,6 +271,11 @@ void ShearRunner::resume(const Checkpoint& c) {
         throw std::invalid_argument(std::string(e.what()) + " (--resume appends only to the files "
                                                             "its checkpoint vouches for)");
     }
+    // The last sample: every sample_every steps, and the run's last step (an interrupt there
+    // leaves a running checkpoint at it).
+    checkSeriesEnd(c, series, static_cast<std::uint64_t>(rec_.seriesBytes),
+                   rc.vv.steps == nSteps_ ? nSteps_
+                                          : rc.vv.steps - rc.vv.steps % sc_.run.sampleEvery);
 }
 
 void ShearRunner::reorder() {

@@ -1,5 +1,7 @@
 #include "protocols/StopCriterion.hpp"
 
+#include "io/TextFields.hpp"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -28,7 +30,8 @@ void StopCriterion::restore(const std::vector<double>& v) {
     // Saved samples are finite times in order (judge keeps no other), with a strain each.
     for (std::size_t k = 0; k < v.size(); k += 2)
         if (!std::isfinite(v[k]) || (k > 0 && v[k] < v[k - 2]))
-            throw std::invalid_argument("stop criterion: saved time " + std::to_string(v[k]) +
+            // shortestReal: std::to_string printed a time of -1e308 as 310 characters.
+            throw std::invalid_argument("stop criterion: saved time " + shortestReal(v[k]) +
                                         " is not a finite time after the one before");
     samples_.clear();
     for (std::size_t k = 0; k < v.size(); k += 2) samples_.emplace_back(v[k], v[k + 1]);
