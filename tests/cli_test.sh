@@ -182,6 +182,10 @@ full_device "scene FILE" 1 scene "$work/default.toml"
 full_device "outputs" 1 outputs
 full_device "--version" 1 --version
 full_device "check (agree, table on stdout)" 2 check "$work/p.data" --forces "$work/own.csv" --values "$work/virial.csv"
+# The hostile-input pass: "+-0.5" was read as -0.5 ("out of range"); integers beyond 64 bits.
+expect_refusal "a real option of '+-'" "+-0.5 is not a number" check "$work/p.data" --half-step-dt +-0.5
+expect_refusal "an integer option of 2^64" "must be an integer in" demo --seed 18446744073709551616
+expect_refusal "an integer option of -2^63-1" "must be an integer in" check "$work/p.data" --reference-max -9223372036854775809
 # The hostile-input pass: the other writers to standard output (each already failed, kept).
 full_device "check --json -" 2 check "$work/p.data" --forces "$work/own.csv" --values "$work/virial.csv" --json -
 full_device "forces -o -" 1 forces "$work/p.data" -o -

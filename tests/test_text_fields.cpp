@@ -35,8 +35,13 @@ TEST(TextFields, NumbersParseWholeOrAreRefusedNamingTheField) {
     const FieldSource at{path, 7};
     EXPECT_EQ(parseReal("1.5e-3", at, "x"), 1.5e-3);
     EXPECT_EQ(parseInteger("-42", at, "id"), -42);
-    for (const char* bad : {"1,5", "9.35abc", "inf", "nan", ""})
+    for (const char* bad : {"1,5", "9.35abc", "inf", "nan", "", "+-1.5", "+"})
         EXPECT_THROW(parseReal(bad, at, "x"), std::invalid_argument) << bad;
+    EXPECT_EQ(parseReal("+1.5", at, "x"), 1.5);
+    // The hostile-input pass: "+-3" was read as -3 (from_chars after the '+').
+    for (const char* bad : {"+-3", "9223372036854775808", "-9223372036854775809", "0x10", " 5"})
+        EXPECT_THROW(parseInteger(bad, at, "id"), std::invalid_argument) << bad;
+    EXPECT_EQ(parseInteger("+3", at, "id"), 3);
     try {
         parseInteger("92.5", at, "id");
         ADD_FAILURE() << "92.5 read as an integer";

@@ -140,7 +140,8 @@ CLI::Validator realIn(double lo, double hi, bool loOpen, bool hiOpen) {
             const char* begin = text.data() + (text.rfind('+', 0) == 0 ? 1 : 0);
             const char* end = text.data() + text.size();
             const auto [at, ec] = std::from_chars(begin, end, v);
-            if (ec != std::errc() || at != end) return text + " is not a number: allowed " + range;
+            if (ec != std::errc() || at != end || (begin != text.data() && *begin == '-'))
+                return text + " is not a number: allowed " + range; // "+-0.5" too
             const bool inside = (loOpen ? v > lo : v >= lo) && (hiOpen ? v < hi : v <= hi);
             if (std::isfinite(v) && inside) return {};
             return text + " is out of range: allowed " + range;

@@ -24,7 +24,8 @@ double parseReal(std::string_view t, const FieldSource& at, const std::string& f
     const char* end = t.data() + t.size();
     const char* begin = t.data() + (!t.empty() && t.front() == '+' ? 1 : 0);
     const auto [ptr, ec] = std::from_chars(begin, end, v);
-    if (t.empty() || ec != std::errc{} || ptr != end)
+    // "+-1" is no number: from_chars after the '+' read it as -1.
+    if (t.empty() || ec != std::errc{} || ptr != end || (begin != t.data() && *begin == '-'))
         at.fail(field + " = " + quoted(t) + " is not a number");
     if (!std::isfinite(v)) at.fail(field + " = " + quoted(t) + " must be finite");
     return v;
@@ -37,8 +38,8 @@ std::int64_t parseInteger(std::string_view t, const FieldSource& at, const std::
     const auto [ptr, ec] = std::from_chars(begin, end, v);
     if (ec == std::errc::result_out_of_range)
         at.fail(field + " = " + quoted(t) + " is out of the range of a 64-bit integer");
-    if (t.empty() || ec != std::errc{} || ptr != end)
-        at.fail(field + " = " + quoted(t) + " is not an integer");
+    if (t.empty() || ec != std::errc{} || ptr != end || (begin != t.data() && *begin == '-'))
+        at.fail(field + " = " + quoted(t) + " is not an integer"); // "+-1" too
     return v;
 }
 
