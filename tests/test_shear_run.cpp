@@ -137,13 +137,6 @@ TEST(ShearRun, AResumedCheckpointMustDescribeItsRunEvenWithAFreshChecksum) {
     refusedAfter([](Checkpoint& c) { c.integers["state.imageX"][3] = (1 << 20) + 1; },
                  "state.imageX: disk 4 is 1048577, allowed [-1048576, 1048576]");
     refusedAfter([](Checkpoint& c) { c.numbers["box"][0] = 20.0; }, "the packing's");
-    refusedAfter(
-        [](Checkpoint& c) {
-            const auto& role = c.numbers["state.role"];
-            const auto bulk = std::find(role.begin(), role.end(), 0.0) - role.begin();
-            c.numbers["state.vx"][static_cast<std::size_t>(bulk)] = 1e200;
-        },
-        "(state.vx, state.vy): disk id");
     refusedAfter([](Checkpoint& c) { c.integers["info.seed"] = {999}; }, "info.seed");
     refusedAfter([](Checkpoint& c) { c.integers["timeseries.bytes"] = {100}; },
                  "bytes are not those the checkpoint recorded");
@@ -235,8 +228,9 @@ TEST(ShearRun, AResealedCheckpointIsHeldToItsRunAtTheExtremes) {
     };
     // These ran a step and failed, exit 3, blaming dt ("grew by -inf ... (inf)").
     refused([&](Checkpoint& c) { c.numbers["state.vx"][firstBulk(c)] = 1e200; },
-            "fails the run's check before any step (unstable at step 250: total energy grew "
-            "beyond any finite value; fastest disk id");
+            "the state it holds cannot run: its state.vx, state.vy: disk id");
+    refused([&](Checkpoint& c) { c.numbers["state.vx"][firstBulk(c)] = 1e200; },
+            "starts at speed 1e+200");
     refused([](Checkpoint& c) { c.numbers["k0"] = {-1e308}; },
             "fails the run's check before any step");
     // Refused already: kept so that what was tried stays tried.

@@ -175,12 +175,12 @@ void checkStartingSpeeds(const Scene& sc, const State& s, double dMin, const std
     for (std::size_t i = 0; i < s.size(); ++i) {
         const double speed = std::hypot(s.vx[i], s.vy[i]);
         if (s.role[i] != Role::Bulk || speed <= limit) continue;
-        refuse(sc, from + ": disk id " + std::to_string(s.id[i]) + " starts at speed " +
-                       approx(speed) + ", " + approx(speed * sc.run.dt) +
-                       " per step at [run] dt = " + num(sc.run.dt) +
-                       ": allowed speeds <= " + approx(limit) +
-                       " (half the smallest diameter per step); the state's velocities, not the "
-                       "force law, would throw it out of the scene");
+        throw SceneError(from + ": disk id " + std::to_string(s.id[i]) + " starts at speed " +
+                         approx(speed) + ", " + approx(speed * sc.run.dt) +
+                         " per step at [run] dt = " + num(sc.run.dt) +
+                         ": allowed speeds <= " + approx(limit) +
+                         " (half the smallest diameter per step); the state's velocities, not the "
+                         "force law, would throw it out of the scene");
     }
 }
 

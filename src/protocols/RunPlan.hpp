@@ -35,7 +35,8 @@ void checkTopDrive(const Scene& scene, double topMass, double Lx, double dMin);
 
 /// Refuses (SceneError) a state whose bulk disk would move more than half the smallest diameter
 /// `dMin` in its first step at [run] dt from its velocity alone, naming the disk, its speed, the
-/// largest allowed and `from` (where the state came from: its file and field).
+/// largest allowed and `from` (where the state came from: its file and field), which the message
+/// starts with (the state is to blame, not the scene).
 void checkStartingSpeeds(const Scene& scene, const State& state, double dMin,
                          const std::string& from);
 
