@@ -1,9 +1,12 @@
 #include "protocols/RunHealth.hpp"
 
 #include "core/Reach.hpp"
+#include "observe/Stress.hpp"
+#include "registry/EngineRegistry.hpp"
 
 #include <cmath>
 #include <cstdio>
+#include <memory>
 
 namespace granshear {
 
@@ -74,6 +77,19 @@ std::string RunHealth::failure(const State& s, long step, const EnergyAccount& e
         return msg;
     }
     return {};
+}
+
+std::string RunHealth::failureBeforeAnyStep(const State& s, long step, double start,
+                                            double supplied) const {
+    EngineOptions eo;
+    eo.skin = scene_.run.skin;
+    const std::unique_ptr<Engine> probe = makeEngine(scene_.run.engine, eo);
+    probe->prepare(s, scene_.interaction);
+    Result now;
+    probe->evaluate(s, Request{.energy = true}, now);
+    const std::string sick =
+        failure(s, step, {bulkKinetic(s) + now.potentialEnergy, start, supplied});
+    return sick.substr(0, sick.find(" (dt ="));
 }
 
 bool storable(const State& s) {

@@ -29,6 +29,12 @@ public:
     /// cause.
     std::string failure(const State& s, long step, const EnergyAccount& energy) const;
 
+    /// failure() of a state no step has moved yet (a resumed checkpoint's), without its dt and
+    /// cause: its energy is evaluated on an engine of its own, so that the run's neighbour lists
+    /// (and its bits) stay as they were. `start`, `supplied` as EnergyAccount's.
+    std::string failureBeforeAnyStep(const State& s, long step, double start,
+                                     double supplied) const;
+
     /// Why a run fails: dt above its bound, an unquenched packing (whose failure does not depend
     /// on dt), or else a dt too large for the scene's deepest overlaps or damping.
     std::string likelyCause() const;

@@ -238,27 +238,14 @@ void ShearRunner::resume(const Checkpoint& c) {
         c.refuse("stop", e.what());
     }
     vv_->resume(s_, rc.vv);
-    // A state past the run's own health check before any step (a bulk speed of 1e308, k0
-    // edited) was stepped and failed at the next sample, exit 3 blaming dt: the checkpoint is
-    // what is wrong. The energy is evaluated on an engine of its own, so that the run's neighbour
-    // lists (and its bits) stay as the checkpoint left them.
-    {
-        EngineOptions eo;
-        eo.skin = sc_.run.skin;
-        const std::unique_ptr<Engine> probe = makeEngine(sc_.run.engine, eo);
-        probe->prepare(s_, sc_.interaction);
-        Result now;
-        probe->evaluate(s_, Request{.energy = true}, now);
-        const std::string sick =
-            health_->failure(s_, rc.vv.steps,
-                             {bulkKinetic(s_) + now.potentialEnergy, rec_.k0 + rec_.u0,
-                              vv_->energyBudget().workSupplied()});
-        if (!sick.empty())
-            throw std::invalid_argument(
-                c.source + ": its state fails the run's check before " + "any step (" +
-                sick.substr(0, sick.find(" (dt =")) +
-                "): the checkpoint was changed, or the run was failing when it was taken");
-    }
+    // A state past the run's own health check before any step (k0 edited) was stepped and failed
+    // at the next sample, exit 3 blaming dt: the checkpoint is what is wrong.
+    const std::string sick = health_->failureBeforeAnyStep(s_, rc.vv.steps, rec_.k0 + rec_.u0,
+                                                           vv_->energyBudget().workSupplied());
+    if (!sick.empty())
+        throw std::invalid_argument(
+            c.source + ": its state fails the run's check before any step (" + sick +
+            "): the checkpoint was changed, or the run was failing when it was taken");
     secondsBefore_ = rec_.seconds;
     const std::string series = dir_ + "/timeseries.csv", dump = dir_ + "/dump.lammpstrj";
     try { // a streamed file that is not the one written is bad input, named: exit 2
