@@ -10,10 +10,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <bit>
+#include <cctype>
 #include <cmath>
 #include <limits>
-#include <regex>
 #include <sstream>
 #include <string_view>
 
@@ -177,8 +178,19 @@ void expectShortNumbers(std::string msg, const std::string& given = "") {
     if (!given.empty())
         for (auto at = msg.find(given); at != std::string::npos; at = msg.find(given))
             msg.erase(at, given.size());
-    EXPECT_FALSE(std::regex_search(msg, std::regex("[0-9]{18}"))) << msg;
-    EXPECT_FALSE(std::regex_search(msg, std::regex("\\binf\\b|1\\.79769"))) << msg;
+    // (By hand, not <regex>: GCC 12 warns inside <regex> at -O1, the sanitizer build's level.)
+    std::size_t run = 0, longest = 0;
+    for (char c : msg)
+        longest =
+            std::max(longest, run = std::isdigit(static_cast<unsigned char>(c)) ? run + 1 : 0);
+    EXPECT_LT(longest, 18u) << msg;
+    const auto word = [](unsigned char c) { return std::isalnum(c) || c == '_'; };
+    for (auto at = msg.find("inf"); at != std::string::npos; at = msg.find("inf", at + 1)) {
+        const bool before = at > 0 && word(static_cast<unsigned char>(msg[at - 1]));
+        const bool after = at + 3 < msg.size() && word(static_cast<unsigned char>(msg[at + 3]));
+        EXPECT_TRUE(before || after) << msg;
+    }
+    EXPECT_EQ(msg.find("1.79769"), std::string::npos) << msg;
 }
 
 TEST(SceneSchema, RangesOpenAtOneEndStateNoBoundThere) {
