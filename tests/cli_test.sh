@@ -96,6 +96,7 @@ expect_refusal "run of a periodic scene without a time" "time is required" run "
 check "test-state writes a data file" grep -q "Velocities" "$work/state.data"
 check "test-state reports what it catches" grep -q "k_geometric .*caught" "$work/state.out"
 expect_refusal "test-state --jitter out of range" "allowed (0, 0.5]" test-state --jitter 3 -o "$work/never"
+check "test-state refuses its options before printing a plan" test ! -s "$work/out"
 # Integers are read exactly from their text: CLI11 alone read 2^64 as the seed 2^64 − 1.
 expect_refusal "demo --seed 2^64" "2^64 - 1\], got 18446744073709551616" demo --seed 18446744073709551616
 expect_refusal "demo --seed -1" "got -1" demo --seed -1

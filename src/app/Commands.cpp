@@ -195,10 +195,14 @@ int runCheckCommand(const CheckCommand& c) {
     return out.exitCode;
 }
 
+TestStateOptions testStateOptions(const TestStateCommand& c) {
+    return {c.jitter, c.speed, c.seed, c.nearContact};
+}
+
 int runTestStateCommand(const TestStateCommand& c) {
     checkOutputPath(c.output, {c.scene});
     const Scene sc = sceneFrom(c.scene);
-    const TestState t = discriminatingState(sc, {c.jitter, c.speed, c.seed, c.nearContact});
+    const TestState t = discriminatingState(sc, testStateOptions(c));
     const PreparedPacking& p = t.packing;
     std::FILE* info = c.output == "-" ? stderr : stdout; // stdout may be the file
     std::fprintf(info,

@@ -5,6 +5,7 @@
 #include "check/Check.hpp"
 #include "io/TypeRoles.hpp"
 #include "protocols/Preparation.hpp"
+#include "protocols/TestState.hpp"
 #include "scene/Scene.hpp"
 
 #include <nlohmann/json.hpp>
@@ -58,6 +59,8 @@ struct TestStateCommand {
     std::uint64_t seed = 1;
     int nearContact = 4;
 };
+/// The options of protocols/TestState.hpp that `c` asks for.
+TestStateOptions testStateOptions(const TestStateCommand& c);
 /// `granshear test-state`: the scene's packing made discriminating (protocols/TestState.hpp),
 /// written as a data file with velocities; prints what its per-disk forces catch.
 int runTestStateCommand(const TestStateCommand& c);

@@ -309,6 +309,7 @@ int runCommand(int argc, char** argv, bool& judging) {
         if (*checkCmd) return runCheckCommand(check);
         catchInterrupts();
         if (*testStateCmd) {
+            checkTestStateOptions(testStateOptions(testState)); // before the plan is printed
             const Scene sc = sceneFrom(testState.scene);
             useThreads(sc.run.threads);
             checkedPlan(sc, std::nullopt, false);

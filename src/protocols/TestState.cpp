@@ -25,7 +25,7 @@ std::vector<WrongModel> forceLawModels(const Scene& scene) {
     return out;
 }
 
-TestState discriminatingState(const Scene& scene, const TestStateOptions& o) {
+void checkTestStateOptions(const TestStateOptions& o) {
     if (!(o.jitter > 0.0 && o.jitter <= 0.5))
         throw std::invalid_argument("--jitter " + shortestReal(o.jitter) +
                                     ": allowed (0, 0.5] small diameters");
@@ -35,6 +35,10 @@ TestState discriminatingState(const Scene& scene, const TestStateOptions& o) {
     if (o.nearContact < 0 || o.nearContact > 1000)
         throw std::invalid_argument("--near-contact " + std::to_string(o.nearContact) +
                                     ": allowed 0 ... 1000 pairs");
+}
+
+TestState discriminatingState(const Scene& scene, const TestStateOptions& o) {
+    checkTestStateOptions(o);
     TestState t;
     t.packing = preparePacking(scene);
     State& s = t.packing.state;

@@ -38,6 +38,9 @@ struct TestState {
 /// springs only where it is walled.
 std::vector<WrongModel> forceLawModels(const Scene& scene);
 
+/// Throws std::invalid_argument naming the first option outside its allowed range.
+void checkTestStateOptions(const TestStateOptions& options);
+
 /// Throws std::invalid_argument naming the option and its allowed range, or, when a force-law
 /// model would go uncaught, the model and what to change (more jitter, more speed).
 TestState discriminatingState(const Scene& scene, const TestStateOptions& options);

@@ -93,7 +93,7 @@ BAD = [
      'flow_curve.transient_at."0.002" = 40.0: not a rate of flow_curve.rates; allowed 0.01, 0.001'),
     ('[flow_curve]\ntransient_at = { "x" = 40.0 }\n', "allowed none (no rates)"),
     ('[flow_curve]\nrates = [1e-2, 1e-3]\ntransient_at = { "1e-3" = -1.0 }\n',
-     "flow_curve.transient_at.1e-3 = -1.0: allowed a number in [0, "),
+     "flow_curve.transient_at.1e-3 = -1.0: allowed a number >= 0"),
     ("[flow_curve]\ntransient_at = 3\n", "flow_curve.transient_at = 3: allowed a table rate ->"),
     ("[flow_curve]\nwindow = 1e308\ntransient = 1e308\n", "with transient + window finite"),
     ("[constant_force]\nstresses = [1.5]\n",
@@ -142,9 +142,11 @@ def test_values_are_shown_as_the_study_file_spells_them():
     assert spec.shown(True) == "true" and spec.shown(1e-3) == "0.001"
     assert spec.shown([1, "a"]) == '[1, "a"]' and spec.shown(float("inf")) == "inf"
     assert spec.shown({"a b": 1.0}) == '{"a b" = 1.0}'
-    assert (
-        spec.interval({"min": None, "max": 1.0, "min_open": True, "max_open": True}) == "(-inf, 1)"
-    )
+    rule = {"min": None, "max": 1.0, "min_open": True, "max_open": True}
+    assert spec.interval(rule) == "< 1"  # no bound is no bound, never "(-inf"
+    assert spec.interval({**rule, "min": 0, "max": None, "min_open": False}) == ">= 0"
+    assert spec.interval({**rule, "min": 0, "max_open": False}) == "in (0, 1]"
+    assert spec.interval({**rule, "max": None}) == "of any finite value"
 
 
 @settings(max_examples=40, deadline=None, database=None)

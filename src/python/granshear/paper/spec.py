@@ -181,10 +181,16 @@ def resolve(schema, rule):
 
 
 def interval(r):
-    """The range of rule r as an interval, "[0, 10)"."""
-    lo = "(-inf" if r["min"] is None else ("(" if r["min_open"] else "[") + number(r["min"])
-    hi = "inf)" if r["max"] is None else number(r["max"]) + (")" if r["max_open"] else "]")
-    return f"{lo}, {hi}"
+    """The range of rule r as messages state it: "in [0, 10)"; an end without a bound is no
+    bound at all, "> 0", "<= 1", "of any finite value" (never "inf"), as granshear's own."""
+    lo, hi = r["min"], r["max"]
+    if lo is None and hi is None:
+        return "of any finite value"
+    if hi is None:
+        return (">" if r["min_open"] else ">=") + " " + number(lo)
+    if lo is None:
+        return ("<" if r["max_open"] else "<=") + " " + number(hi)
+    return f"in {'(' if r['min_open'] else '['}{number(lo)}, {number(hi)}{')' if r['max_open'] else ']'}"
 
 
 def describe(r, plural=False):
@@ -201,7 +207,7 @@ def describe(r, plural=False):
         return "booleans (true, false)" if plural else "true or false"
     what = ("integers" if plural else "an integer") if r["type"] == "integer" else None
     what = what or ("numbers" if plural else "a number")
-    return f"{what} in {interval(r)}"
+    return f"{what} {interval(r)}"
 
 
 def allowed(r, v):
@@ -354,7 +360,7 @@ def validate(raw, schema=None):
         narrowed = {**seed, "max": top, "max_open": False}
         raise BadInput(
             f"study.seed = {shown(s['seed'])}: allowed {describe(narrowed)} (seed + r for "
-            f"{most} realizations must stay in {interval(seed)})"
+            f"{most} realizations must stay {interval(seed)})"
         )
     return study
 
