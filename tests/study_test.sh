@@ -136,7 +136,7 @@ refused "scene range" 'flow_curve.rates = [0.01, 20.0]: allowed a list of distin
 refused "twice" '0.01 is given twice' "$(bad twice '[flow_curve]\nrates = [1e-2, 0.01]\n')"
 refused "transient of no rate" 'flow_curve.transient_at."0.002" = 40.0: not a rate of flow_curve.rates; allowed 0.01, 0.001' \
   "$(bad tr_rate '[flow_curve]\nrates = [1e-2, 1e-3]\ntransient_at = { "0.002" = 40.0 }\n')"
-refused "negative transient" 'flow_curve.transient_at.1e-3 = -1.0: allowed a number in [0, ' \
+refused "negative transient" 'flow_curve.transient_at.1e-3 = -1.0: allowed a number >= 0' \
   "$(bad tr_neg '[flow_curve]\nrates = [1e-2, 1e-3]\ntransient_at = { "1e-3" = -1.0 }\n')"
 refused "invalid TOML" 'invalid TOML' "$(bad toml '[study\n')"
 refused "missing file" 'nothing.toml: cannot read' "$work/nothing.toml"
