@@ -27,11 +27,14 @@ struct CellsKind {
     static std::unique_ptr<Engine> make() { return makeEngine("cells"); }
 };
 /// The cell engine cut into blocks of 7 disks, so that even the smallest test states run the
-/// blocked loop (pairs across blocks computed from both sides) on every thread.
+/// blocked loop (pairs across blocks computed from both sides) on every thread; and with the
+/// pair loop that weighs non-touching pairs by 0 (EngineOptions::PairTest), where the default
+/// engine (CellsKind) starts on the branching one and short tests keep it.
 struct CellsBlockedKind {
     static std::unique_ptr<Engine> make() {
         EngineOptions o;
         o.disksPerBlock = 7;
+        o.pairTest = EngineOptions::PairTest::Weigh;
         return makeEngine("cells", o);
     }
 };
@@ -42,7 +45,7 @@ struct EngineKindNames {
     static std::string GetName(int) {
         return std::is_same_v<T, ReferenceKind> ? "reference"
                : std::is_same_v<T, CellsKind>   ? "cells"
-                                                : "cells_blocks7";
+                                                : "cells_blocks7_weigh";
     }
 };
 

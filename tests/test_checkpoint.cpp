@@ -253,5 +253,25 @@ TEST(Checkpoint, ARoundTripIsBitExact) {
               std::string::npos);
 }
 
+TEST(Checkpoint, AFileWrittenInPiecesIsItsTextByteForByte) {
+    // write() streams the file in pieces of about 1 MiB, hashed as they pass (a million disks
+    // never stand whole in memory): over several pieces, the bytes are format()'s, a text
+    // entry falls across a piece boundary, and the file reads back.
+    Checkpoint c;
+    for (std::size_t k = 0; k < 200000; ++k) {
+        c.numbers["a"].push_back(1.0 / static_cast<double>(k + 3));
+        c.integers["b"].push_back(static_cast<std::int64_t>(k * 2654435761u));
+    }
+    c.texts["t"] = std::string(3u << 20, 'x') + "\nend\n";
+    const fs::path dir = freshTestDirectory("checkpoint");
+    const std::string path = (dir / "checkpoint.txt").string();
+    c.write(path);
+    const std::string bytes = readFile(path);
+    EXPECT_GT(bytes.size(), std::size_t{6} << 20);
+    EXPECT_TRUE(bytes == c.format());
+    EXPECT_EQ(Checkpoint::read(path).format(), bytes);
+    EXPECT_EQ(Checkpoint::sealed(bytes.substr(0, bytes.rfind("checksum "))), bytes);
+}
+
 } // namespace
 } // namespace granshear::test

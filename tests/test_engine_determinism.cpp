@@ -40,14 +40,17 @@ void expectTeamOf(int threads) {
     }
 }
 
-Trajectory run(State s, int threads, std::size_t disksPerBlock, long steps, TopDrive drive = {}) {
+Trajectory run(State s, int threads, std::size_t disksPerBlock, long steps, TopDrive drive = {},
+               EngineOptions::PairTest test = EngineOptions::PairTest::Auto,
+               double damping = Interaction{}.damping) {
     const int before = threadCount();
     useThreads(threads);
     resetLargestTeam();
     EngineOptions o;
     o.disksPerBlock = disksPerBlock;
+    o.pairTest = test;
     auto e = makeEngine("cells", o);
-    e->prepare(s, Interaction{});
+    e->prepare(s, Interaction{1.0, damping});
     VelocityVerlet vv(*e, 0.05, drive);
     vv.trackEnergy(true);
     vv.start(s, Request::all());
@@ -117,6 +120,49 @@ TEST(Determinism, BlocksChangeTheRoundingOnly) {
         EXPECT_EQ(a.contacts, b.contacts);
         EXPECT_EQ(a.contactList, b.contactList);
     }
+}
+
+TEST(Determinism, ThePairLoopWithOrWithoutTheContactBranchGivesTheSameBits) {
+    // EngineOptions::PairTest: the loop that weighs non-touching pairs by 0, the one that
+    // branches past them, and Auto (its first 32 steps try each in turn, the rest run the one its
+    // clock chose), on periodic and sheared runs, damped and not, sampled every 7th step (the
+    // full tally always branches; the budget's damping power is tallied every step).
+    using Loop = EngineOptions::PairTest;
+    const TopDrive drive{TopDrive::Mode::Velocity, 0.05, 0.0};
+    for (double b : {0.0, 0.0375}) {
+        for (bool walled : {false, true}) {
+            SCOPED_TRACE(std::string(walled ? "sheared" : "periodic") +
+                         ", b = " + std::to_string(b));
+            const State s = randomState(3000, 0.85, walled, 1.0, 17, 0.05, 0.0);
+            const TopDrive d = walled ? drive : TopDrive{};
+            const Trajectory branch = run(s, 2, 500, 200, d, Loop::Branch, b);
+            EXPECT_GT(branch.builds, 1);
+            expectSameBits(branch, run(s, 2, 500, 200, d, Loop::Weigh, b));
+            expectSameBits(branch, run(s, 1, 500, 200, d, Loop::Auto, b));
+        }
+    }
+}
+
+TEST(Determinism, AMinimiserReachesTheSameBitsWithOrWithoutTheContactBranch) {
+    // The line searches' energy tally (Tally::Energy) of both pair loops.
+    const State start = randomState(2000, 0.85, false, 1.0, 43, 0.0);
+    std::vector<State> out;
+    std::vector<MinimizeReport> rep;
+    for (auto test : {EngineOptions::PairTest::Branch, EngineOptions::PairTest::Weigh}) {
+        EngineOptions o;
+        o.pairTest = test;
+        auto e = makeEngine("cells", o);
+        State s = start;
+        e->prepare(s, Interaction{});
+        MinimizeOptions m;
+        m.maxIterations = 200;
+        rep.push_back(minimizeConjugateGradient(*e, s, m));
+        out.push_back(s);
+    }
+    EXPECT_EQ(rep[0].iterations, 200);
+    EXPECT_EQ(rep[0].energies, rep[1].energies);
+    EXPECT_TRUE(sameBits(out[0].x, out[1].x));
+    EXPECT_TRUE(sameBits(out[0].y, out[1].y));
 }
 
 TEST(Determinism, AnLbfgsQuenchIsTheSameBitsOnOneAndTwoThreads) {

@@ -6,6 +6,7 @@
 #include "core/Threads.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
@@ -21,6 +22,7 @@ void CellEngine::prepare(const State& state, const Interaction& interaction) {
     walled_ = !state.box.periodicY;
     box_ = state.box;
     list_ = NeighborList{};
+    fasterLoop_.fill(FasterOfTwo{});
     rebuild(state);
     list_.resetBuildCount();
 }
@@ -119,19 +121,33 @@ template <bool Damped, bool Walled>
 void CellEngine::dispatchTally(Tally tally, const State& s, Result& out, ContactList* list) {
     switch (tally) {
     case Tally::None:
-        return kernel<Damped, Walled, Tally::None>(s, out, list);
+        return tested<Damped, Walled, Tally::None>(s, out);
     case Tally::Power:
-        return kernel<Damped, Walled, Tally::Power>(s, out, list);
+        return tested<Damped, Walled, Tally::Power>(s, out);
     case Tally::Energy:
-        return kernel<Damped, Walled, Tally::Energy>(s, out, list);
+        return tested<Damped, Walled, Tally::Energy>(s, out);
     case Tally::All:
-        return kernel<Damped, Walled, Tally::All>(s, out, list);
+        return kernel<Damped, Walled, Tally::All, false>(s, out, list);
     }
 }
 
 template <bool Damped, bool Walled, CellEngine::Tally T>
+void CellEngine::tested(const State& s, Result& out) {
+    using Test = EngineOptions::PairTest;
+    if (options_.pairTest != Test::Auto)
+        return options_.pairTest == Test::Weigh ? kernel<Damped, Walled, T, true>(s, out, nullptr)
+                                                : kernel<Damped, Walled, T, false>(s, out, nullptr);
+    FasterOfTwo& faster = fasterLoop_[static_cast<std::size_t>(T)];
+    const auto t0 = std::chrono::steady_clock::now();
+    faster.which() == 1 ? kernel<Damped, Walled, T, true>(s, out, nullptr)
+                        : kernel<Damped, Walled, T, false>(s, out, nullptr);
+    faster.took(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+}
+
+template <bool Damped, bool Walled, CellEngine::Tally T, bool Weigh>
 CellEngine::Tallies CellEngine::block(std::size_t b, const State& s, Result& out,
                                       ContactList* pairsOut) const {
+    static_assert(!(Weigh && T == Tally::All), "a full tally counts contacts: it branches");
     constexpr bool all = T == Tally::All;
     const Separation sep(box_);
     const double* __restrict x = s.x.data();
@@ -167,17 +183,25 @@ CellEngine::Tallies CellEngine::block(std::size_t b, const State& s, Result& out
             const double dy = sep.dyFor<Walled>(yi - y[j]);
             const double sigma = ri + rad[j];
             const double r2 = dx * dx + dy * dy;
-            if (r2 >= sigma * sigma) return;
+            // Weigh: every listed pair is computed and its terms weighed by `touching` (1 or 0).
+            // A weight of 1 leaves each term's bits as they are, 0 adds exact zeros (+0 or −0,
+            // which leave any sum as it was): the same bits as the branch. Listed pairs of a
+            // finite state are finite, so 0 never meets an infinity.
+            if constexpr (!Weigh)
+                if (r2 >= sigma * sigma) return;
+            const double touching = Weigh ? static_cast<double>(r2 < sigma * sigma) : 1.0;
 
             const double r = std::sqrt(r2);
             const double invR = r > 0.0 ? 1.0 / r : 0.0; // r = 0: no direction, no force
             const double nx = dx * invR, ny = dy * invR;
             const double invSigma = 1.0 / sigma;
             double f = law_.spring(r, invSigma);
+            if constexpr (Weigh) f *= touching;
             double damp = 0.0, vn = 0.0;
             if constexpr (Damped) {
                 vn = (vx[i] - vx[j]) * nx + (vy[i] - vy[j]) * ny;
                 damp = law_.dashpot(vn);
+                if constexpr (Weigh) damp *= touching;
                 f += damp;
             }
             const double Fx = f * nx, Fy = f * ny;
@@ -189,7 +213,9 @@ CellEngine::Tallies CellEngine::block(std::size_t b, const State& s, Result& out
             }
             constexpr double share = Both ? 1.0 : 0.5;
             if constexpr (T != Tally::None) t.power += share * damp * vn;
-            if constexpr (T == Tally::Energy || all) t.energy += share * law_.energy(r, invSigma);
+            if constexpr (T == Tally::Energy || all)
+                t.energy += share * (Weigh ? touching * law_.energy(r, invSigma)
+                                           : law_.energy(r, invSigma));
             if constexpr (all) {
                 diskVirial[i] += 0.5 * dx * Fy;
                 ++contacts[i];
@@ -227,7 +253,7 @@ CellEngine::Tallies CellEngine::block(std::size_t b, const State& s, Result& out
     return t;
 }
 
-template <bool Damped, bool Walled, CellEngine::Tally T>
+template <bool Damped, bool Walled, CellEngine::Tally T, bool Weigh>
 void CellEngine::kernel(const State& s, Result& out, ContactList* list) {
     const std::size_t nBlocks = list_.blocks();
     tallies_.resize(nBlocks);
@@ -235,7 +261,7 @@ void CellEngine::kernel(const State& s, Result& out, ContactList* list) {
     forBlocks(nBlocks, [&](std::size_t b) {
         ContactList* pairsOut = list ? &blockContacts_[b] : nullptr;
         if (pairsOut) pairsOut->clear();
-        tallies_[b] = block<Damped, Walled, T>(b, s, out, pairsOut);
+        tallies_[b] = block<Damped, Walled, T, Weigh>(b, s, out, pairsOut);
         // A block lists the pairs whose lower index is its own: sorted block by block, the
         // blocks in order are sorted whole.
         if (pairsOut) std::sort(pairsOut->begin(), pairsOut->end());

@@ -4,10 +4,16 @@
 /// the scene contains (damped or not, walled or periodic in y) and on whether this step tallies
 /// anything (energy, virial, dissipation, contacts). Blocks of disks (NeighborList) run on
 /// OpenMP threads; the sums are combined in block order, so every thread count gives the same bits.
+/// A step that tallies less than everything has two pair loops of the same bits, one branching
+/// past listed pairs that do not touch and one weighing them by 0 (EngineOptions::PairTest); the
+/// engine times both as it runs and keeps the faster (FasterOfTwo.hpp).
 
+#include "cells/FasterOfTwo.hpp"
 #include "cells/NeighborList.hpp"
 #include "cells/PairLaw.hpp"
 #include "engine/Engine.hpp"
+
+#include <array>
 
 namespace granshear::cells {
 
@@ -41,12 +47,18 @@ private:
         Tensor2 wAll, wBulk;
         long pairs = 0;
     };
-    /// `list`: where the contact list goes (Tally::All only), or null.
-    template <bool Damped, bool Walled, Tally T>
+    /// `list`: where the contact list goes (Tally::All only), or null. Weigh: the pair loop
+    /// without a contact branch (EngineOptions::PairTest; not with Tally::All, which counts and
+    /// lists the contacts).
+    template <bool Damped, bool Walled, Tally T, bool Weigh>
     void kernel(const State& state, Result& out, ContactList* list);
     /// The pair loop over the rows of block b (NeighborList): forces of its own disks, its tallies.
-    template <bool Damped, bool Walled, Tally T>
+    template <bool Damped, bool Walled, Tally T, bool Weigh>
     Tallies block(std::size_t b, const State& state, Result& out, ContactList* pairsOut) const;
+    /// Runs kernel<..., T, Weigh> with Weigh as options_.pairTest says, or as the timing of
+    /// Tally T's evaluations chooses (Auto).
+    template <bool Damped, bool Walled, Tally T>
+    void tested(const State& state, Result& out);
     template <bool Damped, bool Walled>
     void dispatchTally(Tally tally, const State& state, Result& out, ContactList* list);
     void rebuild(const State& state);
@@ -61,6 +73,8 @@ private:
     std::vector<std::uint32_t> top_, bottom_; ///< the boundary disks, for the wall forces
     std::vector<Tallies> tallies_;            ///< per block (kept to spare allocations)
     std::vector<ContactList> blockContacts_;  ///< per block, when the contact list is asked for
+    /// Per tally (None, Power, Energy): which pair loop is faster (PairTest::Auto).
+    std::array<FasterOfTwo, 3> fasterLoop_;
 };
 
 } // namespace granshear::cells

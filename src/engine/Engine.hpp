@@ -81,6 +81,13 @@ struct EngineOptions {
     /// threads. It decides the summation order, so it is fixed (never taken from the thread
     /// count); tests set it small to give small systems many blocks.
     std::size_t disksPerBlock = 4096;
+    /// How the cell engine's pair loop meets a listed pair that does not touch: skip it on a
+    /// branch, or compute it and weigh its terms by 0 (no branch). Both give the same bits. The
+    /// branch costs nothing where the predictor has learned which pairs touch (a small, cold
+    /// packing) and some 15 cycles each time it misses (large or hot ones); Auto times both as
+    /// the run goes and keeps the faster (cells/FasterOfTwo.hpp).
+    enum class PairTest { Auto, Branch, Weigh };
+    PairTest pairTest = PairTest::Auto;
 };
 
 /// A force engine. prepare() takes everything that stays fixed between steps (box, diameters,

@@ -10,6 +10,8 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <memory>
+#include <new>
 #include <set>
 #include <type_traits>
 
@@ -24,11 +26,14 @@ constexpr std::size_t kChecksumLine = kChecksumPrefix.size() + 16 + 1;
 /// Checkpoints up to this size are read (a million disks take about 400 MB).
 constexpr std::size_t kMaxCheckpointBytes = std::size_t{4} << 30;
 
-std::string checksumHex(std::string_view body) {
+std::string hexOf(XXH64_hash_t hash) {
     char hex[17];
-    std::snprintf(hex, sizeof hex, "%016llx",
-                  static_cast<unsigned long long>(XXH3_64bits(body.data(), body.size())));
+    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(hash));
     return hex;
+}
+
+std::string checksumHex(std::string_view body) {
+    return hexOf(XXH3_64bits(body.data(), body.size()));
 }
 
 /// The first line names another version of the format: refused naming it.
@@ -169,27 +174,53 @@ std::string Checkpoint::sealed(std::string body) {
     return body;
 }
 
-std::string Checkpoint::format() const {
-    std::string out = std::string(kMagic) + "\n";
+void Checkpoint::emit(const TextSink& sink) const {
+    // In pieces of about 1 MiB, hashed as they pass: a million-disk checkpoint (~400 MB of text)
+    // never stands whole in memory.
+    const std::unique_ptr<XXH3_state_t, XXH_errorcode (*)(XXH3_state_t*)> hash(XXH3_createState(),
+                                                                               XXH3_freeState);
+    if (!hash || XXH3_64bits_reset(hash.get()) != XXH_OK) throw std::bad_alloc();
+    std::string piece = std::string(kMagic) + "\n";
+    const auto pass = [&](bool whenFull) {
+        if (whenFull && piece.size() < (std::size_t{1} << 20)) return;
+        XXH3_64bits_update(hash.get(), piece.data(), piece.size());
+        sink(piece);
+        piece.clear();
+    };
     for (const auto& [name, values] : numbers) {
-        out += "numbers " + name + " " + std::to_string(values.size()) + "\n";
-        for (double v : values) out += shortest(v) + "\n";
+        piece += "numbers " + name + " " + std::to_string(values.size()) + "\n";
+        for (double v : values) {
+            piece += shortest(v) + "\n";
+            pass(true);
+        }
     }
     for (const auto& [name, values] : integers) {
-        out += "integers " + name + " " + std::to_string(values.size()) + "\n";
-        for (std::int64_t v : values) out += std::to_string(v) + "\n";
+        piece += "integers " + name + " " + std::to_string(values.size()) + "\n";
+        for (std::int64_t v : values) {
+            piece += std::to_string(v) + "\n";
+            pass(true);
+        }
     }
     for (const auto& [name, t] : texts) {
-        out += "text " + name + " " + std::to_string(t.size()) + "\n";
-        out += t;
-        out += "\n";
+        piece += "text " + name + " " + std::to_string(t.size()) + "\n";
+        pass(false);
+        XXH3_64bits_update(hash.get(), t.data(), t.size());
+        sink(t);
+        piece += "\n";
     }
-    out += "end\n";
-    return sealed(std::move(out));
+    piece += "end\n";
+    pass(false);
+    sink(std::string(kChecksumPrefix) + hexOf(XXH3_64bits_digest(hash.get())) + "\n");
+}
+
+std::string Checkpoint::format() const {
+    std::string out;
+    emit([&out](std::string_view piece) { out += piece; });
+    return out;
 }
 
 void Checkpoint::write(const std::string& path) const {
-    writeFileAtomically(path, format());
+    writeFileAtomically(path, [this](const TextSink& sink) { emit(sink); });
 }
 
 Checkpoint Checkpoint::read(const std::string& path) {

@@ -18,6 +18,8 @@
 /// ([A-Za-z0-9_.]), counts bounded by the bytes left, every number whole and finite, nothing
 /// after `end`. Whether the values describe a run is the loader's business (ShearRun.cpp).
 
+#include "io/AtomicFile.hpp"
+
 #include <cstdint>
 #include <limits>
 #include <map>
@@ -47,6 +49,7 @@ public:
 
     /// The file's bytes, checksum line included.
     std::string format() const;
+    /// Writes format()'s bytes atomically, streamed: never the whole text in memory.
     void write(const std::string& path) const;
     /// Throws std::invalid_argument naming the file (and the line and field) when it is
     /// missing, altered, truncated, of another version or malformed.
@@ -55,6 +58,10 @@ public:
     static Checkpoint parse(std::string_view bytes, const std::string& source);
     /// `body` with its checksum line appended, as format() ends (for tests and fuzzing).
     static std::string sealed(std::string body);
+
+private:
+    /// format()'s bytes, handed to `sink` in pieces.
+    void emit(const TextSink& sink) const;
 };
 
 /// What a loaded field must hold (CheckpointLoader checks it; CheckpointSaver ignores it): one

@@ -5,7 +5,9 @@
 //
 // A second table isolates what the cell engine leaves out: repeated evaluations of one frozen
 // state (no list rebuilds) by the undamped kernel, the damped kernel, and the damped kernel
-// tallying everything (a sampling step).
+// tallying everything (a sampling step), each with the pair loop that branches on contact, the
+// one that weighs non-touching pairs by 0, and the engine's timed choice of the two
+// (EngineOptions::PairTest; a frozen state lets the branch predictor learn its contacts).
 //
 // usage: granshear_bench [max N (65536)] [seconds per case (1.0)] [reference max N (4096)]
 
@@ -19,6 +21,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <utility>
 
 using namespace granshear;
 using Clock = std::chrono::steady_clock;
@@ -75,7 +78,7 @@ int main(int argc, char** argv) {
     }
 
     std::printf("\n# kernel specialisation: cells engine, frozen periodic packing, phi = 0.85\n");
-    std::printf("%8s %-32s %14s %12s\n", "N", "kernel", "evaluations/s", "ns/atom");
+    std::printf("%8s %-36s %-7s %14s %12s\n", "N", "kernel", "loop", "evaluations/s", "ns/atom");
     for (std::size_t n : {std::size_t{4096}, std::size_t{16384}}) {
         if (n > maxN) break;
         const double L = squareSideFor(n, 0.85, 1.4);
@@ -103,18 +106,25 @@ int main(int argc, char** argv) {
                    .dissipation = true,
                    .contacts = true,
                    .diskVirial = true}}}) {
-            auto engine = makeEngine("cells");
-            engine->prepare(s, Interaction{1.0, c.damping});
-            Result r;
-            long evals = 0;
-            const auto t0 = Clock::now();
-            double t = 0.0;
-            while (evals < 10 || (t = since(t0)) < budget) {
-                engine->evaluate(s, c.request, r);
-                ++evals;
+            for (auto [test, loop] : {std::pair{EngineOptions::PairTest::Branch, "branch"},
+                                      {EngineOptions::PairTest::Weigh, "weigh"},
+                                      {EngineOptions::PairTest::Auto, "auto"}}) {
+                EngineOptions o;
+                o.pairTest = test;
+                auto engine = makeEngine("cells", o);
+                engine->prepare(s, Interaction{1.0, c.damping});
+                Result r;
+                long evals = 0;
+                const auto t0 = Clock::now();
+                double t = 0.0;
+                while (evals < 10 || (t = since(t0)) < budget) {
+                    engine->evaluate(s, c.request, r);
+                    ++evals;
+                }
+                std::printf("%8zu %-36s %-7s %14.1f %12.2f\n", n, c.name, loop,
+                            static_cast<double>(evals) / t,
+                            1e9 * t / (static_cast<double>(evals) * static_cast<double>(n)));
             }
-            std::printf("%8zu %-32s %14.1f %12.2f\n", n, c.name, static_cast<double>(evals) / t,
-                        1e9 * t / (static_cast<double>(evals) * static_cast<double>(n)));
         }
     }
     return 0;

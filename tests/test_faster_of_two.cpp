@@ -1,0 +1,66 @@
+// cells/FasterOfTwo: the timing that picks the cell engine's pair loop (issue 26). The choice
+// follows the clock, so these tests give it made-up times.
+
+#include "cells/FasterOfTwo.hpp"
+
+#include <gtest/gtest.h>
+
+#include <tuple>
+#include <vector>
+
+namespace granshear::cells {
+namespace {
+
+/// Runs `calls` calls, way k taking cost[k] seconds, and returns which way ran at each.
+std::vector<int> drive(FasterOfTwo& f, long calls, double cost0, double cost1) {
+    std::vector<int> ran;
+    for (long c = 0; c < calls; ++c) {
+        const int w = f.which();
+        ran.push_back(w);
+        f.took(w == 0 ? cost0 : cost1);
+    }
+    return ran;
+}
+
+TEST(FasterOfTwo, TriesBothThenKeepsTheFaster) {
+    for (const auto& [cost0, cost1, expected] : {std::tuple{2.0, 1.0, 1}, {1.0, 2.0, 0}}) {
+        FasterOfTwo f(4, 10);
+        const std::vector<int> ran = drive(f, 18, cost0, cost1);
+        EXPECT_EQ(ran,
+                  (std::vector<int>{0, 0, 0, 0, 1, 1, 1, 1, expected, expected, expected, expected,
+                                    expected, expected, expected, expected, expected, expected}));
+        EXPECT_EQ(f.chosen(), expected);
+    }
+}
+
+TEST(FasterOfTwo, TriesAgainEachCycleAndFollowsAChange) {
+    FasterOfTwo f(2, 5);
+    drive(f, 9, 1.0, 2.0); // one whole cycle: 0 is faster
+    EXPECT_EQ(f.chosen(), 0);
+    const std::vector<int> ran = drive(f, 9, 3.0, 2.0); // now 1 is
+    EXPECT_EQ(ran, (std::vector<int>{0, 0, 1, 1, 1, 1, 1, 1, 1}));
+    EXPECT_EQ(f.chosen(), 1);
+}
+
+TEST(FasterOfTwo, TheFirstHalfOfATrialWarmsUpAndIsNotCounted) {
+    // Way 0 is slow only on its first call of each trial (cold caches, an untrained predictor):
+    // that call is not timed, so way 0, faster afterwards, is kept.
+    FasterOfTwo f(4, 10);
+    long call = 0;
+    for (; call < 8; ++call) {
+        const int w = f.which();
+        const bool firstOfTrial = call % 4 == 0;
+        f.took(w == 0 ? (firstOfTrial ? 100.0 : 1.0) : 2.0);
+    }
+    EXPECT_EQ(f.chosen(), 0);
+}
+
+TEST(FasterOfTwo, ATieKeepsTheFirst) {
+    FasterOfTwo f(2, 3);
+    drive(f, 4, 1.0, 1.0);
+    EXPECT_EQ(f.chosen(), 0);
+    EXPECT_EQ(f.which(), 0);
+}
+
+} // namespace
+} // namespace granshear::cells
