@@ -474,6 +474,33 @@ TEST(ShearRun, ANegativeStressAveragesAlongItsDrive) {
     fs::remove_all(dir);
 }
 
+TEST(ShearRun, TheSkinChangesNoBitOfARun) {
+    // The cell engine's skin decides how many pairs its list holds and when it is rebuilt; the
+    // memory order (sorted every 1000 steps) and so the summation order do not follow it. Over
+    // 2,600 steps, three sorts, sampled and dumped, every output is the same bytes at any skin.
+    std::string outputs[3];
+    int k = 0;
+    long builds[3] = {};
+    for (const char* skin : {"0.3", "0.02", "1.1"}) {
+        const fs::path dir = freshTestDirectory("shear_run") / skin;
+        const Scene sc = parseScene(std::string("[packing]\nN0 = 150\nseed = 9\n[run]\n"
+                                                "strain = 0.13\nsample_every = 7\n"
+                                                "dump_every = 50\nskin = ") +
+                                        skin + "\n",
+                                    "t");
+        const RunReport rep = runScene(sc, smallPacking(), dir.string());
+        EXPECT_GT(rep.steps, 2000);
+        for (const char* f : {"timeseries.csv", "final.data", "profiles.csv", "dump.lammpstrj"})
+            outputs[k] += readFile(dir / f);
+        std::ifstream js(dir / "summary.json");
+        builds[k++] = nlohmann::json::parse(js)["performance"]["list_builds"].get<long>();
+    }
+    EXPECT_TRUE(outputs[0] == outputs[1]) << "skin 0.02 changed the outputs";
+    EXPECT_TRUE(outputs[0] == outputs[2]) << "skin 1.1 changed the outputs";
+    EXPECT_LT(builds[2], builds[0]); // the skins did change the lists
+    EXPECT_LT(builds[0], builds[1]);
+}
+
 TEST(ShearRun, BothEnginesGiveTheSameTimeSeries) {
     std::string series[2];
     int k = 0;

@@ -66,7 +66,7 @@ void CellEngine::rebuild(const State& state) {
 }
 
 Permutation CellEngine::preferredOrder(const State& state) const {
-    return cellOrder(state, largestContactDistance(state) + options_.skin);
+    return cellOrder(state, largestContactDistance(state) + kOrderMargin);
 }
 
 void CellEngine::reordered(const State& state) {
