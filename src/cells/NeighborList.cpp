@@ -55,7 +55,7 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock)
         const std::uint32_t lo = blockBegin(b), hi = blockBegin(b + 1);
         std::vector<std::uint32_t>& rows = blocks_[b];
         rows.clear();
-        std::vector<std::uint32_t> other;
+        std::vector<std::uint32_t> own, other; // a row's partners, in and out of the block
         for (std::uint32_t i = lo; i < hi; ++i) {
             const int cx = static_cast<int>(cellOf_[i] % static_cast<std::uint32_t>(nx));
             const int cy = static_cast<int>(cellOf_[i] / static_cast<std::uint32_t>(nx));
@@ -75,7 +75,13 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock)
                 }
             }
             begin_[i] = static_cast<std::uint32_t>(rows.size());
-            other.clear();
+            std::size_t candidates = 0;
+            for (std::size_t t = 0; t < static_cast<std::size_t>(ns); ++t)
+                candidates += cellStart_[stencil[t] + 1] - cellStart_[stencil[t]];
+            if (own.size() < candidates) own.resize(candidates), other.resize(candidates);
+            // Every candidate is written to both buffers and kept by advancing one count or
+            // neither: no branch on whether it is a partner (one the predictor would miss).
+            std::size_t nOwn = 0, nOther = 0;
             const bool bulkI = s.role[i] == Role::Bulk;
             const double xi = s.x[i], yi = s.y[i], ri = 0.5 * s.diameter[i] + skin;
             for (std::size_t t = 0; t < static_cast<std::size_t>(ns); ++t)
@@ -83,19 +89,26 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock)
                      ++m) {
                     const std::uint32_t j = byCell_[m];
                     const bool mine = j >= lo && j < hi;
-                    if ((mine && j <= i) || (!bulkI && s.role[j] != Role::Bulk)) continue;
                     const double dx = sep.dx(xi - s.x[j]);
                     const double dy = sep.dy(yi - s.y[j]);
                     const double cut = ri + 0.5 * s.diameter[j];
-                    if (dx * dx + dy * dy < cut * cut) (mine ? rows : other).push_back(j);
+                    const bool keep = (dx * dx + dy * dy < cut * cut) & !(mine & (j <= i)) &
+                                      (bulkI | (s.role[j] == Role::Bulk));
+                    own[nOwn] = j;
+                    other[nOther] = j;
+                    nOwn += keep & mine;
+                    nOther += keep & !mine;
                 }
+            rows.insert(rows.end(), own.begin(), own.begin() + static_cast<std::ptrdiff_t>(nOwn));
+            const auto cross = other.begin(),
+                       crossEnd = cross + static_cast<std::ptrdiff_t>(nOther);
             // Cells in ascending order hold ascending indices once the disks are in cell order
             // (the engine's memory order): then nothing needs sorting.
             if (!std::is_sorted(rows.begin() + begin_[i], rows.end()))
                 std::sort(rows.begin() + begin_[i], rows.end());
-            if (!std::is_sorted(other.begin(), other.end())) std::sort(other.begin(), other.end());
+            if (!std::is_sorted(cross, crossEnd)) std::sort(cross, crossEnd);
             cross_[i] = static_cast<std::uint32_t>(rows.size());
-            rows.insert(rows.end(), other.begin(), other.end());
+            rows.insert(rows.end(), cross, crossEnd);
             end_[i] = static_cast<std::uint32_t>(rows.size());
         }
     });

@@ -155,19 +155,23 @@ def test_tables():
     cache = synthetic_cache()
     a = args("--sizes", "16", "--orders", "spatial", "--temps", "cold", "--cases", "periodic,shear")
     rows = S.selected_rows(a)
-    lines = S.tables(cache, rows, [1, 2])
+    lines = S.tables(cache, rows, [1, 2], {1: (0.12, "x"), 2: (None, "not measured")})
     assert lines[0].startswith("| case | N | order | temp | steps | LAMMPS atom-steps/s (baseline)")
+    # 120 B at 0.12 GB/s take 1000 ns: a 250 ns step would be 4 times faster than memory allows.
     assert lines[2] == (
         "| periodic | 100 | spatial | cold | 2,000 | 2.00e6 (spatial) | 2.00e6 | 4.00e6 | 2.00 "
-        "| 8.00e6 | 2.00 | 4.00 | 10,486 | — | 250.0 | 125.0 | 500.0 | 7 / — "
+        "| 8.00e6 | 2.00 | 4.00 | 10,486 | — | 250.0 | 125.0 | 4.00 | — | 500.0 | 7 / — "
         "| 3, 200% / 1, 0% / 1, 0% |"
     )
+    assert "bandwidth use 1t | bandwidth use 2t" in lines[0]
     assert lines[3].startswith("| shear | 1,100 | spatial | - | 20,000 | — | — | 5.00e6 | — |")
     assert "Cost per atom-step against N (ns; granshear 1t · 2t · LAMMPS):" in lines
     assert lines[-1] == "| 16 | 250.0 · 125.0 · 500.0 |"
     one = S.tables(cache, rows, [1])
     assert "granshear 2t" not in one[0] and one[-1] == "| 16 | 250.0 · 500.0 |"
     assert S.tables({"rows": {}}, [], [1]) == S.tables({"rows": {}}, [], [1])[:2]
+    assert S.bandwidth_use(20.0, 30.0) == pytest.approx(0.2)
+    assert S.bandwidth_use(None, 30.0) is None and S.bandwidth_use(20.0, None) is None
 
 
 def test_header():

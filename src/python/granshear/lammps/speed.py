@@ -651,11 +651,27 @@ def baseline(cache, d):
     return base, text
 
 
-def tables(cache, rows, threads):
+# What a step streams at least, per disk: x, y, vx, vy, fx, fy read and written (6 arrays of
+# 8 B, twice: 96 B) and a 4-byte id for each of ~6 listed pairs (24 B). At the triad's bandwidth
+# this takes STREAMED_BYTES / (GB/s) ns: the floor of a memory-bound step.
+STREAMED_BYTES = 120
+
+
+def bandwidth_use(ns, gbps):
+    """The share of a step's time `ns` the floor above takes at `gbps` (None when either is
+    unknown): 1 would be a step bound by memory bandwidth alone."""
+    if ns is None or not gbps:
+        return None
+    return STREAMED_BYTES / gbps / ns
+
+
+def tables(cache, rows, threads, bandwidth=None):
     """The report's markdown: the rows' table, then (periodic rows) the cost per atom-step
-    against N; `threads` the granshear thread counts asked (the first two are shown)."""
+    against N; `threads` the granshear thread counts asked (the first two are shown);
+    `bandwidth` the triad's {threads: (GB/s or None, text)}, for the bandwidth-use columns."""
     k1 = threads[0]
     k2 = threads[1] if len(threads) > 1 else None
+    gbps = {k: v[0] for k, v in (bandwidth or {}).items()}
     head = [
         "case",
         "N",
@@ -670,6 +686,7 @@ def tables(cache, rows, threads):
         head += [f"granshear {k2}t", f"{k2}t / {k1}t", f"{k2}t / LAMMPS"]
     head += ["RSS B/disk LAMMPS", f"RSS B/disk granshear {k1}t", f"ns/atom-step {k1}t"]
     head += [f"ns/atom-step {k2}t"] if k2 else []
+    head += [f"bandwidth use {k1}t"] + ([f"bandwidth use {k2}t"] if k2 else [])
     head += ["ns/atom-step LAMMPS", "list builds LAMMPS / granshear", "runs, spread (max/min − 1)"]
     table = ["| " + " | ".join(head) + " |", "|" + "---|" * 4 + "---:|" * (len(head) - 4)]
     lines_of, cost = {}, {}
@@ -692,6 +709,8 @@ def tables(cache, rows, threads):
             cells += [fmt(_ratio(_get(g2, "rate"), base), "ratio")]
         cells += [fmt(_get(lam, "rss_per_disk"), "int"), fmt(_get(g1, "rss_per_disk"), "int")]
         cells += [fmt(_get(g1, "ns"), "ns")] + ([fmt(_get(g2, "ns"), "ns")] if k2 else [])
+        cells += [fmt(bandwidth_use(_get(g1, "ns"), gbps.get(k1)), "ratio")]
+        cells += [fmt(bandwidth_use(_get(g2, "ns"), gbps.get(k2)), "ratio")] if k2 else []
         cells += [
             fmt(_get(lam, "ns"), "ns"),
             f"{fmt(_get(lam, 'builds'), 'int')} / {fmt(_get(g1, 'builds'), 'int')}",
@@ -772,7 +791,10 @@ def report(s, cache, bandwidth, started):
     selection's and earlier slices'); returns the markdown."""
     rows = [r for r in selected_rows(s.args, everything=True) if r[0] in cache["rows"]]
     rows = [r for r in rows if cache["rows"][r[0]].get("fingerprint") == fingerprint(s, r[2], r[3])]
-    text = "\n".join(header(s, bandwidth, started) + tables(cache, rows, s.args.threads)) + "\n"
+    text = "\n".join(
+        header(s, bandwidth, started) + tables(cache, rows, s.args.threads, bandwidth)
+    )
+    text += "\n"
     atomic_write(os.path.join(s.work, "speed.md"), text)
     full = {rid: dict(median=row_stats(cache, rid), **cache["rows"][rid]) for rid, *_ in rows}
     atomic_write_json(os.path.join(s.work, "speed.json"), full)
