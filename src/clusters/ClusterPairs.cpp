@@ -16,6 +16,7 @@
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 HWY_BEFORE_NAMESPACE();
 namespace granshear::clusters::HWY_NAMESPACE {
@@ -25,100 +26,175 @@ namespace hn = hwy::HWY_NAMESPACE;
 using D = hn::CappedTag<double, kClusterSize>;
 using V = hn::Vec<D>;
 
+/// Where a vector holds two clusters' width of doubles (AVX3: 8), two i-disks share it: lanes
+/// 0–3 pair disk k of the i-cluster with the j-cluster, lanes 4–7 disk k + 1 (GROMACS's 2xMM
+/// layout), so a vector operation covers 8 pair slots rather than 4.
+using D2 = hn::CappedTag<double, 2 * kClusterSize>;
+constexpr bool kPaired = hn::MaxLanes(D2()) == 2 * kClusterSize;
+
 /// SpringDashpot's law (cells/PairLaw.hpp, MODEL.md §1) on vectors of pairs, arranged for one
 /// division per pair where the scalar law takes two (1/σ and 1/r): the force on i is q·r_ij with
 ///   q = ε(σ − r)/(σ² r) − b (v_ij·r_ij)/r²,   from w = 1/(σ² r) (so 1/r = σ² w).
 /// The same force to round-off (not to the bit).
+template <class Tag>
 struct VectorLaw {
-    V epsilon, negDamping;
+    using W = hn::Vec<Tag>;
+    W epsilon, negDamping;
     explicit VectorLaw(const SpringDashpot& law)
-        : epsilon(hn::Set(D(), law.epsilon)), negDamping(hn::Set(D(), -law.damping)) {}
+        : epsilon(hn::Set(Tag(), law.epsilon)), negDamping(hn::Set(Tag(), -law.damping)) {}
     /// The spring's q: its force along r̂ over r (> 0 pushes the disks apart).
-    V spring(V sigma, V r, V w) const { return hn::Mul(hn::Mul(epsilon, hn::Sub(sigma, r)), w); }
+    W spring(W sigma, W r, W w) const { return hn::Mul(hn::Mul(epsilon, hn::Sub(sigma, r)), w); }
     /// The dashpot's q, for vr = v_ij·r_ij.
-    V dashpot(V vr, V invR) const { return hn::Mul(hn::Mul(negDamping, vr), hn::Mul(invR, invR)); }
+    W dashpot(W vr, W invR) const { return hn::Mul(hn::Mul(negDamping, vr), hn::Mul(invR, invR)); }
 };
 
 /// core/MinimumImage.hpp's nearestImage on vectors (the same 1.5·2^52 rounding, same bits).
-HWY_INLINE V nearestImage(V d, V L, V invL) {
-    const V magic = hn::Set(D(), 6755399441055744.0);
-    const V k = hn::Sub(hn::Add(hn::Mul(d, invL), magic), magic);
+template <class W>
+HWY_INLINE W nearestImage(W d, W L, W invL) {
+    const W magic = hn::Set(hn::DFromV<W>(), 6755399441055744.0);
+    const W k = hn::Sub(hn::Add(hn::Mul(d, invL), magic), magic);
     return hn::Sub(d, hn::Mul(L, k));
 }
 
-template <bool Damped, bool Walled>
+/// One vector of pair slots: the i-disks in (xi, yi, ri, vxi, vyi) against the j-disks in
+/// (xj, ...), lanes masked by `pushing` besides r ≥ σ and r = 0; adds the force on each i-lane
+/// to fxi, fyi and its opposite to fxj, fyj.
+template <bool Damped, bool Walled, class Tag, class M>
+HWY_INLINE void pairSlots(const VectorLaw<Tag>& law, const hn::Vec<Tag> (&box)[4], M pushing,
+                          hn::Vec<Tag> xi, hn::Vec<Tag> yi, hn::Vec<Tag> ri, hn::Vec<Tag> vxi,
+                          hn::Vec<Tag> vyi, hn::Vec<Tag> xj, hn::Vec<Tag> yj, hn::Vec<Tag> rj,
+                          hn::Vec<Tag> vxj, hn::Vec<Tag> vyj, hn::Vec<Tag>& fxi, hn::Vec<Tag>& fyi,
+                          hn::Vec<Tag>& fxj, hn::Vec<Tag>& fyj) {
+    using W = hn::Vec<Tag>;
+    const Tag d;
+    const W zero = hn::Zero(d), one = hn::Set(d, 1.0);
+    const W dx = nearestImage(hn::Sub(xi, xj), box[0], box[1]);
+    const W dyRaw = hn::Sub(yi, yj);
+    const W dy = Walled ? dyRaw : nearestImage(dyRaw, box[2], box[3]);
+    const W sigma = hn::Add(ri, rj);
+    const W r2 = hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy));
+    const W sigma2 = hn::Mul(sigma, sigma);
+    // r = 0: no direction, no force (Engine.hpp's pair rules).
+    pushing = hn::And(pushing, hn::And(hn::Lt(r2, sigma2), hn::Gt(r2, zero)));
+    const W r = hn::Sqrt(r2);
+    const W w = hn::Div(one, hn::Mul(sigma2, r));
+    W q = law.spring(sigma, r, w);
+    if constexpr (Damped) {
+        const W vr = hn::Add(hn::Mul(hn::Sub(vxi, vxj), dx), hn::Mul(hn::Sub(vyi, vyj), dy));
+        q = hn::Add(q, law.dashpot(vr, hn::Mul(sigma2, w)));
+    }
+    // Masked lanes (padding, r ≥ σ, r = 0) may hold inf or NaN: selected away.
+    q = hn::IfThenElseZero(pushing, q);
+    const W Fx = hn::Mul(q, dx), Fy = hn::Mul(q, dy);
+    fxi = hn::Add(fxi, Fx);
+    fyi = hn::Add(fyi, Fy);
+    fxj = hn::Sub(fxj, Fx);
+    fyj = hn::Sub(fyj, Fy);
+}
+
+#if HWY_TARGET != HWY_SCALAR
+// The paired layout's loads and sums (R = 2 below), on targets that have halves of vectors. The
+// kernel calls them unqualified on its template's tag, so one lane's target, which has no halves
+// and never pairs, does not need them.
+/// Disk p[0] in the lower half, p[1] in the upper.
+template <class DW>
+hn::Vec<DW> twoDisks(DW d, const double* p) {
+    const hn::Half<DW> dh;
+    return hn::Combine(d, hn::Set(dh, p[1]), hn::Set(dh, p[0]));
+}
+/// The cluster at p in both halves.
+template <class DW>
+hn::Vec<DW> clusterTwice(DW d, const double* p) {
+    const hn::Half<DW> dh;
+    const auto half = hn::LoadU(dh, p);
+    return hn::Combine(d, half, half);
+}
+/// Adds both halves of v to the cluster at p.
+template <class DW>
+void addHalves(DW, hn::Vec<DW> v, double* p) {
+    const hn::Half<DW> dh;
+    hn::StoreU(hn::Add(hn::LoadU(dh, p), hn::Add(hn::LowerHalf(dh, v), hn::UpperHalf(dh, v))), dh,
+               p);
+}
+/// Adds the sum of v's lower half to p[0], of its upper half to p[1].
+template <class DW>
+void addHalfSums(DW, hn::Vec<DW> v, double* p) {
+    const hn::Half<DW> dh;
+    p[0] += hn::GetLane(hn::SumOfLanes(dh, hn::LowerHalf(dh, v)));
+    p[1] += hn::GetLane(hn::SumOfLanes(dh, hn::UpperHalf(dh, v)));
+}
+#endif
+
+/// The kernel over vectors of tag DW holding R i-disks side by side against a j-cluster (R = 2 in
+/// D2's 8 lanes, else R = 1 and a j-cluster in kClusterSize / lanes vectors).
+template <bool Damped, bool Walled, class DW>
 void clusterForces(const detail::ClusterKernelArgs& a) {
-    const D d;
-    const hn::RebindToUnsigned<D> du;
-    const std::size_t lanes = hn::Lanes(d);
-    const std::size_t chunks = kClusterSize / lanes; // vectors per j-cluster
+    using W = hn::Vec<DW>;
+    const DW d;
+    const hn::RebindToUnsigned<DW> du;
+    constexpr std::size_t C = kClusterSize, lanes = hn::MaxLanes(DW());
+    constexpr std::size_t R = lanes > C ? lanes / C : 1; // i-disks per vector
+    constexpr std::size_t groups = C / R;                // vectors per i-cluster
+    constexpr std::size_t chunks = R * C / lanes;        // vectors per j-cluster
     const std::uint64_t laneMask = (std::uint64_t{1} << lanes) - 1;
-    static constexpr std::uint64_t laneBitsOf[kClusterSize] = {1, 2, 4, 8};
+    static constexpr std::uint64_t laneBitsOf[2 * C] = {1, 2, 4, 8, 16, 32, 64, 128};
     const auto laneBits = hn::LoadU(du, laneBitsOf);
-    const VectorLaw law(a.law);
-    const V Lx = hn::Set(d, a.Lx), invLx = hn::Set(d, a.invLx);
-    const V Ly = hn::Set(d, a.Ly), invLy = hn::Set(d, a.invLy);
-    const V zero = hn::Zero(d), one = hn::Set(d, 1.0);
-    constexpr std::size_t C = kClusterSize;
+    const VectorLaw<DW> law(a.law);
+    const W box[4] = {hn::Set(d, a.Lx), hn::Set(d, a.invLx), hn::Set(d, a.Ly), hn::Set(d, a.invLy)};
+    const W zero = hn::Zero(d);
+    // Lane group r of an i-vector holds disk s + r; a j-load fills every group with the cluster.
+    const auto iVector = [&](const double* p) {
+        if constexpr (R == 2)
+            return twoDisks(d, p);
+        else
+            return hn::Set(d, p[0]);
+    };
+    const auto jVector = [&](const double* p) {
+        if constexpr (R == 2)
+            return clusterTwice(d, p);
+        else
+            return hn::LoadU(d, p);
+    };
 
     for (std::size_t ci = 0; ci < a.clusters; ++ci) {
-        V xi[C], yi[C], ri[C], vxi[C], vyi[C], fxi[C], fyi[C];
-        for (std::size_t k = 0; k < C; ++k) {
-            const std::size_t s = C * ci + k;
-            xi[k] = hn::Set(d, a.x[s]);
-            yi[k] = hn::Set(d, a.y[s]);
-            ri[k] = hn::Set(d, a.radius[s]);
-            if constexpr (Damped) {
-                vxi[k] = hn::Set(d, a.vx[s]);
-                vyi[k] = hn::Set(d, a.vy[s]);
-            }
-            fxi[k] = fyi[k] = zero;
+        W xi[groups], yi[groups], ri[groups], vxi[groups], vyi[groups], fxi[groups], fyi[groups];
+        for (std::size_t g = 0; g < groups; ++g) {
+            const std::size_t s = C * ci + R * g;
+            xi[g] = iVector(a.x + s);
+            yi[g] = iVector(a.y + s);
+            ri[g] = iVector(a.radius + s);
+            vxi[g] = Damped ? iVector(a.vx + s) : zero;
+            vyi[g] = Damped ? iVector(a.vy + s) : zero;
+            fxi[g] = fyi[g] = zero;
         }
         // j-cluster cj against the i-cluster; Masked: only the pairs of `bits`.
         const auto withCluster = [&](std::size_t cj, std::uint64_t bits, auto masked) {
             constexpr bool Masked = decltype(masked)::value;
             for (std::size_t h = 0; h < chunks; ++h) {
                 const std::size_t sj = C * cj + h * lanes;
-                const V xj = hn::LoadU(d, a.x + sj), yj = hn::LoadU(d, a.y + sj);
-                const V rj = hn::LoadU(d, a.radius + sj);
-                V vxj = zero, vyj = zero;
-                if constexpr (Damped) {
-                    vxj = hn::LoadU(d, a.vx + sj);
-                    vyj = hn::LoadU(d, a.vy + sj);
-                }
-                V fxj = zero, fyj = zero;
-                for (std::size_t k = 0; k < C; ++k) {
-                    const V dx = nearestImage(hn::Sub(xi[k], xj), Lx, invLx);
-                    const V dyRaw = hn::Sub(yi[k], yj);
-                    const V dy = Walled ? dyRaw : nearestImage(dyRaw, Ly, invLy);
-                    const V sigma = hn::Add(ri[k], rj);
-                    const V r2 = hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy));
-                    const V sigma2 = hn::Mul(sigma, sigma);
-                    // r = 0: no direction, no force (Engine.hpp's pair rules).
-                    auto pushing = hn::And(hn::Lt(r2, sigma2), hn::Gt(r2, zero));
+                const W xj = jVector(a.x + sj), yj = jVector(a.y + sj);
+                const W rj = jVector(a.radius + sj);
+                const W vxj = Damped ? jVector(a.vx + sj) : zero;
+                const W vyj = Damped ? jVector(a.vy + sj) : zero;
+                W fxj = zero, fyj = zero;
+                for (std::size_t g = 0; g < groups; ++g) {
+                    auto pushing = hn::FirstN(d, lanes);
                     if constexpr (Masked) {
-                        const std::uint64_t row = (bits >> (C * k + h * lanes)) & laneMask;
-                        pushing = hn::And(
-                            pushing, hn::RebindMask(d, hn::TestBit(hn::Set(du, row), laneBits)));
+                        // Bits C k + l of disks k = R g ... R g + R − 1: consecutive.
+                        const std::uint64_t row = (bits >> (C * R * g + h * lanes)) & laneMask;
+                        pushing = hn::RebindMask(d, hn::TestBit(hn::Set(du, row), laneBits));
                     }
-                    const V r = hn::Sqrt(r2);
-                    const V w = hn::Div(one, hn::Mul(sigma2, r));
-                    V q = law.spring(sigma, r, w);
-                    if constexpr (Damped) {
-                        const V vr = hn::Add(hn::Mul(hn::Sub(vxi[k], vxj), dx),
-                                             hn::Mul(hn::Sub(vyi[k], vyj), dy));
-                        q = hn::Add(q, law.dashpot(vr, hn::Mul(sigma2, w)));
-                    }
-                    // Masked lanes (padding, r ≥ σ, r = 0) may hold inf or NaN: selected away.
-                    q = hn::IfThenElseZero(pushing, q);
-                    const V Fx = hn::Mul(q, dx), Fy = hn::Mul(q, dy);
-                    fxi[k] = hn::Add(fxi[k], Fx);
-                    fyi[k] = hn::Add(fyi[k], Fy);
-                    fxj = hn::Sub(fxj, Fx);
-                    fyj = hn::Sub(fyj, Fy);
+                    pairSlots<Damped, Walled>(law, box, pushing, xi[g], yi[g], ri[g], vxi[g],
+                                              vyi[g], xj, yj, rj, vxj, vyj, fxi[g], fyi[g], fxj,
+                                              fyj);
                 }
-                hn::StoreU(hn::Add(hn::LoadU(d, a.fx + sj), fxj), d, a.fx + sj);
-                hn::StoreU(hn::Add(hn::LoadU(d, a.fy + sj), fyj), d, a.fy + sj);
+                if constexpr (R == 2) { // the two groups' forces on the same j-disks
+                    addHalves(d, fxj, a.fx + sj);
+                    addHalves(d, fyj, a.fy + sj);
+                } else {
+                    hn::StoreU(hn::Add(hn::LoadU(d, a.fx + sj), fxj), d, a.fx + sj);
+                    hn::StoreU(hn::Add(hn::LoadU(d, a.fy + sj), fyj), d, a.fy + sj);
+                }
             }
         };
         // The masked pairs first (ci with itself among them), then the whole ones: two loops,
@@ -128,18 +204,29 @@ void clusterForces(const detail::ClusterKernelArgs& a) {
             withCluster(a.partner[e], a.mask[e], std::true_type{});
         for (std::uint32_t e = whole; e < a.first[ci + 1]; ++e)
             withCluster(a.partner[e], 0, std::false_type{});
-        for (std::size_t k = 0; k < C; ++k) {
-            a.fx[C * ci + k] += hn::GetLane(hn::SumOfLanes(d, fxi[k]));
-            a.fy[C * ci + k] += hn::GetLane(hn::SumOfLanes(d, fyi[k]));
+        for (std::size_t g = 0; g < groups; ++g) {
+            const std::size_t s = C * ci + R * g;
+            if constexpr (R == 2) {
+                addHalfSums(d, fxi[g], a.fx + s);
+                addHalfSums(d, fyi[g], a.fy + s);
+            } else {
+                a.fx[s] += hn::GetLane(hn::SumOfLanes(d, fxi[g]));
+                a.fy[s] += hn::GetLane(hn::SumOfLanes(d, fyi[g]));
+            }
         }
     }
 }
 
+/// D2 where it holds two i-disks' slots (AVX3), else D.
+using KernelTag = std::conditional_t<kPaired, D2, D>;
+
 void ClusterForces(const detail::ClusterKernelArgs& a) {
     if (a.damped)
-        a.walled ? clusterForces<true, true>(a) : clusterForces<true, false>(a);
+        a.walled ? clusterForces<true, true, KernelTag>(a)
+                 : clusterForces<true, false, KernelTag>(a);
     else
-        a.walled ? clusterForces<false, true>(a) : clusterForces<false, false>(a);
+        a.walled ? clusterForces<false, true, KernelTag>(a)
+                 : clusterForces<false, false, KernelTag>(a);
 }
 
 const char* TargetName() {
