@@ -190,8 +190,16 @@ TEST(Checkpoint, ACorrectChecksumOverBadFieldsIsStillRefusedNamingTheField) {
               std::string::npos);
     EXPECT_NE(oneValue("integers state.imageX", "4294967296").find("out of the range of an int"),
               std::string::npos);
-    EXPECT_NE(oneValue("numbers engine", "1e300").find("engine: engine 'cells'"),
-              std::string::npos);
+    {
+        // The cell engine saves no values: one is refused.
+        const std::string none = "\nnumbers engine 0\n";
+        ASSERT_NE(b.find(none), std::string::npos);
+        std::string changed = b;
+        changed.replace(b.find(none), none.size(), "\nnumbers engine 1\n1e300\n");
+        EXPECT_NE(resumeRefusal(Checkpoint::sealed(changed))
+                      .find("engine: engine 'cells': 1 saved values; it keeps none"),
+                  std::string::npos);
+    }
     // Bytes after "end", and no "end".
     EXPECT_NE(resumeRefusal(Checkpoint::sealed(b + "x\n")).find("bytes after 'end'"),
               std::string::npos);

@@ -106,6 +106,26 @@ TEST(ShearRun, AResumedRunContinuesBitForBit) {
     }
 }
 
+TEST(ShearRun, ACheckpointWithTheOldListAnchorResumesBitForBit) {
+    // Checkpoints before the cell engine's sums stopped following its list held the list's
+    // anchor (4 values per disk) as "engine": such a checkpoint resumes, the anchor ignored, and
+    // ends as the uninterrupted run does. Other counts are refused (AResealedCheckpoint...).
+    const Scene sc = parseScene(
+        "[packing]\nN0 = 150\nseed = 9\n[run]\nstrain = 0.05\ncheckpoint_every = 100\n", "t");
+    const fs::path dir = freshTestDirectory("shear_run");
+    const fs::path whole = dir / "whole", parts = dir / "parts";
+    runScene(sc, smallPacking(), whole.string());
+    ASSERT_TRUE(runScene(sc, smallPacking(), parts.string(), RunControl{250}).interrupted);
+    const std::string path = (parts / "checkpoint.txt").string();
+    Checkpoint c = Checkpoint::read(path);
+    EXPECT_TRUE(c.array("engine").empty()); // what a checkpoint holds now
+    c.numbers["engine"].assign(4 * c.array("state.x").size(), 0.5);
+    c.write(path);
+    EXPECT_FALSE(resumeRun(parts.string()).interrupted);
+    for (const char* f : {"timeseries.csv", "final.data", "profiles.csv"})
+        EXPECT_TRUE(readFile(whole / f) == readFile(parts / f)) << f;
+}
+
 TEST(ShearRun, AResumedCheckpointMustDescribeItsRunEvenWithAFreshChecksum) {
     // A checkpoint edited and sealed again (its checksum made anew) passes the file's own check:
     // its state must still pass a data file's checks and agree with the packing record and the
@@ -242,7 +262,7 @@ TEST(ShearRun, AResealedCheckpointIsHeldToItsRunAtTheExtremes) {
     refused([](Checkpoint& c) { c.integers["vv.steps"] = {INT64_MAX}; }, "outside this run's");
     refused([](Checkpoint& c) { c.integers["vv.steps"] = {1, 2}; }, "vv.steps: is not one");
     refused([](Checkpoint& c) { c.integers["timeseries.bytes"] = {INT64_MAX}; }, "is beyond the");
-    refused([](Checkpoint& c) { c.numbers["engine"].clear(); }, "engine: engine");
+    refused([](Checkpoint& c) { c.numbers["engine"] = {1.0, 2.0, 3.0}; }, "engine: engine");
     refused([](Checkpoint& c) { c.numbers["profiles"].pop_back(); }, "stress bins");
     refused([](Checkpoint& c) { c.numbers["stop"] = {0.0}; }, "odd number of values");
     refused([](Checkpoint& c) { c.numbers["state.role"][0] = 0.5; }, "holds 0.5; roles are");

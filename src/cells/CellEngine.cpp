@@ -27,29 +27,14 @@ void CellEngine::prepare(const State& state, const Interaction& interaction) {
     list_.resetBuildCount();
 }
 
-void CellEngine::restoreInternalState(const State& state, const std::vector<double>& anchor) {
-    if (anchor.size() != 4 * state.size())
-        throw std::invalid_argument("engine 'cells': saved neighbour-list anchor has " +
-                                    std::to_string(anchor.size()) +
-                                    " values, expected 4 N = " + std::to_string(4 * state.size()));
-    State at = state;
-    // Read from a file: values no state has are refused before the cell index and the int image
-    // counts take them (within the reach of core/Reach.hpp, as data files).
-    const auto image = [](double k) { return imageWithinReach(k) && k == std::floor(k); };
-    for (std::size_t i = 0; i < state.size(); ++i) {
-        const double* a = &anchor[4 * i];
-        if (!(withinReach(a[0], a[1], state.box) && image(a[2]) && image(a[3])))
-            throw std::invalid_argument("engine 'cells': saved neighbour-list anchor of disk " +
-                                        std::to_string(i + 1) +
-                                        " is no position with whole image counts");
-        at.x[i] = a[0];
-        at.y[i] = a[1];
-        at.imageX[i] = static_cast<int>(a[2]);
-        at.imageY[i] = static_cast<int>(a[3]);
-    }
-    const long builds = list_.builds();
-    rebuild(at);
-    list_.setBuildCount(builds);
+void CellEngine::restoreInternalState(const State& state, const std::vector<double>& saved) {
+    // The list decides no bit (kOrderMargin): the engine keeps nothing a checkpoint must carry.
+    // Checkpoints written before held the list's anchor, 4 values per disk: those are ignored.
+    if (!saved.empty() && saved.size() != 4 * state.size())
+        throw std::invalid_argument(
+            "engine 'cells': " + std::to_string(saved.size()) +
+            " saved values; it keeps none (or 4 N = " + std::to_string(4 * state.size()) +
+            ", the neighbour-list anchor of an older checkpoint)");
 }
 
 void CellEngine::rebuild(const State& state) {

@@ -29,15 +29,15 @@ public:
     void evaluate(const State& state, const Request& request, Result& result) override;
     long rebuildCount() const override { return list_.builds(); }
     bool velocityDependent() const override { return damped_; }
-    std::vector<double> internalState() const override { return list_.anchor(); }
-    void restoreInternalState(const State& state, const std::vector<double>& anchor) override;
+    /// Accepts the empty state it saves (none: internalState() is the default).
+    void restoreInternalState(const State& state, const std::vector<double>& saved) override;
     /// Sorted by cells σ_max + kOrderMargin wide (cells/SpatialOrder.hpp).
     Permutation preferredOrder(const State& state) const override;
     /// The memory order's cells are this much wider than σ_max whatever the skin (the default
     /// skin's 0.3, so that runs at the default keep their bits). The summation order follows the
     /// memory order alone: the list's rows are ascending, and a pair outside contact adds nothing,
     /// so the skin decides how many pairs are listed and when the list is rebuilt, never a bit
-    /// of a result (tests/test_shear_run.cpp).
+    /// of a result (tests/test_shear_run.cpp); nor does the list a resumed run builds afresh.
     static constexpr double kOrderMargin = 0.3;
     void reordered(const State& state) override;
 

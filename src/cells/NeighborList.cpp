@@ -28,13 +28,13 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock)
     const int nx = grid.nx, ny = grid.ny;
     const std::size_t nCells = grid.cells();
 
-    // Counting sort of disks by cell.
+    // Counting sort of disks by cell (each disk's cell found on the threads: the divisions).
     cellOf_.resize(n);
+    forRanges(n, kDisksPerRange, [&](std::size_t lo, std::size_t hi) {
+        for (std::size_t i = lo; i < hi; ++i) cellOf_[i] = grid.cellOf(s.x[i], s.y[i]);
+    });
     cellStart_.assign(nCells + 1, 0);
-    for (std::size_t i = 0; i < n; ++i) {
-        cellOf_[i] = grid.cellOf(s.x[i], s.y[i]);
-        ++cellStart_[cellOf_[i] + 1];
-    }
+    for (std::size_t i = 0; i < n; ++i) ++cellStart_[cellOf_[i] + 1];
     for (std::size_t c = 0; c < nCells; ++c) cellStart_[c + 1] += cellStart_[c];
     byCell_.resize(n);
     {
@@ -114,15 +114,12 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock)
     });
     x0_.resize(n);
     y0_.resize(n);
-    anchor_.resize(4 * n);
-    for (std::size_t i = 0; i < n; ++i) {
-        x0_[i] = s.unwrappedX(i);
-        y0_[i] = s.unwrappedY(i);
-        anchor_[4 * i] = s.x[i];
-        anchor_[4 * i + 1] = s.y[i];
-        anchor_[4 * i + 2] = s.imageX[i];
-        anchor_[4 * i + 3] = s.imageY[i];
-    }
+    forRanges(n, kDisksPerRange, [&](std::size_t lo, std::size_t hi) {
+        for (std::size_t i = lo; i < hi; ++i) {
+            x0_[i] = s.unwrappedX(i);
+            y0_[i] = s.unwrappedY(i);
+        }
+    });
 }
 
 bool NeighborList::stale(const State& s) const {

@@ -48,11 +48,7 @@ public:
     std::uint32_t end(std::size_t i) const { return end_[i]; }
 
     long builds() const { return builds_; }
-    /// The positions (x, y, imageX, imageY per disk) the list was last built from: building
-    /// again from them reproduces the list exactly.
-    const std::vector<double>& anchor() const { return anchor_; }
     void resetBuildCount() { builds_ = 0; }
-    void setBuildCount(long n) { builds_ = n; }
 
 private:
     std::size_t n_ = 0;
@@ -60,7 +56,6 @@ private:
     std::vector<std::uint32_t> begin_, cross_, end_; ///< per disk, offsets into its block's rows
     std::vector<std::uint32_t> byCell_, cellStart_, cellOf_; // byCell_: disks sorted by cell
     std::vector<double> x0_, y0_; ///< unwrapped positions at the last build (for stale())
-    std::vector<double> anchor_;
     double skin_ = 0.0;
     long builds_ = 0;
 };

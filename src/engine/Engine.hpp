@@ -113,9 +113,9 @@ public:
     virtual bool velocityDependent() const = 0;
     /// Number of neighbour-list builds since prepare() (0 for engines without a list).
     virtual long rebuildCount() const { return 0; }
-    /// Whatever, besides the state, decides the engine's next results to the last bit (the
-    /// cell engine's summation order follows its neighbour list): saved in checkpoints so that
-    /// a resumed run continues bit for bit. Empty for engines without such memory.
+    /// Whatever, besides the state, decides the engine's next results to the last bit: saved in
+    /// checkpoints so that a resumed run continues bit for bit. Empty for engines without such
+    /// memory (both: the cell engine's sums do not follow its neighbour list, CellEngine.hpp).
     virtual std::vector<double> internalState() const { return {}; }
     /// After prepare(): restore what internalState() returned for the same disks.
     virtual void restoreInternalState(const State&, const std::vector<double>&) {}

@@ -43,7 +43,8 @@ struct RunCheckpoint {
     std::vector<double> stop; ///< StopCriterion::save()
     RunRecord record;
 
-    Checkpoint save();
+    /// The checkpoint of these fields, moved into it (this is left empty).
+    Checkpoint save() &&;
     /// Every field of `c`, each checked against its count and range, then the state against
     /// what a data file must hold and the packing record. Throws std::invalid_argument naming
     /// the file, line and field.

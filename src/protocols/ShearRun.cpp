@@ -170,7 +170,7 @@ void ShearRunner::writeCheckpoint() {
                      .vv = vv_->memory(),
                      .stop = stop_.save(),
                      .record = rec_};
-    Checkpoint c = rc.save();
+    Checkpoint c = std::move(rc).save();
     CheckpointSaver saver{c};
     sampler_->visit(saver);
     c.write(dir_ + "/checkpoint.txt");
