@@ -791,9 +791,7 @@ def report(s, cache, bandwidth, started):
     selection's and earlier slices'); returns the markdown."""
     rows = [r for r in selected_rows(s.args, everything=True) if r[0] in cache["rows"]]
     rows = [r for r in rows if cache["rows"][r[0]].get("fingerprint") == fingerprint(s, r[2], r[3])]
-    text = "\n".join(
-        header(s, bandwidth, started) + tables(cache, rows, s.args.threads, bandwidth)
-    )
+    text = "\n".join(header(s, bandwidth, started) + tables(cache, rows, s.args.threads, bandwidth))
     text += "\n"
     atomic_write(os.path.join(s.work, "speed.md"), text)
     full = {rid: dict(median=row_stats(cache, rid), **cache["rows"][rid]) for rid, *_ in rows}
