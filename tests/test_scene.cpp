@@ -43,5 +43,19 @@ TEST(Scene, RefusesBadInputNamingKeyAndRange) {
     EXPECT_THROW(loadScene("/nonexistent/scene.toml"), SceneError);
 }
 
+TEST(Scene, RunKeysSetTheEngineOptions) {
+    using Loop = EngineOptions::PairTest;
+    const Scene plain = parseScene("", "t");
+    EXPECT_EQ(plain.run.engineOptions().pairTest, Loop::Auto);
+    EXPECT_EQ(plain.run.engineOptions().skin, EngineOptions{}.skin);
+    for (auto [text, loop] : {std::pair{"branch", Loop::Branch}, {"weigh", Loop::Weigh}}) {
+        const Scene sc =
+            parseScene(std::string("[run]\nskin = 0.125\npair_loop = \"") + text + "\"\n", "t");
+        EXPECT_EQ(sc.run.engineOptions().pairTest, loop) << text;
+        EXPECT_EQ(sc.run.engineOptions().skin, 0.125);
+    }
+    expectRefusal("[run]\npair_loop = \"fast\"\n", "pair_loop");
+}
+
 } // namespace
 } // namespace granshear::test

@@ -46,9 +46,7 @@ int runForcesCommand(const ForcesCommand& c) {
     const Scene sc = sceneFrom(c.scene);
     const PackingFile file = loadDataFile(c.data, rolesFrom(c.roles));
     const State& s = file.state;
-    EngineOptions eo;
-    eo.skin = sc.run.skin;
-    auto engine = makeEngine(c.engine, eo);
+    auto engine = makeEngine(c.engine, sc.run.engineOptions());
     try {
         engine->prepare(s, sc.interaction);
     } catch (const std::invalid_argument& e) { // the file is the cause: named with it

@@ -104,9 +104,7 @@ PreparedPacking packingFor(const Scene& sc, std::optional<PackingFile>&& file) {
     p.seed = info.seed;
     p.from = sc.packing.from;
     p.sha256 = file->sha256;
-    EngineOptions eo;
-    eo.skin = sc.run.skin;
-    auto engine = makeEngine(sc.run.engine, eo);
+    auto engine = makeEngine(sc.run.engine, sc.run.engineOptions());
     engine->prepare(s, sc.interaction);
     p.diagnostics = diagnosePacking(*engine, s, sc.interaction.epsilon); // as read: no quench
     return p;

@@ -73,9 +73,7 @@ PreparedPacking preparePacking(const Scene& sc) {
 
     State s = randomPlacement(nTotal, Box{L, Lq, true}, ps.seed, sc.sizeRatio);
     for (double& m : s.mass) m = sc.mass;
-    EngineOptions eo;
-    eo.skin = sc.run.skin;
-    auto engine = makeEngine(sc.run.engine, eo);
+    auto engine = makeEngine(sc.run.engine, sc.run.engineOptions());
     try {
         engine->prepare(s, sc.interaction);
     } catch (const std::invalid_argument& e) {

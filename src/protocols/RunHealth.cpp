@@ -81,9 +81,7 @@ std::string RunHealth::failure(const State& s, long step, const EnergyAccount& e
 
 std::string RunHealth::failureBeforeAnyStep(const State& s, long step, double start,
                                             double supplied) const {
-    EngineOptions eo;
-    eo.skin = scene_.run.skin;
-    const std::unique_ptr<Engine> probe = makeEngine(scene_.run.engine, eo);
+    const std::unique_ptr<Engine> probe = makeEngine(scene_.run.engine, scene_.run.engineOptions());
     probe->prepare(s, scene_.interaction);
     Result now;
     probe->evaluate(s, Request{.energy = true}, now);

@@ -227,9 +227,7 @@ RunPlan planRun(const Scene& sc, const State* from) {
     RunPlan p;
     double dMin = 1.0, dMax = sc.sizeRatio, mMin = sc.mass;
     const bool walled = from ? !from->box.periodicY : sc.packing.walls;
-    EngineOptions eo;
-    eo.skin = sc.run.skin;
-    const auto engine = makeEngine(sc.run.engine, eo); // for its smallest box only
+    const auto engine = makeEngine(sc.run.engine, sc.run.engineOptions()); // its smallest box
     if (from) {
         if (from->size() == 0) refuse(sc, "the packing file holds no disks");
         p.disks = static_cast<long>(from->size());

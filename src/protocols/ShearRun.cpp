@@ -108,9 +108,7 @@ void ShearRunner::setUp() {
     if (mode == ShearSpec::Mode::Force) drive = {TopDrive::Mode::Force, 0.0, sc_.shear.stress * Lx};
     nSteps_ = stepCount(sc_, Ly);
 
-    EngineOptions eo;
-    eo.skin = run.skin;
-    engine_ = makeEngine(run.engine, eo);
+    engine_ = makeEngine(run.engine, run.engineOptions());
     try {
         engine_->prepare(s_, sc_.interaction);
     } catch (const std::invalid_argument& e) {

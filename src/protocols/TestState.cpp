@@ -89,9 +89,7 @@ TestState discriminatingState(const Scene& scene, const TestStateOptions& o) {
     }
     wrapIntoBox(s);
     // Judged with its own per-disk forces: every force-law model must be caught.
-    EngineOptions eo;
-    eo.skin = scene.run.skin;
-    auto engine = makeEngine("cells", eo);
+    auto engine = makeEngine("cells", scene.run.engineOptions());
     engine->prepare(s, scene.interaction);
     Result r;
     engine->evaluate(s, Request::all(), r);

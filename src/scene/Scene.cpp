@@ -14,6 +14,15 @@
 
 namespace granshear {
 
+EngineOptions RunSpec::engineOptions() const {
+    EngineOptions o;
+    o.skin = skin;
+    o.pairTest = pairLoop == "branch"  ? EngineOptions::PairTest::Branch
+                 : pairLoop == "weigh" ? EngineOptions::PairTest::Weigh
+                                       : EngineOptions::PairTest::Auto;
+    return o;
+}
+
 const char* defaultSceneText() {
     static const std::string text = "# granshear default scene: the paper's N0 ~ 1024 at phi = "
                                     "0.85, sheared at u/L_y = 1e-3\n" +

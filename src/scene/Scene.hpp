@@ -5,6 +5,7 @@
 /// A scene names only what it needs; everything else takes the paper's defaults.
 
 #include "core/State.hpp"
+#include "engine/Engine.hpp"
 
 #include <cstdint>
 #include <stdexcept>
@@ -56,6 +57,9 @@ struct RunSpec {
     double binWidth = 1.4;    ///< stress-bin width w (σ)
     std::string engine = "cells";
     double skin = 0.3;
+    /// The cell engine's pair loop: "auto", "branch" or "weigh" (EngineOptions::PairTest; the
+    /// same bits whichever runs).
+    std::string pairLoop = "auto";
     long checkpointEvery = 0; ///< steps between checkpoints (0: none by step count)
     /// Wall clock between checkpoints (min; 0: none by the clock), so that a SIGKILL or the
     /// OOM killer loses at most this much of a run.
@@ -66,6 +70,9 @@ struct RunSpec {
     /// Threads of the cell engine and the integrator (0: OpenMP's default, OMP_NUM_THREADS or
     /// else the cores this process may run on). The results are the same bits for any count.
     long threads = 0;
+
+    /// The engine options these keys set (skin, pair loop).
+    EngineOptions engineOptions() const;
 };
 
 struct Scene {

@@ -222,6 +222,11 @@ std::vector<SceneKey> makeSchema() {
         text("run", "engine", at(R, &RunSpec::engine), {"cells", "reference"}, "force engine"));
     k.push_back(real("run", "skin", at(R, &RunSpec::skin), "σ", {0.0, 100.0, true, false},
                      "Verlet skin of the cell engine"));
+    k.push_back(resultNeutral(text("run", "pair_loop", at(R, &RunSpec::pairLoop),
+                                   {"auto", "branch", "weigh"},
+                                   "the cell engine's pair loop: past non-touching pairs on a "
+                                   "branch, or weighing them by 0, or the faster as timed (the "
+                                   "same bits)")));
     k.push_back(resultNeutral(integer("run", "checkpoint_every", at(R, &RunSpec::checkpointEvery),
                                       "steps", 0, 1000000000000L,
                                       "steps between checkpoints (0: none by step count)")));
