@@ -2,7 +2,6 @@
 
 #include "cells/SpatialOrder.hpp"
 #include "core/MinimumImage.hpp"
-#include "core/Reach.hpp"
 #include "core/Threads.hpp"
 
 #include <algorithm>
