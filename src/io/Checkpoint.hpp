@@ -26,6 +26,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace granshear {
@@ -78,20 +79,24 @@ struct FieldRule {
 /// visit(archive) calls archive.field(name, member[, rule]) for every member and
 /// archive.custom(name, get, set[, rule]) for state kept elsewhere (get() → numbers,
 /// set(numbers)).
+/// Saving moves the arrays and texts a visit gives it into the checkpoint, and frees those it
+/// converts, as it goes: what is visited is a copy about to be dropped (RunCheckpoint::save), and
+/// a million disks' checkpoint then holds its fields once, not also in that copy.
 struct CheckpointSaver {
     Checkpoint& c;
-    void field(const std::string& n, const std::vector<double>& v, FieldRule = {}) {
-        c.numbers[n] = v;
+    void field(const std::string& n, std::vector<double>& v, FieldRule = {}) {
+        c.numbers[n] = std::move(v);
     }
     void field(const std::string& n, const double& v, FieldRule = {}) { c.numbers[n] = {v}; }
-    void field(const std::string& n, const std::vector<std::int64_t>& v, FieldRule = {}) {
-        c.integers[n] = v;
+    void field(const std::string& n, std::vector<std::int64_t>& v, FieldRule = {}) {
+        c.integers[n] = std::move(v);
     }
-    void field(const std::string& n, const std::vector<int>& v, FieldRule = {}) {
+    void field(const std::string& n, std::vector<int>& v, FieldRule = {}) {
         c.integers[n].assign(v.begin(), v.end());
+        std::vector<int>().swap(v);
     }
     void field(const std::string& n, const std::int64_t& v, FieldRule = {}) { c.integers[n] = {v}; }
-    void field(const std::string& n, const std::string& t) { c.texts[n] = t; }
+    void field(const std::string& n, std::string& t) { c.texts[n] = std::move(t); }
     template <class Get, class Set>
     void custom(const std::string& n, Get get, Set, FieldRule = {}) {
         c.numbers[n] = get();

@@ -173,35 +173,10 @@ void checkState(const Checkpoint& c, const RunCheckpoint& rc) {
 
 } // namespace
 
-namespace {
-/// CheckpointSaver that moves the arrays it is given, and frees those it converts, as it goes: a
-/// million disks' checkpoint then holds its fields once, not once here and once in the run's copy.
-struct CheckpointTaker {
-    Checkpoint& c;
-    void field(const std::string& n, std::vector<double>& v, FieldRule = {}) {
-        c.numbers[n] = std::move(v);
-    }
-    void field(const std::string& n, double& v, FieldRule = {}) { c.numbers[n] = {v}; }
-    void field(const std::string& n, std::vector<std::int64_t>& v, FieldRule = {}) {
-        c.integers[n] = std::move(v);
-    }
-    void field(const std::string& n, std::vector<int>& v, FieldRule = {}) {
-        c.integers[n].assign(v.begin(), v.end());
-        std::vector<int>().swap(v);
-    }
-    void field(const std::string& n, std::int64_t& v, FieldRule = {}) { c.integers[n] = {v}; }
-    void field(const std::string& n, std::string& t) { c.texts[n] = std::move(t); }
-    template <class Get, class Set>
-    void custom(const std::string& n, Get get, Set, FieldRule = {}) {
-        c.numbers[n] = get();
-    }
-};
-} // namespace
-
 Checkpoint RunCheckpoint::save() && {
     Checkpoint c;
-    CheckpointTaker taker{c};
-    visitFields(taker, *this);
+    CheckpointSaver saver{c};
+    visitFields(saver, *this);
     return c;
 }
 
