@@ -14,10 +14,10 @@
 #define HWY_COMPILE_ALL_ATTAINABLE
 #include <hwy/highway.h>
 
+#include "FrozenPacking.hpp"
+
 #include "clusters/ClusterPairs.hpp"
 #include "engine/Engine.hpp"
-#include "quench/Minimizer.hpp"
-#include "quench/Placement.hpp"
 #include "registry/EngineRegistry.hpp"
 
 #include <chrono>
@@ -34,15 +34,8 @@ namespace {
 constexpr double kSkin = 0.3; // EngineOptions' default
 
 State benchState(std::size_t n) {
-    const double L = squareSideFor(n, 0.85, 1.4);
-    State s = randomPlacement(n, Box{L, L, true}, 3);
-    auto cells = makeEngine("cells");
-    cells->prepare(s, Interaction{});
-    MinimizeOptions opt;
-    opt.forceTolerance = 1e-6;
-    opt.maxIterations = 200;
-    minimizeConjugateGradient(*cells, s, opt);
-    permute(s, cells->preferredOrder(s));
+    State s = bench::frozenPacking(n, 3, 200);
+    permute(s, makeEngine("cells")->preferredOrder(s));
     return s;
 }
 

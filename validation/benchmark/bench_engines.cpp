@@ -11,6 +11,8 @@
 //
 // usage: granshear_bench [max N (65536)] [seconds per case (1.0)] [reference max N (4096)]
 
+#include "FrozenPacking.hpp"
+
 #include "core/Random.hpp"
 #include "engine/Engine.hpp"
 #include "integrate/VelocityVerlet.hpp"
@@ -81,15 +83,7 @@ int main(int argc, char** argv) {
     std::printf("%8s %-36s %-7s %14s %12s\n", "N", "kernel", "loop", "evaluations/s", "ns/atom");
     for (std::size_t n : {std::size_t{4096}, std::size_t{16384}}) {
         if (n > maxN) break;
-        const double L = squareSideFor(n, 0.85, 1.4);
-        State s = randomPlacement(n, Box{L, L, true}, 3);
-        {
-            auto cells = makeEngine("cells");
-            cells->prepare(s, Interaction{});
-            MinimizeOptions opt;
-            opt.forceTolerance = 1e-6;
-            minimizeConjugateGradient(*cells, s, opt);
-        }
+        State s = bench::frozenPacking(n, 3);
         randomVelocities(s, 0.05, 4);
         struct Case {
             const char* name;
