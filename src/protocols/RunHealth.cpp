@@ -2,11 +2,9 @@
 
 #include "core/Reach.hpp"
 #include "observe/Stress.hpp"
-#include "registry/EngineRegistry.hpp"
 
 #include <cmath>
 #include <cstdio>
-#include <memory>
 
 namespace granshear {
 
@@ -79,12 +77,10 @@ std::string RunHealth::failure(const State& s, long step, const EnergyAccount& e
     return {};
 }
 
-std::string RunHealth::failureBeforeAnyStep(const State& s, long step, double start,
+std::string RunHealth::failureBeforeAnyStep(Engine& engine, const State& s, long step, double start,
                                             double supplied) const {
-    const std::unique_ptr<Engine> probe = makeEngine(scene_.run.engine, scene_.run.engineOptions());
-    probe->prepare(s, scene_.interaction);
     Result now;
-    probe->evaluate(s, Request{.energy = true}, now);
+    engine.evaluate(s, Request{.energy = true}, now);
     const std::string sick =
         failure(s, step, {bulkKinetic(s) + now.potentialEnergy, start, supplied});
     return sick.substr(0, sick.find(" (dt ="));

@@ -7,6 +7,7 @@
 /// (damping only removes energy). The message names the step, the disk and the likely cause.
 
 #include "core/State.hpp"
+#include "engine/Engine.hpp"
 #include "scene/Scene.hpp"
 
 #include <string>
@@ -30,9 +31,10 @@ public:
     std::string failure(const State& s, long step, const EnergyAccount& energy) const;
 
     /// failure() of a state no step has moved yet (a resumed checkpoint's), without its dt and
-    /// cause: its energy is evaluated on an engine of its own, so that the run's neighbour lists
-    /// (and its bits) stay as they were. `start`, `supplied` as EnergyAccount's.
-    std::string failureBeforeAnyStep(const State& s, long step, double start,
+    /// cause, its energy evaluated on the run's prepared `engine` (an evaluation leaves nothing
+    /// that changes a later result: no engine keeps an Engine::internalState). `start`,
+    /// `supplied` as EnergyAccount's.
+    std::string failureBeforeAnyStep(Engine& engine, const State& s, long step, double start,
                                      double supplied) const;
 
     /// Why a run fails: dt above its bound, an unquenched packing (whose failure does not depend

@@ -238,8 +238,8 @@ void ShearRunner::resume(const Checkpoint& c) {
     vv_->resume(s_, rc.vv);
     // A state past the run's own health check before any step (k0 edited) was stepped and failed
     // at the next sample, exit 3 blaming dt: the checkpoint is what is wrong.
-    const std::string sick = health_->failureBeforeAnyStep(s_, rc.vv.steps, rec_.k0 + rec_.u0,
-                                                           vv_->energyBudget().workSupplied());
+    const std::string sick = health_->failureBeforeAnyStep(
+        *engine_, s_, rc.vv.steps, rec_.k0 + rec_.u0, vv_->energyBudget().workSupplied());
     if (!sick.empty())
         throw std::invalid_argument(
             c.source + ": its state fails the run's check before any step (" + sick +
