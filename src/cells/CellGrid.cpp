@@ -1,5 +1,7 @@
 #include "cells/CellGrid.hpp"
 
+#include "core/Floor.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -9,15 +11,15 @@ namespace {
 constexpr long kMaxCellsPerSide = 1L << 20;
 
 int cellsAlong(double length, double width, long cap) {
-    const double c = std::floor(length / width); // may exceed a long: clamped as a double
+    const double c = floorExact(length / width); // may exceed a long: clamped as a double
     return static_cast<int>(std::clamp(c, 1.0, static_cast<double>(cap)));
 }
 int cellIndex(double coord, double width, int count) {
-    const double c = std::floor(coord / width); // compared as a double; NaN lands in cell 0
+    const double c = floorExact(coord / width); // compared as a double; NaN lands in cell 0
     return c > 0.0 ? (c < count - 1 ? static_cast<int>(c) : count - 1) : 0;
 }
 double fold(double v, double L) {
-    return v - L * std::floor(v / L);
+    return v - L * floorExact(v / L);
 }
 } // namespace
 

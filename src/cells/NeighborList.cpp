@@ -8,11 +8,82 @@
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
 
 namespace granshear::cells {
+
+namespace {
+
+/// Two lanes of doubles (SSE2 on x86-64, the baseline; NEON elsewhere, or plain code).
+using TwoDoubles = double __attribute__((vector_size(2 * sizeof(double))));
+
+/// The cells of a cell's 3×3 stencil as stretches of the cell-sorted disks [begin, end),
+/// ascending: adjacent cells merge into one stretch. `inBlock`: every disk of them lies in
+/// the block being built.
+struct Stretches {
+    std::array<std::uint32_t, 6> begin{}, end{};
+    std::size_t count = 0, candidates = 0;
+    bool inBlock = true;
+};
+
+Stretches stretchesAround(const CellGrid& grid, std::uint32_t cell,
+                          const std::vector<std::uint32_t>& cellStart,
+                          const std::vector<std::uint32_t>& byCell, std::uint32_t lo,
+                          std::uint32_t hi) {
+    const int nx = grid.nx, ny = grid.ny;
+    const int cx = static_cast<int>(cell % static_cast<std::uint32_t>(nx));
+    const int cy = static_cast<int>(cell / static_cast<std::uint32_t>(nx));
+    // The rows around, ascending and distinct (a periodic grid 1 or 2 rows high meets a row
+    // twice), and the columns around as ascending ranges [from, to): every column when the grid
+    // is under 3 wide, two ranges where the stencil wraps.
+    std::array<int, 3> rows{};
+    std::size_t nRows = 0;
+    if (grid.periodicY && ny >= 3) {
+        rows = cy == 0        ? std::array<int, 3>{0, 1, ny - 1}
+               : cy == ny - 1 ? std::array<int, 3>{0, ny - 2, ny - 1}
+                              : std::array<int, 3>{cy - 1, cy, cy + 1};
+        nRows = 3;
+    } else {
+        const bool all = grid.periodicY; // under 3 rows: every row
+        for (int r = all ? 0 : std::max(cy - 1, 0); r <= (all ? ny - 1 : std::min(cy + 1, ny - 1));
+             ++r)
+            rows[nRows++] = r;
+    }
+    std::array<int, 4> columns{}; // from, to, from, to
+    std::size_t nRanges = 1;
+    if (nx < 3)
+        columns = {0, nx, 0, 0};
+    else if (cx == 0)
+        columns = {0, 2, nx - 1, nx}, nRanges = 2;
+    else if (cx == nx - 1)
+        columns = {0, 1, nx - 2, nx}, nRanges = 2;
+    else
+        columns = {cx - 1, cx + 2, 0, 0};
+    Stretches st;
+    for (std::size_t k = 0; k < nRows; ++k)
+        for (std::size_t q = 0; q < nRanges; ++q) {
+            const int row = rows[k] * nx;
+            const std::uint32_t from = cellStart[static_cast<std::size_t>(row + columns[2 * q])];
+            const std::uint32_t to = cellStart[static_cast<std::size_t>(row + columns[2 * q + 1])];
+            // A cell's disks ascend (the counting sort is stable): its first and last bound it.
+            for (int c = row + columns[2 * q]; c < row + columns[2 * q + 1]; ++c) {
+                const std::uint32_t a = cellStart[static_cast<std::size_t>(c)],
+                                    z = cellStart[static_cast<std::size_t>(c) + 1];
+                if (a < z) st.inBlock &= (byCell[a] >= lo) & (byCell[z - 1] < hi);
+            }
+            if (st.count > 0 && st.end[st.count - 1] == from)
+                st.end[st.count - 1] = to;
+            else
+                st.begin[st.count] = from, st.end[st.count++] = to;
+        }
+    for (std::size_t t = 0; t < st.count; ++t) st.candidates += st.end[t] - st.begin[t];
+    return st;
+}
+
+} // namespace
 
 void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock) {
     const std::size_t n = s.size();
@@ -25,7 +96,6 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock)
     const Separation sep(s.box);
     const bool pY = s.box.periodicY;
     const CellGrid grid = CellGrid::over(s, largestContactDistance(s) + skin);
-    const int nx = grid.nx, ny = grid.ny;
     const std::size_t nCells = grid.cells();
 
     // Counting sort of disks by cell (each disk's cell found on the threads: the divisions).
@@ -36,74 +106,103 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock)
     cellStart_.assign(nCells + 1, 0);
     for (std::size_t i = 0; i < n; ++i) ++cellStart_[cellOf_[i] + 1];
     for (std::size_t c = 0; c < nCells; ++c) cellStart_[c + 1] += cellStart_[c];
-    byCell_.resize(n);
+    byCell_.resize(n + 1);
+    byCell_[n] = 0;
     {
         std::vector<std::uint32_t> fill(cellStart_.begin(), cellStart_.end() - 1);
         for (std::size_t i = 0; i < n; ++i)
             byCell_[fill[cellOf_[i]]++] = static_cast<std::uint32_t>(i);
     }
 
-    // Rows, block by block (each block its own buffer, so blocks build in parallel). Row i takes
-    // the disks of the 3×3 cells around its own, in ascending cell order; a grid 1 or 2 cells
-    // wide along a periodic axis would visit a cell twice, so its stencil drops repeats.
-    const bool repeats = nx < 3 || (pY && ny < 3);
+    // The disks in cell order as structure-of-arrays, so that a row of three cells is one
+    // stretch of memory. x0_ and y0_ hold them until the reference positions are taken below.
+    // One slot more in each: the distance loop reads candidates in pairs.
+    x0_.resize(n + 1);
+    y0_.resize(n + 1);
+    x0_[n] = y0_[n] = 0.0;
+    std::vector<double> half(n + 1); // 0.5 σ_k in cell order (freed with the build: peak RSS)
+    forRanges(n, kDisksPerRange, [&](std::size_t lo, std::size_t hi) {
+        for (std::size_t m = lo; m < hi; ++m) {
+            const std::uint32_t k = byCell_[m];
+            x0_[m] = s.x[k];
+            y0_[m] = s.y[k];
+            half[m] = 0.5 * s.diameter[k];
+        }
+    });
+
+    // Rows, block by block (each block its own buffer, so blocks build in parallel).
     blocks_.resize(blockCount(n, disksPerBlock));
     begin_.resize(n);
     cross_.resize(n);
     end_.resize(n);
-    forBlocks(blocks_.size(), [&](std::size_t b) {
+    const auto rowsOfBlock = [&](auto walled, std::size_t b) {
         const std::uint32_t lo = blockBegin(b), hi = blockBegin(b + 1);
         std::vector<std::uint32_t>& rows = blocks_[b];
         rows.clear();
         std::vector<std::uint32_t> own, other; // a row's partners, in and out of the block
+        Stretches around;
+        std::uint32_t aroundCell = std::numeric_limits<std::uint32_t>::max();
         for (std::uint32_t i = lo; i < hi; ++i) {
-            const int cx = static_cast<int>(cellOf_[i] % static_cast<std::uint32_t>(nx));
-            const int cy = static_cast<int>(cellOf_[i] / static_cast<std::uint32_t>(nx));
-            std::array<std::uint32_t, 9> stencil{};
-            std::ptrdiff_t ns = 0;
-            for (int ddy = -1; ddy <= 1; ++ddy) {
-                int ncy = cy + ddy;
-                if (pY)
-                    ncy = (ncy + ny) % ny;
-                else if (ncy < 0 || ncy >= ny)
-                    continue;
-                for (int ddx = -1; ddx <= 1; ++ddx) {
-                    const auto cell = static_cast<std::uint32_t>(ncy * nx + (cx + ddx + nx) % nx);
-                    if (!repeats || std::find(stencil.begin(), stencil.begin() + ns, cell) ==
-                                        stencil.begin() + ns)
-                        stencil[static_cast<std::size_t>(ns++)] = cell;
-                }
+            // Disks in the memory order come cell by cell and share their cell's stretches.
+            if (cellOf_[i] != aroundCell) {
+                aroundCell = cellOf_[i];
+                around = stretchesAround(grid, aroundCell, cellStart_, byCell_, lo, hi);
+                if (own.size() < around.candidates)
+                    own.resize(around.candidates), other.resize(around.candidates);
             }
-            begin_[i] = static_cast<std::uint32_t>(rows.size());
-            std::size_t candidates = 0;
-            for (std::size_t t = 0; t < static_cast<std::size_t>(ns); ++t)
-                candidates += cellStart_[stencil[t] + 1] - cellStart_[stencil[t]];
-            if (own.size() < candidates) own.resize(candidates), other.resize(candidates);
-            // Every candidate is written to both buffers and kept by advancing one count or
-            // neither: no branch on whether it is a partner (one the predictor would miss).
-            std::size_t nOwn = 0, nOther = 0;
-            const bool bulkI = s.role[i] == Role::Bulk;
             const double xi = s.x[i], yi = s.y[i], ri = 0.5 * s.diameter[i] + skin;
-            for (std::size_t t = 0; t < static_cast<std::size_t>(ns); ++t)
-                for (std::uint32_t m = cellStart_[stencil[t]]; m < cellStart_[stencil[t] + 1];
-                     ++m) {
-                    const std::uint32_t j = byCell_[m];
-                    const bool mine = j >= lo && j < hi;
-                    const double dx = sep.dx(xi - s.x[j]);
-                    const double dy = sep.dy(yi - s.y[j]);
-                    const double cut = ri + 0.5 * s.diameter[j];
-                    const bool keep = (dx * dx + dy * dy < cut * cut) & !(mine & (j <= i)) &
-                                      (bulkI | (s.role[j] == Role::Bulk));
-                    own[nOwn] = j;
-                    other[nOther] = j;
-                    nOwn += keep & mine;
-                    nOther += keep & !mine;
-                }
+            std::size_t nOwn = 0, nOther = 0;
+            // Each candidate is written to both buffers and kept by advancing one count or
+            // neither: no branch on whether it is a partner (one the predictor would miss).
+            // Partners in the block are listed above i only (each pair once), the others all;
+            // a boundary disk takes bulk partners only (its own path: boundary disks are few),
+            // and a disk whose candidates all lie in the block skips the test of which do.
+            const auto scan = [&](auto bulkI, auto allInBlock) {
+                for (std::size_t t = 0; t < around.count; ++t)
+                    for (std::uint32_t m = around.begin[t]; m < around.end[t]; m += 2) {
+                        // Two candidates at a time, the second dropped past the stretch's end.
+                        TwoDoubles xj, yj, hj;
+                        std::memcpy(&xj, &x0_[m], sizeof xj);
+                        std::memcpy(&yj, &y0_[m], sizeof yj);
+                        std::memcpy(&hj, &half[m], sizeof hj);
+                        const TwoDoubles dx = sep.dx(xi - xj);
+                        const TwoDoubles dy = sep.dyFor<decltype(walled)::value>(yi - yj);
+                        const TwoDoubles cut = ri + hj;
+                        const auto close = dx * dx + dy * dy < cut * cut; // lanes all 1s or 0
+                        const unsigned closeTo =
+                            static_cast<unsigned>((close[0] & 1) | (close[1] & 2)) &
+                            (m + 1 < around.end[t] ? 3u : 1u);
+                        for (std::uint32_t l = 0; l < 2; ++l) {
+                            const std::uint32_t j = byCell_[m + l];
+                            bool keep = (closeTo >> l) & 1u;
+                            if constexpr (!decltype(bulkI)::value) keep &= s.role[j] == Role::Bulk;
+                            if constexpr (decltype(allInBlock)::value) {
+                                own[nOwn] = j;
+                                nOwn += keep & (j > i);
+                            } else {
+                                const bool mine = j - lo < hi - lo, above = j - i - 1 < hi - i - 1;
+                                own[nOwn] = j;
+                                other[nOther] = j;
+                                nOwn += keep & above;
+                                nOther += keep & !mine;
+                            }
+                        }
+                    }
+            };
+            const bool bulk = s.role[i] == Role::Bulk;
+            if (around.inBlock)
+                bulk ? scan(std::true_type{}, std::true_type{})
+                     : scan(std::false_type{}, std::true_type{});
+            else
+                bulk ? scan(std::true_type{}, std::false_type{})
+                     : scan(std::false_type{}, std::false_type{});
+            begin_[i] = static_cast<std::uint32_t>(rows.size());
             rows.insert(rows.end(), own.begin(), own.begin() + static_cast<std::ptrdiff_t>(nOwn));
             const auto cross = other.begin(),
                        crossEnd = cross + static_cast<std::ptrdiff_t>(nOther);
-            // Cells in ascending order hold ascending indices once the disks are in cell order
-            // (the engine's memory order): then nothing needs sorting.
+            // The stretches ascend by cell, and cells in ascending order hold ascending indices
+            // once the disks are in cell order (the engine's memory order): then nothing needs
+            // sorting.
             if (!std::is_sorted(rows.begin() + begin_[i], rows.end()))
                 std::sort(rows.begin() + begin_[i], rows.end());
             if (!std::is_sorted(cross, crossEnd)) std::sort(cross, crossEnd);
@@ -111,9 +210,10 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock)
             rows.insert(rows.end(), cross, crossEnd);
             end_[i] = static_cast<std::uint32_t>(rows.size());
         }
+    };
+    forBlocks(blocks_.size(), [&](std::size_t b) {
+        pY ? rowsOfBlock(std::false_type{}, b) : rowsOfBlock(std::true_type{}, b);
     });
-    x0_.resize(n);
-    y0_.resize(n);
     forRanges(n, kDisksPerRange, [&](std::size_t lo, std::size_t hi) {
         for (std::size_t i = lo; i < hi; ++i) {
             x0_[i] = s.unwrappedX(i);

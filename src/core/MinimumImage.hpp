@@ -14,9 +14,11 @@ namespace granshear {
 /// library call; it differs from std::round only at exact half-periods, where no pair can
 /// interact in a box at least 2 σ_ij,max long, so the result equals the reference engine's
 /// d − L·round(d/L) bit for bit wherever it matters.
-inline double nearestImage(double d, double L, double invL) {
+/// V is a double or a GCC vector of doubles (each lane rounded alike, the same bits).
+template <class V>
+V nearestImage(V d, double L, double invL) {
     constexpr double magic = 6755399441055744.0; // 1.5 * 2^52
-    const double k = (d * invL + magic) - magic;
+    const V k = (d * invL + magic) - magic;
     return d - L * k;
 }
 
@@ -26,12 +28,18 @@ public:
     explicit Separation(const Box& box)
         : Lx_(box.Lx), Ly_(box.Ly), invLx_(1.0 / box.Lx), invLy_(1.0 / box.Ly),
           periodicY_(box.periodicY) {}
-    double dx(double d) const { return nearestImage(d, Lx_, invLx_); }
+    template <class V>
+    V dx(V d) const {
+        return nearestImage(d, Lx_, invLx_);
+    }
     double dy(double d) const { return periodicY_ ? nearestImage(d, Ly_, invLy_) : d; }
     /// dy with the y rule fixed at compile time, for pair loops specialised on it.
-    template <bool Walled>
-    double dyFor(double d) const {
-        return Walled ? d : nearestImage(d, Ly_, invLy_);
+    template <bool Walled, class V>
+    V dyFor(V d) const {
+        if constexpr (Walled)
+            return d;
+        else
+            return nearestImage(d, Ly_, invLy_);
     }
 
 private:

@@ -1,0 +1,107 @@
+// The cell engine's Verlet list (cells/NeighborList) against a search over all pairs: every row
+// holds exactly the partners closer than σ_ij + skin by the same separation rule, none of two
+// boundary disks, split by block as NeighborList.hpp says, each part ascending; in the memory
+// order and out of it, on grids 1 or 2 cells wide, with many blocks or one.
+
+#include "Support.hpp"
+
+#include "cells/NeighborList.hpp"
+#include "cells/SpatialOrder.hpp"
+#include "core/MinimumImage.hpp"
+
+#include <vector>
+
+namespace granshear::test {
+namespace {
+
+struct Rows {
+    std::vector<std::vector<std::uint32_t>> own, cross;
+};
+
+Rows listed(const cells::NeighborList& list, std::size_t n) {
+    Rows r{std::vector<std::vector<std::uint32_t>>(n), std::vector<std::vector<std::uint32_t>>(n)};
+    for (std::size_t b = 0; b < list.blocks(); ++b) {
+        const std::uint32_t* p = list.partners(b);
+        for (std::uint32_t i = list.blockBegin(b); i < list.blockBegin(b + 1); ++i) {
+            r.own[i].assign(p + list.own(i), p + list.cross(i));
+            r.cross[i].assign(p + list.cross(i), p + list.end(i));
+        }
+    }
+    return r;
+}
+
+Rows searched(const State& s, double skin, const cells::NeighborList& list) {
+    const std::size_t n = s.size();
+    std::vector<std::size_t> blockOf(n);
+    for (std::size_t b = 0; b < list.blocks(); ++b)
+        for (std::uint32_t i = list.blockBegin(b); i < list.blockBegin(b + 1); ++i) blockOf[i] = b;
+    const Separation sep(s.box);
+    Rows r{std::vector<std::vector<std::uint32_t>>(n), std::vector<std::vector<std::uint32_t>>(n)};
+    for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t j = 0; j < n; ++j) {
+            if (j == i || (s.role[i] != Role::Bulk && s.role[j] != Role::Bulk)) continue;
+            const double dx = sep.dx(s.x[i] - s.x[j]), dy = sep.dy(s.y[i] - s.y[j]);
+            const double cut = 0.5 * s.diameter[i] + skin + 0.5 * s.diameter[j];
+            if (!(dx * dx + dy * dy < cut * cut)) continue;
+            if (blockOf[j] != blockOf[i])
+                r.cross[i].push_back(static_cast<std::uint32_t>(j));
+            else if (j > i)
+                r.own[i].push_back(static_cast<std::uint32_t>(j));
+        }
+    return r;
+}
+
+void expectSearched(const State& s, double skin, std::size_t disksPerBlock) {
+    cells::NeighborList list;
+    list.build(s, skin, disksPerBlock);
+    ASSERT_EQ(list.blocks(), cells::NeighborList::blockCount(s.size(), disksPerBlock));
+    const Rows got = listed(list, s.size()), want = searched(s, skin, list);
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        ASSERT_EQ(got.own[i], want.own[i]) << "disk " << i;
+        ASSERT_EQ(got.cross[i], want.cross[i]) << "disk " << i;
+    }
+}
+
+TEST(NeighborList, ListsExactlyThePairsASearchOverAllPairsFinds) {
+    EXPECT_TRUE(rc::check([] {
+        const auto n = static_cast<std::size_t>(*rc::gen::inRange(2, 700));
+        const bool walled = *rc::gen::arbitrary<bool>();
+        const double phi = *rc::gen::inRange(30, 95) / 100.0;
+        State s = randomState(n, phi, walled, *rc::gen::inRange(50, 201) / 100.0,
+                              *rc::gen::arbitrary<std::uint64_t>());
+        // Some disks as the memory order leaves them, some shuffled out of it.
+        if (*rc::gen::arbitrary<bool>()) permute(s, cells::cellOrder(s, 1.7));
+        const double skin = *rc::gen::element(0.02, 0.3, 0.9);
+        const auto perBlock = static_cast<std::size_t>(*rc::gen::element(1, 5, 37, 4096));
+        expectSearched(s, skin, perBlock);
+    }));
+}
+
+TEST(NeighborList, AGridOneOrTwoCellsWideVisitsNoCellTwice) {
+    // The smallest periodic box the engine accepts is 2 (σ_max + skin) long: 2 cells per side,
+    // where the 3×3 stencil would meet the same cell from both sides.
+    for (const double skin : {0.3, 0.9})
+        for (const bool walled : {false, true}) {
+            State s = randomState(12, 0.6, walled, 1.0, 3);
+            const double L = 2.0 * (1.4 + skin) * 1.05;
+            s.box.Lx = L;
+            if (!walled) s.box.Ly = L;
+            wrapIntoBox(s);
+            expectSearched(s, skin, 4);
+            expectSearched(s, skin, 4096);
+        }
+}
+
+TEST(NeighborList, StaleOnceADiskMovesMoreThanHalfTheSkin) {
+    State s = randomState(200, 0.8, false, 1.0, 11);
+    cells::NeighborList list;
+    list.build(s, 0.3, 64);
+    EXPECT_FALSE(list.stale(s));
+    s.x[17] += 0.149;
+    EXPECT_FALSE(list.stale(s));
+    s.x[17] += 0.002;
+    EXPECT_TRUE(list.stale(s));
+}
+
+} // namespace
+} // namespace granshear::test
