@@ -1,5 +1,7 @@
 #include "cells/CellEngine.hpp"
 
+#include "cells/Lanes.hpp"
+
 #include "cells/SpatialOrder.hpp"
 #include "core/MinimumImage.hpp"
 #include "core/Threads.hpp"
@@ -161,45 +163,47 @@ CellEngine::Tallies CellEngine::block(std::size_t b, const State& s, Result& out
         // Partners before cross(i) are pairs of this block: computed once, added to i and j.
         // The rest are pairs across blocks, computed from each side and added to its own disk,
         // so they count half (share) in every sum over pairs.
-        const auto pair = [&](std::uint32_t j, auto both) {
+        // j: one partner (V = double) or two (TwoIndices, V = TwoDoubles: weighed loops only).
+        const auto pair = [&](auto j, auto both) {
             constexpr bool Both = decltype(both)::value;
-            const double dx = sep.dx(xi - x[j]);
-            const double dy = sep.dyFor<Walled>(yi - y[j]);
-            const double sigma = ri + rad[j];
-            const double r2 = dx * dx + dy * dy;
+            using V = decltype(gather(x, j));
+            const V dx = sep.dx(xi - gather(x, j));
+            const V dy = sep.dyFor<Walled>(yi - gather(y, j));
+            const V sigma = ri + gather(rad, j);
+            const V r2 = dx * dx + dy * dy;
             // Weigh: every listed pair is computed and its terms weighed by `touching` (1 or 0).
             // A weight of 1 leaves each term's bits as they are, 0 adds exact zeros (+0 or −0,
             // which leave any sum as it was): the same bits as the branch. Listed pairs of a
             // finite state are finite, so 0 never meets an infinity.
             if constexpr (!Weigh)
                 if (r2 >= sigma * sigma) return;
-            const double touching = Weigh ? static_cast<double>(r2 < sigma * sigma) : 1.0;
+            const V touching = Weigh ? weightBelow(r2, sigma * sigma) : V{} + 1.0;
 
-            const double r = std::sqrt(r2);
-            const double invR = r > 0.0 ? 1.0 / r : 0.0; // r = 0: no direction, no force
-            const double nx = dx * invR, ny = dy * invR;
-            const double invSigma = 1.0 / sigma;
-            double f = law_.spring(r, invSigma);
+            const V r = squareRoot(r2);
+            const V invR = inverseIfPositive(r); // r = 0: no direction, no force
+            const V nx = dx * invR, ny = dy * invR;
+            const V invSigma = 1.0 / sigma;
+            V f = law_.spring(r, invSigma);
             if constexpr (Weigh) f *= touching;
-            double damp = 0.0, vn = 0.0;
+            V damp{}, vn{};
             if constexpr (Damped) {
-                vn = (vx[i] - vx[j]) * nx + (vy[i] - vy[j]) * ny;
+                vn = (vx[i] - gather(vx, j)) * nx + (vy[i] - gather(vy, j)) * ny;
                 damp = law_.dashpot(vn);
                 if constexpr (Weigh) damp *= touching;
                 f += damp;
             }
-            const double Fx = f * nx, Fy = f * ny;
-            fxi += Fx;
-            fyi += Fy;
+            const V Fx = f * nx, Fy = f * ny;
+            addInOrder(fxi, Fx);
+            addInOrder(fyi, Fy);
             if constexpr (Both) {
-                fx[j] -= Fx;
-                fy[j] -= Fy;
+                subtractAt(fx, j, Fx);
+                subtractAt(fy, j, Fy);
             }
             constexpr double share = Both ? 1.0 : 0.5;
-            if constexpr (T != Tally::None) t.power += share * damp * vn;
+            if constexpr (T != Tally::None) addInOrder(t.power, share * damp * vn);
             if constexpr (T == Tally::Energy || all)
-                t.energy += share * (Weigh ? touching * law_.energy(r, invSigma)
-                                           : law_.energy(r, invSigma));
+                addInOrder(t.energy, share * (Weigh ? touching * law_.energy(r, invSigma)
+                                                    : law_.energy(r, invSigma)));
             if constexpr (all) {
                 diskVirial[i] += 0.5 * dx * Fy;
                 ++contacts[i];
@@ -227,10 +231,15 @@ CellEngine::Tallies CellEngine::block(std::size_t b, const State& s, Result& out
                 t.wBulk.yy += w * dy * Fy;
             }
         };
-        const std::uint32_t crossFrom = list_.cross(i), rowEnd = list_.end(i);
-        for (std::uint32_t e = list_.own(i); e < crossFrom; ++e)
-            pair(partners[e], std::true_type{});
-        for (std::uint32_t e = crossFrom; e < rowEnd; ++e) pair(partners[e], std::false_type{});
+        // A weighed loop takes a row's partners two at a time, and the last one alone.
+        const auto partnersOf = [&](std::uint32_t from, std::uint32_t to, auto both) {
+            std::uint32_t e = from;
+            if constexpr (Weigh)
+                for (; e + 1 < to; e += 2) pair(TwoIndices{partners[e], partners[e + 1]}, both);
+            for (; e < to; ++e) pair(partners[e], both);
+        };
+        partnersOf(list_.own(i), list_.cross(i), std::true_type{});
+        partnersOf(list_.cross(i), list_.end(i), std::false_type{});
         fx[i] += fxi;
         fy[i] += fyi;
     }

@@ -5,8 +5,9 @@
 /// anything (energy, virial, dissipation, contacts). Blocks of disks (NeighborList) run on
 /// OpenMP threads; the sums are combined in block order, so every thread count gives the same bits.
 /// A step that tallies less than everything has two pair loops of the same bits, one branching
-/// past listed pairs that do not touch and one weighing them by 0 (EngineOptions::PairTest); the
-/// engine times both as it runs and keeps the faster (FasterOfTwo.hpp).
+/// past listed pairs that do not touch and one weighing them by 0 (EngineOptions::PairTest), which
+/// takes a row's pairs two at a time in vector lanes (Lanes.hpp); the engine times both as it
+/// runs and keeps the faster (FasterOfTwo.hpp).
 
 #include "cells/FasterOfTwo.hpp"
 #include "cells/NeighborList.hpp"

@@ -1,6 +1,7 @@
 #include "cells/NeighborList.hpp"
 
 #include "cells/CellGrid.hpp"
+#include "cells/Lanes.hpp"
 
 #include "core/MinimumImage.hpp"
 #include "core/Threads.hpp"
@@ -16,9 +17,6 @@
 namespace granshear::cells {
 
 namespace {
-
-/// Two lanes of doubles (SSE2 on x86-64, the baseline; NEON elsewhere, or plain code).
-using TwoDoubles = double __attribute__((vector_size(2 * sizeof(double))));
 
 /// The cells of a cell's 3×3 stencil as stretches of the cell-sorted disks [begin, end),
 /// ascending: adjacent cells merge into one stretch. `inBlock`: every disk of them lies in

@@ -13,14 +13,21 @@ struct SpringDashpot {
     double epsilon; ///< ε
     double damping; ///< b
 
+    // V: a double, or a vector of them (cells/Lanes.hpp) for pairs taken two at a time.
+
     /// Conservative force magnitude along r̂ (> 0 pushes the disks apart).
-    double spring(double r, double invSigma) const {
+    template <class V>
+    V spring(V r, V invSigma) const {
         return epsilon * invSigma * (1.0 - r * invSigma);
     }
     /// Damping force along r̂ for normal relative velocity vn.
-    double dashpot(double vn) const { return -damping * vn; }
-    double energy(double r, double invSigma) const {
-        const double overlap = 1.0 - r * invSigma;
+    template <class V>
+    V dashpot(V vn) const {
+        return -damping * vn;
+    }
+    template <class V>
+    V energy(V r, V invSigma) const {
+        const V overlap = 1.0 - r * invSigma;
         return 0.5 * epsilon * overlap * overlap;
     }
 };
