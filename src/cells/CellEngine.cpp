@@ -136,6 +136,7 @@ CellEngine::Tallies CellEngine::block(std::size_t b, const State& s, Result& out
     static_assert(!(Weigh && T == Tally::All), "a full tally counts contacts: it branches");
     constexpr bool all = T == Tally::All;
     const Separation sep(box_);
+    const SpringDashpot law = law_; // a local: the compiler need not reload it after each store
     const double* __restrict x = s.x.data();
     const double* __restrict y = s.y.data();
     const double* __restrict vx = Damped ? s.vx.data() : nullptr; // undamped: never loaded
@@ -159,6 +160,7 @@ CellEngine::Tallies CellEngine::block(std::size_t b, const State& s, Result& out
     Tallies t;
     for (std::uint32_t i = lo; i < hi; ++i) {
         const double xi = x[i], yi = y[i], ri = rad[i];
+        const double vxi = Damped ? vx[i] : 0.0, vyi = Damped ? vy[i] : 0.0;
         double fxi = 0.0, fyi = 0.0;
         // Partners before cross(i) are pairs of this block: computed once, added to i and j.
         // The rest are pairs across blocks, computed from each side and added to its own disk,
@@ -183,12 +185,12 @@ CellEngine::Tallies CellEngine::block(std::size_t b, const State& s, Result& out
             const V invR = inverseIfPositive(r); // r = 0: no direction, no force
             const V nx = dx * invR, ny = dy * invR;
             const V invSigma = 1.0 / sigma;
-            V f = law_.spring(r, invSigma);
+            V f = law.spring(r, invSigma);
             if constexpr (Weigh) f *= touching;
             V damp{}, vn{};
             if constexpr (Damped) {
-                vn = (vx[i] - gather(vx, j)) * nx + (vy[i] - gather(vy, j)) * ny;
-                damp = law_.dashpot(vn);
+                vn = (vxi - gather(vx, j)) * nx + (vyi - gather(vy, j)) * ny;
+                damp = law.dashpot(vn);
                 if constexpr (Weigh) damp *= touching;
                 f += damp;
             }
@@ -202,8 +204,8 @@ CellEngine::Tallies CellEngine::block(std::size_t b, const State& s, Result& out
             constexpr double share = Both ? 1.0 : 0.5;
             if constexpr (T != Tally::None) addInOrder(t.power, share * damp * vn);
             if constexpr (T == Tally::Energy || all)
-                addInOrder(t.energy, share * (Weigh ? touching * law_.energy(r, invSigma)
-                                                    : law_.energy(r, invSigma)));
+                addInOrder(t.energy, share * (Weigh ? touching * law.energy(r, invSigma)
+                                                    : law.energy(r, invSigma)));
             if constexpr (all) {
                 diskVirial[i] += 0.5 * dx * Fy;
                 ++contacts[i];
