@@ -135,7 +135,10 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock)
     end_.resize(n);
     const auto rowsOfBlock = [&](auto walled, std::size_t b) {
         const std::uint32_t lo = blockBegin(b), hi = blockBegin(b + 1);
-        std::vector<std::uint32_t>& rows = blocks_[b];
+        // Built in a vector of this thread's own and moved back: the vectors in blocks_ lie side
+        // by side, and two threads growing neighbours would share their cache lines (measured:
+        // two threads took longer than one).
+        std::vector<std::uint32_t> rows = std::move(blocks_[b]);
         rows.clear();
         std::vector<std::uint32_t> own, other; // a row's partners, in and out of the block
         Stretches around;
@@ -208,6 +211,7 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock)
             rows.insert(rows.end(), cross, crossEnd);
             end_[i] = static_cast<std::uint32_t>(rows.size());
         }
+        blocks_[b] = std::move(rows);
     };
     forBlocks(blocks_.size(), [&](std::size_t b) {
         pY ? rowsOfBlock(std::false_type{}, b) : rowsOfBlock(std::true_type{}, b);
