@@ -53,15 +53,18 @@ void forRanges(std::size_t n, std::size_t grain, const Body& body) {
     }
 }
 
-/// Calls body(b) for every b in [0, count), handed out to the threads one at a time (blocks
-/// differ in cost); serially, without entering OpenMP, when there is one block or one thread.
+/// Calls body(b) for every b in [0, count), each thread a contiguous run of blocks; serially,
+/// without entering OpenMP, when there is one block or one thread. Contiguous, not handed out one
+/// at a time: the disks of a thread's blocks are then those its forRanges share of the
+/// integrator's passes just touched, still in its core's cache (measured, 2 threads, 65,536 disks:
+/// 15.9 ns per atom-step handed out, 13.4 contiguous, though blocks differ in cost).
 template <class Body>
 void forBlocks(std::size_t count, const Body& body) {
     if (count <= 1 || threadCount() <= 1) {
         for (std::size_t b = 0; b < count; ++b) body(b);
         return;
     }
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for schedule(static)
     for (std::size_t b = 0; b < count; ++b) {
         if (b == 0) detail::noteTeam();
         body(b);
