@@ -124,7 +124,7 @@ TEST(Determinism, BlocksChangeTheRoundingOnly) {
 
 TEST(Determinism, ThePairLoopWithOrWithoutTheContactBranchGivesTheSameBits) {
     // EngineOptions::PairTest: the loop that weighs non-touching pairs by 0, the one that
-    // branches past them, and Auto (its first 32 steps try each in turn, the rest run the one its
+    // branches past them, and Auto (its first 16 steps try each in turn, the rest run the one its
     // clock chose), on periodic and sheared runs, damped and not, sampled every 7th step (the
     // full tally always branches; the budget's damping power is tallied every step).
     using Loop = EngineOptions::PairTest;

@@ -16,7 +16,7 @@ namespace granshear::cells {
 
 class FasterOfTwo {
 public:
-    explicit FasterOfTwo(long trial = 16, long keep = 1000) : trial_(trial), keep_(keep) {}
+    explicit FasterOfTwo(long trial = 8, long keep = 1000) : trial_(trial), keep_(keep) {}
 
     /// The way to run now: 0 or 1.
     int which() const {
