@@ -87,6 +87,7 @@ add_library(granshear_core STATIC # core/ and the engine interface's checks (eng
   src/core/Interrupt.cpp
   src/core/StressBins.cpp
   src/core/Threads.cpp
+  src/core/InstructionSet.cpp
   src/engine/Validate.cpp)
 target_link_libraries(granshear_core PUBLIC granshear_flags)
 add_dependencies(granshear_core granshear_git_commit)

@@ -27,14 +27,16 @@ struct CellsKind {
     static std::unique_ptr<Engine> make() { return makeEngine("cells"); }
 };
 /// The cell engine cut into blocks of 7 disks, so that even the smallest test states run the
-/// blocked loop (pairs across blocks computed from both sides) on every thread; and with the
-/// pair loop that weighs non-touching pairs by 0 (EngineOptions::PairTest), where the default
-/// engine (CellsKind) starts on the branching one and short tests keep it.
+/// blocked loop (pairs across blocks computed from both sides) on every thread; with the pair
+/// loop that weighs non-touching pairs by 0 (EngineOptions::PairTest), where the default engine
+/// (CellsKind) starts on the branching one and short tests keep it; and on the baseline
+/// instruction set, where the default engine takes the widest the CPU has (AVX2 here).
 struct CellsBlockedKind {
     static std::unique_ptr<Engine> make() {
         EngineOptions o;
         o.disksPerBlock = 7;
         o.pairTest = EngineOptions::PairTest::Weigh;
+        o.instructions = EngineOptions::Instructions::Baseline;
         return makeEngine("cells", o);
     }
 };
@@ -45,7 +47,7 @@ struct EngineKindNames {
     static std::string GetName(int) {
         return std::is_same_v<T, ReferenceKind> ? "reference"
                : std::is_same_v<T, CellsKind>   ? "cells"
-                                                : "cells_blocks7_weigh";
+                                                : "cells_blocks7_weigh_baseline";
     }
 };
 

@@ -4,6 +4,8 @@
 
 #include "Support.hpp"
 
+#include "core/InstructionSet.hpp"
+
 #include "core/Threads.hpp"
 #include "integrate/VelocityVerlet.hpp"
 #include "quench/Minimizer.hpp"
@@ -42,13 +44,15 @@ void expectTeamOf(int threads) {
 
 Trajectory run(State s, int threads, std::size_t disksPerBlock, long steps, TopDrive drive = {},
                EngineOptions::PairTest test = EngineOptions::PairTest::Auto,
-               double damping = Interaction{}.damping) {
+               double damping = Interaction{}.damping,
+               EngineOptions::Instructions set = EngineOptions::Instructions::Auto) {
     const int before = threadCount();
     useThreads(threads);
     resetLargestTeam();
     EngineOptions o;
     o.disksPerBlock = disksPerBlock;
     o.pairTest = test;
+    o.instructions = set;
     auto e = makeEngine("cells", o);
     e->prepare(s, Interaction{1.0, damping});
     VelocityVerlet vv(*e, 0.05, drive);
@@ -141,6 +145,27 @@ TEST(Determinism, ThePairLoopWithOrWithoutTheContactBranchGivesTheSameBits) {
             expectSameBits(branch, run(s, 1, 500, 200, d, Loop::Auto, b));
         }
     }
+}
+
+TEST(Determinism, EveryInstructionSetGivesTheSameBits) {
+    // EngineOptions::Instructions: the pair loops and the list build compiled for AVX2 round as
+    // the baseline's (no FMA), so both loops, damped and not, periodic and sheared, sampled
+    // every 7th step, give the same bytes on either set.
+    if (!supports(InstructionSet::Avx2)) GTEST_SKIP() << "this CPU has no AVX2: baseline only";
+    using Set = EngineOptions::Instructions;
+    const TopDrive drive{TopDrive::Mode::Velocity, 0.05, 0.0};
+    for (double b : {0.0, 0.0375})
+        for (bool walled : {false, true})
+            for (auto loop : {EngineOptions::PairTest::Branch, EngineOptions::PairTest::Weigh}) {
+                SCOPED_TRACE(std::string(walled ? "sheared" : "periodic") +
+                             ", b = " + std::to_string(b) +
+                             (loop == EngineOptions::PairTest::Weigh ? ", weigh" : ", branch"));
+                const State s = randomState(3000, 0.85, walled, 1.0, 17, 0.05, 0.0);
+                const TopDrive d = walled ? drive : TopDrive{};
+                const Trajectory base = run(s, 2, 500, 200, d, loop, b, Set::Baseline);
+                EXPECT_GT(base.builds, 1);
+                expectSameBits(base, run(s, 2, 500, 200, d, loop, b, Set::Avx2));
+            }
 }
 
 TEST(Determinism, AMinimiserReachesTheSameBitsWithOrWithoutTheContactBranch) {

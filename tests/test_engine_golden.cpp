@@ -353,7 +353,7 @@ TEST(GoldenFiles, EveryFileIsReadByATest) {
         if (isStateFile(g)) {
             EXPECT_FALSE(kRunFiles.count(file)) << file << " is a state and a run file";
             EXPECT_NE(std::find(states.begin(), states.end(), stem), states.end());
-            for (const char* kind : {"reference", "cells", "cells_blocks7_weigh"})
+            for (const char* kind : {"reference", "cells", "cells_blocks7_weigh_baseline"})
                 EXPECT_TRUE(registered("Golden/GoldenState",
                                        "MatchesEveryQuantity/" + std::string(kind) + "_" + stem))
                     << file << " is not checked on " << kind;

@@ -1,7 +1,8 @@
 // The cell engine's Verlet list (cells/NeighborList) against a search over all pairs: every row
 // holds exactly the partners closer than σ_ij + skin by the same separation rule, none of two
 // boundary disks, split by block as NeighborList.hpp says, each part ascending; in the memory
-// order and out of it, on grids 1 or 2 cells wide, with many blocks or one.
+// order and out of it, on grids 1 or 2 cells wide, with many blocks or one, on every instruction
+// set the CPU runs.
 
 #include "Support.hpp"
 
@@ -52,13 +53,18 @@ Rows searched(const State& s, double skin, const cells::NeighborList& list) {
 }
 
 void expectSearched(const State& s, double skin, std::size_t disksPerBlock) {
-    cells::NeighborList list;
-    list.build(s, skin, disksPerBlock);
-    ASSERT_EQ(list.blocks(), cells::NeighborList::blockCount(s.size(), disksPerBlock));
-    const Rows got = listed(list, s.size()), want = searched(s, skin, list);
-    for (std::size_t i = 0; i < s.size(); ++i) {
-        ASSERT_EQ(got.own[i], want.own[i]) << "disk " << i;
-        ASSERT_EQ(got.cross[i], want.cross[i]) << "disk " << i;
+    // On every instruction set this CPU runs.
+    for (const InstructionSet set : {InstructionSet::Baseline, InstructionSet::Avx2}) {
+        if (!supports(set)) continue;
+        SCOPED_TRACE(instructionSetName(set));
+        cells::NeighborList list;
+        list.build(s, skin, disksPerBlock, set);
+        ASSERT_EQ(list.blocks(), cells::NeighborList::blockCount(s.size(), disksPerBlock));
+        const Rows got = listed(list, s.size()), want = searched(s, skin, list);
+        for (std::size_t i = 0; i < s.size(); ++i) {
+            ASSERT_EQ(got.own[i], want.own[i]) << "disk " << i;
+            ASSERT_EQ(got.cross[i], want.cross[i]) << "disk " << i;
+        }
     }
 }
 

@@ -18,6 +18,14 @@ void CellEngine::prepare(const State& state, const Interaction& interaction) {
         throw std::invalid_argument("engine 'cells': skin = " + std::to_string(options_.skin) +
                                     " must be finite and > 0");
     validateForEngine(state, interaction, minimumPeriod(largestContactDistance(state)), name());
+    using Asked = EngineOptions::Instructions;
+    set_ = options_.instructions == Asked::Auto   ? bestInstructionSet()
+           : options_.instructions == Asked::Avx2 ? InstructionSet::Avx2
+                                                  : InstructionSet::Baseline;
+    if (!supports(set_))
+        throw std::invalid_argument(
+            std::string("engine 'cells': instructions = \"") + instructionSetName(set_) +
+            "\" is not available on this CPU (allowed here: auto, baseline)");
     law_ = SpringDashpot{interaction.epsilon, interaction.damping};
     damped_ = interaction.damping > 0.0;
     walled_ = !state.box.periodicY;
@@ -39,7 +47,7 @@ void CellEngine::restoreInternalState(const State& state, const std::vector<doub
 }
 
 void CellEngine::rebuild(const State& state) {
-    list_.build(state, options_.skin, options_.disksPerBlock);
+    list_.build(state, options_.skin, options_.disksPerBlock, set_);
     const std::size_t n = state.size();
     radius_.resize(n);
     top_.clear();
@@ -131,8 +139,8 @@ void CellEngine::tested(const State& s, Result& out) {
 }
 
 template <bool Damped, bool Walled, CellEngine::Tally T, bool Weigh>
-CellEngine::Tallies CellEngine::block(std::size_t b, const State& s, Result& out,
-                                      ContactList* pairsOut) const {
+GRANSHEAR_INLINE inline CellEngine::Tallies
+CellEngine::block(std::size_t b, const State& s, Result& out, ContactList* pairsOut) const {
     static_assert(!(Weigh && T == Tally::All), "a full tally counts contacts: it branches");
     constexpr bool all = T == Tally::All;
     const Separation sep(box_);
@@ -166,7 +174,7 @@ CellEngine::Tallies CellEngine::block(std::size_t b, const State& s, Result& out
         // The rest are pairs across blocks, computed from each side and added to its own disk,
         // so they count half (share) in every sum over pairs.
         // j: one partner (V = double) or two (TwoIndices, V = TwoDoubles: weighed loops only).
-        const auto pair = [&](auto j, auto both) {
+        const auto pair = [&](auto j, auto both) GRANSHEAR_INLINE {
             constexpr bool Both = decltype(both)::value;
             using V = decltype(gather(x, j));
             const V dx = sep.dx(xi - gather(x, j));
@@ -234,7 +242,8 @@ CellEngine::Tallies CellEngine::block(std::size_t b, const State& s, Result& out
             }
         };
         // A weighed loop takes a row's partners two at a time, and the last one alone.
-        const auto partnersOf = [&](std::uint32_t from, std::uint32_t to, auto both) {
+        const auto partnersOf = [&](std::uint32_t from, std::uint32_t to,
+                                    auto both) GRANSHEAR_INLINE {
             std::uint32_t e = from;
             if constexpr (Weigh)
                 for (; e + 1 < to; e += 2) pair(TwoIndices{partners[e], partners[e + 1]}, both);
@@ -256,7 +265,9 @@ void CellEngine::kernel(const State& s, Result& out, ContactList* list) {
     forBlocks(nBlocks, [&](std::size_t b) {
         ContactList* pairsOut = list ? &blockContacts_[b] : nullptr;
         if (pairsOut) pairsOut->clear();
-        tallies_[b] = block<Damped, Walled, T, Weigh>(b, s, out, pairsOut);
+        callOn(set_, [&]() GRANSHEAR_INLINE {
+            tallies_[b] = block<Damped, Walled, T, Weigh>(b, s, out, pairsOut);
+        });
         // A block lists the pairs whose lower index is its own: sorted block by block, the
         // blocks in order are sorted whole.
         if (pairsOut) std::sort(pairsOut->begin(), pairsOut->end());

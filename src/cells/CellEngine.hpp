@@ -12,6 +12,7 @@
 #include "cells/FasterOfTwo.hpp"
 #include "cells/NeighborList.hpp"
 #include "cells/PairLaw.hpp"
+#include "core/InstructionSet.hpp"
 #include "engine/Engine.hpp"
 
 #include <array>
@@ -29,6 +30,7 @@ public:
     void prepare(const State& state, const Interaction& interaction) override;
     void evaluate(const State& state, const Request& request, Result& result) override;
     long rebuildCount() const override { return list_.builds(); }
+    std::string instructionSet() const override { return instructionSetName(set_); }
     bool velocityDependent() const override { return damped_; }
     /// Accepts the empty state it saves (none: internalState() is the default).
     void restoreInternalState(const State& state, const std::vector<double>& saved) override;
@@ -60,6 +62,7 @@ private:
     template <bool Damped, bool Walled, Tally T, bool Weigh>
     void kernel(const State& state, Result& out, ContactList* list);
     /// The pair loop over the rows of block b (NeighborList): forces of its own disks, its tallies.
+    /// Inlined into kernel's callOn, so compiled for each instruction set.
     template <bool Damped, bool Walled, Tally T, bool Weigh>
     Tallies block(std::size_t b, const State& state, Result& out, ContactList* pairsOut) const;
     /// Runs kernel<..., T, Weigh> with Weigh as options_.pairTest says, or as the timing of
@@ -71,6 +74,7 @@ private:
     void rebuild(const State& state);
 
     EngineOptions options_;
+    InstructionSet set_ = InstructionSet::Baseline; ///< chosen in prepare() (options_.instructions)
     SpringDashpot law_{1.0, 0.0};
     bool damped_ = false; ///< chosen once in prepare(): b > 0
     bool walled_ = false; ///< chosen once in prepare(): y open (walls), so no y image

@@ -3,6 +3,7 @@
 #include "cells/CellGrid.hpp"
 #include "cells/Lanes.hpp"
 
+#include "core/InstructionSet.hpp"
 #include "core/MinimumImage.hpp"
 #include "core/Threads.hpp"
 
@@ -81,9 +82,26 @@ Stretches stretchesAround(const CellGrid& grid, std::uint32_t cell,
     return st;
 }
 
+/// Whether a disk of [lo, hi) lies farther than √limit2 from its place at the build (unwrapped).
+/// Or-ed without branches, so the loop vectorises.
+GRANSHEAR_CLONES_AVX2 bool movedFar(const double* __restrict x, const double* __restrict y,
+                                    const int* __restrict imageX, const int* __restrict imageY,
+                                    const double* __restrict x0, const double* __restrict y0,
+                                    double Lx, double Ly, double limit2, std::size_t lo,
+                                    std::size_t hi) {
+    int any = 0;
+    for (std::size_t i = lo; i < hi; ++i) {
+        const double dx = (x[i] + imageX[i] * Lx) - x0[i];
+        const double dy = (y[i] + imageY[i] * Ly) - y0[i];
+        any |= dx * dx + dy * dy > limit2;
+    }
+    return any != 0;
+}
+
 } // namespace
 
-void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock) {
+void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
+                         InstructionSet set) {
     const std::size_t n = s.size();
     if (n >= std::numeric_limits<std::uint32_t>::max())
         throw std::invalid_argument("cells engine: N = " + std::to_string(n) +
@@ -133,7 +151,7 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock)
     begin_.resize(n);
     cross_.resize(n);
     end_.resize(n);
-    const auto rowsOfBlock = [&](auto walled, std::size_t b) {
+    const auto rowsOfBlock = [&](auto walled, std::size_t b) GRANSHEAR_INLINE {
         const std::uint32_t lo = blockBegin(b), hi = blockBegin(b + 1);
         // Built in a vector of this thread's own and moved back: the vectors in blocks_ lie side
         // by side, and two threads growing neighbours would share their cache lines (measured:
@@ -158,7 +176,7 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock)
             // Partners in the block are listed above i only (each pair once), the others all;
             // a boundary disk takes bulk partners only (its own path: boundary disks are few),
             // and a disk whose candidates all lie in the block skips the test of which do.
-            const auto scan = [&](auto bulkI, auto allInBlock) {
+            const auto scan = [&](auto bulkI, auto allInBlock) GRANSHEAR_INLINE {
                 for (std::size_t t = 0; t < around.count; ++t)
                     for (std::uint32_t m = around.begin[t]; m < around.end[t]; m += 2) {
                         // Two candidates at a time, the second dropped past the stretch's end.
@@ -214,7 +232,9 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock)
         blocks_[b] = std::move(rows);
     };
     forBlocks(blocks_.size(), [&](std::size_t b) {
-        pY ? rowsOfBlock(std::false_type{}, b) : rowsOfBlock(std::true_type{}, b);
+        callOn(set, [&]() GRANSHEAR_INLINE {
+            pY ? rowsOfBlock(std::false_type{}, b) : rowsOfBlock(std::true_type{}, b);
+        });
     });
     forRanges(n, kDisksPerRange, [&](std::size_t lo, std::size_t hi) {
         for (std::size_t i = lo; i < hi; ++i) {
@@ -231,13 +251,9 @@ bool NeighborList::stale(const State& s) const {
     const double Lx = s.box.Lx, Ly = s.box.Ly;
     std::atomic<bool> moved{false};
     forRanges(n, kDisksPerRange, [&](std::size_t lo, std::size_t hi) {
-        int any = 0; // or-ed without branches, so the loop vectorises
-        for (std::size_t i = lo; i < hi; ++i) {
-            const double dx = (s.x[i] + s.imageX[i] * Lx) - x0_[i];
-            const double dy = (s.y[i] + s.imageY[i] * Ly) - y0_[i];
-            any |= dx * dx + dy * dy > limit2;
-        }
-        if (any) moved.store(true, std::memory_order_relaxed);
+        if (movedFar(s.x.data(), s.y.data(), s.imageX.data(), s.imageY.data(), x0_.data(),
+                     y0_.data(), Lx, Ly, limit2, lo, hi))
+            moved.store(true, std::memory_order_relaxed);
     });
     return moved.load();
 }

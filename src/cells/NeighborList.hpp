@@ -15,6 +15,7 @@
 /// and each row adds the force to its own disk only. A block's loop therefore writes its own disks
 /// alone, in an order that does not depend on which thread runs it.
 
+#include "core/InstructionSet.hpp"
 #include "core/State.hpp"
 
 #include <algorithm>
@@ -31,7 +32,9 @@ public:
         return std::clamp<std::size_t>(n / std::max<std::size_t>(disksPerBlock, 1), 1, 1024);
     }
 
-    void build(const State& state, double skin, std::size_t disksPerBlock);
+    /// `set`: the instruction set the rows are built with (the same rows on any).
+    void build(const State& state, double skin, std::size_t disksPerBlock,
+               InstructionSet set = InstructionSet::Baseline);
     /// True when some disk has moved more than skin/2 since the last build.
     bool stale(const State& state) const;
 

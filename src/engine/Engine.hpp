@@ -88,6 +88,11 @@ struct EngineOptions {
     /// the run goes and keeps the faster (cells/FasterOfTwo.hpp).
     enum class PairTest { Auto, Branch, Weigh };
     PairTest pairTest = PairTest::Auto;
+    /// The instruction set of the cell engine's pair loop and list build
+    /// (core/InstructionSet.hpp): Auto takes the widest this CPU runs. Every set gives the same
+    /// bits; asking for one the CPU lacks is refused when the engine is prepared.
+    enum class Instructions { Auto, Baseline, Avx2 };
+    Instructions instructions = Instructions::Auto;
 };
 
 /// A force engine. prepare() takes everything that stays fixed between steps (box, diameters,
@@ -113,6 +118,9 @@ public:
     virtual bool velocityDependent() const = 0;
     /// Number of neighbour-list builds since prepare() (0 for engines without a list).
     virtual long rebuildCount() const { return 0; }
+    /// The instruction set its hot loops run on, known after prepare() (core/InstructionSet.hpp;
+    /// the same bits on every set).
+    virtual std::string instructionSet() const { return "baseline"; }
     /// Whatever, besides the state, decides the engine's next results to the last bit: saved in
     /// checkpoints so that a resumed run continues bit for bit. Empty for engines without such
     /// memory (both: the cell engine's sums do not follow its neighbour list, CellEngine.hpp).

@@ -1,5 +1,7 @@
 #include "integrate/VelocityVerlet.hpp"
 
+#include "core/InstructionSet.hpp"
+
 #include "core/Threads.hpp"
 
 #include <algorithm>
@@ -64,20 +66,41 @@ void VelocityVerlet::start(State& s, const Request& request) {
     engine_.evaluate(s, withBudget(request), result_);
 }
 
+namespace {
+
+// Branch-free over all disks (boundary disks have factor 0), so the loop vectorises.
+GRANSHEAR_CLONES_AVX2 void kick(double* __restrict vx, double* __restrict vy,
+                                const double* __restrict fx, const double* __restrict fy,
+                                const double* __restrict factor, std::size_t lo, std::size_t hi) {
+    for (std::size_t i = lo; i < hi; ++i) {
+        vx[i] += factor[i] * fx[i];
+        vy[i] += factor[i] * fy[i];
+    }
+}
+
+// Each disk is folded back into the box as it moves (as wrapIntoBox, in the same pass).
+GRANSHEAR_CLONES_AVX2 void drift(double* __restrict x, double* __restrict y, int* __restrict imageX,
+                                 int* __restrict imageY, const double* __restrict vx,
+                                 const double* __restrict vy, double dt, Box box, std::size_t lo,
+                                 std::size_t hi) {
+    for (std::size_t i = lo; i < hi; ++i) {
+        x[i] += dt * vx[i];
+        y[i] += dt * vy[i];
+        wrapAxis(x[i], imageX[i], box.Lx);
+        if (box.periodicY) wrapAxis(y[i], imageY[i], box.Ly);
+    }
+}
+
+} // namespace
+
 double VelocityVerlet::halfKick(State& s) {
-    // Branch-free over all disks (boundary disks have factor 0), so the loop vectorises.
-    const std::size_t n = s.size();
-    double* __restrict vx = s.vx.data();
-    double* __restrict vy = s.vy.data();
-    const double* __restrict fx = result_.fx.data();
-    const double* __restrict fy = result_.fy.data();
-    const double* __restrict kick = kick_.data();
-    forRanges(n, kDisksPerRange, [=](std::size_t lo, std::size_t hi) {
-        for (std::size_t i = lo; i < hi; ++i) {
-            vx[i] += kick[i] * fx[i];
-            vy[i] += kick[i] * fy[i];
-        }
-    });
+    double* vx = s.vx.data();
+    double* vy = s.vy.data();
+    const double* fx = result_.fx.data();
+    const double* fy = result_.fy.data();
+    const double* factor = kick_.data();
+    forRanges(s.size(), kDisksPerRange,
+              [=](std::size_t lo, std::size_t hi) { kick(vx, vy, fx, fy, factor, lo, hi); });
     double topForce = 0.0;
     for (std::size_t i : top_) topForce += fx[i];
     if (drive_.mode != TopDrive::Mode::Force) return topForce;
@@ -91,21 +114,9 @@ void VelocityVerlet::step(State& s, const Request& sample) {
     const double topForce0 = halfKick(s);
     const double u = topVelocity_; // the top moves at this velocity during the drift
     // Every disk drifts: top disks have vx = topVelocity and vy = 0, bottom disks v = 0.
-    // Each disk is folded back into the box as it moves (as wrapIntoBox, in the same pass).
-    double* __restrict x = s.x.data();
-    double* __restrict y = s.y.data();
-    int* __restrict ix = s.imageX.data();
-    int* __restrict iy = s.imageY.data();
-    const double* __restrict vx = s.vx.data();
-    const double* __restrict vy = s.vy.data();
-    const Box box = s.box;
-    forRanges(s.size(), kDisksPerRange, [=, dt = dt_](std::size_t lo, std::size_t hi) {
-        for (std::size_t i = lo; i < hi; ++i) {
-            x[i] += dt * vx[i];
-            y[i] += dt * vy[i];
-            wrapAxis(x[i], ix[i], box.Lx);
-            if (box.periodicY) wrapAxis(y[i], iy[i], box.Ly);
-        }
+    forRanges(s.size(), kDisksPerRange, [&s, dt = dt_](std::size_t lo, std::size_t hi) {
+        drift(s.x.data(), s.y.data(), s.imageX.data(), s.imageY.data(), s.vx.data(), s.vy.data(),
+              dt, s.box, lo, hi);
     });
     engine_.evaluate(s, withBudget(sample), result_);
     const double topForce1 = halfKick(s);

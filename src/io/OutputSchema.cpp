@@ -133,6 +133,8 @@ const std::vector<OutputField>& outputSchema() {
         {"summary.json", "energy_budget.work_by_top", "ε", "work the top boundary did"},
         {"summary.json", "performance.atom_steps_per_second", "1/s", "disks × steps / seconds"},
         {"summary.json", "performance.engine", "—", "the engine (cells or reference)"},
+        {"summary.json", "performance.instructions", "—",
+         "instruction set of the engine's hot loops (baseline or avx2; the same bits)"},
         {"summary.json", "performance.list_builds", "—", "neighbour-list builds"},
         {"summary.json", "performance.seconds", "s", "wall clock of the stepping"},
         {"summary.json", "performance.steps", "—", "steps done"},

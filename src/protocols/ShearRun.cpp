@@ -375,6 +375,7 @@ void ShearRunner::writeOutputs(const std::string& status) {
                                               .steps = vv_->steps(),
                                               .disks = s_.size(),
                                               .listBuilds = engine_->rebuildCount(),
+                                              .instructions = engine_->instructionSet(),
                                               .seriesBytes = seriesBytes,
                                               .dumpBytes = dumpBytes});
 }

@@ -30,6 +30,8 @@ struct SummaryInputs {
     long steps = 0;
     std::size_t disks = 0;
     long listBuilds = 0;
+    std::string instructions =
+        "baseline"; ///< the engine's instruction set (Engine::instructionSet)
     /// The streamed files' lengths, synced before the summary that vouches for them.
     std::uint64_t seriesBytes = 0;
     std::optional<std::uint64_t> dumpBytes; ///< absent without a dump
