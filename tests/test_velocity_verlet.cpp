@@ -11,6 +11,7 @@
 #include "registry/EngineRegistry.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <utility>
 
@@ -325,6 +326,45 @@ TEST(EnergyBudget, WorkEqualsDissipationPlusEnergyChangeToIntegratorAccuracy) {
         EXPECT_GT(w1, 0.0);
         EXPECT_LT(r1 / w1, 1e-2);
         EXPECT_LT(r3, r1); // shrinks with dt: the budget is exact up to the integrator's error
+    }
+}
+
+TEST(VelocityVerletDrift, FoldsEveryDiskThatLeavesTheBoxAsWrapIntoBoxWould) {
+    // The drift folds a chunk of 64 disks only when one of them left the box: disks crossing
+    // each edge, by a fraction of the box and by several periods, in the first, a middle and the
+    // last (short) chunk, against the drift done disk by disk with wrapAxis.
+    for (const bool walled : {false, true}) {
+        State s; // on a grid 3.4 apart: no contacts, so the first half kick leaves v alone
+        s.box = Box{61.2, 61.2, !walled};
+        for (std::size_t k = 0; k < 300; ++k)
+            s.addDisk(1.7 + 3.4 * static_cast<double>(k % 18),
+                      1.7 + 3.4 * static_cast<double>(k / 18), 1.0);
+        for (std::size_t i = 0; i < s.size(); ++i) s.vx[i] = s.vy[i] = 1e-3;
+        const double dt = 0.05;
+        const std::vector<std::pair<std::size_t, double>> kicks = {
+            {0, 2.5}, {63, -0.3}, {64, 7.25}, {130, -3.5}, {299, 0.9}};
+        for (const auto& [i, periods] : kicks) {
+            s.vx[i] = periods * s.box.Lx / dt;
+            if (!walled) s.vy[i] = -periods * s.box.Ly / dt;
+        }
+        State want = s;
+        for (std::size_t i = 0; i < want.size(); ++i) {
+            want.x[i] += dt * want.vx[i];
+            want.y[i] += dt * want.vy[i];
+            wrapAxis(want.x[i], want.imageX[i], want.box.Lx);
+            if (!walled) wrapAxis(want.y[i], want.imageY[i], want.box.Ly);
+        }
+        auto e = makeEngine("cells");
+        e->prepare(s, Interaction{1.0, 0.0});
+        VelocityVerlet vv(*e, dt);
+        vv.start(s, Request{});
+        vv.step(s, Request{});
+        const std::size_t bytes = s.size() * sizeof(double);
+        EXPECT_EQ(std::memcmp(s.x.data(), want.x.data(), bytes), 0);
+        EXPECT_EQ(std::memcmp(s.y.data(), want.y.data(), bytes), 0);
+        EXPECT_EQ(s.imageX, want.imageX);
+        EXPECT_EQ(s.imageY, want.imageY);
+        EXPECT_EQ(s.imageX[64], 7);
     }
 }
 

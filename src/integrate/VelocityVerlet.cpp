@@ -1,7 +1,6 @@
 #include "integrate/VelocityVerlet.hpp"
 
 #include "core/InstructionSet.hpp"
-
 #include "core/Threads.hpp"
 
 #include <algorithm>
@@ -78,16 +77,29 @@ GRANSHEAR_CLONES_AVX2 void kick(double* __restrict vx, double* __restrict vy,
     }
 }
 
-// Each disk is folded back into the box as it moves (as wrapIntoBox, in the same pass).
+// Each disk is folded back into the box after it moves (as wrapIntoBox), chunk by chunk: a chunk
+// moves in one loop without branches, which vectorises, and is folded only if one of its disks
+// left the box (few do in a step; one that stays inside wrapAxis leaves as it is).
 GRANSHEAR_CLONES_AVX2 void drift(double* __restrict x, double* __restrict y, int* __restrict imageX,
                                  int* __restrict imageY, const double* __restrict vx,
                                  const double* __restrict vy, double dt, Box box, std::size_t lo,
                                  std::size_t hi) {
-    for (std::size_t i = lo; i < hi; ++i) {
-        x[i] += dt * vx[i];
-        y[i] += dt * vy[i];
-        wrapAxis(x[i], imageX[i], box.Lx);
-        if (box.periodicY) wrapAxis(y[i], imageY[i], box.Ly);
+    constexpr std::size_t kChunk = 64;
+    const double Lx = box.Lx, Ly = box.Ly;
+    const int periodicY = box.periodicY;
+    for (std::size_t from = lo; from < hi; from += kChunk) {
+        const std::size_t to = std::min(from + kChunk, hi);
+        int left = 0; // NaN counts as outside, as in wrapAxis
+        for (std::size_t i = from; i < to; ++i) {
+            x[i] += dt * vx[i];
+            y[i] += dt * vy[i];
+            left |= !(x[i] >= 0.0) | !(x[i] < Lx) | (periodicY & (!(y[i] >= 0.0) | !(y[i] < Ly)));
+        }
+        if (!left) continue;
+        for (std::size_t i = from; i < to; ++i) {
+            wrapAxis(x[i], imageX[i], Lx);
+            if (periodicY) wrapAxis(y[i], imageY[i], Ly);
+        }
     }
 }
 
