@@ -20,9 +20,9 @@ InstructionSet bestInstructionSet();
 
 } // namespace granshear
 
-/// GRANSHEAR_CLONES_AVX2 marks an element-wise loop
-/// over disks compiled for both, the loader picking one by the CPU (an ifunc): each element
-/// takes the same operations either way, so it needs no choosing. x86-64 with GCC or Clang;
+/// GRANSHEAR_CLONES_AVX2 marks an element-wise loop over disks compiled for both, the loader
+/// picking one by the CPU (an ifunc): each element takes the same operations either way, so it
+/// needs no choosing. x86-64 with GCC or Clang;
 /// elsewhere GRANSHEAR_HAS_AVX2 is 0 and only the baseline exists.
 #if defined(__x86_64__) && defined(__GNUC__)
 #define GRANSHEAR_HAS_AVX2 1

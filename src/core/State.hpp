@@ -76,10 +76,16 @@ struct State {
 /// counts. A disk already inside is untouched, so calling it every step costs no precision.
 void wrapIntoBox(State& s);
 
+/// Whether `pos` lies in [0, L) (NaN does not): a coordinate wrapAxis leaves as it is. Both
+/// tests always made (`&`, not `&&`), so that a loop over disks using it vectorises.
+inline bool insideAxis(double pos, double L) {
+    return (pos >= 0.0) & (pos < L);
+}
+
 /// wrapIntoBox for one coordinate: folds `pos` into [0, L), counting the periods in `image`.
-/// Inline, so that an integrator's drift folds each disk as it moves it (one pass, not two).
+/// Inline, so that an integrator's drift folds the disks it moved in the same pass.
 inline void wrapAxis(double& pos, int& image, double L) {
-    if (pos >= 0.0 && pos < L) return;
+    if (insideAxis(pos, L)) return;
     const double k = std::floor(pos / L);
     pos -= k * L;
     // A disk flung beyond 2^30 periods (or to NaN) must not overflow the int: its image count

@@ -89,11 +89,11 @@ GRANSHEAR_CLONES_AVX2 void drift(double* __restrict x, double* __restrict y, int
     const int periodicY = box.periodicY;
     for (std::size_t from = lo; from < hi; from += kChunk) {
         const std::size_t to = std::min(from + kChunk, hi);
-        int left = 0; // NaN counts as outside, as in wrapAxis
+        int left = 0;
         for (std::size_t i = from; i < to; ++i) {
             x[i] += dt * vx[i];
             y[i] += dt * vy[i];
-            left |= !(x[i] >= 0.0) | !(x[i] < Lx) | (periodicY & (!(y[i] >= 0.0) | !(y[i] < Ly)));
+            left |= (!insideAxis(x[i], Lx)) | (periodicY & (!insideAxis(y[i], Ly)));
         }
         if (!left) continue;
         for (std::size_t i = from; i < to; ++i) {
