@@ -55,6 +55,15 @@ TEST(Scene, RunKeysSetTheEngineOptions) {
         EXPECT_EQ(sc.run.engineOptions().skin, 0.125);
     }
     expectRefusal("[run]\npair_loop = \"fast\"\n", "pair_loop");
+    using Set = EngineOptions::Instructions;
+    EXPECT_EQ(plain.run.engineOptions().instructions, Set::Auto);
+    for (auto [text, set] : {std::pair{"baseline", Set::Baseline}, {"avx2", Set::Avx2}})
+        EXPECT_EQ(parseScene(std::string("[run]\ninstructions = \"") + text + "\"\n", "t")
+                      .run.engineOptions()
+                      .instructions,
+                  set)
+            << text;
+    expectRefusal("[run]\ninstructions = \"sse9\"\n", "instructions");
 }
 
 } // namespace

@@ -166,9 +166,10 @@ TEST(SceneSchema, JsonListsEveryKeyWithItsDefault) {
     std::vector<std::string> neutral;
     for (const auto& k : sceneSchema())
         if (!k.changesResults) neutral.emplace_back(k.name);
-    EXPECT_EQ(neutral, (std::vector<std::string>{"from_sha256", "pair_loop", "checkpoint_every",
-                                                 "checkpoint_minutes", "dump_every",
-                                                 "allow_unstable_dt", "progress", "threads"}));
+    EXPECT_EQ(neutral,
+              (std::vector<std::string>{"from_sha256", "pair_loop", "instructions",
+                                        "checkpoint_every", "checkpoint_minutes", "dump_every",
+                                        "allow_unstable_dt", "progress", "threads"}));
 }
 
 /// A message states its numbers the short way: no bound as DBL_MAX's 309 digits (or a type's

@@ -4,6 +4,8 @@
 
 #include "Support.hpp"
 
+#include "core/InstructionSet.hpp"
+
 #include "io/Checkpoint.hpp"
 #include "protocols/Preparation.hpp"
 #include "protocols/ShearRun.hpp"
@@ -124,6 +126,52 @@ TEST(ShearRun, ACheckpointWithTheOldListAnchorResumesBitForBit) {
     EXPECT_FALSE(resumeRun(parts.string()).interrupted);
     for (const char* f : {"timeseries.csv", "final.data", "profiles.csv"})
         EXPECT_TRUE(readFile(whole / f) == readFile(parts / f)) << f;
+}
+
+TEST(ShearRun, ACheckpointKeepsItsInstructionSetUnlessTheSceneNamesAnother) {
+    // A run records the set its engine ran on. Resumed where `auto` means another set it is
+    // refused, naming the field; with the other set named in scene.toml it continues, and the
+    // outputs are the uninterrupted run's bytes (every set gives the same bits). A checkpoint
+    // written before the set was recorded resumes as it did.
+    if (!supports(InstructionSet::Avx2)) GTEST_SKIP() << "this CPU has no AVX2: one set only";
+    const std::string text = "[packing]\nN0 = 150\nseed = 9\n[run]\nstrain = 0.05\n"
+                             "checkpoint_every = 100\n";
+    const fs::path dir = freshTestDirectory("shear_run");
+    const fs::path whole = dir / "whole", parts = dir / "parts", old = dir / "old";
+    runScene(parseScene(text, "t"), smallPacking(), whole.string());
+    const Scene baseline = parseScene(text + "instructions = \"baseline\"\n", "t");
+    ASSERT_TRUE(runScene(baseline, smallPacking(), parts.string(), RunControl{250}).interrupted);
+    EXPECT_EQ(Checkpoint::read((parts / "checkpoint.txt").string()).text("run.instructions"),
+              "baseline");
+    const auto sceneSays = [&](const std::string& set) {
+        std::string scene = readFile(parts / "scene.toml");
+        const std::size_t at = scene.find("\ninstructions = ");
+        ASSERT_NE(at, std::string::npos) << scene;
+        scene.replace(at + 1, scene.find('\n', at + 1) - at - 1, "instructions = '" + set + "'");
+        std::ofstream(parts / "scene.toml") << scene;
+    };
+    sceneSays("auto");
+    try {
+        resumeRun(parts.string());
+        ADD_FAILURE() << "resumed a baseline run on avx2 unasked";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("run.instructions: 'baseline' ran this run"),
+                  std::string::npos)
+            << e.what();
+    }
+    sceneSays("avx2");
+    EXPECT_FALSE(resumeRun(parts.string()).interrupted);
+    for (const char* f : {"timeseries.csv", "final.data", "profiles.csv"})
+        EXPECT_TRUE(readFile(whole / f) == readFile(parts / f)) << f;
+    std::ifstream js(parts / "summary.json");
+    EXPECT_EQ(nlohmann::json::parse(js)["performance"]["instructions"], "avx2");
+
+    ASSERT_TRUE(runScene(baseline, smallPacking(), old.string(), RunControl{250}).interrupted);
+    Checkpoint c = Checkpoint::read((old / "checkpoint.txt").string());
+    c.texts.erase("run.instructions");
+    c.write((old / "checkpoint.txt").string());
+    EXPECT_FALSE(resumeRun(old.string()).interrupted);
+    EXPECT_TRUE(readFile(whole / "final.data") == readFile(old / "final.data"));
 }
 
 TEST(ShearRun, AResumedCheckpointMustDescribeItsRunEvenWithAFreshChecksum) {

@@ -78,7 +78,7 @@ struct FieldRule {
 
 /// visit(archive) calls archive.field(name, member[, rule]) for every member and
 /// archive.custom(name, get, set[, rule]) for state kept elsewhere (get() → numbers,
-/// set(numbers)).
+/// set(numbers)); archive.optionalField(name, text) for a text older files lack.
 /// Saving moves the arrays and texts a visit gives it into the checkpoint, and frees those it
 /// converts, as it goes: what is visited is a copy about to be dropped (RunCheckpoint::save), and
 /// a million disks' checkpoint then holds its fields once, not also in that copy.
@@ -97,6 +97,7 @@ struct CheckpointSaver {
     }
     void field(const std::string& n, const std::int64_t& v, FieldRule = {}) { c.integers[n] = {v}; }
     void field(const std::string& n, std::string& t) { c.texts[n] = std::move(t); }
+    void optionalField(const std::string& n, std::string& t) { field(n, t); }
     template <class Get, class Set>
     void custom(const std::string& n, Get get, Set, FieldRule = {}) {
         c.numbers[n] = get();
@@ -126,6 +127,10 @@ struct CheckpointLoader {
     void field(const std::string& n, std::vector<int>& v, FieldRule r = {});
     void field(const std::string& n, std::int64_t& v, FieldRule r = {});
     void field(const std::string& n, std::string& t) { t = c.text(n); }
+    /// A text that checkpoints of this version written before it was added lack: left empty.
+    void optionalField(const std::string& n, std::string& t) {
+        t = c.texts.count(n) ? c.text(n) : std::string();
+    }
     template <class Get, class Set>
     void custom(const std::string& n, Get, Set set, FieldRule r = {}) {
         const std::vector<double>& v = c.array(n);

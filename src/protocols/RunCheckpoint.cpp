@@ -99,6 +99,7 @@ void visitFields(Archive& a, RunCheckpoint& rc) {
     a.field("dump.xxh3", r.dumpHash);
     a.field("run.status", r.status);
     a.field("run.outputs", r.outputs);
+    a.optionalField("run.instructions", r.instructions);
 }
 
 /// The state agrees with itself and with the packing record beside it: a checkpoint whose

@@ -32,6 +32,9 @@ struct RunRecord {
     std::int64_t seriesBytes = 0, seriesHash = 0, dumpBytes = 0, dumpHash = 0;
     std::string status = "running"; ///< "running", or "complete" for a finished run
     std::string outputs = "{}";     ///< complete: {file: {bytes, xxh3}} of every output (JSON)
+    /// The instruction set the engine ran on (Engine::instructionSet); empty in a checkpoint
+    /// written before it was recorded.
+    std::string instructions;
 };
 
 /// A checkpoint's contents but the sampler's (RunSampler::visit adds its means and profiles).

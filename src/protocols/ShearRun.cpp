@@ -114,6 +114,7 @@ void ShearRunner::setUp() {
     } catch (const std::invalid_argument& e) {
         refuse(std::string("packing refused by the engine: ") + e.what());
     }
+    rec_.instructions = engine_->instructionSet();
     const bool backwards = mode == ShearSpec::Mode::Force && sc_.shear.stress < 0.0;
     sampler_ = std::make_unique<RunSampler>(Ly, run.binWidth, run.averageFrom, backwards ? -1 : 1);
     vv_ = std::make_unique<VelocityVerlet>(*engine_, run.dt, drive);
@@ -203,6 +204,7 @@ void ShearRunner::resume(const Checkpoint& c) {
                          "(`granshear scene --schema`: changes_results)");
     s_ = rc.takeStateInMemoryOrder(c);
     stateSource_ = "its state.vx, state.vy";
+    const std::string ranOn = rec_.instructions; // setUp() records the set it prepares
     // The scene's result-changing keys are the run's: what setUp() refuses now (a dt bound, a
     // box too small for the engine) comes from the checkpoint's state, not from scene.toml.
     try {
@@ -210,6 +212,14 @@ void ShearRunner::resume(const Checkpoint& c) {
     } catch (const std::invalid_argument& e) {
         throw std::invalid_argument(c.source + ": the state it holds cannot run: " + e.what());
     }
+    // Every set gives the same bits (tests/test_engine_determinism.cpp), but a run continues on
+    // another only when scene.toml names that set: `auto` alone never moves it silently.
+    if (!ranOn.empty() && ranOn != rec_.instructions && sc_.run.instructions == "auto")
+        c.refuse("run.instructions",
+                 granshear::quoted(ranOn) + " ran this run, and this CPU's `auto` is " +
+                     granshear::quoted(rec_.instructions) + " (every set gives the same bits): " +
+                     "set [run] instructions = " + granshear::quoted(rec_.instructions) +
+                     " in scene.toml to continue on it");
     if (sc_.shear.mode == ShearSpec::Mode::Velocity &&
         rc.vv.topVelocity != sc_.shear.rate * s_.box.Ly)
         c.refuse("vv.topVelocity", shortestReal(rc.vv.topVelocity) +

@@ -20,6 +20,9 @@ EngineOptions RunSpec::engineOptions() const {
     o.pairTest = pairLoop == "branch"  ? EngineOptions::PairTest::Branch
                  : pairLoop == "weigh" ? EngineOptions::PairTest::Weigh
                                        : EngineOptions::PairTest::Auto;
+    o.instructions = instructions == "baseline" ? EngineOptions::Instructions::Baseline
+                     : instructions == "avx2"   ? EngineOptions::Instructions::Avx2
+                                                : EngineOptions::Instructions::Auto;
     return o;
 }
 

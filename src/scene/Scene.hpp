@@ -60,6 +60,9 @@ struct RunSpec {
     /// The cell engine's pair loop: "auto", "branch" or "weigh" (EngineOptions::PairTest; the
     /// same bits whichever runs).
     std::string pairLoop = "auto";
+    /// The instruction set of the cell engine's hot loops: "auto" (the widest this CPU runs),
+    /// "baseline" or "avx2" (EngineOptions::Instructions; the same bits on every set).
+    std::string instructions = "auto";
     long checkpointEvery = 0; ///< steps between checkpoints (0: none by step count)
     /// Wall clock between checkpoints (min; 0: none by the clock), so that a SIGKILL or the
     /// OOM killer loses at most this much of a run.
@@ -71,7 +74,7 @@ struct RunSpec {
     /// else the cores this process may run on). The results are the same bits for any count.
     long threads = 0;
 
-    /// The engine options these keys set (skin, pair loop).
+    /// The engine options these keys set (skin, pair loop, instruction set).
     EngineOptions engineOptions() const;
 };
 

@@ -227,6 +227,11 @@ std::vector<SceneKey> makeSchema() {
                                    "the cell engine's pair loop: past non-touching pairs on a "
                                    "branch, or weighing them by 0, or the faster as timed (the "
                                    "same bits)")));
+    k.push_back(resultNeutral(text("run", "instructions", at(R, &RunSpec::instructions),
+                                   {"auto", "baseline", "avx2"},
+                                   "instruction set of the cell engine's hot loops: the widest "
+                                   "this CPU runs, or one named (the same bits; a set this CPU "
+                                   "lacks is refused)")));
     k.push_back(resultNeutral(integer("run", "checkpoint_every", at(R, &RunSpec::checkpointEvery),
                                       "steps", 0, 1000000000000L,
                                       "steps between checkpoints (0: none by step count)")));
