@@ -2,7 +2,7 @@
 // holds exactly the partners closer than σ_ij + skin by the same separation rule, none of two
 // boundary disks, split by block as NeighborList.hpp says, each part ascending; in the memory
 // order and out of it, on grids 1 or 2 cells wide, with many blocks or one, on every instruction
-// set the CPU runs.
+// set the CPU runs; and the pairs it counts are the pairs it lists, each once.
 
 #include "Support.hpp"
 
@@ -61,10 +61,14 @@ void expectSearched(const State& s, double skin, std::size_t disksPerBlock) {
         list.build(s, skin, disksPerBlock, set);
         ASSERT_EQ(list.blocks(), cells::NeighborList::blockCount(s.size(), disksPerBlock));
         const Rows got = listed(list, s.size()), want = searched(s, skin, list);
+        std::size_t pairs = 0;
         for (std::size_t i = 0; i < s.size(); ++i) {
             ASSERT_EQ(got.own[i], want.own[i]) << "disk " << i;
             ASSERT_EQ(got.cross[i], want.cross[i]) << "disk " << i;
+            pairs += want.own[i].size();
+            for (std::uint32_t j : want.cross[i]) pairs += j > i; // once, from its lower disk
         }
+        EXPECT_EQ(list.pairs(), static_cast<double>(pairs));
     }
 }
 

@@ -128,6 +128,30 @@ TEST(ShearRun, ACheckpointWithTheOldListAnchorResumesBitForBit) {
         EXPECT_TRUE(readFile(whole / f) == readFile(parts / f)) << f;
 }
 
+TEST(ShearRun, TheSummaryCountsTheListedPairsOfAnEngineWithAList) {
+    // performance.listed_pairs: the cell engine's list at its last build (between the contacts
+    // and all pairs); null for the reference engine, which keeps no list.
+    for (const char* engine : {"cells", "reference"}) {
+        const fs::path dir = freshTestDirectory("shear_run") / engine;
+        const Scene sc = parseScene(std::string("[packing]\nN0 = 150\nseed = 9\n[run]\nstrain = "
+                                                "0.01\nengine = \"") +
+                                        engine + "\"\n",
+                                    "t");
+        runScene(sc, smallPacking(), dir.string());
+        std::ifstream js(dir / "summary.json");
+        const nlohmann::json j = nlohmann::json::parse(js);
+        const nlohmann::json& pairs = j["performance"]["listed_pairs"];
+        if (std::string(engine) == "reference") {
+            EXPECT_TRUE(pairs.is_null()) << pairs;
+            continue;
+        }
+        ASSERT_TRUE(pairs.is_number()) << pairs;
+        const auto n = static_cast<double>(smallPacking().state.size());
+        EXPECT_GT(pairs.get<double>(), 0.5 * 3.0 * n);  // more than the contacts (z > 3)
+        EXPECT_LT(pairs.get<double>(), 0.5 * 12.0 * n); // far fewer than all pairs
+    }
+}
+
 TEST(ShearRun, ACheckpointKeepsItsInstructionSetUnlessTheSceneNamesAnother) {
     // A run records the set its engine ran on. Resumed where `auto` means another set it is
     // refused, naming the field; with the other set named in scene.toml it continues, and the

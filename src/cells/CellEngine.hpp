@@ -30,6 +30,7 @@ public:
     void prepare(const State& state, const Interaction& interaction) override;
     void evaluate(const State& state, const Request& request, Result& result) override;
     long rebuildCount() const override { return list_.builds(); }
+    std::optional<double> listedPairs() const override { return list_.pairs(); }
     std::string instructionSet() const override { return instructionSetName(set_); }
     bool velocityDependent() const override { return damped_; }
     /// Accepts the empty state it saves (none: internalState() is the default).

@@ -242,6 +242,9 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
             y0_[i] = s.unwrappedY(i);
         }
     });
+    std::uint64_t own = 0, across = 0;
+    for (std::size_t i = 0; i < n; ++i) own += cross_[i] - begin_[i], across += end_[i] - cross_[i];
+    pairs_ = static_cast<double>(own) + 0.5 * static_cast<double>(across);
 }
 
 bool NeighborList::stale(const State& s) const {

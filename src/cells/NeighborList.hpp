@@ -51,6 +51,8 @@ public:
     std::uint32_t end(std::size_t i) const { return end_[i]; }
 
     long builds() const { return builds_; }
+    /// The pairs listed, each once: a pair across blocks is listed in both rows, counted half.
+    double pairs() const { return pairs_; }
     void resetBuildCount() { builds_ = 0; }
 
 private:
@@ -61,6 +63,7 @@ private:
     std::vector<double> x0_, y0_; ///< unwrapped positions at the last build (for stale())
     double skin_ = 0.0;
     long builds_ = 0;
+    double pairs_ = 0.0;
 };
 
 } // namespace granshear::cells

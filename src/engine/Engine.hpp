@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -118,6 +119,9 @@ public:
     virtual bool velocityDependent() const = 0;
     /// Number of neighbour-list builds since prepare() (0 for engines without a list).
     virtual long rebuildCount() const { return 0; }
+    /// Pairs in the neighbour list at its last build, each counted once (absent for engines
+    /// without a list): what a pair loop walks per evaluation.
+    virtual std::optional<double> listedPairs() const { return std::nullopt; }
     /// The instruction set its hot loops run on, known after prepare() (core/InstructionSet.hpp;
     /// the same bits on every set).
     virtual std::string instructionSet() const { return "baseline"; }

@@ -136,6 +136,8 @@ const std::vector<OutputField>& outputSchema() {
         {"summary.json", "performance.instructions", "—",
          "instruction set of the engine's hot loops (baseline or avx2; the same bits)"},
         {"summary.json", "performance.list_builds", "—", "neighbour-list builds"},
+        {"summary.json", "performance.listed_pairs", "—",
+         "pairs in the neighbour list at its last build, each once (null: the engine keeps none)"},
         {"summary.json", "performance.seconds", "s", "wall clock of the stepping"},
         {"summary.json", "performance.steps", "—", "steps done"},
         {"summary.json", "performance.steps_per_second", "1/s", "steps / seconds"},

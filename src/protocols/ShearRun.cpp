@@ -385,6 +385,7 @@ void ShearRunner::writeOutputs(const std::string& status) {
                                               .steps = vv_->steps(),
                                               .disks = s_.size(),
                                               .listBuilds = engine_->rebuildCount(),
+                                              .listedPairs = engine_->listedPairs(),
                                               .instructions = engine_->instructionSet(),
                                               .seriesBytes = seriesBytes,
                                               .dumpBytes = dumpBytes});

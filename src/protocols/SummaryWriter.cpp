@@ -66,6 +66,7 @@ std::string writeSummary(const std::string& path, const SummaryInputs& in) {
           {"steps_per_second", steps / seconds},
           {"atom_steps_per_second", steps * static_cast<double>(in.disks) / seconds},
           {"list_builds", in.listBuilds},
+          {"listed_pairs", in.listedPairs ? nlohmann::json(*in.listedPairs) : nlohmann::json()},
           {"instructions", in.instructions},
           {"threads", threadCount()},
           {"engine", sc.run.engine}}},

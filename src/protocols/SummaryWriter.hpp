@@ -30,6 +30,7 @@ struct SummaryInputs {
     long steps = 0;
     std::size_t disks = 0;
     long listBuilds = 0;
+    std::optional<double> listedPairs; ///< Engine::listedPairs (absent: no list)
     std::string instructions =
         "baseline"; ///< the engine's instruction set (Engine::instructionSet)
     /// The streamed files' lengths, synced before the summary that vouches for them.
