@@ -8,7 +8,7 @@ packages=(cmake g++ make clang-format libeigen3-dev libsundials-dev libgtest-dev
           libbenchmark-dev python3-numpy python3-scipy python3-matplotlib python3-tomli-w
           openmpi-bin python3-mpi4py libxxhash-dev libhwy-dev clang-14 libfuzzer-14-dev libomp-14-dev
           black flake8 pybind11-dev python3-dev python3-pytest python3-gsd python3-ase
-          python3-hypothesis python3-coverage)
+          python3-hypothesis python3-coverage valgrind)
 if [ -n "${LMP:-}" ]; then
   echo "ci/deps.sh: LMP is set ($LMP): not installing Debian's lammps"
 else

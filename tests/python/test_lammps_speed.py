@@ -160,18 +160,70 @@ def test_tables():
     # 120 B at 0.12 GB/s take 1000 ns: a 250 ns step would be 4 times faster than memory allows.
     assert lines[2] == (
         "| periodic | 100 | spatial | cold | 2,000 | 2.00e6 (spatial) | 2.00e6 | 4.00e6 | 2.00 "
-        "| 8.00e6 | 2.00 | 4.00 | 10,486 | — | 250.0 | 125.0 | 4.00 | — | 500.0 | 7 / — "
+        "| 8.00e6 | 2.00 | 4.00 | 10,486 | — | 250.0 | 125.0 | 4.00 | — | — | 500.0 | 7 / — "
         "| 3, 200% / 1, 0% / 1, 0% |"
     )
     assert "bandwidth use 1t | bandwidth use 2t" in lines[0]
     assert lines[3].startswith("| shear | 1,100 | spatial | - | 20,000 | — | — | 5.00e6 | — |")
     assert "Cost per atom-step against N (ns; granshear 1t · 2t · LAMMPS):" in lines
-    assert lines[-1] == "| 16 | 250.0 · 125.0 · 500.0 |"
+    assert lines[-1] == "| 16 | 250.0 · 125.0 · 500.0 |"  # no profile: no profile table
     one = S.tables(cache, rows, [1])
     assert "granshear 2t" not in one[0] and one[-1] == "| 16 | 250.0 · 500.0 |"
     assert S.tables({"rows": {}}, [], [1]) == S.tables({"rows": {}}, [], [1])[:2]
     assert S.bandwidth_use(20.0, 30.0) == pytest.approx(0.2)
     assert S.bandwidth_use(None, 30.0) is None and S.bandwidth_use(20.0, None) is None
+
+
+def synthetic_profile(natoms=100, pairs=250.0):
+    """A profile as S.profile returns it: 11 evaluations of a pair loop over 250 pairs at 80
+    instructions each (`pairs` the listed pairs the summary reports), 10 steps of 300
+    instructions per disk, 2 builds of 1,500 per disk."""
+    return dict(
+        fingerprint=dict(granshear="sha", valgrind="valgrind-3"),
+        steps=10,
+        natoms=natoms,
+        listed_pairs=pairs,
+        instructions="avx2",
+        pair_loop=dict(count=11, cost=dict(Ir=11 * 250 * 80, Bc=0, Bcm=11 * 250 * 0.25)),
+        step=dict(count=10, cost=dict(Ir=10 * natoms * 300, Bc=0, Bcm=0)),
+        build=dict(count=2, cost=dict(Ir=2 * natoms * 1500, Bc=0, Bcm=0)),
+    )
+
+
+def test_profile_stats_and_table():
+    st = S.profile_stats(synthetic_profile())
+    assert st["pairs_per_disk"] == 2.5 and st["ir_per_pair"] == 80 and st["misses_per_pair"] == 0.25
+    assert st["ir_per_atom_step"] == 300 and st["build_ir_per_disk"] == 1500
+    assert (st["evaluations"], st["builds"], st["steps"]) == (11, 2, 10)
+    assert S.profile_stats(None) is None
+    none = S.profile_stats(synthetic_profile(pairs=None))  # the reference engine keeps no list
+    assert none["pairs_per_disk"] is None and none["ir_per_pair"] is None
+    a = args("--sizes", "16", "--orders", "spatial", "--temps", "cold", "--cases", "periodic")
+    rows = S.selected_rows(a)
+    profiles = {"periodic/16/spatial/cold": synthetic_profile()}
+    lines = S.tables(synthetic_cache(), rows, [1, 2], profiles=profiles)
+    assert "| — | — | 80.0 | 500.0 |" in lines[2]  # the main table's instructions per pair
+    at = next(
+        k for k, ln in enumerate(lines) if ln.startswith("| case | N | order | temp | steps pro")
+    )
+    assert lines[at].endswith("| list build: instructions per disk | evaluations / list builds |")
+    assert lines[at + 2] == (
+        "| periodic | 100 | spatial | cold | 10 | avx2 | 2.50 | 80.0 | 0.25 | 300.0 | 1,500 "
+        "| 11 / 2 |"
+    )
+    assert S.profile_table({}, rows) == []
+
+
+def test_profile_steps_and_scene():
+    assert S.profile_steps(16, 2000) == 2000  # never more than the row's own
+    assert S.profile_steps(4096, 2000) == S.PROFILE_ATOM_STEPS // 4096
+    assert S.profile_steps(1048576, 200) == S.PROFILE_MIN_STEPS
+    d = dict(case="periodic", n=4096, temp="cold", order="spatial")
+    sc = S.profile_scene(d, 30)
+    assert sc["run"]["threads"] == 1 and sc["run"]["sample_every"] == 30
+    assert plan(sc)["steps"] == 30
+    shear = S.profile_scene(dict(case="shear", n=1024, temp="-", order="spatial"), 40)
+    assert plan(shear)["steps"] == 40 and "sample_every" not in shear["run"]
 
 
 def test_header():
@@ -327,6 +379,36 @@ def test_smallest_slice_end_to_end(program, lmp, tmp_path, capsys):
     s.granshear_sha = "other"
     S.measure_all(s, rows, cache)
     assert "granshear1t" in capsys.readouterr().out
+
+
+def test_a_profile_end_to_end(program, tmp_path, capsys):
+    """The smallest slice's granshear row profiled under valgrind (skipped without valgrind), once:
+    a second call finds it cached; the report shows it."""
+    a = S.parse(
+        "doc",
+        [program, "lmp", str(tmp_path), "--sizes", "16", "--cases", "periodic", "--orders",
+         "spatial", "--temps", "cold", "--threads", "1", "--triad", "none"],
+    )  # fmt: skip
+    s = S.settings(a)
+    s.valgrind = S.callgrind.valgrind()
+    if not s.valgrind:
+        pytest.skip("no valgrind on PATH")
+    s.valgrind_version, s.granshear_sha = "valgrind-x", "sha"
+    rows = [r for r in S.selected_rows(a) if r[2] != "lammps"]
+    S.prepare(s, rows)
+    cache = S.load_cache(s.work)
+    S.profile_all(s, rows, cache)
+    assert "speed: profiling periodic/16/spatial/cold under callgrind" in capsys.readouterr().out
+    st = S.profile_stats(cache["profiles"]["periodic/16/spatial/cold"])
+    assert st["steps"] == 2000 and st["evaluations"] >= 2000 and st["builds"] >= 1
+    assert st["instructions"] in ("avx2", "baseline") and st["pairs_per_disk"] > 1
+    assert 10 < st["ir_per_pair"] < 1000 and 0 <= st["misses_per_pair"] < 10
+    S.profile_all(s, rows, cache)
+    assert "profiling" not in capsys.readouterr().out
+    assert S.load_cache(s.work)["profiles"].keys() == {"periodic/16/spatial/cold"}
+    s.args.profile_max = 8  # too small for any row: nothing profiled, nothing dropped
+    S.profile_all(s, rows, S.load_cache(s.work, fresh=True))
+    assert "profiling" not in capsys.readouterr().out
 
 
 def test_a_failed_lammps_run_is_a_lammps_error(program, tmp_path):

@@ -21,6 +21,10 @@ threads: OMP_NUM_THREADS=K and `[run] threads = K` in the scene. Step counts are
 (its run plan), LAMMPS running the same. Rates are atom-steps/s from each code's own timer of its run loop (LAMMPS "Loop
 time", granshear summary.json); peak RSS is that of the whole command (GNU time's ru_maxrss of
 the program alone: a child of this script would inherit the script's own peak), per disk.
+After the timed runs, each granshear row is profiled once under valgrind's callgrind (one thread,
+cut to about 2e6 atom-steps, rows up to --profile-max disks): the pair loop's instructions and
+simulated mispredicted branches per listed pair, the whole step's instructions per atom-step and
+a list build's per disk (--valgrind none skips it).
 Before the rows, a STREAM-like triad (validation/benchmark/triad.cpp, target granshear_triad)
 measures the memory bandwidth at 1 and 2 threads: the two-thread ceiling of a memory-bound code.
 
@@ -55,6 +59,7 @@ def run(a):
     speed.prepare(s, rows)
     cache = speed.load_cache(s.work, a.fresh)
     speed.measure_all(s, rows, cache)
+    speed.profile_all(s, rows, cache)
     print(speed.report(s, cache, bandwidth, started), end="")
 
 

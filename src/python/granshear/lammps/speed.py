@@ -1,7 +1,8 @@
 """The speed benchmark against LAMMPS (validation/lammps/speed.py, issue 13), as a library: its
 command line's parsers, the rows a selection measures, the start files (quenched, tiled,
 shuffled, given velocities) and LAMMPS inputs, one measured run, the cache of measurements and
-the report tables.
+the report tables, and the callgrind profile of each granshear row (instructions per listed pair
+of the pair loop, per atom-step of the whole step, per disk of a list build).
 
 Rates are atom-steps/s (every disk, walls included, times steps over each code's own run-loop
 time); peak RSS is in kB as GNU time reports it, per disk in bytes in the tables; times in s.
@@ -24,6 +25,7 @@ import subprocess
 import sys
 import traceback
 
+from .. import callgrind
 from ..files import atomic_write, atomic_write_json, sha256_file
 from ..scenes import full_scene, plan, write_scene
 from .data import box_of, natoms_of, read_data, tile, write_packing
@@ -52,6 +54,11 @@ CASES = ["periodic", "shear", "shear65536"]
 DT, VELOCITY_SEED, SHUFFLE_SEED = 0.05, 7, 13
 SHEAR_RATE, SHEAR_EVERY, BIG_SHEAR_N0, BIG_SHEAR_STEPS = 1e-3, 10, 65536, 200
 CACHE_VERSION = 1
+# A row's profile runs granshear on one thread under callgrind (about 50 times slower), for about
+# PROFILE_ATOM_STEPS atom-steps but at least PROFILE_MIN_STEPS steps and at most the row's own;
+# rows above --profile-max disks are not profiled (reading a million-disk file alone would take
+# minutes under valgrind).
+PROFILE_ATOM_STEPS, PROFILE_MIN_STEPS, PROFILE_MAX_N = 2_000_000, 20, 262144
 EXIT_STATUSES = """exit status:
   0  every selected row measured
   2  bad arguments: argparse's own, or one line (no granshear program, no row selected)
@@ -70,6 +77,8 @@ class Settings:
     lmp: str = None
     gnu_time: str = None  # GNU time, or None: RSS of a direct child
     triad: str = None  # the bandwidth program, or None: not measured
+    valgrind: str = None  # valgrind for the profiles, or None: not profiled
+    valgrind_version: str = None
     granshear_version: str = None
     granshear_sha: str = None
     lmp_version: str = None
@@ -96,6 +105,13 @@ def identify(s):
         )
     default_triad = os.path.join(os.path.dirname(s.granshear), "granshear_triad")
     s.triad = None if a.triad == "none" else a.triad or default_triad
+    s.valgrind = None if a.valgrind == "none" else callgrind.valgrind(a.valgrind)
+    if a.valgrind != "none" and not s.valgrind:
+        print(
+            f"speed: warning: no valgrind ({a.valgrind or 'none on PATH'}): rows not profiled",
+            flush=True,
+        )
+    s.valgrind_version = capture([s.valgrind, "--version"]).strip() if s.valgrind else None
     s.granshear_version = capture([s.granshear, "--version"]).strip()
     s.granshear_sha = sha256_file(s.granshear)
     words = lmp_command(s.lmp)
@@ -205,6 +221,18 @@ def parser(doc):
         default="/usr/bin/time",
         help="GNU time, which reports a command's own peak RSS (default /usr/bin/time; if absent "
         "the RSS of a direct child is used and flagged: it includes this script's own peak)",
+    )
+    p.add_argument(
+        "--valgrind",
+        help="valgrind, for each granshear row's callgrind profile (default valgrind on PATH; "
+        "'none': no profile)",
+    )
+    p.add_argument(
+        "--profile-max",
+        type=int,
+        default=PROFILE_MAX_N,
+        metavar="N",
+        help=f"profile rows of at most N disks (default {PROFILE_MAX_N:,})",
     )
     p.add_argument("--fresh", action="store_true", help="discard the cached measurements")
     return p
@@ -521,6 +549,151 @@ def measure_all(s, rows, cache):
             )
 
 
+# ----------------------------------------------------------------------------------- profile
+
+# What a profile counts: the calls into these functions, callees included.
+PROFILED = {
+    "pair_loop": "CellEngine::kernel<",  # every evaluation's pair loop, tallies included
+    "step": "VelocityVerlet::step(",  # a whole step: kicks, drift, list checks, builds, forces
+    "build": "NeighborList::build(",
+}
+
+
+def profile_steps(natoms, steps):
+    """The steps a row's profile runs: about PROFILE_ATOM_STEPS atom-steps, at least
+    PROFILE_MIN_STEPS, never more than the row's own `steps`."""
+    return min(steps, max(PROFILE_MIN_STEPS, PROFILE_ATOM_STEPS // max(natoms, 1)))
+
+
+def profile_scene(d, steps):
+    """A dataset's one-thread granshear scene cut to `steps` steps (periodic rows sample once)."""
+    scene = scene_of(d, 1)
+    scene["run"]["time"] = steps * full_scene(scene)["run"]["dt"]
+    if d["case"] == "periodic":
+        scene["run"]["sample_every"] = steps
+    return scene
+
+
+def profile(s, d):
+    """One callgrind run of dataset `d`'s granshear row (one thread, profile_steps steps):
+    {steps, natoms, listed_pairs, instructions (the set the engine ran on), and for each part of
+    PROFILED {count: calls, cost: {event: inclusive count}}}. CallgrindError if it fails."""
+    name = name_of(d)
+    data = os.path.join(s.work, name + ".data")
+    natoms = natoms_of(data)
+    scene = profile_scene(d, profile_steps(natoms, plan(scene_of(d, 1), data)["steps"]))
+    toml = os.path.join(s.work, f"{name}_profile.toml")
+    write_scene(toml, scene)
+    run_dir = os.path.join(s.work, "runs", f"{name}_profile")
+    logs = os.path.join(s.work, "logs")
+    os.makedirs(os.path.dirname(run_dir), exist_ok=True)
+    os.makedirs(logs, exist_ok=True)
+    out = os.path.join(logs, f"{name}_profile.callgrind")
+    cmd = [s.granshear, "run", toml, "--overwrite", "--from", data, "-o", run_dir]
+    callgrind.run(cmd, out, s.valgrind, env={**os.environ, "OMP_NUM_THREADS": "1"})
+    prof = callgrind.parse(out)
+    os.remove(out)  # megabytes per row; the counts kept are in the cache
+    with open(os.path.join(run_dir, "summary.json")) as f:
+        perf = json.load(f)["performance"]
+    parts = {k: dataclasses.asdict(callgrind.into(prof, pat)) for k, pat in PROFILED.items()}
+    return dict(
+        steps=perf["steps"],
+        natoms=natoms,
+        listed_pairs=perf.get("listed_pairs"),
+        instructions=perf.get("instructions"),
+        **parts,
+    )
+
+
+def profile_fingerprint(s):
+    """What a cached profile must share to be reused: granshear's bytes and valgrind's version."""
+    return dict(granshear=s.granshear_sha, valgrind=s.valgrind_version)
+
+
+def profile_all(s, rows, cache):
+    """The profile of every dataset with a granshear row among `rows` and at most
+    --profile-max disks, each cached as soon as it is made (none without valgrind)."""
+    if not s.valgrind:
+        return
+    profiles = cache.setdefault("profiles", {})
+    seen = set()
+    for rid, d, code, _ in rows:
+        stem = rid.rsplit("/", 1)[0]
+        if code == "lammps" or stem in seen or d["n"] > s.args.profile_max:
+            continue
+        seen.add(stem)
+        if profiles.get(stem, {}).get("fingerprint") == profile_fingerprint(s):
+            continue
+        print(f"speed: profiling {stem} under callgrind", flush=True)
+        profiles[stem] = dict(fingerprint=profile_fingerprint(s), **profile(s, d))
+        save_cache(s.work, cache)
+
+
+def profile_stats(p):
+    """A profile's figures, each None when unknown: listed pairs per disk; the pair loop's
+    instructions and mispredicted conditional branches per listed pair per evaluation; the
+    whole step's instructions per atom-step; a list build's instructions per disk; the
+    evaluations and builds counted."""
+    if not p:
+        return None
+    natoms, pairs = p["natoms"], p.get("listed_pairs")
+    loop, step, build = (callgrind.Calls(**p[k]) for k in ("pair_loop", "step", "build"))
+    per_pair = loop.per(pairs) or {}
+    return dict(
+        pairs_per_disk=pairs / natoms if pairs else None,
+        ir_per_pair=per_pair.get("Ir"),
+        misses_per_pair=per_pair.get("Bcm"),
+        ir_per_atom_step=(step.per(natoms) or {}).get("Ir"),
+        build_ir_per_disk=(build.per(natoms) or {}).get("Ir"),
+        evaluations=loop.count,
+        builds=build.count,
+        steps=p["steps"],
+        instructions=p.get("instructions"),
+    )
+
+
+def profile_table(profiles, rows):
+    """The profile table's markdown lines for the datasets of `rows` that have a profile."""
+    head = [
+        "case",
+        "N",
+        "order",
+        "temp",
+        "steps profiled",
+        "instruction set",
+        "pairs listed per disk",
+        "pair loop: instructions per listed pair",
+        "pair loop: mispredicted branches per listed pair",
+        "whole step: instructions per atom-step",
+        "list build: instructions per disk",
+        "evaluations / list builds",
+    ]
+    out = ["| " + " | ".join(head) + " |", "|" + "---|" * 4 + "---:|" + "---|" + "---:|" * 6]
+    seen = set()
+    for rid, d, _, _ in rows:
+        stem = rid.rsplit("/", 1)[0]
+        st = profile_stats(profiles.get(stem))
+        if stem in seen or not st:
+            continue
+        seen.add(stem)
+        cells = [d["case"], fmt(profiles[stem]["natoms"], "int"), d["order"], d["temp"]]
+        cells += [fmt(st["steps"], "int"), st["instructions"] or "—"]
+        cells += [fmt(st["pairs_per_disk"], "ratio"), fmt(st["ir_per_pair"], "ns")]
+        cells += [fmt(st["misses_per_pair"], "ratio"), fmt(st["ir_per_atom_step"], "ns")]
+        cells += [fmt(st["build_ir_per_disk"], "int"), f"{st['evaluations']:,} / {st['builds']:,}"]
+        out.append("| " + " | ".join(cells) + " |")
+    if len(out) == 2:
+        return []
+    return [
+        "",
+        "Profile of the granshear rows (callgrind, one thread, the row's scene cut to the steps "
+        "shown; instructions are counted exactly, mispredicted conditional branches are those "
+        "of valgrind's branch model, not the CPU's; a pair across blocks counts in both rows):",
+        "",
+        *out,
+    ]
+
+
 def triad(program, threads):
     """(GB/s, the triad's output) at `threads` threads; (None, why) when not measured."""
     if program is None:
@@ -665,10 +838,13 @@ def bandwidth_use(ns, gbps):
     return STREAMED_BYTES / gbps / ns
 
 
-def tables(cache, rows, threads, bandwidth=None):
+def tables(cache, rows, threads, bandwidth=None, profiles=None):
     """The report's markdown: the rows' table, then (periodic rows) the cost per atom-step
-    against N; `threads` the granshear thread counts asked (the first two are shown);
-    `bandwidth` the triad's {threads: (GB/s or None, text)}, for the bandwidth-use columns."""
+    against N, then the profile table; `threads` the granshear thread counts asked (the first
+    two are shown); `bandwidth` the triad's {threads: (GB/s or None, text)}, for the
+    bandwidth-use columns; `profiles` {dataset: profile} of these binaries (the pair loop's
+    instructions per listed pair)."""
+    profiles = profiles or {}
     k1 = threads[0]
     k2 = threads[1] if len(threads) > 1 else None
     gbps = {k: v[0] for k, v in (bandwidth or {}).items()}
@@ -687,6 +863,7 @@ def tables(cache, rows, threads, bandwidth=None):
     head += ["RSS B/disk LAMMPS", f"RSS B/disk granshear {k1}t", f"ns/atom-step {k1}t"]
     head += [f"ns/atom-step {k2}t"] if k2 else []
     head += [f"bandwidth use {k1}t"] + ([f"bandwidth use {k2}t"] if k2 else [])
+    head += ["instructions per listed pair"]
     head += ["ns/atom-step LAMMPS", "list builds LAMMPS / granshear", "runs, spread (max/min − 1)"]
     table = ["| " + " | ".join(head) + " |", "|" + "---|" * 4 + "---:|" * (len(head) - 4)]
     lines_of, cost = {}, {}
@@ -711,6 +888,7 @@ def tables(cache, rows, threads, bandwidth=None):
         cells += [fmt(_get(g1, "ns"), "ns")] + ([fmt(_get(g2, "ns"), "ns")] if k2 else [])
         cells += [fmt(bandwidth_use(_get(g1, "ns"), gbps.get(k1)), "ratio")]
         cells += [fmt(bandwidth_use(_get(g2, "ns"), gbps.get(k2)), "ratio")] if k2 else []
+        cells += [fmt(_get(profile_stats(profiles.get(stem)), "ir_per_pair"), "ns")]
         cells += [
             fmt(_get(lam, "ns"), "ns"),
             f"{fmt(_get(lam, 'builds'), 'int')} / {fmt(_get(g1, 'builds'), 'int')}",
@@ -740,7 +918,7 @@ def tables(cache, rows, threads, bandwidth=None):
                 v = cost[n].get(key)
                 cells.append(" · ".join(fmt(x, "ns") for x in (v if k2 else v[::2])) if v else "—")
             table.append(f"| {n:,} | " + " | ".join(cells) + " |")
-    return table
+    return table + profile_table(profiles, rows)
 
 
 def header(s, bandwidth, started, now=None, argv=None):
@@ -781,6 +959,13 @@ def header(s, bandwidth, started, now=None, argv=None):
         "temperature",
         f"- RSS: peak resident set of the whole command (ru_maxrss of the program {rss_how}), "
         f"bytes per disk; this script's own peak {own:.0f} MB",
+        "- profile: "
+        + (
+            f"{s.valgrind_version} (callgrind, --branch-sim=yes), rows of at most "
+            f"{s.args.profile_max:,} disks"
+            if s.valgrind
+            else "not made (no valgrind); profiles cached for this granshear are shown"
+        ),
         "",
     ]
     return out
@@ -791,9 +976,24 @@ def report(s, cache, bandwidth, started):
     selection's and earlier slices'); returns the markdown."""
     rows = [r for r in selected_rows(s.args, everything=True) if r[0] in cache["rows"]]
     rows = [r for r in rows if cache["rows"][r[0]].get("fingerprint") == fingerprint(s, r[2], r[3])]
-    text = "\n".join(header(s, bandwidth, started) + tables(cache, rows, s.args.threads, bandwidth))
+    profiles = {
+        stem: p
+        for stem, p in cache.get("profiles", {}).items()
+        if p.get("fingerprint", {}).get("granshear") == s.granshear_sha
+    }
+    tables_ = tables(cache, rows, s.args.threads, bandwidth, profiles)
+    text = "\n".join(header(s, bandwidth, started) + tables_)
     text += "\n"
     atomic_write(os.path.join(s.work, "speed.md"), text)
-    full = {rid: dict(median=row_stats(cache, rid), **cache["rows"][rid]) for rid, *_ in rows}
+    full = {
+        rid: dict(
+            median=row_stats(cache, rid),
+            profile=profile_stats(profiles.get(rid.rsplit("/", 1)[0]))
+            if "granshear" in rid
+            else None,
+            **cache["rows"][rid],
+        )
+        for rid, *_ in rows
+    }
     atomic_write_json(os.path.join(s.work, "speed.json"), full)
     return text
