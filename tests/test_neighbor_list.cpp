@@ -2,7 +2,8 @@
 // holds exactly the partners closer than σ_ij + skin by the same separation rule, none of two
 // boundary disks, split by block as NeighborList.hpp says, each part ascending; in the memory
 // order and out of it, on grids 1 or 2 cells wide, with many blocks or one, on every instruction
-// set the CPU runs; and the pairs it counts are the pairs it lists, each once.
+// set the CPU runs; the pairs it counts are the pairs it lists, each once; and a row it marks
+// plain needs no periodic image until the list is stale.
 
 #include "Support.hpp"
 
@@ -10,6 +11,9 @@
 #include "cells/SpatialOrder.hpp"
 #include "core/MinimumImage.hpp"
 
+#include <bit>
+#include <cmath>
+#include <random>
 #include <vector>
 
 namespace granshear::test {
@@ -85,6 +89,49 @@ TEST(NeighborList, ListsExactlyThePairsASearchOverAllPairsFinds) {
         const auto perBlock = static_cast<std::size_t>(*rc::gen::element(1, 5, 37, 4096));
         expectSearched(s, skin, perBlock);
     }));
+}
+
+TEST(NeighborList, APlainRowNeedsNoImageUntilTheListIsStale) {
+    // Every disk moved by up to skin/2 (wrapped into the box, as the drift does), the list not
+    // yet stale: in every row marked plain each separation is its nearest image's, bit for bit.
+    // Without the edge margin (disks within skin/2 of an edge taken as inside) this fails.
+    std::size_t plainRows = 0, rows = 0;
+    EXPECT_TRUE(rc::check([&] {
+        const auto n = static_cast<std::size_t>(*rc::gen::inRange(2, 600));
+        const bool walled = *rc::gen::arbitrary<bool>();
+        State s =
+            randomState(n, *rc::gen::inRange(30, 90) / 100.0, walled,
+                        *rc::gen::inRange(50, 201) / 100.0, *rc::gen::arbitrary<std::uint64_t>());
+        if (*rc::gen::arbitrary<bool>()) permute(s, cells::cellOrder(s, 1.7));
+        const double skin = *rc::gen::element(0.02, 0.3, 0.9);
+        cells::NeighborList list;
+        list.build(s, skin, *rc::gen::element<std::size_t>(5, 4096));
+        std::mt19937_64 g(*rc::gen::arbitrary<std::uint64_t>());
+        std::uniform_real_distribution<double> u(0.0, 1.0);
+        for (std::size_t i = 0; i < n; ++i) {
+            const double r = 0.5 * skin * (1.0 - 1e-6) * std::sqrt(u(g)), a = 6.283185307 * u(g);
+            s.x[i] += r * std::cos(a);
+            if (s.role[i] == Role::Bulk || !walled) s.y[i] += r * std::sin(a);
+        }
+        wrapIntoBox(s);
+        RC_ASSERT(!list.stale(s));
+        const Separation sep(s.box);
+        for (std::size_t b = 0; b < list.blocks(); ++b)
+            for (std::uint32_t i = list.blockBegin(b); i < list.blockBegin(b + 1); ++i) {
+                ++rows;
+                if (!list.plain(i)) continue;
+                ++plainRows;
+                for (std::uint32_t e = list.own(i); e < list.end(i); ++e) {
+                    const std::uint32_t j = list.partners(b)[e];
+                    const double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
+                    RC_ASSERT(std::bit_cast<std::uint64_t>(sep.dx(dx)) ==
+                              std::bit_cast<std::uint64_t>(dx));
+                    RC_ASSERT(std::bit_cast<std::uint64_t>(sep.dy(dy)) ==
+                              std::bit_cast<std::uint64_t>(dy));
+                }
+            }
+    }));
+    EXPECT_GT(plainRows, rows / 4); // most rows are plain: the test tests something
 }
 
 TEST(NeighborList, AGridOneOrTwoCellsWideVisitsNoCellTwice) {

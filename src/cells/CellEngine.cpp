@@ -174,11 +174,13 @@ CellEngine::block(std::size_t b, const State& s, Result& out, ContactList* pairs
         // The rest are pairs across blocks, computed from each side and added to its own disk,
         // so they count half (share) in every sum over pairs.
         // j: one partner (V = double) or two (TwoIndices, V = TwoDoubles: weighed loops only).
-        const auto pair = [&](auto j, auto both) GRANSHEAR_INLINE {
-            constexpr bool Both = decltype(both)::value;
+        // images: whether the row may need a periodic image (NeighborList::plain: else the plain
+        // difference is the nearest image's, to the bit, and its rounding is skipped).
+        const auto pair = [&](auto j, auto both, auto images) GRANSHEAR_INLINE {
+            constexpr bool Both = decltype(both)::value, Images = decltype(images)::value;
             using V = decltype(gather(x, j));
-            const V dx = sep.dx(xi - gather(x, j));
-            const V dy = sep.dyFor<Walled>(yi - gather(y, j));
+            const V dx = Images ? sep.dx(xi - gather(x, j)) : xi - gather(x, j);
+            const V dy = Images ? sep.dyFor<Walled>(yi - gather(y, j)) : yi - gather(y, j);
             const V sigma = ri + gather(rad, j);
             const V r2 = dx * dx + dy * dy;
             // Weigh: every listed pair is computed and its terms weighed by `touching` (1 or 0).
@@ -242,15 +244,19 @@ CellEngine::block(std::size_t b, const State& s, Result& out, ContactList* pairs
             }
         };
         // A weighed loop takes a row's partners two at a time, and the last one alone.
-        const auto partnersOf = [&](std::uint32_t from, std::uint32_t to,
-                                    auto both) GRANSHEAR_INLINE {
+        const auto partnersOf = [&](std::uint32_t from, std::uint32_t to, auto both,
+                                    auto images) GRANSHEAR_INLINE {
             std::uint32_t e = from;
             if constexpr (Weigh)
-                for (; e + 1 < to; e += 2) pair(TwoIndices{partners[e], partners[e + 1]}, both);
-            for (; e < to; ++e) pair(partners[e], both);
+                for (; e + 1 < to; e += 2)
+                    pair(TwoIndices{partners[e], partners[e + 1]}, both, images);
+            for (; e < to; ++e) pair(partners[e], both, images);
         };
-        partnersOf(list_.own(i), list_.cross(i), std::true_type{});
-        partnersOf(list_.cross(i), list_.end(i), std::false_type{});
+        const auto row = [&](auto images) GRANSHEAR_INLINE {
+            partnersOf(list_.own(i), list_.cross(i), std::true_type{}, images);
+            partnersOf(list_.cross(i), list_.end(i), std::false_type{}, images);
+        };
+        list_.plain(i) ? row(std::false_type{}) : row(std::true_type{});
         fx[i] += fxi;
         fy[i] += fyi;
     }

@@ -146,11 +146,35 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
         }
     });
 
+    // Disks that cannot cross a periodic edge before the list is stale: farther than skin/2 from
+    // the edges (and a margin far above the round-off of the stale test's unwrapped positions).
+    const double margin = 0.5 * skin * (1.0 + 1e-9) + 1e-9 * std::max(s.box.Lx, s.box.Ly);
+    const bool yOpen = !pY;              // no y edge to cross
+    std::vector<std::uint8_t> inside(n); // freed with the build
+    forRanges(n, kDisksPerRange, [&](std::size_t lo, std::size_t hi) {
+        for (std::size_t i = lo; i < hi; ++i)
+            inside[i] = (s.x[i] > margin) & (s.x[i] < s.box.Lx - margin) &
+                        (yOpen | ((s.y[i] > margin) & (s.y[i] < s.box.Ly - margin)));
+    });
+    // A row is plain when its disk and partners stay inside and each pair's plain difference
+    // stays under half a period while the two move (by up to skin/2 each).
+    const double halfLx = 0.5 * s.box.Lx - 2.0 * margin, halfLy = 0.5 * s.box.Ly - 2.0 * margin;
+    const auto plainRow = [&](std::uint32_t i, const std::uint32_t* partners, std::size_t count) {
+        bool plain = inside[i];
+        for (std::size_t k = 0; k < count; ++k) {
+            const std::uint32_t j = partners[k];
+            plain &= inside[j] & (std::abs(s.x[i] - s.x[j]) < halfLx) &
+                     (yOpen | (std::abs(s.y[i] - s.y[j]) < halfLy));
+        }
+        return plain;
+    };
+
     // Rows, block by block (each block its own buffer, so blocks build in parallel).
     blocks_.resize(blockCount(n, disksPerBlock));
     begin_.resize(n);
     cross_.resize(n);
     end_.resize(n);
+    plain_.resize(n);
     const auto rowsOfBlock = [&](auto walled, std::size_t b) GRANSHEAR_INLINE {
         const std::uint32_t lo = blockBegin(b), hi = blockBegin(b + 1);
         // Built in a vector of this thread's own and moved back: the vectors in blocks_ lie side
@@ -228,6 +252,7 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
             cross_[i] = static_cast<std::uint32_t>(rows.size());
             rows.insert(rows.end(), cross, crossEnd);
             end_[i] = static_cast<std::uint32_t>(rows.size());
+            plain_[i] = plainRow(i, rows.data() + begin_[i], end_[i] - begin_[i]);
         }
         blocks_[b] = std::move(rows);
     };

@@ -6,7 +6,10 @@
 /// pair is closer than σ_ij + skin at the build; the list stays valid until some disk has moved
 /// more than skin/2 (unwrapped) from where it was then. Pairs of two boundary disks are never
 /// listed. The periodic image is not stored: the force loop takes the nearest image of every
-/// listed pair, so disks may cross the box edge between builds.
+/// listed pair, so disks may cross the box edge between builds. A row is `plain` when neither its
+/// disk nor any partner can cross a periodic edge before the list goes stale (each lay farther
+/// than skin/2 from the edges at the build) and no pair of it crossed one then: its separations
+/// are the plain differences, to the bit what the nearest image gives.
 ///
 /// Blocks (for threads, and the same bits on any number of them): the disks, in the caller's
 /// order, are cut into blockCount(N) contiguous ranges by a rule fixed by N alone (and the
@@ -49,6 +52,8 @@ public:
     std::uint32_t own(std::size_t i) const { return begin_[i]; }
     std::uint32_t cross(std::size_t i) const { return cross_[i]; }
     std::uint32_t end(std::size_t i) const { return end_[i]; }
+    /// Row i needs no periodic image until the list is stale (see above).
+    bool plain(std::size_t i) const { return plain_[i] != 0; }
 
     long builds() const { return builds_; }
     /// The pairs listed, each once: a pair across blocks is listed in both rows, counted half.
@@ -59,6 +64,7 @@ private:
     std::size_t n_ = 0;
     std::vector<std::vector<std::uint32_t>> blocks_; ///< each block's rows, concatenated
     std::vector<std::uint32_t> begin_, cross_, end_; ///< per disk, offsets into its block's rows
+    std::vector<std::uint8_t> plain_;                ///< per disk, plain(i)
     std::vector<std::uint32_t> byCell_, cellStart_, cellOf_; // byCell_: disks sorted by cell
     std::vector<double> x0_, y0_; ///< unwrapped positions at the last build (for stale())
     double skin_ = 0.0;
