@@ -83,8 +83,11 @@ TEST(NeighborList, ListsExactlyThePairsASearchOverAllPairsFinds) {
         const double phi = *rc::gen::inRange(30, 95) / 100.0;
         State s = randomState(n, phi, walled, *rc::gen::inRange(50, 201) / 100.0,
                               *rc::gen::arbitrary<std::uint64_t>());
-        // Some disks as the memory order leaves them, some shuffled out of it.
+        // Some disks as the memory order leaves them, some shuffled out of it; some states with
+        // disks a period or two outside the box (not folded: the minimisers' trial states).
         if (*rc::gen::arbitrary<bool>()) permute(s, cells::cellOrder(s, 1.7));
+        if (*rc::gen::arbitrary<bool>())
+            for (std::size_t i = 0; i < n; i += 3) s.x[i] += (i % 2 ? 1.0 : -2.0) * s.box.Lx;
         const double skin = *rc::gen::element(0.02, 0.3, 0.9);
         const auto perBlock = static_cast<std::size_t>(*rc::gen::element(1, 5, 37, 4096));
         expectSearched(s, skin, perBlock);
@@ -92,9 +95,10 @@ TEST(NeighborList, ListsExactlyThePairsASearchOverAllPairsFinds) {
 }
 
 TEST(NeighborList, APlainRowNeedsNoImageUntilTheListIsStale) {
-    // Every disk moved by up to skin/2 (wrapped into the box, as the drift does), the list not
-    // yet stale: in every row marked plain each separation is its nearest image's, bit for bit.
-    // Without the edge margin (disks within skin/2 of an edge taken as inside) this fails.
+    // Every disk moved by up to skin/2 (wrapped into the box, as the drift does, or left as it
+    // is), the list not yet stale: in every row marked plain each separation is its nearest
+    // image's, bit for bit. Without the edge margin (disks within skin/2 of an edge taken as
+    // inside), or taking a deep disk's partners as inside in an unfolded state, this fails.
     std::size_t plainRows = 0, rows = 0;
     EXPECT_TRUE(rc::check([&] {
         const auto n = static_cast<std::size_t>(*rc::gen::inRange(2, 600));
@@ -103,6 +107,11 @@ TEST(NeighborList, APlainRowNeedsNoImageUntilTheListIsStale) {
             randomState(n, *rc::gen::inRange(30, 90) / 100.0, walled,
                         *rc::gen::inRange(50, 201) / 100.0, *rc::gen::arbitrary<std::uint64_t>());
         if (*rc::gen::arbitrary<bool>()) permute(s, cells::cellOrder(s, 1.7));
+        // Some states with disks a period outside the box, as a caller that does not fold them
+        // (the minimisers' trial states) leaves them; then nothing is folded below either.
+        const bool unfolded = *rc::gen::arbitrary<bool>();
+        if (unfolded)
+            for (std::size_t i = 0; i < n; i += 3) s.x[i] += (i % 2 ? 1.0 : -1.0) * s.box.Lx;
         const double skin = *rc::gen::element(0.02, 0.3, 0.9);
         cells::NeighborList list;
         list.build(s, skin, *rc::gen::element<std::size_t>(5, 4096));
@@ -113,7 +122,7 @@ TEST(NeighborList, APlainRowNeedsNoImageUntilTheListIsStale) {
             s.x[i] += r * std::cos(a);
             if (s.role[i] == Role::Bulk || !walled) s.y[i] += r * std::sin(a);
         }
-        wrapIntoBox(s);
+        if (!unfolded) wrapIntoBox(s);
         RC_ASSERT(!list.stale(s));
         const Separation sep(s.box);
         for (std::size_t b = 0; b < list.blocks(); ++b)

@@ -21,11 +21,13 @@ namespace {
 
 /// The cells of a cell's 3×3 stencil as stretches of the cell-sorted disks [begin, end),
 /// ascending: adjacent cells merge into one stretch. `inBlock`: every disk of them lies in
-/// the block being built.
+/// the block being built. `plain`: the stencil wraps around no periodic edge and spans under half
+/// a period (at least 5 cells along each periodic axis), so a plain difference of positions in
+/// it is the nearest image's, to the bit, when every disk lies in the box.
 struct Stretches {
     std::array<std::uint32_t, 6> begin{}, end{};
     std::size_t count = 0, candidates = 0;
-    bool inBlock = true;
+    bool inBlock = true, plain = false;
 };
 
 Stretches stretchesAround(const CellGrid& grid, std::uint32_t cell,
@@ -62,6 +64,8 @@ Stretches stretchesAround(const CellGrid& grid, std::uint32_t cell,
     else
         columns = {cx - 1, cx + 2, 0, 0};
     Stretches st;
+    st.plain = nx >= 5 && cx >= 1 && cx <= nx - 2 &&
+               (!grid.periodicY || (ny >= 5 && cy >= 1 && cy <= ny - 2));
     for (std::size_t k = 0; k < nRows; ++k)
         for (std::size_t q = 0; q < nRanges; ++q) {
             const int row = rows[k] * nx;
@@ -147,23 +151,38 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
     });
 
     // Disks that cannot cross a periodic edge before the list is stale: farther than skin/2 from
-    // the edges (and a margin far above the round-off of the stale test's unwrapped positions).
+    // the edges (and a margin far above the round-off of the stale test's unwrapped positions);
+    // deep ones are farther by a partner's reach too, so that their partners are inside as well
+    // when every disk lies in the box (a caller may keep positions unfolded: then no disk is).
     const double margin = 0.5 * skin * (1.0 + 1e-9) + 1e-9 * std::max(s.box.Lx, s.box.Ly);
+    const double reach = largestContactDistance(s) + skin, deep = margin + reach;
     const bool yOpen = !pY;              // no y edge to cross
-    std::vector<std::uint8_t> inside(n); // freed with the build
+    std::vector<std::uint8_t> inside(n); // 0 near an edge, 1 inside, 2 deep (freed with the build)
+    std::atomic<bool> folded{true};
     forRanges(n, kDisksPerRange, [&](std::size_t lo, std::size_t hi) {
-        for (std::size_t i = lo; i < hi; ++i)
-            inside[i] = (s.x[i] > margin) & (s.x[i] < s.box.Lx - margin) &
-                        (yOpen | ((s.y[i] > margin) & (s.y[i] < s.box.Ly - margin)));
+        const double Lx = s.box.Lx, Ly = s.box.Ly;
+        bool in = true;
+        for (std::size_t i = lo; i < hi; ++i) {
+            const double x = s.x[i], y = s.y[i];
+            in &= insideAxis(x, Lx) & (yOpen | insideAxis(y, Ly));
+            inside[i] = static_cast<std::uint8_t>(
+                ((x > margin) & (x < Lx - margin) & (yOpen | ((y > margin) & (y < Ly - margin)))) +
+                ((x > deep) & (x < Lx - deep) & (yOpen | ((y > deep) & (y < Ly - deep)))));
+        }
+        if (!in) folded.store(false, std::memory_order_relaxed);
     });
     // A row is plain when its disk and partners stay inside and each pair's plain difference
-    // stays under half a period while the two move (by up to skin/2 each).
+    // stays under half a period while the two move (by up to skin/2 each): a deep disk's partners
+    // lie within `reach`, so its row is plain when the box is that wide (and folded).
     const double halfLx = 0.5 * s.box.Lx - 2.0 * margin, halfLy = 0.5 * s.box.Ly - 2.0 * margin;
+    const bool allFolded = folded.load(); // cells hold their disks' folded positions
+    const bool wide = reach < halfLx && (yOpen || reach < halfLy) && allFolded;
     const auto plainRow = [&](std::uint32_t i, const std::uint32_t* partners, std::size_t count) {
-        bool plain = inside[i];
+        if (inside[i] != 1) return inside[i] == 2 && wide;
+        bool plain = true;
         for (std::size_t k = 0; k < count; ++k) {
             const std::uint32_t j = partners[k];
-            plain &= inside[j] & (std::abs(s.x[i] - s.x[j]) < halfLx) &
+            plain &= (inside[j] != 0) & (std::abs(s.x[i] - s.x[j]) < halfLx) &
                      (yOpen | (std::abs(s.y[i] - s.y[j]) < halfLy));
         }
         return plain;
@@ -199,8 +218,9 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
             // neither: no branch on whether it is a partner (one the predictor would miss).
             // Partners in the block are listed above i only (each pair once), the others all;
             // a boundary disk takes bulk partners only (its own path: boundary disks are few),
-            // and a disk whose candidates all lie in the block skips the test of which do.
-            const auto scan = [&](auto bulkI, auto allInBlock) GRANSHEAR_INLINE {
+            // and a disk whose candidates all lie in the block skips the test of which do; a
+            // bulk one among them in a plain stencil skips the nearest image too.
+            const auto scan = [&](auto bulkI, auto allInBlock, auto images) GRANSHEAR_INLINE {
                 for (std::size_t t = 0; t < around.count; ++t)
                     for (std::uint32_t m = around.begin[t]; m < around.end[t]; m += 2) {
                         // Two candidates at a time, the second dropped past the stretch's end.
@@ -208,8 +228,10 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
                         std::memcpy(&xj, &x0_[m], sizeof xj);
                         std::memcpy(&yj, &y0_[m], sizeof yj);
                         std::memcpy(&hj, &half[m], sizeof hj);
-                        const TwoDoubles dx = sep.dx(xi - xj);
-                        const TwoDoubles dy = sep.dyFor<decltype(walled)::value>(yi - yj);
+                        constexpr bool Images = decltype(images)::value;
+                        const TwoDoubles dx = Images ? sep.dx(xi - xj) : xi - xj;
+                        const TwoDoubles dy =
+                            Images ? sep.dyFor<decltype(walled)::value>(yi - yj) : yi - yj;
                         const TwoDoubles cut = ri + hj;
                         const auto close = dx * dx + dy * dy < cut * cut; // lanes all 1s or 0
                         const unsigned closeTo =
@@ -233,12 +255,14 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
                     }
             };
             const bool bulk = s.role[i] == Role::Bulk;
-            if (around.inBlock)
-                bulk ? scan(std::true_type{}, std::true_type{})
-                     : scan(std::false_type{}, std::true_type{});
+            const std::true_type yes;
+            const std::false_type no;
+            if (around.inBlock && bulk)
+                around.plain&& allFolded ? scan(yes, yes, no) : scan(yes, yes, yes);
+            else if (around.inBlock)
+                scan(no, yes, yes);
             else
-                bulk ? scan(std::true_type{}, std::false_type{})
-                     : scan(std::false_type{}, std::false_type{});
+                bulk ? scan(yes, no, yes) : scan(no, no, yes);
             begin_[i] = static_cast<std::uint32_t>(rows.size());
             rows.insert(rows.end(), own.begin(), own.begin() + static_cast<std::ptrdiff_t>(nOwn));
             const auto cross = other.begin(),
