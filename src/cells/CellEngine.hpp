@@ -7,7 +7,8 @@
 /// A step that tallies less than everything has two pair loops of the same bits, one branching
 /// past listed pairs that do not touch and one weighing them by 0 (EngineOptions::PairTest), which
 /// takes a row's pairs two at a time in vector lanes (Lanes.hpp); the engine times both as it
-/// runs and keeps the faster (FasterOfTwo.hpp).
+/// runs and keeps the faster (FasterOfTwo.hpp). A row the list marks plain takes plain
+/// differences of positions, which are the nearest image's to the bit, and skips the rounding.
 
 #include "cells/FasterOfTwo.hpp"
 #include "cells/NeighborList.hpp"
