@@ -159,15 +159,17 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
     const bool yOpen = !pY;              // no y edge to cross
     std::vector<std::uint8_t> inside(n); // 0 near an edge, 1 inside, 2 deep (freed with the build)
     std::atomic<bool> folded{true};
+    // Farther than d from both ends of [0, L) (both tests made, so that the loop vectorises).
+    const auto away = [](double pos, double L, double d) { return (pos > d) & (pos < L - d); };
     forRanges(n, kDisksPerRange, [&](std::size_t lo, std::size_t hi) {
         const double Lx = s.box.Lx, Ly = s.box.Ly;
         bool in = true;
         for (std::size_t i = lo; i < hi; ++i) {
             const double x = s.x[i], y = s.y[i];
             in &= insideAxis(x, Lx) & (yOpen | insideAxis(y, Ly));
-            inside[i] = static_cast<std::uint8_t>(
-                ((x > margin) & (x < Lx - margin) & (yOpen | ((y > margin) & (y < Ly - margin)))) +
-                ((x > deep) & (x < Lx - deep) & (yOpen | ((y > deep) & (y < Ly - deep)))));
+            inside[i] =
+                static_cast<std::uint8_t>((away(x, Lx, margin) & (yOpen | away(y, Ly, margin))) +
+                                          (away(x, Lx, deep) & (yOpen | away(y, Ly, deep))));
         }
         if (!in) folded.store(false, std::memory_order_relaxed);
     });
