@@ -19,7 +19,9 @@ int cellIndex(double coord, double width, int count) {
     return c > 0.0 ? (c < count - 1 ? static_cast<int>(c) : count - 1) : 0;
 }
 double fold(double v, double L) {
-    return v - L * floorExact(v / L);
+    // Most positions lie in [0, L) already, and where v / L cannot round up to 1 (below
+    // L (1 − 2^-50)) the floor is 0 and the fold gives v itself: the division is skipped there.
+    return v >= 0.0 && v <= L * (1.0 - 0x1p-50) ? v : v - L * floorExact(v / L);
 }
 } // namespace
 

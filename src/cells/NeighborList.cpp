@@ -9,6 +9,7 @@
 
 #include <array>
 #include <atomic>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -19,72 +20,126 @@ namespace granshear::cells {
 
 namespace {
 
+/// Candidates four at a time (GCC's portable vectors: AVX2 registers, or two SSE2 halves on the
+/// baseline; each lane rounds as the scalar code does, so the same candidates are kept).
+using FourDoubles = double __attribute__((vector_size(4 * sizeof(double))));
+using FourIndices = std::uint32_t __attribute__((vector_size(4 * sizeof(std::uint32_t))));
+using FourMasks = std::int32_t __attribute__((vector_size(4 * sizeof(std::int32_t))));
+/// Slots after the last disk in the arrays the candidates are read from.
+constexpr std::size_t kPad = 4;
+/// The lanes of four candidates that lie before the stretch's end, by how many do (up to 4).
+constexpr FourMasks kBefore[5] = {
+    {0, 0, 0, 0}, {-1, 0, 0, 0}, {-1, -1, 0, 0}, {-1, -1, -1, 0}, {-1, -1, -1, -1}};
+/// kPack[bits]: the lanes whose bit is set, to the front in their order (the rest: lane 0).
+constexpr std::array<std::array<std::uint32_t, 4>, 16> kPack = [] {
+    std::array<std::array<std::uint32_t, 4>, 16> pack{};
+    for (std::uint32_t bits = 0; bits < 16; ++bits)
+        for (std::uint32_t l = 0, k = 0; l < 4; ++l)
+            if ((bits >> l) & 1u) pack[bits][k++] = l;
+    return pack;
+}();
+
 /// The cells of a cell's 3×3 stencil as stretches of the cell-sorted disks [begin, end),
-/// ascending: adjacent cells merge into one stretch. `inBlock`: every disk of them lies in
-/// the block being built. `plain`: the stencil wraps around no periodic edge and spans under half
-/// a period (at least 5 cells along each periodic axis), so a plain difference of positions in
-/// it is the nearest image's, to the bit, when every disk lies in the box.
+/// ascending: adjacent cells merge into one stretch; `lowest` and `highest`, the smallest and
+/// largest disk index in each (an empty one: the largest uint32 and 0). `inBlock`: every disk of
+/// them lies in the block being built. `plain`: the stencil wraps around no periodic edge and
+/// spans under half a period (at least 5 cells along each periodic axis), so a plain difference
+/// of positions in it is the nearest image's, to the bit, when every disk lies in the box.
 struct Stretches {
-    std::array<std::uint32_t, 6> begin{}, end{};
+    std::array<std::uint32_t, 6> begin{}, end{}, lowest{}, highest{};
     std::size_t count = 0, candidates = 0;
     bool inBlock = true, plain = false;
 };
 
-Stretches stretchesAround(const CellGrid& grid, std::uint32_t cell,
-                          const std::vector<std::uint32_t>& cellStart,
-                          const std::vector<std::uint32_t>& byCell, std::uint32_t lo,
-                          std::uint32_t hi) {
-    const int nx = grid.nx, ny = grid.ny;
-    const int cx = static_cast<int>(cell % static_cast<std::uint32_t>(nx));
-    const int cy = static_cast<int>(cell / static_cast<std::uint32_t>(nx));
-    // The rows around, ascending and distinct (a periodic grid 1 or 2 rows high meets a row
-    // twice), and the columns around as ascending ranges [from, to): every column when the grid
-    // is under 3 wide, two ranges where the stencil wraps.
-    std::array<int, 3> rows{};
-    std::size_t nRows = 0;
-    if (grid.periodicY && ny >= 3) {
-        rows = cy == 0        ? std::array<int, 3>{0, 1, ny - 1}
-               : cy == ny - 1 ? std::array<int, 3>{0, ny - 2, ny - 1}
-                              : std::array<int, 3>{cy - 1, cy, cy + 1};
-        nRows = 3;
-    } else {
-        const bool all = grid.periodicY; // under 3 rows: every row
-        for (int r = all ? 0 : std::max(cy - 1, 0); r <= (all ? ny - 1 : std::min(cy + 1, ny - 1));
-             ++r)
-            rows[nRows++] = r;
-    }
-    std::array<int, 4> columns{}; // from, to, from, to
-    std::size_t nRanges = 1;
-    if (nx < 3)
-        columns = {0, nx, 0, 0};
-    else if (cx == 0)
-        columns = {0, 2, nx - 1, nx}, nRanges = 2;
-    else if (cx == nx - 1)
-        columns = {0, 1, nx - 2, nx}, nRanges = 2;
-    else
-        columns = {cx - 1, cx + 2, 0, 0};
-    Stretches st;
-    st.plain = nx >= 5 && cx >= 1 && cx <= nx - 2 &&
-               (!grid.periodicY || (ny >= 5 && cy >= 1 && cy <= ny - 2));
-    for (std::size_t k = 0; k < nRows; ++k)
-        for (std::size_t q = 0; q < nRanges; ++q) {
-            const int row = rows[k] * nx;
-            const std::uint32_t from = cellStart[static_cast<std::size_t>(row + columns[2 * q])];
-            const std::uint32_t to = cellStart[static_cast<std::size_t>(row + columns[2 * q + 1])];
-            // A cell's disks ascend (the counting sort is stable): its first and last bound it.
-            for (int c = row + columns[2 * q]; c < row + columns[2 * q + 1]; ++c) {
-                const std::uint32_t a = cellStart[static_cast<std::size_t>(c)],
-                                    z = cellStart[static_cast<std::size_t>(c) + 1];
-                if (a < z) st.inBlock &= (byCell[a] >= lo) & (byCell[z - 1] < hi);
-            }
-            if (st.count > 0 && st.end[st.count - 1] == from)
-                st.end[st.count - 1] = to;
-            else
-                st.begin[st.count] = from, st.end[st.count++] = to;
+/// The cell-sorted disks: cellStart[c] .. cellStart[c + 1] are cell c's positions in byCell, and
+/// low[c], high[c] the smallest and largest index in it (an empty cell: the largest uint32 and 0;
+/// a cell's disks ascend, as the counting sort is stable, so its first and last).
+struct CellSorted {
+    const CellGrid& grid;
+    const std::vector<std::uint32_t>& cellStart;
+    std::vector<std::uint32_t> low, high;
+
+    CellSorted(const CellGrid& g, const std::vector<std::uint32_t>& start,
+               const std::vector<std::uint32_t>& byCell)
+        : grid(g), cellStart(start), low(g.cells()), high(g.cells()) {
+        for (std::size_t c = 0; c < low.size(); ++c) {
+            const std::uint32_t a = start[c], z = start[c + 1];
+            low[c] = a < z ? byCell[a] : std::numeric_limits<std::uint32_t>::max();
+            high[c] = a < z ? byCell[z - 1] : 0;
         }
-    for (std::size_t t = 0; t < st.count; ++t) st.candidates += st.end[t] - st.begin[t];
-    return st;
-}
+    }
+
+    /// Appends cells [first, last) of one grid row to st, merged into the stretch before when
+    /// they follow it in the cell-sorted disks.
+    GRANSHEAR_INLINE void addCells(Stretches& st, std::size_t first, std::size_t last) const {
+        const std::uint32_t from = cellStart[first], to = cellStart[last];
+        std::uint32_t lowest = std::numeric_limits<std::uint32_t>::max(), highest = 0;
+        for (std::size_t c = first; c < last; ++c)
+            lowest = std::min(lowest, low[c]), highest = std::max(highest, high[c]);
+        if (st.count > 0 && st.end[st.count - 1] == from) {
+            st.end[st.count - 1] = to;
+            st.lowest[st.count - 1] = std::min(st.lowest[st.count - 1], lowest);
+            st.highest[st.count - 1] = std::max(st.highest[st.count - 1], highest);
+        } else {
+            st.begin[st.count] = from, st.end[st.count] = to;
+            st.lowest[st.count] = lowest, st.highest[st.count++] = highest;
+        }
+    }
+
+    /// The stretches of the stencil around `cell`, for a block [lo, hi).
+    void around(std::uint32_t cell, std::uint32_t lo, std::uint32_t hi, Stretches& st) const {
+        const int nx = grid.nx, ny = grid.ny;
+        const int cx = static_cast<int>(cell % static_cast<std::uint32_t>(nx));
+        const int cy = static_cast<int>(cell / static_cast<std::uint32_t>(nx));
+        st.count = 0;
+        const bool innerX = cx >= 1 && cx <= nx - 2, innerY = cy >= 1 && cy <= ny - 2;
+        st.plain = nx >= 5 && innerX && (!grid.periodicY || (ny >= 5 && innerY));
+        if (innerX && innerY) { // most cells: three rows of three, no edge
+            for (std::size_t row = cell - static_cast<std::size_t>(nx) - 1, k = 0; k < 3;
+                 ++k, row += static_cast<std::size_t>(nx))
+                addCells(st, row, row + 3);
+        } else {
+            // The rows around, ascending and distinct (a periodic grid 1 or 2 rows high meets a
+            // row twice), and the columns around as ascending ranges [from, to): every column
+            // when the grid is under 3 wide, two ranges where the stencil wraps.
+            std::array<int, 3> rows{};
+            std::size_t nRows = 0;
+            if (grid.periodicY && ny >= 3) {
+                rows = cy == 0        ? std::array<int, 3>{0, 1, ny - 1}
+                       : cy == ny - 1 ? std::array<int, 3>{0, ny - 2, ny - 1}
+                                      : std::array<int, 3>{cy - 1, cy, cy + 1};
+                nRows = 3;
+            } else {
+                const bool all = grid.periodicY; // under 3 rows: every row
+                for (int r = all ? 0 : std::max(cy - 1, 0);
+                     r <= (all ? ny - 1 : std::min(cy + 1, ny - 1)); ++r)
+                    rows[nRows++] = r;
+            }
+            std::array<int, 4> columns{}; // from, to, from, to
+            std::size_t nRanges = 1;
+            if (nx < 3)
+                columns = {0, nx, 0, 0};
+            else if (cx == 0)
+                columns = {0, 2, nx - 1, nx}, nRanges = 2;
+            else if (cx == nx - 1)
+                columns = {0, 1, nx - 2, nx}, nRanges = 2;
+            else
+                columns = {cx - 1, cx + 2, 0, 0};
+            for (std::size_t k = 0; k < nRows; ++k)
+                for (std::size_t q = 0; q < nRanges; ++q) {
+                    const auto row = static_cast<std::size_t>(rows[k] * nx);
+                    addCells(st, row + static_cast<std::size_t>(columns[2 * q]),
+                             row + static_cast<std::size_t>(columns[2 * q + 1]));
+                }
+        }
+        st.candidates = 0;
+        st.inBlock = true;
+        for (std::size_t t = 0; t < st.count; ++t) {
+            st.candidates += st.end[t] - st.begin[t];
+            st.inBlock &= (st.lowest[t] >= lo) & (st.highest[t] < hi);
+        }
+    }
+};
 
 /// Whether a disk of [lo, hi) lies farther than √limit2 from its place at the build (unwrapped).
 /// Or-ed without branches, so the loop vectorises.
@@ -126,21 +181,23 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
     cellStart_.assign(nCells + 1, 0);
     for (std::size_t i = 0; i < n; ++i) ++cellStart_[cellOf_[i] + 1];
     for (std::size_t c = 0; c < nCells; ++c) cellStart_[c + 1] += cellStart_[c];
-    byCell_.resize(n + 1);
-    byCell_[n] = 0;
+    // Slots past the last disk (0): the distance loop reads candidates four at a time.
+    byCell_.assign(n + kPad, 0);
     {
         std::vector<std::uint32_t> fill(cellStart_.begin(), cellStart_.end() - 1);
         for (std::size_t i = 0; i < n; ++i)
             byCell_[fill[cellOf_[i]]++] = static_cast<std::uint32_t>(i);
     }
+    const CellSorted sorted(grid, cellStart_, byCell_); // its bounds freed with the build
 
     // The disks in cell order as structure-of-arrays, so that a row of three cells is one
     // stretch of memory. x0_ and y0_ hold them until the reference positions are taken below.
-    // One slot more in each: the distance loop reads candidates in pairs.
-    x0_.resize(n + 1);
-    y0_.resize(n + 1);
-    x0_[n] = y0_[n] = 0.0;
-    std::vector<double> half(n + 1); // 0.5 σ_k in cell order (freed with the build: peak RSS)
+    // Slots past the last disk in each, as in byCell_.
+    x0_.resize(n + kPad);
+    y0_.resize(n + kPad);
+    std::fill(x0_.begin() + static_cast<std::ptrdiff_t>(n), x0_.end(), 0.0);
+    std::fill(y0_.begin() + static_cast<std::ptrdiff_t>(n), y0_.end(), 0.0);
+    std::vector<double> half(n + kPad); // 0.5 σ_k in cell order (freed with the build: peak RSS)
     forRanges(n, kDisksPerRange, [&](std::size_t lo, std::size_t hi) {
         for (std::size_t m = lo; m < hi; ++m) {
             const std::uint32_t k = byCell_[m];
@@ -210,9 +267,9 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
             // Disks in the memory order come cell by cell and share their cell's stretches.
             if (cellOf_[i] != aroundCell) {
                 aroundCell = cellOf_[i];
-                around = stretchesAround(grid, aroundCell, cellStart_, byCell_, lo, hi);
-                if (own.size() < around.candidates)
-                    own.resize(around.candidates), other.resize(around.candidates);
+                sorted.around(aroundCell, lo, hi, around);
+                if (own.size() < around.candidates + kPad)
+                    own.resize(around.candidates + kPad), other.resize(around.candidates + kPad);
             }
             const double xi = s.x[i], yi = s.y[i], ri = 0.5 * s.diameter[i] + skin;
             std::size_t nOwn = 0, nOther = 0;
@@ -222,39 +279,60 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
             // a boundary disk takes bulk partners only (its own path: boundary disks are few),
             // and a disk whose candidates all lie in the block skips the test of which do; a
             // bulk one among them in a plain stencil skips the nearest image too.
+            // A stretch of disks in this block at or below i holds no partner of i's row (in
+            // cell order, the row of cells below i's): skipped.
             const auto scan = [&](auto bulkI, auto allInBlock, auto images) GRANSHEAR_INLINE {
-                for (std::size_t t = 0; t < around.count; ++t)
-                    for (std::uint32_t m = around.begin[t]; m < around.end[t]; m += 2) {
-                        // Two candidates at a time, the second dropped past the stretch's end.
-                        TwoDoubles xj, yj, hj;
+                for (std::size_t t = 0; t < around.count; ++t) {
+                    if ((around.highest[t] <= i) & (around.lowest[t] >= lo)) continue;
+                    const std::uint32_t to = around.end[t];
+                    for (std::uint32_t m = around.begin[t]; m < to; m += 4) {
+                        // Four candidates at a time, those past the stretch's end dropped.
+                        FourDoubles xj, yj, hj;
+                        FourIndices j;
                         std::memcpy(&xj, &x0_[m], sizeof xj);
                         std::memcpy(&yj, &y0_[m], sizeof yj);
                         std::memcpy(&hj, &half[m], sizeof hj);
+                        std::memcpy(&j, &byCell_[m], sizeof j);
                         constexpr bool Images = decltype(images)::value;
-                        const TwoDoubles dx = Images ? sep.dx(xi - xj) : xi - xj;
-                        const TwoDoubles dy =
+                        const FourDoubles dx = Images ? sep.dx(xi - xj) : xi - xj;
+                        const FourDoubles dy =
                             Images ? sep.dyFor<decltype(walled)::value>(yi - yj) : yi - yj;
-                        const TwoDoubles cut = ri + hj;
-                        const auto close = dx * dx + dy * dy < cut * cut; // lanes all 1s or 0
-                        const unsigned closeTo =
-                            static_cast<unsigned>((close[0] & 1) | (close[1] & 2)) &
-                            (m + 1 < around.end[t] ? 3u : 1u);
-                        for (std::uint32_t l = 0; l < 2; ++l) {
-                            const std::uint32_t j = byCell_[m + l];
-                            bool keep = (closeTo >> l) & 1u;
-                            if constexpr (!decltype(bulkI)::value) keep &= s.role[j] == Role::Bulk;
-                            if constexpr (decltype(allInBlock)::value) {
-                                own[nOwn] = j;
-                                nOwn += keep & (j > i);
-                            } else {
-                                const bool mine = j - lo < hi - lo, above = j - i - 1 < hi - i - 1;
-                                own[nOwn] = j;
-                                other[nOther] = j;
-                                nOwn += keep & above;
-                                nOther += keep & !mine;
+                        const FourDoubles cut = ri + hj;
+                        // Lanes all 1s or 0.
+                        const FourMasks close =
+                            __builtin_convertvector(dx * dx + dy * dy < cut * cut, FourMasks);
+                        const FourMasks keep = close & kBefore[std::min(to - m, 4u)];
+                        if constexpr (decltype(allInBlock)::value && decltype(bulkI)::value) {
+                            // The partners to the front of the four (kPack), stored at once.
+                            const FourMasks bit = (keep & (j > i)) & FourMasks{1, 2, 4, 8};
+                            const auto bits =
+                                static_cast<std::uint32_t>(bit[0] | bit[1] | bit[2] | bit[3]);
+                            FourIndices lanes;
+                            std::memcpy(&lanes, kPack[bits].data(), sizeof lanes);
+                            const FourIndices packed = __builtin_shuffle(j, lanes);
+                            std::memcpy(&own[nOwn], &packed, sizeof packed);
+                            nOwn += static_cast<std::size_t>(std::popcount(bits));
+                        } else if constexpr (decltype(allInBlock)::value) {
+                            const FourMasks take = keep & (j > i);
+                            for (std::uint32_t l = 0; l < 4; ++l) {
+                                own[nOwn] = j[l];
+                                nOwn += static_cast<std::size_t>(take[l] & 1) &
+                                        (s.role[j[l]] == Role::Bulk);
+                            }
+                        } else {
+                            const FourMasks above = keep & (j - i - 1 < hi - i - 1),
+                                            elsewhere = keep & (j - lo >= hi - lo);
+                            for (std::uint32_t l = 0; l < 4; ++l) {
+                                const bool bulkJ =
+                                    decltype(bulkI)::value || s.role[j[l]] == Role::Bulk;
+                                own[nOwn] = j[l];
+                                other[nOther] = j[l];
+                                nOwn += static_cast<std::size_t>(above[l] & 1) & bulkJ;
+                                nOther += static_cast<std::size_t>(elsewhere[l] & 1) & bulkJ;
                             }
                         }
                     }
+                }
             };
             const bool bulk = s.role[i] == Role::Bulk;
             const std::true_type yes;
