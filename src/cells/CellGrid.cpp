@@ -14,15 +14,6 @@ int cellsAlong(double length, double width, long cap) {
     const double c = floorExact(length / width); // may exceed a long: clamped as a double
     return static_cast<int>(std::clamp(c, 1.0, static_cast<double>(cap)));
 }
-int cellIndex(double coord, double width, int count) {
-    const double c = floorExact(coord / width); // compared as a double; NaN lands in cell 0
-    return c > 0.0 ? (c < count - 1 ? static_cast<int>(c) : count - 1) : 0;
-}
-double fold(double v, double L) {
-    // Most positions lie in [0, L) already, and where v / L cannot round up to 1 (below
-    // L (1 − 2^-50)) the floor is 0 and the fold gives v itself: the division is skipped there.
-    return v >= 0.0 && v <= L * (1.0 - 0x1p-50) ? v : v - L * floorExact(v / L);
-}
 } // namespace
 
 CellGrid CellGrid::over(const State& s, double width) {
@@ -45,12 +36,6 @@ CellGrid CellGrid::over(const State& s, double width) {
         g.wy = range > 0.0 ? range / g.ny : 1.0;
     }
     return g;
-}
-
-std::uint32_t CellGrid::cellOf(double x, double y) const {
-    const int cx = cellIndex(fold(x, Lx), wx, nx);
-    const int cy = cellIndex((periodicY ? fold(y, Ly) : y) - yBase, wy, ny);
-    return static_cast<std::uint32_t>(cy * nx + cx);
 }
 
 } // namespace granshear::cells

@@ -51,31 +51,39 @@ struct Stretches {
     bool inBlock = true, plain = false;
 };
 
-/// The cell-sorted disks: cellStart[c] .. cellStart[c + 1] are cell c's positions in byCell, and
-/// low[c], high[c] the smallest and largest index in it (an empty cell: the largest uint32 and 0;
-/// a cell's disks ascend, as the counting sort is stable, so its first and last).
+/// The cell-sorted disks: cellStart[c] .. cellStart[c + 1] are cell c's positions in byCell. A
+/// cell's disks ascend (the counting sort is stable), so its first and last bound its indices;
+/// low3[c] and high3[c] bound those of the three cells centred on c, for c in columns 1 .. nx − 2
+/// (the stencil's rows away from the edges, computed once per build rather than per stencil).
 struct CellSorted {
     const CellGrid& grid;
     const std::vector<std::uint32_t>& cellStart;
-    std::vector<std::uint32_t> low, high;
+    const std::vector<std::uint32_t>& byCell;
+    std::vector<std::uint32_t> low3, high3;
 
     CellSorted(const CellGrid& g, const std::vector<std::uint32_t>& start,
-               const std::vector<std::uint32_t>& byCell)
-        : grid(g), cellStart(start), low(g.cells()), high(g.cells()) {
-        for (std::size_t c = 0; c < low.size(); ++c) {
-            const std::uint32_t a = start[c], z = start[c + 1];
-            low[c] = a < z ? byCell[a] : std::numeric_limits<std::uint32_t>::max();
-            high[c] = a < z ? byCell[z - 1] : 0;
-        }
+               const std::vector<std::uint32_t>& sorted)
+        : grid(g), cellStart(start), byCell(sorted), low3(g.cells()), high3(g.cells()) {
+        const auto nx = static_cast<std::size_t>(g.nx);
+        for (std::size_t row = 0; row < low3.size(); row += nx)
+            for (std::size_t c = row + 1; c + 1 < row + nx; ++c) {
+                low3[c] = std::min({lowOf(c - 1), lowOf(c), lowOf(c + 1)});
+                high3[c] = std::max({highOf(c - 1), highOf(c), highOf(c + 1)});
+            }
+    }
+    /// The smallest and largest index in cell c (an empty one: the largest uint32 and 0).
+    std::uint32_t lowOf(std::size_t c) const {
+        return cellStart[c] < cellStart[c + 1] ? byCell[cellStart[c]]
+                                               : std::numeric_limits<std::uint32_t>::max();
+    }
+    std::uint32_t highOf(std::size_t c) const {
+        return cellStart[c] < cellStart[c + 1] ? byCell[cellStart[c + 1] - 1] : 0;
     }
 
-    /// Appends cells [first, last) of one grid row to st, merged into the stretch before when
-    /// they follow it in the cell-sorted disks.
-    GRANSHEAR_INLINE void addCells(Stretches& st, std::size_t first, std::size_t last) const {
-        const std::uint32_t from = cellStart[first], to = cellStart[last];
-        std::uint32_t lowest = std::numeric_limits<std::uint32_t>::max(), highest = 0;
-        for (std::size_t c = first; c < last; ++c)
-            lowest = std::min(lowest, low[c]), highest = std::max(highest, high[c]);
+    /// Appends cells [first, last) of one grid row, with these bounds, to st, merged into the
+    /// stretch before when they follow it in the cell-sorted disks.
+    static void add(Stretches& st, std::uint32_t from, std::uint32_t to, std::uint32_t lowest,
+                    std::uint32_t highest) {
         if (st.count > 0 && st.end[st.count - 1] == from) {
             st.end[st.count - 1] = to;
             st.lowest[st.count - 1] = std::min(st.lowest[st.count - 1], lowest);
@@ -84,6 +92,12 @@ struct CellSorted {
             st.begin[st.count] = from, st.end[st.count] = to;
             st.lowest[st.count] = lowest, st.highest[st.count++] = highest;
         }
+    }
+    void addCells(Stretches& st, std::size_t first, std::size_t last) const {
+        std::uint32_t lowest = std::numeric_limits<std::uint32_t>::max(), highest = 0;
+        for (std::size_t c = first; c < last; ++c)
+            lowest = std::min(lowest, lowOf(c)), highest = std::max(highest, highOf(c));
+        add(st, cellStart[first], cellStart[last], lowest, highest);
     }
 
     /// The stretches of the stencil around `cell`, for a block [lo, hi).
@@ -95,9 +109,9 @@ struct CellSorted {
         const bool innerX = cx >= 1 && cx <= nx - 2, innerY = cy >= 1 && cy <= ny - 2;
         st.plain = nx >= 5 && innerX && (!grid.periodicY || (ny >= 5 && innerY));
         if (innerX && innerY) { // most cells: three rows of three, no edge
-            for (std::size_t row = cell - static_cast<std::size_t>(nx) - 1, k = 0; k < 3;
-                 ++k, row += static_cast<std::size_t>(nx))
-                addCells(st, row, row + 3);
+            for (std::size_t c = cell - static_cast<std::size_t>(nx), k = 0; k < 3;
+                 ++k, c += static_cast<std::size_t>(nx))
+                add(st, cellStart[c - 1], cellStart[c + 2], low3[c], high3[c]);
         } else {
             // The rows around, ascending and distinct (a periodic grid 1 or 2 rows high meets a
             // row twice), and the columns around as ascending ranges [from, to): every column
@@ -176,7 +190,9 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
     // Counting sort of disks by cell (each disk's cell found on the threads: the divisions).
     cellOf_.resize(n);
     forRanges(n, kDisksPerRange, [&](std::size_t lo, std::size_t hi) {
-        for (std::size_t i = lo; i < hi; ++i) cellOf_[i] = grid.cellOf(s.x[i], s.y[i]);
+        callOn(set, [&]() GRANSHEAR_INLINE {
+            for (std::size_t i = lo; i < hi; ++i) cellOf_[i] = grid.cellOf(s.x[i], s.y[i]);
+        });
     });
     cellStart_.assign(nCells + 1, 0);
     for (std::size_t i = 0; i < n; ++i) ++cellStart_[cellOf_[i] + 1];
