@@ -271,7 +271,7 @@ void CellEngine::kernel(const State& s, Result& out, ContactList* list) {
     forBlocks(nBlocks, [&](std::size_t b) {
         ContactList* pairsOut = list ? &blockContacts_[b] : nullptr;
         if (pairsOut) pairsOut->clear();
-        callOn(set_, [&]() GRANSHEAR_INLINE {
+        callOn(set_, [&](auto) GRANSHEAR_INLINE {
             tallies_[b] = block<Damped, Walled, T, Weigh>(b, s, out, pairsOut);
         });
         // A block lists the pairs whose lower index is its own: sorted block by block, the

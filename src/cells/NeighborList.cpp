@@ -24,12 +24,22 @@ namespace {
 /// baseline; each lane rounds as the scalar code does, so the same candidates are kept).
 using FourDoubles = double __attribute__((vector_size(4 * sizeof(double))));
 using FourIndices = std::uint32_t __attribute__((vector_size(4 * sizeof(std::uint32_t))));
-using FourMasks = std::int32_t __attribute__((vector_size(4 * sizeof(std::int32_t))));
+using FourMasks = std::int64_t __attribute__((vector_size(4 * sizeof(std::int64_t))));
 /// Slots after the last disk in the arrays the candidates are read from.
 constexpr std::size_t kPad = 4;
 /// The lanes of four candidates that lie before the stretch's end, by how many do (up to 4).
 constexpr FourMasks kBefore[5] = {
     {0, 0, 0, 0}, {-1, 0, 0, 0}, {-1, -1, 0, 0}, {-1, -1, -1, 0}, {-1, -1, -1, -1}};
+
+/// Bit l set where lane l of a mask is (all 1s or 0 per lane): one instruction on AVX2.
+template <class On>
+GRANSHEAR_INLINE inline unsigned lanesSet(FourMasks m, On) {
+#if GRANSHEAR_HAS_AVX2
+    if constexpr (On::set == InstructionSet::Avx2)
+        return static_cast<unsigned>(__builtin_ia32_movmskpd256(reinterpret_cast<FourDoubles>(m)));
+#endif
+    return static_cast<unsigned>((m[0] & 1) | (m[1] & 2) | (m[2] & 4) | (m[3] & 8));
+}
 /// kPack[bits]: the lanes whose bit is set, to the front in their order (the rest: lane 0).
 constexpr std::array<std::array<std::uint32_t, 4>, 16> kPack = [] {
     std::array<std::array<std::uint32_t, 4>, 16> pack{};
@@ -190,7 +200,7 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
     // Counting sort of disks by cell (each disk's cell found on the threads: the divisions).
     cellOf_.resize(n);
     forRanges(n, kDisksPerRange, [&](std::size_t lo, std::size_t hi) {
-        callOn(set, [&]() GRANSHEAR_INLINE {
+        callOn(set, [&](auto) GRANSHEAR_INLINE {
             for (std::size_t i = lo; i < hi; ++i) cellOf_[i] = grid.cellOf(s.x[i], s.y[i]);
         });
     });
@@ -269,7 +279,7 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
     cross_.resize(n);
     end_.resize(n);
     plain_.resize(n);
-    const auto rowsOfBlock = [&](auto walled, std::size_t b) GRANSHEAR_INLINE {
+    const auto rowsOfBlock = [&](auto walled, std::size_t b, auto on) GRANSHEAR_INLINE {
         const std::uint32_t lo = blockBegin(b), hi = blockBegin(b + 1);
         // Built in a vector of this thread's own and moved back: the vectors in blocks_ lie side
         // by side, and two threads growing neighbours would share their cache lines (measured:
@@ -298,6 +308,13 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
             // A stretch of disks in this block at or below i holds no partner of i's row (in
             // cell order, the row of cells below i's): skipped.
             const auto scan = [&](auto bulkI, auto allInBlock, auto images) GRANSHEAR_INLINE {
+                // Raw pointers, so that the stores to own need not reload the arrays' bases.
+                const double* __restrict xs = x0_.data();
+                const double* __restrict ys = y0_.data();
+                const double* __restrict hs = half.data();
+                const std::uint32_t* __restrict js = byCell_.data();
+                std::uint32_t* __restrict ownOut = own.data();
+                std::uint32_t* __restrict otherOut = other.data();
                 for (std::size_t t = 0; t < around.count; ++t) {
                     if ((around.highest[t] <= i) & (around.lowest[t] >= lo)) continue;
                     const std::uint32_t to = around.end[t];
@@ -305,44 +322,43 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
                         // Four candidates at a time, those past the stretch's end dropped.
                         FourDoubles xj, yj, hj;
                         FourIndices j;
-                        std::memcpy(&xj, &x0_[m], sizeof xj);
-                        std::memcpy(&yj, &y0_[m], sizeof yj);
-                        std::memcpy(&hj, &half[m], sizeof hj);
-                        std::memcpy(&j, &byCell_[m], sizeof j);
+                        std::memcpy(&xj, xs + m, sizeof xj);
+                        std::memcpy(&yj, ys + m, sizeof yj);
+                        std::memcpy(&hj, hs + m, sizeof hj);
+                        std::memcpy(&j, js + m, sizeof j);
                         constexpr bool Images = decltype(images)::value;
                         const FourDoubles dx = Images ? sep.dx(xi - xj) : xi - xj;
                         const FourDoubles dy =
                             Images ? sep.dyFor<decltype(walled)::value>(yi - yj) : yi - yj;
                         const FourDoubles cut = ri + hj;
-                        // Lanes all 1s or 0.
-                        const FourMasks close =
-                            __builtin_convertvector(dx * dx + dy * dy < cut * cut, FourMasks);
-                        const FourMasks keep = close & kBefore[std::min(to - m, 4u)];
+                        // Lanes all 1s or 0, as wide as the doubles'; the indices widened to
+                        // match (exactly: they are below 2^32).
+                        const FourMasks keep =
+                            (dx * dx + dy * dy < cut * cut) & kBefore[std::min(to - m, 4u)];
+                        const FourMasks jj = __builtin_convertvector(j, FourMasks);
                         if constexpr (decltype(allInBlock)::value && decltype(bulkI)::value) {
                             // The partners to the front of the four (kPack), stored at once.
-                            const FourMasks bit = (keep & (j > i)) & FourMasks{1, 2, 4, 8};
-                            const auto bits =
-                                static_cast<std::uint32_t>(bit[0] | bit[1] | bit[2] | bit[3]);
+                            const unsigned bits = lanesSet(keep & (jj > i), on);
                             FourIndices lanes;
                             std::memcpy(&lanes, kPack[bits].data(), sizeof lanes);
                             const FourIndices packed = __builtin_shuffle(j, lanes);
-                            std::memcpy(&own[nOwn], &packed, sizeof packed);
+                            std::memcpy(ownOut + nOwn, &packed, sizeof packed);
                             nOwn += static_cast<std::size_t>(std::popcount(bits));
                         } else if constexpr (decltype(allInBlock)::value) {
-                            const FourMasks take = keep & (j > i);
+                            const FourMasks take = keep & (jj > i);
                             for (std::uint32_t l = 0; l < 4; ++l) {
-                                own[nOwn] = j[l];
+                                ownOut[nOwn] = j[l];
                                 nOwn += static_cast<std::size_t>(take[l] & 1) &
                                         (s.role[j[l]] == Role::Bulk);
                             }
                         } else {
-                            const FourMasks above = keep & (j - i - 1 < hi - i - 1),
-                                            elsewhere = keep & (j - lo >= hi - lo);
+                            const FourMasks above = keep & (jj > i) & (jj < hi),
+                                            elsewhere = keep & ((jj < lo) | (jj >= hi));
                             for (std::uint32_t l = 0; l < 4; ++l) {
                                 const bool bulkJ =
                                     decltype(bulkI)::value || s.role[j[l]] == Role::Bulk;
-                                own[nOwn] = j[l];
-                                other[nOther] = j[l];
+                                ownOut[nOwn] = j[l];
+                                otherOut[nOther] = j[l];
                                 nOwn += static_cast<std::size_t>(above[l] & 1) & bulkJ;
                                 nOther += static_cast<std::size_t>(elsewhere[l] & 1) & bulkJ;
                             }
@@ -377,8 +393,8 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
         blocks_[b] = std::move(rows);
     };
     forBlocks(blocks_.size(), [&](std::size_t b) {
-        callOn(set, [&]() GRANSHEAR_INLINE {
-            pY ? rowsOfBlock(std::false_type{}, b) : rowsOfBlock(std::true_type{}, b);
+        callOn(set, [&](auto on) GRANSHEAR_INLINE {
+            pY ? rowsOfBlock(std::false_type{}, b, on) : rowsOfBlock(std::true_type{}, b, on);
         });
     });
     forRanges(n, kDisksPerRange, [&](std::size_t lo, std::size_t hi) {

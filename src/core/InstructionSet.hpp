@@ -38,24 +38,32 @@ InstructionSet bestInstructionSet();
 
 namespace granshear {
 
+/// What callOn passes f: the set f is compiled for, known at compile time, for the few lines
+/// that must name one set's own instructions (the rest is written once, for every set).
+template <InstructionSet S>
+struct CompiledFor {
+    static constexpr InstructionSet set = S;
+};
+
 namespace detail {
 #if GRANSHEAR_HAS_AVX2
 template <class F>
 [[gnu::target("avx2")]] void callAvx2(const F& f) {
-    f();
+    f(CompiledFor<InstructionSet::Avx2>{});
 }
 #endif
 } // namespace detail
 
-/// Calls f() compiled for `set`: f, and every lambda and function it calls that should be
-/// compiled alike, must be GRANSHEAR_INLINE (what is called, not inlined, runs as the baseline).
+/// Calls f(CompiledFor<set>{}) compiled for `set`: f, and every lambda and function it calls that
+/// should be compiled alike, must be GRANSHEAR_INLINE (what is called, not inlined, runs as the
+/// baseline).
 template <class F>
 void callOn(InstructionSet set, const F& f) {
 #if GRANSHEAR_HAS_AVX2
     if (set == InstructionSet::Avx2) return detail::callAvx2(f);
 #endif
     (void)set;
-    f();
+    f(CompiledFor<InstructionSet::Baseline>{});
 }
 
 } // namespace granshear
