@@ -27,6 +27,8 @@ using FourIndices = std::uint32_t __attribute__((vector_size(4 * sizeof(std::uin
 using FourMasks = std::int64_t __attribute__((vector_size(4 * sizeof(std::int64_t))));
 /// Slots after the last disk in the arrays the candidates are read from.
 constexpr std::size_t kPad = 4;
+/// Indices in a page of memory (4 KiB).
+constexpr std::size_t kPage = 1024;
 /// The lanes of four candidates that lie before the stretch's end, by how many do (up to 4).
 constexpr FourMasks kBefore[5] = {
     {0, 0, 0, 0}, {-1, 0, 0, 0}, {-1, -1, 0, 0}, {-1, -1, -1, 0}, {-1, -1, -1, -1}};
@@ -214,7 +216,6 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
         for (std::size_t i = 0; i < n; ++i)
             byCell_[fill[cellOf_[i]]++] = static_cast<std::uint32_t>(i);
     }
-    const CellSorted sorted(grid, cellStart_, byCell_); // its bounds freed with the build
 
     // The disks in cell order as structure-of-arrays, so that a row of three cells is one
     // stretch of memory. x0_ and y0_ hold them until the reference positions are taken below.
@@ -223,13 +224,11 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
     y0_.resize(n + kPad);
     std::fill(x0_.begin() + static_cast<std::ptrdiff_t>(n), x0_.end(), 0.0);
     std::fill(y0_.begin() + static_cast<std::ptrdiff_t>(n), y0_.end(), 0.0);
-    std::vector<double> half(n + kPad); // 0.5 σ_k in cell order (freed with the build: peak RSS)
     forRanges(n, kDisksPerRange, [&](std::size_t lo, std::size_t hi) {
         for (std::size_t m = lo; m < hi; ++m) {
             const std::uint32_t k = byCell_[m];
             x0_[m] = s.x[k];
             y0_[m] = s.y[k];
-            half[m] = 0.5 * s.diameter[k];
         }
     });
 
@@ -274,6 +273,7 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
     };
 
     // Rows, block by block (each block its own buffer, so blocks build in parallel).
+    const CellSorted sorted(grid, cellStart_, byCell_); // its bounds freed with the build
     blocks_.resize(blockCount(n, disksPerBlock));
     begin_.resize(n);
     cross_.resize(n);
@@ -284,9 +284,11 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
         // Built in a vector of this thread's own and moved back: the vectors in blocks_ lie side
         // by side, and two threads growing neighbours would share their cache lines (measured:
         // two threads took longer than one).
+        // Its rows [0, used) are followed by room for a row's candidates, into which the scan
+        // writes the row's partners in the block directly; cut to `used` at the end.
         std::vector<std::uint32_t> rows = std::move(blocks_[b]);
-        rows.clear();
-        std::vector<std::uint32_t> own, other; // a row's partners, in and out of the block
+        std::size_t used = 0;
+        std::vector<std::uint32_t> other; // a row's partners in other blocks
         Stretches around;
         std::uint32_t aroundCell = std::numeric_limits<std::uint32_t>::max();
         for (std::uint32_t i = lo; i < hi; ++i) {
@@ -294,8 +296,13 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
             if (cellOf_[i] != aroundCell) {
                 aroundCell = cellOf_[i];
                 sorted.around(aroundCell, lo, hi, around);
-                if (own.size() < around.candidates + kPad)
-                    own.resize(around.candidates + kPad), other.resize(around.candidates + kPad);
+                if (other.size() < around.candidates + kPad) other.resize(around.candidates + kPad);
+            }
+            // Room grown as insert would (capacity doubled when full), and filled a page at a
+            // time: capacity never filled is never touched, so it takes no memory (peak RSS).
+            if (const std::size_t room = used + around.candidates + kPad; rows.size() < room) {
+                if (rows.capacity() < room) rows.reserve(std::max(room, 2 * rows.capacity()));
+                rows.resize(std::min(rows.capacity(), room + kPage));
             }
             const double xi = s.x[i], yi = s.y[i], ri = 0.5 * s.diameter[i] + skin;
             std::size_t nOwn = 0, nOther = 0;
@@ -308,24 +315,27 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
             // A stretch of disks in this block at or below i holds no partner of i's row (in
             // cell order, the row of cells below i's): skipped.
             const auto scan = [&](auto bulkI, auto allInBlock, auto images) GRANSHEAR_INLINE {
-                // Raw pointers, so that the stores to own need not reload the arrays' bases.
+                // Raw pointers, so that the stores to the rows need not reload the arrays' bases;
+                // the diameters are read by index (a copy in cell order would cost 8 B per disk at
+                // the build, where the peak RSS is).
                 const double* __restrict xs = x0_.data();
                 const double* __restrict ys = y0_.data();
-                const double* __restrict hs = half.data();
                 const std::uint32_t* __restrict js = byCell_.data();
-                std::uint32_t* __restrict ownOut = own.data();
+                const double* __restrict diameter = s.diameter.data();
+                std::uint32_t* __restrict ownOut = rows.data() + used;
                 std::uint32_t* __restrict otherOut = other.data();
                 for (std::size_t t = 0; t < around.count; ++t) {
                     if ((around.highest[t] <= i) & (around.lowest[t] >= lo)) continue;
                     const std::uint32_t to = around.end[t];
                     for (std::uint32_t m = around.begin[t]; m < to; m += 4) {
                         // Four candidates at a time, those past the stretch's end dropped.
-                        FourDoubles xj, yj, hj;
+                        FourDoubles xj, yj;
                         FourIndices j;
                         std::memcpy(&xj, xs + m, sizeof xj);
                         std::memcpy(&yj, ys + m, sizeof yj);
-                        std::memcpy(&hj, hs + m, sizeof hj);
                         std::memcpy(&j, js + m, sizeof j);
+                        const FourDoubles hj = 0.5 * FourDoubles{diameter[j[0]], diameter[j[1]],
+                                                                 diameter[j[2]], diameter[j[3]]};
                         constexpr bool Images = decltype(images)::value;
                         const FourDoubles dx = Images ? sep.dx(xi - xj) : xi - xj;
                         const FourDoubles dy =
@@ -375,21 +385,22 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
                 scan(no, yes, yes);
             else
                 bulk ? scan(yes, no, yes) : scan(no, no, yes);
-            begin_[i] = static_cast<std::uint32_t>(rows.size());
-            rows.insert(rows.end(), own.begin(), own.begin() + static_cast<std::ptrdiff_t>(nOwn));
-            const auto cross = other.begin(),
-                       crossEnd = cross + static_cast<std::ptrdiff_t>(nOther);
             // The stretches ascend by cell, and cells in ascending order hold ascending indices
             // once the disks are in cell order (the engine's memory order): then nothing needs
             // sorting.
-            if (!std::is_sorted(rows.begin() + begin_[i], rows.end()))
-                std::sort(rows.begin() + begin_[i], rows.end());
-            if (!std::is_sorted(cross, crossEnd)) std::sort(cross, crossEnd);
-            cross_[i] = static_cast<std::uint32_t>(rows.size());
-            rows.insert(rows.end(), cross, crossEnd);
-            end_[i] = static_cast<std::uint32_t>(rows.size());
-            plain_[i] = plainRow(i, rows.data() + begin_[i], end_[i] - begin_[i]);
+            std::uint32_t* const row = rows.data() + used;
+            if (!std::is_sorted(row, row + nOwn)) std::sort(row, row + nOwn);
+            if (!std::is_sorted(other.data(), other.data() + nOther))
+                std::sort(other.data(), other.data() + nOther);
+            // The partners in other blocks follow (a candidate is in at most one of the two).
+            std::copy(other.data(), other.data() + nOther, row + nOwn);
+            begin_[i] = static_cast<std::uint32_t>(used);
+            cross_[i] = static_cast<std::uint32_t>(used + nOwn);
+            used += nOwn + nOther;
+            end_[i] = static_cast<std::uint32_t>(used);
+            plain_[i] = plainRow(i, row, nOwn + nOther);
         }
+        rows.resize(used);
         blocks_[b] = std::move(rows);
     };
     forBlocks(blocks_.size(), [&](std::size_t b) {
