@@ -102,9 +102,9 @@ add_library(granshear_cells STATIC
   src/cells/SpatialOrder.cpp
   src/cells/CellEngine.cpp)
 target_link_libraries(granshear_cells PUBLIC granshear_core)
-# The list build's four-lane vectors pass through Separation's templates, all inlined within the
-# file (no such vector crosses into another translation unit), so GCC's note that their ABI
-# differs without AVX does not apply.
+# The list build's four-lane vectors pass only through functions that are always inlined
+# (core/MinimumImage.hpp, the build's own helpers), so no such vector crosses a call, and GCC's
+# note that their ABI differs without AVX does not apply.
 set_source_files_properties(src/cells/NeighborList.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)
 # The cluster-pair kernel (issue 26), not yet behind the Engine interface: the one library that
 # links Highway (clusters/ClusterPairs.hpp says why no other should yet).

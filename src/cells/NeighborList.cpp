@@ -1,7 +1,6 @@
 #include "cells/NeighborList.hpp"
 
 #include "cells/CellGrid.hpp"
-#include "cells/Lanes.hpp"
 
 #include "core/InstructionSet.hpp"
 #include "core/MinimumImage.hpp"

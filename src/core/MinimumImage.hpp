@@ -5,6 +5,7 @@
 /// list, the CVODE reference and State; reference/ keeps its own d − L·round(d/L) on purpose,
 /// as the independent check, and both are tested against a search over the 9 images.
 
+#include "core/InstructionSet.hpp"
 #include "core/State.hpp"
 
 namespace granshear {
@@ -14,9 +15,12 @@ namespace granshear {
 /// library call; it differs from std::round only at exact half-periods, where no pair can
 /// interact in a box at least 2 σ_ij,max long, so the result equals the reference engine's
 /// d − L·round(d/L) bit for bit wherever it matters.
-/// V is a double or a GCC vector of doubles (each lane rounded alike, the same bits).
+/// V is a double or a GCC vector of doubles (each lane rounded alike, the same bits). Always
+/// inlined, as are Separation's: a vector of four doubles passed to an out-of-line copy compiled
+/// without AVX would cross an AVX2 caller's call in another ABI (the sanitizer build's -O1 does
+/// not inline on its own).
 template <class V>
-V nearestImage(V d, double L, double invL) {
+GRANSHEAR_INLINE inline V nearestImage(V d, double L, double invL) {
     constexpr double magic = 6755399441055744.0; // 1.5 * 2^52
     const V k = (d * invL + magic) - magic;
     return d - L * k;
@@ -29,13 +33,13 @@ public:
         : Lx_(box.Lx), Ly_(box.Ly), invLx_(1.0 / box.Lx), invLy_(1.0 / box.Ly),
           periodicY_(box.periodicY) {}
     template <class V>
-    V dx(V d) const {
+    GRANSHEAR_INLINE V dx(V d) const {
         return nearestImage(d, Lx_, invLx_);
     }
     double dy(double d) const { return periodicY_ ? nearestImage(d, Ly_, invLy_) : d; }
     /// dy with the y rule fixed at compile time, for pair loops specialised on it.
     template <bool Walled, class V>
-    V dyFor(V d) const {
+    GRANSHEAR_INLINE V dyFor(V d) const {
         if constexpr (Walled)
             return d;
         else
