@@ -32,14 +32,24 @@ constexpr std::size_t kPage = 1024;
 constexpr FourMasks kBefore[5] = {
     {0, 0, 0, 0}, {-1, 0, 0, 0}, {-1, -1, 0, 0}, {-1, -1, -1, 0}, {-1, -1, -1, -1}};
 
-/// Bit l set where lane l of a mask is (all 1s or 0 per lane): one instruction on AVX2.
+/// Bit l set where lane l of a mask is (all 1s or 0 per lane): one instruction on AVX2 with GCC
+/// (Clang wants the builtin's own function compiled for AVX, which the lambda calling it is not).
 template <class On>
 GRANSHEAR_INLINE inline unsigned lanesSet(FourMasks m, On) {
-#if GRANSHEAR_HAS_AVX2
+#if GRANSHEAR_HAS_AVX2 && !defined(__clang__)
     if constexpr (On::set == InstructionSet::Avx2)
         return static_cast<unsigned>(__builtin_ia32_movmskpd256(reinterpret_cast<FourDoubles>(m)));
 #endif
     return static_cast<unsigned>((m[0] & 1) | (m[1] & 2) | (m[2] & 4) | (m[3] & 8));
+}
+/// j's lanes in the given order: one instruction on AVX2 with GCC's shuffle (Clang has no
+/// shuffle by a vector of lanes: lane by lane there).
+GRANSHEAR_INLINE inline FourIndices permuted(FourIndices j, FourIndices order) {
+#if defined(__clang__)
+    return FourIndices{j[order[0]], j[order[1]], j[order[2]], j[order[3]]};
+#else
+    return __builtin_shuffle(j, order);
+#endif
 }
 /// kPack[bits]: the lanes whose bit is set, to the front in their order (the rest: lane 0).
 constexpr std::array<std::array<std::uint32_t, 4>, 16> kPack = [] {
@@ -350,7 +360,7 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
                             const unsigned bits = lanesSet(keep & (jj > i), on);
                             FourIndices lanes;
                             std::memcpy(&lanes, kPack[bits].data(), sizeof lanes);
-                            const FourIndices packed = __builtin_shuffle(j, lanes);
+                            const FourIndices packed = permuted(j, lanes);
                             std::memcpy(ownOut + nOwn, &packed, sizeof packed);
                             nOwn += static_cast<std::size_t>(std::popcount(bits));
                         } else if constexpr (decltype(allInBlock)::value) {
