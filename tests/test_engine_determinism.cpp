@@ -92,7 +92,7 @@ void expectSameBits(const Trajectory& a, const Trajectory& b) {
 }
 
 TEST(Determinism, APeriodicRunIsTheSameBitsOnOneAndTwoThreads) {
-    // 20,000 disks: five blocks at the default size, and the element-wise loops split too.
+    // 20,000 disks: four blocks at the default size, and the element-wise loops split too.
     const State s = randomState(20000, 0.85, false, 1.0, 21, 0.05);
     const Trajectory one = run(s, 1, EngineOptions{}.disksPerBlock, 60);
     const Trajectory two = run(s, 2, EngineOptions{}.disksPerBlock, 60);

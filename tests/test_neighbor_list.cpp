@@ -158,6 +158,17 @@ TEST(NeighborList, AGridOneOrTwoCellsWideVisitsNoCellTwice) {
         }
 }
 
+TEST(NeighborList, TheDefaultBlockIs4096DisksOr32RootNAndTheCountIsCapped) {
+    using L = cells::NeighborList;
+    EXPECT_EQ(L::blockCount(8191, 0), 1u); // every committed study (N < 8192): one block
+    EXPECT_EQ(L::blockCount(16384, 0), 4u);
+    EXPECT_EQ(L::blockCount(65536, 0), 8u);     // 8192 disks, 32 √N
+    EXPECT_EQ(L::blockCount(1u << 20, 0), 32u); // 32,768
+    EXPECT_EQ(L::blockCount(1u << 20, 7), 1024u);
+    EXPECT_EQ(L::blockCount(100, 4096), 1u);
+    EXPECT_EQ(L::blockCount(65536, 4096), 16u); // an explicit size is kept
+}
+
 TEST(NeighborList, StaleOnceADiskMovesMoreThanHalfTheSkin) {
     State s = randomState(200, 0.8, false, 1.0, 11);
     cells::NeighborList list;

@@ -22,6 +22,7 @@
 #include "core/State.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -30,9 +31,17 @@ namespace granshear::cells {
 class NeighborList {
 public:
     /// A block per `disksPerBlock` disks (rounded down), at most 1024: fixed by N, never by the
-    /// thread count.
+    /// thread count. disksPerBlock 0 takes defaultBlockSize(n).
     static std::size_t blockCount(std::size_t n, std::size_t disksPerBlock) {
-        return std::clamp<std::size_t>(n / std::max<std::size_t>(disksPerBlock, 1), 1, 1024);
+        const std::size_t size = disksPerBlock > 0 ? disksPerBlock : defaultBlockSize(n);
+        return std::clamp<std::size_t>(n / size, 1, 1024);
+    }
+    /// 4096 disks, or 32 √N where that is more. A pair across blocks is computed from both sides,
+    /// so blocks should span many rows of cells: in a square box a row holds about 1.4 √N disks,
+    /// and 32 √N is some 22 rows. At 4096 disks a block of a million disks spanned under 3 rows
+    /// (measured: 15% of the one-thread time, cold shuffled). Up to N = 16,384 it is 4096.
+    static std::size_t defaultBlockSize(std::size_t n) {
+        return std::max<std::size_t>(4096, 32 * static_cast<std::size_t>(std::sqrt(double(n))));
     }
 
     /// `set`: the instruction set the rows are built with (the same rows on any).

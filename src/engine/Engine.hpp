@@ -80,8 +80,9 @@ struct EngineOptions {
     double skin = 0.3;
     /// Disks per block of the cell engine's pair loop (cells/NeighborList.hpp): the unit of its
     /// threads. It decides the summation order, so it is fixed (never taken from the thread
-    /// count); tests set it small to give small systems many blocks.
-    std::size_t disksPerBlock = 4096;
+    /// count); 0 takes a size by N (NeighborList::defaultBlockSize: 4096, or 32 √N from
+    /// N = 16,384). Tests set it small to give small systems many blocks.
+    std::size_t disksPerBlock = 0;
     /// How the cell engine's pair loop meets a listed pair that does not touch: skip it on a
     /// branch, or compute it and weigh its terms by 0 (no branch). Both give the same bits. The
     /// branch costs nothing where the predictor has learned which pairs touch (a small, cold
