@@ -97,6 +97,14 @@ def test_writers_give_the_expected_text(golden):
         expect(name, text)
 
 
+def test_every_lammps_scene_checks_its_list_every_step(golden):
+    # LAMMPS 29 Sep 2021 waits 10 steps after a build before it checks: stale lists in fast scenes.
+    for name, text in writers().items():
+        if "neighbor 0.3 bin" in text:
+            assert inputs.NEIGHBOUR_CHECK in text.splitlines(), name
+    assert inputs.NEIGHBOUR_CHECK == "neigh_modify delay 0 every 1 check yes"
+
+
 def test_every_expected_file_has_a_writer(golden):
     assert sorted(os.listdir(EXPECTED)) == sorted(writers())
 

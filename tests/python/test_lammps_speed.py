@@ -411,6 +411,16 @@ def test_a_profile_end_to_end(program, tmp_path, capsys):
     assert "profiling" not in capsys.readouterr().out
 
 
+def test_a_lammps_run_with_a_dangerous_build_is_not_measured():
+    ok = "Neighbor list builds = 19\nDangerous builds = 0\n"
+    assert S.neighbour_builds(ok, "row") == 19
+    with pytest.raises(LammpsError, match="row: 16 of LAMMPS's 19 list builds were dangerous"):
+        S.neighbour_builds("Neighbor list builds = 19\nDangerous builds = 16\n", "row")
+    for partial in ("Neighbor list builds = 19\n", "Dangerous builds = 0\n", ""):
+        with pytest.raises(LammpsError, match="no count"):
+            S.neighbour_builds(partial, "row")
+
+
 def test_a_failed_lammps_run_is_a_lammps_error(program, tmp_path):
     a = S.parse(
         "doc", [program, os.path.join(FAKE, "exit_nonzero.sh"), str(tmp_path), "--sizes", "16"]

@@ -38,6 +38,15 @@ def _dump_lines(dumps):
     return s
 
 
+# Rebuild whenever a disk has moved more than half the skin, checked every step, as granshear
+# does. LAMMPS 29 Sep 2021's default waits 10 steps after a build before it checks ("delay 10"):
+# where lists go stale sooner (the 66,412-disk shear scene of speed.py, its wall moving 0.015 σ a
+# step) it then computes some steps with stale lists, which its log counts as dangerous builds
+# (16 of 19 there). Where every build comes 10 or more steps after the last, both rules rebuild
+# at the same steps.
+NEIGHBOUR_CHECK = "neigh_modify delay 0 every 1 check yes"
+
+
 def _groups():
     """One group per role, of the types granshear writes for it."""
     return [f"group {role} type {' '.join(map(str, t))}" for role, t in type_roles().items()]
@@ -66,7 +75,7 @@ def pair_setup(data, damping, epsilon):
         role = roles_by_type()
         b = [t for t in types if role[t] != "bulk"]
         s += [f"neigh_modify exclude type {i} {j}" for i in b for j in b if j >= i]
-    s.append("neighbor 0.3 bin")
+    s += ["neighbor 0.3 bin", NEIGHBOUR_CHECK]
     return "\n".join(s) + "\n"
 
 
@@ -228,7 +237,8 @@ def harmonic_input(data, table, npts, body):
         f"pair_style table linear {npts}",
     ]
     s += [f"pair_coeff {i} {j} {table} S{v:.6f} {v!r}" for (i, j), v in table_sigmas(data).items()]
-    s += ["neighbor 0.3 bin", f"thermo_modify norm no format float {FULL}"] + list(body)
+    s += ["neighbor 0.3 bin", NEIGHBOUR_CHECK, f"thermo_modify norm no format float {FULL}"]
+    s += list(body)
     return "\n".join(s) + "\n"
 
 

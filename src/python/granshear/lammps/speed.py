@@ -479,6 +479,23 @@ def measured(cmd, log, gnu_time, cwd=None, env_threads=1):
     return os.waitstatus_to_exitcode(status), text, rss
 
 
+def neighbour_builds(out, what):
+    """The list builds LAMMPS's output `out` reports. LammpsError when it reports a dangerous one
+    (a disk had moved more than half the skin before that build: some steps ran on a stale list,
+    which is not the scene granshear runs) or does not say."""
+    builds = re.search(r"Neighbor list builds = (\d+)", out)
+    dangerous = re.search(r"Dangerous builds = (\d+)", out)
+    if builds is None or dangerous is None:
+        raise LammpsError(f"{what}: LAMMPS printed no count of its (dangerous) list builds", "")
+    if int(dangerous.group(1)) > 0:
+        raise LammpsError(
+            f"{what}: {dangerous.group(1)} of LAMMPS's {builds.group(1)} list builds were "
+            "dangerous (some steps ran on a stale neighbour list): not measured",
+            "",
+        )
+    return int(builds.group(1))
+
+
 def measure(s, rid, d, code, k):
     """One run of a row: {rate, seconds, steps, natoms, rss_kB, list_builds}."""
     name = name_of(d)
@@ -494,8 +511,7 @@ def measure(s, rid, d, code, k):
         out = checked_lmp(cmd, s.work, rc, text)
         rows, seconds = thermo(out, f"lmp printed no thermo rows for {name}.in")
         steps = max(rows)
-        m = re.search(r"Neighbor list builds = (\d+)", out)
-        builds = int(m.group(1)) if m else None
+        builds = neighbour_builds(out, f"{rid} ({log})")
     else:
         toml = os.path.join(s.work, f"{name}_{code}.toml")
         write_scene(toml, scene)
