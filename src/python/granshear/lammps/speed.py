@@ -486,12 +486,11 @@ def neighbour_builds(out, what):
     builds = re.search(r"Neighbor list builds = (\d+)", out)
     dangerous = re.search(r"Dangerous builds = (\d+)", out)
     if builds is None or dangerous is None:
-        raise LammpsError(f"{what}: LAMMPS printed no count of its (dangerous) list builds", "")
+        raise LammpsError(f"{what}: LAMMPS printed no count of its (dangerous) list builds")
     if int(dangerous.group(1)) > 0:
         raise LammpsError(
             f"{what}: {dangerous.group(1)} of LAMMPS's {builds.group(1)} list builds were "
-            "dangerous (some steps ran on a stale neighbour list): not measured",
-            "",
+            "dangerous (some steps ran on a stale neighbour list): not measured"
         )
     return int(builds.group(1))
 
