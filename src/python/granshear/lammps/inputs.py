@@ -45,6 +45,8 @@ def _dump_lines(dumps):
 # (16 of 19 there). Where every build comes 10 or more steps after the last, both rules rebuild
 # at the same steps.
 NEIGHBOUR_CHECK = "neigh_modify delay 0 every 1 check yes"
+# The neighbour list of every input: skin 0.3 σ (granshear's default), checked as above.
+_NEIGHBOUR = ["neighbor 0.3 bin", NEIGHBOUR_CHECK]
 
 
 def _groups():
@@ -75,7 +77,7 @@ def pair_setup(data, damping, epsilon):
         role = roles_by_type()
         b = [t for t in types if role[t] != "bulk"]
         s += [f"neigh_modify exclude type {i} {j}" for i in b for j in b if j >= i]
-    s += ["neighbor 0.3 bin", NEIGHBOUR_CHECK]
+    s += _NEIGHBOUR
     return "\n".join(s) + "\n"
 
 
@@ -237,8 +239,7 @@ def harmonic_input(data, table, npts, body):
         f"pair_style table linear {npts}",
     ]
     s += [f"pair_coeff {i} {j} {table} S{v:.6f} {v!r}" for (i, j), v in table_sigmas(data).items()]
-    s += ["neighbor 0.3 bin", NEIGHBOUR_CHECK, f"thermo_modify norm no format float {FULL}"]
-    s += list(body)
+    s += _NEIGHBOUR + [f"thermo_modify norm no format float {FULL}"] + list(body)
     return "\n".join(s) + "\n"
 
 
