@@ -108,6 +108,26 @@ TEST(ShearRun, AResumedRunContinuesBitForBit) {
     }
 }
 
+TEST(ShearRun, WritingACheckpointLeavesTheRunAsItWas) {
+    // A checkpoint borrows the run's state in id order and gives it back in the memory order
+    // (the cell engine's, not the ids'): a checkpoint every step changes no output.
+    const fs::path dir = freshTestDirectory("shear_run_lend");
+    std::string outputs[2];
+    for (int every : {0, 1}) {
+        const Scene sc =
+            parseScene("[packing]\nN0 = 150\nseed = 9\n[run]\nstrain = 0.02\nsample_every = 5\n"
+                       "dump_every = 50\ncheckpoint_every = " +
+                           std::to_string(every) + "\n",
+                       "t");
+        const fs::path run = dir / std::to_string(every);
+        ASSERT_FALSE(runScene(sc, smallPacking(), run.string()).interrupted);
+        for (const char* f : {"timeseries.csv", "final.data", "profiles.csv", "dump.lammpstrj"})
+            outputs[every] += readFile(run / f);
+    }
+    EXPECT_FALSE(outputs[0].empty());
+    EXPECT_TRUE(outputs[0] == outputs[1]);
+}
+
 TEST(ShearRun, ACheckpointWithTheOldListAnchorResumesBitForBit) {
     // Checkpoints before the cell engine's sums stopped following its list held the list's
     // anchor (4 values per disk) as "engine": such a checkpoint resumes, the anchor ignored, and

@@ -40,28 +40,36 @@ Permutation inverse(const Permutation& p) {
     return inv;
 }
 
-State permuted(const State& s, const Permutation& order) {
+namespace {
+
+/// Calls f(&State::member) for each per-disk array: the one list of them that reorderings use.
+template <class F>
+void forEachDiskArray(F f) {
+    f(&State::x), f(&State::y), f(&State::imageX), f(&State::imageY), f(&State::vx), f(&State::vy);
+    f(&State::diameter), f(&State::mass), f(&State::role), f(&State::id);
+}
+
+void checkPermutationOf(const State& s, const Permutation& order) {
     if (order.size() != s.size())
         throw std::invalid_argument("permutation of " + std::to_string(order.size()) +
                                     " entries for " + std::to_string(s.size()) + " disks");
     inverse(order); // checks it is one
+}
+
+} // namespace
+
+State permuted(const State& s, const Permutation& order) {
+    checkPermutationOf(s, order);
     State out;
     out.box = s.box;
-    out.x = permuted(s.x, order);
-    out.y = permuted(s.y, order);
-    out.imageX = permuted(s.imageX, order);
-    out.imageY = permuted(s.imageY, order);
-    out.vx = permuted(s.vx, order);
-    out.vy = permuted(s.vy, order);
-    out.diameter = permuted(s.diameter, order);
-    out.mass = permuted(s.mass, order);
-    out.role = permuted(s.role, order);
-    out.id = permuted(s.id, order);
+    forEachDiskArray([&](auto member) { out.*member = permuted(s.*member, order); });
     return out;
 }
 
 void permute(State& s, const Permutation& order) {
-    s = permuted(s, order);
+    checkPermutationOf(s, order);
+    // One array at a time: a reordering holds one array's copy, not the whole state's.
+    forEachDiskArray([&](auto member) { s.*member = permuted(s.*member, order); });
 }
 
 Permutation idOrder(const State& s) {

@@ -116,7 +116,7 @@ std::vector<T> permuted(const std::vector<T>& v, const Permutation& order) {
 /// with their disks). Refuses (std::invalid_argument) an `order` that is not a permutation of
 /// 0..N-1.
 State permuted(const State& s, const Permutation& order);
-/// s = permuted(s, order).
+/// s = permuted(s, order), an array at a time (it holds one array's copy, not the state's).
 void permute(State& s, const Permutation& order);
 
 /// The positions of the disks in ascending id: files and checkpoints are written in this order,

@@ -104,6 +104,34 @@ struct CheckpointSaver {
     }
 };
 
+/// CheckpointSaver's inverse, for a checkpoint just saved from the caller's own fields: moves
+/// each field back out of it (unchecked: they are the caller's own), so that a run can lend its
+/// state to its checkpoint instead of copying it. Throws std::out_of_range for a field `c` lacks.
+struct CheckpointTaker {
+    Checkpoint& c;
+    void field(const std::string& n, std::vector<double>& v, FieldRule = {}) {
+        v = std::move(c.numbers.at(n));
+    }
+    void field(const std::string& n, double& v, FieldRule = {}) { v = c.numbers.at(n).at(0); }
+    void field(const std::string& n, std::vector<std::int64_t>& v, FieldRule = {}) {
+        v = std::move(c.integers.at(n));
+    }
+    void field(const std::string& n, std::vector<int>& v, FieldRule = {}) {
+        std::vector<std::int64_t>& saved = c.integers.at(n);
+        v.assign(saved.begin(), saved.end()); // each was an int when saved
+        std::vector<std::int64_t>().swap(saved);
+    }
+    void field(const std::string& n, std::int64_t& v, FieldRule = {}) {
+        v = c.integers.at(n).at(0);
+    }
+    void field(const std::string& n, std::string& t) { t = std::move(c.texts.at(n)); }
+    void optionalField(const std::string& n, std::string& t) { field(n, t); }
+    template <class Get, class Set>
+    void custom(const std::string& n, Get, Set set, FieldRule = {}) {
+        set(c.numbers.at(n));
+    }
+};
+
 /// Throws std::invalid_argument naming the file, line and field when a field is missing, of the
 /// wrong count or outside its rule, or refused by a custom setter (whose std::invalid_argument
 /// is given the file and field).

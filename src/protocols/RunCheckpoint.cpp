@@ -181,6 +181,13 @@ Checkpoint RunCheckpoint::save() && {
     return c;
 }
 
+RunCheckpoint RunCheckpoint::takeBack(Checkpoint& c) {
+    RunCheckpoint rc;
+    CheckpointTaker taker{c};
+    visitFields(taker, rc);
+    return rc;
+}
+
 RunCheckpoint RunCheckpoint::load(const Checkpoint& c) {
     RunCheckpoint rc;
     CheckpointLoader loader{c};

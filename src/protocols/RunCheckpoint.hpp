@@ -48,6 +48,8 @@ struct RunCheckpoint {
 
     /// The checkpoint of these fields, moved into it (this is left empty).
     Checkpoint save() &&;
+    /// save()'s inverse: the fields of a checkpoint just saved, moved back out of it (unchecked).
+    static RunCheckpoint takeBack(Checkpoint& c);
     /// Every field of `c`, each checked against its count and range, then the state against
     /// what a data file must hold and the packing record. Throws std::invalid_argument naming
     /// the file, line and field.

@@ -163,16 +163,29 @@ void ShearRunner::writeCheckpoint() {
     rec_.dumpHash = dump_.isOpen() ? static_cast<std::int64_t>(dump_.checksum()) : 0;
     const Permutation byId = idOrder(s_);
     const Permutation rank = inverse(byId);
-    RunCheckpoint rc{.state = permuted(s_, byId),
+    // The run lends its state to the checkpoint, in id order, and takes it back once written: a
+    // million disks' state stands in memory once, not also as an id-order copy (~70 MB).
+    permute(s_, byId);
+    RunCheckpoint rc{.state = std::move(s_),
                      .memoryOrder = {rank.begin(), rank.end()},
                      .engine = engine_->internalState(),
                      .vv = vv_->memory(),
                      .stop = stop_.save(),
                      .record = rec_};
     Checkpoint c = std::move(rc).save();
-    CheckpointSaver saver{c};
-    sampler_->visit(saver);
-    c.write(dir_ + "/checkpoint.txt");
+    const auto takeBack = [&] {
+        s_ = RunCheckpoint::takeBack(c).state;
+        permute(s_, rank); // the same bits in the same order as before
+    };
+    try {
+        CheckpointSaver saver{c};
+        sampler_->visit(saver);
+        c.write(dir_ + "/checkpoint.txt");
+    } catch (...) {
+        takeBack();
+        throw;
+    }
+    takeBack();
 }
 
 void ShearRunner::writeFinalCheckpoint() {
