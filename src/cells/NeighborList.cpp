@@ -315,12 +315,13 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
             }
             const double xi = s.x[i], yi = s.y[i], ri = 0.5 * s.diameter[i] + skin;
             std::size_t nOwn = 0, nOther = 0;
-            // Each candidate is written to both buffers and kept by advancing one count or
-            // neither: no branch on whether it is a partner (one the predictor would miss).
-            // Partners in the block are listed above i only (each pair once), the others all;
-            // a boundary disk takes bulk partners only (its own path: boundary disks are few),
-            // and a disk whose candidates all lie in the block skips the test of which do; a
-            // bulk one among them in a plain stencil skips the nearest image too.
+            // No branch on whether a candidate is a partner (one the predictor would miss): a
+            // bulk disk's kept candidates go to the front of each four and are stored at once; a
+            // boundary disk's (few) are each written to both buffers and kept by advancing one
+            // count or neither. Partners in the block are listed above i only (each pair once),
+            // the others all; a boundary disk takes bulk partners only, and a disk whose
+            // candidates all lie in the block skips the test of which do; a bulk one among them
+            // in a plain stencil skips the nearest image too.
             // A stretch of disks in this block at or below i holds no partner of i's row (in
             // cell order, the row of cells below i's): skipped.
             const auto scan = [&](auto bulkI, auto allInBlock, auto images) GRANSHEAR_INLINE {
@@ -355,14 +356,22 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
                         const FourMasks keep =
                             (dx * dx + dy * dy < cut * cut) & kBefore[std::min(to - m, 4u)];
                         const FourMasks jj = __builtin_convertvector(j, FourMasks);
-                        if constexpr (decltype(allInBlock)::value && decltype(bulkI)::value) {
-                            // The partners to the front of the four (kPack), stored at once.
-                            const unsigned bits = lanesSet(keep & (jj > i), on);
+                        // A bulk row keeps the lanes a mask selects: those partners to the front
+                        // of the four (kPack), stored at once.
+                        const auto append = [&](std::uint32_t* out, std::size_t& count,
+                                                FourMasks take) GRANSHEAR_INLINE {
+                            const unsigned bits = lanesSet(take, on);
                             FourIndices lanes;
                             std::memcpy(&lanes, kPack[bits].data(), sizeof lanes);
                             const FourIndices packed = permuted(j, lanes);
-                            std::memcpy(ownOut + nOwn, &packed, sizeof packed);
-                            nOwn += static_cast<std::size_t>(std::popcount(bits));
+                            std::memcpy(out + count, &packed, sizeof packed);
+                            count += static_cast<std::size_t>(std::popcount(bits));
+                        };
+                        if constexpr (decltype(allInBlock)::value && decltype(bulkI)::value) {
+                            append(ownOut, nOwn, keep & (jj > i));
+                        } else if constexpr (decltype(bulkI)::value) {
+                            append(ownOut, nOwn, keep & (jj > i) & (jj < hi));
+                            append(otherOut, nOther, keep & ((jj < lo) | (jj >= hi)));
                         } else if constexpr (decltype(allInBlock)::value) {
                             const FourMasks take = keep & (jj > i);
                             for (std::uint32_t l = 0; l < 4; ++l) {
@@ -374,8 +383,7 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
                             const FourMasks above = keep & (jj > i) & (jj < hi),
                                             elsewhere = keep & ((jj < lo) | (jj >= hi));
                             for (std::uint32_t l = 0; l < 4; ++l) {
-                                const bool bulkJ =
-                                    decltype(bulkI)::value || s.role[j[l]] == Role::Bulk;
+                                const bool bulkJ = s.role[j[l]] == Role::Bulk;
                                 ownOut[nOwn] = j[l];
                                 otherOut[nOther] = j[l];
                                 nOwn += static_cast<std::size_t>(above[l] & 1) & bulkJ;
