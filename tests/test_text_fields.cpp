@@ -1,14 +1,68 @@
-// io/TextFields: whole-field number parses, and the UTF-8 check a recorded path passes.
+// io/TextFields: whole-field number parses, the fields data files are written with, and the
+// UTF-8 check a recorded path passes.
 
 #include "io/TextFields.hpp"
 
 #include <gtest/gtest.h>
+#include <rapidcheck.h>
 
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
 namespace granshear {
 namespace {
+
+std::string printed(double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    return buf;
+}
+
+TEST(TextFields, AFieldIsWhatPrintfWritesWithSeventeenDigits) {
+    // Data files and dumps hold "%.17g": the files written before appendField must come out
+    // byte for byte the same, over every finite double.
+    const double edges[] = {0.0,
+                            -0.0,
+                            1.0,
+                            -1.0,
+                            0.1,
+                            1e-5,
+                            1e16,
+                            1e17,
+                            123456789012345678.0,
+                            0.85,
+                            1.0 / 3.0,
+                            std::numeric_limits<double>::denorm_min(),
+                            std::numeric_limits<double>::min(),
+                            std::numeric_limits<double>::max(),
+                            -std::numeric_limits<double>::max(),
+                            9.999999999999999e22};
+    for (double v : edges) {
+        std::string out;
+        appendField(out, v);
+        EXPECT_EQ(out, printed(v));
+    }
+    EXPECT_TRUE(rc::check([] {
+        const auto bits = *rc::gen::arbitrary<std::uint64_t>();
+        double v;
+        std::memcpy(&v, &bits, sizeof v); // every exponent and sign
+        if (!std::isfinite(v)) v = 0.5;
+        const double scaled = (*rc::gen::inRange(-100000000, 100000000)) / 997.0;
+        for (double w : {v, scaled}) {
+            std::string out;
+            appendField(out, w);
+            RC_ASSERT(out == printed(w));
+        }
+    }));
+    std::string line;
+    appendLine(line, std::int64_t{-42}, 7, 0.5, 0);
+    EXPECT_EQ(line, "-42 7 0.5 0\n");
+}
 
 TEST(TextFields, IsUtf8AcceptsWellFormedTextOnly) {
     EXPECT_TRUE(isUtf8(""));

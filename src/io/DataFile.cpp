@@ -196,18 +196,13 @@ void formatDataFile(const State& s, const PackingInfo& info, const TextSink& put
     out += "Atoms # sphere\n\n";
     const Permutation byId = idOrder(s); // whatever order memory keeps them in
     for (std::size_t i : byId) {
-        std::snprintf(buf, sizeof buf, "%lld %d %.17g %.17g %.17g %.17g 0 %d %d 0\n",
-                      static_cast<long long>(s.id[i]), type[i], s.diameter[i],
-                      s.mass[i] / sphereVolume(s.diameter[i]), s.x[i], s.y[i], s.imageX[i],
-                      walled ? 0 : s.imageY[i]);
-        out += buf;
+        appendLine(out, s.id[i], type[i], s.diameter[i], s.mass[i] / sphereVolume(s.diameter[i]),
+                   s.x[i], s.y[i], 0, s.imageX[i], walled ? 0 : s.imageY[i], 0);
         flush(false);
     }
     out += "\nVelocities\n\n";
     for (std::size_t i : byId) {
-        std::snprintf(buf, sizeof buf, "%lld %.17g %.17g 0 0 0 0\n",
-                      static_cast<long long>(s.id[i]), s.vx[i], s.vy[i]);
-        out += buf;
+        appendLine(out, s.id[i], s.vx[i], s.vy[i], 0, 0, 0, 0);
         flush(false);
     }
     flush(true);

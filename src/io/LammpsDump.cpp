@@ -38,13 +38,9 @@ std::string formatDumpFrame(const State& s, long step, double h) {
     std::snprintf(buf, sizeof buf, "0 %.17g\n%.17g %.17g\n-0.5 0.5\n", s.box.Lx, ylo, yhi);
     o += buf;
     o += "ITEM: ATOMS " + columnNames("dump.lammpstrj") + "\n";
-    for (std::size_t i : idOrder(s)) { // whatever order memory keeps them in
-        std::snprintf(buf, sizeof buf, "%lld %d %.17g %.17g 0 %.17g %.17g %.17g %d %d\n",
-                      static_cast<long long>(s.id[i]),
-                      standardType(s.role[i], s.diameter[i] != dSmall), s.x[i], s.y[i], s.vx[i],
-                      s.vy[i], 0.5 * s.diameter[i], s.imageX[i], walled ? 0 : s.imageY[i]);
-        o += buf;
-    }
+    for (std::size_t i : idOrder(s)) // whatever order memory keeps them in
+        appendLine(o, s.id[i], standardType(s.role[i], s.diameter[i] != dSmall), s.x[i], s.y[i], 0,
+                   s.vx[i], s.vy[i], 0.5 * s.diameter[i], s.imageX[i], walled ? 0 : s.imageY[i]);
     return o;
 }
 

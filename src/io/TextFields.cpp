@@ -225,6 +225,11 @@ std::string shortestReal(double v) {
     return mant + "e" + (negative ? "-" : "") + exp;
 }
 
+void appendField(std::string& out, double v) {
+    char buf[32]; // "-1.2345678901234567e-308" and more
+    out.append(buf, std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 17).ptr);
+}
+
 std::string rangeText(double lo, double hi, bool loOpen, bool hiOpen) {
     const bool below = std::isinf(lo), above = std::isinf(hi);
     if (below && above) return "any finite number";

@@ -5,6 +5,7 @@
 
 #include "io/Sha256.hpp"
 
+#include <charconv>
 #include <cstddef>
 #include <cstdint>
 #include <fstream>
@@ -13,6 +14,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 namespace granshear {
@@ -38,6 +40,24 @@ std::int64_t parseInteger(std::string_view text, const FieldSource& at, const st
 /// checkpoint's refusals).
 /// A number as the shortest text that reads back to the same double ("0.85", "1e-12").
 std::string shortestReal(double v);
+
+/// Appends a double as printf's "%.17g" writes it (what data files and dumps hold: every double
+/// to the bit), or an integer in decimal. std::to_chars with that format and precision writes
+/// printf's bytes without its multiprecision arithmetic.
+void appendField(std::string& out, double v);
+template <class Integer>
+void appendField(std::string& out, Integer v) {
+    static_assert(std::is_integral_v<Integer>, "a double or an integer");
+    char buf[24];
+    out.append(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
+}
+/// Appends the fields with one space between them, and a newline.
+template <class First, class... Rest>
+void appendLine(std::string& out, const First& first, const Rest&... rest) {
+    appendField(out, first);
+    ((out += ' ', appendField(out, rest)), ...);
+    out += '\n';
+}
 
 /// A range of reals as messages state it: "(0, 2]"; an infinite end is no bound at all, "> 0",
 /// "<= 1", "any finite number" (never "1.797e308" or its 309 digits).
