@@ -36,9 +36,9 @@ bool sameLength(double a, double b) {
 }
 
 std::string num(double v) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%.17g", v);
-    return b;
+    std::string text;
+    appendField(text, v); // "%.17g", as the Atoms lines
+    return text;
 }
 
 /// A recorded mass may differ from the density formula's by the rounding of m/V, of its 17

@@ -173,9 +173,8 @@ void ShearRunner::writeCheckpoint() {
                      .stop = stop_.save(),
                      .record = rec_};
     Checkpoint c = std::move(rc).save();
-    const auto takeBack = [&] {
-        s_ = RunCheckpoint::takeBack(c).state;
-        permute(s_, rank); // the same bits in the same order as before
+    const auto takeBack = [&] { // the same bits, in the same order as before
+        s_ = RunCheckpoint::takeBack(c).takeStateInMemoryOrder(c);
     };
     try {
         CheckpointSaver saver{c};
