@@ -9,7 +9,7 @@ void enforceLinearProfile(State& s, const StressBins& bins, double u) {
     std::vector<double> shift(m.vx.size());
     for (std::size_t b = 0; b < shift.size(); ++b) shift[b] = u * m.y[b] / s.box.Ly - m.vx[b];
     for (std::size_t i = 0; i < s.size(); ++i)
-        if (s.role[i] == Role::Bulk) s.vx[i] += shift[static_cast<std::size_t>(bins.binOf(s.y[i]))];
+        if (m.binOfDisk[i] >= 0) s.vx[i] += shift[static_cast<std::size_t>(m.binOfDisk[i])];
 }
 
 } // namespace granshear

@@ -31,10 +31,13 @@ int StressBins::binOf(double y) const {
 BinMeans bulkBinMeans(const State& s, const StressBins& bins) {
     const auto n = static_cast<std::size_t>(bins.count());
     BinMeans m{std::vector<double>(n, 0.0), std::vector<double>(n, 0.0),
-               std::vector<double>(n, 0.0), std::vector<long>(n, 0)};
+               std::vector<double>(n, 0.0), std::vector<long>(n, 0),
+               std::vector<std::int32_t>(s.size(), -1)};
     for (std::size_t i = 0; i < s.size(); ++i) {
         if (s.role[i] != Role::Bulk) continue;
-        const auto b = static_cast<std::size_t>(bins.binOf(s.y[i]));
+        const int bin = bins.binOf(s.y[i]);
+        m.binOfDisk[i] = bin;
+        const auto b = static_cast<std::size_t>(bin);
         m.vx[b] += s.vx[i];
         m.vy[b] += s.vy[i];
         m.y[b] += s.y[i];

@@ -6,6 +6,8 @@
 
 #include "core/State.hpp"
 
+#include <cstdint>
+
 #include <vector>
 
 namespace granshear {
@@ -29,10 +31,12 @@ private:
     int n_;
 };
 
-/// Means over the bulk disks of each bin (zero for an empty bin).
+/// Means over the bulk disks of each bin (zero for an empty bin), and each disk's bin: a sample's
+/// passes over the bins reuse it rather than divide again.
 struct BinMeans {
     std::vector<double> vx, vy, y;
     std::vector<long> count;
+    std::vector<std::int32_t> binOfDisk; ///< per disk: its bin if bulk, else -1
 };
 BinMeans bulkBinMeans(const State& s, const StressBins& bins);
 

@@ -73,7 +73,8 @@ void RunSampler::resumeAt(const std::string& path, std::uint64_t bytes, std::uin
     series_.resumeAt(path, bytes, checksum);
 }
 
-void RunSampler::record(const StressSample& m, const Moment& at, const State& s, const Result& r) {
+void RunSampler::record(const StressSample& m, const Moment& at, const State& s, const Result& r,
+                        const BinMeans& means) {
     std::string row;
     char cell[64];
     for (const SeriesColumn* c : row_) {
@@ -89,7 +90,7 @@ void RunSampler::record(const StressSample& m, const Moment& at, const State& s,
     pressure_.add(m.pressure);
     top_.add(m.topWall);
     bottom_.add(m.bottomWall);
-    profiles_.add(s, r);
+    profiles_.add(s, r, means);
 }
 
 nlohmann::json RunSampler::means() const {

@@ -31,9 +31,10 @@ public:
     /// (`checksum`: the XXH3-64 of those bytes the checkpoint recorded, StreamedFile::resumeAt.)
     void resumeAt(const std::string& path, std::uint64_t bytes, std::uint64_t checksum);
 
-    /// `r` must come from an evaluation of `s` with the virial, energy, contacts, disk virials.
-    StressSample measure(const State& s, const Result& r) const {
-        return measureStress(s, r, bins_);
+    /// `r` must come from an evaluation of `s` with the virial, energy, contacts, disk virials;
+    /// `means` is bulkBinMeans(s, bins()), which record() takes too.
+    StressSample measure(const State& s, const Result& r, const BinMeans& means) const {
+        return measureStress(s, r, means);
     }
     /// Where the run is when sampled.
     struct Moment {
@@ -41,7 +42,8 @@ public:
         double time, strain, topX, topVx;
     };
     /// Appends the row of `m` and, in the averaging window, adds it to the means and profiles.
-    void record(const StressSample& m, const Moment& at, const State& s, const Result& r);
+    void record(const StressSample& m, const Moment& at, const State& s, const Result& r,
+                const BinMeans& means);
     /// Writes out and fsyncs timeseries.csv; returns its length.
     std::uint64_t sync() { return series_.sync(); }
     /// XXH3-64 of timeseries.csv's bytes as of the last sync().

@@ -11,19 +11,23 @@
 namespace granshear {
 
 StressSample measureStress(const State& s, const Result& r, const StressBins& bins) {
-    const BinMeans bm = bulkBinMeans(s, bins);
+    return measureStress(s, r, bulkBinMeans(s, bins));
+}
+
+StressSample measureStress(const State& s, const Result& r, const BinMeans& bm) {
     const std::vector<double>&mx = bm.vx, &my = bm.vy;
-    double kxx = 0.0, kxy = 0.0, kyy = 0.0;
+    double kxx = 0.0, kxy = 0.0, kyy = 0.0, kinetic = 0.0;
     StressSample out;
     for (std::size_t i = 0; i < s.size(); ++i) {
-        if (s.role[i] != Role::Bulk) continue;
-        const auto b = static_cast<std::size_t>(bins.binOf(s.y[i]));
+        if (bm.binOfDisk[i] < 0) continue; // bulk disks only
+        const auto b = static_cast<std::size_t>(bm.binOfDisk[i]);
         const double dvx = s.vx[i] - mx[b], dvy = s.vy[i] - my[b];
         kxx += s.mass[i] * dvx * dvx;
         kxy += s.mass[i] * dvx * dvy;
         kyy += s.mass[i] * dvy * dvy;
+        kinetic += 0.5 * s.mass[i] * (s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i]); // bulkKinetic's sum
     }
-    out.kinetic = bulkKinetic(s); // the same sum, in the same order
+    out.kinetic = kinetic;
     const double V = s.box.Lx * s.box.Ly;
     const Tensor2& w = r.virialBulk;
     out.sigma = -(kxy + w.xy) / V;
@@ -43,13 +47,12 @@ ProfileAccumulator::ProfileAccumulator(const StressBins& bins) : bins_(bins) {
     sigmaXY.assign(n, 0.0);
 }
 
-void ProfileAccumulator::add(const State& s, const Result& r) {
-    const BinMeans bm = bulkBinMeans(s, bins_);
+void ProfileAccumulator::add(const State& s, const Result& r, const BinMeans& bm) {
     const std::vector<double>&mx = bm.vx, &my = bm.vy;
     std::vector<double> area(vx.size(), 0.0), stress(vx.size(), 0.0);
     for (std::size_t i = 0; i < s.size(); ++i) {
-        if (s.role[i] != Role::Bulk) continue;
-        const auto b = static_cast<std::size_t>(bins_.binOf(s.y[i]));
+        if (bm.binOfDisk[i] < 0) continue; // bulk disks only
+        const auto b = static_cast<std::size_t>(bm.binOfDisk[i]);
         area[b] += 0.25 * std::numbers::pi * s.diameter[i] * s.diameter[i];
         stress[b] += s.mass[i] * (s.vx[i] - mx[b]) * (s.vy[i] - my[b]) + r.diskVirialXY[i];
     }

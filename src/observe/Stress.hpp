@@ -27,6 +27,8 @@ struct StressSample {
 
 /// `r` must come from an evaluation of `s` that requested the virial and energy.
 StressSample measureStress(const State& s, const Result& r, const StressBins& bins);
+/// The same with the bins' means of `s` at hand (bulkBinMeans(s, bins)).
+StressSample measureStress(const State& s, const Result& r, const BinMeans& means);
 
 /// Mean unwrapped x of the top boundary's disks (σ): its displacement / L_y is the strain.
 double topBoundaryX(const State& s);
@@ -38,8 +40,8 @@ double bulkKinetic(const State& s);
 class ProfileAccumulator {
 public:
     explicit ProfileAccumulator(const StressBins& bins);
-    /// `r` must carry diskVirialXY.
-    void add(const State& s, const Result& r);
+    /// `r` must carry diskVirialXY; `means` is bulkBinMeans(s, bins).
+    void add(const State& s, const Result& r, const BinMeans& means);
     long samples() const { return samples_; }
     std::string csv() const;
     /// The running sums and the sample count, for checkpoints; restore() takes them back and

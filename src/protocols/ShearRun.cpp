@@ -294,14 +294,15 @@ void ShearRunner::reorder() {
 }
 
 void ShearRunner::sample() {
-    const StressSample m = sampler_->measure(s_, vv_->result());
+    const BinMeans means = bulkBinMeans(s_, sampler_->bins()); // once for the stress and profiles
+    const StressSample m = sampler_->measure(s_, vv_->result(), means);
     failure_ = health_->failure(
         s_, vv_->steps(),
         {m.kinetic + m.potential, rec_.k0 + rec_.u0, vv_->energyBudget().workSupplied()});
     if (!failure_.empty()) return;
-    const double gamma = (topBoundaryX(s_) - rec_.x0) / s_.box.Ly;
-    sampler_->record(m, {vv_->steps(), vv_->time(), gamma, topBoundaryX(s_), vv_->topVelocity()},
-                     s_, vv_->result());
+    const double topX = topBoundaryX(s_), gamma = (topX - rec_.x0) / s_.box.Ly;
+    sampler_->record(m, {vv_->steps(), vv_->time(), gamma, topX, vv_->topVelocity()}, s_,
+                     vv_->result(), means);
     if (sc_.shear.mode == ShearSpec::Mode::Force) outcome_ = stop_.judge(vv_->time(), gamma);
 }
 
