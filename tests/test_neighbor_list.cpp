@@ -11,6 +11,7 @@
 #include "cells/SpatialOrder.hpp"
 #include "core/MinimumImage.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <random>
@@ -56,6 +57,26 @@ Rows searched(const State& s, double skin, const cells::NeighborList& list) {
     return r;
 }
 
+/// Rows marked plain in which some separation is not its nearest image's, bit for bit.
+std::size_t plainRowsThatNeedAnImage(const cells::NeighborList& list, const State& s) {
+    const Separation sep(s.box);
+    std::size_t bad = 0;
+    for (std::size_t b = 0; b < list.blocks(); ++b)
+        for (std::uint32_t i = list.blockBegin(b); i < list.blockBegin(b + 1); ++i) {
+            if (!list.plain(i)) continue;
+            bool same = true;
+            for (std::uint32_t e = list.own(i); e < list.end(i); ++e) {
+                const std::uint32_t j = list.partners(b)[e];
+                const double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
+                same &=
+                    std::bit_cast<std::uint64_t>(sep.dx(dx)) == std::bit_cast<std::uint64_t>(dx) &&
+                    std::bit_cast<std::uint64_t>(sep.dy(dy)) == std::bit_cast<std::uint64_t>(dy);
+            }
+            bad += !same;
+        }
+    return bad;
+}
+
 void expectSearched(const State& s, double skin, std::size_t disksPerBlock) {
     // On every instruction set this CPU runs.
     for (const InstructionSet set : {InstructionSet::Baseline, InstructionSet::Avx2}) {
@@ -94,12 +115,15 @@ TEST(NeighborList, ListsExactlyThePairsASearchOverAllPairsFinds) {
     }));
 }
 
-TEST(NeighborList, APlainRowNeedsNoImageUntilTheListIsStale) {
-    // Every disk moved by up to skin/2 (wrapped into the box, as the drift does, or left as it
-    // is), the list not yet stale: in every row marked plain each separation is its nearest
-    // image's, bit for bit. Without the edge margin (disks within skin/2 of an edge taken as
-    // inside), or taking a deep disk's partners as inside in an unfolded state, this fails.
-    std::size_t plainRows = 0, rows = 0;
+TEST(NeighborList, UntilTheListIsStaleItHoldsEveryContactAndAPlainRowNeedsNoImage) {
+    // Every disk moved (wrapped into the box, as the drift does, or left as it is) either by up to
+    // skin/2, or by one common displacement of skin/2 plus up to skin/(2√2) in x and in y
+    // (a shear's drift: up to skin in all), the list not yet stale. Then every pair in contact is
+    // listed, and in every row marked plain each separation is its nearest image's, bit for bit.
+    // Without the edge margin (disks within a travel of skin of an edge taken as inside), with a
+    // margin of skin/2, or taking a deep disk's partners as inside in an unfolded state, this
+    // fails.
+    std::size_t plainRows = 0, rows = 0, contacts = 0;
     EXPECT_TRUE(rc::check([&] {
         const auto n = static_cast<std::size_t>(*rc::gen::inRange(2, 600));
         const bool walled = *rc::gen::arbitrary<bool>();
@@ -117,30 +141,63 @@ TEST(NeighborList, APlainRowNeedsNoImageUntilTheListIsStale) {
         list.build(s, skin, *rc::gen::element<std::size_t>(5, 4096));
         std::mt19937_64 g(*rc::gen::arbitrary<std::uint64_t>());
         std::uniform_real_distribution<double> u(0.0, 1.0);
+        const double shrink = 1.0 - 1e-6, turn = 6.283185307;
+        const bool drift = *rc::gen::arbitrary<bool>();
+        const double c = drift ? 0.5 * skin * shrink : 0.0, ca = turn * u(g);
+        const double cx = c * std::cos(ca), cy = walled ? 0.0 : c * std::sin(ca);
         for (std::size_t i = 0; i < n; ++i) {
-            const double r = 0.5 * skin * (1.0 - 1e-6) * std::sqrt(u(g)), a = 6.283185307 * u(g);
-            s.x[i] += r * std::cos(a);
-            if (s.role[i] == Role::Bulk || !walled) s.y[i] += r * std::sin(a);
+            const bool movesY = s.role[i] == Role::Bulk || !walled;
+            if (drift) {
+                const double w = skin * shrink / (2.0 * std::sqrt(2.0));
+                s.x[i] += cx + w * (2.0 * u(g) - 1.0);
+                if (movesY) s.y[i] += cy + w * (2.0 * u(g) - 1.0);
+            } else {
+                const double r = 0.5 * skin * shrink * std::sqrt(u(g)), a = turn * u(g);
+                s.x[i] += r * std::cos(a);
+                if (movesY) s.y[i] += r * std::sin(a);
+            }
         }
         if (!unfolded) wrapIntoBox(s);
         RC_ASSERT(!list.stale(s));
+        const Rows got = listed(list, n);
         const Separation sep(s.box);
-        for (std::size_t b = 0; b < list.blocks(); ++b)
-            for (std::uint32_t i = list.blockBegin(b); i < list.blockBegin(b + 1); ++i) {
-                ++rows;
-                if (!list.plain(i)) continue;
-                ++plainRows;
-                for (std::uint32_t e = list.own(i); e < list.end(i); ++e) {
-                    const std::uint32_t j = list.partners(b)[e];
-                    const double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
-                    RC_ASSERT(std::bit_cast<std::uint64_t>(sep.dx(dx)) ==
-                              std::bit_cast<std::uint64_t>(dx));
-                    RC_ASSERT(std::bit_cast<std::uint64_t>(sep.dy(dy)) ==
-                              std::bit_cast<std::uint64_t>(dy));
-                }
+        for (std::size_t i = 0; i < n; ++i)
+            for (std::size_t j = i + 1; j < n; ++j) {
+                if (s.role[i] != Role::Bulk && s.role[j] != Role::Bulk) continue;
+                const double dx = sep.dx(s.x[i] - s.x[j]), dy = sep.dy(s.y[i] - s.y[j]);
+                const double sigma = 0.5 * (s.diameter[i] + s.diameter[j]);
+                if (!(dx * dx + dy * dy < sigma * sigma)) continue;
+                ++contacts;
+                const auto has = [](const std::vector<std::uint32_t>& row, std::size_t k) {
+                    return std::find(row.begin(), row.end(), k) != row.end();
+                };
+                RC_ASSERT(has(got.own[i], j) || has(got.cross[i], j));
             }
+        RC_ASSERT(plainRowsThatNeedAnImage(list, s) == 0u);
+        rows += n;
+        for (std::size_t i = 0; i < n; ++i) plainRows += list.plain(i);
     }));
     EXPECT_GT(plainRows, rows / 4); // most rows are plain: the test tests something
+    EXPECT_GT(contacts, 1000u);
+}
+
+TEST(NeighborList, ADriftOfAlmostTheSkinKeepsEveryPlainRowPlain) {
+    // A deep disk (farther than margin + reach from the edge: plain without a look at its
+    // partners) and a partner 0.25 from the edge; all drift by 0.29 towards it, which is no
+    // reason to rebuild. The partner has crossed the edge: the row must not have been plain. With
+    // a margin of skin/2 it was.
+    State s;
+    s.box = Box{20.0, 20.0, true};
+    s.addDisk(1.5, 10.0, 1.0);
+    s.addDisk(0.25, 10.0, 1.0);
+    s.addDisk(10.0, 5.0, 1.0);
+    cells::NeighborList list;
+    list.build(s, 0.3, 4096);
+    for (double& x : s.x) x -= 0.29;
+    wrapIntoBox(s);
+    ASSERT_FALSE(list.stale(s));
+    EXPECT_EQ(plainRowsThatNeedAnImage(list, s), 0u);
+    EXPECT_TRUE(list.plain(2)); // a row far from every edge stays plain
 }
 
 TEST(NeighborList, AGridOneOrTwoCellsWideVisitsNoCellTwice) {
@@ -169,15 +226,35 @@ TEST(NeighborList, TheDefaultBlockIs4096DisksOr32RootNAndTheCountIsCapped) {
     EXPECT_EQ(L::blockCount(65536, 4096), 16u); // an explicit size is kept
 }
 
-TEST(NeighborList, StaleOnceADiskMovesMoreThanHalfTheSkin) {
+TEST(NeighborList, StaleOnceTwoDisksMayHaveClosedTheSkinOrOneTravelledFartherThanIt) {
+    // Valid while every displacement lies within skin/2 of a common one (zero, or the centre of
+    // their bounding box), so that no pair has closed by more than the skin, and no disk has
+    // travelled farther than the skin (the plain rows' margin).
     State s = randomState(200, 0.8, false, 1.0, 11);
     cells::NeighborList list;
     list.build(s, 0.3, 64);
     EXPECT_FALSE(list.stale(s));
-    s.x[17] += 0.149;
-    EXPECT_FALSE(list.stale(s));
-    s.x[17] += 0.002;
-    EXPECT_TRUE(list.stale(s));
+    State moved = s;
+    moved.x[17] += 0.299; // one disk alone: it has closed on the others by 0.299
+    EXPECT_FALSE(list.stale(moved));
+    moved.x[17] += 0.002;
+    EXPECT_TRUE(list.stale(moved));
+    moved = s;
+    moved.x[17] += 0.149, moved.x[18] -= 0.149; // two towards each other: 0.298
+    EXPECT_FALSE(list.stale(moved));
+    moved.x[18] -= 0.004; // 0.302
+    EXPECT_TRUE(list.stale(moved));
+    moved = s;
+    moved.x[17] += 0.2, moved.y[18] += 0.22; // a box 0.2 wide, 0.22 high: its diagonal 0.297
+    EXPECT_FALSE(list.stale(moved));
+    moved.y[18] += 0.03; // 0.25 high: the diagonal 0.320
+    EXPECT_TRUE(list.stale(moved));
+    moved = s;
+    for (std::size_t i = 0; i < s.size(); ++i) moved.x[i] += 0.2995; // all together, within skin
+    moved.x[5] += 0.0004;
+    EXPECT_FALSE(list.stale(moved));
+    moved.x[5] += 0.0002; // 0.3001: farther than the skin from where it was
+    EXPECT_TRUE(list.stale(moved));
 }
 
 } // namespace

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 
@@ -176,20 +177,56 @@ struct CellSorted {
     }
 };
 
-/// Whether a disk of [lo, hi) lies farther than √limit2 from its place at the build (unwrapped).
-/// Or-ed without branches, so the loop vectorises.
-GRANSHEAR_CLONES_AVX2 bool movedFar(const double* __restrict x, const double* __restrict y,
-                                    const int* __restrict imageX, const int* __restrict imageY,
-                                    const double* __restrict x0, const double* __restrict y0,
-                                    double Lx, double Ly, double limit2, std::size_t lo,
-                                    std::size_t hi) {
-    int any = 0;
-    for (std::size_t i = lo; i < hi; ++i) {
-        const double dx = (x[i] + imageX[i] * Lx) - x0[i];
-        const double dy = (y[i] + imageY[i] * Ly) - y0[i];
-        any |= dx * dx + dy * dy > limit2;
+/// How the disks of [lo, hi) moved since the build (unwrapped): the largest squared displacement
+/// and the bounding box of the displacements. Min and max are exact, so the bounds of the whole
+/// are the same however it is split. Without branches, so that the loop vectorises.
+struct Travel {
+    double far2 = 0.0;
+    double loX = std::numeric_limits<double>::infinity(), hiX = -loX, loY = loX, hiY = -loX;
+    void merge(const Travel& o) {
+        far2 = std::max(far2, o.far2);
+        loX = std::min(loX, o.loX), hiX = std::max(hiX, o.hiX);
+        loY = std::min(loY, o.loY), hiY = std::max(hiY, o.hiY);
     }
-    return any != 0;
+};
+GRANSHEAR_CLONES_AVX2 Travel travelOf(const double* __restrict x, const double* __restrict y,
+                                      const int* __restrict imageX, const int* __restrict imageY,
+                                      const double* __restrict x0, const double* __restrict y0,
+                                      double Lx, double Ly, std::size_t lo, std::size_t hi) {
+    // Four lanes of each bound (GCC's vectors: without -ffast-math it would not vectorise a
+    // reduction of min or max), combined at the end.
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    FourDoubles far2{}, loX = FourDoubles{} + inf, hiX = FourDoubles{} - inf, loY = loX, hiY = hiX;
+    using FourInts = std::int32_t __attribute__((vector_size(4 * sizeof(std::int32_t))));
+    std::size_t i = lo;
+    const auto take = [&](FourDoubles dx, FourDoubles dy) GRANSHEAR_INLINE {
+        const FourDoubles d2 = dx * dx + dy * dy;
+        far2 = d2 > far2 ? d2 : far2;
+        loX = dx < loX ? dx : loX;
+        hiX = dx > hiX ? dx : hiX;
+        loY = dy < loY ? dy : loY;
+        hiY = dy > hiY ? dy : hiY;
+    };
+    for (; i + 4 <= hi; i += 4) {
+        FourDoubles xs, ys, xs0, ys0;
+        FourInts ix, iy;
+        std::memcpy(&xs, x + i, sizeof xs);
+        std::memcpy(&ys, y + i, sizeof ys);
+        std::memcpy(&xs0, x0 + i, sizeof xs0);
+        std::memcpy(&ys0, y0 + i, sizeof ys0);
+        std::memcpy(&ix, imageX + i, sizeof ix);
+        std::memcpy(&iy, imageY + i, sizeof iy);
+        take((xs + __builtin_convertvector(ix, FourDoubles) * Lx) - xs0,
+             (ys + __builtin_convertvector(iy, FourDoubles) * Ly) - ys0);
+    }
+    for (; i < hi; ++i) { // the last few, in lane 0
+        const FourDoubles dx = FourDoubles{} + ((x[i] + imageX[i] * Lx) - x0[i]);
+        const FourDoubles dy = FourDoubles{} + ((y[i] + imageY[i] * Ly) - y0[i]);
+        take(dx, dy);
+    }
+    Travel t;
+    for (int k = 0; k < 4; ++k) t.merge({far2[k], loX[k], hiX[k], loY[k], hiY[k]});
+    return t;
 }
 
 } // namespace
@@ -241,11 +278,12 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
         }
     });
 
-    // Disks that cannot cross a periodic edge before the list is stale: farther than skin/2 from
-    // the edges (and a margin far above the round-off of the stale test's unwrapped positions);
+    // Disks that cannot cross a periodic edge before the list is stale: farther than a disk may
+    // travel (skin, stale()) from the edges (and a margin far above the round-off of the stale
+    // test's unwrapped positions);
     // deep ones are farther by a partner's reach too, so that their partners are inside as well
     // when every disk lies in the box (a caller may keep positions unfolded: then no disk is).
-    const double margin = 0.5 * skin * (1.0 + 1e-9) + 1e-9 * std::max(s.box.Lx, s.box.Ly);
+    const double margin = skin * (1.0 + 1e-9) + 1e-9 * std::max(s.box.Lx, s.box.Ly);
     const double reach = largestContactDistance(s) + skin, deep = margin + reach;
     const bool yOpen = !pY;              // no y edge to cross
     std::vector<std::uint8_t> inside(n); // 0 near an edge, 1 inside, 2 deep (freed with the build)
@@ -265,7 +303,7 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
         if (!in) folded.store(false, std::memory_order_relaxed);
     });
     // A row is plain when its disk and partners stay inside and each pair's plain difference
-    // stays under half a period while the two move (by up to skin/2 each): a deep disk's partners
+    // stays under half a period while the two move (by up to skin each): a deep disk's partners
     // lie within `reach`, so its row is plain when the box is that wide (and folded).
     const double halfLx = 0.5 * s.box.Lx - 2.0 * margin, halfLy = 0.5 * s.box.Ly - 2.0 * margin;
     const bool allFolded = folded.load(); // cells hold their disks' folded positions
@@ -439,15 +477,24 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
 bool NeighborList::stale(const State& s) const {
     const std::size_t n = s.size();
     if (n != n_) return true;
-    const double limit2 = 0.25 * skin_ * skin_;
     const double Lx = s.box.Lx, Ly = s.box.Ly;
-    std::atomic<bool> moved{false};
+    Travel moved;
+    std::mutex merging;
     forRanges(n, kDisksPerRange, [&](std::size_t lo, std::size_t hi) {
-        if (movedFar(s.x.data(), s.y.data(), s.imageX.data(), s.imageY.data(), x0_.data(),
-                     y0_.data(), Lx, Ly, limit2, lo, hi))
-            moved.store(true, std::memory_order_relaxed);
+        const Travel t = travelOf(s.x.data(), s.y.data(), s.imageX.data(), s.imageY.data(),
+                                  x0_.data(), y0_.data(), Lx, Ly, lo, hi);
+        const std::lock_guard lock(merging);
+        moved.merge(t);
     });
-    return moved.load();
+    // A listed pair stays listed while |d_i − d_j| <= skin for every pair: it is so when every
+    // displacement d lies within skin/2 of one common displacement c, zero or the bounding box's
+    // centre (a shear's walls drift far, but together). No disk may travel farther than skin,
+    // the margin that keeps plain rows plain (build()).
+    const double half2 = 0.25 * skin_ * skin_;
+    if (moved.far2 > skin_ * skin_) return true;
+    if (moved.far2 <= half2) return false;
+    const double wx = 0.5 * (moved.hiX - moved.loX), wy = 0.5 * (moved.hiY - moved.loY);
+    return !(wx * wx + wy * wy <= half2);
 }
 
 } // namespace granshear::cells

@@ -3,13 +3,16 @@
 /// Cell list + Verlet neighbour list with a skin, O(N) in time and memory, in blocks.
 ///
 /// At each build the disks are binned into cells at least (σ_ij,max + skin) wide. Each listed
-/// pair is closer than σ_ij + skin at the build; the list stays valid until some disk has moved
-/// more than skin/2 (unwrapped) from where it was then. Pairs of two boundary disks are never
-/// listed. The periodic image is not stored: the force loop takes the nearest image of every
-/// listed pair, so disks may cross the box edge between builds. A row is `plain` when neither its
-/// disk nor any partner can cross a periodic edge before the list goes stale (each lay farther
-/// than skin/2 from the edges at the build) and no pair of it crossed one then: its separations
-/// are the plain differences, to the bit what the nearest image gives.
+/// pair is closer than σ_ij + skin at the build; the list stays valid while no pair has closed by
+/// more than the skin. stale() judges that from the displacements since the build (unwrapped):
+/// valid while all lie within skin/2 of one common displacement (zero, or the centre of their
+/// bounding box: a shear's walls drift far, but together) and no disk has travelled farther than
+/// the skin. Pairs of two boundary disks are never listed. The periodic image is not stored: the
+/// force loop takes the nearest image of every listed pair, so disks may cross the box edge
+/// between builds. A row is `plain` when neither its disk nor any partner can cross a periodic
+/// edge before the list goes stale (each lay farther than the skin from the edges at the build)
+/// and no pair of it crossed one then: its separations are the plain differences, to the bit
+/// what the nearest image gives.
 ///
 /// Blocks (for threads, and the same bits on any number of them): the disks, in the caller's
 /// order, are cut into blockCount(N) contiguous ranges by a rule fixed by N alone (and the
@@ -47,7 +50,8 @@ public:
     /// `set`: the instruction set the rows are built with (the same rows on any).
     void build(const State& state, double skin, std::size_t disksPerBlock,
                InstructionSet set = InstructionSet::Baseline);
-    /// True when some disk has moved more than skin/2 since the last build.
+    /// True when some pair may have closed by more than the skin since the last build, or some
+    /// disk travelled farther than the skin (see above).
     bool stale(const State& state) const;
 
     std::size_t blocks() const { return blocks_.size(); }

@@ -75,7 +75,8 @@ struct Result {
 /// Settings shared by the engines.
 struct EngineOptions {
     /// Verlet skin (length): the cell-list engine lists pairs closer than σ_ij,max + skin and
-    /// rebuilds when a disk has moved more than skin/2. Boxes must be at least
+    /// rebuilds when two disks may have closed by more than the skin (cells/NeighborList.hpp:
+    /// rebuilding later or sooner changes no bit). Boxes must be at least
     /// 2 × (σ_ij,max + skin) long in each periodic direction for its minimum image to be unique.
     double skin = 0.3;
     /// Disks per block of the cell engine's pair loop (cells/NeighborList.hpp): the unit of its

@@ -38,12 +38,12 @@ def _dump_lines(dumps):
     return s
 
 
-# Rebuild whenever a disk has moved more than half the skin, checked every step, as granshear
-# does. LAMMPS 29 Sep 2021's default waits 10 steps after a build before it checks ("delay 10"):
-# where lists go stale sooner (the 66,412-disk shear scene of speed.py, its wall moving 0.015 σ a
-# step) it then computes some steps with stale lists, which its log counts as dangerous builds
-# (16 of 19 there). Where every build comes 10 or more steps after the last, both rules rebuild
-# at the same steps.
+# Rebuild whenever a disk has moved more than half the skin, checked every step (granshear checks
+# every step too, by a rule never stricter: MODEL.md §7). LAMMPS 29 Sep 2021's default waits 10
+# steps after a build before it checks ("delay 10"): where lists go stale sooner (the 66,412-disk
+# shear scene of speed.py, its wall moving 0.015 σ a step) it then computes some steps with stale
+# lists, which its log counts as dangerous builds (16 of 19 there). Where every build comes 10 or
+# more steps after the last, both rules rebuild at the same steps.
 NEIGHBOUR_CHECK = "neigh_modify delay 0 every 1 check yes"
 # The neighbour list of every input: skin 0.3 σ (granshear's default), checked as above.
 _NEIGHBOUR = ["neighbor 0.3 bin", NEIGHBOUR_CHECK]
