@@ -69,8 +69,8 @@ void ReferenceEngine::evaluate(const State& s, const Request& request, Result& o
             if (request.contacts) {
                 out.contacts[i] += 1;
                 out.contacts[j] += 1;
-                out.contactPairs += 1;
             }
+            if (request.contactCount) out.contactPairs += 1;
             if (request.contactList)
                 out.contactList.emplace_back(static_cast<std::uint32_t>(i),
                                              static_cast<std::uint32_t>(j));
@@ -84,7 +84,8 @@ void ReferenceEngine::evaluate(const State& s, const Request& request, Result& o
                 out.virialAll.xy += xij * Fy;
                 out.virialAll.yx += yij * Fx;
                 out.virialAll.yy += yij * Fy;
-
+            }
+            if (request.bulkVirial) {
                 // Bulk stress: a bulk-bulk pair once, a bulk-boundary pair half (MODEL.md §4).
                 const double w = (iBulk && jBulk) ? 1.0 : 0.5;
                 out.virialBulk.xx += w * xij * Fx;

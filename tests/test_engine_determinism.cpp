@@ -59,8 +59,11 @@ Trajectory run(State s, int threads, std::size_t disksPerBlock, long steps, TopD
     vv.trackEnergy(true);
     vv.start(s, Request::all());
     Trajectory t;
+    // Every 7th step sampled: by turns everything, and what a shear run's sample asks for.
+    const Request sample{
+        .energy = true, .bulkVirial = true, .contactCount = true, .diskVirial = true};
     for (long k = 1; k <= steps; ++k) {
-        vv.step(s, k % 7 == 0 ? Request::all() : Request{});
+        vv.step(s, k % 14 == 0 ? Request::all() : k % 7 == 0 ? sample : Request{});
         if (k % 7 == 0) t.samples.push_back(vv.result());
     }
     t.state = s;
@@ -87,6 +90,7 @@ void expectSameBits(const Trajectory& a, const Trajectory& b) {
         EXPECT_TRUE(sameBits(p.topForceX, q.topForceX)) << k;
         EXPECT_TRUE(sameBits(p.diskVirialXY, q.diskVirialXY)) << k;
         EXPECT_EQ(p.contacts, q.contacts) << k;
+        EXPECT_EQ(p.contactPairs, q.contactPairs) << k;
         EXPECT_EQ(p.contactList, q.contactList) << k;
     }
 }

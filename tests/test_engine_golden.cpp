@@ -251,7 +251,7 @@ void runShear(Engine& e, const json& g, const TopDrive& drive, Sample sample) {
     ASSERT_EQ(s.box.Ly, g.at("Ly").get<double>());
     e.prepare(s, interactionOf(g));
     VelocityVerlet vv(e, g.at("dt").get<double>(), drive);
-    const Request req{.virial = true};
+    const Request req{.bulkVirial = true};
     vv.start(s, req);
     const json& steps = g.at("step");
     ASSERT_EQ(steps.size(), g.at("steps").get<std::size_t>() + 1);

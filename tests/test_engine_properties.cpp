@@ -295,31 +295,35 @@ const Flag kEnergy{&Request::energy, [](const Result& r) { return r.potentialEne
                        return std::abs(r.potentialEnergy - a.potentialEnergy) <= pairSumTol(a);
                    }};
 const Flag kVirial{&Request::virial,
-                   [](const Result& r) {
-                       return isZero(r.virialAll) && isZero(r.virialBulk) && r.topForceX == 0.0 &&
-                              r.topForceY == 0.0 && r.bottomForceX == 0.0 &&
-                              r.bottomForceY == 0.0 && r.maxPairForce == 0.0;
-                   },
+                   [](const Result& r) { return isZero(r.virialAll) && r.maxPairForce == 0.0; },
                    [](const Result& r, const Result& a) {
-                       const double tol = pairSumTol(a);
-                       return tensorsAgree(r.virialAll, a.virialAll, tol) &&
-                              tensorsAgree(r.virialBulk, a.virialBulk, tol) &&
-                              std::abs(r.topForceX - a.topForceX) <= tol &&
-                              std::abs(r.topForceY - a.topForceY) <= tol &&
-                              std::abs(r.bottomForceX - a.bottomForceX) <= tol &&
-                              std::abs(r.bottomForceY - a.bottomForceY) <= tol &&
+                       return tensorsAgree(r.virialAll, a.virialAll, pairSumTol(a)) &&
                               std::abs(r.maxPairForce - a.maxPairForce) <= forceTol(a);
                    }};
+const Flag kBulkVirial{&Request::bulkVirial,
+                       [](const Result& r) {
+                           return isZero(r.virialBulk) && r.topForceX == 0.0 &&
+                                  r.topForceY == 0.0 && r.bottomForceX == 0.0 &&
+                                  r.bottomForceY == 0.0;
+                       },
+                       [](const Result& r, const Result& a) {
+                           const double tol = pairSumTol(a);
+                           return tensorsAgree(r.virialBulk, a.virialBulk, tol) &&
+                                  std::abs(r.topForceX - a.topForceX) <= tol &&
+                                  std::abs(r.topForceY - a.topForceY) <= tol &&
+                                  std::abs(r.bottomForceX - a.bottomForceX) <= tol &&
+                                  std::abs(r.bottomForceY - a.bottomForceY) <= tol;
+                       }};
 const Flag kDissipation{&Request::dissipation,
                         [](const Result& r) { return r.dampingPower == 0.0; },
                         [](const Result& r, const Result& a) {
                             return std::abs(r.dampingPower - a.dampingPower) <= pairSumTol(a);
                         }};
-const Flag kContacts{&Request::contacts,
-                     [](const Result& r) { return r.contacts.empty() && r.contactPairs == 0; },
-                     [](const Result& r, const Result& a) {
-                         return r.contacts == a.contacts && r.contactPairs == a.contactPairs;
-                     }};
+const Flag kContacts{&Request::contacts, [](const Result& r) { return r.contacts.empty(); },
+                     [](const Result& r, const Result& a) { return r.contacts == a.contacts; }};
+const Flag kContactCount{
+    &Request::contactCount, [](const Result& r) { return r.contactPairs == 0; },
+    [](const Result& r, const Result& a) { return r.contactPairs == a.contactPairs; }};
 const Flag kDiskVirial{&Request::diskVirial, [](const Result& r) { return r.diskVirialXY.empty(); },
                        [](const Result& r, const Result& a) {
                            if (r.diskVirialXY.size() != a.diskVirialXY.size()) return false;
@@ -331,13 +335,14 @@ const Flag kDiskVirial{&Request::diskVirial, [](const Result& r) { return r.disk
 const Flag kContactList{
     &Request::contactList, [](const Result& r) { return r.contactList.empty(); },
     [](const Result& r, const Result& a) { return r.contactList == a.contactList; }};
-const Flag* const kFlags[] = {&kEnergy,   &kVirial,     &kDissipation,
-                              &kContacts, &kDiskVirial, &kContactList};
+const Flag* const kFlags[] = {&kEnergy,   &kVirial,       &kBulkVirial, &kDissipation,
+                              &kContacts, &kContactCount, &kDiskVirial, &kContactList};
 
 /// On generated states, with whatever an earlier evaluation left in the result: the flag alone
 /// fills its fields as the reference engine does and leaves every other field zero; every flag
-/// but this one leaves its fields zero and fills the others. The forces are the same to the
-/// last bit whatever is requested (sampling never changes a trajectory).
+/// but this one leaves its fields zero and fills the others; so does a shear run's sample (the
+/// cell engine's Tally::Sample). The forces are the same to the last bit whatever is requested
+/// (sampling never changes a trajectory).
 void checkFlag(Engine& engine, const Flag& flag) {
     auto reference = makeEngine("reference");
     EXPECT_TRUE(rc::check([&] {
@@ -348,7 +353,9 @@ void checkFlag(Engine& engine, const Flag& flag) {
         Request alone, others = Request::all();
         alone.*flag.member = true;
         others.*flag.member = false;
-        for (const Request& request : {alone, others}) {
+        const Request sample{
+            .energy = true, .bulkVirial = true, .contactCount = true, .diskVirial = true};
+        for (const Request& request : {alone, others, sample}) {
             Result r = everything; // stale values that must not survive
             engine.evaluate(s, request, r);
             RC_ASSERT(r.fx == everything.fx);
@@ -364,14 +371,20 @@ void checkFlag(Engine& engine, const Flag& flag) {
 TYPED_TEST(EngineProperties, EnergyIsComputedOnlyWhenRequested) {
     checkFlag(*this->engine, kEnergy);
 }
-TYPED_TEST(EngineProperties, VirialWallForcesAndLargestPairForceOnlyWhenRequested) {
+TYPED_TEST(EngineProperties, VirialAndLargestPairForceOnlyWhenRequested) {
     checkFlag(*this->engine, kVirial);
+}
+TYPED_TEST(EngineProperties, BulkVirialAndWallForcesOnlyWhenRequested) {
+    checkFlag(*this->engine, kBulkVirial);
 }
 TYPED_TEST(EngineProperties, DampingPowerIsComputedOnlyWhenRequested) {
     checkFlag(*this->engine, kDissipation);
 }
 TYPED_TEST(EngineProperties, ContactsAreCountedOnlyWhenRequested) {
     checkFlag(*this->engine, kContacts);
+}
+TYPED_TEST(EngineProperties, ContactPairsAreCountedOnlyWhenRequested) {
+    checkFlag(*this->engine, kContactCount);
 }
 TYPED_TEST(EngineProperties, DiskVirialIsComputedOnlyWhenRequested) {
     checkFlag(*this->engine, kDiskVirial);

@@ -34,7 +34,7 @@ struct EnergyRun {
 EnergyRun energyError(Engine& e, State s, double dt, double T) {
     e.prepare(s, Interaction{1.0, 0.0});
     VelocityVerlet vv(e, dt);
-    const Request req{.energy = true, .contacts = true};
+    const Request req{.energy = true, .contactCount = true};
     vv.start(s, req);
     const double e0 = kinetic(s) + vv.result().potentialEnergy;
     const long pairs0 = vv.result().contactPairs;
@@ -172,7 +172,7 @@ TYPED_TEST(Trajectory, UnderConstantForceMomentumChangesByAppliedAndBottomForces
     const double F0 = 0.05, dt = 0.05;
     this->engine->prepare(s, Interaction{});
     VelocityVerlet vv(*this->engine, dt, TopDrive{TopDrive::Mode::Force, 0.0, F0});
-    const Request req{.virial = true};
+    const Request req{.bulkVirial = true};
     vv.start(s, req);
     auto momentum = [&] {
         double p = 0.0;

@@ -74,14 +74,14 @@ void CellEngine::evaluate(const State& s, const Request& request, Result& out) {
     // of the kernel clears its own disks).
     out.fx.resize(n);
     out.fy.resize(n);
+    const bool full = request.virial || request.contacts || request.contactList;
     const Tally tally = !request.any()              ? Tally::None
                         : request.onlyDissipation() ? Tally::Power
                         : request.onlyEnergy()      ? Tally::Energy
-                                                    : Tally::All;
-    if (tally == Tally::All) {
-        out.contacts.resize(n);
-        out.diskVirialXY.resize(n);
-    }
+                        : full                      ? Tally::All
+                                                    : Tally::Sample;
+    if (tally == Tally::All) out.contacts.resize(n);
+    if (tally == Tally::All || tally == Tally::Sample) out.diskVirialXY.resize(n);
     out.contactList.clear();
     ContactList* list = request.contactList ? &out.contactList : nullptr;
     // Chosen per scene (damped, walled) and per step (tally).
@@ -95,8 +95,11 @@ void CellEngine::evaluate(const State& s, const Request& request, Result& out) {
     if (!request.energy) out.potentialEnergy = 0.0;
     out.topForceX = out.topForceY = out.bottomForceX = out.bottomForceY = 0.0;
     if (!request.virial) {
-        out.virialAll = out.virialBulk = Tensor2{};
+        out.virialAll = Tensor2{};
         out.maxPairForce = 0.0;
+    }
+    if (!request.bulkVirial) {
+        out.virialBulk = Tensor2{};
     } else {
         // Boundary disks touch bulk disks only: the force on a wall is the sum of its disks'.
         for (std::uint32_t i : top_) out.topForceX += out.fx[i], out.topForceY += out.fy[i];
@@ -104,10 +107,8 @@ void CellEngine::evaluate(const State& s, const Request& request, Result& out) {
             out.bottomForceX += out.fx[i], out.bottomForceY += out.fy[i];
     }
     if (!request.dissipation) out.dampingPower = 0.0;
-    if (!request.contacts) {
-        out.contacts.clear();
-        out.contactPairs = 0;
-    }
+    if (!request.contacts) out.contacts.clear();
+    if (!request.contactCount) out.contactPairs = 0;
     if (!request.diskVirial) out.diskVirialXY.clear();
 }
 
@@ -120,6 +121,8 @@ void CellEngine::dispatchTally(Tally tally, const State& s, Result& out, Contact
         return tested<Damped, Walled, Tally::Power>(s, out);
     case Tally::Energy:
         return tested<Damped, Walled, Tally::Energy>(s, out);
+    case Tally::Sample:
+        return kernel<Damped, Walled, Tally::Sample, false>(s, out, list);
     case Tally::All:
         return kernel<Damped, Walled, Tally::All, false>(s, out, list);
     }
@@ -141,8 +144,8 @@ void CellEngine::tested(const State& s, Result& out) {
 template <bool Damped, bool Walled, CellEngine::Tally T, bool Weigh>
 GRANSHEAR_INLINE inline CellEngine::Tallies
 CellEngine::block(std::size_t b, const State& s, Result& out, ContactList* pairsOut) const {
-    static_assert(!(Weigh && T == Tally::All), "a full tally counts contacts: it branches");
-    constexpr bool all = T == Tally::All;
+    constexpr bool all = T == Tally::All, sampled = all || T == Tally::Sample;
+    static_assert(!(Weigh && sampled), "a sample counts contacts: it branches");
     const Separation sep(box_);
     const SpringDashpot law = law_; // a local: the compiler need not reload it after each store
     const double* __restrict x = s.x.data();
@@ -154,17 +157,15 @@ CellEngine::block(std::size_t b, const State& s, Result& out, ContactList* pairs
     double* __restrict fx = out.fx.data();
     double* __restrict fy = out.fy.data();
     int* __restrict contacts = all ? out.contacts.data() : nullptr;
-    double* __restrict diskVirial = all ? out.diskVirialXY.data() : nullptr;
+    double* __restrict diskVirial = sampled ? out.diskVirialXY.data() : nullptr;
     const std::uint32_t* __restrict partners = list_.partners(b);
     const std::uint32_t lo = list_.blockBegin(b), hi = list_.blockBegin(b + 1);
 
     // The block writes only its own disks [lo, hi): it clears them first.
     std::fill(fx + lo, fx + hi, 0.0);
     std::fill(fy + lo, fy + hi, 0.0);
-    if constexpr (all) {
-        std::fill(contacts + lo, contacts + hi, 0);
-        std::fill(diskVirial + lo, diskVirial + hi, 0.0);
-    }
+    if constexpr (all) std::fill(contacts + lo, contacts + hi, 0);
+    if constexpr (sampled) std::fill(diskVirial + lo, diskVirial + hi, 0.0);
     Tallies t;
     for (std::uint32_t i = lo; i < hi; ++i) {
         const double xi = x[i], yi = y[i], ri = rad[i];
@@ -213,27 +214,27 @@ CellEngine::block(std::size_t b, const State& s, Result& out, ContactList* pairs
             }
             constexpr double share = Both ? 1.0 : 0.5;
             if constexpr (T != Tally::None) addInOrder(t.power, share * damp * vn);
-            if constexpr (T == Tally::Energy || all)
+            if constexpr (T == Tally::Energy || sampled)
                 addInOrder(t.energy, share * (Weigh ? touching * law.energy(r, invSigma)
                                                     : law.energy(r, invSigma)));
-            if constexpr (all) {
+            if constexpr (sampled) {
                 diskVirial[i] += 0.5 * dx * Fy;
+                if constexpr (Both) diskVirial[j] += 0.5 * dx * Fy;
+                if (Both || i < j) ++t.pairs;
+            }
+            if constexpr (all) {
                 ++contacts[i];
-                if constexpr (Both) {
-                    diskVirial[j] += 0.5 * dx * Fy;
-                    ++contacts[j];
-                }
-                if (Both || i < j) {
-                    ++t.pairs;
-                    if (pairsOut)
-                        pairsOut->emplace_back(static_cast<std::uint32_t>(i),
-                                               static_cast<std::uint32_t>(j));
-                }
+                if constexpr (Both) ++contacts[j];
+                if ((Both || i < j) && pairsOut)
+                    pairsOut->emplace_back(static_cast<std::uint32_t>(i),
+                                           static_cast<std::uint32_t>(j));
                 t.maxF = std::max(t.maxF, r > 0.0 ? std::abs(f) : 0.0); // r = 0: no force
                 t.wAll.xx += share * dx * Fx;
                 t.wAll.xy += share * dx * Fy;
                 t.wAll.yx += share * dy * Fx;
                 t.wAll.yy += share * dy * Fy;
+            }
+            if constexpr (sampled) {
                 double w = share;
                 if constexpr (Walled) // MODEL.md §4: bulk–boundary pairs count half
                     w = role[i] == Role::Bulk && role[j] == Role::Bulk ? share : 0.5 * share;

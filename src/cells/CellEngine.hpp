@@ -48,8 +48,9 @@ public:
 
 private:
     /// What a kernel tallies besides forces: nothing, the damping power alone, the energy and
-    /// the power (the minimisers' line searches), or everything.
-    enum class Tally { None, Power, Energy, All };
+    /// the power (the minimisers' line searches), a shear run's sample (those, the bulk virial, the
+    /// contact count and the disk virials), or everything.
+    enum class Tally { None, Power, Energy, Sample, All };
     using ContactList = decltype(Result::contactList);
     /// One block's tallies, combined in block order after the loop (so the sums do not depend on
     /// the thread count).
@@ -59,8 +60,8 @@ private:
         long pairs = 0;
     };
     /// `list`: where the contact list goes (Tally::All only), or null. Weigh: the pair loop
-    /// without a contact branch (EngineOptions::PairTest; not with Tally::All, which counts and
-    /// lists the contacts).
+    /// without a contact branch (EngineOptions::PairTest; not with Tally::Sample or All, which
+    /// count the contacts).
     template <bool Damped, bool Walled, Tally T, bool Weigh>
     void kernel(const State& state, Result& out, ContactList* list);
     /// The pair loop over the rows of block b (NeighborList): forces of its own disks, its tallies.

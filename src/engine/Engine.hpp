@@ -23,24 +23,28 @@ namespace granshear {
 /// What an evaluation must compute besides forces. Steps that sample nothing ask for
 /// nothing, and the fast engine then runs a kernel that skips every tally. A request never
 /// changes the forces, to the last bit.
+/// A shear run's sample asks for the energy, the bulk virial, the contact count and the disk
+/// virials: none of it costs what virialAll, maxPairForce and the per-disk counts would.
 struct Request {
-    bool energy = false;      ///< potentialEnergy
-    bool virial = false;      ///< virialAll, virialBulk, the wall forces and maxPairForce
-    bool dissipation = false; ///< dampingPower
-    bool contacts = false;    ///< contacts (per disk) and contactPairs
-    bool diskVirial = false;  ///< diskVirialXY (stress profiles)
-    bool contactList = false; ///< contactList (the contact network: rattlers)
+    bool energy = false;       ///< potentialEnergy
+    bool virial = false;       ///< virialAll and maxPairForce
+    bool bulkVirial = false;   ///< virialBulk and the wall forces
+    bool dissipation = false;  ///< dampingPower
+    bool contacts = false;     ///< contacts (per disk)
+    bool contactCount = false; ///< contactPairs
+    bool diskVirial = false;   ///< diskVirialXY (stress profiles)
+    bool contactList = false;  ///< contactList (the contact network: rattlers)
 
-    bool any() const {
-        return energy || virial || dissipation || contacts || diskVirial || contactList;
+    bool any() const { return energy || dissipation || beyondEnergy(); }
+    /// Anything but the energy and the damping power.
+    bool beyondEnergy() const {
+        return virial || bulkVirial || contacts || contactCount || diskVirial || contactList;
     }
     /// Only the damping power: the energy budget asks for it every step.
-    bool onlyDissipation() const {
-        return dissipation && !(energy || virial || contacts || diskVirial || contactList);
-    }
+    bool onlyDissipation() const { return dissipation && !energy && !beyondEnergy(); }
     /// The energy, and perhaps the damping power: what a minimiser's line search asks for.
-    bool onlyEnergy() const { return energy && !(virial || contacts || diskVirial || contactList); }
-    static Request all() { return {true, true, true, true, true, true}; }
+    bool onlyEnergy() const { return energy && !beyondEnergy(); }
+    static Request all() { return {true, true, true, true, true, true, true, true}; }
 };
 
 /// 2×2 tensor, components W_ab.

@@ -89,7 +89,7 @@ private:
 /// atom_modify sort every 1000 steps). A fixed rule, so a resumed run sorts at the same steps.
 constexpr long kSortEvery = 1000;
 
-const Request kSample{.energy = true, .virial = true, .contacts = true, .diskVirial = true};
+const Request kSample{.energy = true, .bulkVirial = true, .contactCount = true, .diskVirial = true};
 
 void ShearRunner::setUp() {
     const RunSpec& run = sc_.run;
