@@ -9,9 +9,11 @@
 #include <rapidcheck.h>
 
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace granshear {
 struct PreparedPacking;
@@ -57,6 +59,14 @@ std::string readFile(const std::filesystem::path& p);
 void writeFile(const std::filesystem::path& p, const std::string& bytes);
 /// An empty directory of the running test's own: <temp>/<group>/<test name>.
 std::filesystem::path freshTestDirectory(const std::string& group);
+
+/// Whether two numbers, or two arrays of them, have the same bits (NaNs and signed zeros too).
+inline bool sameBits(double a, double b) {
+    return std::memcmp(&a, &b, sizeof a) == 0;
+}
+inline bool sameBits(const std::vector<double>& a, const std::vector<double>& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
 
 /// Smallest periodic length any engine accepts for disks up to diameter dMax.
 inline double minimumPeriod(double dMax) {

@@ -15,13 +15,6 @@
 namespace granshear::test {
 namespace {
 
-bool sameBits(const std::vector<double>& a, const std::vector<double>& b) {
-    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
-}
-bool sameBits(double a, double b) {
-    return std::memcmp(&a, &b, sizeof a) == 0;
-}
-
 struct Trajectory {
     State state;
     std::vector<Result> samples;

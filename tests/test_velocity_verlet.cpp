@@ -5,6 +5,8 @@
 
 #include "Support.hpp"
 
+#include "constraints/LinearProfile.hpp"
+#include "core/StressBins.hpp"
 #include "integrate/VelocityVerlet.hpp"
 #include "protocols/Preparation.hpp"
 #include "quench/Placement.hpp"
@@ -327,6 +329,52 @@ TEST(EnergyBudget, WorkEqualsDissipationPlusEnergyChangeToIntegratorAccuracy) {
         EXPECT_LT(r1 / w1, 1e-2);
         EXPECT_LT(r3, r1); // shrinks with dt: the budget is exact up to the integrator's error
     }
+}
+
+TEST(VelocityVerletDeferred, AFinalKickLeftToTheNextStepChangesNoBit) {
+    // The same run with each final half kick done at once and left to the next step's pass
+    // (settled after some steps, as a run does before it looks): the same bits in the state, the
+    // top's velocity, the forces and the energy budget; at each drive, with and without the
+    // linear-profile constraint. memory() refuses while a kick is due.
+    const TopDrive drives[] = {{TopDrive::Mode::Velocity, 0.05, 0.0},
+                               {TopDrive::Mode::Force, 0.0, 0.02}};
+    for (const TopDrive& drive : drives)
+        for (const bool constrained : {false, true}) {
+            const State s0 = randomState(400, 0.85, true, 1.5, 12, 0.05, drive.velocity);
+            const StressBins bins(s0.box.Ly, 2.0);
+            auto run = [&](bool defer, State& s) {
+                auto e = makeEngine("cells");
+                e->prepare(s, Interaction{1.0, 0.5});
+                VelocityVerlet vv(*e, 0.05, drive);
+                vv.trackEnergy(true);
+                vv.deferFinalKick(defer);
+                if (constrained)
+                    vv.setConstraint(
+                        [&](State& st, double u) { enforceLinearProfile(st, bins, u); });
+                vv.start(s, Request{});
+                for (int k = 1; k <= 60; ++k) {
+                    vv.step(s, Request{});
+                    if (defer && k == 7) {
+                        EXPECT_THROW(vv.memory(), std::logic_error);
+                    }
+                    if (k % 9 == 0 || k == 31) vv.settle(s);
+                }
+                vv.settle(s);
+                return vv.memory();
+            };
+            State a = s0, b = s0;
+            const VelocityVerlet::Memory ma = run(false, a), mb = run(true, b);
+            EXPECT_TRUE(sameBits(a.x, b.x) && sameBits(a.y, b.y));
+            EXPECT_TRUE(sameBits(a.vx, b.vx) && sameBits(a.vy, b.vy));
+            EXPECT_EQ(a.imageX, b.imageX);
+            EXPECT_TRUE(sameBits(ma.result.fx, mb.result.fx));
+            EXPECT_TRUE(sameBits(ma.topVelocity, mb.topVelocity));
+            EXPECT_TRUE(sameBits(ma.budget.workByTop, mb.budget.workByTop));
+            EXPECT_TRUE(sameBits(ma.budget.dissipated, mb.budget.dissipated));
+            EXPECT_TRUE(sameBits(ma.budget.workByConstraint, mb.budget.workByConstraint));
+            EXPECT_EQ(ma.steps, mb.steps);
+            EXPECT_NE(a.imageX, s0.imageX); // some disks crossed the periodic edge
+        }
 }
 
 TEST(VelocityVerletDrift, FoldsEveryDiskThatLeavesTheBoxAsWrapIntoBoxWould) {

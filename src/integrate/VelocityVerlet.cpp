@@ -29,7 +29,14 @@ void VelocityVerlet::measure(const State& s) {
             "shear mode force needs top boundary disks: the scene has none");
 }
 
+VelocityVerlet::Memory VelocityVerlet::memory() const {
+    if (pending_)
+        throw std::logic_error("VelocityVerlet::memory(): a final half kick is deferred (settle)");
+    return {result_, topVelocity_, steps_, budget_};
+}
+
 void VelocityVerlet::resume(const State& s, const Memory& m) {
+    pending_ = false;
     measure(s);
     result_ = m.result;
     topVelocity_ = m.topVelocity;
@@ -55,6 +62,7 @@ void VelocityVerlet::reordered(const State& s, const Permutation& order) {
 }
 
 void VelocityVerlet::start(State& s, const Request& request) {
+    pending_ = false;
     measure(s);
     topVelocity_ = drive_.mode == TopDrive::Mode::Fixed ? 0.0 : drive_.velocity;
     for (std::size_t i = 0; i < s.size(); ++i) {
@@ -79,11 +87,14 @@ GRANSHEAR_CLONES_AVX2 void kick(double* __restrict vx, double* __restrict vy,
 
 // Each disk is folded back into the box after it moves (as wrapIntoBox), chunk by chunk: a chunk
 // moves in one loop without branches, which vectorises, and is folded only if one of its disks
-// left the box (few do in a step; one that stays inside wrapAxis leaves as it is).
-GRANSHEAR_CLONES_AVX2 void drift(double* __restrict x, double* __restrict y, int* __restrict imageX,
-                                 int* __restrict imageY, const double* __restrict vx,
-                                 const double* __restrict vy, double dt, Box box, std::size_t lo,
-                                 std::size_t hi) {
+// left the box (few do in a step; one that stays inside wrapAxis leaves as it is). Kicks: the
+// half kicks (kick()'s operations) each disk takes just before it moves, 0 or 2.
+template <int Kicks>
+GRANSHEAR_INLINE inline void
+move(double* __restrict x, double* __restrict y, int* __restrict imageX, int* __restrict imageY,
+     double* __restrict vx, double* __restrict vy, const double* __restrict fx,
+     const double* __restrict fy, const double* __restrict factor, double dt, Box box,
+     std::size_t lo, std::size_t hi) {
     constexpr std::size_t kChunk = 64;
     const double Lx = box.Lx, Ly = box.Ly;
     const int periodicY = box.periodicY;
@@ -91,6 +102,10 @@ GRANSHEAR_CLONES_AVX2 void drift(double* __restrict x, double* __restrict y, int
         const std::size_t to = std::min(from + kChunk, hi);
         int left = 0;
         for (std::size_t i = from; i < to; ++i) {
+            for (int k = 0; k < Kicks; ++k) {
+                vx[i] += factor[i] * fx[i];
+                vy[i] += factor[i] * fy[i];
+            }
             x[i] += dt * vx[i];
             y[i] += dt * vy[i];
             left |= (!insideAxis(x[i], Lx)) | (periodicY & (!insideAxis(y[i], Ly)));
@@ -103,6 +118,23 @@ GRANSHEAR_CLONES_AVX2 void drift(double* __restrict x, double* __restrict y, int
     }
 }
 
+GRANSHEAR_CLONES_AVX2 void drift(double* __restrict x, double* __restrict y, int* __restrict imageX,
+                                 int* __restrict imageY, double* __restrict vx,
+                                 double* __restrict vy, double dt, Box box, std::size_t lo,
+                                 std::size_t hi) {
+    move<0>(x, y, imageX, imageY, vx, vy, nullptr, nullptr, nullptr, dt, box, lo, hi);
+}
+
+// The deferred final half kick of the last step, this step's first, and the drift, in one pass.
+GRANSHEAR_CLONES_AVX2 void kickKickDrift(double* __restrict x, double* __restrict y,
+                                         int* __restrict imageX, int* __restrict imageY,
+                                         double* __restrict vx, double* __restrict vy,
+                                         const double* __restrict fx, const double* __restrict fy,
+                                         const double* __restrict factor, double dt, Box box,
+                                         std::size_t lo, std::size_t hi) {
+    move<2>(x, y, imageX, imageY, vx, vy, fx, fy, factor, dt, box, lo, hi);
+}
+
 } // namespace
 
 double VelocityVerlet::halfKick(State& s) {
@@ -113,37 +145,78 @@ double VelocityVerlet::halfKick(State& s) {
     const double* factor = kick_.data();
     forRanges(s.size(), kDisksPerRange,
               [=](std::size_t lo, std::size_t hi) { kick(vx, vy, fx, fy, factor, lo, hi); });
-    double topForce = 0.0;
-    for (std::size_t i : top_) topForce += fx[i];
+    const double topForce = this->topForce();
     if (drive_.mode != TopDrive::Mode::Force) return topForce;
     topVelocity_ += 0.5 * dt_ * (drive_.force + topForce) / topMass_;
     for (std::size_t i : top_) vx[i] = topVelocity_;
     return topForce;
 }
 
+double VelocityVerlet::topForce() const {
+    double sum = 0.0;
+    for (std::size_t i : top_) sum += result_.fx[i];
+    return sum;
+}
+
+void VelocityVerlet::finalKick(State& s) {
+    halfKick(s);
+    if (!constraint_) return;
+    auto bulkKinetic = [&s] {
+        double k = 0.0;
+        for (std::size_t i = 0; i < s.size(); ++i)
+            if (s.role[i] == Role::Bulk)
+                k += 0.5 * s.mass[i] * (s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i]);
+        return k;
+    };
+    const double before = trackEnergy_ ? bulkKinetic() : 0.0;
+    constraint_(s, topVelocity_);
+    if (trackEnergy_) budget_.workByConstraint += bulkKinetic() - before;
+}
+
+void VelocityVerlet::settle(State& s) {
+    if (!pending_) return;
+    pending_ = false;
+    finalKick(s);
+}
+
 void VelocityVerlet::step(State& s, const Request& sample) {
     const double power0 = result_.dampingPower;
-    const double topForce0 = halfKick(s);
-    const double u = topVelocity_; // the top moves at this velocity during the drift
-    // Every disk drifts: top disks have vx = topVelocity and vy = 0, bottom disks v = 0.
-    forRanges(s.size(), kDisksPerRange, [&s, dt = dt_](std::size_t lo, std::size_t hi) {
-        drift(s.x.data(), s.y.data(), s.imageX.data(), s.imageY.data(), s.vx.data(), s.vy.data(),
-              dt, s.box, lo, hi);
-    });
-    engine_.evaluate(s, withBudget(sample), result_);
-    const double topForce1 = halfKick(s);
-    if (constraint_) {
-        auto bulkKinetic = [&s] {
-            double k = 0.0;
-            for (std::size_t i = 0; i < s.size(); ++i)
-                if (s.role[i] == Role::Bulk)
-                    k += 0.5 * s.mass[i] * (s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i]);
-            return k;
-        };
-        const double before = trackEnergy_ ? bulkKinetic() : 0.0;
-        constraint_(s, topVelocity_);
-        if (trackEnergy_) budget_.workByConstraint += bulkKinetic() - before;
+    const double topForce0 = topForce();
+    double* vx = s.vx.data();
+    double* vy = s.vy.data();
+    if (pending_ && !constraint_) {
+        // The last step's final half kick and this one's first, with the drift, in one pass: the
+        // top's velocity takes both half kicks first (its disks' factor is 0), as halfKick does.
+        pending_ = false;
+        if (drive_.mode == TopDrive::Mode::Force) {
+            topVelocity_ += 0.5 * dt_ * (drive_.force + topForce0) / topMass_;
+            topVelocity_ += 0.5 * dt_ * (drive_.force + topForce0) / topMass_;
+            for (std::size_t i : top_) vx[i] = topVelocity_;
+        }
+        const double* fx = result_.fx.data();
+        const double* fy = result_.fy.data();
+        const double* factor = kick_.data();
+        forRanges(s.size(), kDisksPerRange,
+                  [&s, vx, vy, fx, fy, factor, dt = dt_](std::size_t lo, std::size_t hi) {
+                      kickKickDrift(s.x.data(), s.y.data(), s.imageX.data(), s.imageY.data(), vx,
+                                    vy, fx, fy, factor, dt, s.box, lo, hi);
+                  });
+    } else {
+        settle(s);
+        halfKick(s);
+        // Every disk drifts: top disks have vx = topVelocity and vy = 0, bottom disks v = 0.
+        forRanges(s.size(), kDisksPerRange, [&s, dt = dt_](std::size_t lo, std::size_t hi) {
+            drift(s.x.data(), s.y.data(), s.imageX.data(), s.imageY.data(), s.vx.data(),
+                  s.vy.data(), dt, s.box, lo, hi);
+        });
     }
+    const double u = topVelocity_; // the top moves at this velocity during the drift
+    engine_.evaluate(s, withBudget(sample), result_);
+    const double topForce1 = topForce();
+    if (defer_)
+        pending_ = true;
+    else
+        finalKick(s);
     if (trackEnergy_) {
         budget_.workByTop -= u * dt_ * 0.5 * (topForce0 + topForce1);
         budget_.dissipated -= dt_ * 0.5 * (power0 + result_.dampingPower);

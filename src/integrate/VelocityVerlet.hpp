@@ -50,7 +50,8 @@ public:
         long steps = 0;
         EnergyBudget budget;
     };
-    Memory memory() const { return {result_, topVelocity_, steps_, budget_}; }
+    /// Throws std::logic_error while a final half kick is deferred (settle() first).
+    Memory memory() const;
     /// Continue from a checkpoint instead of start(): the state must be the one saved with it.
     void resume(const State& state, const Memory& m);
 
@@ -58,6 +59,14 @@ public:
     void reordered(const State& state, const Permutation& order);
 
     void setConstraint(Constraint c) { constraint_ = std::move(c); }
+    /// Leave each step's final half kick to the next step, which then does it with its own first
+    /// half kick and the drift in one pass over the disks instead of three: each disk's operations
+    /// and their order are unchanged, so are the bits. Until settle(), the velocities (the top's
+    /// too) are the half step's; the forces and positions are the step's.
+    void deferFinalKick(bool on) { defer_ = on; }
+    /// Does a deferred final half kick (and the constraint after it); nothing when none is due.
+    /// Call it before anything reads the velocities, topVelocity(), energyBudget() or memory().
+    void settle(State& state);
     /// Track the energy budget: every force evaluation then also tallies the damping power.
     void trackEnergy(bool on) { trackEnergy_ = on; }
     const EnergyBudget& energyBudget() const { return budget_; }
@@ -70,6 +79,10 @@ public:
 private:
     /// Half kick of the bulk (and of the top in force mode); returns the x force on the top.
     double halfKick(State& state);
+    /// The x force on the top from the last evaluation.
+    double topForce() const;
+    /// The final half kick of the step and the constraint after it.
+    void finalKick(State& state);
     /// The top's mass, its disks, and each disk's half-kick factor (dt/2)/m (0 off the bulk).
     void measure(const State& state);
     Request withBudget(Request r) const {
@@ -87,6 +100,8 @@ private:
     std::vector<std::size_t> top_;
     Constraint constraint_;
     bool trackEnergy_ = false;
+    bool defer_ = false;   ///< deferFinalKick
+    bool pending_ = false; ///< a deferred final half kick is due
     EnergyBudget budget_;
     long steps_ = 0;
 };

@@ -119,6 +119,9 @@ void ShearRunner::setUp() {
     sampler_ = std::make_unique<RunSampler>(Ly, run.binWidth, run.averageFrom, backwards ? -1 : 1);
     vv_ = std::make_unique<VelocityVerlet>(*engine_, run.dt, drive);
     vv_->trackEnergy(true);
+    // A step's final half kick waits for the next step's pass over the disks, unless the run
+    // looks at the state first (a sample, a dump, a checkpoint, the end): settle() below.
+    vv_->deferFinalKick(true);
     if (sc_.shear.linearProfile)
         vv_->setConstraint([bins = &sampler_->bins()](State& st, double u) {
             enforceLinearProfile(st, *bins, u);
@@ -156,6 +159,7 @@ void ShearRunner::begin(PreparedPacking&& pk) {
 }
 
 void ShearRunner::writeCheckpoint() {
+    vv_->settle(s_);
     // The streamed files first: the checkpoint records how long they were when it was taken.
     rec_.seriesBytes = static_cast<std::int64_t>(sampler_->sync());
     rec_.seriesHash = static_cast<std::int64_t>(sampler_->checksum());
@@ -319,8 +323,9 @@ RunReport ShearRunner::loop(const RunControl& control) {
         const long step = vv_->steps() + 1;
         const bool sampling = step % run.sampleEvery == 0 || step == nSteps_;
         vv_->step(s_, sampling ? kSample : Request{});
-        if (run.dumpEvery > 0 && step % run.dumpEvery == 0)
-            dump_.append(formatDumpFrame(s_, step, rec_.info.h));
+        const bool dumping = run.dumpEvery > 0 && step % run.dumpEvery == 0;
+        if (dumping || sampling) vv_->settle(s_);
+        if (dumping) dump_.append(formatDumpFrame(s_, step, rec_.info.h));
         if (sampling) sample();
         if (!outcome_.empty()) break;
         if (failure_.empty() && step % kSortEvery == 0) reorder();
@@ -347,6 +352,7 @@ RunReport ShearRunner::loop(const RunControl& control) {
                          static_cast<double>(nSteps_ - step) / rate);
         }
     }
+    vv_->settle(s_);
     if (showProgress) std::fprintf(stderr, "\n");
     if (!failure_.empty()) {
         if (!storable(s_))
