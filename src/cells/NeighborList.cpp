@@ -486,10 +486,11 @@ bool NeighborList::stale(const State& s) const {
         const std::lock_guard lock(merging);
         moved.merge(t);
     });
-    // A listed pair stays listed while |d_i − d_j| <= skin for every pair: it is so when every
-    // displacement d lies within skin/2 of one common displacement c, zero or the bounding box's
-    // centre (a shear's walls drift far, but together). No disk may travel farther than skin,
-    // the margin that keeps plain rows plain (build()).
+    // The list holds every pair closer than σ_ij (it listed those closer than σ_ij + skin) while
+    // |d_i − d_j| <= skin for every pair: so it does when every displacement d lies within skin/2
+    // of one common displacement c, zero or the bounding box's centre (a shear's walls drift far,
+    // but together). No disk may travel farther than skin, the margin that keeps plain rows plain
+    // (build()).
     const double half2 = 0.25 * skin_ * skin_;
     if (moved.far2 > skin_ * skin_) return true;
     if (moved.far2 <= half2) return false;
