@@ -194,35 +194,38 @@ GRANSHEAR_CLONES_AVX2 Travel travelOf(const double* __restrict x, const double* 
                                       const double* __restrict x0, const double* __restrict y0,
                                       double Lx, double Ly, std::size_t lo, std::size_t hi) {
     // Four lanes of each bound (GCC's vectors: without -ffast-math it would not vectorise a
-    // reduction of min or max), combined at the end.
+    // reduction of min or max), combined at the end. The last few disks fill the lanes of a last
+    // four, the last disk repeated (a bound taken twice is the same bound). No vector crosses a
+    // call: in the baseline clone that would change the ABI.
     constexpr double inf = std::numeric_limits<double>::infinity();
     FourDoubles far2{}, loX = FourDoubles{} + inf, hiX = FourDoubles{} - inf, loY = loX, hiY = hiX;
     using FourInts = std::int32_t __attribute__((vector_size(4 * sizeof(std::int32_t))));
-    std::size_t i = lo;
-    const auto take = [&](FourDoubles dx, FourDoubles dy) GRANSHEAR_INLINE {
+    for (std::size_t i = lo; i < hi; i += 4) {
+        FourDoubles dx, dy;
+        if (i + 4 <= hi) {
+            FourDoubles xs, ys, xs0, ys0;
+            FourInts ix, iy;
+            std::memcpy(&xs, x + i, sizeof xs);
+            std::memcpy(&ys, y + i, sizeof ys);
+            std::memcpy(&xs0, x0 + i, sizeof xs0);
+            std::memcpy(&ys0, y0 + i, sizeof ys0);
+            std::memcpy(&ix, imageX + i, sizeof ix);
+            std::memcpy(&iy, imageY + i, sizeof iy);
+            dx = (xs + __builtin_convertvector(ix, FourDoubles) * Lx) - xs0;
+            dy = (ys + __builtin_convertvector(iy, FourDoubles) * Ly) - ys0;
+        } else {
+            for (std::size_t k = 0; k < 4; ++k) {
+                const std::size_t m = std::min(i + k, hi - 1);
+                dx[k] = (x[m] + imageX[m] * Lx) - x0[m];
+                dy[k] = (y[m] + imageY[m] * Ly) - y0[m];
+            }
+        }
         const FourDoubles d2 = dx * dx + dy * dy;
         far2 = d2 > far2 ? d2 : far2;
         loX = dx < loX ? dx : loX;
         hiX = dx > hiX ? dx : hiX;
         loY = dy < loY ? dy : loY;
         hiY = dy > hiY ? dy : hiY;
-    };
-    for (; i + 4 <= hi; i += 4) {
-        FourDoubles xs, ys, xs0, ys0;
-        FourInts ix, iy;
-        std::memcpy(&xs, x + i, sizeof xs);
-        std::memcpy(&ys, y + i, sizeof ys);
-        std::memcpy(&xs0, x0 + i, sizeof xs0);
-        std::memcpy(&ys0, y0 + i, sizeof ys0);
-        std::memcpy(&ix, imageX + i, sizeof ix);
-        std::memcpy(&iy, imageY + i, sizeof iy);
-        take((xs + __builtin_convertvector(ix, FourDoubles) * Lx) - xs0,
-             (ys + __builtin_convertvector(iy, FourDoubles) * Ly) - ys0);
-    }
-    for (; i < hi; ++i) { // the last few, in lane 0
-        const FourDoubles dx = FourDoubles{} + ((x[i] + imageX[i] * Lx) - x0[i]);
-        const FourDoubles dy = FourDoubles{} + ((y[i] + imageY[i] * Ly) - y0[i]);
-        take(dx, dy);
     }
     Travel t;
     for (int k = 0; k < 4; ++k) t.merge({far2[k], loX[k], hiX[k], loY[k], hiY[k]});
