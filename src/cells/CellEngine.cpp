@@ -221,6 +221,13 @@ CellEngine::block(std::size_t b, const State& s, Result& out, ContactList* pairs
                 diskVirial[i] += 0.5 * dx * Fy;
                 if constexpr (Both) diskVirial[j] += 0.5 * dx * Fy;
                 if (Both || i < j) ++t.pairs;
+                double w = share;
+                if constexpr (Walled) // MODEL.md §4: bulk–boundary pairs count half
+                    w = role[i] == Role::Bulk && role[j] == Role::Bulk ? share : 0.5 * share;
+                t.wBulk.xx += w * dx * Fx;
+                t.wBulk.xy += w * dx * Fy;
+                t.wBulk.yx += w * dy * Fx;
+                t.wBulk.yy += w * dy * Fy;
             }
             if constexpr (all) {
                 ++contacts[i];
@@ -233,15 +240,6 @@ CellEngine::block(std::size_t b, const State& s, Result& out, ContactList* pairs
                 t.wAll.xy += share * dx * Fy;
                 t.wAll.yx += share * dy * Fx;
                 t.wAll.yy += share * dy * Fy;
-            }
-            if constexpr (sampled) {
-                double w = share;
-                if constexpr (Walled) // MODEL.md §4: bulk–boundary pairs count half
-                    w = role[i] == Role::Bulk && role[j] == Role::Bulk ? share : 0.5 * share;
-                t.wBulk.xx += w * dx * Fx;
-                t.wBulk.xy += w * dx * Fy;
-                t.wBulk.yx += w * dy * Fx;
-                t.wBulk.yy += w * dy * Fy;
             }
         };
         // A weighed loop takes a row's partners two at a time, and the last one alone.

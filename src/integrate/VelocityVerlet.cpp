@@ -146,10 +146,14 @@ double VelocityVerlet::halfKick(State& s) {
     forRanges(s.size(), kDisksPerRange,
               [=](std::size_t lo, std::size_t hi) { kick(vx, vy, fx, fy, factor, lo, hi); });
     const double topForce = this->topForce();
-    if (drive_.mode != TopDrive::Mode::Force) return topForce;
-    topVelocity_ += 0.5 * dt_ * (drive_.force + topForce) / topMass_;
-    for (std::size_t i : top_) vx[i] = topVelocity_;
+    kickTop(s, topForce);
     return topForce;
+}
+
+void VelocityVerlet::kickTop(State& s, double topForce) {
+    if (drive_.mode != TopDrive::Mode::Force) return;
+    topVelocity_ += 0.5 * dt_ * (drive_.force + topForce) / topMass_;
+    for (std::size_t i : top_) s.vx[i] = topVelocity_;
 }
 
 double VelocityVerlet::topForce() const {
@@ -182,25 +186,17 @@ void VelocityVerlet::settle(State& s) {
 void VelocityVerlet::step(State& s, const Request& sample) {
     const double power0 = result_.dampingPower;
     const double topForce0 = topForce();
-    double* vx = s.vx.data();
-    double* vy = s.vy.data();
     if (pending_ && !constraint_) {
         // The last step's final half kick and this one's first, with the drift, in one pass: the
         // top's velocity takes both half kicks first (its disks' factor is 0), as halfKick does.
         pending_ = false;
-        if (drive_.mode == TopDrive::Mode::Force) {
-            topVelocity_ += 0.5 * dt_ * (drive_.force + topForce0) / topMass_;
-            topVelocity_ += 0.5 * dt_ * (drive_.force + topForce0) / topMass_;
-            for (std::size_t i : top_) vx[i] = topVelocity_;
-        }
-        const double* fx = result_.fx.data();
-        const double* fy = result_.fy.data();
-        const double* factor = kick_.data();
-        forRanges(s.size(), kDisksPerRange,
-                  [&s, vx, vy, fx, fy, factor, dt = dt_](std::size_t lo, std::size_t hi) {
-                      kickKickDrift(s.x.data(), s.y.data(), s.imageX.data(), s.imageY.data(), vx,
-                                    vy, fx, fy, factor, dt, s.box, lo, hi);
-                  });
+        kickTop(s, topForce0);
+        kickTop(s, topForce0);
+        forRanges(s.size(), kDisksPerRange, [&](std::size_t lo, std::size_t hi) {
+            kickKickDrift(s.x.data(), s.y.data(), s.imageX.data(), s.imageY.data(), s.vx.data(),
+                          s.vy.data(), result_.fx.data(), result_.fy.data(), kick_.data(), dt_,
+                          s.box, lo, hi);
+        });
     } else {
         settle(s);
         halfKick(s);

@@ -81,6 +81,8 @@ private:
     double halfKick(State& state);
     /// The x force on the top from the last evaluation.
     double topForce() const;
+    /// The top's half kick under a constant force (nothing in another drive), its disks' vx set.
+    void kickTop(State& state, double topForce);
     /// The final half kick of the step and the constraint after it.
     void finalKick(State& state);
     /// The top's mass, its disks, and each disk's half-kick factor (dt/2)/m (0 off the bulk).

@@ -31,7 +31,8 @@ public:
     /// (`checksum`: the XXH3-64 of those bytes the checkpoint recorded, StreamedFile::resumeAt.)
     void resumeAt(const std::string& path, std::uint64_t bytes, std::uint64_t checksum);
 
-    /// `r` must come from an evaluation of `s` with the virial, energy, contacts, disk virials;
+    /// `r` must come from an evaluation of `s` with the energy, the bulk virial, the contact count
+    /// and the disk virials (a shear run's sample);
     /// `means` is bulkBinMeans(s, bins()), which record() takes too.
     StressSample measure(const State& s, const Result& r, const BinMeans& means) const {
         return measureStress(s, r, means);
