@@ -191,13 +191,13 @@ TEST(Checkpoint, ACorrectChecksumOverBadFieldsIsStillRefusedNamingTheField) {
     EXPECT_NE(oneValue("integers state.imageX", "4294967296").find("out of the range of an int"),
               std::string::npos);
     {
-        // The cell engine saves no values: one is refused.
+        // The cell engine saves no value (by id) or 1 (by position): any other is refused.
         const std::string none = "\nnumbers engine 0\n";
         ASSERT_NE(b.find(none), std::string::npos);
         std::string changed = b;
         changed.replace(b.find(none), none.size(), "\nnumbers engine 1\n1e300\n");
         EXPECT_NE(resumeRefusal(Checkpoint::sealed(changed))
-                      .find("engine: engine 'cells': 1 saved values; it keeps none"),
+                      .find("engine: engine 'cells': 1 saved values; it keeps 0 or 1"),
                   std::string::npos);
     }
     // Bytes after "end", and no "end".

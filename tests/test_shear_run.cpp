@@ -148,6 +148,49 @@ TEST(ShearRun, ACheckpointWithTheOldListAnchorResumesBitForBit) {
         EXPECT_TRUE(readFile(whole / f) == readFile(parts / f)) << f;
 }
 
+TEST(ShearRun, APackingWithShuffledIdsSortsEachCellByPositionAndResumesSo) {
+    // Ids that do not follow space (a shuffled or foreign file) leave a cell's disks in random
+    // order by id: the cell engine then orders a cell by position (cells/SpatialOrder.hpp),
+    // says so in the summary, and its checkpoint carries the rule, so that a resumed run sorts
+    // at step 2000 as the whole run did. The same checkpoint without the rule (by id, as older
+    // checkpoints) resumes, and parts from the whole run after that sort.
+    static const PreparedPacking placed =
+        preparePacking(parseScene("[packing]\nN0 = 400\nseed = 4\n", "t"));
+    PreparedPacking pk = placed;
+    const Permutation deal = shuffled(pk.state.size(), 21);
+    for (std::size_t i = 0; i < pk.state.size(); ++i) pk.state.id[i] = deal[i] + 1;
+    const Scene sc = parseScene("[packing]\nN0 = 400\n[run]\nstrain = 0.105\nsample_every = "
+                                "50\ncheckpoint_every = 100\n",
+                                "t");
+    const fs::path dir = freshTestDirectory("shear_run_shuffled");
+    const fs::path whole = dir / "whole", parts = dir / "parts", byId = dir / "by_id";
+    const RunReport a = runScene(sc, pk, whole.string());
+    ASSERT_GT(a.steps, 2000);
+    const auto memoryOrder = [](const fs::path& run) {
+        std::ifstream js(run / "summary.json");
+        return nlohmann::json::parse(js)["performance"]["memory_order"].get<std::string>();
+    };
+    EXPECT_EQ(memoryOrder(whole), "cells, by position within a cell");
+    for (const fs::path& run : {parts, byId})
+        ASSERT_TRUE(runScene(sc, pk, run.string(), RunControl{1457}).interrupted);
+    const std::string path = (byId / "checkpoint.txt").string();
+    Checkpoint c = Checkpoint::read(path);
+    EXPECT_EQ(c.array("engine"), std::vector<double>{1.0});
+    c.numbers["engine"].clear();
+    c.write(path);
+    EXPECT_FALSE(resumeRun(parts.string()).interrupted);
+    EXPECT_FALSE(resumeRun(byId.string()).interrupted);
+    EXPECT_EQ(memoryOrder(parts), memoryOrder(whole));
+    EXPECT_EQ(memoryOrder(byId), "cells, by id within a cell");
+    for (const char* f : {"timeseries.csv", "final.data", "profiles.csv"})
+        EXPECT_TRUE(readFile(whole / f) == readFile(parts / f)) << f;
+    EXPECT_FALSE(readFile(whole / "final.data") == readFile(byId / "final.data"));
+    // The placed packing's own ids follow space: by id, and its checkpoint saves no rule.
+    const fs::path own = dir / "own";
+    ASSERT_TRUE(runScene(sc, placed, own.string(), RunControl{150}).interrupted);
+    EXPECT_TRUE(Checkpoint::read((own / "checkpoint.txt").string()).array("engine").empty());
+}
+
 TEST(ShearRun, TheSummaryCountsTheListedPairsOfAnEngineWithAList) {
     // performance.listed_pairs: the cell engine's list at its last build (between the contacts
     // and all pairs); null for the reference engine, which keeps no list.

@@ -30,20 +30,31 @@ void CellEngine::prepare(const State& state, const Interaction& interaction) {
     damped_ = interaction.damping > 0.0;
     walled_ = !state.box.periodicY;
     box_ = state.box;
+    within_ = withinCellOrder(state, largestContactDistance(state) + kOrderMargin);
     list_ = NeighborList{};
     fasterLoop_.fill(FasterOfTwo{});
     rebuild(state);
     list_.resetBuildCount();
 }
 
+std::vector<double> CellEngine::internalState() const {
+    return within_ == WithinCell::ById ? std::vector<double>{} : std::vector<double>{1.0};
+}
+
 void CellEngine::restoreInternalState(const State& state, const std::vector<double>& saved) {
-    // The list decides no bit (kOrderMargin): the engine keeps nothing a checkpoint must carry.
-    // Checkpoints written before held the list's anchor, 4 values per disk: those are ignored.
+    // The list decides no bit (kOrderMargin); the order within a cell does, from the next sort.
+    // Checkpoints written before held nothing or the list's anchor, 4 values per disk: by id.
+    if (saved.size() == 1 && (saved[0] == 0.0 || saved[0] == 1.0)) {
+        within_ = saved[0] == 1.0 ? WithinCell::ByPosition : WithinCell::ById;
+        return;
+    }
     if (!saved.empty() && saved.size() != 4 * state.size())
         throw std::invalid_argument(
             "engine 'cells': " + std::to_string(saved.size()) +
-            " saved values; it keeps none (or 4 N = " + std::to_string(4 * state.size()) +
-            ", the neighbour-list anchor of an older checkpoint)");
+            " saved values; it keeps 0 or 1 (the order within a cell: 1 by position), or 4 N = " +
+            std::to_string(4 * state.size()) +
+            " (the neighbour-list anchor of an older checkpoint)");
+    within_ = WithinCell::ById;
 }
 
 void CellEngine::rebuild(const State& state) {
@@ -60,7 +71,12 @@ void CellEngine::rebuild(const State& state) {
 }
 
 Permutation CellEngine::preferredOrder(const State& state) const {
-    return cellOrder(state, largestContactDistance(state) + kOrderMargin);
+    return cellOrder(state, largestContactDistance(state) + kOrderMargin, within_);
+}
+
+std::string CellEngine::memoryOrder() const {
+    return within_ == WithinCell::ById ? "cells, by id within a cell"
+                                       : "cells, by position within a cell";
 }
 
 void CellEngine::reordered(const State& state) {

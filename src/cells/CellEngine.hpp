@@ -13,6 +13,7 @@
 #include "cells/FasterOfTwo.hpp"
 #include "cells/NeighborList.hpp"
 #include "cells/PairLaw.hpp"
+#include "cells/SpatialOrder.hpp"
 #include "core/InstructionSet.hpp"
 #include "engine/Engine.hpp"
 
@@ -34,10 +35,16 @@ public:
     std::optional<double> listedPairs() const override { return list_.pairs(); }
     std::string instructionSet() const override { return instructionSetName(set_); }
     bool velocityDependent() const override { return damped_; }
-    /// Accepts the empty state it saves (none: internalState() is the default).
+    /// How a cell's disks are ordered (cells/SpatialOrder.hpp), judged by prepare() from the
+    /// state it is given and kept for the run: empty when by id, as engines before it saved
+    /// nothing, else {1}.
+    std::vector<double> internalState() const override;
+    /// Accepts what internalState() saves, and the 4 N values of an older checkpoint (by id).
     void restoreInternalState(const State& state, const std::vector<double>& saved) override;
-    /// Sorted by cells σ_max + kOrderMargin wide (cells/SpatialOrder.hpp).
+    /// Sorted by cells σ_max + kOrderMargin wide, within a cell as prepare() judged
+    /// (cells/SpatialOrder.hpp).
     Permutation preferredOrder(const State& state) const override;
+    std::string memoryOrder() const override;
     /// The memory order's cells are this much wider than σ_max whatever the skin (the default
     /// skin's 0.3, so that runs at the default keep their bits). The summation order follows the
     /// memory order alone: the list's rows are ascending, and a pair outside contact adds nothing,
@@ -81,6 +88,7 @@ private:
     SpringDashpot law_{1.0, 0.0};
     bool damped_ = false; ///< chosen once in prepare(): b > 0
     bool walled_ = false; ///< chosen once in prepare(): y open (walls), so no y image
+    WithinCell within_ = WithinCell::ById; ///< chosen once in prepare() (or restored)
     Box box_;
     NeighborList list_;
     std::vector<double> radius_; ///< per disk, the caller's order (as every array here)

@@ -133,7 +133,8 @@ public:
     virtual std::string instructionSet() const { return "baseline"; }
     /// Whatever, besides the state, decides the engine's next results to the last bit: saved in
     /// checkpoints so that a resumed run continues bit for bit. Empty for engines without such
-    /// memory (both: the cell engine's sums do not follow its neighbour list, CellEngine.hpp).
+    /// memory (the reference; the cell engine's sums do not follow its neighbour list, but its
+    /// memory order's rule within a cell is kept here, CellEngine.hpp).
     virtual std::vector<double> internalState() const { return {}; }
     /// After prepare(): restore what internalState() returned for the same disks.
     virtual void restoreInternalState(const State&, const std::vector<double>&) {}
@@ -142,6 +143,8 @@ public:
     /// ids alone, so the same disks in any input order end in the same order. Empty: the engine
     /// has no preference (the reference engine).
     virtual Permutation preferredOrder(const State&) const { return {}; }
+    /// What preferredOrder() sorts by, for the run's summary: "as given" when it is empty.
+    virtual std::string memoryOrder() const { return "as given"; }
     /// After the caller permuted the disks of a prepared state: re-index whatever follows them.
     virtual void reordered(const State&) {}
 };

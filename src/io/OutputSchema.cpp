@@ -136,6 +136,9 @@ const std::vector<OutputField>& outputSchema() {
         {"summary.json", "performance.instructions", "—",
          "instruction set of the engine's hot loops (baseline or avx2; the same bits)"},
         {"summary.json", "performance.list_builds", "—", "neighbour-list builds"},
+        {"summary.json", "performance.memory_order", "—",
+         "the order the engine keeps the disks in (cells: by cell, within one by id where the ids "
+         "follow space, else by position; it decides the summation order)"},
         {"summary.json", "performance.listed_pairs", "—",
          "pairs in the neighbour list at its last build, each once (null: the engine keeps none)"},
         {"summary.json", "performance.seconds", "s", "wall clock of the stepping"},

@@ -32,7 +32,7 @@ public:
 
     /// failure() of a state no step has moved yet (a resumed checkpoint's), without its dt and
     /// cause, its energy evaluated on the run's prepared `engine` (an evaluation leaves nothing
-    /// that changes a later result: no engine keeps an Engine::internalState). `start`,
+    /// that changes a later result: it changes no Engine::internalState). `start`,
     /// `supplied` as EnergyAccount's.
     std::string failureBeforeAnyStep(Engine& engine, const State& s, long step, double start,
                                      double supplied) const;

@@ -406,6 +406,7 @@ void ShearRunner::writeOutputs(const std::string& status) {
                                               .listBuilds = engine_->rebuildCount(),
                                               .listedPairs = engine_->listedPairs(),
                                               .instructions = engine_->instructionSet(),
+                                              .memoryOrder = engine_->memoryOrder(),
                                               .seriesBytes = seriesBytes,
                                               .dumpBytes = dumpBytes});
 }

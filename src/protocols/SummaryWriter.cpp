@@ -68,6 +68,7 @@ std::string writeSummary(const std::string& path, const SummaryInputs& in) {
           {"list_builds", in.listBuilds},
           {"listed_pairs", in.listedPairs ? nlohmann::json(*in.listedPairs) : nlohmann::json()},
           {"instructions", in.instructions},
+          {"memory_order", in.memoryOrder},
           {"threads", threadCount()},
           {"engine", sc.run.engine}}},
         {"streamed",

@@ -31,8 +31,8 @@ struct SummaryInputs {
     std::size_t disks = 0;
     long listBuilds = 0;
     std::optional<double> listedPairs; ///< Engine::listedPairs (absent: no list)
-    std::string instructions =
-        "baseline"; ///< the engine's instruction set (Engine::instructionSet)
+    /// The engine's instruction set and memory order (Engine::instructionSet, ::memoryOrder).
+    std::string instructions = "baseline", memoryOrder = "as given";
     /// The streamed files' lengths, synced before the summary that vouches for them.
     std::uint64_t seriesBytes = 0;
     std::optional<std::uint64_t> dumpBytes; ///< absent without a dump
