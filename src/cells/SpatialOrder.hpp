@@ -11,8 +11,8 @@
 ///
 /// Within a cell the order matters too, from some 65,536 disks on: a cell's disks in random
 /// order cost the weighed pair loop 8% at 65,536 cold disks (16.9 against 15.6 ns per
-/// atom-step, the same pairs; a sub-order by y or by x gave 15.5–15.8, strips of 44 or 64
-/// cells no gain), and the branching loop 38%. Ties within a cell are broken by id where the
+/// atom-step, the same pairs; a sub-order by y gave 15.5–15.8, by x 15.5–16.3, strips of 44 or
+/// 64 cells no gain), and the branching loop 38%. Ties within a cell are broken by id where the
 /// ids follow space, as in every packing granshear places (Placement.hpp) and so in every
 /// committed result; else (a shuffled or foreign file) by position, y then x.
 
@@ -27,8 +27,9 @@ enum class WithinCell : std::uint8_t { ById, ByPosition };
 
 /// ById when the ids follow space: taken by id, the median distance (nearest image along a
 /// periodic y) between the y of one disk and the next is at most 2 `cellWidth`. granshear's
-/// placement gives about 0.5 σ; random ids about L_y / 4. Only y is looked at: shear moves
-/// disks along x by amounts that grow with the strain, along y it leaves them.
+/// packings measure about 1 σ (1.01 for a quenched 4,096-disk packing); random ids L_y / 4. Only y
+/// is looked at: shear moves disks along x by amounts that grow with the strain, along y it leaves
+/// them.
 WithinCell withinCellOrder(const State& s, double cellWidth);
 
 /// The disks sorted by cell of CellGrid::over(s, cellWidth) (the neighbour list's grid), within
