@@ -65,6 +65,39 @@ TEST(RunHealth, AnImageCountBeyondTheReachHasLeftTheScene) {
     EXPECT_FALSE(storable(h.state));
 }
 
+// failure() looks for the disk to blame only when one branch-free pass over all of them finds
+// one: every kind of fault, on every disk and in every array, must reach that search.
+TEST(RunHealth, EveryFaultOnEveryDiskIsFound) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const double inf = std::numeric_limits<double>::infinity();
+    Healthy h;
+    for (std::size_t i = 0; i < h.state.size(); ++i) {
+        for (auto a : {&State::x, &State::y, &State::vx, &State::vy})
+            for (double bad : {nan, -nan, inf, -inf}) {
+                State s = h.state;
+                (s.*a)[i] = bad;
+                EXPECT_TRUE(says(h.health.failure(s, 1, h.energy), "non-finite")) << i;
+            }
+        for (auto a : {&State::imageX, &State::imageY})
+            for (int far : {kReachPeriods + 1, -kReachPeriods - 1, std::numeric_limits<int>::max(),
+                            std::numeric_limits<int>::min()}) {
+                State s = h.state;
+                (s.*a)[i] = far;
+                EXPECT_TRUE(says(h.health.failure(s, 1, h.energy), "2^20 periods")) << i;
+            }
+        for (int edge : {kReachPeriods, -kReachPeriods}) {
+            State s = h.state;
+            s.imageX[i] = s.imageY[i] = edge;
+            EXPECT_EQ(h.health.failure(s, 1, h.energy), "") << i;
+        }
+        State s = h.state;
+        s.y[i] = -2.0 - 1e-9; // just below -h
+        EXPECT_EQ(says(h.health.failure(s, 1, h.energy), "left the walled box"),
+                  s.role[i] == Role::Bulk)
+            << i;
+    }
+}
+
 TEST(RunHealth, EnergyGrownBeyondTheWorkSuppliedNamesTheFastestDisk) {
     Healthy h;
     h.state.vx[h.bulk] = 5.0; // the fastest by far

@@ -1,5 +1,7 @@
 #include "core/StressBins.hpp"
 
+#include "core/InstructionSet.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -21,20 +23,25 @@ StressBins::StressBins(double Ly, double width) : Ly_(Ly), w_(width) {
     n_ = std::max(1, static_cast<int>(std::ceil(Ly / width)));
 }
 
-int StressBins::binOf(double y) const {
-    // Compared as a double: a disk far outside [0, L_y) must not overflow the int, and a NaN
-    // (a run about to be failed) lands in bin 0.
-    const double b = std::floor(y / w_);
-    return b > 0.0 ? (b < n_ - 1 ? static_cast<int>(b) : n_ - 1) : 0;
+BinMeans bulkBinMeans(const State& s, const StressBins& bins) {
+    BinMeans m;
+    bulkBinMeans(s, bins, m);
+    return m;
 }
 
-BinMeans bulkBinMeans(const State& s, const StressBins& bins) {
+// Cloned for AVX2, whose rounding instruction takes binOf's floor in one step.
+GRANSHEAR_CLONES_AVX2 void bulkBinMeans(const State& s, const StressBins& bins, BinMeans& m) {
     const auto n = static_cast<std::size_t>(bins.count());
-    BinMeans m{std::vector<double>(n, 0.0), std::vector<double>(n, 0.0),
-               std::vector<double>(n, 0.0), std::vector<long>(n, 0),
-               std::vector<std::int32_t>(s.size(), -1)};
+    m.vx.assign(n, 0.0);
+    m.vy.assign(n, 0.0);
+    m.y.assign(n, 0.0);
+    m.count.assign(n, 0);
+    m.binOfDisk.resize(s.size());
     for (std::size_t i = 0; i < s.size(); ++i) {
-        if (s.role[i] != Role::Bulk) continue;
+        if (s.role[i] != Role::Bulk) {
+            m.binOfDisk[i] = -1;
+            continue;
+        }
         const int bin = bins.binOf(s.y[i]);
         m.binOfDisk[i] = bin;
         const auto b = static_cast<std::size_t>(bin);
@@ -48,7 +55,6 @@ BinMeans bulkBinMeans(const State& s, const StressBins& bins) {
         const auto c = static_cast<double>(m.count[b]);
         m.vx[b] /= c, m.vy[b] /= c, m.y[b] /= c;
     }
-    return m;
 }
 
 } // namespace granshear

@@ -6,6 +6,7 @@
 
 #include "core/State.hpp"
 
+#include <cmath>
 #include <cstdint>
 
 #include <vector>
@@ -22,7 +23,12 @@ public:
     static double minWidth(double Ly) { return Ly / kMaxBins; }
     StressBins(double Ly, double width); // throws std::invalid_argument beyond kMaxBins
     int count() const { return n_; }
-    int binOf(double y) const;
+    int binOf(double y) const {
+        // Compared as a double: a disk far outside [0, L_y) must not overflow the int, and a NaN
+        // (a run about to be failed) lands in bin 0.
+        const double b = std::floor(y / w_);
+        return b > 0.0 ? (b < n_ - 1 ? static_cast<int>(b) : n_ - 1) : 0;
+    }
     double lower(int b) const { return b * w_; }
     double height(int b) const { return b + 1 < n_ ? w_ : Ly_ - (n_ - 1) * w_; }
 
@@ -39,5 +45,7 @@ struct BinMeans {
     std::vector<std::int32_t> binOfDisk; ///< per disk: its bin if bulk, else -1
 };
 BinMeans bulkBinMeans(const State& s, const StressBins& bins);
+/// The same into `out`, whose buffers are reused (a run samples thousands of times).
+void bulkBinMeans(const State& s, const StressBins& bins, BinMeans& out);
 
 } // namespace granshear

@@ -1,10 +1,13 @@
 #include "protocols/RunHealth.hpp"
 
+#include "core/InstructionSet.hpp"
 #include "core/Reach.hpp"
 #include "observe/Stress.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 
 namespace granshear {
 
@@ -21,10 +24,53 @@ std::string RunHealth::likelyCause() const {
            "damping";
 }
 
+namespace {
+
+/// Not finite: all of the exponent's bits set (an infinity or a NaN), as integers, which the
+/// loops below vectorise.
+inline bool notFinite(double v) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &v, sizeof bits);
+    constexpr std::uint64_t exponent = 0x7ff0000000000000;
+    return (bits & exponent) == exponent;
+}
+
+/// !imageWithinReach(k), in unsigned arithmetic (which wraps, where a signed sum would overflow).
+inline bool beyondReach(int k) {
+    constexpr unsigned reach = kReachPeriods;
+    return static_cast<unsigned>(k) + reach > 2 * reach;
+}
+
+/// Whether every disk passes failure()'s tests of a disk (finite, in the walled box, within
+/// reach), in passes without branches: a healthy sample, the rule, pays one read of the arrays,
+/// and the loops that name the first disk to fail run only when one does.
+GRANSHEAR_CLONES_AVX2 bool everyDiskWell(const double* __restrict x, const double* __restrict y,
+                                         const double* __restrict vx, const double* __restrict vy,
+                                         const int* __restrict imageX, const int* __restrict imageY,
+                                         const Role* __restrict role, bool walled, double lo,
+                                         double hi, std::size_t n) {
+    int sick = 0;
+    for (std::size_t i = 0; i < n; ++i)
+        sick |= notFinite(x[i]) | notFinite(y[i]) | notFinite(vx[i]) | notFinite(vy[i]);
+    for (std::size_t i = 0; i < n; ++i) sick |= beyondReach(imageX[i]) | beyondReach(imageY[i]);
+    if (walled)
+        for (std::size_t i = 0; i < n; ++i)
+            sick |= (role[i] == Role::Bulk) & !((y[i] >= lo) & (y[i] <= hi));
+    return sick == 0;
+}
+
+} // namespace
+
 std::string RunHealth::failure(const State& s, long step, const EnergyAccount& energy) const {
     char msg[512];
     const double dt = scene_.run.dt;
-    for (std::size_t i = 0; i < s.size(); ++i)
+    const double lo = -h_, hi = s.box.Ly + h_;
+    // The disks to search for the first that fails: none when every disk is well.
+    const bool well =
+        everyDiskWell(s.x.data(), s.y.data(), s.vx.data(), s.vy.data(), s.imageX.data(),
+                      s.imageY.data(), s.role.data(), !s.box.periodicY, lo, hi, s.size());
+    const std::size_t n = well ? 0 : s.size();
+    for (std::size_t i = 0; i < n; ++i)
         if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i]) || !std::isfinite(s.vx[i]) ||
             !std::isfinite(s.vy[i])) {
             std::snprintf(msg, sizeof msg,
@@ -36,8 +82,7 @@ std::string RunHealth::failure(const State& s, long step, const EnergyAccount& e
         }
     // A disk that tunnels through a boundary layer, or crosses more periods than an image count
     // (and a data file) holds, has left the scene even if every number is finite.
-    const double lo = -h_, hi = s.box.Ly + h_;
-    for (std::size_t i = 0; i < s.size(); ++i) {
+    for (std::size_t i = 0; i < n; ++i) {
         const bool escaped =
             !s.box.periodicY && s.role[i] == Role::Bulk && !(s.y[i] >= lo && s.y[i] <= hi);
         if (escaped || !imageWithinReach(s.imageX[i]) || !imageWithinReach(s.imageY[i])) {

@@ -78,6 +78,7 @@ private:
     std::unique_ptr<RunHealth> health_;
     long nSteps_ = 0;
     std::string failure_;
+    BinMeans means_; ///< the last sample's bins (kept: their buffers serve the next)
     double secondsBefore_ = 0.0;
     StreamedFile dump_;
     StopCriterion stop_;
@@ -298,15 +299,15 @@ void ShearRunner::reorder() {
 }
 
 void ShearRunner::sample() {
-    const BinMeans means = bulkBinMeans(s_, sampler_->bins()); // once for the stress and profiles
-    const StressSample m = sampler_->measure(s_, vv_->result(), means);
+    bulkBinMeans(s_, sampler_->bins(), means_); // once for the stress and profiles
+    const StressSample m = sampler_->measure(s_, vv_->result(), means_);
     failure_ = health_->failure(
         s_, vv_->steps(),
         {m.kinetic + m.potential, rec_.k0 + rec_.u0, vv_->energyBudget().workSupplied()});
     if (!failure_.empty()) return;
     const double topX = topBoundaryX(s_), gamma = (topX - rec_.x0) / s_.box.Ly;
     sampler_->record(m, {vv_->steps(), vv_->time(), gamma, topX, vv_->topVelocity()}, s_,
-                     vv_->result(), means);
+                     vv_->result(), means_);
     if (sc_.shear.mode == ShearSpec::Mode::Force) outcome_ = stop_.judge(vv_->time(), gamma);
 }
 
