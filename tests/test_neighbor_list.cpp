@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -255,6 +256,61 @@ TEST(NeighborList, StaleOnceTwoDisksMayHaveClosedTheSkinOrOneTravelledFartherTha
     EXPECT_FALSE(list.stale(moved));
     moved.x[5] += 0.0002; // 0.3001: farther than the skin from where it was
     EXPECT_TRUE(list.stale(moved));
+}
+
+TEST(NeighborList, ABoundOnTheMotionGivesTheAnswersOfMeasuringEveryTime) {
+    // Told how far at most the disks moved since the last call, the list bounds their travel from
+    // the last one it measured and measures again only when that bound could be stale: along any
+    // walk (each step a common drift, as a shear's walls, and each disk's own motion up to the
+    // bound), the same answers as a list that measures at every call, rebuilt at the same steps.
+    EXPECT_TRUE(rc::check([] {
+        const auto n = static_cast<std::size_t>(*rc::gen::inRange(2, 300));
+        const bool walled = *rc::gen::arbitrary<bool>();
+        State s = randomState(n, *rc::gen::inRange(30, 90) / 100.0, walled, 1.0,
+                              *rc::gen::arbitrary<std::uint64_t>());
+        const double skin = *rc::gen::element(0.02, 0.3, 0.9);
+        cells::NeighborList told, measuring;
+        told.build(s, skin, 64);
+        measuring.build(s, skin, 64);
+        std::mt19937_64 g(*rc::gen::arbitrary<std::uint64_t>());
+        std::uniform_real_distribution<double> u(0.0, 1.0);
+        long builds = 0;
+        for (int step = 0; step < 200; ++step) {
+            const double bound = skin * *rc::gen::element(0.0, 0.001, 0.02, 0.2);
+            const double common = bound * u(g), own = bound - common;
+            const double ca = 6.283185307 * u(g);
+            for (std::size_t i = 0; i < n; ++i) {
+                const double r = own * std::sqrt(u(g)), a = 6.283185307 * u(g);
+                s.x[i] += common * std::cos(ca) + r * std::cos(a);
+                s.y[i] += common * std::sin(ca) + r * std::sin(a);
+            }
+            wrapIntoBox(s);
+            // A bound a shade above the motion: each coordinate's own rounding.
+            const bool stale = told.stale(s, bound * (1.0 + 1e-12));
+            RC_ASSERT(stale == measuring.stale(s));
+            if (stale) {
+                told.build(s, skin, 64);
+                measuring.build(s, skin, 64);
+                ++builds;
+            }
+        }
+        RC_TAG(builds > 0 ? "rebuilt" : "never stale");
+    }));
+}
+
+TEST(NeighborList, TrustsTheBoundItIsGiven) {
+    // What a caller says of the motion is taken as said: told that nothing moved, the list does
+    // not look (a disk that travelled past the skin goes unseen); told nothing, it looks.
+    State s = randomState(200, 0.8, false, 1.0, 11);
+    cells::NeighborList list;
+    list.build(s, 0.3, 64);
+    s.x[17] += 0.31;
+    EXPECT_FALSE(list.stale(s, 0.0));
+    EXPECT_TRUE(list.stale(s));
+    list.build(s, 0.3, 64);
+    s.x[17] += 0.31;
+    EXPECT_TRUE(list.stale(s, 0.31));
+    EXPECT_TRUE(list.stale(s, std::numeric_limits<double>::quiet_NaN()));
 }
 
 } // namespace

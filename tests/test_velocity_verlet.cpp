@@ -12,8 +12,10 @@
 #include "quench/Placement.hpp"
 #include "registry/EngineRegistry.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <numbers>
 #include <utility>
 
@@ -375,6 +377,63 @@ TEST(VelocityVerletDeferred, AFinalKickLeftToTheNextStepChangesNoBit) {
             EXPECT_EQ(ma.steps, mb.steps);
             EXPECT_NE(a.imageX, s0.imageX); // some disks crossed the periodic edge
         }
+}
+
+/// The cell engine, noting what each evaluation was told of the motion before it and how far the
+/// disks had in fact moved since the one before (from their unwrapped positions).
+class MotionNoted final : public Engine {
+public:
+    std::string name() const override { return inner_->name(); }
+    double minimumPeriod(double sigma) const override { return inner_->minimumPeriod(sigma); }
+    void prepare(const State& s, const Interaction& i) override { inner_->prepare(s, i); }
+    bool velocityDependent() const override { return inner_->velocityDependent(); }
+    void evaluate(const State& s, const Request& request, Result& result) override {
+        double moved = 0.0;
+        for (std::size_t i = 0; i < s.size() && !last_.empty(); ++i)
+            moved = std::max(moved, std::hypot(s.unwrappedX(i) - last_[2 * i],
+                                               s.unwrappedY(i) - last_[2 * i + 1]));
+        last_.clear();
+        for (std::size_t i = 0; i < s.size(); ++i)
+            last_.insert(last_.end(), {s.unwrappedX(i), s.unwrappedY(i)});
+        told.push_back(request.movedAtMost);
+        movedBy.push_back(moved);
+        inner_->evaluate(s, request, result);
+    }
+    std::vector<double> told, movedBy;
+
+private:
+    std::unique_ptr<Engine> inner_ = makeEngine("cells");
+    std::vector<double> last_;
+};
+
+TEST(VelocityVerletDrift, TellsTheEngineHowFarADiskMovedAtMost) {
+    // Request::movedAtMost, from the drift's fastest disk: a bound on every disk's motion since
+    // the last evaluation (the cell engine trusts it to skip the test of its list), and a close
+    // one; not known (infinity) at the start. With the drift in its own pass (the constraint) and
+    // fused with the kicks; a NaN speed gives a NaN bound, which no engine takes for small.
+    for (const bool constrained : {false, true}) {
+        State s = randomState(300, 0.85, true, 1.5, 5, 0.05, 0.04);
+        const StressBins bins(s.box.Ly, 2.0);
+        MotionNoted e;
+        e.prepare(s, Interaction{1.0, 0.5});
+        VelocityVerlet vv(e, 0.05, {TopDrive::Mode::Velocity, 0.04, 0.0});
+        vv.deferFinalKick(true);
+        if (constrained)
+            vv.setConstraint([&](State& st, double u) { enforceLinearProfile(st, bins, u); });
+        vv.start(s, Request{});
+        for (int k = 0; k < 40; ++k) vv.step(s, Request{});
+        ASSERT_EQ(e.told.size(), 41u);
+        EXPECT_TRUE(std::isinf(e.told[0]));
+        for (std::size_t k = 1; k < e.told.size(); ++k) {
+            EXPECT_GT(e.movedBy[k], 0.0);
+            EXPECT_LE(e.movedBy[k], e.told[k] * (1.0 + 1e-12) + 1e-13) << k;
+            EXPECT_GE(e.movedBy[k], e.told[k] * (1.0 - 1e-9)) << k;
+        }
+        vv.settle(s);
+        s.vy[7] = std::numeric_limits<double>::quiet_NaN();
+        vv.step(s, Request{});
+        EXPECT_TRUE(std::isnan(e.told.back()));
+    }
 }
 
 TEST(VelocityVerletDrift, FoldsEveryDiskThatLeavesTheBoxAsWrapIntoBoxWould) {

@@ -84,7 +84,7 @@ void CellEngine::reordered(const State& state) {
 }
 
 void CellEngine::evaluate(const State& s, const Request& request, Result& out) {
-    if (list_.stale(s)) rebuild(s);
+    if (list_.stale(s, request.movedAtMost)) rebuild(s);
     const std::size_t n = s.size();
     // The list is in the caller's order: forces accumulate straight into the result (each block
     // of the kernel clears its own disks).

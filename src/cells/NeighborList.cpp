@@ -177,18 +177,9 @@ struct CellSorted {
     }
 };
 
-/// How the disks of [lo, hi) moved since the build (unwrapped): the largest squared displacement
-/// and the bounding box of the displacements. Min and max are exact, so the bounds of the whole
-/// are the same however it is split. Without branches, so that the loop vectorises.
-struct Travel {
-    double far2 = 0.0;
-    double loX = std::numeric_limits<double>::infinity(), hiX = -loX, loY = loX, hiY = -loX;
-    void merge(const Travel& o) {
-        far2 = std::max(far2, o.far2);
-        loX = std::min(loX, o.loX), hiX = std::max(hiX, o.hiX);
-        loY = std::min(loY, o.loY), hiY = std::max(hiY, o.hiY);
-    }
-};
+using Travel = NeighborList::Travel;
+
+/// The Travel of the disks [lo, hi). Without branches, so that the loop vectorises.
 GRANSHEAR_CLONES_AVX2 Travel travelOf(const double* __restrict x, const double* __restrict y,
                                       const int* __restrict imageX, const int* __restrict imageY,
                                       const double* __restrict x0, const double* __restrict y0,
@@ -243,6 +234,8 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
     n_ = n;
     skin_ = skin;
     ++builds_;
+    measured_ = Travel{0.0, 0.0, 0.0, 0.0, 0.0}; // every disk where it is listed
+    since_ = 0.0;
     const Separation sep(s.box);
     const bool pY = s.box.periodicY;
     const CellGrid grid = CellGrid::over(s, largestContactDistance(s) + skin);
@@ -466,39 +459,61 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
             pY ? rowsOfBlock(std::false_type{}, b, on) : rowsOfBlock(std::true_type{}, b, on);
         });
     });
+    double farthest = 0.0; // the largest unwrapped coordinate
+    std::mutex merging;
     forRanges(n, kDisksPerRange, [&](std::size_t lo, std::size_t hi) {
+        double part = 0.0;
         for (std::size_t i = lo; i < hi; ++i) {
             x0_[i] = s.unwrappedX(i);
             y0_[i] = s.unwrappedY(i);
+            part = std::max({part, std::abs(x0_[i]), std::abs(y0_[i])});
         }
+        const std::lock_guard lock(merging);
+        farthest = std::max(farthest, part);
     });
+    // The round-off of a displacement stale() measures, far above its few units in the last
+    // place of the unwrapped coordinates (at most farthest + skin while the list is fresh).
+    roundOff_ = 1e-12 * (farthest + skin);
     std::uint64_t own = 0, across = 0;
     for (std::size_t i = 0; i < n; ++i) own += cross_[i] - begin_[i], across += end_[i] - cross_[i];
     pairs_ = static_cast<double>(own) + 0.5 * static_cast<double>(across);
 }
 
-bool NeighborList::stale(const State& s) const {
+bool NeighborList::stale(const State& s, double movedAtMost) {
     const std::size_t n = s.size();
     if (n != n_) return true;
+    // With the round-off of each step's positions (a few units in the last place of coordinates
+    // within the box: far below this), and of the two measures of the travel (roundOff_).
+    since_ += movedAtMost + 1e-12 * (std::abs(s.box.Lx) + std::abs(s.box.Ly));
+    const Travel& t = measured_;
+    const double d = since_ + roundOff_, far = std::sqrt(t.far2) + d;
+    // Each coordinate of each displacement has changed by at most d since measured_.
+    const double wx = 0.5 * (t.hiX - t.loX) + d, wy = 0.5 * (t.hiY - t.loY) + d;
+    if (!staleFrom(far * far, wx * wx + wy * wy)) return false;
     const double Lx = s.box.Lx, Ly = s.box.Ly;
     Travel moved;
     std::mutex merging;
     forRanges(n, kDisksPerRange, [&](std::size_t lo, std::size_t hi) {
-        const Travel t = travelOf(s.x.data(), s.y.data(), s.imageX.data(), s.imageY.data(),
-                                  x0_.data(), y0_.data(), Lx, Ly, lo, hi);
+        const Travel part = travelOf(s.x.data(), s.y.data(), s.imageX.data(), s.imageY.data(),
+                                     x0_.data(), y0_.data(), Lx, Ly, lo, hi);
         const std::lock_guard lock(merging);
-        moved.merge(t);
+        moved.merge(part);
     });
+    measured_ = moved;
+    since_ = 0.0;
+    const double mx = 0.5 * (moved.hiX - moved.loX), my = 0.5 * (moved.hiY - moved.loY);
+    return staleFrom(moved.far2, mx * mx + my * my);
+}
+
+bool NeighborList::staleFrom(double far2, double halfBox2) const {
     // The list holds every pair closer than σ_ij (it listed those closer than σ_ij + skin) while
     // |d_i − d_j| <= skin for every pair: so it does when every displacement d lies within skin/2
     // of one common displacement c, zero or the bounding box's centre (a shear's walls drift far,
     // but together). No disk may travel farther than skin, the margin that keeps plain rows plain
-    // (build()).
+    // (build()). A NaN is stale.
     const double half2 = 0.25 * skin_ * skin_;
-    if (moved.far2 > skin_ * skin_) return true;
-    if (moved.far2 <= half2) return false;
-    const double wx = 0.5 * (moved.hiX - moved.loX), wy = 0.5 * (moved.hiY - moved.loY);
-    return !(wx * wx + wy * wy <= half2);
+    if (!(far2 <= skin_ * skin_)) return true;
+    return !(far2 <= half2 || halfBox2 <= half2);
 }
 
 } // namespace granshear::cells

@@ -7,12 +7,14 @@
 /// more than the skin. stale() judges that from the displacements since the build (unwrapped):
 /// valid while all lie within skin/2 of one common displacement (zero, or the centre of their
 /// bounding box: a shear's walls drift far, but together) and no disk has travelled farther than
-/// the skin. Pairs of two boundary disks are never listed. The periodic image is not stored: the
-/// force loop takes the nearest image of every listed pair, so disks may cross the box edge
-/// between builds. A row is `plain` when neither its disk nor any partner can cross a periodic
-/// edge before the list goes stale (each lay farther than the skin from the edges at the build)
-/// and no pair of it crossed one then: its separations are the plain differences, to the bit
-/// what the nearest image gives.
+/// the skin. Told how far at most any disk moved since its last call (an integrator's drift
+/// knows), it bounds the displacements from those it last measured, and measures them again (a
+/// pass over the disks) only once that bound could cross the limit. Pairs of two boundary disks are
+/// never listed. The periodic image is not stored: the force loop takes the nearest image of every
+/// listed pair, so disks may cross the box edge between builds. A row is `plain` when neither its
+/// disk nor any partner can cross a periodic edge before the list goes stale (each lay farther than
+/// the skin from the edges at the build) and no pair of it crossed one then: its separations are
+/// the plain differences, to the bit what the nearest image gives.
 ///
 /// Blocks (for threads, and the same bits on any number of them): the disks, in the caller's
 /// order, are cut into blockCount(N) contiguous ranges by a rule fixed by N alone (and the
@@ -27,6 +29,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace granshear::cells {
@@ -51,8 +54,24 @@ public:
     void build(const State& state, double skin, std::size_t disksPerBlock,
                InstructionSet set = InstructionSet::Baseline);
     /// True when some pair may have closed by more than the skin since the last build, or some
-    /// disk travelled farther than the skin (see above).
-    bool stale(const State& state) const;
+    /// disk travelled farther than the skin (see above). `movedAtMost`: how far, at most, any disk
+    /// has moved since the previous call (Request::movedAtMost; infinity: not known). From it and
+    /// the travel last measured the list bounds the travel now, and measures it again (a pass
+    /// over the disks) only when that bound could be stale: the same answer either way.
+    bool stale(const State& state, double movedAtMost = std::numeric_limits<double>::infinity());
+
+    /// How the disks moved since the build (unwrapped): the largest squared displacement and the
+    /// bounding box of the displacements. Min and max are exact, so the bounds of the whole are
+    /// the same however it is split.
+    struct Travel {
+        double far2 = 0.0;
+        double loX = std::numeric_limits<double>::infinity(), hiX = -loX, loY = loX, hiY = -loX;
+        void merge(const Travel& o) {
+            far2 = std::max(far2, o.far2);
+            loX = std::min(loX, o.loX), hiX = std::max(hiX, o.hiX);
+            loY = std::min(loY, o.loY), hiY = std::max(hiY, o.hiY);
+        }
+    };
 
     std::size_t blocks() const { return blocks_.size(); }
     /// The disks of block b are [blockBegin(b), blockBegin(b + 1)).
@@ -74,12 +93,19 @@ public:
     void resetBuildCount() { builds_ = 0; }
 
 private:
+    /// Whether a travel of these bounds (the largest squared displacement, the squared half
+    /// diagonal of the bounding box) may have made the list stale.
+    bool staleFrom(double far2, double halfBox2) const;
+
     std::size_t n_ = 0;
     std::vector<std::vector<std::uint32_t>> blocks_; ///< each block's rows, concatenated
     std::vector<std::uint32_t> begin_, cross_, end_; ///< per disk, offsets into its block's rows
     std::vector<std::uint8_t> plain_;                ///< per disk, plain(i)
     std::vector<std::uint32_t> byCell_, cellStart_, cellOf_; // byCell_: disks sorted by cell
     std::vector<double> x0_, y0_; ///< unwrapped positions at the last build (for stale())
+    Travel measured_;             ///< the travel stale() last measured
+    double since_ = 0.0;          ///< how far, at most, any disk has moved since then
+    double roundOff_ = 0.0;       ///< of a measured displacement (build())
     double skin_ = 0.0;
     long builds_ = 0;
     double pairs_ = 0.0;

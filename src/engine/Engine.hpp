@@ -12,6 +12,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -34,6 +35,11 @@ struct Request {
     bool contactCount = false; ///< contactPairs
     bool diskVirial = false;   ///< diskVirialXY (stress profiles)
     bool contactList = false;  ///< contactList (the contact network: rattlers)
+    /// Not a tally: how far, at most, any disk has moved since this engine's previous evaluate()
+    /// (an integrator's drift knows it; infinity: not known, as after any other change of the
+    /// positions). An engine may spare work that only motion makes necessary (the cell engine's
+    /// test of its list); every result is the same whatever it says, if it is a bound.
+    double movedAtMost = std::numeric_limits<double>::infinity();
 
     bool any() const { return energy || dissipation || beyondEnergy(); }
     /// Anything but the energy and the damping power.

@@ -5,6 +5,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <mutex>
 #include <stdexcept>
 
 namespace granshear {
@@ -85,12 +89,22 @@ GRANSHEAR_CLONES_AVX2 void kick(double* __restrict vx, double* __restrict vy,
     }
 }
 
+/// The bits of a squared speed, its sign cleared (a NaN's may be set), as an integer: for doubles
+/// >= 0 (and NaN, above every other) they order as the values do, and an integer maximum
+/// vectorises where a double's would not without -ffast-math.
+inline std::int64_t orderedBits(double v2) {
+    std::int64_t bits;
+    std::memcpy(&bits, &v2, sizeof bits);
+    return bits & std::numeric_limits<std::int64_t>::max();
+}
+
 // Each disk is folded back into the box after it moves (as wrapIntoBox), chunk by chunk: a chunk
 // moves in one loop without branches, which vectorises, and is folded only if one of its disks
 // left the box (few do in a step; one that stays inside wrapAxis leaves as it is). Kicks: the
-// half kicks (kick()'s operations) each disk takes just before it moves, 0 or 2.
+// half kicks (kick()'s operations) each disk takes just before it moves, 0 or 2. Returns the
+// largest squared speed a disk moved at (NaN if any speed was NaN).
 template <int Kicks>
-GRANSHEAR_INLINE inline void
+GRANSHEAR_INLINE inline double
 move(double* __restrict x, double* __restrict y, int* __restrict imageX, int* __restrict imageY,
      double* __restrict vx, double* __restrict vy, const double* __restrict fx,
      const double* __restrict fy, const double* __restrict factor, double dt, Box box,
@@ -98,6 +112,7 @@ move(double* __restrict x, double* __restrict y, int* __restrict imageX, int* __
     constexpr std::size_t kChunk = 64;
     const double Lx = box.Lx, Ly = box.Ly;
     const int periodicY = box.periodicY;
+    std::int64_t fastest = 0;
     for (std::size_t from = lo; from < hi; from += kChunk) {
         const std::size_t to = std::min(from + kChunk, hi);
         int left = 0;
@@ -109,6 +124,7 @@ move(double* __restrict x, double* __restrict y, int* __restrict imageX, int* __
             x[i] += dt * vx[i];
             y[i] += dt * vy[i];
             left |= (!insideAxis(x[i], Lx)) | (periodicY & (!insideAxis(y[i], Ly)));
+            fastest = std::max(fastest, orderedBits(vx[i] * vx[i] + vy[i] * vy[i]));
         }
         if (!left) continue;
         for (std::size_t i = from; i < to; ++i) {
@@ -116,23 +132,26 @@ move(double* __restrict x, double* __restrict y, int* __restrict imageX, int* __
             if (periodicY) wrapAxis(y[i], imageY[i], Ly);
         }
     }
+    double v2;
+    std::memcpy(&v2, &fastest, sizeof v2);
+    return v2;
 }
 
-GRANSHEAR_CLONES_AVX2 void drift(double* __restrict x, double* __restrict y, int* __restrict imageX,
-                                 int* __restrict imageY, double* __restrict vx,
-                                 double* __restrict vy, double dt, Box box, std::size_t lo,
-                                 std::size_t hi) {
-    move<0>(x, y, imageX, imageY, vx, vy, nullptr, nullptr, nullptr, dt, box, lo, hi);
+GRANSHEAR_CLONES_AVX2 double drift(double* __restrict x, double* __restrict y,
+                                   int* __restrict imageX, int* __restrict imageY,
+                                   double* __restrict vx, double* __restrict vy, double dt, Box box,
+                                   std::size_t lo, std::size_t hi) {
+    return move<0>(x, y, imageX, imageY, vx, vy, nullptr, nullptr, nullptr, dt, box, lo, hi);
 }
 
 // The deferred final half kick of the last step, this step's first, and the drift, in one pass.
-GRANSHEAR_CLONES_AVX2 void kickKickDrift(double* __restrict x, double* __restrict y,
-                                         int* __restrict imageX, int* __restrict imageY,
-                                         double* __restrict vx, double* __restrict vy,
-                                         const double* __restrict fx, const double* __restrict fy,
-                                         const double* __restrict factor, double dt, Box box,
-                                         std::size_t lo, std::size_t hi) {
-    move<2>(x, y, imageX, imageY, vx, vy, fx, fy, factor, dt, box, lo, hi);
+GRANSHEAR_CLONES_AVX2 double kickKickDrift(double* __restrict x, double* __restrict y,
+                                           int* __restrict imageX, int* __restrict imageY,
+                                           double* __restrict vx, double* __restrict vy,
+                                           const double* __restrict fx, const double* __restrict fy,
+                                           const double* __restrict factor, double dt, Box box,
+                                           std::size_t lo, std::size_t hi) {
+    return move<2>(x, y, imageX, imageY, vx, vy, fx, fy, factor, dt, box, lo, hi);
 }
 
 } // namespace
@@ -186,6 +205,13 @@ void VelocityVerlet::settle(State& s) {
 void VelocityVerlet::step(State& s, const Request& sample) {
     const double power0 = result_.dampingPower;
     const double topForce0 = topForce();
+    // The largest squared speed of the drift, over the ranges (a maximum: any split, any order).
+    double fastest2 = 0.0;
+    std::mutex merging;
+    const auto fastest = [&](double v2) {
+        const std::lock_guard lock(merging);
+        fastest2 = v2 > fastest2 || std::isnan(v2) ? v2 : fastest2; // a NaN stays
+    };
     if (pending_ && !constraint_) {
         // The last step's final half kick and this one's first, with the drift, in one pass: the
         // top's velocity takes both half kicks first (its disks' factor is 0), as halfKick does.
@@ -193,21 +219,23 @@ void VelocityVerlet::step(State& s, const Request& sample) {
         kickTop(s, topForce0);
         kickTop(s, topForce0);
         forRanges(s.size(), kDisksPerRange, [&](std::size_t lo, std::size_t hi) {
-            kickKickDrift(s.x.data(), s.y.data(), s.imageX.data(), s.imageY.data(), s.vx.data(),
-                          s.vy.data(), result_.fx.data(), result_.fy.data(), kick_.data(), dt_,
-                          s.box, lo, hi);
+            fastest(kickKickDrift(s.x.data(), s.y.data(), s.imageX.data(), s.imageY.data(),
+                                  s.vx.data(), s.vy.data(), result_.fx.data(), result_.fy.data(),
+                                  kick_.data(), dt_, s.box, lo, hi));
         });
     } else {
         settle(s);
         halfKick(s);
         // Every disk drifts: top disks have vx = topVelocity and vy = 0, bottom disks v = 0.
-        forRanges(s.size(), kDisksPerRange, [&s, dt = dt_](std::size_t lo, std::size_t hi) {
-            drift(s.x.data(), s.y.data(), s.imageX.data(), s.imageY.data(), s.vx.data(),
-                  s.vy.data(), dt, s.box, lo, hi);
+        forRanges(s.size(), kDisksPerRange, [&](std::size_t lo, std::size_t hi) {
+            fastest(drift(s.x.data(), s.y.data(), s.imageX.data(), s.imageY.data(), s.vx.data(),
+                          s.vy.data(), dt_, s.box, lo, hi));
         });
     }
+    Request request = withBudget(sample);
+    request.movedAtMost = dt_ * std::sqrt(fastest2); // each disk moved by dt v
     const double u = topVelocity_; // the top moves at this velocity during the drift
-    engine_.evaluate(s, withBudget(sample), result_);
+    engine_.evaluate(s, request, result_);
     const double topForce1 = topForce();
     if (defer_)
         pending_ = true;
