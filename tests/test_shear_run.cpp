@@ -17,15 +17,24 @@
 #include <cctype>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <sstream>
 
 namespace granshear::test {
 namespace {
 
 namespace fs = std::filesystem;
+
+std::vector<std::string> splitCsv(const std::string& line) {
+    std::vector<std::string> cells;
+    std::stringstream in(line);
+    for (std::string cell; std::getline(in, cell, ',');) cells.push_back(cell);
+    return cells;
+}
 
 TEST(ShearRun, WritesACompleteRunDirectory) {
     const fs::path dir = fs::temp_directory_path() / "granshear_run_test";
@@ -49,9 +58,49 @@ TEST(ShearRun, WritesACompleteRunDirectory) {
                      j["means"]["sigma_yx"]["mean"].get<double>());
     EXPECT_EQ(j["scene"]["run"]["sample_every"], 7);
     // One row per sample (every 7th step and the last), plus the header.
+    // Each cell as printf prints its column's format (parsed back and printed again: the same
+    // text, exponent digits and trailing zeros included).
+    const std::map<std::string, const char*> printf = {{"step", "%.0f"},
+                                                       {"time", "%.10g"},
+                                                       {"strain", "%.10g"},
+                                                       {"top_x", "%.12g"},
+                                                       {"top_vx", "%.10g"},
+                                                       {"sigma", "%.10e"},
+                                                       {"sigma_yx", "%.10e"},
+                                                       {"pressure", "%.10e"},
+                                                       {"top_wall_stress", "%.10e"},
+                                                       {"kinetic", "%.10e"},
+                                                       {"bottom_wall_stress", "%.10e"},
+                                                       {"potential", "%.10e"},
+                                                       {"contacts", "%.0f"}};
     std::ifstream ts(dir / "timeseries.csv");
-    long rows = -1;
-    for (std::string line; std::getline(ts, line);) ++rows;
+    std::string header;
+    std::getline(ts, header);
+    const std::vector<std::string> names = splitCsv(header);
+    ASSERT_EQ(names.size(), printf.size());
+    // %g drops trailing zeros, so the precision shows in the most digits a column takes: all 12
+    // somewhere in top_x, whose values have more.
+    const auto digits = [](const std::string& cell) {
+        const std::string mantissa = cell.substr(0, cell.find('e'));
+        const auto first = mantissa.find_first_of("123456789");
+        if (first == std::string::npos) return 0L;
+        return static_cast<long>(
+            std::count_if(mantissa.begin() + static_cast<long>(first), mantissa.end(), ::isdigit));
+    };
+    std::map<std::string, long> most;
+    long rows = 0;
+    for (std::string line; std::getline(ts, line); ++rows) {
+        const std::vector<std::string> cells = splitCsv(line);
+        ASSERT_EQ(cells.size(), names.size()) << line;
+        for (std::size_t c = 0; c < cells.size(); ++c) {
+            char again[64];
+            std::snprintf(again, sizeof again, printf.at(names[c]), std::stod(cells[c]));
+            EXPECT_EQ(cells[c], again) << names[c] << " in " << line;
+            most[names[c]] = std::max(most[names[c]], digits(cells[c]));
+        }
+    }
+    EXPECT_EQ(most["top_x"], 12);
+    EXPECT_EQ(most["sigma"], 11);
     EXPECT_EQ(rows, rep.steps / 7 + (rep.steps % 7 != 0));
     const double Ly = smallPacking().state.box.Ly;
     EXPECT_EQ(rep.steps, static_cast<long>(std::ceil(0.05 * Ly / (1e-3 * Ly * 0.05))));

@@ -4,6 +4,7 @@
 #include "observe/RunSummary.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cstdio>
 #include <iterator>
 #include <stdexcept>
@@ -12,31 +13,42 @@ namespace granshear {
 
 using Moment = RunSampler::Moment;
 
-/// Where a timeseries.csv column's value comes from, and how it is printed (integers as %.0f of
-/// a double: exact below 2^53). The row takes its columns in OutputSchema's order.
+/// Where a timeseries.csv column's value comes from, and how it is printed: std::to_chars with a
+/// precision, which prints as printf does with that format ("%.10e": scientific, 10; integers as
+/// "%.0f" of a double: exact below 2^53), without parsing a format at every sample. The row takes
+/// its columns in OutputSchema's order.
 struct SeriesColumn {
+    struct Print {
+        std::chars_format format;
+        int precision;
+    };
     const char* name;
-    const char* format;
+    Print print;
     double (*value)(const StressSample&, const Moment&);
 };
 
 namespace {
 
+constexpr SeriesColumn::Print kWhole{std::chars_format::fixed, 0}, // "%.0f"
+    kTen{std::chars_format::general, 10},                          // "%.10g"
+    kTwelve{std::chars_format::general, 12},                       // "%.12g"
+    kTenE{std::chars_format::scientific, 10};                      // "%.10e"
+
 const SeriesColumn kSeriesColumns[] = {
-    {"step", "%.0f", [](const StressSample&, const Moment& t) { return double(t.step); }},
-    {"time", "%.10g", [](const StressSample&, const Moment& t) { return t.time; }},
-    {"strain", "%.10g", [](const StressSample&, const Moment& t) { return t.strain; }},
-    {"top_x", "%.12g", [](const StressSample&, const Moment& t) { return t.topX; }},
-    {"top_vx", "%.10g", [](const StressSample&, const Moment& t) { return t.topVx; }},
-    {"sigma", "%.10e", [](const StressSample& m, const Moment&) { return m.sigma; }},
-    {"sigma_yx", "%.10e", [](const StressSample& m, const Moment&) { return m.sigmaYX; }},
-    {"pressure", "%.10e", [](const StressSample& m, const Moment&) { return m.pressure; }},
-    {"top_wall_stress", "%.10e", [](const StressSample& m, const Moment&) { return m.topWall; }},
-    {"bottom_wall_stress", "%.10e",
+    {"step", kWhole, [](const StressSample&, const Moment& t) { return double(t.step); }},
+    {"time", kTen, [](const StressSample&, const Moment& t) { return t.time; }},
+    {"strain", kTen, [](const StressSample&, const Moment& t) { return t.strain; }},
+    {"top_x", kTwelve, [](const StressSample&, const Moment& t) { return t.topX; }},
+    {"top_vx", kTen, [](const StressSample&, const Moment& t) { return t.topVx; }},
+    {"sigma", kTenE, [](const StressSample& m, const Moment&) { return m.sigma; }},
+    {"sigma_yx", kTenE, [](const StressSample& m, const Moment&) { return m.sigmaYX; }},
+    {"pressure", kTenE, [](const StressSample& m, const Moment&) { return m.pressure; }},
+    {"top_wall_stress", kTenE, [](const StressSample& m, const Moment&) { return m.topWall; }},
+    {"bottom_wall_stress", kTenE,
      [](const StressSample& m, const Moment&) { return m.bottomWall; }},
-    {"kinetic", "%.10e", [](const StressSample& m, const Moment&) { return m.kinetic; }},
-    {"potential", "%.10e", [](const StressSample& m, const Moment&) { return m.potential; }},
-    {"contacts", "%.0f", [](const StressSample& m, const Moment&) { return double(m.contacts); }},
+    {"kinetic", kTenE, [](const StressSample& m, const Moment&) { return m.kinetic; }},
+    {"potential", kTenE, [](const StressSample& m, const Moment&) { return m.potential; }},
+    {"contacts", kWhole, [](const StressSample& m, const Moment&) { return double(m.contacts); }},
 };
 
 /// The columns of timeseries.csv in OutputSchema's order: a schema column with no value here, or
@@ -78,9 +90,10 @@ void RunSampler::record(const StressSample& m, const Moment& at, const State& s,
     std::string row;
     char cell[64];
     for (const SeriesColumn* c : row_) {
-        std::snprintf(cell, sizeof cell, c->format, c->value(m, at));
+        const auto printed = std::to_chars(cell, cell + sizeof cell, c->value(m, at),
+                                           c->print.format, c->print.precision);
         if (!row.empty()) row.push_back(',');
-        row += cell;
+        row.append(cell, printed.ptr);
     }
     row.push_back('\n');
     series_.append(row);
