@@ -101,7 +101,7 @@ inline std::int64_t orderedBits(double v2) {
 // Each disk is folded back into the box after it moves (as wrapIntoBox), chunk by chunk: a chunk
 // moves in one loop without branches, which vectorises, and is folded only if one of its disks
 // left the box (few do in a step; one that stays inside wrapAxis leaves as it is). Kicks: the
-// half kicks (kick()'s operations) each disk takes just before it moves, 0 or 2. Returns the
+// half kicks (kick()'s operations) each disk takes just before it moves, 1 or 2. Returns the
 // largest squared speed a disk moved at (NaN if any speed was NaN).
 template <int Kicks>
 GRANSHEAR_INLINE inline double
@@ -137,11 +137,14 @@ move(double* __restrict x, double* __restrict y, int* __restrict imageX, int* __
     return v2;
 }
 
-GRANSHEAR_CLONES_AVX2 double drift(double* __restrict x, double* __restrict y,
-                                   int* __restrict imageX, int* __restrict imageY,
-                                   double* __restrict vx, double* __restrict vy, double dt, Box box,
-                                   std::size_t lo, std::size_t hi) {
-    return move<0>(x, y, imageX, imageY, vx, vy, nullptr, nullptr, nullptr, dt, box, lo, hi);
+// This step's first half kick and the drift, in one pass.
+GRANSHEAR_CLONES_AVX2 double kickDrift(double* __restrict x, double* __restrict y,
+                                       int* __restrict imageX, int* __restrict imageY,
+                                       double* __restrict vx, double* __restrict vy,
+                                       const double* __restrict fx, const double* __restrict fy,
+                                       const double* __restrict factor, double dt, Box box,
+                                       std::size_t lo, std::size_t hi) {
+    return move<1>(x, y, imageX, imageY, vx, vy, fx, fy, factor, dt, box, lo, hi);
 }
 
 // The deferred final half kick of the last step, this step's first, and the drift, in one pass.
@@ -224,12 +227,15 @@ void VelocityVerlet::step(State& s, const Request& sample) {
                                   kick_.data(), dt_, s.box, lo, hi));
         });
     } else {
+        // The last step's final half kick done (with the constraint after it), this step's first
+        // with the drift in one pass, the top's velocity first, as above. Every disk drifts: top
+        // disks have vx = topVelocity and vy = 0, bottom disks v = 0.
         settle(s);
-        halfKick(s);
-        // Every disk drifts: top disks have vx = topVelocity and vy = 0, bottom disks v = 0.
+        kickTop(s, topForce0);
         forRanges(s.size(), kDisksPerRange, [&](std::size_t lo, std::size_t hi) {
-            fastest(drift(s.x.data(), s.y.data(), s.imageX.data(), s.imageY.data(), s.vx.data(),
-                          s.vy.data(), dt_, s.box, lo, hi));
+            fastest(kickDrift(s.x.data(), s.y.data(), s.imageX.data(), s.imageY.data(), s.vx.data(),
+                              s.vy.data(), result_.fx.data(), result_.fy.data(), kick_.data(), dt_,
+                              s.box, lo, hi));
         });
     }
     Request request = withBudget(sample);
