@@ -55,6 +55,18 @@ TEST(FasterOfTwo, TheFirstHalfOfATrialWarmsUpAndIsNotCounted) {
     EXPECT_EQ(f.chosen(), 0);
 }
 
+TEST(FasterOfTwo, ACallSlowedOnceDoesNotDecide) {
+    // Way 0 takes 1 but one of its timed calls 10 (an interrupt, a page fault), way 1 takes 1.5
+    // every time: each way is judged by its fastest timed call, so way 0 is kept (their sums,
+    // 11 against 3, would keep the slower way for the whole cycle).
+    FasterOfTwo f(4, 10);
+    for (long call = 0; call < 8; ++call) {
+        const int w = f.which();
+        f.took(w == 1 ? 1.5 : call == 3 ? 10.0 : 1.0);
+    }
+    EXPECT_EQ(f.chosen(), 0);
+}
+
 TEST(FasterOfTwo, ATieKeepsTheFirst) {
     FasterOfTwo f(2, 3);
     drive(f, 4, 1.0, 1.0);
