@@ -77,7 +77,8 @@ void expectSameBits(const Trajectory& a, const Trajectory& b) {
         const Result &p = a.samples[k], &q = b.samples[k];
         EXPECT_TRUE(sameBits(p.fx, q.fx) && sameBits(p.fy, q.fy)) << "sample " << k;
         EXPECT_TRUE(sameBits(p.potentialEnergy, q.potentialEnergy)) << k;
-        EXPECT_TRUE(sameBits(p.virialBulk.xy, q.virialBulk.xy)) << k;
+        for (auto c : {&Tensor2::xx, &Tensor2::xy, &Tensor2::yx, &Tensor2::yy})
+            EXPECT_TRUE(sameBits(p.virialBulk.*c, q.virialBulk.*c)) << k;
         EXPECT_TRUE(sameBits(p.virialAll.yy, q.virialAll.yy)) << k;
         EXPECT_TRUE(sameBits(p.dampingPower, q.dampingPower)) << k;
         EXPECT_TRUE(sameBits(p.topForceX, q.topForceX)) << k;
@@ -126,8 +127,9 @@ TEST(Determinism, BlocksChangeTheRoundingOnly) {
 TEST(Determinism, ThePairLoopWithOrWithoutTheContactBranchGivesTheSameBits) {
     // EngineOptions::PairTest: the loop that weighs non-touching pairs by 0, the one that
     // branches past them, and Auto (its first 16 steps try each in turn, the rest run the one its
-    // clock chose), on periodic and sheared runs, damped and not, sampled every 7th step (the
-    // full tally always branches; the budget's damping power is tallied every step).
+    // clock chose), on periodic and sheared runs, damped and not, sampled every 7th step (a shear
+    // run's sample by either loop, the full tally, which lists the contacts, always branching;
+    // the budget's damping power is tallied every step).
     using Loop = EngineOptions::PairTest;
     const TopDrive drive{TopDrive::Mode::Velocity, 0.05, 0.0};
     for (double b : {0.0, 0.0375}) {

@@ -138,7 +138,7 @@ void CellEngine::dispatchTally(Tally tally, const State& s, Result& out, Contact
     case Tally::Energy:
         return tested<Damped, Walled, Tally::Energy>(s, out);
     case Tally::Sample:
-        return kernel<Damped, Walled, Tally::Sample, false>(s, out, list);
+        return tested<Damped, Walled, Tally::Sample>(s, out);
     case Tally::All:
         return kernel<Damped, Walled, Tally::All, false>(s, out, list);
     }
@@ -161,7 +161,7 @@ template <bool Damped, bool Walled, CellEngine::Tally T, bool Weigh>
 GRANSHEAR_INLINE inline CellEngine::Tallies
 CellEngine::block(std::size_t b, const State& s, Result& out, ContactList* pairsOut) const {
     constexpr bool all = T == Tally::All, sampled = all || T == Tally::Sample;
-    static_assert(!(Weigh && sampled), "a sample counts contacts: it branches");
+    static_assert(!(Weigh && all), "the contacts per disk and their list: it branches");
     const Separation sep(box_);
     const SpringDashpot law = law_; // a local: the compiler need not reload it after each store
     const double* __restrict x = s.x.data();
@@ -234,16 +234,24 @@ CellEngine::block(std::size_t b, const State& s, Result& out, ContactList* pairs
                 addInOrder(t.energy, share * (Weigh ? touching * law.energy(r, invSigma)
                                                     : law.energy(r, invSigma)));
             if constexpr (sampled) {
-                diskVirial[i] += 0.5 * dx * Fy;
-                if constexpr (Both) diskVirial[j] += 0.5 * dx * Fy;
-                if (Both || i < j) ++t.pairs;
-                double w = share;
+                const V virial = 0.5 * dx * Fy;
+                addInOrder(diskVirial[i], virial);
+                if constexpr (Both) addAt(diskVirial, j, virial);
+                // A pair across blocks is counted by the row of its lower index.
+                t.pairs += countWhere(
+                    touching, [i](std::uint32_t k) { return Both || i < k; }, j);
+                V w = V{} + share;
                 if constexpr (Walled) // MODEL.md §4: bulk–boundary pairs count half
-                    w = role[i] == Role::Bulk && role[j] == Role::Bulk ? share : 0.5 * share;
-                t.wBulk.xx += w * dx * Fx;
-                t.wBulk.xy += w * dx * Fy;
-                t.wBulk.yx += w * dy * Fx;
-                t.wBulk.yy += w * dy * Fy;
+                    w = perPartner(
+                        [&](std::uint32_t k) {
+                            return role[i] == Role::Bulk && role[k] == Role::Bulk ? share
+                                                                                  : 0.5 * share;
+                        },
+                        j);
+                addInOrder(t.wBulk.xx, w * dx * Fx);
+                addInOrder(t.wBulk.xy, w * dx * Fy);
+                addInOrder(t.wBulk.yx, w * dy * Fx);
+                addInOrder(t.wBulk.yy, w * dy * Fy);
             }
             if constexpr (all) {
                 ++contacts[i];

@@ -67,8 +67,8 @@ private:
         long pairs = 0;
     };
     /// `list`: where the contact list goes (Tally::All only), or null. Weigh: the pair loop
-    /// without a contact branch (EngineOptions::PairTest; not with Tally::Sample or All, which
-    /// count the contacts).
+    /// without a contact branch (EngineOptions::PairTest; not with Tally::All, which lists the
+    /// contacts).
     template <bool Damped, bool Walled, Tally T, bool Weigh>
     void kernel(const State& state, Result& out, ContactList* list);
     /// The pair loop over the rows of block b (NeighborList): forces of its own disks, its tallies.
@@ -95,8 +95,8 @@ private:
     std::vector<std::uint32_t> top_, bottom_; ///< the boundary disks, for the wall forces
     std::vector<Tallies> tallies_;            ///< per block (kept to spare allocations)
     std::vector<ContactList> blockContacts_;  ///< per block, when the contact list is asked for
-    /// Per tally (None, Power, Energy): which pair loop is faster (PairTest::Auto).
-    std::array<FasterOfTwo, 3> fasterLoop_;
+    /// Per tally (None, Power, Energy, Sample): which pair loop is faster (PairTest::Auto).
+    std::array<FasterOfTwo, 4> fasterLoop_;
 };
 
 } // namespace granshear::cells

@@ -42,6 +42,35 @@ inline void subtractAt(double* p, TwoIndices j, TwoDoubles v) {
     p[j.second] -= v[1];
 }
 
+/// p[j] += v, as subtractAt.
+inline void addAt(double* p, std::uint32_t j, double v) {
+    p[j] += v;
+}
+inline void addAt(double* p, TwoIndices j, TwoDoubles v) {
+    p[j.first] += v[0];
+    p[j.second] += v[1];
+}
+
+/// f(k) for the partner k of each lane.
+template <class F>
+double perPartner(const F& f, std::uint32_t j) {
+    return f(j);
+}
+template <class F>
+TwoDoubles perPartner(const F& f, TwoIndices j) {
+    return TwoDoubles{f(j.first), f(j.second)};
+}
+
+/// How many lanes weigh 1 (`weight`, 1 or 0) and have a partner k with counts(k).
+template <class F>
+long countWhere(double weight, const F& counts, std::uint32_t j) {
+    return static_cast<long>(weight != 0.0) & static_cast<long>(counts(j));
+}
+template <class F>
+long countWhere(TwoDoubles weight, const F& counts, TwoIndices j) {
+    return countWhere(weight[0], counts, j.first) + countWhere(weight[1], counts, j.second);
+}
+
 inline double squareRoot(double v) {
     return std::sqrt(v);
 }
