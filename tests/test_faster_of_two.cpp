@@ -57,14 +57,43 @@ TEST(FasterOfTwo, TheFirstHalfOfATrialWarmsUpAndIsNotCounted) {
 
 TEST(FasterOfTwo, ACallSlowedOnceDoesNotDecide) {
     // Way 0 takes 1 but one of its timed calls 10 (an interrupt, a page fault), way 1 takes 1.5
-    // every time: each way is judged by its fastest timed call, so way 0 is kept (their sums,
-    // 11 against 3, would keep the slower way for the whole cycle).
+    // every time: each way is judged without its slowest timed call, so way 0 is kept (their
+    // whole sums, 11 against 3, would keep the slower way for the whole cycle).
     FasterOfTwo f(4, 10);
     for (long call = 0; call < 8; ++call) {
         const int w = f.which();
         f.took(w == 1 ? 1.5 : call == 3 ? 10.0 : 1.0);
     }
     EXPECT_EQ(f.chosen(), 0);
+}
+
+TEST(FasterOfTwo, AWayFasterAtEveryCallBeatsOneFastCall) {
+    // Way 0's timed calls take 0.90, 1, 1, 1; way 1's 0.92 each: way 1 is kept (judged by the
+    // fastest call, way 0 would be).
+    FasterOfTwo f(8, 10);
+    const double way0[] = {0.90, 1.0, 1.0, 1.0};
+    for (long call = 0; call < 16; ++call) {
+        const int w = f.which();
+        f.took(w == 1 ? 0.92 : call < 4 ? 5.0 : way0[call - 4]);
+    }
+    EXPECT_EQ(f.chosen(), 1);
+}
+
+TEST(FasterOfTwo, AFirstTrialThatWasCloseIsTriedAgainSoon) {
+    // Within 10% of each other at first (a run's start), the ways are tried again after 2·trial
+    // calls, by when way 0 has slowed; then cycles of 2·trial + keep.
+    FasterOfTwo f(4, 10);
+    std::vector<int> ran;
+    for (long call = 0; call < 34; ++call) {
+        const int w = f.which();
+        ran.push_back(w);
+        f.took(w == 1 ? 1.0 : call < 8 ? 0.95 : 1.3);
+    }
+    std::vector<int> want = {0, 0, 0, 0, 1, 1, 1, 1};
+    want.insert(want.end(), 8, 0);
+    want.insert(want.end(), {0, 0, 0, 0, 1, 1, 1, 1});
+    want.insert(want.end(), 10, 1);
+    EXPECT_EQ(ran, want);
 }
 
 TEST(FasterOfTwo, ATieKeepsTheFirst) {

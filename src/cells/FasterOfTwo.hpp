@@ -5,12 +5,14 @@
 /// call takes and nothing else, so the choice may follow the clock and still leave every run
 /// reproducible.
 ///
-/// In cycles of 2·trial + keep calls: `trial` calls of the first way, `trial` of the second, then
-/// `keep` of whichever way's fastest call in the second half of its trial was the faster (the
-/// first half warms the caches and the branch predictor for the way that has not run lately; the
-/// fastest call, not the sum, so that one call an interrupt slowed does not decide: on the default
-/// scene a sum kept the slower loop for about one cycle in ten). The cycles repeat, as the
-/// system, and with it which way is faster, changes during a run.
+/// In cycles of 2·trial + keep calls (the first may be shorter, see position()): `trial` calls of
+/// the first way, `trial` of the second, then `keep` of whichever took less over the second half of
+/// its trial, its slowest call left out (the first half warms the caches and the branch
+/// predictor for the way that has not run lately). Without its slowest call, so that one call an
+/// interrupt slowed does not decide (on the default scene a whole sum kept the slower loop for
+/// about one cycle in ten); a sum, not the fastest call, so that a way that is faster by a little
+/// at every call is the one kept. The cycles repeat, as the system, and with it which way is
+/// faster, changes during a run.
 
 #include <algorithm>
 #include <array>
@@ -23,17 +25,23 @@ public:
 
     /// The way to run now: 0 or 1.
     int which() const {
-        const long p = call_ % (2 * trial_ + keep_);
+        const long p = position();
         return p < trial_ ? 0 : p < 2 * trial_ ? 1 : chosen_;
     }
     /// The call which() named took `seconds`.
     void took(double seconds) {
-        const long p = call_ % (2 * trial_ + keep_);
-        if (p < 2 * trial_ && p % trial_ >= trial_ / 2)
-            timed_[p / trial_] = std::min(timed_[p / trial_], seconds);
+        const long p = position();
+        if (p < 2 * trial_ && p % trial_ >= trial_ / 2) {
+            Timed& t = timed_[static_cast<std::size_t>(p / trial_)];
+            t.sum += seconds;
+            t.slowest = std::max(t.slowest, seconds);
+            ++t.calls;
+        }
         if (p == 2 * trial_ - 1) {
-            chosen_ = timed_[1] < timed_[0] ? 1 : 0;
-            timed_ = {kNever, kNever};
+            const double a = timed_[0].judged(), b = timed_[1].judged();
+            chosen_ = b < a ? 1 : 0;
+            if (call_ == p && !(std::max(a, b) > 1.1 * std::min(a, b))) firstKeep_ = 2 * trial_;
+            timed_ = {};
         }
         ++call_;
     }
@@ -41,10 +49,27 @@ public:
     int chosen() const { return chosen_; }
 
 private:
+    /// Where the current call is in its cycle. A first trial that was a close call (the two
+    /// within 10%) keeps its choice for 2·trial calls only, and a second trial follows: at the
+    /// start of a run the loops may time alike and part soon after (at 65,536 and 262,144 cold
+    /// disks they took 0.93 and 3.7 ms alike at first, and a dozen steps on the branching one 25%
+    /// longer than the weighed).
+    long position() const {
+        const long first = 2 * trial_ + firstKeep_;
+        return call_ < first ? call_ : (call_ - first) % (2 * trial_ + keep_);
+    }
+
     long trial_, keep_;
+    long firstKeep_ = keep_; ///< the first cycle's keep
     long call_ = 0;
-    static constexpr double kNever = 1e300;
-    std::array<double, 2> timed_{kNever, kNever};
+    /// A way's timed calls of the trial: judged by their sum without the slowest (if there is
+    /// another).
+    struct Timed {
+        double sum = 0.0, slowest = 0.0;
+        long calls = 0;
+        double judged() const { return calls > 1 ? sum - slowest : sum; }
+    };
+    std::array<Timed, 2> timed_{};
     int chosen_ = 0;
 };
 
