@@ -39,6 +39,9 @@ public:
     std::string name() const override { return "velocity-verlet"; }
     void start(State& state, const Request& request = {}) override;
     /// Advances one step; `sample` is what the force evaluation at the new positions tallies.
+    /// The engine is told how far the drift moved the disks at most (Request::movedAtMost), so
+    /// between the engine's evaluations the positions must change by step() alone (after any
+    /// other move: start(), or the engine's reordered() as a permutation calls it).
     void step(State& state, const Request& sample = {}) override;
 
     /// Everything besides the state that the next step depends on, for checkpoints: the last
