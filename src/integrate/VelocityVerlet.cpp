@@ -137,24 +137,16 @@ move(double* __restrict x, double* __restrict y, int* __restrict imageX, int* __
     return v2;
 }
 
-// This step's first half kick and the drift, in one pass.
-GRANSHEAR_CLONES_AVX2 double kickDrift(double* __restrict x, double* __restrict y,
-                                       int* __restrict imageX, int* __restrict imageY,
-                                       double* __restrict vx, double* __restrict vy,
-                                       const double* __restrict fx, const double* __restrict fy,
-                                       const double* __restrict factor, double dt, Box box,
-                                       std::size_t lo, std::size_t hi) {
-    return move<1>(x, y, imageX, imageY, vx, vy, fx, fy, factor, dt, box, lo, hi);
-}
-
-// The deferred final half kick of the last step, this step's first, and the drift, in one pass.
-GRANSHEAR_CLONES_AVX2 double kickKickDrift(double* __restrict x, double* __restrict y,
+// `kicks` (1 or 2: this step's first half kick, after the deferred final one of the last step)
+// and the drift, in one pass.
+GRANSHEAR_CLONES_AVX2 double kicksAndDrift(int kicks, double* __restrict x, double* __restrict y,
                                            int* __restrict imageX, int* __restrict imageY,
                                            double* __restrict vx, double* __restrict vy,
                                            const double* __restrict fx, const double* __restrict fy,
                                            const double* __restrict factor, double dt, Box box,
                                            std::size_t lo, std::size_t hi) {
-    return move<2>(x, y, imageX, imageY, vx, vy, fx, fy, factor, dt, box, lo, hi);
+    return kicks == 2 ? move<2>(x, y, imageX, imageY, vx, vy, fx, fy, factor, dt, box, lo, hi)
+                      : move<1>(x, y, imageX, imageY, vx, vy, fx, fy, factor, dt, box, lo, hi);
 }
 
 } // namespace
@@ -208,36 +200,29 @@ void VelocityVerlet::settle(State& s) {
 void VelocityVerlet::step(State& s, const Request& sample) {
     const double power0 = result_.dampingPower;
     const double topForce0 = topForce();
-    // The largest squared speed of the drift, over the ranges (a maximum: any split, any order).
-    double fastest2 = 0.0;
-    std::mutex merging;
-    const auto fastest = [&](double v2) {
-        const std::lock_guard lock(merging);
-        fastest2 = v2 > fastest2 || std::isnan(v2) ? v2 : fastest2; // a NaN stays
-    };
+    int kicks = 1;
     if (pending_ && !constraint_) {
         // The last step's final half kick and this one's first, with the drift, in one pass: the
         // top's velocity takes both half kicks first (its disks' factor is 0), as halfKick does.
         pending_ = false;
         kickTop(s, topForce0);
-        kickTop(s, topForce0);
-        forRanges(s.size(), kDisksPerRange, [&](std::size_t lo, std::size_t hi) {
-            fastest(kickKickDrift(s.x.data(), s.y.data(), s.imageX.data(), s.imageY.data(),
-                                  s.vx.data(), s.vy.data(), result_.fx.data(), result_.fy.data(),
-                                  kick_.data(), dt_, s.box, lo, hi));
-        });
+        kicks = 2;
     } else {
-        // The last step's final half kick done (with the constraint after it), this step's first
-        // with the drift in one pass, the top's velocity first, as above. Every disk drifts: top
-        // disks have vx = topVelocity and vy = 0, bottom disks v = 0.
-        settle(s);
-        kickTop(s, topForce0);
-        forRanges(s.size(), kDisksPerRange, [&](std::size_t lo, std::size_t hi) {
-            fastest(kickDrift(s.x.data(), s.y.data(), s.imageX.data(), s.imageY.data(), s.vx.data(),
-                              s.vy.data(), result_.fx.data(), result_.fy.data(), kick_.data(), dt_,
-                              s.box, lo, hi));
-        });
+        settle(s); // the last step's final half kick (with the constraint after it)
     }
+    // This step's first half kick with the drift in one pass, the top's velocity first, as
+    // above. Every disk drifts: top disks have vx = topVelocity and vy = 0, bottom disks v = 0.
+    kickTop(s, topForce0);
+    // The largest squared speed of the drift, over the ranges (a maximum: any split, any order).
+    double fastest2 = 0.0;
+    std::mutex merging;
+    forRanges(s.size(), kDisksPerRange, [&](std::size_t lo, std::size_t hi) {
+        const double v2 = kicksAndDrift(
+            kicks, s.x.data(), s.y.data(), s.imageX.data(), s.imageY.data(), s.vx.data(),
+            s.vy.data(), result_.fx.data(), result_.fy.data(), kick_.data(), dt_, s.box, lo, hi);
+        const std::lock_guard lock(merging);
+        fastest2 = v2 > fastest2 || std::isnan(v2) ? v2 : fastest2; // a NaN stays
+    });
     Request request = withBudget(sample);
     request.movedAtMost = dt_ * std::sqrt(fastest2); // each disk moved by dt v
     const double u = topVelocity_; // the top moves at this velocity during the drift

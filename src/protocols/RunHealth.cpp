@@ -5,9 +5,7 @@
 #include "observe/Stress.hpp"
 
 #include <cmath>
-#include <cstdint>
 #include <cstdio>
-#include <cstring>
 
 namespace granshear {
 
@@ -26,21 +24,6 @@ std::string RunHealth::likelyCause() const {
 
 namespace {
 
-/// Not finite: all of the exponent's bits set (an infinity or a NaN), as integers, which the
-/// loops below vectorise.
-inline bool notFinite(double v) {
-    std::uint64_t bits;
-    std::memcpy(&bits, &v, sizeof bits);
-    constexpr std::uint64_t exponent = 0x7ff0000000000000;
-    return (bits & exponent) == exponent;
-}
-
-/// !imageWithinReach(k), in unsigned arithmetic (which wraps, where a signed sum would overflow).
-inline bool beyondReach(int k) {
-    constexpr unsigned reach = kReachPeriods;
-    return static_cast<unsigned>(k) + reach > 2 * reach;
-}
-
 /// Whether every disk passes failure()'s tests of a disk (finite, in the walled box, within
 /// reach), in passes without branches: a healthy sample, the rule, pays one read of the arrays,
 /// and the loops that name the first disk to fail run only when one does.
@@ -51,8 +34,10 @@ GRANSHEAR_CLONES_AVX2 bool everyDiskWell(const double* __restrict x, const doubl
                                          double hi, std::size_t n) {
     int sick = 0;
     for (std::size_t i = 0; i < n; ++i)
-        sick |= notFinite(x[i]) | notFinite(y[i]) | notFinite(vx[i]) | notFinite(vy[i]);
-    for (std::size_t i = 0; i < n; ++i) sick |= beyondReach(imageX[i]) | beyondReach(imageY[i]);
+        sick |= !std::isfinite(x[i]) | !std::isfinite(y[i]) | !std::isfinite(vx[i]) |
+                !std::isfinite(vy[i]);
+    for (std::size_t i = 0; i < n; ++i)
+        sick |= !imageWithinReach(imageX[i]) | !imageWithinReach(imageY[i]);
     if (walled)
         for (std::size_t i = 0; i < n; ++i)
             sick |= (role[i] == Role::Bulk) & !((y[i] >= lo) & (y[i] <= hi));
