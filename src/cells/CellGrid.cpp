@@ -1,9 +1,12 @@
 #include "cells/CellGrid.hpp"
 
 #include "core/Floor.hpp"
+#include "core/InstructionSet.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <utility>
 
 namespace granshear::cells {
 
@@ -13,6 +16,31 @@ constexpr long kMaxCellsPerSide = 1L << 20;
 int cellsAlong(double length, double width, long cap) {
     const double c = floorExact(length / width); // may exceed a long: clamped as a double
     return static_cast<int>(std::clamp(c, 1.0, static_cast<double>(cap)));
+}
+/// The least and the greatest of v[0, n) (n > 0): std::minmax_element's values, four lanes at a
+/// time (GCC does not vectorise a min or max reduction without -ffast-math). As it, a NaN after
+/// the first value is passed over; a first NaN is kept (it decides nothing here: every position
+/// then lands in cell 0).
+GRANSHEAR_CLONES_AVX2 std::pair<double, double> extent(const double* v, std::size_t n) {
+    using Four = double __attribute__((vector_size(4 * sizeof(double))));
+    Four lo = Four{} + v[0], hi = lo;
+    std::size_t i = 1;
+    for (; i + 4 <= n; i += 4) {
+        Four x;
+        std::memcpy(&x, v + i, sizeof x);
+        lo = x < lo ? x : lo;
+        hi = x > hi ? x : hi;
+    }
+    double least = lo[0], greatest = hi[0];
+    for (int k = 1; k < 4; ++k) {
+        least = lo[k] < least ? lo[k] : least;
+        greatest = hi[k] > greatest ? hi[k] : greatest;
+    }
+    for (; i < n; ++i) {
+        least = v[i] < least ? v[i] : least;
+        greatest = v[i] > greatest ? v[i] : greatest;
+    }
+    return {least, greatest};
 }
 } // namespace
 
@@ -29,9 +57,9 @@ CellGrid CellGrid::over(const State& s, double width) {
         g.ny = cellsAlong(g.Ly, width, rowsCap);
         g.wy = g.Ly / g.ny;
     } else if (n > 0) {
-        const auto [lo, hi] = std::minmax_element(s.y.begin(), s.y.end());
-        g.yBase = *lo;
-        const double range = *hi - *lo;
+        const auto [lo, hi] = extent(s.y.data(), n);
+        g.yBase = lo;
+        const double range = hi - lo;
         g.ny = cellsAlong(range, width, rowsCap);
         g.wy = range > 0.0 ? range / g.ny : 1.0;
     }

@@ -14,6 +14,7 @@
 #include "core/State.hpp"
 
 #include <cstdint>
+#include <cstring>
 
 namespace granshear::cells {
 
@@ -37,10 +38,48 @@ struct CellGrid {
         return static_cast<std::uint32_t>(cy * nx + cx);
     }
 
+    /// cellOf(x[i], y[i]) into cell[i] for i in [lo, hi), the same cells. Four at a time where
+    /// the four need no fold (they lie in the box, as nearly all do), so that the divisions go
+    /// four to an instruction in an AVX2 clone.
+    GRANSHEAR_INLINE void cellsOf(const double* __restrict x, const double* __restrict y,
+                                  std::uint32_t* __restrict cell, std::size_t lo,
+                                  std::size_t hi) const {
+        using Four = double __attribute__((vector_size(4 * sizeof(double))));
+        using FourInts = std::int32_t __attribute__((vector_size(4 * sizeof(std::int32_t))));
+        const double xTop = Lx * (1.0 - 0x1p-50), yTop = Ly * (1.0 - 0x1p-50);
+        const double lastX = nx - 1, lastY = ny - 1;
+        std::size_t i = lo;
+        for (; i + 4 <= hi; i += 4) {
+            Four xs, ys;
+            std::memcpy(&xs, x + i, sizeof xs);
+            std::memcpy(&ys, y + i, sizeof ys);
+            auto in = (xs >= 0.0) & (xs <= xTop);
+            if (periodicY) in &= (ys >= 0.0) & (ys <= yTop);
+            if (!(in[0] & in[1] & in[2] & in[3])) {
+                for (std::size_t k = i; k < i + 4; ++k) cell[k] = cellOf(x[k], y[k]);
+                continue;
+            }
+            Four qx = xs / wx, qy = (ys - (periodicY ? 0.0 : yBase)) / wy;
+            qx = qx > 0.0 ? qx : 0.0; // as index(), lane by lane
+            qy = qy > 0.0 ? qy : 0.0;
+            qx = qx < lastX ? qx : lastX;
+            qy = qy < lastY ? qy : lastY;
+            const FourInts c =
+                __builtin_convertvector(qy, FourInts) * nx + __builtin_convertvector(qx, FourInts);
+            std::memcpy(cell + i, &c, sizeof c);
+        }
+        for (; i < hi; ++i) cell[i] = cellOf(x[i], y[i]);
+    }
+
 private:
+    /// ⌊coord / width⌋ clamped to [0, count − 1]; NaN lands in cell 0. Clamped as a double and
+    /// then truncated, which for a quotient in [0, count − 1] is its floor: no floor taken, and
+    /// a loop of it vectorises (the list build's, in its AVX2 clone).
     GRANSHEAR_INLINE static int index(double coord, double width, int count) {
-        const double c = floorExact(coord / width); // compared as a double; NaN lands in cell 0
-        return c > 0.0 ? (c < count - 1 ? static_cast<int>(c) : count - 1) : 0;
+        double q = coord / width;
+        q = q > 0.0 ? q : 0.0; // NaN too
+        const double last = count - 1;
+        return static_cast<int>(q < last ? q : last);
     }
     GRANSHEAR_INLINE static double fold(double v, double L) {
         // Most positions lie in [0, L) already, and where v / L cannot round up to 1 (below

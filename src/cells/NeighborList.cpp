@@ -67,10 +67,22 @@ constexpr std::array<std::array<std::uint32_t, 4>, 16> kPack = [] {
 /// them lies in the block being built. `plain`: the stencil wraps around no periodic edge and
 /// spans under half a period (at least 5 cells along each periodic axis), so a plain difference
 /// of positions in it is the nearest image's, to the bit, when every disk lies in the box.
+/// `own`: the stretch that starts with the cell left of the centre (an inner cell's own row; else
+/// count), for rows that may start after their disk (Stretches::from): `leftHigh`, the largest
+/// index in that left cell, and `ownLow`, the smallest in it and the centre cell.
 struct Stretches {
     std::array<std::uint32_t, 6> begin{}, end{}, lowest{}, highest{};
-    std::size_t count = 0, candidates = 0;
+    std::size_t count = 0, candidates = 0, own = 0;
+    std::uint32_t leftHigh = 0, ownLow = 0;
     bool inBlock = true, plain = false;
+
+    /// Where disk i's row scans stretch t from, i at position `at` of the cell-sorted disks, in
+    /// a block [lo, ...): past i in its own row when every disk before it there (the left cell's
+    /// and those below i in its own cell, which ascend) lies in the block at or below i, so is
+    /// no partner of i's row (a pair in a block is listed under its smaller index).
+    std::uint32_t from(std::size_t t, std::uint32_t i, std::uint32_t at, std::uint32_t lo) const {
+        return t == own && leftHigh <= i && ownLow >= lo ? at + 1 : begin[t];
+    }
 };
 
 /// The cell-sorted disks: cellStart[c] .. cellStart[c + 1] are cell c's positions in byCell. A
@@ -130,10 +142,17 @@ struct CellSorted {
         st.count = 0;
         const bool innerX = cx >= 1 && cx <= nx - 2, innerY = cy >= 1 && cy <= ny - 2;
         st.plain = nx >= 5 && innerX && (!grid.periodicY || (ny >= 5 && innerY));
+        st.own = 6;
         if (innerX && innerY) { // most cells: three rows of three, no edge
             for (std::size_t c = cell - static_cast<std::size_t>(nx), k = 0; k < 3;
-                 ++k, c += static_cast<std::size_t>(nx))
+                 ++k, c += static_cast<std::size_t>(nx)) {
                 add(st, cellStart[c - 1], cellStart[c + 2], low3[c], high3[c]);
+                if (k == 1 && st.begin[st.count - 1] == cellStart[c - 1]) {
+                    st.own = st.count - 1;
+                    st.leftHigh = highOf(c - 1);
+                    st.ownLow = std::min(lowOf(c - 1), lowOf(c));
+                }
+            }
         } else {
             // The rows around, ascending and distinct (a periodic grid 1 or 2 rows high meets a
             // row twice), and the columns around as ascending ranges [from, to): every column
@@ -223,6 +242,39 @@ GRANSHEAR_CLONES_AVX2 Travel travelOf(const double* __restrict x, const double* 
     return t;
 }
 
+/// inside[i] for disks [lo, hi): 0 within `margin` of an edge it may cross, 1 farther, 2 farther
+/// than `deep` too (yOpen: no y edge). Returns whether every disk lies in the box. Four at a
+/// time in GCC's vectors (GCC leaves the plain loop of byte stores scalar); the last few fill a
+/// last four, the last disk repeated, as travelOf's.
+GRANSHEAR_INLINE inline bool insideOf(const double* __restrict x, const double* __restrict y,
+                                      bool yOpen, double Lx, double Ly, double margin, double deep,
+                                      std::uint8_t* __restrict inside, std::size_t lo,
+                                      std::size_t hi) {
+    // Farther than d from both ends of [0, L), and in [0, L): lanes of all 1s or 0.
+    const auto away = [](FourDoubles pos, double L, double d) { return (pos > d) & (pos < L - d); };
+    const auto in = [](FourDoubles pos, double L) { return (pos >= 0.0) & (pos < L); };
+    const FourMasks open = FourMasks{} - (yOpen ? 1 : 0);
+    FourMasks all = FourMasks{} - 1;
+    for (std::size_t i = lo; i < hi; i += 4) {
+        FourDoubles xs, ys;
+        if (i + 4 <= hi) {
+            std::memcpy(&xs, x + i, sizeof xs);
+            std::memcpy(&ys, y + i, sizeof ys);
+        } else {
+            for (std::size_t k = 0; k < 4; ++k) {
+                xs[k] = x[std::min(i + k, hi - 1)];
+                ys[k] = y[std::min(i + k, hi - 1)];
+            }
+        }
+        all &= in(xs, Lx) & (open | in(ys, Ly));
+        const FourMasks level = (away(xs, Lx, margin) & (open | away(ys, Ly, margin))) +
+                                (away(xs, Lx, deep) & (open | away(ys, Ly, deep)));
+        for (std::size_t k = 0; k < std::min<std::size_t>(4, hi - i); ++k)
+            inside[i + k] = static_cast<std::uint8_t>(-level[k]);
+    }
+    return all[0] & all[1] & all[2] & all[3];
+}
+
 } // namespace
 
 void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
@@ -238,14 +290,15 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
     since_ = 0.0;
     const Separation sep(s.box);
     const bool pY = s.box.periodicY;
-    const CellGrid grid = CellGrid::over(s, largestContactDistance(s) + skin);
+    const double sigmaMax = largestContactDistance(s);
+    const CellGrid grid = CellGrid::over(s, sigmaMax + skin);
     const std::size_t nCells = grid.cells();
 
     // Counting sort of disks by cell (each disk's cell found on the threads: the divisions).
     cellOf_.resize(n);
     forRanges(n, kDisksPerRange, [&](std::size_t lo, std::size_t hi) {
         callOn(set, [&](auto) GRANSHEAR_INLINE {
-            for (std::size_t i = lo; i < hi; ++i) cellOf_[i] = grid.cellOf(s.x[i], s.y[i]);
+            grid.cellsOf(s.x.data(), s.y.data(), cellOf_.data(), lo, hi);
         });
     });
     cellStart_.assign(nCells + 1, 0);
@@ -280,23 +333,16 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
     // deep ones are farther by a partner's reach too, so that their partners are inside as well
     // when every disk lies in the box (a caller may keep positions unfolded: then no disk is).
     const double margin = skin * (1.0 + 1e-9) + 1e-9 * std::max(s.box.Lx, s.box.Ly);
-    const double reach = largestContactDistance(s) + skin, deep = margin + reach;
+    const double reach = sigmaMax + skin, deep = margin + reach;
     const bool yOpen = !pY;              // no y edge to cross
     std::vector<std::uint8_t> inside(n); // 0 near an edge, 1 inside, 2 deep (freed with the build)
     std::atomic<bool> folded{true};
-    // Farther than d from both ends of [0, L) (both tests made, so that the loop vectorises).
-    const auto away = [](double pos, double L, double d) { return (pos > d) & (pos < L - d); };
     forRanges(n, kDisksPerRange, [&](std::size_t lo, std::size_t hi) {
-        const double Lx = s.box.Lx, Ly = s.box.Ly;
-        bool in = true;
-        for (std::size_t i = lo; i < hi; ++i) {
-            const double x = s.x[i], y = s.y[i];
-            in &= insideAxis(x, Lx) & (yOpen | insideAxis(y, Ly));
-            inside[i] =
-                static_cast<std::uint8_t>((away(x, Lx, margin) & (yOpen | away(y, Ly, margin))) +
-                                          (away(x, Lx, deep) & (yOpen | away(y, Ly, deep))));
-        }
-        if (!in) folded.store(false, std::memory_order_relaxed);
+        callOn(set, [&](auto) GRANSHEAR_INLINE {
+            if (!insideOf(s.x.data(), s.y.data(), yOpen, s.box.Lx, s.box.Ly, margin, deep,
+                          inside.data(), lo, hi))
+                folded.store(false, std::memory_order_relaxed);
+        });
     });
     // A row is plain when its disk and partners stay inside and each pair's plain difference
     // stays under half a period while the two move (by up to skin each): a deep disk's partners
@@ -334,12 +380,18 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
         std::vector<std::uint32_t> other; // a row's partners in other blocks
         Stretches around;
         std::uint32_t aroundCell = std::numeric_limits<std::uint32_t>::max();
+        std::uint32_t at = 0; // i's position in the cell-sorted disks
         for (std::uint32_t i = lo; i < hi; ++i) {
-            // Disks in the memory order come cell by cell and share their cell's stretches.
+            // Disks in the memory order come cell by cell and share their cell's stretches; the
+            // next disk of the same cell is the next in its cell's (ascending) part of byCell_.
             if (cellOf_[i] != aroundCell) {
                 aroundCell = cellOf_[i];
                 sorted.around(aroundCell, lo, hi, around);
                 if (other.size() < around.candidates + kPad) other.resize(around.candidates + kPad);
+                at = cellStart_[aroundCell];
+                while (byCell_[at] != i) ++at;
+            } else {
+                ++at;
             }
             // Room grown as insert would (capacity doubled when full), and filled a page at a
             // time: capacity never filled is never touched, so it takes no memory (peak RSS).
@@ -371,7 +423,7 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
                 for (std::size_t t = 0; t < around.count; ++t) {
                     if ((around.highest[t] <= i) & (around.lowest[t] >= lo)) continue;
                     const std::uint32_t to = around.end[t];
-                    for (std::uint32_t m = around.begin[t]; m < to; m += 4) {
+                    for (std::uint32_t m = around.from(t, i, at, lo); m < to; m += 4) {
                         // Four candidates at a time, those past the stretch's end dropped.
                         FourDoubles xj, yj;
                         FourIndices j;
