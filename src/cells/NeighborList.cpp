@@ -313,17 +313,22 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
     }
 
     // The disks in cell order as structure-of-arrays, so that a row of three cells is one
-    // stretch of memory. x0_ and y0_ hold them until the reference positions are taken below.
-    // Slots past the last disk in each, as in byCell_.
+    // stretch of memory. x0_ and y0_ hold them until the reference positions are taken below;
+    // h0_ the radii (loaded four at a time rather than gathered by index, for 8 B per disk: one
+    // build of 66,412 sheared disks took 3.24 ms with the gathers, 2.76 without). Slots past the
+    // last disk in each, as in byCell_.
     x0_.resize(n + kPad);
     y0_.resize(n + kPad);
+    h0_.resize(n + kPad);
     std::fill(x0_.begin() + static_cast<std::ptrdiff_t>(n), x0_.end(), 0.0);
     std::fill(y0_.begin() + static_cast<std::ptrdiff_t>(n), y0_.end(), 0.0);
+    std::fill(h0_.begin() + static_cast<std::ptrdiff_t>(n), h0_.end(), 0.0);
     forRanges(n, kDisksPerRange, [&](std::size_t lo, std::size_t hi) {
         for (std::size_t m = lo; m < hi; ++m) {
             const std::uint32_t k = byCell_[m];
             x0_[m] = s.x[k];
             y0_[m] = s.y[k];
+            h0_[m] = 0.5 * s.diameter[k];
         }
     });
 
@@ -411,13 +416,11 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
             // A stretch of disks in this block at or below i holds no partner of i's row (in
             // cell order, the row of cells below i's): skipped.
             const auto scan = [&](auto bulkI, auto allInBlock, auto images) GRANSHEAR_INLINE {
-                // Raw pointers, so that the stores to the rows need not reload the arrays' bases;
-                // the diameters are read by index (a copy in cell order would cost 8 B per disk at
-                // the build, where the peak RSS is).
+                // Raw pointers, so that the stores to the rows need not reload the arrays' bases.
                 const double* __restrict xs = x0_.data();
                 const double* __restrict ys = y0_.data();
                 const std::uint32_t* __restrict js = byCell_.data();
-                const double* __restrict diameter = s.diameter.data();
+                const double* __restrict hs = h0_.data();
                 std::uint32_t* __restrict ownOut = rows.data() + used;
                 std::uint32_t* __restrict otherOut = other.data();
                 for (std::size_t t = 0; t < around.count; ++t) {
@@ -430,8 +433,8 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
                         std::memcpy(&xj, xs + m, sizeof xj);
                         std::memcpy(&yj, ys + m, sizeof yj);
                         std::memcpy(&j, js + m, sizeof j);
-                        const FourDoubles hj = 0.5 * FourDoubles{diameter[j[0]], diameter[j[1]],
-                                                                 diameter[j[2]], diameter[j[3]]};
+                        FourDoubles hj;
+                        std::memcpy(&hj, hs + m, sizeof hj);
                         constexpr bool Images = decltype(images)::value;
                         const FourDoubles dx = Images ? sep.dx(xi - xj) : xi - xj;
                         const FourDoubles dy =

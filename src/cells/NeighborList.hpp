@@ -103,6 +103,7 @@ private:
     std::vector<std::uint8_t> plain_;                ///< per disk, plain(i)
     std::vector<std::uint32_t> byCell_, cellStart_, cellOf_; // byCell_: disks sorted by cell
     std::vector<double> x0_, y0_; ///< unwrapped positions at the last build (for stale())
+    std::vector<double> h0_;      ///< the radii in cell order (during a build)
     Travel measured_;             ///< the travel stale() last measured
     double since_ = 0.0;          ///< how far, at most, any disk has moved since then
     double roundOff_ = 0.0;       ///< of a measured displacement (build())
