@@ -96,6 +96,31 @@ TEST(FasterOfTwo, AFirstTrialThatWasCloseIsTriedAgainSoon) {
     EXPECT_EQ(ran, want);
 }
 
+TEST(FasterOfTwo, TheFirstTrialIsShorterAndACloseOneIsFollowedByAWholeOne) {
+    // The first trial, 2 calls each way, is decisive: its choice is kept for `keep` calls, then
+    // trials of 4 each way. The engine's: a first trial of 4 calls each way, then of 8.
+    FasterOfTwo f(4, 10, 2);
+    std::vector<int> want = {0, 0, 1, 1};
+    want.insert(want.end(), 10, 1);
+    want.insert(want.end(), {0, 0, 0, 0, 1, 1, 1, 1});
+    EXPECT_EQ(drive(f, 22, 2.0, 1.0), want);
+    FasterOfTwo engines;
+    EXPECT_EQ(drive(engines, 10, 2.0, 1.0), (std::vector<int>{0, 0, 0, 0, 1, 1, 1, 1, 1, 1}));
+    // A close first trial of 2 each way: kept for 2·4 calls, then a whole trial of 4 each way.
+    FasterOfTwo close(4, 10, 2);
+    std::vector<int> ran;
+    for (long call = 0; call < 20; ++call) {
+        const int w = close.which();
+        ran.push_back(w);
+        close.took(w == 1 ? 1.0 : call < 4 ? 0.95 : 1.3);
+    }
+    want = {0, 0, 1, 1};
+    want.insert(want.end(), 8, 0);
+    want.insert(want.end(), {0, 0, 0, 0, 1, 1, 1, 1});
+    EXPECT_EQ(ran, want);
+    EXPECT_EQ(close.chosen(), 1);
+}
+
 TEST(FasterOfTwo, ATieKeepsTheFirst) {
     FasterOfTwo f(2, 3);
     drive(f, 4, 1.0, 1.0);
