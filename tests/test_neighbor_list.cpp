@@ -182,6 +182,130 @@ TEST(NeighborList, UntilTheListIsStaleItHoldsEveryContactAndAPlainRowNeedsNoImag
     EXPECT_GT(contacts, 1000u);
 }
 
+TEST(NeighborList, RebuildingOnlyTheStaleBlocksKeepsEveryContactListed) {
+    // A walled box cut into blocks (slabs, in the memory order), its upper part sheared and
+    // stirred step after step while the rest barely moves, as at the start of a shear run. At each
+    // step the list is updated where stale() finds it stale: then every pair in contact is listed,
+    // in the row and part its blocks say, each part ascending, and a plain row needs no image.
+    // Some updates rebuild only some blocks. Taking only a block's own disks as those its rows
+    // must hold (not those of the blocks beside it) fails this.
+    long partial = 0, updates = 0;
+    std::size_t contacts = 0;
+    EXPECT_TRUE(rc::check([&] {
+        const auto n = static_cast<std::size_t>(*rc::gen::inRange(60, 500));
+        State s =
+            randomState(n, *rc::gen::inRange(60, 90) / 100.0, true,
+                        *rc::gen::inRange(200, 601) / 100.0, *rc::gen::arbitrary<std::uint64_t>());
+        permute(s, cells::cellOrder(s, 1.7));
+        const double skin = *rc::gen::element(0.1, 0.3);
+        const std::size_t perBlock = n / static_cast<std::size_t>(*rc::gen::inRange(3, 9));
+        cells::NeighborList list;
+        list.build(s, skin, perBlock);
+        std::mt19937_64 g(*rc::gen::arbitrary<std::uint64_t>());
+        std::uniform_real_distribution<double> u(-1.0, 1.0);
+        double yLo = s.y[0], yHi = s.y[0];
+        for (double y : s.y) yLo = std::min(yLo, y), yHi = std::max(yHi, y);
+        const double moving = yLo + (yHi - yLo) * *rc::gen::inRange(40, 90) / 100.0;
+        const double stir = skin * *rc::gen::inRange(10, 45) / 100.0;
+        const int period = *rc::gen::inRange(2, 12);
+        for (int step = 0; step < 60; ++step) {
+            // The drag turns back every `period` steps, so that disks return to where an older
+            // list was built (judged from the wrong positions, a list would look fresh there).
+            const double sense = (step / period) % 2 == 0 ? 1.0 : -1.0;
+            for (std::size_t i = 0; i < n; ++i) {
+                // Above `moving`: dragged along x with height, and stirred; below: a jitter.
+                const double a = s.y[i] > moving ? stir : 0.002 * skin;
+                const double drag =
+                    s.y[i] > moving ? sense * 2.0 * stir * (s.y[i] - moving) / (yHi - moving) : 0;
+                s.x[i] += drag + a * u(g);
+                if (s.role[i] == Role::Bulk) s.y[i] += a * u(g);
+            }
+            wrapIntoBox(s);
+            if (list.stale(s)) {
+                list.update(s, skin, perBlock);
+                ++updates;
+            }
+            const Rows got = listed(list, n);
+            const Separation sep(s.box);
+            std::vector<std::size_t> blockOf(n);
+            for (std::size_t b = 0; b < list.blocks(); ++b)
+                for (std::uint32_t i = list.blockBegin(b); i < list.blockBegin(b + 1); ++i)
+                    blockOf[i] = b;
+            for (std::size_t i = 0; i < n; ++i) {
+                RC_ASSERT(std::is_sorted(got.own[i].begin(), got.own[i].end()));
+                RC_ASSERT(std::is_sorted(got.cross[i].begin(), got.cross[i].end()));
+                for (std::size_t j = 0; j < n; ++j) {
+                    if (j == i || (s.role[i] != Role::Bulk && s.role[j] != Role::Bulk)) continue;
+                    const double dx = sep.dx(s.x[i] - s.x[j]), dy = sep.dy(s.y[i] - s.y[j]);
+                    const double sigma = 0.5 * (s.diameter[i] + s.diameter[j]);
+                    if (!(dx * dx + dy * dy < sigma * sigma)) continue;
+                    contacts += j > i;
+                    const auto has = [](const std::vector<std::uint32_t>& row, std::size_t k) {
+                        return std::find(row.begin(), row.end(), k) != row.end();
+                    };
+                    if (blockOf[j] != blockOf[i])
+                        RC_ASSERT(has(got.cross[i], j));
+                    else if (j > i)
+                        RC_ASSERT(has(got.own[i], j));
+                }
+            }
+            RC_ASSERT(plainRowsThatNeedAnImage(list, s) == 0u);
+        }
+        partial += list.partialBuilds();
+    }));
+    EXPECT_GT(partial, 20); // the test rebuilt parts of lists
+    EXPECT_GT(updates, partial);
+    EXPECT_GT(contacts, 10000u);
+}
+
+TEST(NeighborList, RowsRebuiltApartAreJudgedFromWhereTheyWereBuilt) {
+    // Four blocks of a sparse grid in a walled box. i and j, in the top block, are listed (1.15
+    // apart, the cut 1.3); then j moves off to 1.35 and a third disk, a, by 0.4: the top blocks
+    // are rebuilt, without the pair. Then a returns and j comes back to 0.95, a contact. Judged
+    // from where the rebuilt rows were built, a has moved 0.4 (stale: rebuilt again, the pair
+    // listed); judged from the first build, nothing has moved farther than 0.2 and the list would
+    // look fresh without the contact. So also when, before a and j return, a disk of a lower
+    // block moves and its blocks are rebuilt: the top block's rows must be rebuilt with them
+    // (they share one set of positions), else they would be judged from the first build's.
+    State s;
+    s.box = Box{20.0, 40.0, false};
+    for (int row = 0; row < 20; ++row)
+        for (int col = 0; col < 10; ++col) s.addDisk(1.0 + 2.0 * col, 1.0 + 2.0 * row, 1.0);
+    permute(s, cells::cellOrder(s, 1.7));
+    const auto at = [&](double x, double y) {
+        for (std::size_t k = 0; k < s.size(); ++k)
+            if (s.x[k] == x && s.y[k] == y) return k;
+        return s.size();
+    };
+    const std::size_t i = at(9.0, 37.0), j = at(11.0, 37.0), a = at(3.0, 35.0),
+                      lower = at(5.0, 15.0);
+    ASSERT_LT(std::max({i, j, a, lower}), s.size());
+    const double skin = 0.3;
+    const std::size_t perBlock = 50;
+    for (const bool lowerMoves : {false, true}) {
+        SCOPED_TRACE(lowerMoves ? "a lower block rebuilt meanwhile" : "");
+        State t = s;
+        t.x[j] = 10.15;
+        cells::NeighborList list;
+        list.build(t, skin, perBlock);
+        ASSERT_EQ(list.blocks(), 4u);
+        t.x[j] = 10.35, t.x[a] += 0.4;
+        ASSERT_TRUE(list.stale(t));
+        list.update(t, skin, perBlock);
+        ASSERT_EQ(list.partialBuilds(), 1);
+        if (lowerMoves) {
+            t.x[lower] += 0.4;
+            ASSERT_TRUE(list.stale(t));
+            list.update(t, skin, perBlock);
+        }
+        t.x[a] -= 0.4, t.x[j] = 9.95;
+        if (list.stale(t)) list.update(t, skin, perBlock);
+        const Rows got = listed(list, t.size());
+        const auto& row = got.own[std::min(i, j)];
+        EXPECT_NE(std::find(row.begin(), row.end(), std::max(i, j)), row.end());
+    }
+}
+
 TEST(NeighborList, ADriftOfAlmostTheSkinKeepsEveryPlainRowPlain) {
     // A deep disk (farther than margin + reach from the edge: plain without a look at its
     // partners) and a partner 0.25 from the edge; all drift by 0.29 towards it, which is no

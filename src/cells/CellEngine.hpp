@@ -81,7 +81,8 @@ private:
     void tested(const State& state, Result& out);
     template <bool Damped, bool Walled>
     void dispatchTally(Tally tally, const State& state, Result& out, ContactList* list);
-    void rebuild(const State& state);
+    /// The list anew (whole), or the rows its staleness test found stale (NeighborList::update).
+    void rebuild(const State& state, bool whole);
 
     EngineOptions options_;
     InstructionSet set_ = InstructionSet::Baseline; ///< chosen in prepare() (options_.instructions)

@@ -17,11 +17,9 @@ int cellsAlong(double length, double width, long cap) {
     const double c = floorExact(length / width); // may exceed a long: clamped as a double
     return static_cast<int>(std::clamp(c, 1.0, static_cast<double>(cap)));
 }
-/// The least and the greatest of v[0, n) (n > 0): std::minmax_element's values, four lanes at a
-/// time (GCC does not vectorise a min or max reduction without -ffast-math). As it, a NaN after
-/// the first value is passed over; a first NaN is kept (it decides nothing here: every position
-/// then lands in cell 0).
-GRANSHEAR_CLONES_AVX2 std::pair<double, double> extent(const double* v, std::size_t n) {
+} // namespace
+
+GRANSHEAR_CLONES_AVX2 std::pair<double, double> valueExtent(const double* v, std::size_t n) {
     using Four = double __attribute__((vector_size(4 * sizeof(double))));
     Four lo = Four{} + v[0], hi = lo;
     std::size_t i = 1;
@@ -42,7 +40,6 @@ GRANSHEAR_CLONES_AVX2 std::pair<double, double> extent(const double* v, std::siz
     }
     return {least, greatest};
 }
-} // namespace
 
 CellGrid CellGrid::over(const State& s, double width) {
     CellGrid g;
@@ -57,7 +54,7 @@ CellGrid CellGrid::over(const State& s, double width) {
         g.ny = cellsAlong(g.Ly, width, rowsCap);
         g.wy = g.Ly / g.ny;
     } else if (n > 0) {
-        const auto [lo, hi] = extent(s.y.data(), n);
+        const auto [lo, hi] = valueExtent(s.y.data(), n);
         g.yBase = lo;
         const double range = hi - lo;
         g.ny = cellsAlong(range, width, rowsCap);

@@ -15,8 +15,15 @@
 
 #include <cstdint>
 #include <cstring>
+#include <utility>
 
 namespace granshear::cells {
+
+/// The least and the greatest of v[0, n) (n > 0): std::minmax_element's values, four lanes at a
+/// time (GCC does not vectorise a min or max reduction without -ffast-math). As it, a NaN after
+/// the first value is passed over; a first NaN is kept (the grid: every position then lands in
+/// cell 0).
+std::pair<double, double> valueExtent(const double* v, std::size_t n);
 
 struct CellGrid {
     int nx = 1, ny = 1;

@@ -15,6 +15,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 
 namespace granshear::cells {
 
@@ -29,6 +30,8 @@ using FourMasks = std::int64_t __attribute__((vector_size(4 * sizeof(std::int64_
 constexpr std::size_t kPad = 4;
 /// Indices in a page of memory (4 KiB).
 constexpr std::size_t kPage = 1024;
+/// The most blocks whose rows are rebuilt apart (stale() compares every pair of blocks).
+constexpr std::size_t kMaxPartialBlocks = 64;
 /// The lanes of four candidates that lie before the stretch's end, by how many do (up to 4).
 constexpr FourMasks kBefore[5] = {
     {0, 0, 0, 0}, {-1, 0, 0, 0}, {-1, -1, 0, 0}, {-1, -1, -1, 0}, {-1, -1, -1, -1}};
@@ -279,18 +282,50 @@ GRANSHEAR_INLINE inline bool insideOf(const double* __restrict x, const double* 
 
 void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
                          InstructionSet set) {
+    make(s, skin, disksPerBlock, set, nullptr);
+}
+
+void NeighborList::update(const State& s, double skin, std::size_t disksPerBlock,
+                          InstructionSet set) {
+    const std::size_t nBlocks = blocks_.size();
+    // Partial rebuilds only where blocks are slabs of an open y, and few enough for stale()'s
+    // pairs of blocks.
+    if (s.size() != n_ || skin != skin_ || periodicY_ || s.box.periodicY || nBlocks < 2 ||
+        nBlocks > kMaxPartialBlocks || blockCount(s.size(), disksPerBlock) != nBlocks)
+        return make(s, skin, disksPerBlock, set, nullptr);
+    // Judged at these positions (stale() has, when it said true).
+    if (!measured_) {
+        measure(s);
+        if (!anyStale(roundOff_, true)) return;
+    }
+    // The partial build's blocks are rebuilt with the stale ones: they share its positions.
+    std::vector<std::uint8_t> rebuild(nBlocks);
+    std::size_t count = 0;
+    for (std::size_t b = 0; b < nBlocks; ++b)
+        count += rebuild[b] = static_cast<std::uint8_t>(partial_[b] | stale_[b]);
+    make(s, skin, disksPerBlock, set, 2 * count > nBlocks ? nullptr : &rebuild);
+}
+
+void NeighborList::make(const State& s, double skin, std::size_t disksPerBlock, InstructionSet set,
+                        const std::vector<std::uint8_t>* rebuild) {
     const std::size_t n = s.size();
     if (n >= std::numeric_limits<std::uint32_t>::max())
         throw std::invalid_argument("cells engine: N = " + std::to_string(n) +
                                     " exceeds the neighbour list limit of 2^32 - 1 disks");
+    const bool whole = rebuild == nullptr;
     n_ = n;
     skin_ = skin;
     ++builds_;
-    measured_ = Travel{0.0, 0.0, 0.0, 0.0, 0.0}; // every disk where it is listed
+    partialBuilds_ += !whole;
     since_ = 0.0;
     const Separation sep(s.box);
     const bool pY = s.box.periodicY;
+    periodicY_ = pY;
     const double sigmaMax = largestContactDistance(s);
+    reach_ = sigmaMax + skin;
+    // The positions in cell order go where the positions the build is judged from go at its end.
+    std::vector<double>& xRef = whole ? x0_ : x1_;
+    std::vector<double>& yRef = whole ? y0_ : y1_;
     const CellGrid grid = CellGrid::over(s, sigmaMax + skin);
     const std::size_t nCells = grid.cells();
 
@@ -317,17 +352,17 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
     // h0_ the radii (loaded four at a time rather than gathered by index, for 8 B per disk: one
     // build of 66,412 sheared disks took 3.24 ms with the gathers, 2.76 without). Slots past the
     // last disk in each, as in byCell_.
-    x0_.resize(n + kPad);
-    y0_.resize(n + kPad);
+    xRef.resize(n + kPad);
+    yRef.resize(n + kPad);
     h0_.resize(n + kPad);
-    std::fill(x0_.begin() + static_cast<std::ptrdiff_t>(n), x0_.end(), 0.0);
-    std::fill(y0_.begin() + static_cast<std::ptrdiff_t>(n), y0_.end(), 0.0);
+    std::fill(xRef.begin() + static_cast<std::ptrdiff_t>(n), xRef.end(), 0.0);
+    std::fill(yRef.begin() + static_cast<std::ptrdiff_t>(n), yRef.end(), 0.0);
     std::fill(h0_.begin() + static_cast<std::ptrdiff_t>(n), h0_.end(), 0.0);
     forRanges(n, kDisksPerRange, [&](std::size_t lo, std::size_t hi) {
         for (std::size_t m = lo; m < hi; ++m) {
             const std::uint32_t k = byCell_[m];
-            x0_[m] = s.x[k];
-            y0_[m] = s.y[k];
+            xRef[m] = s.x[k];
+            yRef[m] = s.y[k];
             h0_[m] = 0.5 * s.diameter[k];
         }
     });
@@ -368,7 +403,7 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
 
     // Rows, block by block (each block its own buffer, so blocks build in parallel).
     const CellSorted sorted(grid, cellStart_, byCell_); // its bounds freed with the build
-    blocks_.resize(blockCount(n, disksPerBlock));
+    if (whole) blocks_.resize(blockCount(n, disksPerBlock));
     begin_.resize(n);
     cross_.resize(n);
     end_.resize(n);
@@ -417,8 +452,8 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
             // cell order, the row of cells below i's): skipped.
             const auto scan = [&](auto bulkI, auto allInBlock, auto images) GRANSHEAR_INLINE {
                 // Raw pointers, so that the stores to the rows need not reload the arrays' bases.
-                const double* __restrict xs = x0_.data();
-                const double* __restrict ys = y0_.data();
+                const double* __restrict xs = xRef.data();
+                const double* __restrict ys = yRef.data();
                 const std::uint32_t* __restrict js = byCell_.data();
                 const double* __restrict hs = h0_.data();
                 std::uint32_t* __restrict ownOut = rows.data() + used;
@@ -509,7 +544,14 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
         rows.resize(used);
         blocks_[b] = std::move(rows);
     };
-    forBlocks(blocks_.size(), [&](std::size_t b) {
+    // The blocks to build, listed so that the threads share them (a static split of all blocks
+    // would give a partial build's few, side by side in the box, to one thread).
+    const std::size_t nBlocks = blocks_.size();
+    std::vector<std::size_t> toBuild;
+    for (std::size_t b = 0; b < nBlocks; ++b)
+        if (whole || (*rebuild)[b]) toBuild.push_back(b);
+    forBlocks(toBuild.size(), [&](std::size_t k) {
+        const std::size_t b = toBuild[k];
         callOn(set, [&](auto on) GRANSHEAR_INLINE {
             pY ? rowsOfBlock(std::false_type{}, b, on) : rowsOfBlock(std::true_type{}, b, on);
         });
@@ -519,16 +561,36 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
     forRanges(n, kDisksPerRange, [&](std::size_t lo, std::size_t hi) {
         double part = 0.0;
         for (std::size_t i = lo; i < hi; ++i) {
-            x0_[i] = s.unwrappedX(i);
-            y0_[i] = s.unwrappedY(i);
-            part = std::max({part, std::abs(x0_[i]), std::abs(y0_[i])});
+            xRef[i] = s.unwrappedX(i);
+            yRef[i] = s.unwrappedY(i);
+            part = std::max({part, std::abs(xRef[i]), std::abs(yRef[i])});
         }
         const std::lock_guard lock(merging);
         farthest = std::max(farthest, part);
     });
     // The round-off of a displacement stale() measures, far above its few units in the last
-    // place of the unwrapped coordinates (at most farthest + skin while the list is fresh).
-    roundOff_ = 1e-12 * (farthest + skin);
+    // place of the unwrapped coordinates (at most farthest + skin while the list is fresh); a
+    // partial build's blocks and the others' are judged by the larger.
+    roundOff_ = std::max(whole ? 0.0 : roundOff_, 1e-12 * (farthest + skin));
+    // Every disk is where the rebuilt rows were listed: no travel since their positions. The
+    // others' travel since the whole build is as stale() just measured it (at these positions).
+    travel_.resize(nBlocks);
+    partial_.resize(nBlocks);
+    stale_.assign(nBlocks, 0);
+    built_.resize(nBlocks);
+    forBlocks(nBlocks, [&](std::size_t b) {
+        const std::uint32_t lo = blockBegin(b), hi = blockBegin(b + 1);
+        const auto [yLo, yHi] =
+            lo < hi ? valueExtent(s.y.data() + lo, hi - lo) : std::pair{0.0, 0.0};
+        BlockTravel& t = travel_[b];
+        t.part = Travel{0.0, 0.0, 0.0, 0.0, 0.0};
+        if (whole) t.whole = t.part;
+        t.yLo = yLo, t.yHi = yHi;
+        if (whole || (*rebuild)[b]) built_[b] = {yLo, yHi};
+        partial_[b] = static_cast<std::uint8_t>(!whole && (*rebuild)[b]);
+    });
+    gatherNear();
+    measured_ = false;
     std::uint64_t own = 0, across = 0;
     for (std::size_t i = 0; i < n; ++i) own += cross_[i] - begin_[i], across += end_[i] - cross_[i];
     pairs_ = static_cast<double>(own) + 0.5 * static_cast<double>(across);
@@ -540,24 +602,63 @@ bool NeighborList::stale(const State& s, double movedAtMost) {
     // With the round-off of each step's positions (a few units in the last place of coordinates
     // within the box: far below this), and of the two measures of the travel (roundOff_).
     since_ += movedAtMost + 1e-12 * (std::abs(s.box.Lx) + std::abs(s.box.Ly));
-    const Travel& t = measured_;
-    const double d = since_ + roundOff_, far = std::sqrt(t.far2) + d;
-    // Each coordinate of each displacement has changed by at most d since measured_.
-    const double wx = 0.5 * (t.hiX - t.loX) + d, wy = 0.5 * (t.hiY - t.loY) + d;
-    if (!staleFrom(far * far, wx * wx + wy * wy)) return false;
+    if (!anyStale(since_ + roundOff_, false)) return false;
+    measure(s);
+    measured_ = anyStale(roundOff_, true);
+    return measured_;
+}
+
+void NeighborList::measure(const State& s) {
     const double Lx = s.box.Lx, Ly = s.box.Ly;
-    Travel moved;
-    std::mutex merging;
-    forRanges(n, kDisksPerRange, [&](std::size_t lo, std::size_t hi) {
-        const Travel part = travelOf(s.x.data(), s.y.data(), s.imageX.data(), s.imageY.data(),
-                                     x0_.data(), y0_.data(), Lx, Ly, lo, hi);
-        const std::lock_guard lock(merging);
-        moved.merge(part);
+    const bool part = std::find(partial_.begin(), partial_.end(), 1) != partial_.end();
+    forBlocks(travel_.size(), [&](std::size_t b) {
+        const std::uint32_t lo = blockBegin(b), hi = blockBegin(b + 1);
+        BlockTravel& t = travel_[b];
+        t.whole = travelOf(s.x.data(), s.y.data(), s.imageX.data(), s.imageY.data(), x0_.data(),
+                           y0_.data(), Lx, Ly, lo, hi);
+        if (part)
+            t.part = travelOf(s.x.data(), s.y.data(), s.imageX.data(), s.imageY.data(), x1_.data(),
+                              y1_.data(), Lx, Ly, lo, hi);
+        std::tie(t.yLo, t.yHi) =
+            lo < hi ? valueExtent(s.y.data() + lo, hi - lo) : std::pair{0.0, 0.0};
     });
-    measured_ = moved;
     since_ = 0.0;
-    const double mx = 0.5 * (moved.hiX - moved.loX), my = 0.5 * (moved.hiY - moved.loY);
-    return staleFrom(moved.far2, mx * mx + my * my);
+    gatherNear();
+}
+
+void NeighborList::gatherNear() {
+    // Block b's rows hold every contact of its disks while each of them has travelled no farther
+    // than the skin since the rows were built, and every disk that may touch one of them lies
+    // within skin/2 of one common displacement (staleFrom): in an open y, the disks of every
+    // block whose y now reaches within σ_max + skin of where b's disks were when built (they
+    // have since moved less than the skin, and a contact is closer than σ_max); in a periodic y,
+    // every disk. Blocks are gathered a skin farther, so that the same blocks hold until the
+    // disks have moved that far since (by when the list is stale by their travel alone).
+    const std::size_t nBlocks = travel_.size();
+    const double reach = (reach_ + skin_) * (1.0 + 1e-9) + roundOff_;
+    near_.assign(nBlocks, Travel{});
+    for (std::size_t b = 0; b < nBlocks; ++b)
+        for (std::size_t c = 0; c < nBlocks; ++c) {
+            const BlockTravel& t = travel_[c];
+            if (c == b || periodicY_ ||
+                (t.yHi + reach >= built_[b].first && t.yLo - reach <= built_[b].second))
+                near_[b].merge(partial_[b] ? t.part : t.whole);
+        }
+}
+
+bool NeighborList::anyStale(double slack, bool record) {
+    bool any = false;
+    for (std::size_t b = 0; b < near_.size(); ++b) {
+        // Each coordinate of each displacement has changed by at most `slack` since measured.
+        const Travel& t = near_[b];
+        const double far = std::sqrt(t.far2) + slack;
+        const double wx = 0.5 * (t.hiX - t.loX) + slack, wy = 0.5 * (t.hiY - t.loY) + slack;
+        const bool stale = staleFrom(far * far, wx * wx + wy * wy);
+        if (record) stale_[b] = static_cast<std::uint8_t>(stale);
+        any |= stale;
+        if (any && !record) return true;
+    }
+    return any;
 }
 
 bool NeighborList::staleFrom(double far2, double halfBox2) const {

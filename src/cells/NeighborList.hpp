@@ -16,6 +16,17 @@
 /// the skin from the edges at the build) and no pair of it crossed one then: its separations are
 /// the plain differences, to the bit what the nearest image gives.
 ///
+/// Partial rebuilds (update()): in an open y the blocks are slabs of the box, and the start of a
+/// shear moves the disks near the moving wall long before the rest. Each block's rows are then
+/// judged apart: they hold every contact of its disks while those disks, and the disks of every
+/// block whose y reaches within σ_max + skin of where they were when the rows were built, lie
+/// within skin/2 of one common displacement since then (and none has travelled farther than
+/// the skin). Only the stale blocks' rows are rebuilt, with those of the last partial rebuild,
+/// all from one set of positions (x1_, y1_; the others are judged from the whole build's): at
+/// most half of the blocks, else the whole list. Rows built at different times list different
+/// pairs outside contact and the same contacts in the same order, so the forces' bits are the
+/// same (200 steps of 65,536 sheared disks: 20 updates, 19 of them of 2 blocks of 8).
+///
 /// Blocks (for threads, and the same bits on any number of them): the disks, in the caller's
 /// order, are cut into blockCount(N) contiguous ranges by a rule fixed by N alone (and the
 /// engine's disks per block). A pair inside a block is listed once, under its smaller index,
@@ -30,6 +41,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <utility>
 #include <vector>
 
 namespace granshear::cells {
@@ -53,6 +65,11 @@ public:
     /// `set`: the instruction set the rows are built with (the same rows on any).
     void build(const State& state, double skin, std::size_t disksPerBlock,
                InstructionSet set = InstructionSet::Baseline);
+    /// After stale() said true: rebuilds the rows of the blocks it found stale, with those of
+    /// the last partial rebuild (see below), or every row (build()) where that would be more
+    /// than half of them, in a periodic y, or when N changed.
+    void update(const State& state, double skin, std::size_t disksPerBlock,
+                InstructionSet set = InstructionSet::Baseline);
     /// True when some pair may have closed by more than the skin since the last build, or some
     /// disk travelled farther than the skin (see above). `movedAtMost`: how far, at most, any disk
     /// has moved since the previous call (Request::movedAtMost; infinity: not known). From it and
@@ -87,28 +104,56 @@ public:
     /// Row i needs no periodic image until the list is stale (see above).
     bool plain(std::size_t i) const { return plain_[i] != 0; }
 
+    /// Builds and updates, and of those the partial ones.
     long builds() const { return builds_; }
+    long partialBuilds() const { return partialBuilds_; }
     /// The pairs listed, each once: a pair across blocks is listed in both rows, counted half.
     double pairs() const { return pairs_; }
-    void resetBuildCount() { builds_ = 0; }
+    void resetBuildCount() { builds_ = partialBuilds_ = 0; }
 
 private:
     /// Whether a travel of these bounds (the largest squared displacement, the squared half
     /// diagonal of the bounding box) may have made the list stale.
     bool staleFrom(double far2, double halfBox2) const;
+    /// Builds the rows of the blocks `rebuild` marks (every block: a whole build, the positions
+    /// it is judged from taken anew; else a partial one, judged from its own positions).
+    void make(const State& state, double skin, std::size_t disksPerBlock, InstructionSet set,
+              const std::vector<std::uint8_t>* rebuild);
+    /// Measures travel_ (a pass over the disks) and gathers near_.
+    void measure(const State& state);
+    /// near_[b]: the travel of the disks block b's rows must hold, as last measured.
+    void gatherNear();
+    /// Whether some block's rows may be stale, each block's travel known within `slack`;
+    /// `record`: which ones, into stale_.
+    bool anyStale(double slack, bool record);
+
+    /// Per block, as stale() last measured: the travel of its disks since the whole build and
+    /// since the partial one, and the extent of their y now.
+    struct BlockTravel {
+        Travel whole, part;
+        double yLo = 0.0, yHi = 0.0;
+    };
 
     std::size_t n_ = 0;
     std::vector<std::vector<std::uint32_t>> blocks_; ///< each block's rows, concatenated
     std::vector<std::uint32_t> begin_, cross_, end_; ///< per disk, offsets into its block's rows
     std::vector<std::uint8_t> plain_;                ///< per disk, plain(i)
     std::vector<std::uint32_t> byCell_, cellStart_, cellOf_; // byCell_: disks sorted by cell
-    std::vector<double> x0_, y0_; ///< unwrapped positions at the last build (for stale())
-    std::vector<double> h0_;      ///< the radii in cell order (during a build)
-    Travel measured_;             ///< the travel stale() last measured
-    double since_ = 0.0;          ///< how far, at most, any disk has moved since then
-    double roundOff_ = 0.0;       ///< of a measured displacement (build())
+    std::vector<double> x0_, y0_;       ///< unwrapped positions at the last build (for stale())
+    std::vector<double> h0_;            ///< the radii in cell order (during a build)
+    std::vector<double> x1_, y1_;       ///< unwrapped positions at the last partial build
+    std::vector<std::uint8_t> partial_; ///< per block: its rows are the partial build's (1)
+    std::vector<std::uint8_t> stale_;   ///< per block: stale, as stale() last found
+    std::vector<BlockTravel> travel_;   ///< as stale() last measured
+    std::vector<Travel> near_;          ///< per block, gatherNear()
+    bool measured_ = false; ///< stale() said true from a measure at the positions it was given
+    std::vector<std::pair<double, double>> built_; ///< per block, its disks' y when built
+    double since_ = 0.0;    ///< how far, at most, any disk has moved since travel_
+    double roundOff_ = 0.0; ///< of a measured displacement (build())
     double skin_ = 0.0;
-    long builds_ = 0;
+    double reach_ = 0.0; ///< σ_max + skin: how far a partner may lie
+    bool periodicY_ = false;
+    long builds_ = 0, partialBuilds_ = 0;
     double pairs_ = 0.0;
 };
 
