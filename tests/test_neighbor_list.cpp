@@ -185,10 +185,10 @@ TEST(NeighborList, UntilTheListIsStaleItHoldsEveryContactAndAPlainRowNeedsNoImag
 TEST(NeighborList, RebuildingOnlyTheStaleBlocksKeepsEveryContactListed) {
     // A walled box cut into blocks (slabs, in the memory order), its upper part sheared and
     // stirred step after step while the rest barely moves, as at the start of a shear run. At each
-    // step the list is updated where stale() finds it stale: then every pair in contact is listed,
-    // in the row and part its blocks say, each part ascending, and a plain row needs no image.
-    // Some updates rebuild only some blocks. Taking only a block's own disks as those its rows
-    // must hold (not those of the blocks beside it) fails this.
+    // step the list is refreshed (rebuilt where stale() finds it stale): then every pair in contact
+    // is listed, in the row and part its blocks say, each part ascending, and a plain row needs no
+    // image. Some updates rebuild only some blocks. Taking only a block's own disks as those its
+    // rows must hold (not those of the blocks beside it) fails this.
     long partial = 0, updates = 0;
     std::size_t contacts = 0;
     EXPECT_TRUE(rc::check([&] {
@@ -221,10 +221,7 @@ TEST(NeighborList, RebuildingOnlyTheStaleBlocksKeepsEveryContactListed) {
                 if (s.role[i] == Role::Bulk) s.y[i] += a * u(g);
             }
             wrapIntoBox(s);
-            if (list.stale(s)) {
-                list.update(s, skin, perBlock);
-                ++updates;
-            }
+            updates += list.refresh(s, skin, perBlock);
             const Rows got = listed(list, n);
             const Separation sep(s.box);
             std::vector<std::size_t> blockOf(n);
@@ -290,16 +287,14 @@ TEST(NeighborList, RowsRebuiltApartAreJudgedFromWhereTheyWereBuilt) {
         list.build(t, skin, perBlock);
         ASSERT_EQ(list.blocks(), 4u);
         t.x[j] = 10.35, t.x[a] += 0.4;
-        ASSERT_TRUE(list.stale(t));
-        list.update(t, skin, perBlock);
+        ASSERT_TRUE(list.refresh(t, skin, perBlock));
         ASSERT_EQ(list.partialBuilds(), 1);
         if (lowerMoves) {
             t.x[lower] += 0.4;
-            ASSERT_TRUE(list.stale(t));
-            list.update(t, skin, perBlock);
+            ASSERT_TRUE(list.refresh(t, skin, perBlock));
         }
         t.x[a] -= 0.4, t.x[j] = 9.95;
-        if (list.stale(t)) list.update(t, skin, perBlock);
+        list.refresh(t, skin, perBlock);
         const Rows got = listed(list, t.size());
         const auto& row = got.own[std::min(i, j)];
         EXPECT_NE(std::find(row.begin(), row.end(), std::max(i, j)), row.end());

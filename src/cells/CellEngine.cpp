@@ -33,7 +33,7 @@ void CellEngine::prepare(const State& state, const Interaction& interaction) {
     within_ = withinCellOrder(state, largestContactDistance(state) + kOrderMargin);
     list_ = NeighborList{};
     fasterLoop_.fill(FasterOfTwo{});
-    rebuild(state, true);
+    rebuild(state);
     list_.resetBuildCount();
 }
 
@@ -57,11 +57,12 @@ void CellEngine::restoreInternalState(const State& state, const std::vector<doub
     within_ = WithinCell::ById;
 }
 
-void CellEngine::rebuild(const State& state, bool whole) {
-    if (whole)
-        list_.build(state, options_.skin, options_.disksPerBlock, set_);
-    else
-        list_.update(state, options_.skin, options_.disksPerBlock, set_);
+void CellEngine::rebuild(const State& state) {
+    list_.build(state, options_.skin, options_.disksPerBlock, set_);
+    perDisk(state);
+}
+
+void CellEngine::perDisk(const State& state) {
     const std::size_t n = state.size();
     radius_.resize(n);
     top_.clear();
@@ -83,11 +84,12 @@ std::string CellEngine::memoryOrder() const {
 }
 
 void CellEngine::reordered(const State& state) {
-    rebuild(state, true);
+    rebuild(state);
 }
 
 void CellEngine::evaluate(const State& s, const Request& request, Result& out) {
-    if (list_.stale(s, request.movedAtMost)) rebuild(s, false);
+    if (list_.refresh(s, options_.skin, options_.disksPerBlock, set_, request.movedAtMost))
+        perDisk(s);
     const std::size_t n = s.size();
     // The list is in the caller's order: forces accumulate straight into the result (each block
     // of the kernel clears its own disks).

@@ -81,8 +81,10 @@ private:
     void tested(const State& state, Result& out);
     template <bool Damped, bool Walled>
     void dispatchTally(Tally tally, const State& state, Result& out, ContactList* list);
-    /// The list anew (whole), or the rows its staleness test found stale (NeighborList::update).
-    void rebuild(const State& state, bool whole);
+    /// The list anew, and perDisk().
+    void rebuild(const State& state);
+    /// radius_, top_ and bottom_ from the state (after each change of the list).
+    void perDisk(const State& state);
 
     EngineOptions options_;
     InstructionSet set_ = InstructionSet::Baseline; ///< chosen in prepare() (options_.instructions)

@@ -285,18 +285,17 @@ void NeighborList::build(const State& s, double skin, std::size_t disksPerBlock,
     make(s, skin, disksPerBlock, set, nullptr);
 }
 
-void NeighborList::update(const State& s, double skin, std::size_t disksPerBlock,
-                          InstructionSet set) {
+bool NeighborList::refresh(const State& s, double skin, std::size_t disksPerBlock,
+                           InstructionSet set, double movedAtMost) {
+    // stale() measures the travel at these positions before it says true (or N changed).
+    if (!stale(s, movedAtMost)) return false;
     const std::size_t nBlocks = blocks_.size();
     // Partial rebuilds only where blocks are slabs of an open y, and few enough for stale()'s
     // pairs of blocks.
     if (s.size() != n_ || skin != skin_ || periodicY_ || s.box.periodicY || nBlocks < 2 ||
-        nBlocks > kMaxPartialBlocks || blockCount(s.size(), disksPerBlock) != nBlocks)
-        return make(s, skin, disksPerBlock, set, nullptr);
-    // Judged at these positions (stale() has, when it said true).
-    if (!measured_) {
-        measure(s);
-        if (!anyStale(roundOff_, true)) return;
+        nBlocks > kMaxPartialBlocks || blockCount(s.size(), disksPerBlock) != nBlocks) {
+        make(s, skin, disksPerBlock, set, nullptr);
+        return true;
     }
     // The partial build's blocks are rebuilt with the stale ones: they share its positions.
     std::vector<std::uint8_t> rebuild(nBlocks);
@@ -304,6 +303,7 @@ void NeighborList::update(const State& s, double skin, std::size_t disksPerBlock
     for (std::size_t b = 0; b < nBlocks; ++b)
         count += rebuild[b] = static_cast<std::uint8_t>(partial_[b] | stale_[b]);
     make(s, skin, disksPerBlock, set, 2 * count > nBlocks ? nullptr : &rebuild);
+    return true;
 }
 
 void NeighborList::make(const State& s, double skin, std::size_t disksPerBlock, InstructionSet set,
@@ -590,7 +590,6 @@ void NeighborList::make(const State& s, double skin, std::size_t disksPerBlock, 
         partial_[b] = static_cast<std::uint8_t>(!whole && (*rebuild)[b]);
     });
     gatherNear();
-    measured_ = false;
     std::uint64_t own = 0, across = 0;
     for (std::size_t i = 0; i < n; ++i) own += cross_[i] - begin_[i], across += end_[i] - cross_[i];
     pairs_ = static_cast<double>(own) + 0.5 * static_cast<double>(across);
@@ -604,8 +603,7 @@ bool NeighborList::stale(const State& s, double movedAtMost) {
     since_ += movedAtMost + 1e-12 * (std::abs(s.box.Lx) + std::abs(s.box.Ly));
     if (!anyStale(since_ + roundOff_, false)) return false;
     measure(s);
-    measured_ = anyStale(roundOff_, true);
-    return measured_;
+    return anyStale(roundOff_, true);
 }
 
 void NeighborList::measure(const State& s) {

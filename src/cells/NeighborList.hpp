@@ -16,7 +16,7 @@
 /// the skin from the edges at the build) and no pair of it crossed one then: its separations are
 /// the plain differences, to the bit what the nearest image gives.
 ///
-/// Partial rebuilds (update()): in an open y the blocks are slabs of the box, and the start of a
+/// Partial rebuilds (refresh()): in an open y the blocks are slabs of the box, and the start of a
 /// shear moves the disks near the moving wall long before the rest. Each block's rows are then
 /// judged apart: they hold every contact of its disks while those disks, and the disks of every
 /// block whose y reaches within σ_max + skin of where they were when the rows were built, lie
@@ -65,11 +65,13 @@ public:
     /// `set`: the instruction set the rows are built with (the same rows on any).
     void build(const State& state, double skin, std::size_t disksPerBlock,
                InstructionSet set = InstructionSet::Baseline);
-    /// After stale() said true: rebuilds the rows of the blocks it found stale, with those of
-    /// the last partial rebuild (see below), or every row (build()) where that would be more
-    /// than half of them, in a periodic y, or when N changed.
-    void update(const State& state, double skin, std::size_t disksPerBlock,
-                InstructionSet set = InstructionSet::Baseline);
+    /// Where stale() says so, rebuilds the rows of the blocks it finds stale, with those of the
+    /// last partial rebuild (see above), or every row (build()) where that would be more than
+    /// half of them, in a periodic y, or when N changed; returns whether it rebuilt any.
+    /// `movedAtMost` as for stale().
+    bool refresh(const State& state, double skin, std::size_t disksPerBlock,
+                 InstructionSet set = InstructionSet::Baseline,
+                 double movedAtMost = std::numeric_limits<double>::infinity());
     /// True when some pair may have closed by more than the skin since the last build, or some
     /// disk travelled farther than the skin (see above). `movedAtMost`: how far, at most, any disk
     /// has moved since the previous call (Request::movedAtMost; infinity: not known). From it and
@@ -146,7 +148,6 @@ private:
     std::vector<std::uint8_t> stale_;   ///< per block: stale, as stale() last found
     std::vector<BlockTravel> travel_;   ///< as stale() last measured
     std::vector<Travel> near_;          ///< per block, gatherNear()
-    bool measured_ = false; ///< stale() said true from a measure at the positions it was given
     std::vector<std::pair<double, double>> built_; ///< per block, its disks' y when built
     double since_ = 0.0;    ///< how far, at most, any disk has moved since travel_
     double roundOff_ = 0.0; ///< of a measured displacement (build())
