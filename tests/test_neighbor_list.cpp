@@ -255,6 +255,42 @@ TEST(NeighborList, RebuildingOnlyTheStaleBlocksKeepsEveryContactListed) {
     EXPECT_GT(contacts, 10000u);
 }
 
+/// A walled box 20 × 40 with 10 × 20 unit disks 2 apart, in the memory order: with 50 disks per
+/// block, four slabs.
+State sparseGrid() {
+    State s;
+    s.box = Box{20.0, 40.0, false};
+    for (int row = 0; row < 20; ++row)
+        for (int col = 0; col < 10; ++col) s.addDisk(1.0 + 2.0 * col, 1.0 + 2.0 * row, 1.0);
+    permute(s, cells::cellOrder(s, 1.7));
+    return s;
+}
+std::size_t diskAt(const State& s, double x, double y) {
+    for (std::size_t k = 0; k < s.size(); ++k)
+        if (s.x[k] == x && s.y[k] == y) return k;
+    return s.size();
+}
+/// Pairs in contact not listed in the row and part their blocks say.
+std::size_t missedContacts(const cells::NeighborList& list, const State& s) {
+    const Rows got = listed(list, s.size());
+    const Separation sep(s.box);
+    std::vector<std::size_t> blockOf(s.size());
+    for (std::size_t b = 0; b < list.blocks(); ++b)
+        for (std::uint32_t i = list.blockBegin(b); i < list.blockBegin(b + 1); ++i) blockOf[i] = b;
+    std::size_t missed = 0;
+    for (std::size_t i = 0; i < s.size(); ++i)
+        for (std::size_t j = 0; j < s.size(); ++j) {
+            if (j == i || (s.role[i] != Role::Bulk && s.role[j] != Role::Bulk)) continue;
+            if (blockOf[j] == blockOf[i] && j < i) continue; // listed under the smaller
+            const double dx = sep.dx(s.x[i] - s.x[j]), dy = sep.dy(s.y[i] - s.y[j]);
+            const double sigma = 0.5 * (s.diameter[i] + s.diameter[j]);
+            if (!(dx * dx + dy * dy < sigma * sigma)) continue;
+            const auto& row = blockOf[j] != blockOf[i] ? got.cross[i] : got.own[i];
+            missed += std::find(row.begin(), row.end(), j) == row.end();
+        }
+    return missed;
+}
+
 TEST(NeighborList, RowsRebuiltApartAreJudgedFromWhereTheyWereBuilt) {
     // Four blocks of a sparse grid in a walled box. i and j, in the top block, are listed (1.15
     // apart, the cut 1.3); then j moves off to 1.35 and a third disk, a, by 0.4: the top blocks
@@ -264,18 +300,9 @@ TEST(NeighborList, RowsRebuiltApartAreJudgedFromWhereTheyWereBuilt) {
     // look fresh without the contact. So also when, before a and j return, a disk of a lower
     // block moves and its blocks are rebuilt: the top block's rows must be rebuilt with them
     // (they share one set of positions), else they would be judged from the first build's.
-    State s;
-    s.box = Box{20.0, 40.0, false};
-    for (int row = 0; row < 20; ++row)
-        for (int col = 0; col < 10; ++col) s.addDisk(1.0 + 2.0 * col, 1.0 + 2.0 * row, 1.0);
-    permute(s, cells::cellOrder(s, 1.7));
-    const auto at = [&](double x, double y) {
-        for (std::size_t k = 0; k < s.size(); ++k)
-            if (s.x[k] == x && s.y[k] == y) return k;
-        return s.size();
-    };
-    const std::size_t i = at(9.0, 37.0), j = at(11.0, 37.0), a = at(3.0, 35.0),
-                      lower = at(5.0, 15.0);
+    const State s = sparseGrid();
+    const std::size_t i = diskAt(s, 9.0, 37.0), j = diskAt(s, 11.0, 37.0), a = diskAt(s, 3.0, 35.0),
+                      lower = diskAt(s, 5.0, 15.0);
     ASSERT_LT(std::max({i, j, a, lower}), s.size());
     const double skin = 0.3;
     const std::size_t perBlock = 50;
@@ -295,10 +322,47 @@ TEST(NeighborList, RowsRebuiltApartAreJudgedFromWhereTheyWereBuilt) {
         }
         t.x[a] -= 0.4, t.x[j] = 9.95;
         list.refresh(t, skin, perBlock);
-        const Rows got = listed(list, t.size());
-        const auto& row = got.own[std::min(i, j)];
-        EXPECT_NE(std::find(row.begin(), row.end(), std::max(i, j)), row.end());
+        EXPECT_EQ(missedContacts(list, t), 0u);
     }
+}
+
+TEST(NeighborList, APartnerThatLeftItsBlocksNeighbourhoodStillKeepsItsRowNeedingNoImage) {
+    // j's row (a lower block, deep in x: plain) lists i, of the block above. That whole block
+    // then jumps 4 up, out of reach of j's, and i crosses the x edge. j's block must be judged
+    // with i's (the blocks near it when its rows were built: their disks are its partners), so
+    // that its plain row is rebuilt; judged from the blocks near it now, it is not.
+    State s = sparseGrid();
+    const std::size_t j = diskAt(s, 17.0, 29.0), i = diskAt(s, 17.0, 31.0);
+    ASSERT_LT(std::max(i, j), s.size());
+    s.y[i] = 30.1;
+    cells::NeighborList list;
+    list.build(s, 0.3, 50);
+    ASSERT_EQ(list.blocks(), 4u);
+    ASSERT_TRUE(list.plain(j));
+    for (std::size_t k = 150; k < 200; ++k) s.y[k] += 4.0;
+    s.x[i] += 3.5;
+    wrapIntoBox(s);
+    ASSERT_TRUE(list.refresh(s, 0.3, 50));
+    EXPECT_EQ(missedContacts(list, s), 0u);
+    EXPECT_EQ(plainRowsThatNeedAnImage(list, s), 0u);
+}
+
+TEST(NeighborList, ANaNPositionMakesTheBlocksAroundItStale) {
+    // A NaN y on a block's first disk: its extent is NaN, and its travel too. Two neighbouring
+    // slabs then close on each other by 0.56, more than the skin: the list must be rebuilt (a
+    // NaN extent taken as near no block hid it).
+    State s = sparseGrid();
+    const std::size_t j = diskAt(s, 9.0, 29.0), i = diskAt(s, 9.0, 31.0);
+    ASSERT_LT(std::max(i, j), s.size());
+    s.y[i] = 29.0 + 1.35; // not listed (the cut 1.3)
+    s.y[100] = std::numeric_limits<double>::quiet_NaN();
+    ASSERT_NE(j, 100u);
+    cells::NeighborList list;
+    list.build(s, 0.3, 50);
+    for (std::size_t k = 101; k < 150; ++k) s.y[k] += 0.28;
+    for (std::size_t k = 150; k < 200; ++k) s.y[k] -= 0.28;
+    EXPECT_TRUE(list.refresh(s, 0.3, 50));
+    EXPECT_EQ(missedContacts(list, s), 0u);
 }
 
 TEST(NeighborList, ADriftOfAlmostTheSkinKeepsEveryPlainRowPlain) {

@@ -234,7 +234,7 @@ GRANSHEAR_CLONES_AVX2 Travel travelOf(const double* __restrict x, const double* 
             }
         }
         const FourDoubles d2 = dx * dx + dy * dy;
-        far2 = d2 > far2 ? d2 : far2;
+        far2 = (d2 > far2) | (d2 != d2) ? d2 : far2; // a NaN kept: stale
         loX = dx < loX ? dx : loX;
         hiX = dx > hiX ? dx : hiX;
         loY = dy < loY ? dy : loY;
@@ -589,6 +589,12 @@ void NeighborList::make(const State& s, double skin, std::size_t disksPerBlock, 
         if (whole || (*rebuild)[b]) built_[b] = {yLo, yHi};
         partial_[b] = static_cast<std::uint8_t>(!whole && (*rebuild)[b]);
     });
+    nearAtBuild_.resize(nBlocks * nBlocks);
+    for (std::size_t b = 0; b < nBlocks; ++b)
+        if (whole || (*rebuild)[b])
+            for (std::size_t c = 0; c < nBlocks; ++c)
+                nearAtBuild_[b * nBlocks + c] =
+                    static_cast<std::uint8_t>(near(b, travel_[c].yLo, travel_[c].yHi));
     gatherNear();
     std::uint64_t own = 0, across = 0;
     for (std::size_t i = 0; i < n; ++i) own += cross_[i] - begin_[i], across += end_[i] - cross_[i];
@@ -632,16 +638,22 @@ void NeighborList::gatherNear() {
     // have since moved less than the skin, and a contact is closer than σ_max); in a periodic y,
     // every disk. Blocks are gathered a skin farther, so that the same blocks hold until the
     // disks have moved that far since (by when the list is stale by their travel alone).
+    // Also every block that was near when b's rows were built (nearAtBuild_): its disks may be
+    // partners of b's rows, which must not cross a periodic edge while the rows are plain. A
+    // NaN extent is near every block.
     const std::size_t nBlocks = travel_.size();
-    const double reach = (reach_ + skin_) * (1.0 + 1e-9) + roundOff_;
     near_.assign(nBlocks, Travel{});
     for (std::size_t b = 0; b < nBlocks; ++b)
         for (std::size_t c = 0; c < nBlocks; ++c) {
             const BlockTravel& t = travel_[c];
-            if (c == b || periodicY_ ||
-                (t.yHi + reach >= built_[b].first && t.yLo - reach <= built_[b].second))
+            if (c == b || periodicY_ || nearAtBuild_[b * nBlocks + c] || near(b, t.yLo, t.yHi))
                 near_[b].merge(partial_[b] ? t.part : t.whole);
         }
+}
+
+bool NeighborList::near(std::size_t b, double yLo, double yHi) const {
+    const double reach = (reach_ + skin_) * (1.0 + 1e-9) + roundOff_;
+    return !(yHi + reach < built_[b].first) && !(yLo - reach > built_[b].second);
 }
 
 bool NeighborList::anyStale(double slack, bool record) {

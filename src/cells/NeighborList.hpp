@@ -86,7 +86,7 @@ public:
         double far2 = 0.0;
         double loX = std::numeric_limits<double>::infinity(), hiX = -loX, loY = loX, hiY = -loX;
         void merge(const Travel& o) {
-            far2 = std::max(far2, o.far2);
+            far2 = o.far2 > far2 || o.far2 != o.far2 ? o.far2 : far2; // a NaN kept: stale
             loX = std::min(loX, o.loX), hiX = std::max(hiX, o.hiX);
             loY = std::min(loY, o.loY), hiY = std::max(hiY, o.hiY);
         }
@@ -125,6 +125,9 @@ private:
     void measure(const State& state);
     /// near_[b]: the travel of the disks block b's rows must hold, as last measured.
     void gatherNear();
+    /// Whether disks with y in [yLo, yHi] lie within σ_max + 2 skin of where block b's disks
+    /// were when its rows were built (or either is NaN).
+    bool near(std::size_t b, double yLo, double yHi) const;
     /// Whether some block's rows may be stale, each block's travel known within `slack`;
     /// `record`: which ones, into stale_.
     bool anyStale(double slack, bool record);
@@ -149,8 +152,9 @@ private:
     std::vector<BlockTravel> travel_;   ///< as stale() last measured
     std::vector<Travel> near_;          ///< per block, gatherNear()
     std::vector<std::pair<double, double>> built_; ///< per block, its disks' y when built
-    double since_ = 0.0;    ///< how far, at most, any disk has moved since travel_
-    double roundOff_ = 0.0; ///< of a measured displacement (build())
+    std::vector<std::uint8_t> nearAtBuild_; ///< [b · blocks + c]: c was near b when b was built
+    double since_ = 0.0;                    ///< how far, at most, any disk has moved since travel_
+    double roundOff_ = 0.0;                 ///< of a measured displacement (build())
     double skin_ = 0.0;
     double reach_ = 0.0; ///< σ_max + skin: how far a partner may lie
     bool periodicY_ = false;
