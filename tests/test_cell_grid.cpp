@@ -31,6 +31,18 @@ TEST(CellGrid, AHugeEmptyBoxGetsFewWideCells) {
     EXPECT_EQ(g.cellOf(-0.25, 2e6 + 3), g.cellOf(1e6 - 0.25, 3)); // folded along both axes
 }
 
+TEST(CellGrid, ANaNFirstPositionInAnOpenYGivesOneRow) {
+    // The extent of the disks' y is then NaN (a NaN y first, as std::minmax_element keeps it):
+    // one row, every disk in a cell of the grid (the row count was once a NaN cast to int).
+    State s;
+    s.box = Box{10.0, 10.0, false};
+    s.addDisk(1.0, std::nan(""), 1.0);
+    s.addDisk(5.0, 3.0, 1.0);
+    const cells::CellGrid g = cells::CellGrid::over(s, 1.7);
+    EXPECT_EQ(g.ny, 1);
+    for (std::size_t i = 0; i < s.size(); ++i) EXPECT_LT(g.cellOf(s.x[i], s.y[i]), g.cells());
+}
+
 /// The cell as it was first written: ⌊position / width⌋ clamped to the grid, a NaN in cell 0.
 std::uint32_t floorCell(const cells::CellGrid& g, double x, double y) {
     const auto index = [](double coord, double width, int count) {

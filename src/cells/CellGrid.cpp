@@ -14,8 +14,9 @@ namespace {
 constexpr long kMaxCellsPerSide = 1L << 20;
 
 int cellsAlong(double length, double width, long cap) {
-    const double c = floorExact(length / width); // may exceed a long: clamped as a double
-    return static_cast<int>(std::clamp(c, 1.0, static_cast<double>(cap)));
+    // May exceed a long: clamped as a double; a NaN extent (a NaN position) takes one cell.
+    const double c = floorExact(length / width);
+    return c >= 1.0 ? static_cast<int>(std::min(c, static_cast<double>(cap))) : 1;
 }
 } // namespace
 

@@ -292,8 +292,8 @@ bool NeighborList::refresh(const State& s, double skin, std::size_t disksPerBloc
     const std::size_t nBlocks = blocks_.size();
     // Partial rebuilds only where blocks are slabs of an open y, and few enough for stale()'s
     // pairs of blocks.
-    if (s.size() != n_ || skin != skin_ || periodicY_ || s.box.periodicY || nBlocks < 2 ||
-        nBlocks > kMaxPartialBlocks || blockCount(s.size(), disksPerBlock) != nBlocks) {
+    if (s.size() != n_ || skin != skin_ || !blocksApart() || s.box.periodicY ||
+        blockCount(s.size(), disksPerBlock) != nBlocks) {
         make(s, skin, disksPerBlock, set, nullptr);
         return true;
     }
@@ -589,12 +589,14 @@ void NeighborList::make(const State& s, double skin, std::size_t disksPerBlock, 
         if (whole || (*rebuild)[b]) built_[b] = {yLo, yHi};
         partial_[b] = static_cast<std::uint8_t>(!whole && (*rebuild)[b]);
     });
-    nearAtBuild_.resize(nBlocks * nBlocks);
-    for (std::size_t b = 0; b < nBlocks; ++b)
-        if (whole || (*rebuild)[b])
-            for (std::size_t c = 0; c < nBlocks; ++c)
-                nearAtBuild_[b * nBlocks + c] =
-                    static_cast<std::uint8_t>(near(b, travel_[c].yLo, travel_[c].yHi));
+    if (blocksApart()) {
+        nearAtBuild_.resize(nBlocks * nBlocks);
+        for (std::size_t b = 0; b < nBlocks; ++b)
+            if (whole || (*rebuild)[b])
+                for (std::size_t c = 0; c < nBlocks; ++c)
+                    nearAtBuild_[b * nBlocks + c] =
+                        static_cast<std::uint8_t>(near(b, travel_[c].yLo, travel_[c].yHi));
+    }
     gatherNear();
     std::uint64_t own = 0, across = 0;
     for (std::size_t i = 0; i < n; ++i) own += cross_[i] - begin_[i], across += end_[i] - cross_[i];
@@ -641,14 +643,25 @@ void NeighborList::gatherNear() {
     // Also every block that was near when b's rows were built (nearAtBuild_): its disks may be
     // partners of b's rows, which must not cross a periodic edge while the rows are plain. A
     // NaN extent is near every block.
+    // Where blocks are not judged apart (no partial build then), one judgement of every disk.
     const std::size_t nBlocks = travel_.size();
+    if (!blocksApart()) {
+        Travel all;
+        for (const BlockTravel& t : travel_) all.merge(t.whole);
+        near_.assign(1, all);
+        return;
+    }
     near_.assign(nBlocks, Travel{});
     for (std::size_t b = 0; b < nBlocks; ++b)
         for (std::size_t c = 0; c < nBlocks; ++c) {
             const BlockTravel& t = travel_[c];
-            if (c == b || periodicY_ || nearAtBuild_[b * nBlocks + c] || near(b, t.yLo, t.yHi))
+            if (c == b || nearAtBuild_[b * nBlocks + c] || near(b, t.yLo, t.yHi))
                 near_[b].merge(partial_[b] ? t.part : t.whole);
         }
+}
+
+bool NeighborList::blocksApart() const {
+    return !periodicY_ && blocks_.size() >= 2 && blocks_.size() <= kMaxPartialBlocks;
 }
 
 bool NeighborList::near(std::size_t b, double yLo, double yHi) const {

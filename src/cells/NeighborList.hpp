@@ -125,6 +125,8 @@ private:
     void measure(const State& state);
     /// near_[b]: the travel of the disks block b's rows must hold, as last measured.
     void gatherNear();
+    /// Whether blocks are judged (and may be rebuilt) apart: an open y, 2 to 64 blocks.
+    bool blocksApart() const;
     /// Whether disks with y in [yLo, yHi] lie within σ_max + 2 skin of where block b's disks
     /// were when its rows were built (or either is NaN).
     bool near(std::size_t b, double yLo, double yHi) const;
