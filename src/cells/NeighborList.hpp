@@ -25,7 +25,7 @@
 /// all from one set of positions (x1_, y1_; the others are judged from the whole build's): at
 /// most half of the blocks, else the whole list. Rows built at different times list different
 /// pairs outside contact and the same contacts in the same order, so the forces' bits are the
-/// same (200 steps of 65,536 sheared disks: 20 updates, 19 of them of 2 blocks of 8).
+/// same (200 steps of 65,536 sheared disks: 19 of its 20 list builds rebuild 2 blocks of 8).
 ///
 /// Blocks (for threads, and the same bits on any number of them): the disks, in the caller's
 /// order, are cut into blockCount(N) contiguous ranges by a rule fixed by N alone (and the
