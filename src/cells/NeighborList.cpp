@@ -321,12 +321,11 @@ void NeighborList::make(const State& s, double skin, std::size_t disksPerBlock, 
     const Separation sep(s.box);
     const bool pY = s.box.periodicY;
     periodicY_ = pY;
-    const double sigmaMax = largestContactDistance(s);
-    reach_ = sigmaMax + skin;
+    reach_ = largestContactDistance(s) + skin;
     // The positions in cell order go where the positions the build is judged from go at its end.
     std::vector<double>& xRef = whole ? x0_ : x1_;
     std::vector<double>& yRef = whole ? y0_ : y1_;
-    const CellGrid grid = CellGrid::over(s, sigmaMax + skin);
+    const CellGrid grid = CellGrid::over(s, reach_);
     const std::size_t nCells = grid.cells();
 
     // Counting sort of disks by cell (each disk's cell found on the threads: the divisions).
@@ -373,7 +372,7 @@ void NeighborList::make(const State& s, double skin, std::size_t disksPerBlock, 
     // deep ones are farther by a partner's reach too, so that their partners are inside as well
     // when every disk lies in the box (a caller may keep positions unfolded: then no disk is).
     const double margin = skin * (1.0 + 1e-9) + 1e-9 * std::max(s.box.Lx, s.box.Ly);
-    const double reach = sigmaMax + skin, deep = margin + reach;
+    const double deep = margin + reach_;
     const bool yOpen = !pY;              // no y edge to cross
     std::vector<std::uint8_t> inside(n); // 0 near an edge, 1 inside, 2 deep (freed with the build)
     std::atomic<bool> folded{true};
@@ -389,7 +388,7 @@ void NeighborList::make(const State& s, double skin, std::size_t disksPerBlock, 
     // lie within `reach`, so its row is plain when the box is that wide (and folded).
     const double halfLx = 0.5 * s.box.Lx - 2.0 * margin, halfLy = 0.5 * s.box.Ly - 2.0 * margin;
     const bool allFolded = folded.load(); // cells hold their disks' folded positions
-    const bool wide = reach < halfLx && (yOpen || reach < halfLy) && allFolded;
+    const bool wide = reach_ < halfLx && (yOpen || reach_ < halfLy) && allFolded;
     const auto plainRow = [&](std::uint32_t i, const std::uint32_t* partners, std::size_t count) {
         if (inside[i] != 1) return inside[i] == 2 && wide;
         bool plain = true;
@@ -573,21 +572,22 @@ void NeighborList::make(const State& s, double skin, std::size_t disksPerBlock, 
     // partial build's blocks and the others' are judged by the larger.
     roundOff_ = std::max(whole ? 0.0 : roundOff_, 1e-12 * (farthest + skin));
     // Every disk is where the rebuilt rows were listed: no travel since their positions. The
-    // others' travel since the whole build is as stale() just measured it (at these positions).
+    // others' travel since the whole build, and every block's y extent, are as stale() just
+    // measured them (at these positions): a partial build takes the extents of its blocks only.
     travel_.resize(nBlocks);
     partial_.resize(nBlocks);
     stale_.assign(nBlocks, 0);
     built_.resize(nBlocks);
     forBlocks(nBlocks, [&](std::size_t b) {
-        const std::uint32_t lo = blockBegin(b), hi = blockBegin(b + 1);
-        const auto [yLo, yHi] =
-            lo < hi ? valueExtent(s.y.data() + lo, hi - lo) : std::pair{0.0, 0.0};
         BlockTravel& t = travel_[b];
         t.part = Travel{0.0, 0.0, 0.0, 0.0, 0.0};
-        if (whole) t.whole = t.part;
-        t.yLo = yLo, t.yHi = yHi;
-        if (whole || (*rebuild)[b]) built_[b] = {yLo, yHi};
         partial_[b] = static_cast<std::uint8_t>(!whole && (*rebuild)[b]);
+        if (!whole && !(*rebuild)[b]) return;
+        const std::uint32_t lo = blockBegin(b), hi = blockBegin(b + 1);
+        std::tie(t.yLo, t.yHi) =
+            lo < hi ? valueExtent(s.y.data() + lo, hi - lo) : std::pair{0.0, 0.0};
+        if (whole) t.whole = t.part;
+        built_[b] = {t.yLo, t.yHi};
     });
     if (blocksApart()) {
         nearAtBuild_.resize(nBlocks * nBlocks);
