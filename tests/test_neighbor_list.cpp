@@ -182,6 +182,45 @@ TEST(NeighborList, UntilTheListIsStaleItHoldsEveryContactAndAPlainRowNeedsNoImag
     EXPECT_GT(contacts, 1000u);
 }
 
+/// A walled box 20 × 40 with 10 × 20 unit disks 2 apart, in the memory order: with 50 disks per
+/// block, four slabs.
+State sparseGrid() {
+    State s;
+    s.box = Box{20.0, 40.0, false};
+    for (int row = 0; row < 20; ++row)
+        for (int col = 0; col < 10; ++col) s.addDisk(1.0 + 2.0 * col, 1.0 + 2.0 * row, 1.0);
+    permute(s, cells::cellOrder(s, 1.7));
+    return s;
+}
+std::size_t diskAt(const State& s, double x, double y) {
+    for (std::size_t k = 0; k < s.size(); ++k)
+        if (s.x[k] == x && s.y[k] == y) return k;
+    return s.size();
+}
+/// Pairs in contact not listed in the row and part their blocks say; `contacts`, if given, gains
+/// the pairs in contact (each once).
+std::size_t missedContacts(const cells::NeighborList& list, const State& s,
+                           std::size_t* contacts = nullptr) {
+    const Rows got = listed(list, s.size());
+    const Separation sep(s.box);
+    std::vector<std::size_t> blockOf(s.size());
+    for (std::size_t b = 0; b < list.blocks(); ++b)
+        for (std::uint32_t i = list.blockBegin(b); i < list.blockBegin(b + 1); ++i) blockOf[i] = b;
+    std::size_t missed = 0;
+    for (std::size_t i = 0; i < s.size(); ++i)
+        for (std::size_t j = 0; j < s.size(); ++j) {
+            if (j == i || (s.role[i] != Role::Bulk && s.role[j] != Role::Bulk)) continue;
+            if (blockOf[j] == blockOf[i] && j < i) continue; // listed under the smaller
+            const double dx = sep.dx(s.x[i] - s.x[j]), dy = sep.dy(s.y[i] - s.y[j]);
+            const double sigma = 0.5 * (s.diameter[i] + s.diameter[j]);
+            if (!(dx * dx + dy * dy < sigma * sigma)) continue;
+            if (contacts) *contacts += j > i;
+            const auto& row = blockOf[j] != blockOf[i] ? got.cross[i] : got.own[i];
+            missed += std::find(row.begin(), row.end(), j) == row.end();
+        }
+    return missed;
+}
+
 TEST(NeighborList, RebuildingOnlyTheStaleBlocksKeepsEveryContactListed) {
     // A walled box cut into blocks (slabs, in the memory order), its upper part sheared and
     // stirred step after step while the rest barely moves, as at the start of a shear run. At each
@@ -223,29 +262,11 @@ TEST(NeighborList, RebuildingOnlyTheStaleBlocksKeepsEveryContactListed) {
             wrapIntoBox(s);
             updates += list.refresh(s, skin, perBlock);
             const Rows got = listed(list, n);
-            const Separation sep(s.box);
-            std::vector<std::size_t> blockOf(n);
-            for (std::size_t b = 0; b < list.blocks(); ++b)
-                for (std::uint32_t i = list.blockBegin(b); i < list.blockBegin(b + 1); ++i)
-                    blockOf[i] = b;
             for (std::size_t i = 0; i < n; ++i) {
                 RC_ASSERT(std::is_sorted(got.own[i].begin(), got.own[i].end()));
                 RC_ASSERT(std::is_sorted(got.cross[i].begin(), got.cross[i].end()));
-                for (std::size_t j = 0; j < n; ++j) {
-                    if (j == i || (s.role[i] != Role::Bulk && s.role[j] != Role::Bulk)) continue;
-                    const double dx = sep.dx(s.x[i] - s.x[j]), dy = sep.dy(s.y[i] - s.y[j]);
-                    const double sigma = 0.5 * (s.diameter[i] + s.diameter[j]);
-                    if (!(dx * dx + dy * dy < sigma * sigma)) continue;
-                    contacts += j > i;
-                    const auto has = [](const std::vector<std::uint32_t>& row, std::size_t k) {
-                        return std::find(row.begin(), row.end(), k) != row.end();
-                    };
-                    if (blockOf[j] != blockOf[i])
-                        RC_ASSERT(has(got.cross[i], j));
-                    else if (j > i)
-                        RC_ASSERT(has(got.own[i], j));
-                }
             }
+            RC_ASSERT(missedContacts(list, s, &contacts) == 0u);
             RC_ASSERT(plainRowsThatNeedAnImage(list, s) == 0u);
         }
         partial += list.partialBuilds();
@@ -253,42 +274,6 @@ TEST(NeighborList, RebuildingOnlyTheStaleBlocksKeepsEveryContactListed) {
     EXPECT_GT(partial, 20); // the test rebuilt parts of lists
     EXPECT_GT(updates, partial);
     EXPECT_GT(contacts, 10000u);
-}
-
-/// A walled box 20 × 40 with 10 × 20 unit disks 2 apart, in the memory order: with 50 disks per
-/// block, four slabs.
-State sparseGrid() {
-    State s;
-    s.box = Box{20.0, 40.0, false};
-    for (int row = 0; row < 20; ++row)
-        for (int col = 0; col < 10; ++col) s.addDisk(1.0 + 2.0 * col, 1.0 + 2.0 * row, 1.0);
-    permute(s, cells::cellOrder(s, 1.7));
-    return s;
-}
-std::size_t diskAt(const State& s, double x, double y) {
-    for (std::size_t k = 0; k < s.size(); ++k)
-        if (s.x[k] == x && s.y[k] == y) return k;
-    return s.size();
-}
-/// Pairs in contact not listed in the row and part their blocks say.
-std::size_t missedContacts(const cells::NeighborList& list, const State& s) {
-    const Rows got = listed(list, s.size());
-    const Separation sep(s.box);
-    std::vector<std::size_t> blockOf(s.size());
-    for (std::size_t b = 0; b < list.blocks(); ++b)
-        for (std::uint32_t i = list.blockBegin(b); i < list.blockBegin(b + 1); ++i) blockOf[i] = b;
-    std::size_t missed = 0;
-    for (std::size_t i = 0; i < s.size(); ++i)
-        for (std::size_t j = 0; j < s.size(); ++j) {
-            if (j == i || (s.role[i] != Role::Bulk && s.role[j] != Role::Bulk)) continue;
-            if (blockOf[j] == blockOf[i] && j < i) continue; // listed under the smaller
-            const double dx = sep.dx(s.x[i] - s.x[j]), dy = sep.dy(s.y[i] - s.y[j]);
-            const double sigma = 0.5 * (s.diameter[i] + s.diameter[j]);
-            if (!(dx * dx + dy * dy < sigma * sigma)) continue;
-            const auto& row = blockOf[j] != blockOf[i] ? got.cross[i] : got.own[i];
-            missed += std::find(row.begin(), row.end(), j) == row.end();
-        }
-    return missed;
 }
 
 TEST(NeighborList, RowsRebuiltApartAreJudgedFromWhereTheyWereBuilt) {
